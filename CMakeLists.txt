@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.20)
+project(lightpaint VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LIGHTPAINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LIGHTPAINT_TESTS "Build the tests" ON)
+option(LIGHTPAINT_BENCH "Build the benchmarks (Google Benchmark, CGAL anchor)" ON)
+option(LIGHTPAINT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(assimp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Flags every lightpaint target shares, attached per target (no global flags).
+add_library(lightpaint_flags INTERFACE)
+target_compile_options(lightpaint_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wno-maybe-uninitialized)
+if(LIGHTPAINT_SANITIZE)
+  target_compile_options(lightpaint_flags INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(lightpaint_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(LIGHTPAINT_FUZZ)
+  target_compile_options(lightpaint_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined)
+  target_link_options(lightpaint_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# --- core: geometry, the mesh type, validation -------------------------------------------------
+add_library(lightpaint_core
+  src/core/image.cpp
+  src/core/mesh.cpp
+  src/core/mesh_topology.cpp
+  src/core/mesh_validation.cpp
+  src/core/morton.cpp
+  src/core/plane.cpp
+  src/core/shapes.cpp
+  src/core/subdivide.cpp
+)
+target_include_directories(lightpaint_core PUBLIC include)
+target_link_libraries(lightpaint_core PUBLIC Eigen3::Eigen PRIVATE lightpaint_flags)
+
+# --- slicing: plane cuts, the paper's octree, the default BVH, stitching, texture colours -------
+add_library(lightpaint_slicing
+  src/slicing/bvh.cpp
+  src/slicing/contour.cpp
+  src/slicing/octree.cpp
+  src/slicing/slice_mesh.cpp
+  src/slicing/slicer.cpp
+  src/slicing/stitcher.cpp
+  src/slicing/texture.cpp
+  src/slicing/traversal.cpp
+)
+target_link_libraries(lightpaint_slicing PUBLIC lightpaint_core PRIVATE lightpaint_flags)
+
+# --- io: model files (Assimp), images (OpenCV), atomic writes ----------------------------------
+add_library(lightpaint_io
+  src/io/atomic_file.cpp
+  src/io/image_io.cpp
+  src/io/model.cpp
+)
+target_link_libraries(lightpaint_io PUBLIC lightpaint_core
+  PRIVATE lightpaint_flags assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
+
+# --- the command-line program -------------------------------------------------------------------
+add_executable(lightpaint
+  apps/lightpaint/main.cpp
+  apps/lightpaint/cli.cpp
+  apps/lightpaint/cmd_demo.cpp
+  apps/lightpaint/cmd_info.cpp
+  apps/lightpaint/cmd_slice.cpp
+  apps/lightpaint/cmd_slice_bench.cpp
+  apps/lightpaint/render_stack.cpp
+)
+target_link_libraries(lightpaint PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
+  nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(lightpaint PRIVATE
+  LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+if(LIGHTPAINT_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LIGHTPAINT_BENCH)
+  add_subdirectory(bench)
+endif()
+if(LIGHTPAINT_FUZZ)
+  add_subdirectory(fuzz)
+endif()

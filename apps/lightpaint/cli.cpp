@@ -1,0 +1,57 @@
+#include "cli.hpp"
+
+#include <unistd.h>
+
+#include <iostream>
+#include <sstream>
+
+#include "lightpaint/core/error.hpp"
+
+namespace lightpaint::cli {
+
+Vec3d parse_vec3(const std::string& text, const std::string& flag) {
+  std::stringstream in(text);
+  Vec3d v;
+  char comma1 = 0, comma2 = 0;
+  in >> v.x() >> comma1 >> v.y() >> comma2 >> v.z();
+  std::string rest;
+  if (!in || comma1 != ',' || comma2 != ',' || (in >> rest) || !v.allFinite()) {
+    throw InputError(flag + " takes three finite numbers separated by commas, like 0,0,1; got '" +
+                     text + "'");
+  }
+  return v;
+}
+
+void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
+
+nlohmann::json to_json(const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+std::string default_model_path() {
+  return std::string(LIGHTPAINT_DATA_DIR) + "/ChineseDragon-10kv.off";
+}
+
+Progress::Progress(std::string label, std::size_t total)
+    : label_(std::move(label)), total_(total), tty_(isatty(STDERR_FILENO) != 0) {}
+
+Progress::~Progress() {
+  if (tty_) std::fprintf(stderr, "\r\033[K");
+}
+
+void Progress::update(std::size_t done) {
+  if (!tty_ || total_ == 0) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (done < total_ && now - last_ < std::chrono::milliseconds(100)) return;
+  last_ = now;
+  const int width = 30;
+  const int filled = static_cast<int>(width * done / total_);
+  std::fprintf(stderr, "\r%s [%s%s] %zu/%zu", label_.c_str(), std::string(filled, '#').c_str(),
+               std::string(width - filled, '.').c_str(), done, total_);
+  std::fflush(stderr);
+}
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+}  // namespace lightpaint::cli

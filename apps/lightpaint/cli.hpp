@@ -1,0 +1,49 @@
+#pragma once
+// Shared pieces of the lightpaint subcommands.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "lightpaint/core/types.hpp"
+
+namespace lightpaint::cli {
+
+/// Each subcommand registers itself and sets `run` to its action when selected.
+using Action = std::function<int()>;
+void add_info(CLI::App& app, Action& run);
+void add_slice(CLI::App& app, Action& run);
+void add_slice_bench(CLI::App& app, Action& run);
+void add_demo(CLI::App& app, Action& run);
+
+/// Parses "x,y,z"; throws InputError naming the flag otherwise.
+Vec3d parse_vec3(const std::string& text, const std::string& flag);
+
+/// Prints a JSON document on stdout.
+void print_json(const nlohmann::json& j);
+
+nlohmann::json to_json(const Vec3d& v);
+
+/// The bundled default model.
+std::string default_model_path();
+
+/// A progress bar on stderr, drawn only when stderr is a terminal.
+class Progress {
+ public:
+  Progress(std::string label, std::size_t total);
+  ~Progress();
+  void update(std::size_t done);
+
+ private:
+  std::string label_;
+  std::size_t total_;
+  bool tty_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+double ms_since(std::chrono::steady_clock::time_point start);
+
+}  // namespace lightpaint::cli

@@ -1,0 +1,156 @@
+// lightpaint slice MODEL --normal n --offset d: the contour of one plane.
+#include <chrono>
+#include <iostream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/io/model.hpp"
+#include "lightpaint/slicing/slicer.hpp"
+#include "lightpaint/slicing/texture.hpp"
+
+namespace lightpaint::cli {
+namespace {
+
+struct SliceArgs {
+  std::string model;
+  std::string normal = "0,0,1";
+  double offset = 0;
+  std::string method = "auto";
+  int octree_level = -1;
+  bool json = false;
+  bool colors = false;
+  std::string svg;
+};
+
+/// The contour drawn in the plane's own coordinates (u, v: an orthonormal basis of the plane).
+std::string contour_svg(const Contour& c, const Plane& plane) {
+  const Vec3d n = plane.normal;
+  const Vec3d helper = std::abs(n.x()) < 0.9 ? Vec3d::UnitX() : Vec3d::UnitY();
+  const Vec3d u = n.cross(helper).normalized();
+  const Vec3d v = n.cross(u);
+  double min_u = 1e300, min_v = 1e300, max_u = -1e300, max_v = -1e300;
+  for (const Vec3d& p : c.points) {
+    min_u = std::min(min_u, p.dot(u));
+    max_u = std::max(max_u, p.dot(u));
+    min_v = std::min(min_v, -p.dot(v));
+    max_v = std::max(max_v, -p.dot(v));
+  }
+  if (c.points.empty()) min_u = min_v = 0, max_u = max_v = 1;
+  const double size = std::max({max_u - min_u, max_v - min_v, 1e-12});
+  const double margin = 0.05 * size;
+  std::ostringstream s;
+  s.precision(10);
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << min_u - margin << " "
+    << min_v - margin << " " << max_u - min_u + 2 * margin << " " << max_v - min_v + 2 * margin
+    << "\" width=\"800\" height=\"" << static_cast<int>(800 * (max_v - min_v + 2 * margin) /
+                                                         (max_u - min_u + 2 * margin))
+    << "\">\n<rect x=\"" << min_u - margin << "\" y=\"" << min_v - margin << "\" width=\""
+    << max_u - min_u + 2 * margin << "\" height=\"" << max_v - min_v + 2 * margin
+    << "\" fill=\"black\"/>\n";
+  for (const Contour::Range& r : c.polylines) {
+    s << (r.closed ? "<polygon" : "<polyline") << " fill=\"none\" stroke=\"#7fd4ff\" "
+      << "stroke-width=\"" << size / 400 << "\" points=\"";
+    for (std::uint32_t i = r.begin; i < r.end; ++i) {
+      s << c.points[i].dot(u) << "," << -c.points[i].dot(v) << " ";
+    }
+    s << "\"/>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+int run_slice(const SliceArgs& args) {
+  const Plane plane = Plane::from_normal_offset(parse_vec3(args.normal, "--normal"), args.offset);
+  SlicerOptions options;
+  options.method = parse_slice_method(args.method);
+  options.octree_level = args.octree_level;
+  if (args.octree_level >= 0 && options.method != SliceMethod::octree) {
+    throw InputError("--octree-level goes with --method octree");
+  }
+  const LoadedModel loaded = load_model(args.model);
+  if (args.colors && !loaded.mesh.has_texture()) {
+    throw InputError("--colors needs a textured model; '" + args.model + "' has no texture");
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  Slicer slicer(loaded.mesh, options);
+  const double build_ms = ms_since(t0);
+  Contour contour;
+  t0 = std::chrono::steady_clock::now();
+  slicer.slice(plane, contour);
+  const double slice_ms = ms_since(t0);
+
+  if (!args.svg.empty()) write_text_file(args.svg, contour_svg(contour, plane));
+
+  if (args.json) {
+    nlohmann::json polylines = nlohmann::json::array();
+    for (std::size_t i = 0; i < contour.size(); ++i) {
+      const Contour::Range& r = contour.polylines[i];
+      nlohmann::json points = nlohmann::json::array();
+      for (std::uint32_t k = r.begin; k < r.end; ++k) points.push_back(to_json(contour.points[k]));
+      nlohmann::json p = {{"closed", r.closed}, {"points", points},
+                          {"length", contour.polyline(i).length()}};
+      if (loaded.mesh.has_uv()) {
+        nlohmann::json uvs = nlohmann::json::array();
+        nlohmann::json colors = nlohmann::json::array();
+        const std::uint32_t segs = r.closed ? r.end - r.begin : r.end - r.begin - 1;
+        for (std::uint32_t k = r.begin; k < r.begin + segs; ++k) {
+          const SegmentUV uv = segment_uv(loaded.mesh, contour.sources[k]);
+          uvs.push_back({{uv.start.x(), uv.start.y()}, {uv.end.x(), uv.end.y()}});
+          if (args.colors) {
+            const auto c = segment_color(loaded.mesh, contour.sources[k], 0.5f);
+            colors.push_back({c[0], c[1], c[2], c[3]});
+          }
+        }
+        p["segment_uvs"] = uvs;
+        if (args.colors) p["segment_colors"] = colors;
+      }
+      polylines.push_back(p);
+    }
+    print_json({{"model", args.model},
+                {"plane", {{"normal", to_json(plane.normal)}, {"offset", plane.offset}}},
+                {"method", to_string(slicer.method())},
+                {"octree_level", slicer.octree_level() >= 0 ? nlohmann::json(slicer.octree_level())
+                                                            : nlohmann::json(nullptr)},
+                {"triangles", slicer.triangle_count()},
+                {"polylines", polylines},
+                {"closed_polylines", contour.closed_count()},
+                {"segments", contour.segment_count()},
+                {"length", contour.length()},
+                {"triangles_crossed", contour.triangles_crossed},
+                {"build_ms", build_ms},
+                {"slice_ms", slice_ms}});
+    return 0;
+  }
+  std::cout << contour.size() << " polyline(s), " << contour.closed_count() << " closed; length "
+            << contour.length() << "; " << contour.segment_count() << " segments from "
+            << contour.triangles_crossed << " crossed triangles\n"
+            << "method " << to_string(slicer.method());
+  if (slicer.octree_level() >= 0) std::cout << " (level " << slicer.octree_level() << ")";
+  std::cout << ": build " << build_ms << " ms, slice " << slice_ms << " ms\n";
+  if (!args.svg.empty()) std::cout << "wrote " << args.svg << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_slice(CLI::App& app, Action& run) {
+  auto args = std::make_shared<SliceArgs>();
+  CLI::App* cmd = app.add_subcommand("slice", "Cut a model by the plane n.x = d");
+  cmd->add_option("MODEL", args->model, "model file")->required();
+  cmd->add_option("--normal", args->normal, "plane normal nx,ny,nz (model frame)")
+      ->capture_default_str();
+  cmd->add_option("--offset", args->offset, "plane offset d in model units")->capture_default_str();
+  cmd->add_option("--method", args->method, "auto, bvh, octree or traversal")
+      ->capture_default_str();
+  cmd->add_option("--octree-level", args->octree_level,
+                  "octree depth (with --method octree; default: the level study's choice)");
+  cmd->add_flag("--json", args->json, "print the contour as JSON");
+  cmd->add_flag("--colors", args->colors,
+                "with --json on a textured model: the texture colour at each segment's middle");
+  cmd->add_option("--svg", args->svg, "write the contour, drawn in the plane, to this SVG file");
+  cmd->callback([args, &run] { run = [args] { return run_slice(*args); }; });
+}
+
+}  // namespace lightpaint::cli

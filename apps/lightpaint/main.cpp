@@ -1,0 +1,31 @@
+// lightpaint: computational light painting and kinetic photography.
+#include <iostream>
+
+#include "cli.hpp"
+#include "lightpaint/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"lightpaint: computational light painting and kinetic photography"};
+  app.require_subcommand(1);
+  lightpaint::cli::Action run;
+  lightpaint::cli::add_info(app, run);
+  lightpaint::cli::add_slice(app, run);
+  lightpaint::cli::add_slice_bench(app, run);
+  lightpaint::cli::add_demo(app, run);
+  try {
+    app.parse(argc, argv);
+    return run ? run() : 2;
+  } catch (const CLI::ParseError& e) {
+    // --help is a "successful" parse error (exit 0); anything else is a bad flag: bad input.
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const lightpaint::InputError& e) {
+    std::cerr << "lightpaint: error: " << e.what() << "\n";
+    return 2;
+  } catch (const lightpaint::Error& e) {
+    std::cerr << "lightpaint: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "lightpaint: error: out of memory\n";
+    return 1;
+  }
+}

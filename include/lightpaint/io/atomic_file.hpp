@@ -1,0 +1,17 @@
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <string_view>
+
+namespace lightpaint {
+
+/// Writes a file so that readers see either the old file or the complete new one: `write` fills
+/// a temporary file in the same folder (passed its path), which is then renamed over `path`. If
+/// `write` throws, the temporary is removed and the exception passes on.
+void write_atomically(const std::filesystem::path& path,
+                      const std::function<void(const std::filesystem::path& tmp)>& write);
+
+/// write_atomically() of a text.
+void write_text_file(const std::filesystem::path& path, std::string_view text);
+
+}  // namespace lightpaint

@@ -1,0 +1,41 @@
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "lightpaint/core/mesh.hpp"
+
+namespace lightpaint {
+
+struct LoadOptions {
+  /// Files larger than this are refused before reading (a model is not a disk image).
+  std::uintmax_t max_file_bytes = std::uintmax_t{4} << 30;
+  /// Models with more triangles than this are refused (memory: ~150 bytes per triangle when
+  /// sliced).
+  std::size_t max_triangles = 100'000'000;
+  /// Load the diffuse / base-colour texture when the model has one.
+  bool load_texture = true;
+};
+
+struct LoadedModel {
+  Mesh mesh;
+  std::string format;                 ///< the importer that read it, e.g. "Wavefront Object"
+  std::size_t source_meshes = 0;      ///< meshes merged (each node instance counts)
+  std::vector<std::string> warnings;  ///< things a user should know (texture not found, ...)
+};
+
+/// Reads OBJ (+MTL, textures), glTF 2.0 / GLB, PLY, STL (ASCII and binary), OFF, FBX, Collada and
+/// the other formats Assimp knows, merging every mesh of the scene with its node transforms
+/// applied, polygons triangulated. Throws InputError saying what is wrong and what to do for a
+/// missing, unreadable, unknown, corrupt, empty or absurd file.
+LoadedModel load_model(const std::filesystem::path& path, const LoadOptions& options = {});
+
+/// The same from bytes in memory; `extension_hint` ("obj", "stl", ...) picks the format.
+LoadedModel load_model_from_memory(const void* data, std::size_t size,
+                                   const std::string& extension_hint,
+                                   const LoadOptions& options = {});
+
+/// Extensions lightpaint is tested with, for messages and `--help`.
+std::string supported_model_formats();
+
+}  // namespace lightpaint

@@ -1,0 +1,48 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "lightpaint/core/aabb.hpp"
+#include "lightpaint/core/mesh.hpp"
+#include "lightpaint/core/plane.hpp"
+
+namespace lightpaint {
+
+/// A mesh prepared once for slicing, shared by every slicing method:
+/// - vertices welded by exact position (so duplicated vertices of STL-like files stitch), in
+///   Morton order;
+/// - triangles without repeated vertices and without duplicates, in Morton order of their
+///   centroids, each keeping its corner order and the index of the input triangle it came from.
+/// Morton order keeps what is near in space near in memory: per plane we touch only the few
+/// thousand crossed triangles of a multi-million mesh, and memory latency is their cost.
+struct SliceMesh {
+  /// One triangle with its corners inline: a run of these is read as one stretch of memory.
+  struct Corners {
+    Vec3d p[3];
+    Triangle v;  ///< welded vertex indices, in the input's corner order
+  };
+  std::vector<Vec3d> vertices;
+  std::vector<Triangle> triangles;
+  std::vector<Corners> corners;  ///< parallel to `triangles`
+  std::vector<std::uint32_t> source;  ///< input triangle index of each triangle
+  AABB bbox;
+  double max_abs_coordinate = 0;
+  std::size_t dropped_triangles = 0;  ///< degenerate (repeated vertex) or duplicate input triangles
+
+  explicit SliceMesh(const Mesh& mesh);
+};
+
+/// The signed distance every method uses, written out so that it rounds the same everywhere: the
+/// methods must agree bit for bit on which side of the plane a vertex lies.
+inline double plane_distance(const Plane& plane, const Vec3d& p) {
+  return plane.normal.x() * p.x() + plane.normal.y() * p.y() + plane.normal.z() * p.z() -
+         plane.offset;
+}
+
+/// Tolerance for culling a box against a plane: far above the rounding of plane_distance() on
+/// this mesh's coordinates (~1e-16 relative), far below any geometric feature.
+inline double cull_tolerance(const SliceMesh& mesh, const Plane& plane) {
+  return 1e-12 * (std::abs(plane.offset) + 2.0 * mesh.max_abs_coordinate);
+}
+
+}  // namespace lightpaint

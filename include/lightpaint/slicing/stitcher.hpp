@@ -1,0 +1,97 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "lightpaint/slicing/contour.hpp"
+#include "lightpaint/slicing/slice_mesh.hpp"
+
+namespace lightpaint {
+
+/// Turns the crossed triangles of one plane into stitched polylines. Every slicing method finds
+/// the crossed triangles its own way and hands each to add(); the stitcher computes the segment
+/// and joins segments whose ends lie on the same mesh edge (same pair of welded vertices), through
+/// a small hash table of this plane's crossed edges that stays in cache, so all methods give the
+/// same contour, bit for bit. (Looking the neighbour up in a mesh-sized adjacency array instead
+/// costs a cache miss per segment on large meshes: it was 40% of the slice time at 1.3M
+/// triangles.)
+///
+/// Robustness: a vertex exactly on the plane counts as on its positive side (as if the plane were
+/// moved by an infinitesimal toward its negative side). Each triangle then has either no crossed
+/// edge or exactly two, every crossed edge's point is computed once from its two end vertices in
+/// a fixed order, and a closed manifold mesh always gives closed loops; zero-length segments that
+/// this makes at vertices on the plane are dropped from the output.
+///
+/// Loops run counter-clockwise seen from the plane's positive side for an outward-oriented mesh.
+/// Not thread-safe: one stitcher per thread. Allocates nothing once its buffers have grown.
+class Stitcher {
+ public:
+  explicit Stitcher(const SliceMesh& mesh);
+
+  void begin();
+  /// Offers triangle t with the plane_distance() of its three corners; adds its segment if the
+  /// plane crosses it.
+  void add(std::uint32_t t, double s0, double s1, double s2) {
+    const unsigned mask = (s0 >= 0 ? 1u : 0u) | (s1 >= 0 ? 2u : 0u) | (s2 >= 0 ? 4u : 0u);
+    if (mask != 0u && mask != 7u) add_crossed(t, mask, s0, s1, s2);
+  }
+  /// Offers every triangle of [begin, end) (indices into SliceMesh::corners).
+  void add_range(const Plane& plane, std::uint32_t begin, std::uint32_t end) {
+    const SliceMesh::Corners* c = mesh_.corners.data();
+    for (std::uint32_t t = begin; t < end; ++t) {
+      add(t, plane_distance(plane, c[t].p[0]), plane_distance(plane, c[t].p[1]),
+          plane_distance(plane, c[t].p[2]));
+    }
+  }
+  void finish(Contour& out);
+
+  std::size_t crossed() const { return segments_.size(); }
+
+ private:
+  struct Segment {
+    Vec3d p[2];  // start, end
+    std::uint64_t key[2];  // the mesh edge of each end: its two vertex indices
+    std::uint32_t tri;
+    std::uint8_t edge[2];
+    float t[2];
+  };
+  struct EdgeSlot {  // one crossed edge of this plane
+    std::uint64_t key;
+    std::uint32_t frame;
+    std::uint32_t count;
+    std::uint32_t end[2];  // the first two segment ends on it (2 * segment + 0 start / 1 end)
+  };
+  struct Pending {
+    std::uint64_t edge_key;
+    std::uint32_t tri;
+    std::uint32_t endpoint;
+    bool operator<(const Pending& o) const {
+      return edge_key != o.edge_key ? edge_key < o.edge_key : tri < o.tri;
+    }
+  };
+  struct Component {
+    std::uint32_t offset, count, min_tri;
+    bool closed;
+  };
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+
+  void add_crossed(std::uint32_t t, unsigned mask, double s0, double s1, double s2);
+  void insert_end(std::uint64_t key, std::uint32_t end);
+  void grow_table();
+  void link();
+  void walk();
+  void emit(Contour& out) const;
+
+  const SliceMesh& mesh_;
+  std::uint32_t frame_ = 0;
+  std::vector<EdgeSlot> table_;  // open addressing, a power of two in size
+  std::size_t table_used_ = 0;
+  std::vector<Segment> segments_;
+  std::vector<std::uint32_t> partner_;  // per segment end point (2i start, 2i+1 end)
+  std::vector<Pending> pending_;        // ends on non-manifold edges
+  std::vector<char> visited_;
+  std::vector<std::uint32_t> chain_;  // segment * 2 + flipped, per component
+  std::vector<std::uint32_t> back_;
+  std::vector<Component> components_;
+};
+
+}  // namespace lightpaint

@@ -1,0 +1,35 @@
+#include "lightpaint/core/image.hpp"
+
+#include <cmath>
+
+namespace lightpaint {
+
+std::array<float, 4> Image::sample(float u, float v) const {
+  if (empty()) return {0.f, 0.f, 0.f, 0.f};
+  u -= std::floor(u);
+  v -= std::floor(v);
+  // Texel centres sit at (i + 0.5) / width; rows are stored top-down, v grows upward.
+  const float x = u * static_cast<float>(width) - 0.5f;
+  const float y = (1.f - v) * static_cast<float>(height) - 0.5f;
+  const float fx = std::floor(x);
+  const float fy = std::floor(y);
+  const float ax = x - fx;
+  const float ay = y - fy;
+  auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
+  const int x0 = wrap(static_cast<int>(fx), width);
+  const int x1 = wrap(static_cast<int>(fx) + 1, width);
+  const int y0 = wrap(static_cast<int>(fy), height);
+  const int y1 = wrap(static_cast<int>(fy) + 1, height);
+  std::array<float, 4> out{};
+  for (int c = 0; c < 4; ++c) {
+    auto at = [&](int xi, int yi) {
+      return static_cast<float>(rgba[(static_cast<std::size_t>(yi) * width + xi) * 4 + c]) / 255.f;
+    };
+    const float top = at(x0, y0) * (1.f - ax) + at(x1, y0) * ax;
+    const float bottom = at(x0, y1) * (1.f - ax) + at(x1, y1) * ax;
+    out[c] = top * (1.f - ay) + bottom * ay;
+  }
+  return out;
+}
+
+}  // namespace lightpaint
