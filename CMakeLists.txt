@@ -24,7 +24,7 @@ find_package(CLI11 REQUIRED)
 # Flags every lightpaint target shares, attached per target (no global flags).
 add_library(lightpaint_flags INTERFACE)
 target_compile_options(lightpaint_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wno-maybe-uninitialized)
+                       -Wno-maybe-uninitialized -Wno-restrict)  # two false positives of GCC 12 in libstdc++
 if(LIGHTPAINT_SANITIZE)
   target_compile_options(lightpaint_flags INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -67,6 +67,7 @@ add_library(lightpaint_io
   src/io/atomic_file.cpp
   src/io/image_io.cpp
   src/io/model.cpp
+  src/io/off_reader.cpp
 )
 target_link_libraries(lightpaint_io PUBLIC lightpaint_core
   PRIVATE lightpaint_flags assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)

@@ -1,1 +1,35 @@
-enable_testing()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(LIGHTPAINT_TEST_DATA "${PROJECT_SOURCE_DIR}/data")
+
+function(lightpaint_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE lightpaint_flags ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE LIGHTPAINT_TEST_DATA="${LIGHTPAINT_TEST_DATA}"
+    LIGHTPAINT_BINARY="$<TARGET_FILE:lightpaint>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+lightpaint_test(core_tests
+  SOURCES core/mesh_validation_test.cpp core/morton_test.cpp core/plane_test.cpp
+          core/subdivide_test.cpp core/image_test.cpp
+  LIBS lightpaint_core)
+
+lightpaint_test(slicing_tests
+  SOURCES slicing/slicer_test.cpp slicing/methods_agree_test.cpp slicing/texture_test.cpp
+  LIBS lightpaint_slicing lightpaint_io)
+
+lightpaint_test(io_tests
+  SOURCES io/model_test.cpp io/bad_input_test.cpp io/atomic_file_test.cpp
+  LIBS lightpaint_io lightpaint_slicing assimp::assimp opencv_core opencv_imgcodecs)
+
+# CGAL's Polygon_mesh_slicer as the oracle: heavy templates, kept to this one translation unit.
+find_package(CGAL REQUIRED)
+lightpaint_test(cgal_oracle_tests
+  SOURCES slicing/cgal_oracle_test.cpp
+  LIBS lightpaint_slicing lightpaint_io CGAL::CGAL)
+
+lightpaint_test(cli_tests SOURCES apps/cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests lightpaint)

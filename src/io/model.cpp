@@ -8,10 +8,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <new>
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/image_io.hpp"
+#include "off_reader.hpp"
 
 namespace lightpaint {
 namespace {
@@ -220,9 +222,20 @@ LoadedModel load_model(const fs::path& path, const LoadOptions& options) {
     throw InputError(what + ": " + std::to_string(bytes >> 20) + " MiB is larger than the limit " +
                      "of " + std::to_string(options.max_file_bytes >> 20) + " MiB");
   }
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".off") {
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    if (!in && !in.eof()) throw InputError(what + ": cannot be read");
+    LoadedModel out;
+    out.mesh = off::parse(text, what, options.max_triangles);
+    out.format = "OFF (lightpaint's double-precision reader)";
+    out.source_meshes = 1;
+    check_mesh(out.mesh, what);
+    return out;
+  }
   quiet_assimp();
   Assimp::Importer importer;
-  const std::string ext = lower(path.extension().string());
   if (ext.empty() || !importer.IsExtensionSupported(ext)) {
     throw InputError(what + ": unknown model format '" + ext + "'; lightpaint reads " +
                      supported_model_formats());
@@ -246,6 +259,15 @@ LoadedModel load_model_from_memory(const void* data, std::size_t size,
                                    const std::string& extension_hint, const LoadOptions& options) {
   const std::string what = "model (" + extension_hint + " in memory)";
   if (size == 0) throw InputError(what + ": no bytes");
+  if (lower(extension_hint) == "off") {
+    LoadedModel out;
+    out.mesh = off::parse(std::string_view(static_cast<const char*>(data), size), what,
+                          options.max_triangles);
+    out.format = "OFF (lightpaint's double-precision reader)";
+    out.source_meshes = 1;
+    check_mesh(out.mesh, what);
+    return out;
+  }
   quiet_assimp();
   Assimp::Importer importer;
   try {

@@ -37,8 +37,8 @@ Slicer::Slicer(const Mesh& mesh, const SlicerOptions& options)
       index_ = std::make_unique<Bvh>(*mesh_, options.bvh_leaf_size);
       break;
     case SliceMethod::octree:
-      octree_level_ = options.octree_level >= 0 ? options.octree_level
-                                                : octree_level_for(mesh_->triangles.size());
+      octree_level_ = options.octree_level == -1 ? octree_level_for(mesh_->triangles.size())
+                                                 : options.octree_level;
       index_ = std::make_unique<Octree>(*mesh_, octree_level_);
       break;
     case SliceMethod::traversal:

@@ -7,22 +7,23 @@ namespace lightpaint {
 namespace {
 
 // For a sign mask (bit k set when corner k is on the positive side), the edge where the contour
-// enters the triangle and the edge where it leaves, such that walking the mesh's orientation
-// the loops run counter-clockwise seen from the positive side. Edge k joins corners k and k+1.
+// enters the triangle and the edge where it leaves. Edge k joins corners k and k+1. The segment
+// starts on the edge that goes from the positive to the negative side in the corner order and
+// ends on the one that comes back: on an outward-oriented mesh that runs counter-clockwise seen
+// from the positive side, and the end of one triangle's segment is the start of its neighbour's.
 struct EdgePair {
   std::uint8_t start, end;
 };
 constexpr EdgePair kEdges[8] = {
     {0, 0},  // 000: not crossed
-    {2, 0},  // 001: corner 0 alone positive
-    {0, 1},  // 010: corner 1
-    {2, 1},  // 011: corner 2 alone negative
-    {1, 2},  // 100: corner 2
-    {1, 0},  // 101: corner 1 alone negative
-    {0, 2},  // 110: corner 0 alone negative
+    {0, 2},  // 001: corner 0 alone positive
+    {1, 0},  // 010: corner 1
+    {1, 2},  // 011: corner 2 alone negative
+    {2, 1},  // 100: corner 2
+    {0, 1},  // 101: corner 1 alone negative
+    {2, 0},  // 110: corner 0 alone negative
     {0, 0},  // 111: not crossed
 };
-
 }  // namespace
 
 Stitcher::Stitcher(const SliceMesh& mesh) : mesh_(mesh) {}
@@ -184,9 +185,10 @@ void Stitcher::walk() {
         return segments_[x >> 1].tri < segments_[y >> 1].tri;
       });
     }
+    const std::uint32_t min_tri = segments_[*min_it >> 1].tri;
     if (closed) std::rotate(begin, min_it, chain_.end());
-    components_.push_back(Component{offset, static_cast<std::uint32_t>(chain_.size() - offset),
-                                    segments_[*min_it >> 1].tri, closed});
+    components_.push_back(
+        Component{offset, static_cast<std::uint32_t>(chain_.size() - offset), min_tri, closed});
   }
   std::sort(components_.begin(), components_.end(),
             [](const Component& x, const Component& y) { return x.min_tri < y.min_tri; });

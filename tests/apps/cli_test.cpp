@@ -1,0 +1,192 @@
+// The lightpaint program as a user runs it: exit codes, JSON keys, messages, output files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+fs::path temp_dir(const std::string& name) {
+  std::random_device rd;
+  const fs::path dir = fs::temp_directory_path() / ("lightpaint-cli-" + name + std::to_string(rd()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+Result run(const std::string& args) {
+  const fs::path err = temp_dir("stderr") / "err.txt";
+  const std::string cmd = std::string(LIGHTPAINT_BINARY) + " " + args + " 2>" + err.string();
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  const int status = pclose(pipe);
+  return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
+}
+
+const std::string kDragon = std::string(LIGHTPAINT_TEST_DATA) + "/ChineseDragon-10kv.off";
+const std::string kTriceratops = std::string(LIGHTPAINT_TEST_DATA) + "/triceratops.off";
+
+TEST(CliInfo, json_has_the_documented_keys_and_counts) {
+  const Result r = run("info " + kDragon + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vertices"], 10000);
+  EXPECT_EQ(j["triangles"], 19994);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["closed"], false);  // the dragon has two tiny holes
+  EXPECT_EQ(j["boundary_edges"], 6);
+  for (const char* key : {"bbox_min", "bbox_max", "non_manifold_edges", "degenerate_triangles",
+                          "has_uv", "has_texture"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+}
+
+TEST(CliInfo, missing_model_exits_2_with_a_message) {
+  const Result r = run("info /nonexistent.obj");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+}
+
+TEST(CliSlice, json_contour_of_the_dragon) {
+  const Result r = run("slice " + kDragon + " --normal 0,0,1 --offset -980 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_GT(j["polylines"].size(), 0u);
+  double length = 0;
+  for (const auto& p : j["polylines"]) {
+    EXPECT_TRUE(p["closed"].get<bool>());
+    for (const auto& q : p["points"]) EXPECT_NEAR(q[2].get<double>(), -980.0, 1e-9);
+    length += p["length"].get<double>();
+  }
+  EXPECT_NEAR(length, j["length"].get<double>(), 1e-9 * length);
+  EXPECT_GT(j["segments"].get<int>(), 0);
+  EXPECT_GE(j["triangles_crossed"].get<int>(), j["segments"].get<int>());
+}
+
+TEST(CliSlice, all_methods_report_the_same_length) {
+  double first = -1;
+  for (const char* m : {"traversal", "octree", "bvh"}) {
+    const Result r = run("slice " + kTriceratops + " --normal 1,2,3 --offset 0.1 --json --method " + m);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const double len = nlohmann::json::parse(r.out)["length"].get<double>();
+    if (first < 0) first = len;
+    EXPECT_EQ(len, first) << m;
+  }
+}
+
+TEST(CliSlice, writes_svg) {
+  const fs::path svg = temp_dir("svg") / "cut.svg";
+  const Result r = run("slice " + kDragon + " --normal 0,1,0 --offset 0 --svg " + svg.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string s = slurp(svg);
+  EXPECT_NE(s.find("<svg"), std::string::npos);
+  EXPECT_NE(s.find("<polygon"), std::string::npos);
+}
+
+TEST(CliSlice, bad_normal_exits_2) {
+  const Result r = run("slice " + kDragon + " --normal 0,0 --offset 1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--normal"), std::string::npos) << r.err;
+}
+
+TEST(CliSlice, zero_normal_exits_2) {
+  const Result r = run("slice " + kDragon + " --normal 0,0,0 --offset 1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("zero"), std::string::npos) << r.err;
+}
+
+TEST(CliSlice, unknown_method_exits_2) {
+  const Result r = run("slice " + kDragon + " --method quick");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("auto, bvh, octree or traversal"), std::string::npos) << r.err;
+}
+
+TEST(CliSlice, octree_level_without_octree_exits_2) {
+  EXPECT_EQ(run("slice " + kDragon + " --octree-level 2").code, 2);
+}
+
+TEST(CliSlice, svg_into_missing_folder_exits_2_and_writes_nothing) {
+  const Result r = run("slice " + kDragon + " --svg /nonexistent-dir/cut.svg");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists("/nonexistent-dir"));
+}
+
+TEST(Cli, unknown_flag_exits_2) { EXPECT_EQ(run("info " + kDragon + " --bogus").code, 2); }
+
+TEST(Cli, no_subcommand_exits_2) { EXPECT_EQ(run("").code, 2); }
+
+TEST(Cli, help_exits_0) { EXPECT_EQ(run("slice --help").code, 0); }
+
+TEST(CliSliceBench, json_reports_every_method) {
+  const Result r = run("slice-bench " + kTriceratops + " --planes 10 --repeat 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["triangles"], 5660);
+  for (const char* m : {"traversal", "octree", "bvh"}) {
+    ASSERT_TRUE(j["methods"].contains(m)) << m;
+    for (const char* k : {"build_ms", "mean_ms", "median_ms"}) {
+      EXPECT_GE(j["methods"][m][k].get<double>(), 0.0) << m << " " << k;
+    }
+  }
+  EXPECT_EQ(j["methods"]["octree"]["level"], 2);
+  EXPECT_LT(j["max_relative_length_difference"].get<double>(), 1e-12);
+}
+
+TEST(CliSliceBench, planes_file_and_sweep) {
+  const fs::path planes = temp_dir("planes") / "planes.txt";
+  std::ofstream(planes) << "# nx ny nz d\n0 0 1 -980\n0 1 0 0\n";
+  Result r = run("slice-bench " + kDragon + " --planes-file " + planes.string() +
+              " --repeat 1 --methods bvh --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["planes"], 2);
+  r = run("slice-bench " + kTriceratops + " --sweep --repeat 1 --methods bvh,traversal --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["plane_source"], "sweep");
+  EXPECT_GT(nlohmann::json::parse(r.out)["planes"].get<int>(), 100);
+}
+
+TEST(CliSliceBench, bad_planes_file_line_exits_2_naming_the_line) {
+  const fs::path planes = temp_dir("badplanes") / "planes.txt";
+  std::ofstream(planes) << "0 0 1 0\n0 0 one 0\n";
+  const Result r = run("slice-bench " + kDragon + " --planes-file " + planes.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("planes.txt:2"), std::string::npos) << r.err;
+}
+
+TEST(CliSliceBench, octree_study_reports_each_level) {
+  const Result r = run("slice-bench " + kTriceratops + " --planes 5 --repeat 1 --methods octree "
+                    "--octree-study --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto levels = nlohmann::json::parse(r.out)["methods"]["octree"]["levels"];
+  EXPECT_EQ(levels.size(), 7u);
+}
+
+TEST(CliDemo, writes_the_contour_stack_and_report) {
+  const fs::path out = temp_dir("demo");
+  const Result r = run("demo --planes 40 --out " + out.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::file_size(out / "contour_stack.png") > 1000);
+  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(j["planes"], 40);
+  EXPECT_GT(j["closed_loops"].get<int>(), 40);
+}
+
+}  // namespace

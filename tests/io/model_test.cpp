@@ -1,0 +1,180 @@
+#include "lightpaint/io/model.hpp"
+
+#include <assimp/Exporter.hpp>
+#include <assimp/scene.h>
+#include <gtest/gtest.h>
+
+#include "lightpaint/core/mesh_validation.hpp"
+#include "lightpaint/core/shapes.hpp"
+#include "lightpaint/io/image_io.hpp"
+#include "test_files.hpp"
+
+namespace lightpaint {
+namespace {
+
+std::string data(const std::string& name) { return std::string(LIGHTPAINT_TEST_DATA) + "/" + name; }
+
+TEST(LoadModel, reads_off_sample_models_with_their_published_counts) {
+  const LoadedModel tri = load_model(data("triceratops.off"));
+  EXPECT_EQ(tri.mesh.positions.size(), 2832u);
+  EXPECT_EQ(tri.mesh.triangles.size(), 5660u);
+  EXPECT_FALSE(tri.mesh.has_uv());
+  const LoadedModel dino = load_model(data("dino.off"));  // COFF: vertex colours
+  EXPECT_EQ(dino.mesh.positions.size(), 3916u);
+  EXPECT_EQ(dino.mesh.triangles.size(), 7828u);
+  EXPECT_TRUE(validate(dino.mesh).closed());
+}
+
+// A scene of two instances of one box mesh under translated nodes, with UVs and a material
+// whose diffuse texture is "checker.png".
+aiScene* two_box_scene() {
+  const Mesh box = shapes::box(Vec3d(0, 0, 0), Vec3d(1, 1, 1));
+  auto* scene = new aiScene;
+  scene->mRootNode = new aiNode("root");
+  scene->mMaterials = new aiMaterial*[1];
+  scene->mMaterials[0] = new aiMaterial;
+  aiString tex("checker.png");
+  scene->mMaterials[0]->AddProperty(&tex, AI_MATKEY_TEXTURE_DIFFUSE(0));
+  scene->mNumMaterials = 1;
+  scene->mMeshes = new aiMesh*[1];
+  scene->mNumMeshes = 1;
+  auto* m = new aiMesh;
+  scene->mMeshes[0] = m;
+  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  m->mMaterialIndex = 0;
+  // One vertex per corner, so each face can carry its own UVs.
+  m->mNumVertices = static_cast<unsigned>(3 * box.triangles.size());
+  m->mVertices = new aiVector3D[m->mNumVertices];
+  m->mTextureCoords[0] = new aiVector3D[m->mNumVertices];
+  m->mNumUVComponents[0] = 2;
+  m->mNumFaces = static_cast<unsigned>(box.triangles.size());
+  m->mFaces = new aiFace[m->mNumFaces];
+  for (unsigned f = 0; f < m->mNumFaces; ++f) {
+    m->mFaces[f].mNumIndices = 3;
+    m->mFaces[f].mIndices = new unsigned[3];
+    for (unsigned k = 0; k < 3; ++k) {
+      const Vec3d& p = box.positions[box.triangles[f][k]];
+      m->mVertices[3 * f + k] = aiVector3D(float(p.x()), float(p.y()), float(p.z()));
+      m->mTextureCoords[0][3 * f + k] = aiVector3D(0.25f * k, 0.5f, 0);
+      m->mFaces[f].mIndices[k] = 3 * f + k;
+    }
+  }
+  scene->mRootNode->mNumChildren = 2;
+  scene->mRootNode->mChildren = new aiNode*[2];
+  for (unsigned c = 0; c < 2; ++c) {
+    auto* node = new aiNode("box" + std::to_string(c));
+    node->mParent = scene->mRootNode;
+    node->mTransformation = aiMatrix4x4::Translation(aiVector3D(10.f * c, 0, 0), node->mTransformation);
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1]{0};
+    scene->mRootNode->mChildren[c] = node;
+  }
+  return scene;
+}
+
+class ExportedFormats : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
+
+TEST_P(ExportedFormats, merges_instances_with_node_transforms_applied) {
+  const auto [format_id, ext] = GetParam();
+  const auto dir = test::temp_dir(std::string("fmt-") + format_id);
+  Image checker;
+  checker.width = checker.height = 4;
+  checker.rgba.assign(64, 200);
+  write_image(dir / "checker.png", checker);
+  const std::unique_ptr<aiScene> scene(two_box_scene());
+  Assimp::Exporter exporter;
+  const auto file = dir / (std::string("boxes.") + ext);
+  ASSERT_EQ(exporter.Export(scene.get(), format_id, file.string()), AI_SUCCESS)
+      << exporter.GetErrorString();
+  const LoadedModel loaded = load_model(file);
+  const MeshReport r = validate(loaded.mesh);
+  EXPECT_EQ(r.triangles, 24u) << format_id;
+  EXPECT_EQ(r.components, 2u) << format_id;
+  EXPECT_TRUE(r.closed()) << format_id;
+  EXPECT_NEAR(r.bbox.min.x(), 0.0, 1e-5) << format_id;
+  EXPECT_NEAR(r.bbox.max.x(), 11.0, 1e-5) << format_id;  // the second box moved by its node
+  EXPECT_NEAR(r.volume, 2.0, 1e-4) << format_id;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Assimp, ExportedFormats,
+    ::testing::Values(std::pair{"obj", "obj"}, std::pair{"stl", "stl"}, std::pair{"stlb", "stl"},
+                      std::pair{"ply", "ply"}, std::pair{"plyb", "ply"},
+                      std::pair{"collada", "dae"}, std::pair{"gltf2", "gltf"},
+                      std::pair{"glb2", "glb"}, std::pair{"fbxa", "fbx"}));
+
+TEST(LoadModel, obj_with_mtl_loads_uvs_and_texture) {
+  const auto dir = test::temp_dir("obj-mtl");
+  Image tex;
+  tex.width = 8;
+  tex.height = 4;
+  tex.rgba.resize(8 * 4 * 4);
+  for (std::size_t i = 0; i < tex.rgba.size(); i += 4) tex.rgba[i] = 255, tex.rgba[i + 3] = 255;
+  write_image(dir / "red.png", tex);
+  test::write_file(dir / "quad.mtl", "newmtl paint\nKd 1 1 1\nmap_Kd red.png\n");
+  test::write_file(dir / "quad.obj",
+                   "mtllib quad.mtl\nusemtl paint\n"
+                   "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                   "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                   "f 1/1 2/2 3/3 4/4\n");  // a quad: triangulated on load
+  const LoadedModel m = load_model(dir / "quad.obj");
+  ASSERT_EQ(m.mesh.triangles.size(), 2u);
+  ASSERT_TRUE(m.mesh.has_uv());
+  ASSERT_TRUE(m.mesh.has_texture());
+  EXPECT_EQ(m.mesh.texture.width, 8);
+  EXPECT_EQ(m.mesh.texture.height, 4);
+  for (std::size_t t = 0; t < 2; ++t) {
+    for (int k = 0; k < 3; ++k) {  // UV equals (x, y) at every corner
+      const Vec3d& p = m.mesh.positions[m.mesh.triangles[t][k]];
+      EXPECT_NEAR(m.mesh.corner_uvs[3 * t + k].x(), p.x(), 1e-6);
+      EXPECT_NEAR(m.mesh.corner_uvs[3 * t + k].y(), p.y(), 1e-6);
+    }
+  }
+  EXPECT_FLOAT_EQ(m.mesh.texture.sample(0.5f, 0.5f)[0], 1.f);
+}
+
+TEST(LoadModel, missing_texture_is_a_warning_not_an_error) {
+  const auto dir = test::temp_dir("obj-notex");
+  test::write_file(dir / "quad.mtl", "newmtl paint\nmap_Kd gone.png\n");
+  test::write_file(dir / "quad.obj",
+                   "mtllib quad.mtl\nusemtl paint\nv 0 0 0\nv 1 0 0\nv 1 1 0\n"
+                   "vt 0 0\nvt 1 0\nvt 1 1\nf 1/1 2/2 3/3\n");
+  const LoadedModel m = load_model(dir / "quad.obj");
+  EXPECT_TRUE(m.mesh.has_uv());
+  EXPECT_FALSE(m.mesh.has_texture());
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_NE(m.warnings[0].find("gone.png"), std::string::npos);
+}
+
+TEST(LoadModel, gltf_embedded_texture_is_decoded) {
+  // A binary glTF whose texture is stored inside the file.
+  const auto dir = test::temp_dir("glb-embedded");
+  Image checker;
+  checker.width = checker.height = 2;
+  checker.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
+  write_image(dir / "checker.png", checker);
+  const std::unique_ptr<aiScene> scene(two_box_scene());
+  Assimp::Exporter exporter;
+  ASSERT_EQ(exporter.Export(scene.get(), "glb2", (dir / "boxes.glb").string()), AI_SUCCESS);
+  std::filesystem::remove(dir / "checker.png");  // if it was referenced, not embedded, it's gone
+  const LoadedModel m = load_model(dir / "boxes.glb");
+  EXPECT_TRUE(m.mesh.has_uv());
+  if (!m.mesh.has_texture()) {
+    // Assimp's glb2 exporter references external images rather than embedding them; then the
+    // loader must have said so.
+    ASSERT_FALSE(m.warnings.empty());
+  } else {
+    EXPECT_EQ(m.mesh.texture.width, 2);
+  }
+}
+
+TEST(LoadModel, from_memory_reads_stl) {
+  const std::string stl =
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nendsolid t\n";
+  const LoadedModel m = load_model_from_memory(stl.data(), stl.size(), "stl");
+  EXPECT_EQ(m.mesh.triangles.size(), 1u);
+}
+
+}  // namespace
+}  // namespace lightpaint

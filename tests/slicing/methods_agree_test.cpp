@@ -1,0 +1,82 @@
+// Every method must give the same contour, bit for bit: they differ only in how they find the
+// crossed triangles, and the stitcher's output does not depend on the order it gets them in.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "lightpaint/io/model.hpp"
+#include "lightpaint/slicing/slicer.hpp"
+
+namespace lightpaint {
+namespace {
+
+std::vector<Plane> random_planes(const Mesh& mesh, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  std::vector<Plane> planes;
+  for (int i = 0; i < count; ++i) {
+    const Vec3d n = Vec3d(g(rng), g(rng), g(rng)).normalized();
+    double lo = 1e300, hi = -1e300;
+    for (const Vec3d& p : mesh.positions) lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
+    planes.push_back(Plane{n, std::uniform_real_distribution<double>(lo, hi)(rng)});
+  }
+  return planes;
+}
+
+void expect_same(const Contour& a, const Contour& b, const std::string& what) {
+  ASSERT_EQ(a.points, b.points) << what;
+  ASSERT_EQ(a.polylines.size(), b.polylines.size()) << what;
+  for (std::size_t i = 0; i < a.polylines.size(); ++i) {
+    EXPECT_EQ(a.polylines[i].begin, b.polylines[i].begin) << what;
+    EXPECT_EQ(a.polylines[i].closed, b.polylines[i].closed) << what;
+  }
+  for (std::size_t i = 0; i < a.sources.size(); ++i) {
+    EXPECT_EQ(a.sources[i].triangle, b.sources[i].triangle) << what;
+  }
+  EXPECT_EQ(a.triangles_crossed, b.triangles_crossed) << what;
+}
+
+class MethodsAgree : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MethodsAgree, on_random_planes_every_method_and_setting_gives_identical_contours) {
+  const Mesh mesh = load_model(std::string(LIGHTPAINT_TEST_DATA) + "/" + GetParam()).mesh;
+  Slicer reference(mesh, SlicerOptions{SliceMethod::traversal});
+  std::vector<Slicer> others;
+  for (int level = 0; level <= 5; ++level) others.emplace_back(mesh, SlicerOptions{SliceMethod::octree, level});
+  for (int leaf : {1, 4, 16, 64}) {
+    SlicerOptions o{SliceMethod::bvh};
+    o.bvh_leaf_size = leaf;
+    others.emplace_back(mesh, o);
+  }
+  Contour expected, got;
+  for (const Plane& plane : random_planes(mesh, 100, 11)) {
+    reference.slice(plane, expected);
+    ASSERT_GT(expected.size(), 0u);
+    for (std::size_t k = 0; k < others.size(); ++k) {
+      others[k].slice(plane, got);
+      expect_same(expected, got, std::string(GetParam()) + " slicer " + std::to_string(k));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SampleModels, MethodsAgree,
+                         ::testing::Values("ChineseDragon-10kv.off", "triceratops.off", "cow.off",
+                                           "dino.off", "elephant.off",
+                                           "elephant-with-holes.off"));
+
+TEST(MethodsAgreeOpen, model_with_holes_gives_open_chains_through_its_holes) {
+  const Mesh mesh = load_model(std::string(LIGHTPAINT_TEST_DATA) + "/elephant-with-holes.off").mesh;
+  Slicer slicer(mesh);
+  std::size_t open = 0;
+  Contour c;
+  for (const Plane& plane : random_planes(mesh, 200, 5)) {
+    slicer.slice(plane, c);
+    open += c.size() - c.closed_count();
+    // Open chains end on boundary edges: two ends each, never one.
+    for (const Contour::Range& r : c.polylines) EXPECT_GE(r.end - r.begin, 2u);
+  }
+  EXPECT_GT(open, 0u);
+}
+
+}  // namespace
+}  // namespace lightpaint
