@@ -67,7 +67,7 @@ add_library(lightpaint_io
   src/io/atomic_file.cpp
   src/io/image_io.cpp
   src/io/model.cpp
-  src/io/off_reader.cpp
+  src/io/simple_readers.cpp
 )
 target_link_libraries(lightpaint_io PUBLIC lightpaint_core
   PRIVATE lightpaint_flags assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)

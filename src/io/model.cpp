@@ -13,7 +13,7 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/image_io.hpp"
-#include "off_reader.hpp"
+#include "simple_readers.hpp"
 
 namespace lightpaint {
 namespace {
@@ -197,6 +197,26 @@ LoadedModel convert(const aiScene* scene, const Assimp::Importer& importer,
   return out;
 }
 
+using OwnReader = Mesh (*)(std::string_view, const std::string&, std::size_t);
+
+// Formats lightpaint reads itself (src/io/simple_readers.hpp says why); the rest go to Assimp.
+OwnReader own_reader(const std::string& ext) {
+  if (ext == ".off") return parse_off;
+  if (ext == ".ply") return parse_ply;
+  if (ext == ".stl") return parse_stl;
+  return nullptr;
+}
+
+LoadedModel read_own(OwnReader reader, std::string_view bytes, const std::string& what,
+                     const std::string& ext, const LoadOptions& options) {
+  LoadedModel out;
+  out.mesh = reader(bytes, what, options.max_triangles);
+  out.format = ext.substr(1) + " (lightpaint's own reader)";
+  out.source_meshes = 1;
+  check_mesh(out.mesh, what);
+  return out;
+}
+
 // Assimp's own log goes nowhere: our errors say what went wrong.
 void quiet_assimp() { Assimp::DefaultLogger::kill(); }
 
@@ -215,24 +235,19 @@ LoadedModel load_model(const fs::path& path, const LoadOptions& options) {
     throw InputError(what + ": no such file; check the path");
   }
   if (fs::is_directory(status)) throw InputError(what + ": is a folder, not a model file");
-  const std::uintmax_t bytes = fs::file_size(path, ec);
+  const std::uintmax_t bytes_on_disk = fs::file_size(path, ec);
   if (ec) throw InputError(what + ": cannot be read (" + ec.message() + ")");
-  if (bytes == 0) throw InputError(what + ": the file is empty");
-  if (bytes > options.max_file_bytes) {
-    throw InputError(what + ": " + std::to_string(bytes >> 20) + " MiB is larger than the limit " +
+  if (bytes_on_disk == 0) throw InputError(what + ": the file is empty");
+  if (bytes_on_disk > options.max_file_bytes) {
+    throw InputError(what + ": " + std::to_string(bytes_on_disk >> 20) + " MiB is larger than the limit " +
                      "of " + std::to_string(options.max_file_bytes >> 20) + " MiB");
   }
   const std::string ext = lower(path.extension().string());
-  if (ext == ".off") {
+  if (const OwnReader reader = own_reader(ext)) {
     std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), {});
-    if (!in && !in.eof()) throw InputError(what + ": cannot be read");
-    LoadedModel out;
-    out.mesh = off::parse(text, what, options.max_triangles);
-    out.format = "OFF (lightpaint's double-precision reader)";
-    out.source_meshes = 1;
-    check_mesh(out.mesh, what);
-    return out;
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    if (bytes.size() != bytes_on_disk) throw InputError(what + ": cannot be read completely");
+    return read_own(reader, bytes, what, ext, options);
   }
   quiet_assimp();
   Assimp::Importer importer;
@@ -259,14 +274,9 @@ LoadedModel load_model_from_memory(const void* data, std::size_t size,
                                    const std::string& extension_hint, const LoadOptions& options) {
   const std::string what = "model (" + extension_hint + " in memory)";
   if (size == 0) throw InputError(what + ": no bytes");
-  if (lower(extension_hint) == "off") {
-    LoadedModel out;
-    out.mesh = off::parse(std::string_view(static_cast<const char*>(data), size), what,
-                          options.max_triangles);
-    out.format = "OFF (lightpaint's double-precision reader)";
-    out.source_meshes = 1;
-    check_mesh(out.mesh, what);
-    return out;
+  if (const OwnReader reader = own_reader("." + lower(extension_hint))) {
+    return read_own(reader, std::string_view(static_cast<const char*>(data), size), what,
+                    "." + lower(extension_hint), options);
   }
   quiet_assimp();
   Assimp::Importer importer;

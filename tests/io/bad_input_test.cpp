@@ -54,7 +54,7 @@ TEST(BadModel, truncated_binary_stl) {
   stl.append(50, '\0');
   const auto f = test::write_file(test::temp_dir("stl") / "cut.stl", stl);
   const std::string e = error_of(f);
-  EXPECT_TRUE(has(e, "cannot be read")) << e;
+  EXPECT_TRUE(has(e, "truncated")) << e;
 }
 
 TEST(BadModel, truncated_off) {
@@ -89,22 +89,50 @@ TEST(BadModel, infinite_coordinates_in_ply) {
                                   "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                                   "property float y\nproperty float z\nelement face 1\n"
                                   "property list uchar int vertex_indices\nend_header\n"
-                                  "0 0 0\n1e39 0 0\n0 1 0\n3 0 1 2\n");
+                                  "0 0 0\ninf 0 0\n0 1 0\n3 0 1 2\n");
   const std::string e = error_of(f);
-  EXPECT_TRUE(has(e, "non-finite") || has(e, "cannot be read")) << e;
+  EXPECT_TRUE(has(e, "vertex 1 has a non-finite coordinate")) << e;
+}
+
+TEST(BadModel, ply_header_without_end_hangs_nothing) {
+  // Found by the fuzzer: Assimp 5.2 spins forever on this header; our reader refuses it.
+  const auto f = test::write_file(test::temp_dir("plyhang") / "hang.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                  "property list uchar int vertex_indy float y\nproper0 0 0\n");
+  EXPECT_TRUE(has(error_of(f), "end_header")) << error_of(f);
+}
+
+TEST(BadModel, ply_face_index_out_of_range) {
+  const auto f = test::write_file(test::temp_dir("plyidx") / "idx.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                  "property float y\nproperty float z\nelement face 1\n"
+                                  "property list uchar int vertex_indices\nend_header\n"
+                                  "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n");
+  EXPECT_TRUE(has(error_of(f), "refers to vertex 3")) << error_of(f);
+}
+
+TEST(BadModel, ascii_stl_cut_short) {
+  const auto f = test::write_file(test::temp_dir("stlascii") / "cut.stl",
+                                  "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n");
+  EXPECT_TRUE(has(error_of(f), "ends early")) << error_of(f);
 }
 
 TEST(BadModel, index_out_of_range) {
   const auto f = test::write_file(test::temp_dir("index") / "idx.off",
                                   "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
   const std::string e = error_of(f);
-  EXPECT_TRUE(has(e, "vertex") || has(e, "cannot be read")) << e;
+  EXPECT_TRUE(has(e, "refers to vertex 7 but there are only 3")) << e;
 }
 
 TEST(BadModel, absurd_declared_sizes) {
   const auto f = test::write_file(test::temp_dir("absurd") / "huge.off",
                                   "OFF\n2000000000 2000000000 0\n0 0 0\n");
-  EXPECT_FALSE(error_of(f).empty());
+  EXPECT_TRUE(has(error_of(f), "more than the file can hold")) << error_of(f);
+  const auto g = test::write_file(test::temp_dir("absurdply") / "huge.ply",
+                                  "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+                                  "property float x\nproperty float y\nproperty float z\n"
+                                  "end_header\n0000");
+  EXPECT_TRUE(has(error_of(g), "more than the file can hold")) << error_of(g);
 }
 
 TEST(BadModel, file_over_the_size_limit) {

@@ -1,0 +1,52 @@
+# The two set-up commands of the README:
+#   make demo   installs what is missing, builds, and runs the main job on the bundled model
+#   make test   installs what is missing, builds, and runs every test (CTest)
+# and, for developers: make bench, make asan, make fuzz, make format.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: setup build demo test bench asan fuzz format clean
+
+setup:
+	@scripts/setup
+
+build: setup
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(BUILD)/lightpaint demo --out out/demo
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# Release benchmarks with CGAL's slicer as the anchor, in one run (README, "Performance").
+bench: build
+	$(BUILD)/bench/slicing_bench --benchmark_out=out/slicing_bench.json --benchmark_out_format=json
+
+# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+asan: setup
+	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLIGHTPAINT_SANITIZE=ON \
+	  -DLIGHTPAINT_BENCH=OFF
+	cmake --build build-asan -j $(JOBS)
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer on the model loaders, briefly (FUZZ_SECONDS), from the seed corpus in fuzz/corpus.
+# Leak detection is off here: Assimp 5.2 leaks on its own error paths for malformed STL (inside
+# libassimp, not our code); our code's leaks are caught by `make asan`. Crashes, hangs (-timeout)
+# and undefined behaviour still fail the run.
+FUZZ_SECONDS ?= 60
+fuzz: setup
+	CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DLIGHTPAINT_FUZZ=ON -DLIGHTPAINT_TESTS=OFF -DLIGHTPAINT_BENCH=OFF
+	cmake --build build-fuzz -j $(JOBS) --target load_model_fuzz
+	mkdir -p build-fuzz/corpus
+	build-fuzz/fuzz/load_model_fuzz -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
+	  -timeout=10 -detect_leaks=0 -artifact_prefix=build-fuzz/ build-fuzz/corpus fuzz/corpus
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf $(BUILD) build-asan build-fuzz out

@@ -1,0 +1,3 @@
+add_executable(load_model_fuzz load_model_fuzz.cpp)
+target_link_libraries(load_model_fuzz PRIVATE lightpaint_flags lightpaint_io lightpaint_slicing)
+target_link_options(load_model_fuzz PRIVATE -fsanitize=fuzzer)

@@ -1,0 +1,458 @@
+#include "simple_readers.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <vector>
+
+#include "lightpaint/core/error.hpp"
+
+namespace lightpaint {
+namespace {
+
+class Tokens {
+ public:
+  Tokens(std::string_view text, const std::string& what) : text_(text), what_(what) {}
+
+  bool next(std::string_view& token) {
+    for (;;) {
+      while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) {
+        if (text_[pos_] == '\n') ++line_;
+        ++pos_;
+      }
+      if (pos_ < text_.size() && text_[pos_] == '#') {  // comment to the end of the line
+        while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+        continue;
+      }
+      break;
+    }
+    if (pos_ >= text_.size()) return false;
+    const std::size_t start = pos_;
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    token = text_.substr(start, pos_ - start);
+    return true;
+  }
+  std::string_view need(const char* what_is_expected) {
+    std::string_view t;
+    if (!next(t)) fail(std::string("the file ends early: expected ") + what_is_expected);
+    return t;
+  }
+  double real(const char* what_is_expected) {
+    const std::string_view t = need(what_is_expected);
+    const std::string s(t);
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (end != s.c_str() + s.size()) fail("'" + s + "' is not a number (" + what_is_expected + ")");
+    if (!std::isfinite(v)) fail("non-finite coordinate '" + s + "'");
+    return v;
+  }
+  std::uint64_t count(const char* what_is_expected) {
+    const std::string_view t = need(what_is_expected);
+    std::uint64_t v = 0;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (r.ec != std::errc() || r.ptr != t.data() + t.size()) {
+      fail("'" + std::string(t) + "' is not a whole number (" + what_is_expected + ")");
+    }
+    return v;
+  }
+  void skip_rest_of_line() {
+    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+  }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw InputError(what_ + ":" + std::to_string(line_) + ": " + why +
+                     "; the file is corrupt or truncated");
+  }
+
+ private:
+  std::string_view text_;
+  const std::string& what_;
+  std::size_t pos_ = 0;
+  std::size_t line_ = 1;
+
+ public:
+  std::size_t pos() const { return pos_; }
+  std::size_t line() const { return line_; }
+  void skip_line() {
+    skip_rest_of_line();
+    if (pos_ < text_.size()) ++pos_, ++line_;
+  }
+};
+
+}  // namespace
+
+Mesh parse_off(std::string_view text, const std::string& what, std::size_t max_triangles) {
+  Tokens in(text, what);
+  const std::string_view magic = in.need("the OFF header");
+  if (magic.size() < 3 || magic.substr(magic.size() - 3) != "OFF") {
+    in.fail("the first word must be OFF (or COFF, NOFF, ...), not '" + std::string(magic) + "'");
+  }
+  if (magic.find('4') != std::string_view::npos || magic.find('n') == 0) {
+    in.fail("only 3D OFF files are read");
+  }
+  const bool colours = magic.find('C') != std::string_view::npos;
+  const bool normals = magic.find('N') != std::string_view::npos;
+  const bool texcoords = magic.find("ST") != std::string_view::npos;
+  const std::uint64_t nv = in.count("the vertex count");
+  const std::uint64_t nf = in.count("the face count");
+  in.count("the edge count");
+  // Each vertex takes at least 6 bytes of text ("0 0 0\n"), each face 8: a count that could not
+  // fit in the file is a corrupt header, caught before allocating for it.
+  if (nv > text.size() / 6 + 1 || nf > text.size() / 8 + 1) {
+    in.fail("the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+            " faces, more than the file can hold");
+  }
+  Mesh mesh;
+  mesh.positions.reserve(nv);
+  for (std::uint64_t v = 0; v < nv; ++v) {
+    const double x = in.real("a vertex x"), y = in.real("a vertex y"), z = in.real("a vertex z");
+    mesh.positions.emplace_back(x, y, z);
+    // Per-vertex normals, colours or texture coordinates may follow on the line: not used here.
+    if (colours || normals || texcoords) in.skip_rest_of_line();
+  }
+  for (std::uint64_t f = 0; f < nf; ++f) {
+    const std::uint64_t n = in.count("a face's corner count");
+    if (n < 3 || n > 1'000'000) in.fail("a face with " + std::to_string(n) + " corners");
+    std::uint32_t first = 0, prev = 0;
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const std::uint64_t i = in.count("a face's vertex index");
+      if (i >= nv) {
+        in.fail("face " + std::to_string(f) + " refers to vertex " + std::to_string(i) +
+                " but there are only " + std::to_string(nv));
+      }
+      const auto idx = static_cast<std::uint32_t>(i);
+      if (k == 0) first = idx;
+      if (k >= 2) mesh.triangles.push_back({first, prev, idx});
+      prev = idx;
+    }
+    if (mesh.triangles.size() > max_triangles) {
+      in.fail("more than the limit of " + std::to_string(max_triangles) +
+              " triangles; decimate the model first");
+    }
+    in.skip_rest_of_line();  // an optional face colour
+  }
+  return mesh;
+}
+
+namespace {
+
+enum class PlyType { i8, u8, i16, u16, i32, u32, f32, f64 };
+
+bool ply_type(std::string_view name, PlyType& t) {
+  static const std::pair<const char*, PlyType> kTypes[] = {
+      {"char", PlyType::i8},     {"int8", PlyType::i8},      {"uchar", PlyType::u8},
+      {"uint8", PlyType::u8},    {"short", PlyType::i16},    {"int16", PlyType::i16},
+      {"ushort", PlyType::u16},  {"uint16", PlyType::u16},   {"int", PlyType::i32},
+      {"int32", PlyType::i32},   {"uint", PlyType::u32},     {"uint32", PlyType::u32},
+      {"float", PlyType::f32},   {"float32", PlyType::f32},  {"double", PlyType::f64},
+      {"float64", PlyType::f64}};
+  for (const auto& [n, type] : kTypes) {
+    if (name == n) {
+      t = type;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::size_t ply_size(PlyType t) {
+  switch (t) {
+    case PlyType::i8: case PlyType::u8: return 1;
+    case PlyType::i16: case PlyType::u16: return 2;
+    case PlyType::i32: case PlyType::u32: case PlyType::f32: return 4;
+    case PlyType::f64: return 8;
+  }
+  return 1;
+}
+
+struct PlyProperty {
+  std::string name;
+  PlyType type = PlyType::f32;
+  bool list = false;
+  PlyType count_type = PlyType::u8;
+};
+
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+// Reads PLY values one at a time from the body, ascii or binary.
+class PlyBody {
+ public:
+  PlyBody(std::string_view data, std::size_t start, int format, const std::string& what)
+      : data_(data), pos_(start), format_(format), what_(what),
+        tokens_(data.substr(start), what) {}
+
+  double value(PlyType t) {
+    if (format_ == 0) {
+      std::string_view tok;
+      if (!tokens_.next(tok)) fail("the file ends early");
+      const std::string s(tok);
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end != s.c_str() + s.size()) fail("'" + s + "' is not a number");
+      return v;
+    }
+    const std::size_t n = ply_size(t);
+    if (pos_ + n > data_.size()) fail("the file ends early");
+    unsigned char b[8];
+    std::memcpy(b, data_.data() + pos_, n);
+    pos_ += n;
+    const bool big = format_ == 2;
+    if (big) std::reverse(b, b + n);  // this machine is little-endian (x86-64, arm64)
+    switch (t) {
+      case PlyType::i8: return static_cast<std::int8_t>(b[0]);
+      case PlyType::u8: return b[0];
+      case PlyType::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
+      case PlyType::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
+      case PlyType::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
+      case PlyType::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+      case PlyType::f32: { float v; std::memcpy(&v, b, 4); return v; }
+      case PlyType::f64: { double v; std::memcpy(&v, b, 8); return v; }
+    }
+    return 0;
+  }
+  std::size_t remaining() const { return data_.size() - pos_; }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw InputError(what_ + ": " + why + "; the PLY file is corrupt or truncated");
+  }
+
+ private:
+  std::string_view data_;
+  std::size_t pos_;
+  int format_;  // 0 ascii, 1 binary little endian, 2 binary big endian
+  const std::string& what_;
+  Tokens tokens_;
+};
+
+}  // namespace
+
+Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_triangles) {
+  auto fail = [&](const std::string& why) -> void {
+    throw InputError(what + ": " + why + "; the PLY file is corrupt or truncated");
+  };
+  // Header: lines up to "end_header".
+  const std::size_t header_end = data.find("end_header");
+  if (data.substr(0, 3) != "ply" || header_end == std::string_view::npos) {
+    fail("it does not start with a PLY header ('ply' ... 'end_header')");
+  }
+  std::size_t body = data.find('\n', header_end);
+  body = body == std::string_view::npos ? data.size() : body + 1;
+  std::istringstream header(std::string(data.substr(0, header_end)));
+  std::string line;
+  int format = -1;
+  std::vector<PlyElement> elements;
+  for (int number = 1; std::getline(header, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    const std::string where = "header line " + std::to_string(number);
+    if (number == 1) {
+      if (key != "ply") fail(where + ": expected 'ply'");
+      continue;
+    }
+    if (key.empty() || key == "comment" || key == "obj_info") continue;
+    if (key == "format") {
+      std::string f, version;
+      words >> f >> version;
+      format = f == "ascii" ? 0 : f == "binary_little_endian" ? 1 : f == "binary_big_endian" ? 2 : -1;
+      if (format < 0) fail(where + ": unknown format '" + f + "'");
+    } else if (key == "element") {
+      PlyElement e;
+      std::string count;
+      words >> e.name >> count;
+      const auto r = std::from_chars(count.data(), count.data() + count.size(), e.count);
+      if (e.name.empty() || r.ec != std::errc() || r.ptr != count.data() + count.size()) {
+        fail(where + ": expected 'element NAME COUNT'");
+      }
+      elements.push_back(e);
+    } else if (key == "property") {
+      if (elements.empty()) fail(where + ": a property before any element");
+      PlyProperty p;
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string ct, it;
+        words >> ct >> it >> p.name;
+        if (!ply_type(ct, p.count_type) || !ply_type(it, p.type) || p.name.empty()) {
+          fail(where + ": expected 'property list COUNT_TYPE INDEX_TYPE NAME'");
+        }
+        p.list = true;
+      } else {
+        words >> p.name;
+        if (!ply_type(type, p.type) || p.name.empty()) {
+          fail(where + ": expected 'property TYPE NAME' with a PLY type, got '" + line + "'");
+        }
+      }
+      elements.back().properties.push_back(p);
+    } else {
+      fail(where + ": unknown keyword '" + key + "'");
+    }
+  }
+  if (format < 0) fail("the header has no 'format' line");
+
+  PlyBody in(data, body, format, what);
+  Mesh mesh;
+  std::vector<Vec2f> vertex_uv;
+  bool have_vertices = false;
+  for (const PlyElement& e : elements) {
+    // Every element takes at least one byte of the file: a count beyond that is a corrupt header.
+    if (e.count > in.remaining() + 1) {
+      fail("element '" + e.name + "' declares " + std::to_string(e.count) +
+           " entries, more than the file can hold");
+    }
+    const bool is_vertex = e.name == "vertex";
+    const bool is_face = e.name == "face";
+    int ix = -1, iy = -1, iz = -1, iu = -1, iv = -1, ilist = -1;
+    for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+      const std::string& n = e.properties[k].name;
+      if (n == "x") ix = k;
+      if (n == "y") iy = k;
+      if (n == "z") iz = k;
+      if (n == "s" || n == "u" || n == "texture_u") iu = k;
+      if (n == "t" || n == "v" || n == "texture_v") iv = k;
+      if (n == "vertex_indices" || n == "vertex_index") ilist = k;
+    }
+    if (is_vertex) {
+      if (ix < 0 || iy < 0 || iz < 0) fail("the vertex element has no x, y and z");
+      have_vertices = true;
+      mesh.positions.reserve(e.count);
+    }
+    if (is_face && ilist < 0) fail("the face element has no vertex_indices list");
+    std::vector<std::uint32_t> corners;
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      Vec3d p = Vec3d::Zero();
+      Vec2f uv = Vec2f::Zero();
+      for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+        const PlyProperty& prop = e.properties[k];
+        if (!prop.list) {
+          const double v = in.value(prop.type);
+          if (k == ix) p.x() = v;
+          if (k == iy) p.y() = v;
+          if (k == iz) p.z() = v;
+          if (k == iu) uv.x() = static_cast<float>(v);
+          if (k == iv) uv.y() = static_cast<float>(v);
+          continue;
+        }
+        const double count = in.value(prop.count_type);
+        if (!(count >= 0) || count > 1'000'000 || count > static_cast<double>(in.remaining())) {
+          fail("a list of " + std::to_string(count) + " entries in element '" + e.name + "'");
+        }
+        corners.clear();
+        for (int c = 0; c < static_cast<int>(count); ++c) {
+          const double v = in.value(prop.type);
+          if (k == ilist && is_face) {
+            if (!(v >= 0) || v >= static_cast<double>(mesh.positions.size()) || v != std::floor(v)) {
+              fail("face " + std::to_string(i) + " refers to vertex " + std::to_string(v) +
+                   " but there are " + std::to_string(mesh.positions.size()) + " vertices");
+            }
+            corners.push_back(static_cast<std::uint32_t>(v));
+          }
+        }
+        if (k == ilist && is_face) {
+          if (corners.size() < 3) fail("face " + std::to_string(i) + " has fewer than 3 corners");
+          for (std::size_t c = 2; c < corners.size(); ++c) {
+            mesh.triangles.push_back({corners[0], corners[c - 1], corners[c]});
+          }
+          if (mesh.triangles.size() > max_triangles) {
+            fail("more than the limit of " + std::to_string(max_triangles) +
+                 " triangles (decimate the model first)");
+          }
+        }
+      }
+      if (is_vertex) {
+        if (!p.allFinite()) {
+          throw InputError(what + ": vertex " + std::to_string(i) +
+                           " has a non-finite coordinate (NaN or infinity); repair the model");
+        }
+        mesh.positions.push_back(p);
+        if (iu >= 0 && iv >= 0) vertex_uv.push_back(uv);
+      }
+    }
+  }
+  if (!have_vertices) fail("there is no vertex element");
+  if (!vertex_uv.empty()) {
+    for (const Triangle& t : mesh.triangles) {
+      for (std::uint32_t v : t) mesh.corner_uvs.push_back(vertex_uv[v]);
+    }
+  }
+  return mesh;
+}
+
+Mesh parse_stl(std::string_view data, const std::string& what, std::size_t max_triangles) {
+  Mesh mesh;
+  auto add = [&](const Vec3d (&corner)[3]) {
+    const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
+    for (const Vec3d& c : corner) mesh.positions.push_back(c);
+    mesh.triangles.push_back({base, base + 1, base + 2});
+  };
+  if (data.size() >= 84) {
+    std::uint32_t count;
+    std::memcpy(&count, data.data() + 80, 4);
+    if (84 + 50 * std::uint64_t{count} == data.size()) {  // binary: the size is exact
+      if (count > max_triangles) {
+        throw InputError(what + ": " + std::to_string(count) + " triangles is more than the " +
+                         "limit of " + std::to_string(max_triangles) + "; decimate it first");
+      }
+      mesh.positions.reserve(3 * std::size_t{count});
+      for (std::uint32_t t = 0; t < count; ++t) {
+        const char* rec = data.data() + 84 + 50 * std::size_t{t} + 12;  // past the normal
+        Vec3d corner[3];
+        for (int k = 0; k < 3; ++k) {
+          float xyz[3];
+          std::memcpy(xyz, rec + 12 * k, 12);
+          corner[k] = Vec3d(xyz[0], xyz[1], xyz[2]);
+          if (!corner[k].allFinite()) {
+            throw InputError(what + ": triangle " + std::to_string(t) +
+                             " has a non-finite coordinate (NaN or infinity); repair the model");
+          }
+        }
+        add(corner);
+      }
+      return mesh;
+    }
+  }
+  const std::size_t first = data.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos || data.substr(first, 5) != "solid") {
+    throw InputError(what + ": neither ASCII STL (starting with 'solid') nor binary STL whose "
+                            "size matches its triangle count; the file is corrupt or truncated");
+  }
+  Tokens in(data, what);
+  auto expect = [&](const char* word) {
+    const std::string_view t = in.need(word);
+    if (t != word) in.fail("expected '" + std::string(word) + "', got '" + std::string(t) + "'");
+  };
+  expect("solid");
+  in.skip_line();  // the solid's name
+  for (;;) {
+    const std::string_view t = in.need("'facet' or 'endsolid'");
+    if (t == "endsolid") break;
+    if (t != "facet") in.fail("expected 'facet' or 'endsolid', got '" + std::string(t) + "'");
+    expect("normal");
+    for (int k = 0; k < 3; ++k) in.need("a normal component");
+    expect("outer");
+    expect("loop");
+    Vec3d corner[3];
+    for (Vec3d& c : corner) {
+      expect("vertex");
+      const double x = in.real("x"), y = in.real("y"), z = in.real("z");
+      c = Vec3d(x, y, z);
+    }
+    expect("endloop");
+    expect("endfacet");
+    add(corner);
+    if (mesh.triangles.size() > max_triangles) {
+      in.fail("more than the limit of " + std::to_string(max_triangles) +
+              " triangles; decimate the model first");
+    }
+  }
+  return mesh;
+}
+
+}  // namespace lightpaint
