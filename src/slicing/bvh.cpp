@@ -1,5 +1,6 @@
 #include "lightpaint/slicing/bvh.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -29,6 +30,11 @@ Bvh::Bvh(const SliceMesh& mesh, int leaf_size) : mesh_(mesh), leaf_size_(leaf_si
   const std::size_t n = mesh.triangles.size();
   // Halving runs of at least leaf_size / 2 triangles makes at most 4 n / leaf_size nodes.
   reserve_huge(nodes_, 4 * (n / static_cast<std::size_t>(leaf_size) + 1));
+  for (auto& q : quantized_) {
+    reserve_huge(q, n);
+    q.resize(n);
+  }
+  maybe_.resize(static_cast<std::size_t>(leaf_size));
   build(0, static_cast<std::uint32_t>(n));
   stack_.reserve(128);
 }
@@ -39,7 +45,7 @@ std::uint32_t Bvh::build(std::uint32_t begin, std::uint32_t end) {
   if (end - begin <= static_cast<std::uint32_t>(leaf_size_)) {
     AABB box;
     for (std::uint32_t t = begin; t < end; ++t) {
-      for (const Vec3d& p : mesh_.corners[t].p) box.add(p);
+      for (std::uint32_t v : mesh_.triangles[t]) box.add(mesh_.vertices[v]);
     }
     Node& node = nodes_[id];
     for (int a = 0; a < 3; ++a) {
@@ -48,6 +54,16 @@ std::uint32_t Bvh::build(std::uint32_t begin, std::uint32_t end) {
     }
     node.index = begin;
     node.count = end - begin;
+    for (std::uint32_t t = begin; t < end; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        for (int a = 0; a < 3; ++a) {
+          const double lo = node.lo[a], span = double(node.hi[a]) - lo;
+          const double p = mesh_.vertices[mesh_.triangles[t][k]][a];
+          const double q = span > 0 ? (p - lo) / span * 65535.0 : 0.0;
+          quantized_[3 * k + a][t] = static_cast<std::uint16_t>(std::clamp(q + 0.5, 0.0, 65535.0));
+        }
+      }
+    }
     return id;
   }
   // Halving the Morton-ordered run splits space along the curve: both halves stay compact.
@@ -68,6 +84,9 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
   const double tol = cull_tolerance(mesh_, plane);
   const double nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z();
   const double ax = std::abs(nx), ay = std::abs(ny), az = std::abs(nz);
+
+  // Pass 1: the leaves whose boxes the plane cuts.
+  leaves_.clear();
   stack_.clear();
   std::uint32_t id = 0;
   for (;;) {
@@ -81,15 +100,70 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
     const double center = nx * cx + ny * cy + nz * cz - plane.offset;
     const bool cut = center - radius <= tol && center + radius >= -tol;
     if (cut && node.count == 0) {
+      // The left child is next in memory; the right one is far: fetch it while the left
+      // subtree is walked.
+      __builtin_prefetch(&nodes_[node.index]);
       stack_.push_back(node.index);
       ++id;
       continue;
     }
-    if (cut) stitcher.add_range(plane, node.index, node.index + node.count);
+    if (cut) leaves_.push_back(id);
     if (stack_.empty()) break;
     id = stack_.back();
     stack_.pop_back();
   }
+
+  // Pass 2: the leaves' triangles on their quantised corners, the data of leaves a few ahead
+  // fetched meanwhile, so that the cache misses overlap instead of following one another.
+  // Passes 2 and 3 are split from the descent because each of its steps depends on the last.
+  constexpr std::size_t kAhead = 8;
+  candidates_.clear();
+  const std::size_t nl = leaves_.size();
+  for (std::size_t i = 0; i < nl; ++i) {
+    if (i + kAhead < nl) {
+      const Node& ahead = nodes_[leaves_[i + kAhead]];
+      for (const auto& q : quantized_) __builtin_prefetch(&q[ahead.index]);
+    }
+    const Node& node = nodes_[leaves_[i]];
+    // The plane in the leaf's quantised coordinates: s(q) = m . q + c. Rounding to the grid
+    // moves a corner by at most half a step per axis, so s by at most 0.5 sum |m|; the float
+    // arithmetic below adds ~1e-7 of |c| + 65535 sum |m|. A triangle farther than that from
+    // the plane at all three corners surely is not cut.
+    double m[3], abs_m = 0;
+    for (int a = 0; a < 3; ++a) {
+      m[a] = plane.normal[a] * ((double(node.hi[a]) - double(node.lo[a])) / 65535.0);
+      abs_m += std::abs(m[a]);
+    }
+    const double c = nx * node.lo[0] + ny * node.lo[1] + nz * node.lo[2] - plane.offset;
+    const float mx = float(m[0]), my = float(m[1]), mz = float(m[2]), cf = float(c);
+    const float margin = float(0.5 * abs_m + 1e-6 * (std::abs(c) + 65535.0 * abs_m) + tol);
+    const std::uint32_t first = node.index, count = node.count;
+    const std::uint16_t* q[9];
+    for (int k = 0; k < 9; ++k) q[k] = quantized_[k].data() + first;
+    std::uint8_t* maybe = maybe_.data();
+    // Branch-free over the leaf so the compiler vectorises it: a branch per triangle here is
+    // mispredicted about as often as the plane is near.
+    for (std::uint32_t j = 0; j < count; ++j) {
+      const float s0 = mx * q[0][j] + my * q[1][j] + mz * q[2][j] + cf;
+      const float s1 = mx * q[3][j] + my * q[4][j] + mz * q[5][j] + cf;
+      const float s2 = mx * q[6][j] + my * q[7][j] + mz * q[8][j] + cf;
+      const float lo = std::min(s0, std::min(s1, s2));
+      const float hi = std::max(s0, std::max(s1, s2));
+      maybe[j] = static_cast<std::uint8_t>((lo <= margin) & (hi >= -margin));
+    }
+    for (std::uint32_t j = 0; j < count; ++j) {
+      if (!maybe[j]) continue;
+      candidates_.push_back(first + j);
+      __builtin_prefetch(&mesh_.triangles[first + j]);
+    }
+  }
+
+  // Pass 3: the candidates' vertices fetched together; pass 4: the exact test and the segment
+  // of each candidate, its data now in cache.
+  for (std::uint32_t t : candidates_) {
+    for (std::uint32_t v : mesh_.triangles[t]) __builtin_prefetch(&mesh_.vertices[v]);
+  }
+  for (std::uint32_t t : candidates_) stitcher.add_triangle(plane, t);
 }
 
 }  // namespace lightpaint

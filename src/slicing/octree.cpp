@@ -93,10 +93,7 @@ void Octree::collect(const Plane& plane, Stitcher& stitcher) {
       continue;
     }
     for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-      const std::uint32_t t = triangles_[i];
-      const SliceMesh::Corners& c = mesh_.corners[t];
-      stitcher.add(t, plane_distance(plane, c.p[0]), plane_distance(plane, c.p[1]),
-                   plane_distance(plane, c.p[2]));
+      stitcher.add_triangle(plane, triangles_[i]);
     }
   }
 }

@@ -35,7 +35,7 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
   }
   radix_sort_pairs(keys, order);
 
-  triangles.reserve(order.size());
+  reserve_huge(triangles, order.size());  // read at random by every plane
   source.reserve(order.size());
   // Duplicates share a centroid, hence a Morton code, so they meet within a run of equal codes;
   // there, sort (vertex set, position) pairs and keep the first of each vertex set.
@@ -72,10 +72,7 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
     run = end;
   }
   dropped_triangles = n - triangles.size();
-  reserve_huge(corners, triangles.size());
-  for (const Triangle& w : triangles) {
-    corners.push_back(Corners{{vertices[w[0]], vertices[w[1]], vertices[w[2]]}, w});
-  }
+
 }
 
 }  // namespace lightpaint

@@ -80,8 +80,7 @@ void Stitcher::insert_end(std::uint64_t key, std::uint32_t end) {
 }
 
 void Stitcher::add_crossed(std::uint32_t t, unsigned mask, double s0, double s1, double s2) {
-  const SliceMesh::Corners& c = mesh_.corners[t];
-  const Triangle& tri = c.v;
+  const Triangle& tri = mesh_.triangles[t];
   const double s[3] = {s0, s1, s2};
   const EdgePair edges = kEdges[mask];
   Segment seg;
@@ -97,8 +96,8 @@ void Stitcher::add_crossed(std::uint32_t t, unsigned mask, double s0, double s1,
     const int lo = forward ? e : f;
     const int hi = forward ? f : e;
     seg.key[k] = std::uint64_t{tri[lo]} << 32 | tri[hi];
-    const Vec3d& a = c.p[lo];
-    const Vec3d& b = c.p[hi];
+    const Vec3d& a = mesh_.vertices[tri[lo]];
+    const Vec3d& b = mesh_.vertices[tri[hi]];
     double u;  // parameter from a to b
     if (s[lo] == 0) {
       seg.p[k] = a;

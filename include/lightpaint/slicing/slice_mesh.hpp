@@ -16,14 +16,8 @@ namespace lightpaint {
 /// Morton order keeps what is near in space near in memory: per plane we touch only the few
 /// thousand crossed triangles of a multi-million mesh, and memory latency is their cost.
 struct SliceMesh {
-  /// One triangle with its corners inline: a run of these is read as one stretch of memory.
-  struct Corners {
-    Vec3d p[3];
-    Triangle v;  ///< welded vertex indices, in the input's corner order
-  };
   std::vector<Vec3d> vertices;
-  std::vector<Triangle> triangles;
-  std::vector<Corners> corners;  ///< parallel to `triangles`
+  std::vector<Triangle> triangles;  ///< welded vertex indices, in the input's corner order
   std::vector<std::uint32_t> source;  ///< input triangle index of each triangle
   AABB bbox;
   double max_abs_coordinate = 0;

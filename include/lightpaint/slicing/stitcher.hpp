@@ -34,13 +34,12 @@ class Stitcher {
     const unsigned mask = (s0 >= 0 ? 1u : 0u) | (s1 >= 0 ? 2u : 0u) | (s2 >= 0 ? 4u : 0u);
     if (mask != 0u && mask != 7u) add_crossed(t, mask, s0, s1, s2);
   }
-  /// Offers every triangle of [begin, end) (indices into SliceMesh::corners).
-  void add_range(const Plane& plane, std::uint32_t begin, std::uint32_t end) {
-    const SliceMesh::Corners* c = mesh_.corners.data();
-    for (std::uint32_t t = begin; t < end; ++t) {
-      add(t, plane_distance(plane, c[t].p[0]), plane_distance(plane, c[t].p[1]),
-          plane_distance(plane, c[t].p[2]));
-    }
+  /// Offers triangle t of the SliceMesh.
+  void add_triangle(const Plane& plane, std::uint32_t t) {
+    const Triangle& tri = mesh_.triangles[t];
+    const Vec3d* v = mesh_.vertices.data();
+    add(t, plane_distance(plane, v[tri[0]]), plane_distance(plane, v[tri[1]]),
+        plane_distance(plane, v[tri[2]]));
   }
   void finish(Contour& out);
 
