@@ -239,7 +239,7 @@ void register_all() {
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
     // Table 2's level study: the paper's octree at every level, random planes.
-    for (int level = 0; level <= 6; ++level) {
+    for (int level = 0; level <= 7; ++level) {
       benchmark::RegisterBenchmark(("octree_level/" + std::to_string(level) + "/" + n).c_str(),
                                    [n, level](benchmark::State& s) {
                                      slice_ours(s, n, SlicerOptions{SliceMethod::octree, level},

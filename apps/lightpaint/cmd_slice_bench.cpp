@@ -184,7 +184,7 @@ int run_bench(const BenchArgs& args) {
 
   std::vector<int> levels;
   if (args.octree_study) {
-    for (int l = 0; l <= 6; ++l) levels.push_back(l);
+    for (int l = 0; l <= 7; ++l) levels.push_back(l);
   } else {
     levels.push_back(args.octree_level);
   }
@@ -295,7 +295,7 @@ void add_slice_bench(CLI::App& app, Action& run) {
       ->capture_default_str();
   cmd->add_option("--methods", a->methods, "comma-separated methods")->capture_default_str();
   cmd->add_option("--octree-level", a->octree_level, "octree depth (default: the rule's)");
-  cmd->add_flag("--octree-study", a->octree_study, "time the octree at every level 0 to 6");
+  cmd->add_flag("--octree-study", a->octree_study, "time the octree at every level 0 to 7");
   cmd->add_option("--subdivide", a->subdivide,
                   "Loop-subdivide the model this many times first (x4 triangles each)")
       ->capture_default_str();

@@ -10,6 +10,10 @@
 namespace lightpaint {
 namespace {
 
+// Corners are quantised to 8 bits within their leaf's box: a step of 1/255 of a leaf (a few
+// triangles across) makes few false candidates, and a leaf of 32 triangles is 288 bytes.
+constexpr double kLevels = 255.0;
+
 float round_down(double x) {
   float f = static_cast<float>(x);
   if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
@@ -30,10 +34,8 @@ Bvh::Bvh(const SliceMesh& mesh, int leaf_size) : mesh_(mesh), leaf_size_(leaf_si
   const std::size_t n = mesh.triangles.size();
   // Halving runs of at least leaf_size / 2 triangles makes at most 4 n / leaf_size nodes.
   reserve_huge(nodes_, 4 * (n / static_cast<std::size_t>(leaf_size) + 1));
-  for (auto& q : quantized_) {
-    reserve_huge(q, n);
-    q.resize(n);
-  }
+  reserve_huge(quantized_, 9 * n);
+  quantized_.resize(9 * n);
   maybe_.resize(static_cast<std::size_t>(leaf_size));
   build(0, static_cast<std::uint32_t>(n));
   stack_.reserve(128);
@@ -54,20 +56,36 @@ std::uint32_t Bvh::build(std::uint32_t begin, std::uint32_t end) {
     }
     node.index = begin;
     node.count = end - begin;
-    for (std::uint32_t t = begin; t < end; ++t) {
+    // The leaf's block of quantised corners: coordinate-major, so that a coordinate of all its
+    // triangles is contiguous (SIMD) and the whole block is one stretch of memory.
+    const std::uint32_t count = end - begin;
+    std::uint8_t* block = quantized_.data() + 9 * std::size_t{begin};
+    for (std::uint32_t j = 0; j < count; ++j) {
       for (int k = 0; k < 3; ++k) {
         for (int a = 0; a < 3; ++a) {
           const double lo = node.lo[a], span = double(node.hi[a]) - lo;
-          const double p = mesh_.vertices[mesh_.triangles[t][k]][a];
-          const double q = span > 0 ? (p - lo) / span * 65535.0 : 0.0;
-          quantized_[3 * k + a][t] = static_cast<std::uint16_t>(std::clamp(q + 0.5, 0.0, 65535.0));
+          const double p = mesh_.vertices[mesh_.triangles[begin + j][k]][a];
+          const double q = span > 0 ? (p - lo) / span * kLevels : 0.0;
+          block[(3 * k + a) * count + j] = static_cast<std::uint8_t>(std::clamp(q + 0.5, 0.0, kLevels));
         }
       }
     }
     return id;
   }
-  // Halving the Morton-ordered run splits space along the curve: both halves stay compact.
-  const std::uint32_t mid = begin + (end - begin) / 2;
+  // Split where the highest Morton bit that differs across the run changes (as in Karras'
+  // LBVH): the halves are the two halves of an octree cell, compact boxes. Halving the count
+  // instead cuts the curve anywhere and leaves L-shaped, loosely boxed pieces. A run of equal
+  // codes (a dense spot) is halved.
+  const std::uint64_t* code = mesh_.morton.data();
+  std::uint32_t mid = begin + (end - begin) / 2;
+  if (code[begin] != code[end - 1]) {
+    const int bit = 63 - __builtin_clzll(code[begin] ^ code[end - 1]);
+    const std::uint64_t mask = std::uint64_t{1} << bit;
+    mid = static_cast<std::uint32_t>(
+        std::partition_point(code + begin, code + end,
+                             [&](std::uint64_t c) { return (c & mask) == 0; }) -
+        code);
+  }
   const std::uint32_t left = build(begin, mid);
   const std::uint32_t right = build(mid, end);
   Node& node = nodes_[id];
@@ -122,24 +140,26 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
   for (std::size_t i = 0; i < nl; ++i) {
     if (i + kAhead < nl) {
       const Node& ahead = nodes_[leaves_[i + kAhead]];
-      for (const auto& q : quantized_) __builtin_prefetch(&q[ahead.index]);
+      const std::uint8_t* block = quantized_.data() + 9 * std::size_t{ahead.index};
+      for (std::uint32_t b = 0; b < 9 * ahead.count; b += 64) __builtin_prefetch(block + b);
     }
     const Node& node = nodes_[leaves_[i]];
     // The plane in the leaf's quantised coordinates: s(q) = m . q + c. Rounding to the grid
     // moves a corner by at most half a step per axis, so s by at most 0.5 sum |m|; the float
-    // arithmetic below adds ~1e-7 of |c| + 65535 sum |m|. A triangle farther than that from
-    // the plane at all three corners surely is not cut.
+    // arithmetic below adds ~1e-7 of |c| + 255 sum |m|. A triangle farther than that from the
+    // plane at all three corners surely is not cut.
     double m[3], abs_m = 0;
     for (int a = 0; a < 3; ++a) {
-      m[a] = plane.normal[a] * ((double(node.hi[a]) - double(node.lo[a])) / 65535.0);
+      m[a] = plane.normal[a] * ((double(node.hi[a]) - double(node.lo[a])) / kLevels);
       abs_m += std::abs(m[a]);
     }
     const double c = nx * node.lo[0] + ny * node.lo[1] + nz * node.lo[2] - plane.offset;
     const float mx = float(m[0]), my = float(m[1]), mz = float(m[2]), cf = float(c);
-    const float margin = float(0.5 * abs_m + 1e-6 * (std::abs(c) + 65535.0 * abs_m) + tol);
+    const float margin = float(0.5 * abs_m + 1e-6 * (std::abs(c) + kLevels * abs_m) + tol);
     const std::uint32_t first = node.index, count = node.count;
-    const std::uint16_t* q[9];
-    for (int k = 0; k < 9; ++k) q[k] = quantized_[k].data() + first;
+    const std::uint8_t* block = quantized_.data() + 9 * std::size_t{first};
+    const std::uint8_t* q[9];
+    for (int k = 0; k < 9; ++k) q[k] = block + k * count;
     std::uint8_t* maybe = maybe_.data();
     // Branch-free over the leaf so the compiler vectorises it: a branch per triangle here is
     // mispredicted about as often as the plane is near.

@@ -107,11 +107,13 @@ std::size_t Octree::memory_bytes() const {
 namespace lightpaint {
 
 int octree_level_for(std::size_t triangles) {
-  // Bands of Table 2, re-measured with `lightpaint slice-bench --octree-study` (README).
-  if (triangles < 4000) return 0;
-  if (triangles < 30000) return 2;
-  if (triangles < 400000) return 3;
-  return 4;
+  // The level with the lowest mean time in the level study of this code (README, "Octree level
+  // study", `make bench`): deeper than the paper's Table 2 (0, 2, 3, 3, 3, 4 for these sizes),
+  // because each node keeps the tight box of its own triangles rather than its cell.
+  if (triangles < 40000) return 4;
+  if (triangles < 130000) return 5;
+  if (triangles < 1500000) return 6;
+  return 7;
 }
 
 }  // namespace lightpaint

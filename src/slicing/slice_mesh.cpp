@@ -37,6 +37,7 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
 
   reserve_huge(triangles, order.size());  // read at random by every plane
   source.reserve(order.size());
+  morton.reserve(order.size());
   // Duplicates share a centroid, hence a Morton code, so they meet within a run of equal codes;
   // there, sort (vertex set, position) pairs and keep the first of each vertex set.
   std::vector<std::pair<std::array<std::uint32_t, 3>, std::size_t>> run_keys;
@@ -50,6 +51,7 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
     if (end - run == 1) {
       triangles.push_back(welded_triangle(run));
       source.push_back(order[run]);
+      morton.push_back(keys[run]);
       run = end;
       continue;
     }
@@ -68,6 +70,7 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
       if (!keep[i - run]) continue;
       triangles.push_back(welded_triangle(i));
       source.push_back(order[i]);
+      morton.push_back(keys[i]);
     }
     run = end;
   }

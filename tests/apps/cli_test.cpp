@@ -146,7 +146,7 @@ TEST(CliSliceBench, json_reports_every_method) {
       EXPECT_GE(j["methods"][m][k].get<double>(), 0.0) << m << " " << k;
     }
   }
-  EXPECT_EQ(j["methods"]["octree"]["level"], 2);
+  EXPECT_EQ(j["methods"]["octree"]["level"], 4);
   EXPECT_LT(j["max_relative_length_difference"].get<double>(), 1e-12);
 }
 
@@ -176,7 +176,7 @@ TEST(CliSliceBench, octree_study_reports_each_level) {
                     "--octree-study --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto levels = nlohmann::json::parse(r.out)["methods"]["octree"]["levels"];
-  EXPECT_EQ(levels.size(), 7u);
+  EXPECT_EQ(levels.size(), 8u);
 }
 
 TEST(CliDemo, writes_the_contour_stack_and_report) {

@@ -247,11 +247,11 @@ TEST(Slicer, rejects_invalid_meshes) {
   EXPECT_THROW(Slicer{m}, InputError);
 }
 
-TEST(OctreeLevel, follows_the_table_2_bands) {
-  EXPECT_EQ(octree_level_for(2424), 0);
-  EXPECT_EQ(octree_level_for(16762), 2);
-  EXPECT_EQ(octree_level_for(213504), 3);
-  EXPECT_EQ(octree_level_for(2565012), 4);
+TEST(OctreeLevel, follows_the_measured_level_study) {
+  EXPECT_EQ(octree_level_for(5660), 4);
+  EXPECT_EQ(octree_level_for(51996), 5);
+  EXPECT_EQ(octree_level_for(831936), 6);
+  EXPECT_EQ(octree_level_for(3327744), 7);
 }
 
 }  // namespace

@@ -10,17 +10,18 @@ namespace lightpaint {
 /// triangles of the SliceMesh. Each leaf is a run of consecutive triangles, so a plane reads the
 /// crossed part of the mesh as a few contiguous stretches of memory. Nodes are 32 bytes (float
 /// boxes, rounded outward so they stay conservative), stored depth-first with the left child next
-/// to its parent. Built in linear time from the Morton order by halving runs. A leaf first
-/// tests its triangles on corners quantised to 16 bits within the leaf's own box (18 bytes a
+/// to its parent. Built from the Morton order by splitting each run where its highest differing
+/// Morton bit changes (Karras' LBVH), which makes octree-aligned, compact nodes. A leaf first
+/// tests its triangles on corners quantised to 8 bits within the leaf's own box (9 bytes a
 /// triangle, with a margin that covers the quantisation), and only those that may cross get the
-/// exact test on their double corners (84 bytes, SliceMesh::corners): on large meshes the cost is
-/// the memory a plane reads, and most triangles of a crossed leaf are not crossed.
+/// exact test on their double-precision vertices: on large meshes the cost is the memory a plane
+/// reads, and most triangles of a crossed leaf are not crossed.
 class Bvh final : public SliceIndex {
  public:
   explicit Bvh(const SliceMesh& mesh, int leaf_size = 32);
   void collect(const Plane& plane, Stitcher& stitcher) override;
   std::size_t memory_bytes() const override {
-    return nodes_.capacity() * sizeof(Node) + 9 * quantized_[0].capacity() * sizeof(std::uint16_t);
+    return nodes_.capacity() * sizeof(Node) + quantized_.capacity();
   }
   std::size_t node_count() const { return nodes_.size(); }
 
@@ -36,9 +37,9 @@ class Bvh final : public SliceIndex {
   const SliceMesh& mesh_;
   int leaf_size_;
   std::vector<Node> nodes_;
-  // quantized_[3k + a][t]: corner k of triangle t on axis a, 0 at its leaf box's min and 65535
-  // at its max. One array per coordinate, so a leaf's triangles are tested side by side (SIMD).
-  std::vector<std::uint16_t> quantized_[9];
+  // Per leaf of triangles [f, f + c): a block at 9 f holding, for corner k and axis a, the c
+  // values at 9 f + (3k + a) c: 0 at the leaf box's min, 255 at its max.
+  std::vector<std::uint8_t> quantized_;
   std::vector<std::uint8_t> maybe_;  // per leaf triangle: may the plane cut it?
   std::vector<std::uint32_t> stack_;
   std::vector<std::uint32_t> leaves_;      // per plane: the leaves it cuts

@@ -39,8 +39,8 @@ class Octree final : public SliceIndex {
   std::vector<std::uint32_t> stack_;
 };
 
-/// The octree level the paper's rule of Table 2 gives for a triangle count, as re-measured on
-/// this code (README, "Octree level study"): the level with the lowest mean slicing time.
+/// The octree level for a triangle count: Table 2's rule re-measured on this code (README,
+/// "Octree level study"), the level with the lowest mean slicing time.
 int octree_level_for(std::size_t triangles);
 
 }  // namespace lightpaint

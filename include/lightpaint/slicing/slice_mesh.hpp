@@ -19,6 +19,7 @@ struct SliceMesh {
   std::vector<Vec3d> vertices;
   std::vector<Triangle> triangles;  ///< welded vertex indices, in the input's corner order
   std::vector<std::uint32_t> source;  ///< input triangle index of each triangle
+  std::vector<std::uint64_t> morton;  ///< Morton code of each triangle's centroid (ascending)
   AABB bbox;
   double max_abs_coordinate = 0;
   std::size_t dropped_triangles = 0;  ///< degenerate (repeated vertex) or duplicate input triangles
