@@ -23,7 +23,9 @@ test: build
 
 # Release benchmarks with CGAL's slicer as the anchor, in one run (README, "Performance").
 bench: build
+	mkdir -p out
 	$(BUILD)/bench/slicing_bench --benchmark_out=out/slicing_bench.json --benchmark_out_format=json
+	scripts/bench_tables.py out/slicing_bench.json
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 asan: setup

@@ -7,6 +7,8 @@
 #include "lightpaint/core/mesh_validation.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/io/image_io.hpp"
+#include <fstream>
+
 #include "test_files.hpp"
 
 namespace lightpaint {
@@ -146,9 +148,64 @@ TEST(LoadModel, missing_texture_is_a_warning_not_an_error) {
   EXPECT_NE(m.warnings[0].find("gone.png"), std::string::npos);
 }
 
-TEST(LoadModel, gltf_embedded_texture_is_decoded) {
-  // A binary glTF whose texture is stored inside the file.
-  const auto dir = test::temp_dir("glb-embedded");
+std::string base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::uint32_t n = (std::uint8_t(bytes[i]) << 16) |
+                            (i + 1 < bytes.size() ? std::uint8_t(bytes[i + 1]) << 8 : 0) |
+                            (i + 2 < bytes.size() ? std::uint8_t(bytes[i + 2]) : 0);
+    out += k[n >> 18 & 63];
+    out += k[n >> 12 & 63];
+    out += i + 1 < bytes.size() ? k[n >> 6 & 63] : '=';
+    out += i + 2 < bytes.size() ? k[n & 63] : '=';
+  }
+  return out;
+}
+
+TEST(LoadModel, gltf_with_embedded_buffer_and_texture) {
+  // One triangle; its buffer and its 2x1 PNG texture (left red, right blue) both data URIs.
+  const auto dir = test::temp_dir("gltf-embedded");
+  Image tex;
+  tex.width = 2;
+  tex.height = 1;
+  tex.rgba = {255, 0, 0, 255, 0, 0, 255, 255};
+  write_image(dir / "tex.png", tex);
+  std::ifstream png_in(dir / "tex.png", std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(png_in)), {});
+  std::filesystem::remove(dir / "tex.png");  // only the embedded copy remains
+  const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const float uv[6] = {0, 0, 1, 0, 0, 1};
+  const std::uint16_t idx[3] = {0, 1, 2};
+  std::string buf(reinterpret_cast<const char*>(pos), 36);
+  buf.append(reinterpret_cast<const char*>(uv), 24);
+  buf.append(reinterpret_cast<const char*>(idx), 6);
+  const std::string gltf = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+    "nodes":[{"mesh":0,"translation":[5,0,0]}],
+    "meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1},"indices":2,"material":0}]}],
+    "materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],
+    "textures":[{"source":0}],
+    "images":[{"uri":"data:image/png;base64,)" + base64(png) + R"("}],
+    "buffers":[{"byteLength":66,"uri":"data:application/octet-stream;base64,)" + base64(buf) + R"("}],
+    "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":24},
+                   {"buffer":0,"byteOffset":60,"byteLength":6}],
+    "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+                 {"bufferView":1,"componentType":5126,"count":3,"type":"VEC2"},
+                 {"bufferView":2,"componentType":5123,"count":3,"type":"SCALAR"}]})";
+  test::write_file(dir / "tri.gltf", gltf);
+  const LoadedModel m = load_model(dir / "tri.gltf");
+  ASSERT_EQ(m.mesh.triangles.size(), 1u);
+  EXPECT_NEAR(m.mesh.positions[m.mesh.triangles[0][1]].x(), 6.0, 1e-6);  // node translation
+  ASSERT_TRUE(m.mesh.has_uv());
+  ASSERT_TRUE(m.mesh.has_texture()) << (m.warnings.empty() ? "" : m.warnings[0]);
+  EXPECT_EQ(m.mesh.texture.width, 2);
+  EXPECT_EQ(m.mesh.texture.height, 1);
+  EXPECT_FLOAT_EQ(m.mesh.texture.sample(0.25f, 0.5f)[0], 1.f);  // red on the left
+  EXPECT_FLOAT_EQ(m.mesh.texture.sample(0.75f, 0.5f)[2], 1.f);  // blue on the right
+}
+
+TEST(LoadModel, glb_with_external_texture) {
+  const auto dir = test::temp_dir("glb-external");
   Image checker;
   checker.width = checker.height = 2;
   checker.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
@@ -156,16 +213,10 @@ TEST(LoadModel, gltf_embedded_texture_is_decoded) {
   const std::unique_ptr<aiScene> scene(two_box_scene());
   Assimp::Exporter exporter;
   ASSERT_EQ(exporter.Export(scene.get(), "glb2", (dir / "boxes.glb").string()), AI_SUCCESS);
-  std::filesystem::remove(dir / "checker.png");  // if it was referenced, not embedded, it's gone
   const LoadedModel m = load_model(dir / "boxes.glb");
   EXPECT_TRUE(m.mesh.has_uv());
-  if (!m.mesh.has_texture()) {
-    // Assimp's glb2 exporter references external images rather than embedding them; then the
-    // loader must have said so.
-    ASSERT_FALSE(m.warnings.empty());
-  } else {
-    EXPECT_EQ(m.mesh.texture.width, 2);
-  }
+  ASSERT_TRUE(m.mesh.has_texture()) << (m.warnings.empty() ? "" : m.warnings[0]);
+  EXPECT_EQ(m.mesh.texture.width, 2);
 }
 
 TEST(LoadModel, from_memory_reads_stl) {
