@@ -65,8 +65,8 @@ Mesh from_cgal(const SurfaceMesh& sm) {
 }
 
 Mesh dragon_52k() {
-  SurfaceMesh sm =
-      to_cgal(loop_subdivide(load_model(std::string(LIGHTPAINT_DATA_DIR) + "/ChineseDragon-10kv.off").mesh));
+  SurfaceMesh sm = to_cgal(loop_subdivide(
+      load_model(std::string(LIGHTPAINT_DATA_DIR) + "/ChineseDragon-10kv.off").mesh));
   namespace SMS = CGAL::Surface_mesh_simplification;
   // The stop predicate counts edges: a closed-ish mesh has 3/2 edges per face.
   SMS::edge_collapse(sm, SMS::Count_stop_predicate<SurfaceMesh>(52000 * 3 / 2));
@@ -94,8 +94,8 @@ const Mesh& mesh(const std::string& name) {
   return *slot;
 }
 
-const char* const kMeshes[] = {"triceratops", "dragon", "dragon52k", "dragon208k", "dragon832k",
-                               "dragon3.3M"};
+const char* const kMeshes[] = {"triceratops", "dragon",     "dragon52k",
+                               "dragon208k",  "dragon832k", "dragon3.3M"};
 
 std::vector<Plane> random_planes(const Mesh& m) {
   std::mt19937_64 rng(1);
@@ -227,10 +227,9 @@ void register_all() {
           ->MinTime(0.3);
     }
     for (const auto& [label, method] : methods) {
-      benchmark::RegisterBenchmark(("build/" + std::string(label) + "/" + n).c_str(),
-                                   [n, m = method](benchmark::State& s) {
-                                     build_ours(s, n, SlicerOptions{m});
-                                   })
+      benchmark::RegisterBenchmark(
+          ("build/" + std::string(label) + "/" + n).c_str(),
+          [n, m = method](benchmark::State& s) { build_ours(s, n, SlicerOptions{m}); })
           ->Unit(benchmark::kMillisecond)
           ->Iterations(3);
     }
@@ -240,11 +239,11 @@ void register_all() {
         ->Iterations(1);
     // Table 2's level study: the paper's octree at every level, random planes.
     for (int level = 0; level <= 7; ++level) {
-      benchmark::RegisterBenchmark(("octree_level/" + std::to_string(level) + "/" + n).c_str(),
-                                   [n, level](benchmark::State& s) {
-                                     slice_ours(s, n, SlicerOptions{SliceMethod::octree, level},
-                                                false);
-                                   })
+      benchmark::RegisterBenchmark(
+          ("octree_level/" + std::to_string(level) + "/" + n).c_str(),
+          [n, level](benchmark::State& s) {
+            slice_ours(s, n, SlicerOptions{SliceMethod::octree, level}, false);
+          })
           ->Unit(benchmark::kMicrosecond)
           ->MinTime(0.1);
     }

@@ -22,9 +22,13 @@ Vec3d parse_vec3(const std::string& text, const std::string& flag) {
   return v;
 }
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
+void print_json(const nlohmann::json& j) {
+  std::cout << j.dump(2) << "\n";
+}
 
-nlohmann::json to_json(const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json to_json(const Vec3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 
 std::string default_model_path() {
   return std::string(LIGHTPAINT_DATA_DIR) + "/ChineseDragon-10kv.off";

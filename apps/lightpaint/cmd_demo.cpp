@@ -56,7 +56,8 @@ int run_demo(const DemoArgs& args) {
   std::filesystem::create_directories(args.out);
   const std::string image_path = (std::filesystem::path(args.out) / "contour_stack.png").string();
   // Three-quarter view from the side of the sweep, slightly above.
-  Vec3d view = -Vec3d::Unit((axis + 1) % 3) - 0.6 * Vec3d::Unit(axis) - 0.5 * Vec3d::Unit((axis + 2) % 3);
+  Vec3d view =
+      -Vec3d::Unit((axis + 1) % 3) - 0.6 * Vec3d::Unit(axis) - 0.5 * Vec3d::Unit((axis + 2) % 3);
   write_image(image_path, render_contour_stack(stack, 1200, 900, view));
 
   nlohmann::json j = {
@@ -85,9 +86,9 @@ int run_demo(const DemoArgs& args) {
   std::cout << "model     " << model << ": " << report.triangles << " triangles, "
             << (report.closed() ? "closed" : "not closed") << ", " << report.components
             << " component(s)\n"
-            << "slicing   " << args.planes << " planes along axis " << "xyz"[axis] << " with "
-            << to_string(slicer.method()) << ": build " << build_ms << " ms, "
-            << slice_ms / args.planes << " ms per plane\n"
+            << "slicing   " << args.planes << " planes along axis "
+            << "xyz"[axis] << " with " << to_string(slicer.method()) << ": build " << build_ms
+            << " ms, " << slice_ms / args.planes << " ms per plane\n"
             << "contours  " << loops << " closed loops, " << open << " open chains\n"
             << "wrote     " << image_path << " and " << args.out << "/report.json\n";
   return 0;

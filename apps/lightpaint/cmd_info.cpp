@@ -37,8 +37,8 @@ int run_info(const InfoArgs& args) {
       {"volume", r.closed() ? nlohmann::json(r.volume) : nlohmann::json(nullptr)},
       {"has_uv", r.has_uv},
       {"has_texture", r.has_texture},
-      {"texture_size", r.has_texture ? nlohmann::json::array({loaded.mesh.texture.width,
-                                                              loaded.mesh.texture.height})
+      {"texture_size", r.has_texture ? nlohmann::json::array(
+                                           {loaded.mesh.texture.width, loaded.mesh.texture.height})
                                      : nlohmann::json(nullptr)},
       {"warnings", loaded.warnings},
   };

@@ -44,8 +44,8 @@ std::string contour_svg(const Contour& c, const Plane& plane) {
   s.precision(10);
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << min_u - margin << " "
     << min_v - margin << " " << max_u - min_u + 2 * margin << " " << max_v - min_v + 2 * margin
-    << "\" width=\"800\" height=\"" << static_cast<int>(800 * (max_v - min_v + 2 * margin) /
-                                                         (max_u - min_u + 2 * margin))
+    << "\" width=\"800\" height=\""
+    << static_cast<int>(800 * (max_v - min_v + 2 * margin) / (max_u - min_u + 2 * margin))
     << "\">\n<rect x=\"" << min_u - margin << "\" y=\"" << min_v - margin << "\" width=\""
     << max_u - min_u + 2 * margin << "\" height=\"" << max_v - min_v + 2 * margin
     << "\" fill=\"black\"/>\n";
@@ -89,8 +89,8 @@ int run_slice(const SliceArgs& args) {
       const Contour::Range& r = contour.polylines[i];
       nlohmann::json points = nlohmann::json::array();
       for (std::uint32_t k = r.begin; k < r.end; ++k) points.push_back(to_json(contour.points[k]));
-      nlohmann::json p = {{"closed", r.closed}, {"points", points},
-                          {"length", contour.polyline(i).length()}};
+      nlohmann::json p = {
+          {"closed", r.closed}, {"points", points}, {"length", contour.polyline(i).length()}};
       if (loaded.mesh.has_uv()) {
         nlohmann::json uvs = nlohmann::json::array();
         nlohmann::json colors = nlohmann::json::array();

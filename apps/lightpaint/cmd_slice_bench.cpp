@@ -214,9 +214,12 @@ int run_bench(const BenchArgs& args) {
     }
   };
   auto row = [](const Stats& s) {
-    return nlohmann::json{{"build_ms", s.build_ms},   {"mean_ms", s.mean_ms},
-                          {"median_ms", s.median_ms}, {"p95_ms", s.p95_ms},
-                          {"min_ms", s.min_ms},       {"max_ms", s.max_ms},
+    return nlohmann::json{{"build_ms", s.build_ms},
+                          {"mean_ms", s.mean_ms},
+                          {"median_ms", s.median_ms},
+                          {"p95_ms", s.p95_ms},
+                          {"min_ms", s.min_ms},
+                          {"max_ms", s.max_ms},
                           {"mean_triangles_crossed", s.mean_crossed}};
   };
   struct Line {
@@ -238,8 +241,8 @@ int run_bench(const BenchArgs& args) {
     int best_level = -1;
     for (int requested : levels) {
       int level = -1;
-      const Stats s = measure(mesh, SlicerOptions{m, requested}, planes, args.repeat, progress,
-                              done, level);
+      const Stats s =
+          measure(mesh, SlicerOptions{m, requested}, planes, args.repeat, progress, done, level);
       compare(s);
       study[std::to_string(level)] = row(s);
       lines.push_back({"octree L" + std::to_string(level), s});
@@ -259,9 +262,9 @@ int run_bench(const BenchArgs& args) {
     print_json(out);
     return 0;
   }
-  std::printf("%s: %zu triangles, %zu %s planes, best of %d runs per plane\n",
-              args.model.c_str(), mesh.triangles.size(), planes.size(),
-              out["plane_source"].get<std::string>().c_str(), args.repeat);
+  std::printf("%s: %zu triangles, %zu %s planes, best of %d runs per plane\n", args.model.c_str(),
+              mesh.triangles.size(), planes.size(), out["plane_source"].get<std::string>().c_str(),
+              args.repeat);
   std::printf("%-12s %10s %10s %10s %10s %10s\n", "method", "build ms", "mean ms", "median ms",
               "p95 ms", "crossed");
   for (const Line& l : lines) {

@@ -55,8 +55,8 @@ Image render_contour_stack(const std::vector<Contour>& stack, int width, int hei
   }
   Canvas canvas{width, height, std::vector<float>(static_cast<std::size_t>(width) * height * 3)};
   if (min_x < max_x || min_y < max_y) {
-    const double scale =
-        0.9 * std::min(width / std::max(max_x - min_x, 1e-12), height / std::max(max_y - min_y, 1e-12));
+    const double scale = 0.9 * std::min(width / std::max(max_x - min_x, 1e-12),
+                                        height / std::max(max_y - min_y, 1e-12));
     const double cx = 0.5 * (min_x + max_x), cy = 0.5 * (min_y + max_y);
     auto px = [&](const Vec3d& p) { return 0.5 * width + scale * (p.dot(right) - cx); };
     auto py = [&](const Vec3d& p) { return 0.5 * height - scale * (p.dot(up) - cy); };

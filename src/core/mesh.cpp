@@ -8,8 +8,9 @@ namespace lightpaint {
 
 void check_mesh(const Mesh& mesh, const std::string& what) {
   if (mesh.triangles.empty()) {
-    throw InputError(what + ": the model has no triangles (points or lines only?); export it as a "
-                            "triangle or polygon mesh");
+    throw InputError(what +
+                     ": the model has no triangles (points or lines only?); export it as a "
+                     "triangle or polygon mesh");
   }
   const std::size_t n = mesh.positions.size();
   for (std::size_t i = 0; i < n; ++i) {

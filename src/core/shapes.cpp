@@ -10,7 +10,9 @@ namespace {
 
 using std::numbers::pi;
 
-std::uint32_t u32(int i) { return static_cast<std::uint32_t>(i); }
+std::uint32_t u32(int i) {
+  return static_cast<std::uint32_t>(i);
+}
 
 void require(bool ok, const char* what) {
   if (!ok) throw InputError(what);
@@ -28,8 +30,8 @@ Mesh uv_sphere(double radius, int stacks, int slices, const Vec3d& center) {
     for (int j = 0; j < slices; ++j) {
       const double phi = 2 * pi * j / slices;
       m.positions.push_back(center + radius * Vec3d(std::sin(theta) * std::cos(phi),
-                                                     std::sin(theta) * std::sin(phi),
-                                                     std::cos(theta)));
+                                                    std::sin(theta) * std::sin(phi),
+                                                    std::cos(theta)));
     }
   }
   const int south = static_cast<int>(m.positions.size());
@@ -96,8 +98,7 @@ Mesh open_cylinder(double radius, double height, int segments, int rings) {
   for (int i = 0; i <= rings; ++i) {
     for (int j = 0; j < segments; ++j) {
       const double phi = 2 * pi * j / segments;
-      m.positions.emplace_back(radius * std::cos(phi), radius * std::sin(phi),
-                               height * i / rings);
+      m.positions.emplace_back(radius * std::cos(phi), radius * std::sin(phi), height * i / rings);
     }
   }
   auto at = [&](int i, int j) { return u32(i * segments + (j % segments)); };

@@ -20,10 +20,17 @@ Image from_mat(const cv::Mat& decoded) {
     eight = decoded;
   }
   switch (eight.channels()) {
-    case 1: cv::cvtColor(eight, rgba, cv::COLOR_GRAY2RGBA); break;
-    case 3: cv::cvtColor(eight, rgba, cv::COLOR_BGR2RGBA); break;
-    case 4: cv::cvtColor(eight, rgba, cv::COLOR_BGRA2RGBA); break;
-    default: return img;
+    case 1:
+      cv::cvtColor(eight, rgba, cv::COLOR_GRAY2RGBA);
+      break;
+    case 3:
+      cv::cvtColor(eight, rgba, cv::COLOR_BGR2RGBA);
+      break;
+    case 4:
+      cv::cvtColor(eight, rgba, cv::COLOR_BGRA2RGBA);
+      break;
+    default:
+      return img;
   }
   img.width = rgba.cols;
   img.height = rgba.rows;
@@ -54,7 +61,8 @@ Image decode_image(const void* data, std::size_t size) {
 
 void write_image(const std::filesystem::path& path, const Image& image) {
   if (image.empty()) throw Error("write_image: the image is empty");
-  const cv::Mat rgba(image.height, image.width, CV_8UC4, const_cast<std::uint8_t*>(image.rgba.data()));
+  const cv::Mat rgba(image.height, image.width, CV_8UC4,
+                     const_cast<std::uint8_t*>(image.rgba.data()));
   cv::Mat bgra;
   cv::cvtColor(rgba, bgra, cv::COLOR_RGBA2BGRA);
   write_atomically(path, [&](const std::filesystem::path& tmp) {

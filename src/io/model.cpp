@@ -1,10 +1,10 @@
 #include "lightpaint/io/model.hpp"
 
+#include <assimp/importerdesc.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/importerdesc.h>
-#include <assimp/scene.h>
 
 #include <algorithm>
 #include <cctype>
@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 
 // Triangulate polygons; validate what the importer built (catches indices out of range and
 // other corruption in files); drop point and line primitives, which have no surface to slice.
-constexpr unsigned kPostProcess = aiProcess_Triangulate | aiProcess_ValidateDataStructure |
-                                  aiProcess_SortByPType;
+constexpr unsigned kPostProcess =
+    aiProcess_Triangulate | aiProcess_ValidateDataStructure | aiProcess_SortByPType;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -80,8 +80,9 @@ struct Merger {
     } else if (uv && textured_material >= 0 &&
                static_cast<int>(m.mMaterialIndex) != textured_material &&
                material_texture(m.mMaterialIndex)) {
-      warn_once("the model uses several textures; only the first one is loaded, so other parts "
-                "take colours from it: bake the textures into one atlas for coloured painting");
+      warn_once(
+          "the model uses several textures; only the first one is loaded, so other parts "
+          "take colours from it: bake the textures into one atlas for coloured painting");
     }
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
@@ -164,13 +165,14 @@ void load_texture(const aiScene& scene, int material, const fs::path& folder, Lo
   try {
     out.mesh.texture = read_image(file);
   } catch (const InputError&) {
-    out.warnings.push_back("texture '" + file.string() + "' is not a readable image; loaded "
+    out.warnings.push_back("texture '" + file.string() +
+                           "' is not a readable image; loaded "
                            "without it");
   }
 }
 
-LoadedModel convert(const aiScene* scene, const Assimp::Importer& importer,
-                    const std::string& what, const fs::path& folder, const LoadOptions& options) {
+LoadedModel convert(const aiScene* scene, const Assimp::Importer& importer, const std::string& what,
+                    const fs::path& folder, const LoadOptions& options) {
   if (!scene) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown reason";
@@ -182,8 +184,9 @@ LoadedModel convert(const aiScene* scene, const Assimp::Importer& importer,
   Merger merger{*scene, options, what, out};
   merger.count(*scene->mRootNode);
   if (merger.triangles == 0) {
-    throw InputError(what + ": the model has no triangles (points or lines only?); export it as "
-                            "a triangle or polygon mesh");
+    throw InputError(what +
+                     ": the model has no triangles (points or lines only?); export it as "
+                     "a triangle or polygon mesh");
   }
   if (merger.triangles > options.max_triangles) {
     throw InputError(what + ": " + std::to_string(merger.triangles) +
@@ -218,7 +221,9 @@ LoadedModel read_own(OwnReader reader, std::string_view bytes, const std::string
 }
 
 // Assimp's own log goes nowhere: our errors say what went wrong.
-void quiet_assimp() { Assimp::DefaultLogger::kill(); }
+void quiet_assimp() {
+  Assimp::DefaultLogger::kill();
+}
 
 }  // namespace
 
@@ -239,8 +244,9 @@ LoadedModel load_model(const fs::path& path, const LoadOptions& options) {
   if (ec) throw InputError(what + ": cannot be read (" + ec.message() + ")");
   if (bytes_on_disk == 0) throw InputError(what + ": the file is empty");
   if (bytes_on_disk > options.max_file_bytes) {
-    throw InputError(what + ": " + std::to_string(bytes_on_disk >> 20) + " MiB is larger than the limit " +
-                     "of " + std::to_string(options.max_file_bytes >> 20) + " MiB");
+    throw InputError(what + ": " + std::to_string(bytes_on_disk >> 20) +
+                     " MiB is larger than the limit " + "of " +
+                     std::to_string(options.max_file_bytes >> 20) + " MiB");
   }
   const std::string ext = lower(path.extension().string());
   if (const OwnReader reader = own_reader(ext)) {
@@ -259,7 +265,8 @@ LoadedModel load_model(const fs::path& path, const LoadOptions& options) {
     const aiScene* scene = importer.ReadFile(path.string(), kPostProcess);
     LoadedModel out = convert(scene, importer, what,
                               path.parent_path().empty() ? "." : path.parent_path(), options);
-    if (const aiImporterDesc* desc = importer.GetImporterInfo(importer.GetImporterIndex(ext.c_str()))) {
+    if (const aiImporterDesc* desc =
+            importer.GetImporterInfo(importer.GetImporterIndex(ext.c_str()))) {
       out.format = desc->mName;
     }
     return out;

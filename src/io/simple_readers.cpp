@@ -143,11 +143,11 @@ enum class PlyType { i8, u8, i16, u16, i32, u32, f32, f64 };
 
 bool ply_type(std::string_view name, PlyType& t) {
   static const std::pair<const char*, PlyType> kTypes[] = {
-      {"char", PlyType::i8},     {"int8", PlyType::i8},      {"uchar", PlyType::u8},
-      {"uint8", PlyType::u8},    {"short", PlyType::i16},    {"int16", PlyType::i16},
-      {"ushort", PlyType::u16},  {"uint16", PlyType::u16},   {"int", PlyType::i32},
-      {"int32", PlyType::i32},   {"uint", PlyType::u32},     {"uint32", PlyType::u32},
-      {"float", PlyType::f32},   {"float32", PlyType::f32},  {"double", PlyType::f64},
+      {"char", PlyType::i8},    {"int8", PlyType::i8},     {"uchar", PlyType::u8},
+      {"uint8", PlyType::u8},   {"short", PlyType::i16},   {"int16", PlyType::i16},
+      {"ushort", PlyType::u16}, {"uint16", PlyType::u16},  {"int", PlyType::i32},
+      {"int32", PlyType::i32},  {"uint", PlyType::u32},    {"uint32", PlyType::u32},
+      {"float", PlyType::f32},  {"float32", PlyType::f32}, {"double", PlyType::f64},
       {"float64", PlyType::f64}};
   for (const auto& [n, type] : kTypes) {
     if (name == n) {
@@ -160,10 +160,18 @@ bool ply_type(std::string_view name, PlyType& t) {
 
 std::size_t ply_size(PlyType t) {
   switch (t) {
-    case PlyType::i8: case PlyType::u8: return 1;
-    case PlyType::i16: case PlyType::u16: return 2;
-    case PlyType::i32: case PlyType::u32: case PlyType::f32: return 4;
-    case PlyType::f64: return 8;
+    case PlyType::i8:
+    case PlyType::u8:
+      return 1;
+    case PlyType::i16:
+    case PlyType::u16:
+      return 2;
+    case PlyType::i32:
+    case PlyType::u32:
+    case PlyType::f32:
+      return 4;
+    case PlyType::f64:
+      return 8;
   }
   return 1;
 }
@@ -185,8 +193,7 @@ struct PlyElement {
 class PlyBody {
  public:
   PlyBody(std::string_view data, std::size_t start, int format, const std::string& what)
-      : data_(data), pos_(start), format_(format), what_(what),
-        tokens_(data.substr(start), what) {}
+      : data_(data), pos_(start), format_(format), what_(what), tokens_(data.substr(start), what) {}
 
   double value(PlyType t) {
     if (format_ == 0) {
@@ -206,14 +213,40 @@ class PlyBody {
     const bool big = format_ == 2;
     if (big) std::reverse(b, b + n);  // this machine is little-endian (x86-64, arm64)
     switch (t) {
-      case PlyType::i8: return static_cast<std::int8_t>(b[0]);
-      case PlyType::u8: return b[0];
-      case PlyType::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-      case PlyType::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-      case PlyType::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-      case PlyType::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-      case PlyType::f32: { float v; std::memcpy(&v, b, 4); return v; }
-      case PlyType::f64: { double v; std::memcpy(&v, b, 8); return v; }
+      case PlyType::i8:
+        return static_cast<std::int8_t>(b[0]);
+      case PlyType::u8:
+        return b[0];
+      case PlyType::i16: {
+        std::int16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case PlyType::u16: {
+        std::uint16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case PlyType::i32: {
+        std::int32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case PlyType::u32: {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case PlyType::f32: {
+        float v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case PlyType::f64: {
+        double v;
+        std::memcpy(&v, b, 8);
+        return v;
+      }
     }
     return 0;
   }
@@ -261,7 +294,10 @@ Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_t
     if (key == "format") {
       std::string f, version;
       words >> f >> version;
-      format = f == "ascii" ? 0 : f == "binary_little_endian" ? 1 : f == "binary_big_endian" ? 2 : -1;
+      format = f == "ascii"                  ? 0
+               : f == "binary_little_endian" ? 1
+               : f == "binary_big_endian"    ? 2
+                                             : -1;
       if (format < 0) fail(where + ": unknown format '" + f + "'");
     } else if (key == "element") {
       PlyElement e;
@@ -348,7 +384,8 @@ Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_t
         for (int c = 0; c < static_cast<int>(count); ++c) {
           const double v = in.value(prop.type);
           if (k == ilist && is_face) {
-            if (!(v >= 0) || v >= static_cast<double>(mesh.positions.size()) || v != std::floor(v)) {
+            if (!(v >= 0) || v >= static_cast<double>(mesh.positions.size()) ||
+                v != std::floor(v)) {
               fail("face " + std::to_string(i) + " refers to vertex " + std::to_string(v) +
                    " but there are " + std::to_string(mesh.positions.size()) + " vertices");
             }
@@ -387,7 +424,7 @@ Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_t
 
 Mesh parse_stl(std::string_view data, const std::string& what, std::size_t max_triangles) {
   Mesh mesh;
-  auto add = [&](const Vec3d (&corner)[3]) {
+  auto add = [&](const Vec3d(&corner)[3]) {
     const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
     for (const Vec3d& c : corner) mesh.positions.push_back(c);
     mesh.triangles.push_back({base, base + 1, base + 2});
@@ -420,8 +457,9 @@ Mesh parse_stl(std::string_view data, const std::string& what, std::size_t max_t
   }
   const std::size_t first = data.find_first_not_of(" \t\r\n");
   if (first == std::string_view::npos || data.substr(first, 5) != "solid") {
-    throw InputError(what + ": neither ASCII STL (starting with 'solid') nor binary STL whose "
-                            "size matches its triangle count; the file is corrupt or truncated");
+    throw InputError(what +
+                     ": neither ASCII STL (starting with 'solid') nor binary STL whose "
+                     "size matches its triangle count; the file is corrupt or truncated");
   }
   Tokens in(data, what);
   auto expect = [&](const char* word) {

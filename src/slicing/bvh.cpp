@@ -66,7 +66,8 @@ std::uint32_t Bvh::build(std::uint32_t begin, std::uint32_t end) {
           const double lo = node.lo[a], span = double(node.hi[a]) - lo;
           const double p = mesh_.vertices[mesh_.triangles[begin + j][k]][a];
           const double q = span > 0 ? (p - lo) / span * kLevels : 0.0;
-          block[(3 * k + a) * count + j] = static_cast<std::uint8_t>(std::clamp(q + 0.5, 0.0, kLevels));
+          block[(3 * k + a) * count + j] =
+              static_cast<std::uint8_t>(std::clamp(q + 0.5, 0.0, kLevels));
         }
       }
     }

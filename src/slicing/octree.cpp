@@ -9,8 +9,8 @@ namespace lightpaint {
 
 Octree::Octree(const SliceMesh& mesh, int level) : mesh_(mesh), level_(level) {
   if (level < 0 || level > kMaxLevel) {
-    throw InputError("octree level must be between 0 and " + std::to_string(kMaxLevel) +
-                     ", got " + std::to_string(level));
+    throw InputError("octree level must be between 0 and " + std::to_string(kMaxLevel) + ", got " +
+                     std::to_string(level));
   }
   const std::size_t n = mesh.triangles.size();
   triangles_.resize(n);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "lightpaint/core/mesh_topology.hpp"  // weld_by_position
 #include "lightpaint/core/huge_pages.hpp"
+#include "lightpaint/core/mesh_topology.hpp"  // weld_by_position
 #include "lightpaint/core/morton.hpp"
 
 namespace lightpaint {
@@ -75,7 +75,6 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
     run = end;
   }
   dropped_triangles = n - triangles.size();
-
 }
 
 }  // namespace lightpaint

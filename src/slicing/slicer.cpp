@@ -11,17 +11,21 @@ namespace lightpaint {
 
 std::string_view to_string(SliceMethod method) {
   switch (method) {
-    case SliceMethod::automatic: return "auto";
-    case SliceMethod::bvh: return "bvh";
-    case SliceMethod::octree: return "octree";
-    case SliceMethod::traversal: return "traversal";
+    case SliceMethod::automatic:
+      return "auto";
+    case SliceMethod::bvh:
+      return "bvh";
+    case SliceMethod::octree:
+      return "octree";
+    case SliceMethod::traversal:
+      return "traversal";
   }
   return "?";
 }
 
 SliceMethod parse_slice_method(std::string_view name) {
-  for (SliceMethod m : {SliceMethod::automatic, SliceMethod::bvh, SliceMethod::octree,
-                        SliceMethod::traversal}) {
+  for (SliceMethod m :
+       {SliceMethod::automatic, SliceMethod::bvh, SliceMethod::octree, SliceMethod::traversal}) {
     if (name == to_string(m)) return m;
   }
   throw InputError("unknown slicing method '" + std::string(name) +
@@ -64,8 +68,12 @@ Contour Slicer::slice(const Plane& plane) {
   return out;
 }
 
-std::size_t Slicer::triangle_count() const { return mesh_->triangles.size(); }
-std::size_t Slicer::dropped_triangles() const { return mesh_->dropped_triangles; }
+std::size_t Slicer::triangle_count() const {
+  return mesh_->triangles.size();
+}
+std::size_t Slicer::dropped_triangles() const {
+  return mesh_->dropped_triangles;
+}
 
 std::size_t Slicer::memory_bytes() const {
   const SliceMesh& m = *mesh_;

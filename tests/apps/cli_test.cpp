@@ -20,7 +20,8 @@ struct Result {
 
 fs::path temp_dir(const std::string& name) {
   std::random_device rd;
-  const fs::path dir = fs::temp_directory_path() / ("lightpaint-cli-" + name + std::to_string(rd()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("lightpaint-cli-" + name + std::to_string(rd()));
   fs::create_directories(dir);
   return dir;
 }
@@ -84,7 +85,8 @@ TEST(CliSlice, json_contour_of_the_dragon) {
 TEST(CliSlice, all_methods_report_the_same_length) {
   double first = -1;
   for (const char* m : {"traversal", "octree", "bvh"}) {
-    const Result r = run("slice " + kTriceratops + " --normal 1,2,3 --offset 0.1 --json --method " + m);
+    const Result r =
+        run("slice " + kTriceratops + " --normal 1,2,3 --offset 0.1 --json --method " + m);
     ASSERT_EQ(r.code, 0) << r.err;
     const double len = nlohmann::json::parse(r.out)["length"].get<double>();
     if (first < 0) first = len;
@@ -129,11 +131,17 @@ TEST(CliSlice, svg_into_missing_folder_exits_2_and_writes_nothing) {
   EXPECT_FALSE(fs::exists("/nonexistent-dir"));
 }
 
-TEST(Cli, unknown_flag_exits_2) { EXPECT_EQ(run("info " + kDragon + " --bogus").code, 2); }
+TEST(Cli, unknown_flag_exits_2) {
+  EXPECT_EQ(run("info " + kDragon + " --bogus").code, 2);
+}
 
-TEST(Cli, no_subcommand_exits_2) { EXPECT_EQ(run("").code, 2); }
+TEST(Cli, no_subcommand_exits_2) {
+  EXPECT_EQ(run("").code, 2);
+}
 
-TEST(Cli, help_exits_0) { EXPECT_EQ(run("slice --help").code, 0); }
+TEST(Cli, help_exits_0) {
+  EXPECT_EQ(run("slice --help").code, 0);
+}
 
 TEST(CliSliceBench, json_reports_every_method) {
   const Result r = run("slice-bench " + kTriceratops + " --planes 10 --repeat 1 --json");
@@ -154,7 +162,7 @@ TEST(CliSliceBench, planes_file_and_sweep) {
   const fs::path planes = temp_dir("planes") / "planes.txt";
   std::ofstream(planes) << "# nx ny nz d\n0 0 1 -980\n0 1 0 0\n";
   Result r = run("slice-bench " + kDragon + " --planes-file " + planes.string() +
-              " --repeat 1 --methods bvh --json");
+                 " --repeat 1 --methods bvh --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["planes"], 2);
   r = run("slice-bench " + kTriceratops + " --sweep --repeat 1 --methods bvh,traversal --json");
@@ -172,8 +180,9 @@ TEST(CliSliceBench, bad_planes_file_line_exits_2_naming_the_line) {
 }
 
 TEST(CliSliceBench, octree_study_reports_each_level) {
-  const Result r = run("slice-bench " + kTriceratops + " --planes 5 --repeat 1 --methods octree "
-                    "--octree-study --json");
+  const Result r = run("slice-bench " + kTriceratops +
+                       " --planes 5 --repeat 1 --methods octree "
+                       "--octree-study --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto levels = nlohmann::json::parse(r.out)["methods"]["octree"]["levels"];
   EXPECT_EQ(levels.size(), 8u);

@@ -58,8 +58,8 @@ TEST(BadModel, truncated_binary_stl) {
 }
 
 TEST(BadModel, truncated_off) {
-  const auto f = test::write_file(test::temp_dir("off") / "cut.off",
-                                  "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n");
+  const auto f =
+      test::write_file(test::temp_dir("off") / "cut.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n");
   const std::string e = error_of(f);
   EXPECT_FALSE(e.empty());
 }
@@ -78,8 +78,8 @@ TEST(BadModel, zero_triangles) {
 }
 
 TEST(BadModel, nan_coordinates) {
-  const auto f = test::write_file(test::temp_dir("nan") / "nan.obj",
-                                  "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+  const auto f =
+      test::write_file(test::temp_dir("nan") / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
   const std::string e = error_of(f);
   EXPECT_TRUE(has(e, "non-finite") || has(e, "cannot be read")) << e;
 }
@@ -128,16 +128,17 @@ TEST(BadModel, absurd_declared_sizes) {
   const auto f = test::write_file(test::temp_dir("absurd") / "huge.off",
                                   "OFF\n2000000000 2000000000 0\n0 0 0\n");
   EXPECT_TRUE(has(error_of(f), "more than the file can hold")) << error_of(f);
-  const auto g = test::write_file(test::temp_dir("absurdply") / "huge.ply",
-                                  "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
-                                  "property float x\nproperty float y\nproperty float z\n"
-                                  "end_header\n0000");
+  const auto g =
+      test::write_file(test::temp_dir("absurdply") / "huge.ply",
+                       "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+                       "property float x\nproperty float y\nproperty float z\n"
+                       "end_header\n0000");
   EXPECT_TRUE(has(error_of(g), "more than the file can hold")) << error_of(g);
 }
 
 TEST(BadModel, file_over_the_size_limit) {
-  const auto f = test::write_file(test::temp_dir("limit") / "big.obj",
-                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const auto f =
+      test::write_file(test::temp_dir("limit") / "big.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   LoadOptions small;
   small.max_file_bytes = 10;
   EXPECT_TRUE(has(error_of(f, small), "limit")) << error_of(f, small);

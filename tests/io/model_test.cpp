@@ -1,20 +1,22 @@
 #include "lightpaint/io/model.hpp"
 
-#include <assimp/Exporter.hpp>
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
+#include <assimp/Exporter.hpp>
 
+#include <fstream>
 #include "lightpaint/core/mesh_validation.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/io/image_io.hpp"
-#include <fstream>
 
 #include "test_files.hpp"
 
 namespace lightpaint {
 namespace {
 
-std::string data(const std::string& name) { return std::string(LIGHTPAINT_TEST_DATA) + "/" + name; }
+std::string data(const std::string& name) {
+  return std::string(LIGHTPAINT_TEST_DATA) + "/" + name;
+}
 
 TEST(LoadModel, reads_off_sample_models_with_their_published_counts) {
   const LoadedModel tri = load_model(data("triceratops.off"));
@@ -66,7 +68,8 @@ aiScene* two_box_scene() {
   for (unsigned c = 0; c < 2; ++c) {
     auto* node = new aiNode("box" + std::to_string(c));
     node->mParent = scene->mRootNode;
-    node->mTransformation = aiMatrix4x4::Translation(aiVector3D(10.f * c, 0, 0), node->mTransformation);
+    node->mTransformation =
+        aiMatrix4x4::Translation(aiVector3D(10.f * c, 0, 0), node->mTransformation);
     node->mNumMeshes = 1;
     node->mMeshes = new unsigned[1]{0};
     scene->mRootNode->mChildren[c] = node;
@@ -98,12 +101,12 @@ TEST_P(ExportedFormats, merges_instances_with_node_transforms_applied) {
   EXPECT_NEAR(r.volume, 2.0, 1e-4) << format_id;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Assimp, ExportedFormats,
-    ::testing::Values(std::pair{"obj", "obj"}, std::pair{"stl", "stl"}, std::pair{"stlb", "stl"},
-                      std::pair{"ply", "ply"}, std::pair{"plyb", "ply"},
-                      std::pair{"collada", "dae"}, std::pair{"gltf2", "gltf"},
-                      std::pair{"glb2", "glb"}, std::pair{"fbxa", "fbx"}));
+INSTANTIATE_TEST_SUITE_P(Assimp, ExportedFormats,
+                         ::testing::Values(std::pair{"obj", "obj"}, std::pair{"stl", "stl"},
+                                           std::pair{"stlb", "stl"}, std::pair{"ply", "ply"},
+                                           std::pair{"plyb", "ply"}, std::pair{"collada", "dae"},
+                                           std::pair{"gltf2", "gltf"}, std::pair{"glb2", "glb"},
+                                           std::pair{"fbxa", "fbx"}));
 
 TEST(LoadModel, obj_with_mtl_loads_uvs_and_texture) {
   const auto dir = test::temp_dir("obj-mtl");
@@ -185,8 +188,10 @@ TEST(LoadModel, gltf_with_embedded_buffer_and_texture) {
     "meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1},"indices":2,"material":0}]}],
     "materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],
     "textures":[{"source":0}],
-    "images":[{"uri":"data:image/png;base64,)" + base64(png) + R"("}],
-    "buffers":[{"byteLength":66,"uri":"data:application/octet-stream;base64,)" + base64(buf) + R"("}],
+    "images":[{"uri":"data:image/png;base64,)" +
+                           base64(png) + R"("}],
+    "buffers":[{"byteLength":66,"uri":"data:application/octet-stream;base64,)" +
+                           base64(buf) + R"("}],
     "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":24},
                    {"buffer":0,"byteOffset":60,"byteLength":6}],
     "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},

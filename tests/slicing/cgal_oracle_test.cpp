@@ -67,8 +67,7 @@ TEST_P(CgalOracle, same_polyline_count_and_length_as_cgal_polygon_mesh_slicer) {
 
 INSTANTIATE_TEST_SUITE_P(SampleModels, CgalOracle,
                          ::testing::Values("ChineseDragon-10kv.off", "triceratops.off", "cow.off",
-                                           "dino.off", "elephant.off",
-                                           "elephant-with-holes.off"));
+                                           "dino.off", "elephant.off", "elephant-with-holes.off"));
 
 }  // namespace
 }  // namespace lightpaint

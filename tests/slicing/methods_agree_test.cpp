@@ -42,7 +42,8 @@ TEST_P(MethodsAgree, on_random_planes_every_method_and_setting_gives_identical_c
   const Mesh mesh = load_model(std::string(LIGHTPAINT_TEST_DATA) + "/" + GetParam()).mesh;
   Slicer reference(mesh, SlicerOptions{SliceMethod::traversal});
   std::vector<Slicer> others;
-  for (int level = 0; level <= 5; ++level) others.emplace_back(mesh, SlicerOptions{SliceMethod::octree, level});
+  for (int level = 0; level <= 5; ++level)
+    others.emplace_back(mesh, SlicerOptions{SliceMethod::octree, level});
   for (int leaf : {1, 4, 16, 64}) {
     SlicerOptions o{SliceMethod::bvh};
     o.bvh_leaf_size = leaf;
@@ -61,8 +62,7 @@ TEST_P(MethodsAgree, on_random_planes_every_method_and_setting_gives_identical_c
 
 INSTANTIATE_TEST_SUITE_P(SampleModels, MethodsAgree,
                          ::testing::Values("ChineseDragon-10kv.off", "triceratops.off", "cow.off",
-                                           "dino.off", "elephant.off",
-                                           "elephant-with-holes.off"));
+                                           "dino.off", "elephant.off", "elephant-with-holes.off"));
 
 TEST(MethodsAgreeOpen, model_with_holes_gives_open_chains_through_its_holes) {
   const Mesh mesh = load_model(std::string(LIGHTPAINT_TEST_DATA) + "/elephant-with-holes.off").mesh;

@@ -13,10 +13,11 @@ struct MeshReport {
   std::size_t unique_vertices = 0;  ///< after welding equal positions
   std::size_t triangles = 0;
   AABB bbox;
-  std::size_t components = 0;            ///< connected by shared (welded) vertices
-  std::size_t boundary_edges = 0;        ///< edges with one triangle: holes or open borders
-  std::size_t non_manifold_edges = 0;    ///< edges with three or more triangles
-  std::size_t inconsistent_edges = 0;    ///< manifold edges whose two triangles disagree on orientation
+  std::size_t components = 0;          ///< connected by shared (welded) vertices
+  std::size_t boundary_edges = 0;      ///< edges with one triangle: holes or open borders
+  std::size_t non_manifold_edges = 0;  ///< edges with three or more triangles
+  std::size_t inconsistent_edges =
+      0;  ///< manifold edges whose two triangles disagree on orientation
   std::size_t degenerate_triangles = 0;  ///< a repeated vertex, or zero area
   std::size_t duplicate_triangles = 0;   ///< same three vertices as an earlier triangle
   double surface_area = 0;

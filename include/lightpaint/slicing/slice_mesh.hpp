@@ -17,7 +17,7 @@ namespace lightpaint {
 /// thousand crossed triangles of a multi-million mesh, and memory latency is their cost.
 struct SliceMesh {
   std::vector<Vec3d> vertices;
-  std::vector<Triangle> triangles;  ///< welded vertex indices, in the input's corner order
+  std::vector<Triangle> triangles;    ///< welded vertex indices, in the input's corner order
   std::vector<std::uint32_t> source;  ///< input triangle index of each triangle
   std::vector<std::uint64_t> morton;  ///< Morton code of each triangle's centroid (ascending)
   AABB bbox;

@@ -47,7 +47,7 @@ class Stitcher {
 
  private:
   struct Segment {
-    Vec3d p[2];  // start, end
+    Vec3d p[2];            // start, end
     std::uint64_t key[2];  // the mesh edge of each end: its two vertex indices
     std::uint32_t tri;
     std::uint8_t edge[2];
