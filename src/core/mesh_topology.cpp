@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "lightpaint/core/aabb.hpp"
+#include "lightpaint/core/huge_pages.hpp"
 #include "lightpaint/core/morton.hpp"
 
 namespace lightpaint {
@@ -13,11 +14,13 @@ WeldedVertices weld_by_position(const std::vector<Vec3d>& positions) {
   AABB box;
   for (const Vec3d& p : positions) box.add(p);
   const MortonEncoder encode(box);
-  std::vector<std::uint64_t> keys(n);
-  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint32_t> order;
+  reserve_huge(keys, n);
+  reserve_huge(order, n);
   for (std::size_t i = 0; i < n; ++i) {
-    keys[i] = encode(positions[i]);
-    order[i] = static_cast<std::uint32_t>(i);
+    keys.push_back(encode(positions[i]));
+    order.push_back(static_cast<std::uint32_t>(i));
   }
   radix_sort_pairs(keys, order);
 
@@ -31,8 +34,9 @@ WeldedVertices weld_by_position(const std::vector<Vec3d>& positions) {
     return p.z() < q.z();
   };
   WeldedVertices out;
+  reserve_huge(out.id, n);
   out.id.resize(n);
-  out.unique.reserve(n);
+  reserve_huge(out.unique, n);
   for (std::size_t run = 0; run < n;) {
     std::size_t end = run + 1;
     while (end < n && keys[end] == keys[run]) ++end;

@@ -1,8 +1,11 @@
 #include "lightpaint/core/morton.hpp"
 
+#include "lightpaint/core/huge_pages.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 
 namespace lightpaint {
 namespace {
@@ -36,28 +39,45 @@ std::uint64_t MortonEncoder::operator()(const Vec3d& p) const {
 }
 
 void radix_sort_pairs(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& values) {
+  // 11-bit digits: 2048 buckets keep the scatter's write positions in cache (16-bit digits'
+  // 65536 buckets thrashed it); all six histograms come from one read of the keys, and a pass
+  // whose digit is the same for every key (high bits of small meshes) is skipped.
+  constexpr int kBits = 11, kPasses = 6, kBuckets = 1 << kBits;
   const std::size_t n = keys.size();
-  std::vector<std::uint64_t> keys_tmp(n);
-  std::vector<std::uint32_t> values_tmp(n);
-  std::vector<std::size_t> count(1 << 16);
-  for (int pass = 0; pass < 4; ++pass) {
-    const int shift = 16 * pass;
-    std::fill(count.begin(), count.end(), 0);
-    for (std::uint64_t k : keys) ++count[(k >> shift) & 0xffff];
-    if (count[keys.empty() ? 0 : (keys[0] >> shift) & 0xffff] == n) continue;  // all equal digits
-    std::size_t sum = 0;
-    for (std::size_t& c : count) {
-      const std::size_t here = c;
-      c = sum;
+  if (n < 2) return;
+  std::vector<std::array<std::uint32_t, kBuckets>> count(kPasses);
+  for (auto& c : count) c.fill(0);
+  for (std::uint64_t k : keys) {
+    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k >> (kBits * pass)) & (kBuckets - 1)];
+  }
+  // Scratch without zero-filling: every element is written before it is read.
+  HugeArray<std::uint64_t> keys_tmp(n);
+  HugeArray<std::uint32_t> values_tmp(n);
+  std::uint64_t* src_k = keys.data();
+  std::uint32_t* src_v = values.data();
+  std::uint64_t* dst_k = keys_tmp.data;
+  std::uint32_t* dst_v = values_tmp.data;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    auto& c = count[pass];
+    const int shift = kBits * pass;
+    if (c[(src_k[0] >> shift) & (kBuckets - 1)] == n) continue;
+    std::uint32_t sum = 0;
+    for (std::uint32_t& x : c) {
+      const std::uint32_t here = x;
+      x = sum;
       sum += here;
     }
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t dst = count[(keys[i] >> shift) & 0xffff]++;
-      keys_tmp[dst] = keys[i];
-      values_tmp[dst] = values[i];
+      const std::uint32_t dst = c[(src_k[i] >> shift) & (kBuckets - 1)]++;
+      dst_k[dst] = src_k[i];
+      dst_v[dst] = src_v[i];
     }
-    keys.swap(keys_tmp);
-    values.swap(values_tmp);
+    std::swap(src_k, dst_k);
+    std::swap(src_v, dst_v);
+  }
+  if (src_k != keys.data()) {
+    std::copy(src_k, src_k + n, keys.data());
+    std::copy(src_v, src_v + n, values.data());
   }
 }
 

@@ -60,14 +60,19 @@ std::uint32_t Bvh::build(std::uint32_t begin, std::uint32_t end) {
     // triangles is contiguous (SIMD) and the whole block is one stretch of memory.
     const std::uint32_t count = end - begin;
     std::uint8_t* block = quantized_.data() + 9 * std::size_t{begin};
+    double lo[3], scale[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = node.lo[a];
+      const double span = double(node.hi[a]) - lo[a];
+      scale[a] = span > 0 ? kLevels / span : 0.0;
+    }
     for (std::uint32_t j = 0; j < count; ++j) {
+      const Triangle& tri = mesh_.triangles[begin + j];
       for (int k = 0; k < 3; ++k) {
+        const Vec3d& p = mesh_.vertices[tri[k]];
         for (int a = 0; a < 3; ++a) {
-          const double lo = node.lo[a], span = double(node.hi[a]) - lo;
-          const double p = mesh_.vertices[mesh_.triangles[begin + j][k]][a];
-          const double q = span > 0 ? (p - lo) / span * kLevels : 0.0;
-          block[(3 * k + a) * count + j] =
-              static_cast<std::uint8_t>(std::clamp(q + 0.5, 0.0, kLevels));
+          const double q = (p[a] - lo[a]) * scale[a] + 0.5;
+          block[(3 * k + a) * count + j] = static_cast<std::uint8_t>(std::clamp(q, 0.0, kLevels));
         }
       }
     }

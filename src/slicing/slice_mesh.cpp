@@ -23,8 +23,8 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
   const std::size_t n = mesh.triangles.size();
   std::vector<std::uint64_t> keys;
   std::vector<std::uint32_t> order;
-  keys.reserve(n);
-  order.reserve(n);
+  reserve_huge(keys, n);
+  reserve_huge(order, n);
   const MortonEncoder encode(bbox);
   for (std::size_t t = 0; t < n; ++t) {
     const Triangle& in = mesh.triangles[t];
@@ -36,8 +36,8 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
   radix_sort_pairs(keys, order);
 
   reserve_huge(triangles, order.size());  // read at random by every plane
-  source.reserve(order.size());
-  morton.reserve(order.size());
+  reserve_huge(source, order.size());
+  reserve_huge(morton, order.size());
   // Duplicates share a centroid, hence a Morton code, so they meet within a run of equal codes;
   // there, sort (vertex set, position) pairs and keep the first of each vertex set.
   std::vector<std::pair<std::array<std::uint32_t, 3>, std::size_t>> run_keys;

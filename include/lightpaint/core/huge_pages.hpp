@@ -5,6 +5,8 @@
 #include <sys/mman.h>
 
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <vector>
 
 namespace lightpaint {
@@ -22,5 +24,22 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
     madvise(reinterpret_cast<void*>(first), (end - first) & ~(kHuge - 1), MADV_HUGEPAGE);
   }
 }
+
+/// An uninitialised array of `n` trivially copyable elements on huge pages where available, for
+/// scratch space that is written before it is read (no zero-filling, few page faults).
+template <typename T>
+struct HugeArray {
+  explicit HugeArray(std::size_t n) {
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    const std::size_t bytes = (n * sizeof(T) + kHuge - 1) / kHuge * kHuge;
+    data = static_cast<T*>(std::aligned_alloc(kHuge, bytes > 0 ? bytes : kHuge));
+    if (!data) throw std::bad_alloc();
+    madvise(data, bytes, MADV_HUGEPAGE);
+  }
+  ~HugeArray() { std::free(data); }
+  HugeArray(const HugeArray&) = delete;
+  HugeArray& operator=(const HugeArray&) = delete;
+  T* data;
+};
 
 }  // namespace lightpaint

@@ -22,7 +22,7 @@ class MortonEncoder {
 };
 
 /// Sorts `keys` ascending and applies the same permutation to `values` (LSD radix sort, stable,
-/// 4 passes of 16 bits: linear time, which matters for millions of entries).
+/// up to 6 passes of 11 bits: linear time, which matters for millions of entries).
 void radix_sort_pairs(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& values);
 
 }  // namespace lightpaint
