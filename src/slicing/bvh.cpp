@@ -34,9 +34,10 @@ Bvh::Bvh(const SliceMesh& mesh, int leaf_size) : mesh_(mesh), leaf_size_(leaf_si
   const std::size_t n = mesh.triangles.size();
   // Halving runs of at least leaf_size / 2 triangles makes at most 4 n / leaf_size nodes.
   reserve_huge(nodes_, 4 * (n / static_cast<std::size_t>(leaf_size) + 1));
-  reserve_huge(quantized_, 9 * n);
-  quantized_.resize(9 * n);
-  maybe_.resize(static_cast<std::size_t>(leaf_size));
+  // Padded so the leaf test may run in whole vectors of 16 past a leaf's last triangle.
+  reserve_huge(quantized_, 9 * n + 9 * 16);
+  quantized_.resize(9 * n + 9 * 16);
+  maybe_.resize(static_cast<std::size_t>(leaf_size) + 16);
   build(0, static_cast<std::uint32_t>(n));
   stack_.reserve(128);
 }
@@ -164,15 +165,25 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
     const float margin = float(0.5 * abs_m + 1e-6 * (std::abs(c) + kLevels * abs_m) + tol);
     const std::uint32_t first = node.index, count = node.count;
     const std::uint8_t* block = quantized_.data() + 9 * std::size_t{first};
-    const std::uint8_t* q[9];
-    for (int k = 0; k < 9; ++k) q[k] = block + k * count;
-    std::uint8_t* maybe = maybe_.data();
-    // Branch-free over the leaf so the compiler vectorises it: a branch per triangle here is
-    // mispredicted about as often as the plane is near.
-    for (std::uint32_t j = 0; j < count; ++j) {
-      const float s0 = mx * q[0][j] + my * q[1][j] + mz * q[2][j] + cf;
-      const float s1 = mx * q[3][j] + my * q[4][j] + mz * q[5][j] + cf;
-      const float s2 = mx * q[6][j] + my * q[7][j] + mz * q[8][j] + cf;
+    // Branch-free over the leaf, on restrict pointers, so the compiler vectorises it: a branch
+    // per triangle here is mispredicted about as often as the plane is near.
+    const std::uint8_t* __restrict q0 = block;
+    const std::uint8_t* __restrict q1 = block + count;
+    const std::uint8_t* __restrict q2 = block + 2 * count;
+    const std::uint8_t* __restrict q3 = block + 3 * count;
+    const std::uint8_t* __restrict q4 = block + 4 * count;
+    const std::uint8_t* __restrict q5 = block + 5 * count;
+    const std::uint8_t* __restrict q6 = block + 6 * count;
+    const std::uint8_t* __restrict q7 = block + 7 * count;
+    const std::uint8_t* __restrict q8 = block + 8 * count;
+    std::uint8_t* __restrict maybe = maybe_.data();
+    // Whole vectors: lanes past `count` read the next leaf's (or the padding's) bytes and are
+    // ignored below.
+    const std::uint32_t lanes = (count + 15) & ~15u;
+    for (std::uint32_t j = 0; j < lanes; ++j) {
+      const float s0 = mx * float(q0[j]) + my * float(q1[j]) + mz * float(q2[j]) + cf;
+      const float s1 = mx * float(q3[j]) + my * float(q4[j]) + mz * float(q5[j]) + cf;
+      const float s2 = mx * float(q6[j]) + my * float(q7[j]) + mz * float(q8[j]) + cf;
       const float lo = std::min(s0, std::min(s1, s2));
       const float hi = std::max(s0, std::max(s1, s2));
       maybe[j] = static_cast<std::uint8_t>((lo <= margin) & (hi >= -margin));
