@@ -54,6 +54,7 @@ add_library(lightpaint_slicing
   src/slicing/bvh.cpp
   src/slicing/contour.cpp
   src/slicing/octree.cpp
+  src/slicing/plane_sets.cpp
   src/slicing/slice_mesh.cpp
   src/slicing/slicer.cpp
   src/slicing/stitcher.cpp

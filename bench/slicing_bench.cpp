@@ -17,18 +17,16 @@
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <benchmark/benchmark.h>
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
-#include <numbers>
-#include <random>
 
 #include "lightpaint/core/mesh_topology.hpp"
 #include "lightpaint/core/subdivide.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/slicing/octree.hpp"
+#include "lightpaint/slicing/plane_sets.hpp"
 #include "lightpaint/slicing/slicer.hpp"
 
 namespace {
@@ -97,37 +95,6 @@ const Mesh& mesh(const std::string& name) {
 const char* const kMeshes[] = {"triceratops", "dragon",     "dragon52k",
                                "dragon208k",  "dragon832k", "dragon3.3M"};
 
-std::vector<Plane> random_planes(const Mesh& m) {
-  std::mt19937_64 rng(1);
-  std::normal_distribution<double> g;
-  std::vector<Plane> planes;
-  for (int i = 0; i < 100; ++i) {
-    const Vec3d n = Vec3d(g(rng), g(rng), g(rng)).normalized();
-    double lo = 1e300, hi = -1e300;
-    for (const Vec3d& p : m.positions) lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
-    planes.push_back(Plane{n, std::uniform_real_distribution<double>(lo, hi)(rng)});
-  }
-  return planes;
-}
-
-std::vector<Plane> sweep_planes(const Mesh& m) {
-  AABB box;
-  for (const Vec3d& p : m.positions) box.add(p);
-  int axis = 0;
-  box.extent().maxCoeff(&axis);
-  const double step = 0.2 / 200.0 * box.extent()[axis];  // 0.2 mm on a 200 mm model
-  const Vec3d start = Vec3d::Unit(axis), turn = Vec3d::Unit((axis + 1) % 3);
-  const int count = static_cast<int>(box.extent()[axis] / step);
-  std::vector<Plane> planes;
-  for (int i = 0; i < count; ++i) {
-    const double angle = (static_cast<double>(i) / (count - 1) - 0.5) * std::numbers::pi / 4;
-    const Vec3d n = Eigen::AngleAxisd(angle, turn) * start;
-    const Vec3d point = box.center() + (box.min[axis] + step * i - box.center()[axis]) * start;
-    planes.push_back(Plane{n, n.dot(point)});
-  }
-  return planes;
-}
-
 template <typename SliceOne>
 void run_planes(benchmark::State& state, const std::vector<Plane>& planes, SliceOne&& slice_one) {
   std::vector<double> times;
@@ -149,7 +116,7 @@ void slice_ours(benchmark::State& state, const std::string& name, SlicerOptions 
                 bool sweep) {
   const Mesh& m = mesh(name);
   Slicer slicer(m, options);
-  const std::vector<Plane> planes = sweep ? sweep_planes(m) : random_planes(m);
+  const std::vector<Plane> planes = sweep ? sweep_planes(m) : random_planes(m, 100, 1);
   Contour c;
   for (const Plane& p : planes) slicer.slice(p, c);  // warm up, as a live sweep would be
   run_planes(state, planes, [&](const Plane& p) {
@@ -165,7 +132,7 @@ void slice_cgal(benchmark::State& state, const std::string& name, bool sweep) {
   const Mesh& m = mesh(name);
   const SurfaceMesh sm = to_cgal(m);
   CGAL::Polygon_mesh_slicer<SurfaceMesh, K> slicer(sm);
-  const std::vector<Plane> planes = sweep ? sweep_planes(m) : random_planes(m);
+  const std::vector<Plane> planes = sweep ? sweep_planes(m) : random_planes(m, 100, 1);
   std::vector<std::vector<K::Point_3>> polylines;
   for (const Plane& p : planes) {
     polylines.clear();

@@ -19,6 +19,7 @@ lightpaint_test(core_tests
 
 lightpaint_test(slicing_tests
   SOURCES slicing/slicer_test.cpp slicing/methods_agree_test.cpp slicing/texture_test.cpp
+          slicing/plane_sets_test.cpp
   LIBS lightpaint_slicing lightpaint_io)
 
 lightpaint_test(io_tests

@@ -4,17 +4,14 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
-#include <numbers>
-#include <random>
 #include <sstream>
-
-#include <Eigen/Geometry>
 
 #include "cli.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/subdivide.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/slicing/octree.hpp"
+#include "lightpaint/slicing/plane_sets.hpp"
 #include "lightpaint/slicing/slicer.hpp"
 
 namespace lightpaint::cli {
@@ -57,57 +54,6 @@ std::vector<Plane> read_planes(const std::string& file) {
     }
   }
   if (planes.empty()) throw InputError("planes file '" + file + "' holds no plane");
-  return planes;
-}
-
-std::pair<double, double> extent_along(const Mesh& mesh, const Vec3d& n) {
-  double lo = 1e300, hi = -1e300;
-  for (const Vec3d& p : mesh.positions) {
-    lo = std::min(lo, n.dot(p));
-    hi = std::max(hi, n.dot(p));
-  }
-  return {lo, hi};
-}
-
-/// The reference's random planes: normal from a 3D Gaussian, offset uniform between the extreme
-/// vertices along it, so every plane cuts the model.
-std::vector<Plane> random_planes(const Mesh& mesh, int count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> gauss;
-  std::vector<Plane> planes;
-  while (static_cast<int>(planes.size()) < count) {
-    const Vec3d n(gauss(rng), gauss(rng), gauss(rng));
-    if (n.norm() < 1e-9) continue;
-    const Vec3d unit = n.normalized();
-    const auto [lo, hi] = extent_along(mesh, unit);
-    planes.push_back(Plane{unit, std::uniform_real_distribution<double>(lo, hi)(rng)});
-  }
-  return planes;
-}
-
-/// The planes of a sweep: the model scaled so its longest side is `size_mm`, planes `step_mm`
-/// apart crossing the whole model while the normal turns by 45 degrees (a curved path).
-std::vector<Plane> sweep_planes(const Mesh& mesh, double size_mm, double step_mm) {
-  AABB box;
-  for (const Vec3d& p : mesh.positions) box.add(p);
-  int axis = 0;
-  box.extent().maxCoeff(&axis);
-  const double step = step_mm / size_mm * box.extent()[axis];
-  const Vec3d start = Vec3d::Unit(axis);
-  const Vec3d turn_axis = Vec3d::Unit((axis + 1) % 3);
-  const auto [lo, hi] = extent_along(mesh, start);
-  const int count = std::max(2, static_cast<int>((hi - lo) / step));
-  std::vector<Plane> planes;
-  const Vec3d c = box.center();
-  for (int i = 0; i < count; ++i) {
-    const double f = static_cast<double>(i) / (count - 1);
-    const double angle = (f - 0.5) * std::numbers::pi / 4;
-    const Vec3d n = Eigen::AngleAxisd(angle, turn_axis) * start;
-    // Advance the plane through the model's centre line at a constant step along it.
-    const double along = lo + step * i;
-    const Vec3d point = c + (along - start.dot(c)) * start;
-    planes.push_back(Plane{n, n.dot(point)});
-  }
   return planes;
 }
 

@@ -5,10 +5,9 @@
 #include <CGAL/Surface_mesh.h>
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "lightpaint/core/mesh_topology.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/slicing/plane_sets.hpp"
 #include "lightpaint/slicing/slicer.hpp"
 
 namespace lightpaint {
@@ -43,14 +42,12 @@ TEST_P(CgalOracle, same_polyline_count_and_length_as_cgal_polygon_mesh_slicer) {
   ASSERT_EQ(sm.number_of_faces(), mesh.triangles.size());
   CGAL::Polygon_mesh_slicer<SurfaceMesh, K> cgal_slicer(sm);
   Slicer slicer(mesh);
-  std::mt19937_64 rng(2024);
-  std::normal_distribution<double> g;
   Contour ours;
-  for (int i = 0; i < 200; ++i) {
-    const Vec3d n = Vec3d(g(rng), g(rng), g(rng)).normalized();
-    double lo = 1e300, hi = -1e300;
-    for (const Vec3d& p : mesh.positions) lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
-    const double d = std::uniform_real_distribution<double>(lo, hi)(rng);
+  int i = 0;
+  for (const Plane& plane : random_planes(mesh, 200, 2024)) {
+    const Vec3d& n = plane.normal;
+    const double d = plane.offset;
+    ++i;
     std::vector<std::vector<K::Point_3>> polylines;
     cgal_slicer(K::Plane_3(n.x(), n.y(), n.z(), -d), std::back_inserter(polylines));
     double cgal_length = 0;

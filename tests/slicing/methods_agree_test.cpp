@@ -2,26 +2,12 @@
 // crossed triangles, and the stitcher's output does not depend on the order it gets them in.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/slicing/plane_sets.hpp"
 #include "lightpaint/slicing/slicer.hpp"
 
 namespace lightpaint {
 namespace {
-
-std::vector<Plane> random_planes(const Mesh& mesh, int count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  std::vector<Plane> planes;
-  for (int i = 0; i < count; ++i) {
-    const Vec3d n = Vec3d(g(rng), g(rng), g(rng)).normalized();
-    double lo = 1e300, hi = -1e300;
-    for (const Vec3d& p : mesh.positions) lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
-    planes.push_back(Plane{n, std::uniform_real_distribution<double>(lo, hi)(rng)});
-  }
-  return planes;
-}
 
 void expect_same(const Contour& a, const Contour& b, const std::string& what) {
   ASSERT_EQ(a.points, b.points) << what;
