@@ -48,7 +48,8 @@ void radix_sort_pairs(std::vector<std::uint64_t>& keys, std::vector<std::uint32_
   std::vector<std::array<std::uint32_t, kBuckets>> count(kPasses);
   for (auto& c : count) c.fill(0);
   for (std::uint64_t k : keys) {
-    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k >> (kBits * pass)) & (kBuckets - 1)];
+    for (int pass = 0; pass < kPasses; ++pass)
+      ++count[pass][(k >> (kBits * pass)) & (kBuckets - 1)];
   }
   // Scratch without zero-filling: every element is written before it is read.
   HugeArray<std::uint64_t> keys_tmp(n);

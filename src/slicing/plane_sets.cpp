@@ -36,8 +36,7 @@ std::vector<Plane> random_planes(const Mesh& mesh, int count, std::uint64_t seed
   return planes;
 }
 
-std::vector<Plane> sweep_planes(const Mesh& mesh, double size_mm, double step_mm,
-                                double turn_rad) {
+std::vector<Plane> sweep_planes(const Mesh& mesh, double size_mm, double step_mm, double turn_rad) {
   if (mesh.positions.empty()) throw InputError("sweep_planes: the mesh has no vertices");
   if (!(size_mm > 0) || !(step_mm > 0)) {
     throw InputError("sweep_planes: the size and the step must be positive");

@@ -50,6 +50,7 @@ Slicer::Slicer(const Mesh& mesh, const SlicerOptions& options)
       index_ = std::make_unique<TraversalIndex>(*mesh_);
       break;
   }
+  std::vector<std::uint64_t>().swap(mesh_->morton);  // only the index's build needed them
 }
 
 Slicer::~Slicer() = default;

@@ -24,7 +24,7 @@ TEST(PlaneSets, random_planes_have_unit_normals_and_all_cut_the_mesh) {
 TEST(PlaneSets, sweep_planes_step_along_the_longest_side) {
   const Mesh box = shapes::box(Vec3d(0, 0, 0), Vec3d(10, 1, 1));
   const auto planes = sweep_planes(box, 200.0, 0.2, 0.0);  // no turn: parallel planes
-  ASSERT_EQ(planes.size(), 1000u);                          // 200 mm / 0.2 mm
+  ASSERT_EQ(planes.size(), 1000u);                         // 200 mm / 0.2 mm
   for (std::size_t i = 1; i < planes.size(); ++i) {
     EXPECT_EQ(planes[i].normal, Vec3d(1, 0, 0));
     EXPECT_NEAR(planes[i].offset - planes[i - 1].offset, 0.01, 1e-12);  // 0.2 mm of 200 mm = 10

@@ -19,7 +19,9 @@ struct SliceMesh {
   std::vector<Vec3d> vertices;
   std::vector<Triangle> triangles;    ///< welded vertex indices, in the input's corner order
   std::vector<std::uint32_t> source;  ///< input triangle index of each triangle
-  std::vector<std::uint64_t> morton;  ///< Morton code of each triangle's centroid (ascending)
+  /// Morton code of each triangle's centroid (ascending), for building an index; the Slicer
+  /// frees it once its index is built.
+  std::vector<std::uint64_t> morton;
   AABB bbox;
   double max_abs_coordinate = 0;
   std::size_t dropped_triangles = 0;  ///< degenerate (repeated vertex) or duplicate input triangles
