@@ -103,6 +103,40 @@ TEST(CliSlice, writes_svg) {
   EXPECT_NE(s.find("<polygon"), std::string::npos);
 }
 
+// A unit quad whose UVs equal (x, y), textured by a 2x1 PPM: left red, right blue.
+fs::path textured_quad() {
+  const fs::path dir = temp_dir("textured");
+  std::ofstream(dir / "tex.ppm", std::ios::binary) << "P6\n2 1\n255\n"
+                                                   << std::string("\xff\x00\x00\x00\x00\xff", 6);
+  std::ofstream(dir / "quad.mtl") << "newmtl paint\nmap_Kd tex.ppm\n";
+  std::ofstream(dir / "quad.obj") << "mtllib quad.mtl\nusemtl paint\n"
+                                     "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                     "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n";
+  return dir / "quad.obj";
+}
+
+TEST(CliSlice, colors_of_a_textured_model_come_from_its_texture) {
+  const Result r =
+      run("slice " + textured_quad().string() + " --normal 1,0,0 --offset 0.25 --json --colors");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["polylines"].size(), 1u);
+  const auto& p = j["polylines"][0];
+  EXPECT_FALSE(p["closed"].get<bool>());
+  ASSERT_GE(p["segment_colors"].size(), 1u);
+  for (const auto& c : p["segment_colors"]) {  // u = 0.25: the red texel's centre
+    EXPECT_NEAR(c[0].get<double>(), 1.0, 1e-3);
+    EXPECT_NEAR(c[2].get<double>(), 0.0, 1e-3);
+  }
+  for (const auto& uv : p["segment_uvs"]) EXPECT_NEAR(uv[0][0].get<double>(), 0.25, 1e-6);
+}
+
+TEST(CliSlice, colors_without_a_texture_exits_2) {
+  const Result r = run("slice " + kDragon + " --json --colors");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no texture"), std::string::npos) << r.err;
+}
+
 TEST(CliSlice, bad_normal_exits_2) {
   const Result r = run("slice " + kDragon + " --normal 0,0 --offset 1");
   EXPECT_EQ(r.code, 2);
