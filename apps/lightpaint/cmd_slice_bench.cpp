@@ -30,6 +30,7 @@ struct BenchArgs {
   bool octree_study = false;
   int subdivide = 0;
   int repeat = 3;
+  double fps = 60;
   bool json = false;
 };
 
@@ -105,6 +106,7 @@ Stats measure(const Mesh& mesh, const SlicerOptions& options, const std::vector<
 int run_bench(const BenchArgs& args) {
   if (args.planes < 1) throw InputError("--planes must be at least 1");
   if (args.repeat < 1) throw InputError("--repeat must be at least 1");
+  if (!(args.fps > 0) || args.fps > 10000) throw InputError("--fps takes a rate in (0, 10000]");
   if (args.subdivide < 0 || args.subdivide > 5) throw InputError("--subdivide takes 0 to 5");
   if (!(args.size_mm > 0) || !(args.step_mm > 0)) {
     throw InputError("--size-mm and --step-mm must be positive");
@@ -159,14 +161,19 @@ int run_bench(const BenchArgs& args) {
       max_rel_diff = std::max(max_rel_diff, std::abs(s.lengths[i] - reference[i]) / scale);
     }
   };
-  auto row = [](const Stats& s) {
+  // A method keeps up when 95% of its planes take less than one frame (the rest of the frame's
+  // work, drawing and sending, comes on top: this is a lower bound on what is needed).
+  const double budget_ms = 1000.0 / args.fps;
+  out["frame_budget_ms"] = budget_ms;
+  auto row = [&](const Stats& s) {
     return nlohmann::json{{"build_ms", s.build_ms},
                           {"mean_ms", s.mean_ms},
                           {"median_ms", s.median_ms},
                           {"p95_ms", s.p95_ms},
                           {"min_ms", s.min_ms},
                           {"max_ms", s.max_ms},
-                          {"mean_triangles_crossed", s.mean_crossed}};
+                          {"mean_triangles_crossed", s.mean_crossed},
+                          {"realtime", s.p95_ms < budget_ms}};
   };
   struct Line {
     std::string name;
@@ -211,12 +218,15 @@ int run_bench(const BenchArgs& args) {
   std::printf("%s: %zu triangles, %zu %s planes, best of %d runs per plane\n", args.model.c_str(),
               mesh.triangles.size(), planes.size(), out["plane_source"].get<std::string>().c_str(),
               args.repeat);
-  std::printf("%-12s %10s %10s %10s %10s %10s\n", "method", "build ms", "mean ms", "median ms",
-              "p95 ms", "crossed");
+  std::printf("%-12s %10s %10s %10s %10s %10s  %s\n", "method", "build ms", "mean ms", "median ms",
+              "p95 ms", "crossed", "real-time");
   for (const Line& l : lines) {
-    std::printf("%-12s %10.2f %10.4f %10.4f %10.4f %10.0f\n", l.name.c_str(), l.stats.build_ms,
-                l.stats.mean_ms, l.stats.median_ms, l.stats.p95_ms, l.stats.mean_crossed);
+    std::printf("%-12s %10.2f %10.4f %10.4f %10.4f %10.0f  %s\n", l.name.c_str(), l.stats.build_ms,
+                l.stats.mean_ms, l.stats.median_ms, l.stats.p95_ms, l.stats.mean_crossed,
+                l.stats.p95_ms < budget_ms ? "yes" : "NO");
   }
+  std::printf("real-time: 95%% of planes sliced within one frame at %g fps (%.2f ms)\n", args.fps,
+              budget_ms);
   if (args.octree_study) {
     std::printf("octree: best level %d, the rule picks %d for this size\n",
                 json_methods["octree"]["level"].get<int>(),
@@ -249,6 +259,8 @@ void add_slice_bench(CLI::App& app, Action& run) {
                   "Loop-subdivide the model this many times first (x4 triangles each)")
       ->capture_default_str();
   cmd->add_option("--repeat", a->repeat, "runs per plane; the best is kept")->capture_default_str();
+  cmd->add_option("--fps", a->fps, "display frame rate the verdict 'real-time' is judged at")
+      ->capture_default_str();
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, &run] { run = [a] { return run_bench(*a); }; });
 }

@@ -189,6 +189,8 @@ TEST(CliSliceBench, json_reports_every_method) {
     }
   }
   EXPECT_EQ(j["methods"]["octree"]["level"], 4);
+  EXPECT_NEAR(j["frame_budget_ms"].get<double>(), 1000.0 / 60, 1e-9);
+  EXPECT_TRUE(j["methods"]["bvh"]["realtime"].get<bool>());  // 5.6k triangles: microseconds
   EXPECT_LT(j["max_relative_length_difference"].get<double>(), 1e-12);
 }
 
@@ -203,6 +205,10 @@ TEST(CliSliceBench, planes_file_and_sweep) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["plane_source"], "sweep");
   EXPECT_GT(nlohmann::json::parse(r.out)["planes"].get<int>(), 100);
+}
+
+TEST(CliSliceBench, bad_fps_exits_2) {
+  EXPECT_EQ(run("slice-bench " + kTriceratops + " --fps 0").code, 2);
 }
 
 TEST(CliSliceBench, bad_planes_file_line_exits_2_naming_the_line) {
