@@ -25,6 +25,36 @@ float round_up(double x) {
   return f;
 }
 
+// maybe[j] = 1 when triangle j of a leaf's quantised block may be cut by the plane
+// m . q + c = 0, within `margin`. Branch-free over the leaf, on restrict pointers, in whole vectors
+// of 16 lanes (lanes past `count` read the next block or the padding and are ignored), so the
+// compiler vectorises it; a branch per triangle would be mispredicted about as often as the plane
+// is near. Cloned for AVX2, where widening bytes to floats takes a third of SSE2's instructions.
+__attribute__((target_clones("avx2", "default"))) void test_leaf(const std::uint8_t* block,
+                                                                 std::uint32_t count, float mx,
+                                                                 float my, float mz, float cf,
+                                                                 float margin,
+                                                                 std::uint8_t* __restrict maybe) {
+  const std::uint8_t* __restrict q0 = block;
+  const std::uint8_t* __restrict q1 = block + count;
+  const std::uint8_t* __restrict q2 = block + 2 * count;
+  const std::uint8_t* __restrict q3 = block + 3 * count;
+  const std::uint8_t* __restrict q4 = block + 4 * count;
+  const std::uint8_t* __restrict q5 = block + 5 * count;
+  const std::uint8_t* __restrict q6 = block + 6 * count;
+  const std::uint8_t* __restrict q7 = block + 7 * count;
+  const std::uint8_t* __restrict q8 = block + 8 * count;
+  const std::uint32_t lanes = (count + 15) & ~15u;
+  for (std::uint32_t j = 0; j < lanes; ++j) {
+    const float s0 = mx * float(q0[j]) + my * float(q1[j]) + mz * float(q2[j]) + cf;
+    const float s1 = mx * float(q3[j]) + my * float(q4[j]) + mz * float(q5[j]) + cf;
+    const float s2 = mx * float(q6[j]) + my * float(q7[j]) + mz * float(q8[j]) + cf;
+    const float lo = std::min(s0, std::min(s1, s2));
+    const float hi = std::max(s0, std::max(s1, s2));
+    maybe[j] = static_cast<std::uint8_t>((lo <= margin) & (hi >= -margin));
+  }
+}
+
 }  // namespace
 
 Bvh::Bvh(const SliceMesh& mesh, int leaf_size) : mesh_(mesh), leaf_size_(leaf_size) {
@@ -164,30 +194,8 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
     const float mx = float(m[0]), my = float(m[1]), mz = float(m[2]), cf = float(c);
     const float margin = float(0.5 * abs_m + 1e-6 * (std::abs(c) + kLevels * abs_m) + tol);
     const std::uint32_t first = node.index, count = node.count;
-    const std::uint8_t* block = quantized_.data() + 9 * std::size_t{first};
-    // Branch-free over the leaf, on restrict pointers, so the compiler vectorises it: a branch
-    // per triangle here is mispredicted about as often as the plane is near.
-    const std::uint8_t* __restrict q0 = block;
-    const std::uint8_t* __restrict q1 = block + count;
-    const std::uint8_t* __restrict q2 = block + 2 * count;
-    const std::uint8_t* __restrict q3 = block + 3 * count;
-    const std::uint8_t* __restrict q4 = block + 4 * count;
-    const std::uint8_t* __restrict q5 = block + 5 * count;
-    const std::uint8_t* __restrict q6 = block + 6 * count;
-    const std::uint8_t* __restrict q7 = block + 7 * count;
-    const std::uint8_t* __restrict q8 = block + 8 * count;
-    std::uint8_t* __restrict maybe = maybe_.data();
-    // Whole vectors: lanes past `count` read the next leaf's (or the padding's) bytes and are
-    // ignored below.
-    const std::uint32_t lanes = (count + 15) & ~15u;
-    for (std::uint32_t j = 0; j < lanes; ++j) {
-      const float s0 = mx * float(q0[j]) + my * float(q1[j]) + mz * float(q2[j]) + cf;
-      const float s1 = mx * float(q3[j]) + my * float(q4[j]) + mz * float(q5[j]) + cf;
-      const float s2 = mx * float(q6[j]) + my * float(q7[j]) + mz * float(q8[j]) + cf;
-      const float lo = std::min(s0, std::min(s1, s2));
-      const float hi = std::max(s0, std::max(s1, s2));
-      maybe[j] = static_cast<std::uint8_t>((lo <= margin) & (hi >= -margin));
-    }
+    std::uint8_t* maybe = maybe_.data();
+    test_leaf(quantized_.data() + 9 * std::size_t{first}, count, mx, my, mz, cf, margin, maybe);
     for (std::uint32_t j = 0; j < count; ++j) {
       if (!maybe[j]) continue;
       candidates_.push_back(first + j);
