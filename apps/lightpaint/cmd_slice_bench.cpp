@@ -62,6 +62,7 @@ struct Stats {
   double build_ms = 0;
   double mean_ms = 0, median_ms = 0, p95_ms = 0, min_ms = 0, max_ms = 0;
   double mean_crossed = 0;
+  double memory_mb = 0;
   std::vector<double> lengths;
 };
 
@@ -72,6 +73,7 @@ Stats measure(const Mesh& mesh, const SlicerOptions& options, const std::vector<
   Slicer slicer(mesh, options);
   s.build_ms = ms_since(t0);
   level_out = slicer.octree_level();
+  s.memory_mb = static_cast<double>(slicer.memory_bytes()) / (1 << 20);
   Contour contour;
   std::vector<double> best(planes.size(), 1e300);
   s.lengths.resize(planes.size());
@@ -173,6 +175,7 @@ int run_bench(const BenchArgs& args) {
                           {"min_ms", s.min_ms},
                           {"max_ms", s.max_ms},
                           {"mean_triangles_crossed", s.mean_crossed},
+                          {"memory_mb", s.memory_mb},
                           {"realtime", s.p95_ms < budget_ms}};
   };
   struct Line {

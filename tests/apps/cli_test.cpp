@@ -184,6 +184,7 @@ TEST(CliSliceBench, json_reports_every_method) {
   EXPECT_EQ(j["triangles"], 5660);
   for (const char* m : {"traversal", "octree", "bvh"}) {
     ASSERT_TRUE(j["methods"].contains(m)) << m;
+    EXPECT_GT(j["methods"][m]["memory_mb"].get<double>(), 0.0) << m;
     for (const char* k : {"build_ms", "mean_ms", "median_ms"}) {
       EXPECT_GE(j["methods"][m][k].get<double>(), 0.0) << m << " " << k;
     }

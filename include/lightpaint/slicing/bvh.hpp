@@ -23,7 +23,6 @@ class Bvh final : public SliceIndex {
   std::size_t memory_bytes() const override {
     return nodes_.capacity() * sizeof(Node) + quantized_.capacity();
   }
-  std::size_t node_count() const { return nodes_.size(); }
 
  private:
   struct Node {

@@ -16,7 +16,6 @@ class Octree final : public SliceIndex {
   void collect(const Plane& plane, Stitcher& stitcher) override;
   std::size_t memory_bytes() const override;
   int level() const { return level_; }
-  std::size_t node_count() const { return nodes_.size(); }
 
   /// Deepest level accepted; 8^8 = 16.7M cells is past any useful size.
   static constexpr int kMaxLevel = 8;

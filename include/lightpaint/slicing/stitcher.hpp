@@ -43,8 +43,6 @@ class Stitcher {
   }
   void finish(Contour& out);
 
-  std::size_t crossed() const { return segments_.size(); }
-
  private:
   struct Segment {
     Vec3d p[2];            // start, end
