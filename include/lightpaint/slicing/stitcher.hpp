@@ -82,6 +82,7 @@ class Stitcher {
   std::uint32_t frame_ = 0;
   std::vector<EdgeSlot> table_;  // open addressing, a power of two in size
   std::size_t table_used_ = 0;
+  std::size_t table_mask_ = 0;  // table_.size() - 1
   std::vector<Segment> segments_;
   std::vector<std::uint32_t> partner_;  // per segment end point (2i start, 2i+1 end)
   std::vector<Pending> pending_;        // ends on non-manifold edges
