@@ -23,8 +23,11 @@ find_package(CLI11 REQUIRED)
 
 # Flags every lightpaint target shares, attached per target (no global flags).
 add_library(lightpaint_flags INTERFACE)
-target_compile_options(lightpaint_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wno-maybe-uninitialized -Wno-restrict)  # two false positives of GCC 12 in libstdc++
+target_compile_options(lightpaint_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Two false positives of GCC 12 inside libstdc++ and Eigen.
+  target_compile_options(lightpaint_flags INTERFACE -Wno-maybe-uninitialized -Wno-restrict)
+endif()
 if(LIGHTPAINT_SANITIZE)
   target_compile_options(lightpaint_flags INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
