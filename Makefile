@@ -35,17 +35,18 @@ asan: setup
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS)
 
 # libFuzzer on the model loaders, briefly (FUZZ_SECONDS), from the seed corpus in fuzz/corpus.
-# Leak detection is off here: Assimp 5.2 leaks on its own error paths for malformed STL (inside
-# libassimp, not our code); our code's leaks are caught by `make asan`. Crashes, hangs (-timeout)
-# and undefined behaviour still fail the run.
+# Assimp 5.2 leaks on its own error paths for malformed STL (inside libassimp, not our code):
+# fuzz/lsan.supp suppresses leaks allocated from libassimp only, so leaks in our code, crashes,
+# hangs (-timeout) and undefined behaviour all fail the run.
 FUZZ_SECONDS ?= 60
 fuzz: setup
 	CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DLIGHTPAINT_FUZZ=ON -DLIGHTPAINT_TESTS=OFF -DLIGHTPAINT_BENCH=OFF
 	cmake --build build-fuzz -j $(JOBS) --target load_model_fuzz
 	mkdir -p build-fuzz/corpus
-	build-fuzz/fuzz/load_model_fuzz -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
-	  -timeout=10 -detect_leaks=0 -artifact_prefix=build-fuzz/ build-fuzz/corpus fuzz/corpus
+	LSAN_OPTIONS=suppressions=$(CURDIR)/fuzz/lsan.supp:print_suppressions=0 \
+	  build-fuzz/fuzz/load_model_fuzz -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
+	  -timeout=10 -artifact_prefix=build-fuzz/ build-fuzz/corpus fuzz/corpus
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
