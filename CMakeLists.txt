@@ -40,11 +40,14 @@ endif()
 
 # --- core: geometry, the mesh type, validation -------------------------------------------------
 add_library(lightpaint_core
+  src/core/curve_fit.cpp
+  src/core/display_spec.cpp
   src/core/image.cpp
   src/core/mesh.cpp
   src/core/mesh_topology.cpp
   src/core/mesh_validation.cpp
   src/core/morton.cpp
+  src/core/obb.cpp
   src/core/plane.cpp
   src/core/shapes.cpp
   src/core/subdivide.cpp
@@ -76,17 +79,34 @@ add_library(lightpaint_io
 target_link_libraries(lightpaint_io PUBLIC lightpaint_core
   PRIVATE lightpaint_flags assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
 
+# CGAL's skeletonization and alpha wrapping: heavy templates, kept to one translation unit
+# (cgal_skeleton.cpp).
+find_package(CGAL REQUIRED)
+include(CGAL_Eigen3_support)
+add_library(lightpaint_planning
+  src/planning/backbone.cpp
+  src/planning/cgal_skeleton.cpp
+  src/planning/plan_file.cpp
+  src/planning/planner.cpp
+)
+target_include_directories(lightpaint_planning PUBLIC include)
+target_link_libraries(lightpaint_planning PUBLIC lightpaint_core lightpaint_slicing
+  PRIVATE lightpaint_flags CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json)
+
 # --- the command-line program -------------------------------------------------------------------
 add_executable(lightpaint
   apps/lightpaint/main.cpp
   apps/lightpaint/cli.cpp
   apps/lightpaint/cmd_demo.cpp
   apps/lightpaint/cmd_info.cpp
+  apps/lightpaint/cmd_plan.cpp
   apps/lightpaint/cmd_slice.cpp
   apps/lightpaint/cmd_slice_bench.cpp
+  apps/lightpaint/plan_image.cpp
   apps/lightpaint/render_stack.cpp
 )
 target_link_libraries(lightpaint PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
+  lightpaint_planning opencv_core opencv_imgproc
   nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(lightpaint PRIVATE
   LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

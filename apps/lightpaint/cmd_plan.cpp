@@ -1,0 +1,143 @@
+// lightpaint plan MODEL: the display's sweep for a model (skeleton, backbone, path, checks).
+#include <cmath>
+#include <iostream>
+
+#include "cli.hpp"
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/io/image_io.hpp"
+#include "lightpaint/io/model.hpp"
+#include "lightpaint/planning/plan_file.hpp"
+#include "plan_image.hpp"
+
+namespace lightpaint::cli {
+namespace {
+
+struct PlanArgs {
+  std::string model;
+  std::string display = "ipad-pro-12.9";
+  double size_mm = 200;
+  double fps = 60;
+  double speed_mm_s = 10;
+  double exposure_s = 0;
+  int degree = 3;
+  std::string covariance = "surface";
+  std::string out = "plan.json";
+  std::string image;
+  bool json = false;
+  bool no_twist = false;
+  std::string position = "600,0,300";
+};
+
+nlohmann::json summary(const Plan& p, const std::string& model, const std::string& out) {
+  auto finite_or_null = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  return {{"model", model},
+          {"plan", out},
+          {"gamma", p.gamma},
+          {"display_area_curved_mm2", p.display_area_curved_m2 * 1e6},
+          {"display_area_linear_mm2", p.display_area_linear_m2 * 1e6},
+          {"obb_face_area_mm2", p.obb_face_area_m2 * 1e6},
+          {"path_length_mm", p.path_length_m * 1e3},
+          {"lit_length_mm", p.lit_length_m * 1e3},
+          {"lit_duration_s", p.lit_length_m / p.speed_m_s},
+          {"speed_mm_s", p.speed_m_s * 1e3},
+          {"stations", p.stations.size()},
+          {"coverage", p.coverage},
+          {"multiply_swept", p.multiply_swept},
+          {"sweep_valid", p.sweep_valid},
+          {"min_radius_mm", finite_or_null(p.min_radius_m * 1e3)},
+          {"fold_margin_mm", finite_or_null(p.fold_margin_m * 1e3)},
+          {"fits_display", p.fits_display},
+          {"needed_display_fraction", p.needed_display_fraction},
+          {"largest_size_mm", p.largest_size_m * 1e3},
+          {"degree", p.degree_used},
+          {"twist_deg", p.twist_rad * 180 / 3.14159265358979323846},
+          {"skeleton_points", p.skeleton.points.size()},
+          {"skeleton_inside_fraction", p.skeleton.inside_fraction},
+          {"backbone_branches", p.backbone.path.steps.size()},
+          {"pruned_branches", p.backbone.pruned.size()},
+          {"added_branches", p.backbone.added.size()},
+          {"cycle_breaks", p.branches.cycle_breaks.size()},
+          {"proxy_wrapped", p.proxy.wrapped},
+          {"covariance", p.covariance == CovarianceKind::surface ? "surface" : "vertices"},
+          {"notes", p.notes},
+          {"skeleton_seconds", p.skeleton_seconds},
+          {"seconds", p.seconds}};
+}
+
+int run_plan(const PlanArgs& a) {
+  PlanOptions o;
+  o.display = display_preset(a.display);
+  o.size_m = a.size_mm / 1000;
+  o.fps = a.fps;
+  o.speed_m_s = a.speed_mm_s / 1000;
+  o.exposure_s = a.exposure_s;
+  o.degree = a.degree;
+  o.optimize_twist = !a.no_twist;
+  o.model_position_m = parse_vec3(a.position, "--position") / 1000;
+  if (a.covariance == "surface") {
+    o.covariance = CovarianceKind::surface;
+  } else if (a.covariance == "vertices") {
+    o.covariance = CovarianceKind::vertices;
+  } else {
+    throw InputError("--covariance must be surface or vertices, got '" + a.covariance + "'");
+  }
+  if (a.exposure_s < 0) throw InputError("--exposure must be positive");
+  const LoadedModel loaded = load_model(a.model);
+  Progress bar("planning", 1000);
+  std::string stage;
+  const Plan plan = plan_sweep(loaded.mesh, o, [&](const std::string& s, double f) {
+    if (s != stage) {
+      stage = s;
+      bar = Progress("plan: " + s, 1000);
+    }
+    bar.update(static_cast<std::size_t>(f * 1000));
+  });
+  bar = Progress("", 0);
+  write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
+  if (!a.image.empty()) {
+    write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
+  }
+  if (a.json) {
+    print_json(summary(plan, a.model, a.out));
+    return 0;
+  }
+  std::cout << "planned " << plan.stations.size() << " stations over " << plan.path_length_m * 1e3
+            << " mm (lit " << plan.lit_length_m * 1e3 << " mm, " << plan.lit_length_m / plan.speed_m_s
+            << " s at " << plan.speed_m_s * 1e3 << " mm/s)\n"
+            << "gamma " << plan.gamma << " (display area " << plan.display_area_curved_m2 * 1e6
+            << " mm2 curved vs " << plan.display_area_linear_m2 * 1e6 << " mm2 straight)\n"
+            << "coverage " << plan.coverage << ", sweep " << (plan.sweep_valid ? "valid" : "FOLDS")
+            << ", display " << (plan.fits_display ? "fits" : "too small") << " ("
+            << static_cast<int>(std::ceil(plan.needed_display_fraction * 100)) << "% used)\n";
+  for (const std::string& n : plan.notes) std::cout << "note: " << n << "\n";
+  std::cout << "wrote " << a.out << (a.image.empty() ? "" : " and " + a.image) << " in " << plan.seconds
+            << " s\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_plan(CLI::App& app, Action& run) {
+  auto a = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand("plan", "Plan the display's sweep for a model (skeleton, backbone, path, checks)");
+  cmd->add_option("MODEL", a->model, "model file")->required();
+  cmd->add_option("--display", a->display, "ipad-pro-12.9, tv-50 or WxH in mm")->capture_default_str();
+  cmd->add_option("--size", a->size_mm, "the model's longest OBB extent, mm")->capture_default_str();
+  cmd->add_option("--fps", a->fps, "display frames per second")->capture_default_str();
+  auto* speed = cmd->add_option("--speed", a->speed_mm_s, "display speed along the lit part, mm/s")
+                    ->capture_default_str();
+  cmd->add_option("--exposure", a->exposure_s, "lit duration in seconds (sets the speed)")->excludes(speed);
+  cmd->add_option("--degree", a->degree, "degree of the path's polynomial fit")->capture_default_str();
+  cmd->add_option("--covariance", a->covariance, "OBB from the surface (area-weighted) or the vertices")
+      ->capture_default_str();
+  cmd->add_option("--position", a->position, "where the model's OBB centre goes in the robot base frame, mm")
+      ->capture_default_str();
+  cmd->add_flag("--no-twist", a->no_twist, "keep the rotation-minimising frame (no display turn)");
+  cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
+  cmd->add_option("--image", a->image, "also draw the plan to this PNG");
+  cmd->add_flag("--json", a->json, "print the plan's figures as JSON");
+  cmd->callback([a, &run] { run = [a] { return run_plan(*a); }; });
+}
+
+}  // namespace lightpaint::cli

@@ -1,0 +1,30 @@
+#pragma once
+// plan.json: the file every later step reads (program, preview, live). Format: docs/plan-format.md.
+// Lengths in the file are millimetres; inside the library, metres.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "lightpaint/planning/planner.hpp"
+
+namespace lightpaint {
+
+/// What a later step needs from a plan.
+struct PlanFile {
+  std::string model_file;
+  double scale = 1;  ///< model file units to metres
+  Pose T_base_model = Pose::Identity();
+  DisplaySpec display;
+  double fps = 60, speed_m_s = 0;
+  double lit_length_m = 0;
+  std::vector<Station> stations;
+};
+
+/// The plan as JSON text (model_file is recorded as given).
+std::string plan_to_json(const Plan& plan, const std::string& model_file);
+
+/// Reads plan.json. Throws InputError naming the file and the field for anything missing or
+/// malformed (wrong type, a non-rigid transform, stations out of order).
+PlanFile read_plan(const std::filesystem::path& path);
+
+}  // namespace lightpaint

@@ -1,0 +1,100 @@
+#pragma once
+// Automatic path planning (the paper's §3.2): from a model to the display poses of a smooth,
+// covering, checked sweep, with the paper's efficiency figure gamma (§3.2.5, Table 1).
+#include <Eigen/Geometry>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "lightpaint/core/curve_fit.hpp"
+#include "lightpaint/core/display_spec.hpp"
+#include "lightpaint/core/mesh.hpp"
+#include "lightpaint/core/obb.hpp"
+#include "lightpaint/planning/backbone.hpp"
+#include "lightpaint/planning/skeleton.hpp"
+
+namespace lightpaint {
+
+using Pose = Eigen::Isometry3d;
+
+struct PlanOptions {
+  DisplaySpec display = display_preset("ipad-pro-12.9");
+  double size_m = 0.2;        ///< the model is scaled so its longest OBB extent is this
+  double fps = 60;            ///< display frames per second
+  double speed_m_s = 0.01;    ///< display speed along the lit part; see exposure_s
+  double exposure_s = 0;      ///< when > 0: the speed that makes the lit part last this long
+  CovarianceKind covariance = CovarianceKind::surface;
+  int degree = 3;             ///< of the backbone's polynomial fit: 3 follows a bend, no wiggles
+  double clearance_m = 0.002; ///< the extended path's end planes clear the model by this much
+  double run_up_m = 0.02;     ///< straight, unlit, before and after the lit part (robot speed-up)
+  bool optimize_twist = true; ///< turn the display about the path so cross-sections fit best
+  Eigen::Vector3d model_position_m{0.6, 0.0, 0.3};  ///< where the model's OBB centre goes in base
+  ProxyOptions proxy;
+  SkeletonOptions skeleton;
+  BackboneOptions backbone;
+};
+
+/// One display pose of the sweep.
+struct Station {
+  double s = 0;            ///< arc length along the path from its start (run-up included), m
+  Pose T_model_display;    ///< the display frame in the model frame (architecture.md)
+  bool lit = false;        ///< in the lit part (between the run-up and the run-out)
+};
+
+/// A plan: where the model is, where the display goes, and how good that is.
+struct Plan {
+  // Placement. The model frame is the model file's coordinates times `scale` (metres).
+  double scale = 1;
+  Pose T_base_model = Pose::Identity();
+  DisplaySpec display;
+  double fps = 60, speed_m_s = 0;
+  CovarianceKind covariance = CovarianceKind::surface;
+  OBB obb;  ///< of the scaled model
+
+  // The pipeline's products (Figures 3 and 4), in the model frame.
+  Proxy proxy;  ///< mesh not kept (cleared), only what was done
+  Skeleton skeleton;
+  BranchGraph branches;
+  Backbone backbone;
+  PolynomialCurve curve;
+  int degree_used = 0;
+  double extend_start_m = 0, extend_end_m = 0, run_up_m = 0;
+  double path_length_m = 0, lit_length_m = 0;
+  double twist_rad = 0;  ///< constant turn of the display about the path, from the RMF
+  std::vector<Station> stations;
+
+  // Checks.
+  double coverage = 0;  ///< fraction of model vertices swept inside the display rectangle
+  double multiply_swept = 0;  ///< fraction of vertices the display plane passes more than once
+  bool sweep_valid = false;   ///< consecutive planes never cross inside the lit part
+  double min_radius_m = 0;    ///< smallest radius of curvature along the lit part
+  double lit_half_extent_m = 0;  ///< largest reach of the lit content from the path, same place
+  double fold_margin_m = 0;   ///< smallest distance by which the planes' crossings clear the light
+  bool fits_display = false;
+  double needed_display_fraction = 0;  ///< largest of content width / display width, height / height
+  double largest_size_m = 0;           ///< the model size that would just fit the display
+  Eigen::Vector2d content_extent_m = Eigen::Vector2d::Zero();  ///< in display x, y (with twist)
+
+  // Evaluation (§3.2.5).
+  double display_area_curved_m2 = 0;  ///< A_c: smallest rectangle over the curved sweep
+  double display_area_linear_m2 = 0;  ///< A_OBB: the same for a straight sweep along the OBB axis
+  double obb_face_area_m2 = 0;        ///< the OBB's face area (the paper's A_OBB)
+  double gamma = 0;                   ///< A_c / A_OBB
+
+  std::vector<std::string> notes;  ///< what was done on the way (proxy, smoothing), for the user
+  double seconds = 0;
+  double skeleton_seconds = 0;
+};
+
+/// (stage, fraction of the stage done).
+using PlanProgress = std::function<void(const std::string&, double)>;
+
+/// Plans the sweep of `model` (any units: it is scaled to options.size_m). Throws InputError for
+/// a model no path can be planned for, and for options out of range, with what to change.
+Plan plan_sweep(const Mesh& model, const PlanOptions& options = {},
+                const PlanProgress& progress = {});
+
+/// The scaled model in the model frame (file coordinates times plan.scale).
+Mesh scaled_model(const Mesh& model, double scale);
+
+}  // namespace lightpaint

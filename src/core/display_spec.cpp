@@ -1,0 +1,37 @@
+#include "lightpaint/core/display_spec.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "lightpaint/core/error.hpp"
+
+namespace lightpaint {
+
+DisplaySpec display_preset(std::string_view name) {
+  if (name == "ipad-pro-12.9") return {"ipad-pro-12.9", 2732, 2048, 0.2629, 0.1971, 120};
+  if (name == "tv-50") return {"tv-50", 1920, 1080, 1.107, 0.623, 60};
+  const std::string text(name);
+  const std::size_t x = text.find('x');
+  if (x != std::string::npos) {
+    char* end = nullptr;
+    const double w = std::strtod(text.c_str(), &end);
+    const bool w_ok = end == text.c_str() + x;
+    const double h = std::strtod(text.c_str() + x + 1, &end);
+    const bool h_ok = end == text.c_str() + text.size() && x + 1 < text.size();
+    if (w_ok && h_ok && std::isfinite(w) && std::isfinite(h) && w > 0 && h > 0 && w < 1e5 &&
+        h < 1e5) {
+      DisplaySpec d;
+      d.name = text;
+      d.width_m = w / 1000.0;
+      d.height_m = h / 1000.0;
+      d.width_px = static_cast<int>(std::lround(w * 10));
+      d.height_px = static_cast<int>(std::lround(h * 10));
+      return d;
+    }
+  }
+  throw InputError("unknown display '" + text +
+                   "': use ipad-pro-12.9, tv-50, or the active area in millimetres as WxH "
+                   "(e.g. 300x200)");
+}
+
+}  // namespace lightpaint

@@ -1,0 +1,194 @@
+#include "lightpaint/planning/plan_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "lightpaint/core/error.hpp"
+
+namespace lightpaint {
+namespace {
+
+using json = nlohmann::json;
+constexpr double kMm = 1000.0;
+
+json pose_mm(const Pose& T) {
+  json a = json::array();
+  const Mat4d m = T.matrix();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) a.push_back(c == 3 && r < 3 ? m(r, c) * kMm : m(r, c));
+  }
+  return a;
+}
+
+json vec_mm(const Vec3d& v) { return json::array({v.x() * kMm, v.y() * kMm, v.z() * kMm}); }
+
+const char* covariance_name(CovarianceKind k) {
+  return k == CovarianceKind::surface ? "surface" : "vertices";
+}
+
+}  // namespace
+
+std::string plan_to_json(const Plan& p, const std::string& model_file) {
+  json j;
+  j["format"] = "lightpaint-plan";
+  j["version"] = 1;
+  j["units"] = {{"length", "mm"}, {"angle", "deg"}, {"time", "s"}};
+  json axes = json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) axes.push_back(p.obb.axes(r, c));
+  }
+  j["model"] = {{"file", model_file},
+                {"scale_mm_per_unit", p.scale * kMm},
+                {"T_base_model", pose_mm(p.T_base_model)},
+                {"size_mm", 2 * p.obb.half_extent.x() * kMm},
+                {"obb",
+                 {{"center_mm", vec_mm(p.obb.center)},
+                  {"axes", axes},
+                  {"extent_mm", vec_mm(p.obb.extent())},
+                  {"covariance", covariance_name(p.covariance)}}}};
+  j["display"] = {{"name", p.display.name},
+                  {"width_px", p.display.width_px},
+                  {"height_px", p.display.height_px},
+                  {"width_mm", p.display.width_m * kMm},
+                  {"height_mm", p.display.height_m * kMm},
+                  {"refresh_hz", p.display.refresh_hz}};
+  const double spacing = p.speed_m_s / p.fps;
+  j["timing"] = {{"fps", p.fps},
+                 {"speed_mm_s", p.speed_m_s * kMm},
+                 {"spacing_mm", spacing * kMm},
+                 {"lit_duration_s", p.lit_length_m / p.speed_m_s}};
+  j["path"] = {{"degree", p.degree_used},
+               {"length_mm", p.path_length_m * kMm},
+               {"lit_length_mm", p.lit_length_m * kMm},
+               {"run_up_mm", p.run_up_m * kMm},
+               {"extend_start_mm", p.extend_start_m * kMm},
+               {"extend_end_mm", p.extend_end_m * kMm},
+               {"twist_deg", p.twist_rad * 180 / 3.14159265358979323846}};
+  json stations = json::array();
+  for (const Station& st : p.stations) {
+    stations.push_back({{"s_mm", st.s * kMm}, {"lit", st.lit}, {"T_model_display", pose_mm(st.T_model_display)}});
+  }
+  j["stations"] = std::move(stations);
+  j["checks"] = {{"coverage", p.coverage},
+                 {"multiply_swept", p.multiply_swept},
+                 {"sweep_valid", p.sweep_valid},
+                 {"min_radius_mm", std::isfinite(p.min_radius_m) ? json(p.min_radius_m * kMm) : json(nullptr)},
+                 {"lit_half_extent_mm", p.lit_half_extent_m * kMm},
+                 {"fold_margin_mm", std::isfinite(p.fold_margin_m) ? json(p.fold_margin_m * kMm) : json(nullptr)},
+                 {"fits_display", p.fits_display},
+                 {"needed_display_fraction", p.needed_display_fraction},
+                 {"largest_size_mm", p.largest_size_m * kMm},
+                 {"content_extent_mm", {p.content_extent_m.x() * kMm, p.content_extent_m.y() * kMm}}};
+  j["evaluation"] = {{"gamma", p.gamma},
+                     {"display_area_curved_mm2", p.display_area_curved_m2 * kMm * kMm},
+                     {"display_area_linear_mm2", p.display_area_linear_m2 * kMm * kMm},
+                     {"obb_face_area_mm2", p.obb_face_area_m2 * kMm * kMm}};
+  j["skeleton"] = {{"points", p.skeleton.points.size()},
+                   {"branches", p.branches.branches.size()},
+                   {"cycle_breaks", p.branches.cycle_breaks.size()},
+                   {"backbone_branches", p.backbone.path.steps.size()},
+                   {"pruned_branches", p.backbone.pruned.size()},
+                   {"added_branches", p.backbone.added.size()},
+                   {"inside_fraction", p.skeleton.inside_fraction},
+                   {"proxy_wrapped", p.proxy.wrapped},
+                   {"proxy_decimated", p.proxy.decimated}};
+  j["notes"] = p.notes;
+  j["seconds"] = p.seconds;
+  return j.dump(1) + "\n";
+}
+
+namespace {
+
+[[noreturn]] void bad(const std::filesystem::path& path, const std::string& what) {
+  throw InputError(path.string() + ": " + what + " (is it a plan.json written by `lightpaint plan`?)");
+}
+
+const json& field(const json& j, const char* key, const std::filesystem::path& path,
+                  const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) bad(path, "missing " + where + key);
+  return j.at(key);
+}
+
+double number(const json& j, const char* key, const std::filesystem::path& path,
+              const std::string& where) {
+  const json& v = field(j, key, path, where);
+  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(path, where + key + " is not a number");
+  return v.get<double>();
+}
+
+Pose pose(const json& a, const std::filesystem::path& path, const std::string& what) {
+  if (!a.is_array() || a.size() != 16) bad(path, what + " is not 16 numbers");
+  Mat4d m;
+  for (int i = 0; i < 16; ++i) {
+    if (!a[i].is_number()) bad(path, what + " has a non-number");
+    m(i / 4, i % 4) = a[i].get<double>();
+  }
+  const Mat3d r = m.topLeftCorner<3, 3>();
+  if (!m.allFinite() || (r.transpose() * r - Mat3d::Identity()).norm() > 1e-6 ||
+      r.determinant() < 0 || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9) {
+    bad(path, what + " is not a rigid transform (rotation and translation)");
+  }
+  Pose T = Pose::Identity();
+  T.linear() = r;
+  T.translation() = m.topRightCorner<3, 1>() / kMm;
+  return T;
+}
+
+}  // namespace
+
+PlanFile read_plan(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open plan file " + path.string() + ": check the path");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    bad(path, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != "lightpaint-plan") bad(path, "not a lightpaint plan");
+  if (!j.contains("version") || j["version"] != 1) bad(path, "unsupported plan version");
+  PlanFile p;
+  const json& model = field(j, "model", path, "");
+  const json& file = field(model, "file", path, "model.");
+  if (!file.is_string()) bad(path, "model.file is not a string");
+  p.model_file = file.get<std::string>();
+  p.scale = number(model, "scale_mm_per_unit", path, "model.") / kMm;
+  if (!(p.scale > 0)) bad(path, "model.scale_mm_per_unit must be positive");
+  p.T_base_model = pose(field(model, "T_base_model", path, "model."), path, "model.T_base_model");
+  const json& d = field(j, "display", path, "");
+  p.display.name = d.value("name", "custom");
+  p.display.width_px = static_cast<int>(number(d, "width_px", path, "display."));
+  p.display.height_px = static_cast<int>(number(d, "height_px", path, "display."));
+  p.display.width_m = number(d, "width_mm", path, "display.") / kMm;
+  p.display.height_m = number(d, "height_mm", path, "display.") / kMm;
+  p.display.refresh_hz = number(d, "refresh_hz", path, "display.");
+  if (p.display.width_px <= 0 || p.display.height_px <= 0 || !(p.display.width_m > 0) ||
+      !(p.display.height_m > 0)) {
+    bad(path, "the display's size must be positive");
+  }
+  const json& timing = field(j, "timing", path, "");
+  p.fps = number(timing, "fps", path, "timing.");
+  p.speed_m_s = number(timing, "speed_mm_s", path, "timing.") / kMm;
+  if (!(p.fps > 0) || !(p.speed_m_s > 0)) bad(path, "timing.fps and timing.speed_mm_s must be positive");
+  p.lit_length_m = number(field(j, "path", path, ""), "lit_length_mm", path, "path.") / kMm;
+  const json& stations = field(j, "stations", path, "");
+  if (!stations.is_array() || stations.empty()) bad(path, "stations must be a non-empty array");
+  p.stations.reserve(stations.size());
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    const std::string where = "stations[" + std::to_string(i) + "].";
+    Station st;
+    st.s = number(stations[i], "s_mm", path, where) / kMm;
+    const json& lit = field(stations[i], "lit", path, where);
+    if (!lit.is_boolean()) bad(path, where + "lit is not true or false");
+    st.lit = lit.get<bool>();
+    st.T_model_display = pose(field(stations[i], "T_model_display", path, where), path,
+                              where + "T_model_display");
+    if (!p.stations.empty() && !(st.s > p.stations.back().s)) bad(path, where + "s_mm does not increase");
+    p.stations.push_back(st);
+  }
+  return p;
+}
+
+}  // namespace lightpaint

@@ -1,0 +1,498 @@
+#include "lightpaint/planning/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/slicing/slicer.hpp"
+
+namespace lightpaint {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Clock = std::chrono::steady_clock;
+using Vec2 = Eigen::Vector2d;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Andrew's monotone chain; returns the hull counter-clockwise (fewer than 3 points as they are).
+std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Vec2> h(2 * p.size());
+  std::size_t k = 0;
+  for (const Vec2& q : p) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], q) <= 0) --k;
+    h[k++] = q;
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+struct Rect {
+  double width = 0, height = 0;
+  Vec2 center = Vec2::Zero();  // in the rotated coordinates
+};
+
+// The axis-aligned bounding rectangle of `pts` in coordinates rotated by theta:
+// x' = cos x + sin y, y' = -sin x + cos y.
+Rect rect_at(const std::vector<Vec2>& pts, double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Vec2& p : pts) {
+    const double x = c * p.x() + s * p.y(), y = -s * p.x() + c * p.y();
+    x0 = std::min(x0, x), x1 = std::max(x1, x);
+    y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  if (pts.empty()) return {};
+  return {x1 - x0, y1 - y0, Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1))};
+}
+
+// Minimises cost(theta) over [0, range): a grid of 0.5 degrees, then golden-section refinement.
+template <typename Cost>
+double minimise_angle(double range, Cost&& cost) {
+  const int n = static_cast<int>(std::ceil(range / (0.5 * kPi / 180)));
+  double best = 0, best_cost = cost(0.0);
+  for (int i = 1; i < n; ++i) {
+    const double th = range * i / n;
+    const double c = cost(th);
+    if (c < best_cost) best_cost = c, best = th;
+  }
+  double a = best - range / n, b = best + range / n;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  for (int it = 0; it < 40; ++it) {
+    const double m1 = b - g * (b - a), m2 = a + g * (b - a);
+    if (cost(m1) < cost(m2)) {
+      b = m2;
+    } else {
+      a = m1;
+    }
+  }
+  const double refined = 0.5 * (a + b);
+  return cost(refined) < best_cost ? refined : best;
+}
+
+double min_rect_area(const std::vector<Vec2>& hull, Rect* rect = nullptr) {
+  const double th = minimise_angle(kPi / 2, [&](double t) {
+    const Rect r = rect_at(hull, t);
+    return r.width * r.height;
+  });
+  const Rect r = rect_at(hull, th);
+  if (rect) *rect = r;
+  return r.width * r.height;
+}
+
+// The path: straight lead-in, the fitted polynomial by arc length, straight lead-out.
+class SweepPath {
+ public:
+  SweepPath(PolynomialCurve curve, int samples = 4096) : curve_(std::move(curve)) {
+    u_.resize(samples + 1);
+    s_.resize(samples + 1);
+    Vec3d prev = curve_.point(0);
+    for (int i = 0; i <= samples; ++i) {
+      u_[i] = static_cast<double>(i) / samples;
+      const Vec3d p = curve_.point(u_[i]);
+      s_[i] = i == 0 ? 0.0 : s_[i - 1] + (p - prev).norm();
+      prev = p;
+    }
+    p0_ = curve_.point(0);
+    p1_ = curve_.point(1);
+    t0_ = curve_.first_derivative(0).normalized();
+    t1_ = curve_.first_derivative(1).normalized();
+  }
+  void set_extensions(double before, double after) {
+    before_ = before;
+    after_ = after;
+  }
+  double curve_length() const { return s_.back(); }
+  double length() const { return before_ + curve_length() + after_; }
+  const Vec3d& start_point() const { return p0_; }
+  const Vec3d& end_point() const { return p1_; }
+  const Vec3d& start_tangent() const { return t0_; }
+  const Vec3d& end_tangent() const { return t1_; }
+
+  /// Position, unit tangent and curvature vector (dT/ds) at arc length s.
+  void evaluate(double s, Vec3d& p, Vec3d& t, Vec3d& k) const {
+    const double c = s - before_;
+    if (c <= 0) {
+      p = p0_ + c * t0_, t = t0_, k.setZero();
+      return;
+    }
+    if (c >= curve_length()) {
+      p = p1_ + (c - curve_length()) * t1_, t = t1_, k.setZero();
+      return;
+    }
+    const auto it = std::upper_bound(s_.begin(), s_.end(), c);
+    const std::size_t i = static_cast<std::size_t>(it - s_.begin()) - 1;
+    const double f = (c - s_[i]) / std::max(s_[i + 1] - s_[i], 1e-300);
+    const double u = u_[i] + f * (u_[i + 1] - u_[i]);
+    p = curve_.point(u);
+    const Vec3d d1 = curve_.first_derivative(u), d2 = curve_.second_derivative(u);
+    const double n = d1.norm();
+    t = d1 / n;
+    k = (d2 - t * t.dot(d2)) / (n * n);
+  }
+
+ private:
+  PolynomialCurve curve_;
+  std::vector<double> u_, s_;
+  Vec3d p0_, p1_, t0_, t1_;
+  double before_ = 0, after_ = 0;
+};
+
+// One attempt at a given degree: everything that depends on the curve.
+struct Sweep {
+  int degree = 0;
+  PolynomialCurve curve;
+  double before = 0, after = 0, run_up = 0, length = 0, lit_length = 0;
+  std::vector<double> s;
+  std::vector<Vec3d> origin, tangent, x_axis, y_axis, curvature;  // the RMF per station
+  std::vector<std::vector<Vec2>> hulls;   // per station, its cross-section's hull (RMF coords)
+  std::vector<Vec2> vertex_at;            // per vertex, RMF coords where the plane first passes
+  std::vector<int> crossings;             // per vertex
+  double twist = 0;
+  Vec2 center = Vec2::Zero();             // content centre after the twist
+  bool valid = false;
+  double min_radius = std::numeric_limits<double>::infinity();
+  double half_extent = 0, margin = std::numeric_limits<double>::infinity();
+};
+
+Vec2 rotate(const Vec2& p, double th) {
+  const double c = std::cos(th), s = std::sin(th);
+  return {c * p.x() + s * p.y(), -s * p.x() + c * p.y()};
+}
+
+}  // namespace
+
+Mesh scaled_model(const Mesh& model, double scale) {
+  Mesh m = model;
+  for (Vec3d& p : m.positions) p *= scale;
+  return m;
+}
+
+Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& progress) {
+  const auto t_start = Clock::now();
+  auto report = [&](const std::string& stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  if (!(o.size_m > 0.001 && o.size_m <= 10)) {
+    throw InputError("model size " + std::to_string(o.size_m * 1000) +
+                     " mm is out of range: give --size between 1 and 10000 mm");
+  }
+  if (!(o.fps > 0 && o.fps <= 1000)) {
+    throw InputError("frame rate " + std::to_string(o.fps) + " is out of range (0, 1000] Hz");
+  }
+  if (!(o.exposure_s > 0) && !(o.speed_m_s > 0 && o.speed_m_s <= 5)) {
+    throw InputError("display speed " + std::to_string(o.speed_m_s * 1000) +
+                     " mm/s is out of range: give --speed between 0 and 5000 mm/s");
+  }
+  if (o.exposure_s < 0 || !std::isfinite(o.exposure_s)) {
+    throw InputError("exposure must be a positive number of seconds");
+  }
+  if (!(o.display.width_m > 0 && o.display.height_m > 0)) {
+    throw InputError("the display has no active area: give its size");
+  }
+  if (o.degree < 1 || o.degree > 12) {
+    throw InputError("curve degree " + std::to_string(o.degree) + " is out of range 1..12");
+  }
+  check_mesh(model, "the model");
+
+  Plan plan;
+  plan.display = o.display;
+  plan.fps = o.fps;
+  plan.covariance = o.covariance;
+  plan.run_up_m = o.run_up_m;
+
+  // Placement: scale so the longest OBB extent is the requested size.
+  report("placing", 0);
+  const OBB raw_box = obb_of_mesh(model, o.covariance);
+  const double longest = 2 * raw_box.half_extent.x();
+  if (!(longest > 0)) throw InputError("the model has no extent: all its vertices coincide");
+  plan.scale = o.size_m / longest;
+  const Mesh mesh = scaled_model(model, plan.scale);
+  plan.obb = obb_of_mesh(mesh, o.covariance);
+  plan.T_base_model = Pose::Identity();
+  plan.T_base_model.translation() = o.model_position_m - plan.obb.center;
+  const Vec3d axis = plan.obb.major_axis();
+
+  // Skeleton and backbone.
+  const auto t_skel = Clock::now();
+  report("skeleton proxy", 0);
+  plan.proxy = make_skeleton_proxy(mesh, o.proxy);
+  plan.notes = plan.proxy.actions;
+  plan.skeleton = mean_curvature_skeleton(plan.proxy, mesh, o.skeleton,
+                                          [&](double f) { report("skeleton", f); });
+  plan.proxy.mesh = Mesh{};
+  plan.skeleton_seconds = seconds_since(t_skel);
+  report("backbone", 0);
+  plan.branches = make_branch_graph(plan.skeleton);
+  plan.backbone = extract_backbone(plan.branches, plan.skeleton, axis, o.backbone);
+  if (!plan.branches.cycle_breaks.empty()) {
+    plan.notes.push_back("the skeleton has " + std::to_string(plan.branches.cycle_breaks.size()) +
+                         " cycle(s): broken at their lightest branch (maximum spanning tree)");
+  }
+  std::vector<Vec3d> backbone_pts = plan.backbone.points;
+  double backbone_len = 0;
+  for (std::size_t i = 1; i < backbone_pts.size(); ++i) {
+    backbone_len += (backbone_pts[i] - backbone_pts[i - 1]).norm();
+  }
+  if (backbone_pts.size() < 2 || backbone_len < 0.05 * longest * plan.scale) {
+    plan.notes.push_back("the backbone is too short to follow: a straight sweep along the OBB's "
+                         "major axis is planned");
+    backbone_pts = {plan.obb.center - plan.obb.half_extent.x() * axis,
+                    plan.obb.center + plan.obb.half_extent.x() * axis};
+  }
+
+  Slicer slicer(mesh);
+  Contour contour;
+  const std::size_t nv = mesh.positions.size();
+  const double W = o.display.width_m, H = o.display.height_m;
+
+  auto attempt = [&](int degree) {
+    Sweep sw;
+    sw.degree = degree;
+    sw.curve = PolynomialCurve::fit(backbone_pts, degree);
+    SweepPath path(sw.curve);
+    // Extend along the end tangents until the end planes clear every vertex.
+    double before = 0, after = 0;
+    for (const Vec3d& v : mesh.positions) {
+      before = std::max(before, (path.start_point() - v).dot(path.start_tangent()));
+      after = std::max(after, (v - path.end_point()).dot(path.end_tangent()));
+    }
+    sw.before = before + o.clearance_m;
+    sw.after = after + o.clearance_m;
+    sw.run_up = o.run_up_m;
+    path.set_extensions(sw.run_up + sw.before, sw.after + sw.run_up);
+    sw.length = path.length();
+    sw.lit_length = sw.length - 2 * sw.run_up;
+    const double speed = o.exposure_s > 0 ? sw.lit_length / o.exposure_s : o.speed_m_s;
+    const double step = speed / o.fps;
+    if (!(step > 0) || sw.length / step > 400000) {
+      throw InputError("the sweep would have " + std::to_string(sw.length / step) +
+                       " stations (speed " + std::to_string(speed * 1000) + " mm/s at " +
+                       std::to_string(o.fps) + " fps): raise the speed or lower the exposure");
+    }
+    plan.speed_m_s = speed;
+    const std::size_t n = static_cast<std::size_t>(std::floor(sw.length / step)) + 1;
+    sw.s.resize(n);
+    sw.origin.resize(n), sw.tangent.resize(n), sw.x_axis.resize(n), sw.y_axis.resize(n);
+    sw.curvature.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      sw.s[k] = std::min(sw.length, static_cast<double>(k) * step);
+      path.evaluate(sw.s[k], sw.origin[k], sw.tangent[k], sw.curvature[k]);
+    }
+    // Rotation-minimising frame by double reflection (Wang et al. 2008), started from the OBB
+    // axis most across the path.
+    {
+      const Vec3d& t0 = sw.tangent[0];
+      Vec3d a = plan.obb.axes.col(0);
+      for (int c = 1; c < 3; ++c) {
+        if (std::abs(plan.obb.axes.col(c).dot(t0)) < std::abs(a.dot(t0))) a = plan.obb.axes.col(c);
+      }
+      sw.x_axis[0] = (a - t0 * a.dot(t0)).normalized();
+      sw.y_axis[0] = t0.cross(sw.x_axis[0]);
+      for (std::size_t k = 0; k + 1 < n; ++k) {
+        const Vec3d v1 = sw.origin[k + 1] - sw.origin[k];
+        const double c1 = v1.squaredNorm();
+        Vec3d r = sw.x_axis[k], t = sw.tangent[k];
+        if (c1 > 0) {
+          r -= (2 / c1) * v1.dot(r) * v1;
+          t -= (2 / c1) * v1.dot(t) * v1;
+        }
+        const Vec3d v2 = sw.tangent[k + 1] - t;
+        const double c2 = v2.squaredNorm();
+        if (c2 > 1e-30) r -= (2 / c2) * v2.dot(r) * v2;
+        const Vec3d& tn = sw.tangent[k + 1];
+        r = (r - tn * tn.dot(r)).normalized();
+        sw.x_axis[k + 1] = r;
+        sw.y_axis[k + 1] = tn.cross(r);
+      }
+    }
+    // Cross-sections at every station.
+    sw.hulls.resize(n);
+    std::vector<Vec2> pts;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k % 64 == 0) report("cross-sections", static_cast<double>(k) / n);
+      slicer.slice(Plane{sw.tangent[k], sw.tangent[k].dot(sw.origin[k])}, contour);
+      if (contour.points.empty()) continue;
+      pts.clear();
+      for (const Vec3d& p : contour.points) {
+        const Vec3d d = p - sw.origin[k];
+        pts.emplace_back(d.dot(sw.x_axis[k]), d.dot(sw.y_axis[k]));
+      }
+      sw.hulls[k] = convex_hull(pts);
+    }
+    // Where the display plane passes each vertex (and how often).
+    report("coverage", 0);
+    sw.vertex_at.assign(nv, Vec2::Zero());
+    sw.crossings.assign(nv, 0);
+    std::vector<double> prev(nv);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3d& t = sw.tangent[k];
+      const double off = t.dot(sw.origin[k]);
+      for (std::size_t v = 0; v < nv; ++v) {
+        const double d = t.dot(mesh.positions[v]) - off;
+        if (k > 0 && (prev[v] >= 0) != (d >= 0)) {
+          if (sw.crossings[v]++ == 0) {
+            const double lam = prev[v] / (prev[v] - d);
+            const Vec3d q = mesh.positions[v];
+            const Vec2 a((q - sw.origin[k - 1]).dot(sw.x_axis[k - 1]),
+                         (q - sw.origin[k - 1]).dot(sw.y_axis[k - 1]));
+            const Vec2 b((q - sw.origin[k]).dot(sw.x_axis[k]), (q - sw.origin[k]).dot(sw.y_axis[k]));
+            sw.vertex_at[v] = (1 - lam) * a + lam * b;
+          }
+        }
+        prev[v] = d;
+      }
+    }
+    // The constant twist that fits all cross-sections in the smallest display.
+    std::vector<Vec2> all;
+    for (const auto& h : sw.hulls) all.insert(all.end(), h.begin(), h.end());
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (sw.crossings[v] > 0) all.push_back(sw.vertex_at[v]);
+    }
+    const std::vector<Vec2> hull = convex_hull(all);
+    auto fit_cost = [&](double th) {
+      const Rect r = rect_at(hull, th);
+      return std::max(r.width / W, r.height / H);
+    };
+    sw.twist = o.optimize_twist ? minimise_angle(kPi, fit_cost) : 0.0;
+    sw.center = rect_at(hull, sw.twist).center;
+    // Fold check: the lit content of each station must lie behind the next plane, and the next
+    // station's ahead of this one.
+    sw.valid = true;
+    auto corners = [&](std::size_t k, std::array<Vec3d, 4>& q) {
+      const Rect r = rect_at(sw.hulls[k], sw.twist);
+      const double c = std::cos(sw.twist), s = std::sin(sw.twist);
+      const Vec3d X = c * sw.x_axis[k] + s * sw.y_axis[k];
+      const Vec3d Y = -s * sw.x_axis[k] + c * sw.y_axis[k];
+      int i = 0;
+      for (double fx : {-0.5, 0.5}) {
+        for (double fy : {-0.5, 0.5}) {
+          q[i++] = sw.origin[k] + (r.center.x() + fx * r.width) * X +
+                   (r.center.y() + fy * r.height) * Y;
+        }
+      }
+    };
+    std::array<Vec3d, 4> q{};
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      if (sw.hulls[k].size() >= 1) {
+        corners(k, q);
+        for (const Vec3d& c : q) {
+          if (sw.tangent[k + 1].dot(c - sw.origin[k + 1]) >= 0) sw.valid = false;
+        }
+        const double kappa = sw.curvature[k].norm();
+        if (kappa > 0) {
+          const Vec3d normal = sw.curvature[k] / kappa;
+          double reach = 0;
+          for (const Vec3d& c : q) reach = std::max(reach, (c - sw.origin[k]).dot(normal));
+          const double margin = 1 / kappa - reach;
+          if (1 / kappa < sw.min_radius) sw.min_radius = 1 / kappa;
+          if (margin < sw.margin) sw.margin = margin, sw.half_extent = reach;
+        }
+      }
+      if (sw.hulls[k + 1].size() >= 1) {
+        corners(k + 1, q);
+        for (const Vec3d& c : q) {
+          if (sw.tangent[k].dot(c - sw.origin[k]) <= 0) sw.valid = false;
+        }
+      }
+    }
+    return sw;
+  };
+
+  Sweep sw = attempt(o.degree);
+  while (!sw.valid && sw.degree > 1) {
+    const int from = sw.degree;
+    sw = attempt(from - 1);
+    plan.notes.push_back("the degree-" + std::to_string(from) +
+                         " path folds (consecutive display planes cross inside the lit part): "
+                         "smoothed to degree " + std::to_string(sw.degree));
+  }
+  report("evaluating", 0);
+  plan.curve = sw.curve;
+  plan.degree_used = sw.degree;
+  plan.extend_start_m = sw.before;
+  plan.extend_end_m = sw.after;
+  plan.path_length_m = sw.length;
+  plan.lit_length_m = sw.lit_length;
+  plan.twist_rad = sw.twist;
+  plan.sweep_valid = sw.valid;
+  plan.min_radius_m = sw.min_radius;
+  plan.lit_half_extent_m = sw.half_extent;
+  plan.fold_margin_m = sw.margin;
+
+  // Stations with the twist and the content centred on the display.
+  const double c = std::cos(sw.twist), s = std::sin(sw.twist);
+  plan.stations.resize(sw.s.size());
+  for (std::size_t k = 0; k < sw.s.size(); ++k) {
+    Station& st = plan.stations[k];
+    st.s = sw.s[k];
+    st.lit = st.s >= sw.run_up - 1e-12 && st.s <= sw.length - sw.run_up + 1e-12;
+    const Vec3d X = c * sw.x_axis[k] + s * sw.y_axis[k];
+    const Vec3d Y = -s * sw.x_axis[k] + c * sw.y_axis[k];
+    Mat3d R;
+    R.col(0) = X, R.col(1) = Y, R.col(2) = sw.tangent[k];
+    st.T_model_display = Pose::Identity();
+    st.T_model_display.linear() = R;
+    st.T_model_display.translation() = sw.origin[k] + sw.center.x() * X + sw.center.y() * Y;
+  }
+
+  // Coverage inside the physical display, and the figures.
+  std::size_t covered = 0, multiple = 0;
+  std::vector<Vec2> all;
+  for (const auto& h : sw.hulls) {
+    for (const Vec2& p : h) all.push_back(rotate(p, sw.twist) - sw.center);
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (sw.crossings[v] > 1) ++multiple;
+    if (sw.crossings[v] == 0) continue;
+    const Vec2 p = rotate(sw.vertex_at[v], sw.twist) - sw.center;
+    all.push_back(p);
+    if (std::abs(p.x()) <= 0.5 * W * (1 + 1e-9) && std::abs(p.y()) <= 0.5 * H * (1 + 1e-9)) {
+      ++covered;
+    }
+  }
+  plan.coverage = static_cast<double>(covered) / static_cast<double>(nv);
+  plan.multiply_swept = static_cast<double>(multiple) / static_cast<double>(nv);
+  const std::vector<Vec2> hull = convex_hull(all);
+  const Rect used = rect_at(hull, 0.0);
+  plan.content_extent_m = Vec2(used.width, used.height);
+  plan.needed_display_fraction = std::max(used.width / W, used.height / H);
+  plan.fits_display = plan.needed_display_fraction <= 1 + 1e-9;
+  plan.largest_size_m = o.size_m / plan.needed_display_fraction;
+  if (!plan.fits_display) {
+    plan.notes.push_back("the cross-sections need " +
+                         std::to_string(static_cast<int>(std::ceil(plan.needed_display_fraction * 100))) +
+                         "% of the display's width or height: the largest model size that fits is " +
+                         std::to_string(plan.largest_size_m * 1000) + " mm");
+  }
+  plan.display_area_curved_m2 = min_rect_area(hull);
+  std::vector<Vec2> projected;
+  projected.reserve(nv);
+  for (const Vec3d& p : mesh.positions) {
+    projected.emplace_back(p.dot(plan.obb.axes.col(1)), p.dot(plan.obb.axes.col(2)));
+  }
+  plan.display_area_linear_m2 = min_rect_area(convex_hull(projected));
+  plan.obb_face_area_m2 = plan.obb.face_area();
+  plan.gamma = plan.display_area_curved_m2 / plan.display_area_linear_m2;
+  plan.seconds = seconds_since(t_start);
+  report("done", 1);
+  return plan;
+}
+
+}  // namespace lightpaint
