@@ -5,3 +5,8 @@ add_executable(slicing_bench slicing_bench.cpp)
 target_link_libraries(slicing_bench PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
   CGAL::CGAL benchmark::benchmark)
 target_compile_definitions(slicing_bench PRIVATE LIGHTPAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+add_executable(planning_bench planning_bench.cpp)
+target_link_libraries(planning_bench PRIVATE lightpaint_flags lightpaint_planning lightpaint_io
+  benchmark::benchmark)
+target_compile_definitions(planning_bench PRIVATE LIGHTPAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -32,5 +32,9 @@ lightpaint_test(cgal_oracle_tests
   SOURCES slicing/cgal_oracle_test.cpp
   LIBS lightpaint_slicing lightpaint_io CGAL::CGAL)
 
+lightpaint_test(planning_tests
+  SOURCES planning/geometry_test.cpp planning/planner_test.cpp
+  LIBS lightpaint_planning lightpaint_io nlohmann_json::nlohmann_json)
+
 lightpaint_test(cli_tests SOURCES apps/cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests lightpaint)

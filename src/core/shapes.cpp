@@ -67,8 +67,8 @@ Mesh torus(double major, double minor, int ring_segments, int tube_segments) {
   };
   for (int i = 0; i < ring_segments; ++i) {
     for (int j = 0; j < tube_segments; ++j) {
-      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+      m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
     }
   }
   return m;
@@ -107,6 +107,47 @@ Mesh open_cylinder(double radius, double height, int segments, int rings) {
       m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
       m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
     }
+  }
+  return m;
+}
+
+Mesh tube(const std::vector<Vec3d>& centerline, double radius, int segments) {
+  require(centerline.size() >= 2 && radius > 0 && segments >= 3,
+          "tube: needs 2 or more centreline points, radius > 0 and segments >= 3");
+  const std::size_t n = centerline.size();
+  std::vector<Vec3d> tangent(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3d d = centerline[std::min(i + 1, n - 1)] - centerline[i == 0 ? 0 : i - 1];
+    require(d.norm() > 0, "tube: consecutive centreline points coincide");
+    tangent[i] = d.normalized();
+  }
+  // Parallel transport of a normal along the centreline (no twist).
+  Vec3d normal = tangent[0].unitOrthogonal();
+  Mesh m;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) {
+      normal -= tangent[i] * tangent[i].dot(normal);
+      normal.normalize();
+    }
+    const Vec3d binormal = tangent[i].cross(normal);
+    for (int j = 0; j < segments; ++j) {
+      const double phi = 2 * pi * j / segments;
+      m.positions.push_back(centerline[i] + radius * (std::cos(phi) * normal + std::sin(phi) * binormal));
+    }
+  }
+  const std::uint32_t first_cap = static_cast<std::uint32_t>(m.positions.size());
+  m.positions.push_back(centerline.front());
+  m.positions.push_back(centerline.back());
+  auto at = [&](std::size_t i, int j) { return static_cast<std::uint32_t>(i * segments + (j % segments)); };
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+      m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+    }
+  }
+  for (int j = 0; j < segments; ++j) {
+    m.triangles.push_back({first_cap, at(0, j + 1), at(0, j)});
+    m.triangles.push_back({first_cap + 1, at(n - 1, j), at(n - 1, j + 1)});
   }
   return m;
 }

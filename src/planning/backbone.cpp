@@ -25,7 +25,7 @@ void split_loop(std::vector<std::uint32_t> loop, const Skeleton& s, std::vector<
   std::size_t mid = loop.size() / 2;
   for (std::size_t i = 1; i < loop.size(); ++i) {
     acc += (s.points[loop[i]] - s.points[loop[i - 1]]).norm();
-    if (acc >= 0.5 * total) {
+    if (acc >= 0.5 * total * (1 - 1e-12)) {
       mid = i;
       break;
     }
@@ -150,12 +150,12 @@ BranchGraph make_branch_graph(const Skeleton& skeleton) {
   return g;
 }
 
-std::uint32_t BranchPath::first_node() const {
-  const Branch& b = graph->branches[steps.front().branch];
+std::uint32_t BranchPath::first_node(const BranchGraph& graph) const {
+  const Branch& b = graph.branches[steps.front().branch];
   return steps.front().reversed ? b.b : b.a;
 }
-std::uint32_t BranchPath::last_node() const {
-  const Branch& b = graph->branches[steps.back().branch];
+std::uint32_t BranchPath::last_node(const BranchGraph& graph) const {
+  const Branch& b = graph.branches[steps.back().branch];
   return steps.back().reversed ? b.a : b.b;
 }
 
@@ -191,7 +191,6 @@ BranchPath longest_path(const BranchGraph& graph, const Skeleton& skeleton) {
     return best;
   };
   BranchPath best;
-  best.graph = &graph;
   std::vector<bool> seen(n, false);
   for (std::uint32_t start = 0; start < n; ++start) {
     if (seen[start] || incident[start].empty()) continue;
@@ -202,7 +201,6 @@ BranchPath longest_path(const BranchGraph& graph, const Skeleton& skeleton) {
     const std::uint32_t w = farthest(u);
     if (dist[w] <= best.length && !best.steps.empty()) continue;
     BranchPath path;
-    path.graph = &graph;
     path.length = dist[w];
     for (std::uint32_t v = w; v != u;) {
       const std::uint32_t bi = static_cast<std::uint32_t>(via[v]);
@@ -218,10 +216,11 @@ BranchPath longest_path(const BranchGraph& graph, const Skeleton& skeleton) {
   return best;
 }
 
-std::vector<Vec3d> path_points(const BranchPath& path, const Skeleton& skeleton) {
+std::vector<Vec3d> path_points(const BranchPath& path, const BranchGraph& graph,
+                               const Skeleton& skeleton) {
   std::vector<Vec3d> out;
   for (const BranchPath::Step& st : path.steps) {
-    const auto& ids = path.graph->branches[st.branch].points;
+    const auto& ids = graph.branches[st.branch].points;
     const std::size_t m = ids.size();
     for (std::size_t k = out.empty() ? 0 : 1; k < m; ++k) {
       out.push_back(skeleton.points[ids[st.reversed ? m - 1 - k : k]]);
@@ -268,21 +267,21 @@ Backbone extract_backbone(const BranchGraph& graph, const Skeleton& skeleton,
     }
   }
   std::vector<bool> excluded = on_path;  // the longest path's branches, pruned or kept
-  // Extend: at each end, the best-aligned unused tree branch that leaves outward, repeatedly.
-  const Vec3d first_pt = skeleton.points[out.path.first_node()];
-  const Vec3d last_pt = skeleton.points[out.path.last_node()];
-  const double sense = major_axis.dot(last_pt - first_pt) >= 0 ? 1.0 : -1.0;
+  // Extend: at each end, the best-aligned unused tree branch that lengthens the path's span
+  // along the major axis (it must not double back), repeatedly.
   for (int end = 0; end < 2; ++end) {
     for (;;) {
-      const std::uint32_t node = end == 0 ? out.path.first_node() : out.path.last_node();
-      const Vec3d outward = (end == 0 ? -sense : sense) * major_axis;
+      const std::uint32_t node = end == 0 ? out.path.first_node(graph) : out.path.last_node(graph);
+      const double other = major_axis.dot(
+          skeleton.points[end == 0 ? out.path.last_node(graph) : out.path.first_node(graph)]);
+      const double reach = std::abs(major_axis.dot(skeleton.points[node]) - other);
       double best_score = cos_extend;
       std::int64_t best = -1;
       for (std::uint32_t i = 0; i < graph.branches.size(); ++i) {
         const Branch& b = graph.branches[i];
         if (excluded[i] || !graph.in_tree[i] || (b.a != node && b.b != node)) continue;
         const std::uint32_t far = b.a == node ? b.b : b.a;
-        if ((skeleton.points[far] - skeleton.points[node]).dot(outward) <= 0) continue;
+        if (std::abs(major_axis.dot(skeleton.points[far]) - other) <= reach) continue;
         const double score = alignment(b, skeleton, major_axis);
         if (score >= best_score) {
           best_score = score;
@@ -302,7 +301,7 @@ Backbone extract_backbone(const BranchGraph& graph, const Skeleton& skeleton,
       }
     }
   }
-  out.points = path_points(out.path, skeleton);
+  out.points = path_points(out.path, graph, skeleton);
   return out;
 }
 

@@ -169,6 +169,8 @@ struct Sweep {
   bool valid = false;
   double min_radius = std::numeric_limits<double>::infinity();
   double half_extent = 0, margin = std::numeric_limits<double>::infinity();
+  double area = 0;  // A_c: the smallest rectangle holding every cross-section
+  std::string label;
 };
 
 Vec2 rotate(const Vec2& p, double th) {
@@ -262,10 +264,12 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   const std::size_t nv = mesh.positions.size();
   const double W = o.display.width_m, H = o.display.height_m;
 
-  auto attempt = [&](int degree) {
+  // Everything that depends on the curve; `coarse_stations` > 0 spaces the stations for that many
+  // over the path instead of the frame spacing (for the optimiser).
+  auto attempt_curve = [&](const PolynomialCurve& curve, int coarse_stations) {
     Sweep sw;
-    sw.degree = degree;
-    sw.curve = PolynomialCurve::fit(backbone_pts, degree);
+    sw.degree = curve.degree();
+    sw.curve = curve;
     SweepPath path(sw.curve);
     // Extend along the end tangents until the end planes clear every vertex.
     double before = 0, after = 0;
@@ -280,7 +284,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     sw.length = path.length();
     sw.lit_length = sw.length - 2 * sw.run_up;
     const double speed = o.exposure_s > 0 ? sw.lit_length / o.exposure_s : o.speed_m_s;
-    const double step = speed / o.fps;
+    const double step = coarse_stations > 0 ? sw.length / coarse_stations : speed / o.fps;
     if (!(step > 0) || sw.length / step > 400000) {
       throw InputError("the sweep would have " + std::to_string(sw.length / step) +
                        " stations (speed " + std::to_string(speed * 1000) + " mm/s at " +
@@ -326,7 +330,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     sw.hulls.resize(n);
     std::vector<Vec2> pts;
     for (std::size_t k = 0; k < n; ++k) {
-      if (k % 64 == 0) report("cross-sections", static_cast<double>(k) / n);
+      if (k % 64 == 0 && coarse_stations == 0) report("cross-sections", static_cast<double>(k) / n);
       slicer.slice(Plane{sw.tangent[k], sw.tangent[k].dot(sw.origin[k])}, contour);
       if (contour.points.empty()) continue;
       pts.clear();
@@ -371,27 +375,21 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       return std::max(r.width / W, r.height / H);
     };
     sw.twist = o.optimize_twist ? minimise_angle(kPi, fit_cost) : 0.0;
+    sw.area = min_rect_area(hull);
     sw.center = rect_at(hull, sw.twist).center;
     // Fold check: the lit content of each station must lie behind the next plane, and the next
     // station's ahead of this one.
     sw.valid = true;
-    auto corners = [&](std::size_t k, std::array<Vec3d, 4>& q) {
-      const Rect r = rect_at(sw.hulls[k], sw.twist);
-      const double c = std::cos(sw.twist), s = std::sin(sw.twist);
-      const Vec3d X = c * sw.x_axis[k] + s * sw.y_axis[k];
-      const Vec3d Y = -s * sw.x_axis[k] + c * sw.y_axis[k];
-      int i = 0;
-      for (double fx : {-0.5, 0.5}) {
-        for (double fy : {-0.5, 0.5}) {
-          q[i++] = sw.origin[k] + (r.center.x() + fx * r.width) * X +
-                   (r.center.y() + fy * r.height) * Y;
-        }
-      }
+    // The lit content of a station: its cross-section's hull, in 3D (a half-space holds the
+    // whole cross-section exactly when it holds the hull).
+    auto content = [&](std::size_t k, std::vector<Vec3d>& q) {
+      q.clear();
+      for (const Vec2& h : sw.hulls[k]) q.push_back(sw.origin[k] + h.x() * sw.x_axis[k] + h.y() * sw.y_axis[k]);
     };
-    std::array<Vec3d, 4> q{};
+    std::vector<Vec3d> q;
     for (std::size_t k = 0; k + 1 < n; ++k) {
       if (sw.hulls[k].size() >= 1) {
-        corners(k, q);
+        content(k, q);
         for (const Vec3d& c : q) {
           if (sw.tangent[k + 1].dot(c - sw.origin[k + 1]) >= 0) sw.valid = false;
         }
@@ -406,7 +404,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
         }
       }
       if (sw.hulls[k + 1].size() >= 1) {
-        corners(k + 1, q);
+        content(k + 1, q);
         for (const Vec3d& c : q) {
           if (sw.tangent[k].dot(c - sw.origin[k]) <= 0) sw.valid = false;
         }
@@ -414,14 +412,125 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     }
     return sw;
   };
+  constexpr int kCoarse = 120;  // stations of a quick evaluation
+  auto attempt = [&](const std::vector<Vec3d>& points, int degree) {
+    return attempt_curve(PolynomialCurve::fit(points, degree), kCoarse);
+  };
 
-  Sweep sw = attempt(o.degree);
-  while (!sw.valid && sw.degree > 1) {
-    const int from = sw.degree;
-    sw = attempt(from - 1);
-    plan.notes.push_back("the degree-" + std::to_string(from) +
-                         " path folds (consecutive display planes cross inside the lit part): "
-                         "smoothed to degree " + std::to_string(sw.degree));
+  // Candidates: the backbone and the unpruned longest path, each fitted with every degree up to
+  // the requested one, and the straight sweep along the OBB's major axis. The valid one that
+  // needs the smallest display wins (the straight sweep's cross-sections lie inside the model's
+  // projection along the axis, so gamma never exceeds 1).
+  std::vector<std::pair<std::string, std::vector<Vec3d>>> sources;
+  sources.emplace_back("backbone", backbone_pts);
+  const std::vector<Vec3d> longest_pts = path_points(plan.backbone.longest, plan.branches, plan.skeleton);
+  if (longest_pts.size() >= 2 && longest_pts != plan.backbone.points) {
+    sources.emplace_back("longest path", longest_pts);
+  }
+  const std::vector<Vec3d> straight = {plan.obb.center - plan.obb.half_extent.x() * axis,
+                                       plan.obb.center + plan.obb.half_extent.x() * axis};
+  Sweep sw;
+  bool have = false;
+  int tried = 0, folded = 0;
+  std::vector<std::pair<std::string, PolynomialCurve>> ranked;  // (label, curve), all candidates
+  std::vector<double> ranked_area;
+  auto consider = [&](Sweep cand) {
+    ++tried;
+    if (!cand.valid) ++folded;
+    if (cand.valid) {
+      ranked.emplace_back(cand.label, cand.curve);
+      ranked_area.push_back(cand.area);
+    }
+    const bool better = !have || (cand.valid && !sw.valid) ||
+                        (cand.valid == sw.valid && cand.area < sw.area * (1 - 1e-9));
+    if (better) {
+      sw = std::move(cand);
+      have = true;
+    }
+  };
+  for (auto& [name, pts] : sources) {
+    for (int d = 1; d <= o.degree; ++d) {
+      Sweep cand = attempt(pts, d);
+      cand.label = name + ", degree " + std::to_string(d);
+      consider(std::move(cand));
+    }
+  }
+  {
+    Sweep cand = attempt(straight, 1);
+    cand.label = "straight along the OBB's major axis";
+    consider(std::move(cand));
+  }
+  plan.notes.push_back("path: " + sw.label + " (the smallest display of " + std::to_string(tried) +
+                       " candidate paths" +
+                       (folded ? ", " + std::to_string(folded) + " of which fold" : std::string()) +
+                       ")");
+
+  // Beyond the paper: refine the chosen path. A cubic through four control points (taken on the
+  // chosen curve) is moved across the major axis, coordinate by coordinate with a shrinking step,
+  // to reduce the display area A_c on coarsely spaced stations; kept only if valid and smaller
+  // at full spacing.
+  if (o.optimize_path && o.degree >= 2) {
+    report("optimising", 0);
+    std::vector<Vec3d> ctrl(4);
+    for (int i = 0; i < 4; ++i) ctrl[i] = sw.curve.point(i / 3.0);
+    const Vec3d across[2] = {plan.obb.axes.col(1), plan.obb.axes.col(2)};
+    auto cost = [&](const std::vector<Vec3d>& c) {
+      const Sweep s2 = attempt_curve(PolynomialCurve::fit(c, 3), kCoarse);
+      return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
+    };
+    double best = cost(ctrl);
+    double step = 0.1 * o.size_m;
+    int evaluations = 1;
+    while (step > 0.004 * o.size_m && evaluations < o.optimize_evaluations) {
+      bool improved = false;
+      for (int i = 0; i < 4 && evaluations < o.optimize_evaluations; ++i) {
+        for (const Vec3d& dir : across) {
+          for (double sign : {1.0, -1.0}) {
+            std::vector<Vec3d> c = ctrl;
+            c[i] += sign * step * dir;
+            const double v = cost(c);
+            ++evaluations;
+            if (v < best) {
+              best = v, ctrl = c, improved = true;
+              break;
+            }
+          }
+        }
+      }
+      report("optimising", std::min(1.0, static_cast<double>(evaluations) / o.optimize_evaluations));
+      if (!improved) step *= 0.5;
+    }
+    Sweep refined = attempt_curve(PolynomialCurve::fit(ctrl, 3), kCoarse);
+    if (refined.valid && refined.area < sw.area) {
+      plan.notes.push_back("optimised the path across the major axis (" + std::to_string(evaluations) +
+                           " evaluations): display area " + std::to_string(sw.area * 1e6) + " -> " +
+                           std::to_string(refined.area * 1e6) + " mm2");
+      refined.label = "optimised cubic";
+      sw = refined;
+      ranked.emplace_back(refined.label, refined.curve);
+      ranked_area.push_back(refined.area);
+    }
+  }
+  // The candidates were compared on coarse stations: evaluate the best at the frame spacing, and
+  // fall back to the next one should it fold there.
+  {
+    std::vector<std::size_t> order(ranked.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return ranked_area[a] < ranked_area[b]; });
+    bool chosen = false;
+    for (std::size_t i : order) {
+      Sweep full = attempt_curve(ranked[i].second, 0);
+      if (!full.valid) {
+        plan.notes.push_back(ranked[i].first + " folds at the frame spacing: next candidate");
+        continue;
+      }
+      full.label = ranked[i].first;
+      sw = std::move(full);
+      chosen = true;
+      break;
+    }
+    if (!chosen) sw = attempt_curve(sw.curve, 0);
   }
   report("evaluating", 0);
   plan.curve = sw.curve;
@@ -481,7 +590,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
                          "% of the display's width or height: the largest model size that fits is " +
                          std::to_string(plan.largest_size_m * 1000) + " mm");
   }
-  plan.display_area_curved_m2 = min_rect_area(hull);
+  plan.display_area_curved_m2 = sw.area;
   std::vector<Vec2> projected;
   projected.reserve(nv);
   for (const Vec3d& p : mesh.positions) {

@@ -1,6 +1,8 @@
 #pragma once
 // Shape generators with known geometry, for tests, benchmarks and examples. All closed shapes are
 // 2-manifold with outward, consistently oriented triangles.
+#include <vector>
+
 #include "lightpaint/core/mesh.hpp"
 
 namespace lightpaint::shapes {
@@ -19,6 +21,9 @@ Mesh box(const Vec3d& min, const Vec3d& max);
 /// around, `rings` along. Its two rims are boundaries.
 Mesh open_cylinder(double radius, double height, int segments, int rings);
 
+/// Closed tube of `radius` about a polyline centreline, `segments` around, with flat caps at
+/// both ends. Bends must be gentler than the radius (no self-intersection).
+Mesh tube(const std::vector<Vec3d>& centerline, double radius, int segments);
 /// Unit square [0,1]^2 in the z = 0 plane, two triangles, with UVs equal to (x, y).
 Mesh textured_quad();
 

@@ -40,9 +40,8 @@ struct BranchPath {
   };
   std::vector<Step> steps;
   double length = 0;
-  std::uint32_t first_node() const;
-  std::uint32_t last_node() const;
-  const BranchGraph* graph = nullptr;
+  std::uint32_t first_node(const BranchGraph& graph) const;
+  std::uint32_t last_node(const BranchGraph& graph) const;
 };
 
 /// The heaviest path of the tree (weights = branch lengths), by two searches (§3.2.2): the
@@ -50,7 +49,8 @@ struct BranchPath {
 BranchPath longest_path(const BranchGraph& graph, const Skeleton& skeleton);
 
 /// The skeleton points of a path in order (each node once).
-std::vector<Vec3d> path_points(const BranchPath& path, const Skeleton& skeleton);
+std::vector<Vec3d> path_points(const BranchPath& path, const BranchGraph& graph,
+                               const Skeleton& skeleton);
 
 struct BackboneOptions {
   /// End branches more than this many degrees off the model's major axis are pruned (§3.2.3).

@@ -28,6 +28,10 @@ struct PlanOptions {
   double clearance_m = 0.002; ///< the extended path's end planes clear the model by this much
   double run_up_m = 0.02;     ///< straight, unlit, before and after the lit part (robot speed-up)
   bool optimize_twist = true; ///< turn the display about the path so cross-sections fit best
+  /// Refine the chosen path (beyond the paper): move a cubic's control points across the major
+  /// axis to reduce the display area, within this many evaluations.
+  bool optimize_path = true;
+  int optimize_evaluations = 160;
   Eigen::Vector3d model_position_m{0.6, 0.0, 0.3};  ///< where the model's OBB centre goes in base
   ProxyOptions proxy;
   SkeletonOptions skeleton;
