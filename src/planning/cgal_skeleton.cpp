@@ -3,7 +3,10 @@
 // the inside test.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mean_curvature_flow_skeletonization.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
@@ -95,13 +98,44 @@ Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
                           report.inconsistent_edges == 0 && report.duplicate_triangles == 0 &&
                           report.degenerate_triangles == 0;
   SurfaceMesh sm;
+  bool closed = false;
   if (watertight) {
     sm = to_surface_mesh(model);
-    if (sm.number_of_faces() != report.triangles || !CGAL::is_closed(sm)) {
-      proxy.actions.push_back("the model's surface is not 2-manifold at a vertex");
+    closed = sm.number_of_faces() == report.triangles && CGAL::is_closed(sm);
+    if (!closed) proxy.actions.push_back("the model's surface is not 2-manifold at a vertex");
+  }
+  // Small holes in an otherwise clean single surface are filled (the shape is kept exactly);
+  // anything else is alpha-wrapped below.
+  const bool only_holes = !watertight && report.boundary_edges > 0 && report.non_manifold_edges == 0 &&
+                          report.components == 1 && report.inconsistent_edges == 0 &&
+                          report.degenerate_triangles == 0 && report.duplicate_triangles == 0;
+  if (only_holes) {
+    SurfaceMesh filled = to_surface_mesh(model);
+    std::vector<SurfaceMesh::Halfedge_index> cycles;
+    CGAL::Polygon_mesh_processing::extract_boundary_cycles(filled, std::back_inserter(cycles));
+    bool small = filled.number_of_faces() == report.triangles;
+    for (auto h : cycles) {
+      double perimeter = 0;
+      for (auto e : CGAL::halfedges_around_face(h, filled)) {
+        perimeter += std::sqrt(CGAL::squared_distance(filled.point(filled.source(e)), filled.point(filled.target(e))));
+      }
+      if (perimeter > options.max_hole_fraction * diag) small = false;
+    }
+    if (small) {
+      for (auto h : cycles) {
+        std::vector<SurfaceMesh::Face_index> patch;
+        CGAL::Polygon_mesh_processing::triangulate_hole(filled, h, std::back_inserter(patch));
+      }
+      if (CGAL::is_closed(filled) && CGAL::is_valid_polygon_mesh(filled)) {
+        sm = std::move(filled);
+        closed = true;
+        proxy.filled = true;
+        proxy.actions.push_back("closed " + count(cycles.size()) + " small hole(s) (" +
+                                count(report.boundary_edges) + " boundary edges) for the skeleton");
+      }
     }
   }
-  if (!watertight || sm.number_of_faces() != report.triangles || !CGAL::is_closed(sm)) {
+  if (!closed) {
     std::string why;
     if (report.boundary_edges) why += count(report.boundary_edges) + " boundary edges, ";
     if (report.non_manifold_edges) why += count(report.non_manifold_edges) + " non-manifold edges, ";

@@ -20,7 +20,33 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // Andrew's monotone chain; returns the hull counter-clockwise (fewer than 3 points as they are).
+// Points strictly inside the octagon of the extreme points in 8 directions cannot be on the hull
+// and are dropped first (Akl-Toussaint): the sort then sees a small fraction of a contour.
 std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
+  if (p.size() > 16) {
+    constexpr double r = 0.70710678118654752;
+    const Vec2 dirs[8] = {{1, 0}, {r, r}, {0, 1}, {-r, r}, {-1, 0}, {-r, -r}, {0, -1}, {r, -r}};
+    Vec2 ext[8];
+    double best[8];
+    for (int i = 0; i < 8; ++i) best[i] = -1e300;
+    for (const Vec2& q : p) {
+      for (int i = 0; i < 8; ++i) {
+        const double v = dirs[i].dot(q);
+        if (v > best[i]) best[i] = v, ext[i] = q;
+      }
+    }
+    auto inside = [&](const Vec2& q) {
+      for (int i = 0; i < 8; ++i) {
+        const Vec2& a = ext[i];
+        const Vec2& b = ext[(i + 1) % 8];
+        if (a == b) continue;
+        if ((b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x()) <= 0) return false;
+      }
+      return true;
+    };
+    p.erase(std::remove_if(p.begin(), p.end(), inside), p.end());
+    for (const Vec2& e : ext) p.push_back(e);
+  }
   std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();
   });
@@ -340,12 +366,13 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       }
       sw.hulls[k] = convex_hull(pts);
     }
-    // Where the display plane passes each vertex (and how often).
-    report("coverage", 0);
+    // Where the display plane passes each vertex (and how often); not for quick evaluations,
+    // which judge a path by its cross-sections alone.
     sw.vertex_at.assign(nv, Vec2::Zero());
     sw.crossings.assign(nv, 0);
     std::vector<double> prev(nv);
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = 0; k < n && coarse_stations == 0; ++k) {
+      if (k % 64 == 0) report("coverage", static_cast<double>(k) / n);
       const Vec3d& t = sw.tangent[k];
       const double off = t.dot(sw.origin[k]);
       for (std::size_t v = 0; v < nv; ++v) {
@@ -410,6 +437,10 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
         }
       }
     }
+    // The planes' crossing line must also clear the light by the safety distance wherever the
+    // path bends: a test that does not depend on the station spacing, so quick evaluations on
+    // coarse stations judge folds as the frame spacing will.
+    if (sw.margin < o.fold_safety_m) sw.valid = false;
     return sw;
   };
   constexpr int kCoarse = 120;  // stations of a quick evaluation

@@ -26,6 +26,9 @@ struct PlanOptions {
   CovarianceKind covariance = CovarianceKind::surface;
   int degree = 3;             ///< of the backbone's polynomial fit: 3 follows a bend, no wiggles
   double clearance_m = 0.002; ///< the extended path's end planes clear the model by this much
+  /// Where the path bends, consecutive display planes cross on a line at the radius of
+  /// curvature; that line must stay this far beyond the lit content (else the light folds).
+  double fold_safety_m = 0.002;
   double run_up_m = 0.02;     ///< straight, unlit, before and after the lit part (robot speed-up)
   bool optimize_twist = true; ///< turn the display about the path so cross-sections fit best
   /// Refine the chosen path (beyond the paper): move a cubic's control points across the major

@@ -20,6 +20,9 @@ struct ProxyOptions {
   /// fraction of the bounding box diagonal. Smaller follows the shape more closely (and costs
   /// more); 1/40 closes holes a little larger than 2.5% of the model.
   double alpha_fraction = 1.0 / 40.0;
+  /// Holes whose boundary is shorter than this fraction of the bounding box diagonal are filled
+  /// (the model otherwise kept as it is) instead of wrapping the whole model.
+  double max_hole_fraction = 0.1;
   /// The wrap's offset from the input surface, as a fraction of alpha.
   double offset_fraction = 1.0 / 30.0;
 };
@@ -27,6 +30,7 @@ struct ProxyOptions {
 /// The mesh the skeleton is computed on, and what was done to make it.
 struct Proxy {
   Mesh mesh;
+  bool filled = false;     ///< small holes filled (CGAL's triangulate_hole)
   bool wrapped = false;    ///< alpha-wrapped, because the model was not watertight
   bool decimated = false;  ///< edge-collapsed to ProxyOptions::max_triangles
   std::vector<std::string> actions;  ///< for the user: what was done and why
