@@ -14,7 +14,10 @@
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <CGAL/alpha_wrap_3.h>
 
+#include <CGAL/Random.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 #include "lightpaint/core/aabb.hpp"
@@ -79,6 +82,9 @@ Mesh decimate(const Mesh& closed_mesh, std::size_t target) {
 }
 
 Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
+  // CGAL's algorithms draw from one process-wide generator: seed it so the same model always
+  // gives the same proxy and skeleton, in any process and on any call.
+  CGAL::get_default_random() = CGAL::Random(0);
   if (model.triangles.size() < 4) {
     throw InputError("the model has " + count(model.triangles.size()) +
                      " triangles: a path needs a solid model (at least a closed surface of 4 "
@@ -187,6 +193,10 @@ Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
 Skeleton mean_curvature_skeleton(const Proxy& proxy, const Mesh& original,
                                  const SkeletonOptions& options,
                                  const std::function<void(double)>& progress) {
+  // The flow's Delaunay step shuffles its points with std::rand (CGAL's spatial sort): seed both
+  // generators so the same proxy always gives the same skeleton.
+  CGAL::get_default_random() = CGAL::Random(0);
+  std::srand(0);
   SurfaceMesh sm = to_surface_mesh(proxy.mesh);
   if (sm.number_of_faces() != proxy.mesh.triangles.size() || !CGAL::is_closed(sm)) {
     throw Error("internal: the skeleton proxy is not a closed 2-manifold");

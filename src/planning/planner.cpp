@@ -488,7 +488,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   }
   {
     Sweep cand = attempt(straight, 1);
-    cand.label = "straight along the OBB's major axis";
+    cand.label = "straight, along the OBB's major axis";
     consider(std::move(cand));
   }
   plan.notes.push_back("path: " + sw.label + " (the smallest display of " + std::to_string(tried) +
@@ -496,50 +496,73 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
                        (folded ? ", " + std::to_string(folded) + " of which fold" : std::string()) +
                        ")");
 
-  // Beyond the paper: refine the chosen path. A cubic through four control points (taken on the
-  // chosen curve) is moved across the major axis, coordinate by coordinate with a shrinking step,
-  // to reduce the display area A_c on coarsely spaced stations; kept only if valid and smaller
-  // at full spacing.
+  // Beyond the paper: refine the path. A cubic through four control points (taken on a
+  // candidate curve) is moved across the major axis, coordinate by coordinate with a shrinking
+  // step, to reduce the display area A_c on coarsely spaced stations (pattern search). It starts
+  // from the three best valid candidates and the straight sweep, since the area has local minima
+  // and the skeleton differs a little from call to call (CGAL's flow orders some steps by memory
+  // address); the best result joins the candidates.
   if (o.optimize_path && o.degree >= 2) {
     report("optimising", 0);
-    std::vector<Vec3d> ctrl(4);
-    for (int i = 0; i < 4; ++i) ctrl[i] = sw.curve.point(i / 3.0);
     const Vec3d across[2] = {plan.obb.axes.col(1), plan.obb.axes.col(2)};
     auto cost = [&](const std::vector<Vec3d>& c) {
-      const Sweep s2 = attempt_curve(PolynomialCurve::fit(c, 3), kCoarse);
+      const Sweep s2 = attempt_curve(PolynomialCurve::fit(c, static_cast<int>(c.size()) - 1), kCoarse);
       return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
     };
-    double best = cost(ctrl);
-    double step = 0.1 * o.size_m;
-    int evaluations = 1;
-    while (step > 0.004 * o.size_m && evaluations < o.optimize_evaluations) {
-      bool improved = false;
-      for (int i = 0; i < 4 && evaluations < o.optimize_evaluations; ++i) {
-        for (const Vec3d& dir : across) {
-          for (double sign : {1.0, -1.0}) {
-            std::vector<Vec3d> c = ctrl;
-            c[i] += sign * step * dir;
-            const double v = cost(c);
-            ++evaluations;
-            if (v < best) {
-              best = v, ctrl = c, improved = true;
-              break;
+    // Starts: the three best valid candidates, and the straight sweep.
+    std::vector<std::size_t> starts(ranked.size());
+    for (std::size_t i = 0; i < starts.size(); ++i) starts[i] = i;
+    std::stable_sort(starts.begin(), starts.end(),
+                     [&](std::size_t x, std::size_t y) { return ranked_area[x] < ranked_area[y]; });
+    std::vector<std::size_t> straight_start;
+    for (std::size_t i : starts) {
+      if (ranked[i].first.rfind("straight", 0) == 0) straight_start.push_back(i);
+    }
+    starts.erase(std::remove_if(starts.begin(), starts.end(),
+                                [&](std::size_t i) { return ranked[i].first.rfind("straight", 0) == 0; }),
+                 starts.end());
+    if (starts.size() > 3) starts.resize(3);
+    starts.insert(starts.end(), straight_start.begin(), straight_start.end());
+    const int budget = o.optimize_evaluations;
+    int evaluations = 0, done_starts = 0;
+    double best_area = std::numeric_limits<double>::infinity();
+    std::vector<Vec3d> best_ctrl;
+    for (std::size_t start : starts) {
+      const int nc = o.optimize_control_points;
+      std::vector<Vec3d> ctrl(static_cast<std::size_t>(nc));
+      for (int i = 0; i < nc; ++i) ctrl[static_cast<std::size_t>(i)] = ranked[start].second.point(i / (nc - 1.0));
+      double best = cost(ctrl);
+      double step = 0.1 * o.size_m;
+      int used = 1;
+      while (step > 0.004 * o.size_m && used < budget) {
+        bool improved = false;
+        for (std::size_t i = 0; i < ctrl.size() && used < budget; ++i) {
+          for (const Vec3d& dir : across) {
+            for (double sign : {1.0, -1.0}) {
+              std::vector<Vec3d> c = ctrl;
+              c[i] += sign * step * dir;
+              const double v = cost(c);
+              ++used;
+              if (v < best) {
+                best = v, ctrl = c, improved = true;
+                break;
+              }
             }
           }
         }
+        report("optimising", std::min(1.0, (done_starts + static_cast<double>(used) / budget) / starts.size()));
+        if (!improved) step *= 0.5;
       }
-      report("optimising", std::min(1.0, static_cast<double>(evaluations) / o.optimize_evaluations));
-      if (!improved) step *= 0.5;
+      evaluations += used;
+      ++done_starts;
+      if (best < best_area) best_area = best, best_ctrl = ctrl;
     }
-    Sweep refined = attempt_curve(PolynomialCurve::fit(ctrl, 3), kCoarse);
-    if (refined.valid && refined.area < sw.area) {
-      plan.notes.push_back("optimised the path across the major axis (" + std::to_string(evaluations) +
-                           " evaluations): display area " + std::to_string(sw.area * 1e6) + " -> " +
-                           std::to_string(refined.area * 1e6) + " mm2");
-      refined.label = "optimised cubic";
-      sw = refined;
-      ranked.emplace_back(refined.label, refined.curve);
-      ranked_area.push_back(refined.area);
+    if (!best_ctrl.empty() && best_area < sw.area) {
+      plan.notes.push_back("optimised the path across the major axis from " + std::to_string(starts.size()) +
+                           " starts (" + std::to_string(evaluations) + " evaluations): display area " +
+                           std::to_string(sw.area * 1e6) + " -> " + std::to_string(best_area * 1e6) + " mm2");
+      ranked.emplace_back("optimised curve", PolynomialCurve::fit(best_ctrl, static_cast<int>(best_ctrl.size()) - 1));
+      ranked_area.push_back(best_area);
     }
   }
   // The candidates were compared on coarse stations: evaluate the best at the frame spacing, and
