@@ -21,11 +21,14 @@ demo: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# Release benchmarks with CGAL's slicer as the anchor, in one run (README, "Performance").
+# Release benchmarks (README, "Performance"): slicing with CGAL's slicer as the anchor in the
+# same run, then path planning.
 bench: build
 	mkdir -p out
 	$(BUILD)/bench/slicing_bench --benchmark_out=out/slicing_bench.json --benchmark_out_format=json
 	scripts/bench_tables.py out/slicing_bench.json
+	$(BUILD)/bench/planning_bench --benchmark_out=out/planning_bench.json --benchmark_out_format=json
+	scripts/plan_table.py out/planning_bench.json
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 asan: setup

@@ -74,7 +74,8 @@ Image render_plan(const Plan& plan, const Mesh& mesh, int width, int height) {
   for (std::size_t k = 0; k < plan.stations.size(); ++k) {
     if (plan.stations[k].lit) lit.push_back(k);
   }
-  const double hw = 0.5 * plan.display.width_m, hh = 0.5 * plan.display.height_m;
+  // The part of the display that lights up (the rectangle every cross-section fits in).
+  const double hw = 0.5 * plan.content_extent_m.x(), hh = 0.5 * plan.content_extent_m.y();
   for (int i = 0; i < 7 && !lit.empty(); ++i) {
     const Station& st = plan.stations[lit[(lit.size() - 1) * i / 6]];
     const Pose& T = st.T_model_display;
@@ -84,7 +85,7 @@ Image render_plan(const Plan& plan, const Mesh& mesh, int width, int height) {
       cv::line(img, px(c[k]), px(c[(k + 1) % 4]), cv::Scalar(250, 250, 250), 1, cv::LINE_AA, kShift);
     }
   }
-  const std::string legend[] = {"skeleton", "pruned", "added", "backbone", "path", "display"};
+  const std::string legend[] = {"skeleton", "pruned", "added", "backbone", "path", "lit display"};
   const cv::Scalar colors[] = {cv::Scalar(220, 120, 40), cv::Scalar(60, 200, 60),
                                cv::Scalar(220, 220, 40), cv::Scalar(40, 40, 230),
                                cv::Scalar(40, 220, 250), cv::Scalar(250, 250, 250)};

@@ -264,7 +264,6 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   plan.notes = plan.proxy.actions;
   plan.skeleton = mean_curvature_skeleton(plan.proxy, mesh, o.skeleton,
                                           [&](double f) { report("skeleton", f); });
-  plan.proxy.mesh = Mesh{};
   plan.skeleton_seconds = seconds_since(t_skel);
   report("backbone", 0);
   plan.branches = make_branch_graph(plan.skeleton);
@@ -286,6 +285,11 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   }
 
   Slicer slicer(mesh);
+  // Quick evaluations (the candidates and the optimiser) slice the skeleton's proxy: the same
+  // shape within the decimation's error, in a few thousand triangles. The chosen path is then
+  // evaluated and checked on the model itself.
+  Slicer proxy_slicer(plan.proxy.mesh);
+  plan.proxy.mesh = Mesh{};
   Contour contour;
   const std::size_t nv = mesh.positions.size();
   const double W = o.display.width_m, H = o.display.height_m;
@@ -357,7 +361,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     std::vector<Vec2> pts;
     for (std::size_t k = 0; k < n; ++k) {
       if (k % 64 == 0 && coarse_stations == 0) report("cross-sections", static_cast<double>(k) / n);
-      slicer.slice(Plane{sw.tangent[k], sw.tangent[k].dot(sw.origin[k])}, contour);
+      (coarse_stations > 0 ? proxy_slicer : slicer)
+          .slice(Plane{sw.tangent[k], sw.tangent[k].dot(sw.origin[k])}, contour);
       if (contour.points.empty()) continue;
       pts.clear();
       for (const Vec3d& p : contour.points) {
@@ -443,7 +448,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     if (sw.margin < o.fold_safety_m) sw.valid = false;
     return sw;
   };
-  constexpr int kCoarse = 120;  // stations of a quick evaluation
+  constexpr int kCoarse = 80;  // stations of a quick evaluation
   auto attempt = [&](const std::vector<Vec3d>& points, int degree) {
     return attempt_curve(PolynomialCurve::fit(points, degree), kCoarse);
   };

@@ -240,3 +240,54 @@ TEST(CliDemo, writes_the_contour_stack_and_report) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliPlan, json_has_the_documented_keys_and_the_plan_file_is_written) {
+  const fs::path dir = temp_dir("plan");
+  const fs::path out = dir / "plan.json", image = dir / "plan.png";
+  const Result r = run("plan " + kTriceratops + " --speed 30 --out " + out.string() + " --image " +
+                       image.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"gamma", "display_area_curved_mm2", "display_area_linear_mm2",
+                          "path_length_mm", "stations", "coverage", "sweep_valid", "fits_display",
+                          "skeleton_points", "backbone_branches", "seconds"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["coverage"], 1.0);
+  EXPECT_EQ(j["sweep_valid"], true);
+  EXPECT_LE(j["gamma"].get<double>(), 1.0);
+  const auto plan = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(plan["format"], "lightpaint-plan");
+  EXPECT_EQ(plan["stations"].size(), j["stations"].get<std::size_t>());
+  EXPECT_EQ(plan["stations"][0]["T_model_display"].size(), 16u);
+  EXPECT_EQ(plan["display"]["width_px"], 2732);
+  EXPECT_GT(fs::file_size(image), 1000u);
+  fs::remove_all(dir);
+}
+
+TEST(CliPlan, bad_input_exits_with_status_2_and_writes_nothing) {
+  const fs::path dir = temp_dir("planbad");
+  const fs::path out = dir / "plan.json";
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {"plan /no/such/model.off --out " + out.string(), "no/such"},
+      {"plan " + kTriceratops + " --display ipad --out " + out.string(), "unknown display"},
+      {"plan " + kTriceratops + " --size -5 --out " + out.string(), "size"},
+      {"plan " + kTriceratops + " --covariance mean --out " + out.string(), "covariance"},
+      {"plan " + kTriceratops + " --speed 10 --exposure 5 --out " + out.string(), "exclude"},
+      {"plan " + kTriceratops + " --fps 0 --out " + out.string(), "frame rate"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -34,7 +34,7 @@ struct PlanOptions {
   /// Refine the chosen path (beyond the paper): move a cubic's control points across the major
   /// axis to reduce the display area, within this many evaluations.
   bool optimize_path = true;
-  int optimize_evaluations = 160;  ///< per start (three starts)
+  int optimize_evaluations = 250;  ///< per start (four starts)
   int optimize_control_points = 4;  ///< the optimised curve interpolates this many (a cubic: 4)
   Eigen::Vector3d model_position_m{0.6, 0.0, 0.3};  ///< where the model's OBB centre goes in base
   ProxyOptions proxy;
