@@ -1,5 +1,6 @@
-// lightpaint demo: the main job on the bundled model. For now: load, report, slice a sweep of
-// planes along the model's longest side, and picture the stack of contours.
+// lightpaint demo: the main job on the bundled model. For now: load, report, plan the sweep,
+// slice the model at the plan's display stations and picture the stack of contours (the light
+// painting in outline). Later: display frames and the simulated photo.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -10,7 +11,9 @@
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/slicing/slicer.hpp"
+#include "plan_image.hpp"
 #include "render_stack.hpp"
 
 namespace lightpaint::cli {
@@ -30,22 +33,36 @@ int run_demo(const DemoArgs& args) {
   const LoadedModel loaded = load_model(model);
   const MeshReport report = validate(loaded.mesh);
 
+  // Plan the sweep (default options: iPad Pro, 200 mm).
+  Progress plan_bar("planning", 1000);
+  std::string stage;
+  const Plan plan = plan_sweep(loaded.mesh, {}, [&](const std::string& st, double f) {
+    if (st != stage) stage = st, plan_bar = Progress("plan: " + st, 1000);
+    plan_bar.update(static_cast<std::size_t>(f * 1000));
+  });
+  plan_bar = Progress("", 0);
+  const Mesh scaled = scaled_model(loaded.mesh, plan.scale);
+
   auto t0 = std::chrono::steady_clock::now();
-  Slicer slicer(loaded.mesh);
+  Slicer slicer(scaled);
   const double build_ms = ms_since(t0);
 
-  int axis = 0;
-  report.bbox.extent().maxCoeff(&axis);
-  const double lo = report.bbox.min[axis], hi = report.bbox.max[axis];
+  // Contours at evenly chosen lit stations: what the display shows there.
+  std::vector<std::size_t> lit;
+  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+    if (plan.stations[k].lit) lit.push_back(k);
+  }
+  if (lit.empty()) throw Error("the plan has no lit station");
   std::vector<Contour> stack(args.planes);
   Progress progress("slicing", stack.size());
   double slice_ms = 0, length = 0;
   std::size_t loops = 0, open = 0;
   for (int i = 0; i < args.planes; ++i) {
-    // Planes strictly inside the model, evenly spaced, like the display's stations on a line.
-    const double d = lo + (hi - lo) * (i + 0.5) / args.planes;
+    const Station& st = plan.stations[lit[(lit.size() - 1) * static_cast<std::size_t>(i) /
+                                          static_cast<std::size_t>(args.planes - 1)]];
+    const Vec3d n = st.T_model_display.linear().col(2);
     t0 = std::chrono::steady_clock::now();
-    slicer.slice(Plane{Vec3d::Unit(axis), d}, stack[i]);
+    slicer.slice(Plane{n, n.dot(st.T_model_display.translation())}, stack[i]);
     slice_ms += ms_since(t0);
     length += stack[i].length();
     loops += stack[i].closed_count();
@@ -56,9 +73,12 @@ int run_demo(const DemoArgs& args) {
   std::filesystem::create_directories(args.out);
   const std::string image_path = (std::filesystem::path(args.out) / "contour_stack.png").string();
   // Three-quarter view from the side of the sweep, slightly above.
-  Vec3d view =
-      -Vec3d::Unit((axis + 1) % 3) - 0.6 * Vec3d::Unit(axis) - 0.5 * Vec3d::Unit((axis + 2) % 3);
+  const Vec3d view = -plan.obb.axes.col(2) - 0.6 * plan.obb.axes.col(0) - 0.5 * plan.obb.axes.col(1);
   write_image(image_path, render_contour_stack(stack, 1200, 900, view));
+  const std::string plan_path = (std::filesystem::path(args.out) / "plan.json").string();
+  const std::string plan_image = (std::filesystem::path(args.out) / "plan.png").string();
+  write_text_file(plan_path, plan_to_json(plan, std::filesystem::absolute(model).string()));
+  write_image(plan_image, render_plan(plan, scaled, 1200, 900));
 
   nlohmann::json j = {
       {"model", model},
@@ -68,6 +88,17 @@ int run_demo(const DemoArgs& args) {
       {"components", report.components},
       {"bbox_min", to_json(report.bbox.min)},
       {"bbox_max", to_json(report.bbox.max)},
+      {"plan",
+       {{"file", plan_path},
+        {"image", plan_image},
+        {"gamma", plan.gamma},
+        {"coverage", plan.coverage},
+        {"sweep_valid", plan.sweep_valid},
+        {"fits_display", plan.fits_display},
+        {"stations", plan.stations.size()},
+        {"path_length_mm", plan.path_length_m * 1e3},
+        {"seconds", plan.seconds},
+        {"notes", plan.notes}}},
       {"planes", args.planes},
       {"method", to_string(slicer.method())},
       {"build_ms", build_ms},
@@ -86,11 +117,15 @@ int run_demo(const DemoArgs& args) {
   std::cout << "model     " << model << ": " << report.triangles << " triangles, "
             << (report.closed() ? "closed" : "not closed") << ", " << report.components
             << " component(s)\n"
-            << "slicing   " << args.planes << " planes along axis "
-            << "xyz"[axis] << " with " << to_string(slicer.method()) << ": build " << build_ms
+            << "plan      " << plan.stations.size() << " stations over " << plan.path_length_m * 1e3
+            << " mm, gamma " << plan.gamma << ", coverage " << plan.coverage << ", sweep "
+            << (plan.sweep_valid ? "valid" : "FOLDS") << " (" << plan.seconds << " s)\n"
+            << "slicing   " << args.planes << " display stations with "
+            << to_string(slicer.method()) << ": build " << build_ms
             << " ms, " << slice_ms / args.planes << " ms per plane\n"
             << "contours  " << loops << " closed loops, " << open << " open chains\n"
-            << "wrote     " << image_path << " and " << args.out << "/report.json\n";
+            << "wrote     " << image_path << ", " << plan_image << ", " << plan_path << " and "
+            << args.out << "/report.json\n";
   return 0;
 }
 

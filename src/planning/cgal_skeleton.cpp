@@ -221,28 +221,42 @@ Skeleton mean_curvature_skeleton(const Proxy& proxy, const Mesh& original,
   }
   Skeletonization::Skeleton graph;
   mcs.convert_to_skeleton(graph);
+  // Inside test against the original when it is watertight, else against the proxy.
+  const MeshReport report = validate(original);
+  SurfaceMesh reference;
+  if (report.closed() && report.components == 1) reference = to_surface_mesh(original);
+  if (!CGAL::is_closed(reference) || reference.number_of_faces() == 0) reference = sm;
+  CGAL::Side_of_triangle_mesh<SurfaceMesh, K> side(reference);
+  auto inside = [&](const Point& p) { return side(p) != CGAL::ON_UNBOUNDED_SIDE; };
   Skeleton out;
   std::map<Skeletonization::Skeleton::vertex_descriptor, std::uint32_t> id;
+  std::size_t n_inside = 0, moved = 0;
   for (auto v : CGAL::make_range(vertices(graph))) {
-    const Point& p = graph[v].point;
+    Point p = graph[v].point;
+    // The flow can leave points of thin parts (legs, horns) just outside the surface: such a
+    // point moves to the centroid of the surface vertices that collapsed into it (the centre of
+    // the ring around a leg), when that is inside.
+    if (!inside(p) && !graph[v].vertices.empty()) {
+      double x = 0, y = 0, z = 0;
+      for (auto sv : graph[v].vertices) {
+        const Point& q = sm.point(sv);
+        x += q.x(), y += q.y(), z += q.z();
+      }
+      const double k = static_cast<double>(graph[v].vertices.size());
+      const Point c(x / k, y / k, z / k);
+      if (inside(c)) p = c, ++moved;
+    }
+    if (inside(p)) ++n_inside;
     id[v] = static_cast<std::uint32_t>(out.points.size());
     out.points.emplace_back(p.x(), p.y(), p.z());
   }
   for (auto e : CGAL::make_range(edges(graph))) {
     out.edges.emplace_back(id[source(e, graph)], id[target(e, graph)]);
   }
-  // Inside test against the original when it is watertight, else against the proxy.
-  const MeshReport report = validate(original);
-  SurfaceMesh reference = report.closed() && report.components == 1 ? to_surface_mesh(original)
-                                                                    : std::move(sm);
-  if (!CGAL::is_closed(reference)) reference = to_surface_mesh(proxy.mesh);
-  CGAL::Side_of_triangle_mesh<SurfaceMesh, K> inside(reference);
-  std::size_t n_inside = 0;
-  for (const Vec3d& p : out.points) {
-    if (inside(Point(p.x(), p.y(), p.z())) != CGAL::ON_UNBOUNDED_SIDE) ++n_inside;
-  }
-  out.inside_fraction =
-      out.points.empty() ? 0.0 : static_cast<double>(n_inside) / static_cast<double>(out.points.size());
+  out.moved_inside = moved;
+  out.inside_fraction = out.points.empty() ? 0.0
+                                           : static_cast<double>(n_inside) /
+                                                 static_cast<double>(out.points.size());
   if (progress) progress(1.0);
   return out;
 }

@@ -237,6 +237,12 @@ TEST(CliDemo, writes_the_contour_stack_and_report) {
   const auto j = nlohmann::json::parse(slurp(out / "report.json"));
   EXPECT_EQ(j["planes"], 40);
   EXPECT_GT(j["closed_loops"].get<int>(), 40);
+  // The demo plans the sweep and slices at its stations.
+  EXPECT_EQ(j["plan"]["coverage"], 1.0);
+  EXPECT_EQ(j["plan"]["sweep_valid"], true);
+  EXPECT_LE(j["plan"]["gamma"].get<double>(), 1.0);
+  EXPECT_TRUE(fs::file_size(out / "plan.png") > 1000);
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "plan.json"))["format"], "lightpaint-plan");
 }
 
 }  // namespace

@@ -138,9 +138,9 @@ TEST(Planner, every_sample_model_plans_with_full_coverage_and_gamma_at_most_one)
     const Plan p = plan_sweep(m, o);
     expect_sound(p);
     EXPECT_GT(p.skeleton.points.size(), 10u);
-    // MCF skeletons of thin parts (legs, horns) leave some points just outside the surface;
-    // docs/planning.md gives the measured fractions.
-    EXPECT_GT(p.skeleton.inside_fraction, 0.8);
+    // The flow leaves some points of thin parts (legs, horns) just outside the surface; those
+    // are moved to their surface vertices' centroid. docs/planning.md gives the fractions.
+    EXPECT_GT(p.skeleton.inside_fraction, 0.95);
   }
 }
 

@@ -58,6 +58,8 @@ struct Skeleton {
   /// Fraction of skeleton points inside the original model (1 when all are; measured only for a
   /// closed original, else inside the proxy). A skeleton point outside means the proxy strayed.
   double inside_fraction = 1.0;
+  /// Points the flow left outside that were moved to the centroid of their surface vertices.
+  std::size_t moved_inside = 0;
 };
 
 /// CGAL's mean-curvature-flow skeleton of a proxy. `progress` (may be empty) is called with a
