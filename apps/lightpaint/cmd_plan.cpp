@@ -27,6 +27,12 @@ struct PlanArgs {
   bool json = false;
   bool no_twist = false;
   std::string position = "600,0,300";
+  double run_up_mm = 20;
+  double clearance_mm = 2;
+  double fold_safety_mm = 2;
+  double prune_angle_deg = 45;
+  double extend_angle_deg = 30;
+  bool no_optimize = false;
 };
 
 nlohmann::json summary(const Plan& p, const std::string& model, const std::string& out) {
@@ -83,6 +89,23 @@ int run_plan(const PlanArgs& a) {
     throw InputError("--covariance must be surface or vertices, got '" + a.covariance + "'");
   }
   if (a.exposure_s < 0) throw InputError("--exposure must be positive");
+  auto check_range = [](double v, double lo, double hi, const char* flag) {
+    if (!(v >= lo && v <= hi)) {
+      throw InputError(std::string(flag) + " must be between " + std::to_string(lo) + " and " +
+                       std::to_string(hi) + ", got " + std::to_string(v));
+    }
+  };
+  check_range(a.run_up_mm, 0, 1000, "--run-up");
+  check_range(a.clearance_mm, 0, 1000, "--clearance");
+  check_range(a.fold_safety_mm, 0, 1000, "--fold-safety");
+  check_range(a.prune_angle_deg, 0, 90, "--prune-angle");
+  check_range(a.extend_angle_deg, 0, 90, "--extend-angle");
+  o.run_up_m = a.run_up_mm / 1000;
+  o.clearance_m = a.clearance_mm / 1000;
+  o.fold_safety_m = a.fold_safety_mm / 1000;
+  o.backbone.prune_angle_deg = a.prune_angle_deg;
+  o.backbone.extend_angle_deg = a.extend_angle_deg;
+  o.optimize_path = !a.no_optimize;
   const LoadedModel loaded = load_model(a.model);
   Progress bar("planning", 1000);
   std::string stage;
@@ -134,6 +157,21 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_option("--position", a->position, "where the model's OBB centre goes in the robot base frame, mm")
       ->capture_default_str();
   cmd->add_flag("--no-twist", a->no_twist, "keep the rotation-minimising frame (no display turn)");
+  cmd->add_flag("--no-optimize", a->no_optimize,
+                "the paper's pipeline only: no path optimisation (candidates still compared)");
+  cmd->add_option("--run-up", a->run_up_mm, "straight unlit distance before and after the lit part, mm")
+      ->capture_default_str();
+  cmd->add_option("--clearance", a->clearance_mm, "the end planes clear the model by this, mm")
+      ->capture_default_str();
+  cmd->add_option("--fold-safety", a->fold_safety_mm,
+                  "the display planes' crossing line must clear the light by this, mm")
+      ->capture_default_str();
+  cmd->add_option("--prune-angle", a->prune_angle_deg,
+                  "end branches further than this off the OBB axis are pruned, degrees")
+      ->capture_default_str();
+  cmd->add_option("--extend-angle", a->extend_angle_deg,
+                  "unused branches within this of the OBB axis extend the backbone, degrees")
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
   cmd->add_option("--image", a->image, "also draw the plan to this PNG");
   cmd->add_flag("--json", a->json, "print the plan's figures as JSON");

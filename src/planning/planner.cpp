@@ -190,6 +190,7 @@ struct Sweep {
   std::vector<std::vector<Vec2>> hulls;   // per station, its cross-section's hull (RMF coords)
   std::vector<Vec2> vertex_at;            // per vertex, RMF coords where the plane first passes
   std::vector<int> crossings;             // per vertex
+  std::vector<double> vertex_t;           // per vertex, s / length where the plane first passes
   double twist = 0;
   Vec2 center = Vec2::Zero();             // content centre after the twist
   bool valid = false;
@@ -374,6 +375,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     // Where the display plane passes each vertex (and how often); not for quick evaluations,
     // which judge a path by its cross-sections alone.
     sw.vertex_at.assign(nv, Vec2::Zero());
+    sw.vertex_t.assign(nv, 0.0);
     sw.crossings.assign(nv, 0);
     std::vector<double> prev(nv);
     for (std::size_t k = 0; k < n && coarse_stations == 0; ++k) {
@@ -390,6 +392,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
                          (q - sw.origin[k - 1]).dot(sw.y_axis[k - 1]));
             const Vec2 b((q - sw.origin[k]).dot(sw.x_axis[k]), (q - sw.origin[k]).dot(sw.y_axis[k]));
             sw.vertex_at[v] = (1 - lam) * a + lam * b;
+            sw.vertex_t[v] = ((1 - lam) * sw.s[k - 1] + lam * sw.s[k]) / sw.length;
           }
         }
         prev[v] = d;
@@ -598,38 +601,103 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   plan.extend_end_m = sw.after;
   plan.path_length_m = sw.length;
   plan.lit_length_m = sw.lit_length;
-  plan.twist_rad = sw.twist;
   plan.sweep_valid = sw.valid;
   plan.min_radius_m = sw.min_radius;
   plan.lit_half_extent_m = sw.half_extent;
   plan.fold_margin_m = sw.margin;
 
+  // A slowly varying twist (beyond a constant one): the display turns about the path at a
+  // constant rate, twist(t) = twist0 + rate (t - 1/2) with t = s / length, when that shrinks the
+  // display area by more than 1% (the cross-sections of a model that turns along its length stay
+  // aligned). The planes, and so folds, do not change.
+  std::vector<double> station_t(sw.s.size());
+  for (std::size_t k = 0; k < sw.s.size(); ++k) station_t[k] = sw.s[k] / sw.length;
+  auto turned = [&](double rate) {
+    std::vector<Vec2> pts;
+    for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
+      for (const Vec2& p : sw.hulls[k]) pts.push_back(rotate(p, rate * (station_t[k] - 0.5)));
+    }
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (sw.crossings[v] > 0) pts.push_back(rotate(sw.vertex_at[v], rate * (sw.vertex_t[v] - 0.5)));
+    }
+    return convex_hull(std::move(pts));
+  };
+  double rate = 0;
+  std::vector<Vec2> hull_all = turned(0.0);
+  double area = min_rect_area(hull_all);
+  if (o.optimize_twist && o.twist_rate) {
+    auto area_at = [&](double r) { return min_rect_area(turned(r)); };
+    // Rates up to 90 degrees over the path: a grid of 5 degrees, then golden-section refinement.
+    double best_rate = 0, best_area = area;
+    for (int i = -18; i <= 18; ++i) {
+      if (i == 0) continue;
+      const double r = i * 5.0 * kPi / 180;
+      const double a = area_at(r);
+      if (a < best_area) best_area = a, best_rate = r;
+    }
+    if (best_rate != 0) {
+      double lo = best_rate - 5.0 * kPi / 180, hi = best_rate + 5.0 * kPi / 180;
+      const double g = 0.5 * (std::sqrt(5.0) - 1);
+      for (int it = 0; it < 20; ++it) {
+        const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+        if (area_at(m1) < area_at(m2)) {
+          hi = m2;
+        } else {
+          lo = m1;
+        }
+      }
+      const double r = 0.5 * (lo + hi);
+      const double a = area_at(r);
+      if (a < best_area) best_area = a, best_rate = r;
+    }
+    if (best_area < 0.99 * area) {
+      plan.notes.push_back("the display turns by " + std::to_string(best_rate * 180 / kPi) +
+                           " degrees along the path (display area " + std::to_string(area * 1e6) +
+                           " -> " + std::to_string(best_area * 1e6) + " mm2)");
+      rate = best_rate;
+      area = best_area;
+      hull_all = turned(rate);
+    }
+  }
+  // The constant part: the display's best fit, and the content centred on it.
+  const double twist0 =
+      o.optimize_twist ? minimise_angle(kPi, [&](double th) {
+        const Rect r = rect_at(hull_all, th);
+        return std::max(r.width / W, r.height / H);
+      })
+                       : 0.0;
+  const Vec2 center = rect_at(hull_all, twist0).center;
+  auto twist_at = [&](double t) { return twist0 + rate * (t - 0.5); };
+  plan.twist_rad = twist_at(0.5);
+  plan.twist_rate_rad = rate;
+
   // Stations with the twist and the content centred on the display.
-  const double c = std::cos(sw.twist), s = std::sin(sw.twist);
   plan.stations.resize(sw.s.size());
   for (std::size_t k = 0; k < sw.s.size(); ++k) {
     Station& st = plan.stations[k];
     st.s = sw.s[k];
     st.lit = st.s >= sw.run_up - 1e-12 && st.s <= sw.length - sw.run_up + 1e-12;
+    const double th = twist_at(station_t[k]);
+    const double c = std::cos(th), s = std::sin(th);
     const Vec3d X = c * sw.x_axis[k] + s * sw.y_axis[k];
     const Vec3d Y = -s * sw.x_axis[k] + c * sw.y_axis[k];
     Mat3d R;
     R.col(0) = X, R.col(1) = Y, R.col(2) = sw.tangent[k];
     st.T_model_display = Pose::Identity();
     st.T_model_display.linear() = R;
-    st.T_model_display.translation() = sw.origin[k] + sw.center.x() * X + sw.center.y() * Y;
+    st.T_model_display.translation() = sw.origin[k] + center.x() * X + center.y() * Y;
   }
 
   // Coverage inside the physical display, and the figures.
   std::size_t covered = 0, multiple = 0;
   std::vector<Vec2> all;
-  for (const auto& h : sw.hulls) {
-    for (const Vec2& p : h) all.push_back(rotate(p, sw.twist) - sw.center);
+  for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
+    for (const Vec2& p : sw.hulls[k]) all.push_back(rotate(p, twist_at(station_t[k])) - center);
   }
   for (std::size_t v = 0; v < nv; ++v) {
     if (sw.crossings[v] > 1) ++multiple;
     if (sw.crossings[v] == 0) continue;
-    const Vec2 p = rotate(sw.vertex_at[v], sw.twist) - sw.center;
+    const Vec2 p = rotate(sw.vertex_at[v], twist_at(sw.vertex_t[v])) - center;
     all.push_back(p);
     if (std::abs(p.x()) <= 0.5 * W * (1 + 1e-9) && std::abs(p.y()) <= 0.5 * H * (1 + 1e-9)) {
       ++covered;
@@ -649,7 +717,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
                          "% of the display's width or height: the largest model size that fits is " +
                          std::to_string(plan.largest_size_m * 1000) + " mm");
   }
-  plan.display_area_curved_m2 = sw.area;
+  plan.display_area_curved_m2 = std::min(area, used.width * used.height);
   std::vector<Vec2> projected;
   projected.reserve(nv);
   for (const Vec3d& p : mesh.positions) {

@@ -31,6 +31,8 @@ struct PlanOptions {
   double fold_safety_m = 0.002;
   double run_up_m = 0.02;     ///< straight, unlit, before and after the lit part (robot speed-up)
   bool optimize_twist = true; ///< turn the display about the path so cross-sections fit best
+  /// Let that turn vary at a constant rate along the path when it shrinks the display area.
+  bool twist_rate = true;
   /// Refine the chosen path (beyond the paper): move a cubic's control points across the major
   /// axis to reduce the display area, within this many evaluations.
   bool optimize_path = true;
@@ -68,7 +70,8 @@ struct Plan {
   int degree_used = 0;
   double extend_start_m = 0, extend_end_m = 0, run_up_m = 0;
   double path_length_m = 0, lit_length_m = 0;
-  double twist_rad = 0;  ///< constant turn of the display about the path, from the RMF
+  double twist_rad = 0;       ///< the display's turn about the path from the RMF, mid-path
+  double twist_rate_rad = 0;  ///< how much that turn changes from the path's start to its end
   std::vector<Station> stations;
 
   // Checks.
