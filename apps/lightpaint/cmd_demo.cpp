@@ -73,7 +73,8 @@ int run_demo(const DemoArgs& args) {
   std::filesystem::create_directories(args.out);
   const std::string image_path = (std::filesystem::path(args.out) / "contour_stack.png").string();
   // Three-quarter view from the side of the sweep, slightly above.
-  const Vec3d view = -plan.obb.axes.col(2) - 0.6 * plan.obb.axes.col(0) - 0.5 * plan.obb.axes.col(1);
+  const Vec3d view =
+      -plan.obb.axes.col(2) - 0.6 * plan.obb.axes.col(0) - 0.5 * plan.obb.axes.col(1);
   write_image(image_path, render_contour_stack(stack, 1200, 900, view));
   const std::string plan_path = (std::filesystem::path(args.out) / "plan.json").string();
   const std::string plan_image = (std::filesystem::path(args.out) / "plan.png").string();
@@ -121,8 +122,8 @@ int run_demo(const DemoArgs& args) {
             << " mm, gamma " << plan.gamma << ", coverage " << plan.coverage << ", sweep "
             << (plan.sweep_valid ? "valid" : "FOLDS") << " (" << plan.seconds << " s)\n"
             << "slicing   " << args.planes << " display stations with "
-            << to_string(slicer.method()) << ": build " << build_ms
-            << " ms, " << slice_ms / args.planes << " ms per plane\n"
+            << to_string(slicer.method()) << ": build " << build_ms << " ms, "
+            << slice_ms / args.planes << " ms per plane\n"
             << "contours  " << loops << " closed loops, " << open << " open chains\n"
             << "wrote     " << image_path << ", " << plan_image << ", " << plan_path << " and "
             << args.out << "/report.json\n";

@@ -36,7 +36,9 @@ struct PlanArgs {
 };
 
 nlohmann::json summary(const Plan& p, const std::string& model, const std::string& out) {
-  auto finite_or_null = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  auto finite_or_null = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
   return {{"model", model},
           {"plan", out},
           {"gamma", p.gamma},
@@ -126,16 +128,16 @@ int run_plan(const PlanArgs& a) {
     return 0;
   }
   std::cout << "planned " << plan.stations.size() << " stations over " << plan.path_length_m * 1e3
-            << " mm (lit " << plan.lit_length_m * 1e3 << " mm, " << plan.lit_length_m / plan.speed_m_s
-            << " s at " << plan.speed_m_s * 1e3 << " mm/s)\n"
+            << " mm (lit " << plan.lit_length_m * 1e3 << " mm, "
+            << plan.lit_length_m / plan.speed_m_s << " s at " << plan.speed_m_s * 1e3 << " mm/s)\n"
             << "gamma " << plan.gamma << " (display area " << plan.display_area_curved_m2 * 1e6
             << " mm2 curved vs " << plan.display_area_linear_m2 * 1e6 << " mm2 straight)\n"
             << "coverage " << plan.coverage << ", sweep " << (plan.sweep_valid ? "valid" : "FOLDS")
             << ", display " << (plan.fits_display ? "fits" : "too small") << " ("
             << static_cast<int>(std::ceil(plan.needed_display_fraction * 100)) << "% used)\n";
   for (const std::string& n : plan.notes) std::cout << "note: " << n << "\n";
-  std::cout << "wrote " << a.out << (a.image.empty() ? "" : " and " + a.image) << " in " << plan.seconds
-            << " s\n";
+  std::cout << "wrote " << a.out << (a.image.empty() ? "" : " and " + a.image) << " in "
+            << plan.seconds << " s\n";
   return 0;
 }
 
@@ -143,23 +145,31 @@ int run_plan(const PlanArgs& a) {
 
 void add_plan(CLI::App& app, Action& run) {
   auto a = std::make_shared<PlanArgs>();
-  CLI::App* cmd = app.add_subcommand("plan", "Plan the display's sweep for a model (skeleton, backbone, path, checks)");
+  CLI::App* cmd = app.add_subcommand(
+      "plan", "Plan the display's sweep for a model (skeleton, backbone, path, checks)");
   cmd->add_option("MODEL", a->model, "model file")->required();
-  cmd->add_option("--display", a->display, "ipad-pro-12.9, tv-50 or WxH in mm")->capture_default_str();
-  cmd->add_option("--size", a->size_mm, "the model's longest OBB extent, mm")->capture_default_str();
+  cmd->add_option("--display", a->display, "ipad-pro-12.9, tv-50 or WxH in mm")
+      ->capture_default_str();
+  cmd->add_option("--size", a->size_mm, "the model's longest OBB extent, mm")
+      ->capture_default_str();
   cmd->add_option("--fps", a->fps, "display frames per second")->capture_default_str();
   auto* speed = cmd->add_option("--speed", a->speed_mm_s, "display speed along the lit part, mm/s")
                     ->capture_default_str();
-  cmd->add_option("--exposure", a->exposure_s, "lit duration in seconds (sets the speed)")->excludes(speed);
-  cmd->add_option("--degree", a->degree, "degree of the path's polynomial fit")->capture_default_str();
-  cmd->add_option("--covariance", a->covariance, "OBB from the surface (area-weighted) or the vertices")
+  cmd->add_option("--exposure", a->exposure_s, "lit duration in seconds (sets the speed)")
+      ->excludes(speed);
+  cmd->add_option("--degree", a->degree, "degree of the path's polynomial fit")
       ->capture_default_str();
-  cmd->add_option("--position", a->position, "where the model's OBB centre goes in the robot base frame, mm")
+  cmd->add_option("--covariance", a->covariance,
+                  "OBB from the surface (area-weighted) or the vertices")
+      ->capture_default_str();
+  cmd->add_option("--position", a->position,
+                  "where the model's OBB centre goes in the robot base frame, mm")
       ->capture_default_str();
   cmd->add_flag("--no-twist", a->no_twist, "keep the rotation-minimising frame (no display turn)");
   cmd->add_flag("--no-optimize", a->no_optimize,
                 "the paper's pipeline only: no path optimisation (candidates still compared)");
-  cmd->add_option("--run-up", a->run_up_mm, "straight unlit distance before and after the lit part, mm")
+  cmd->add_option("--run-up", a->run_up_mm,
+                  "straight unlit distance before and after the lit part, mm")
       ->capture_default_str();
   cmd->add_option("--clearance", a->clearance_mm, "the end planes clear the model by this, mm")
       ->capture_default_str();

@@ -17,12 +17,14 @@ Image render_plan(const Plan& plan, const Mesh& mesh, int width, int height) {
   };
   for (const Vec3d& p : mesh.positions) extend(p);
   for (const Station& st : plan.stations) extend(st.T_model_display.translation());
-  const double scale = 0.9 * std::min(width / std::max(x1 - x0, 1e-12), height / std::max(y1 - y0, 1e-12));
+  const double scale =
+      0.9 * std::min(width / std::max(x1 - x0, 1e-12), height / std::max(y1 - y0, 1e-12));
   const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
   constexpr int kShift = 4;  // sub-pixel precision of OpenCV's drawing
   auto px = [&](const Vec3d& p) {
-    return cv::Point(static_cast<int>(std::lround((0.5 * width + scale * (p.dot(right) - cx)) * (1 << kShift))),
-                     static_cast<int>(std::lround((0.5 * height - scale * (p.dot(up) - cy)) * (1 << kShift))));
+    return cv::Point(
+        static_cast<int>(std::lround((0.5 * width + scale * (p.dot(right) - cx)) * (1 << kShift))),
+        static_cast<int>(std::lround((0.5 * height - scale * (p.dot(up) - cy)) * (1 << kShift))));
   };
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(24, 24, 24));
   // The model, shaded by its normals, far triangles first.
@@ -33,7 +35,8 @@ Image render_plan(const Plan& plan, const Mesh& mesh, int width, int height) {
     const Triangle& t = mesh.triangles[i];
     key[i] = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]).dot(depth);
   }
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] > key[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return key[a] > key[b]; });
   const Vec3d light = (-depth + 0.5 * up + 0.3 * right).normalized();
   for (std::uint32_t i : order) {
     const Triangle& t = mesh.triangles[i];
@@ -56,15 +59,18 @@ Image render_plan(const Plan& plan, const Mesh& mesh, int width, int height) {
   // Skeleton (blue), pruned branches (green), added branches (cyan), backbone (red).
   const Skeleton& sk = plan.skeleton;
   for (auto [a, b] : sk.edges) {
-    cv::line(img, px(sk.points[a]), px(sk.points[b]), cv::Scalar(220, 120, 40), 1, cv::LINE_AA, kShift);
+    cv::line(img, px(sk.points[a]), px(sk.points[b]), cv::Scalar(220, 120, 40), 1, cv::LINE_AA,
+             kShift);
   }
   auto branch_points = [&](std::uint32_t bi) {
     std::vector<Vec3d> pts;
     for (std::uint32_t i : plan.branches.branches[bi].points) pts.push_back(sk.points[i]);
     return pts;
   };
-  for (std::uint32_t bi : plan.backbone.pruned) polyline(branch_points(bi), cv::Scalar(60, 200, 60), 3);
-  for (std::uint32_t bi : plan.backbone.added) polyline(branch_points(bi), cv::Scalar(220, 220, 40), 3);
+  for (std::uint32_t bi : plan.backbone.pruned)
+    polyline(branch_points(bi), cv::Scalar(60, 200, 60), 3);
+  for (std::uint32_t bi : plan.backbone.added)
+    polyline(branch_points(bi), cv::Scalar(220, 220, 40), 3);
   polyline(plan.backbone.points, cv::Scalar(40, 40, 230), 3);
   // The path through the display centres (yellow), and a few display rectangles (white).
   std::vector<Vec3d> path;
@@ -82,7 +88,8 @@ Image render_plan(const Plan& plan, const Mesh& mesh, int width, int height) {
     const Vec3d c[4] = {T * Vec3d(-hw, -hh, 0), T * Vec3d(hw, -hh, 0), T * Vec3d(hw, hh, 0),
                         T * Vec3d(-hw, hh, 0)};
     for (int k = 0; k < 4; ++k) {
-      cv::line(img, px(c[k]), px(c[(k + 1) % 4]), cv::Scalar(250, 250, 250), 1, cv::LINE_AA, kShift);
+      cv::line(img, px(c[k]), px(c[(k + 1) % 4]), cv::Scalar(250, 250, 250), 1, cv::LINE_AA,
+               kShift);
     }
   }
   const std::string legend[] = {"skeleton", "pruned", "added", "backbone", "path", "lit display"};

@@ -8,9 +8,11 @@
 namespace lightpaint {
 
 PolynomialCurve PolynomialCurve::fit(std::span<const Vec3d> points, int degree) {
-  if (degree < 1) throw InputError("a curve's degree must be at least 1, got " + std::to_string(degree));
+  if (degree < 1)
+    throw InputError("a curve's degree must be at least 1, got " + std::to_string(degree));
   std::vector<double> u(points.size(), 0.0);
-  for (std::size_t i = 1; i < points.size(); ++i) u[i] = u[i - 1] + (points[i] - points[i - 1]).norm();
+  for (std::size_t i = 1; i < points.size(); ++i)
+    u[i] = u[i - 1] + (points[i] - points[i - 1]).norm();
   const double total = points.empty() ? 0.0 : u.back();
   if (points.size() < 2 || !(total > 0)) {
     throw InputError("a curve needs at least 2 distinct points to fit, got " +

@@ -5,21 +5,9 @@
 #include <utility>
 
 #include "lightpaint/core/mesh_topology.hpp"
+#include "lightpaint/core/union_find.hpp"
 
 namespace lightpaint {
-namespace {
-
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
-};
-
-}  // namespace
 
 MeshReport validate(const Mesh& mesh) {
   MeshReport r;

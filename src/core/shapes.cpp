@@ -132,13 +132,16 @@ Mesh tube(const std::vector<Vec3d>& centerline, double radius, int segments) {
     const Vec3d binormal = tangent[i].cross(normal);
     for (int j = 0; j < segments; ++j) {
       const double phi = 2 * pi * j / segments;
-      m.positions.push_back(centerline[i] + radius * (std::cos(phi) * normal + std::sin(phi) * binormal));
+      m.positions.push_back(centerline[i] +
+                            radius * (std::cos(phi) * normal + std::sin(phi) * binormal));
     }
   }
   const std::uint32_t first_cap = static_cast<std::uint32_t>(m.positions.size());
   m.positions.push_back(centerline.front());
   m.positions.push_back(centerline.back());
-  auto at = [&](std::size_t i, int j) { return static_cast<std::uint32_t>(i * segments + (j % segments)); };
+  auto at = [&](std::size_t i, int j) {
+    return static_cast<std::uint32_t>(i * segments + (j % segments));
+  };
   for (std::size_t i = 0; i + 1 < n; ++i) {
     for (int j = 0; j < segments; ++j) {
       m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});

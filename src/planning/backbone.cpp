@@ -6,6 +6,7 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/obb.hpp"
+#include "lightpaint/core/union_find.hpp"
 
 namespace lightpaint {
 namespace {
@@ -14,7 +15,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 double polyline_length(const std::vector<std::uint32_t>& ids, const Skeleton& s) {
   double len = 0;
-  for (std::size_t i = 1; i < ids.size(); ++i) len += (s.points[ids[i]] - s.points[ids[i - 1]]).norm();
+  for (std::size_t i = 1; i < ids.size(); ++i)
+    len += (s.points[ids[i]] - s.points[ids[i - 1]]).norm();
   return len;
 }
 
@@ -42,22 +44,6 @@ void split_loop(std::vector<std::uint32_t> loop, const Skeleton& s, std::vector<
   }
 }
 
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  bool unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    parent[a] = b;
-    return true;
-  }
-};
-
 }  // namespace
 
 BranchGraph make_branch_graph(const Skeleton& skeleton) {
@@ -77,7 +63,7 @@ BranchGraph make_branch_graph(const Skeleton& skeleton) {
   BranchGraph g;
   g.kinds.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    g.kinds[i] = adj[i].size() == 1 ? PointKind::extremity
+    g.kinds[i] = adj[i].size() == 1   ? PointKind::extremity
                  : adj[i].size() == 2 ? PointKind::link
                                       : PointKind::joint;
   }

@@ -6,8 +6,8 @@
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
-#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
@@ -67,7 +67,9 @@ Mesh from_surface_mesh(const SurfaceMesh& sm) {
   return m;
 }
 
-std::string count(std::size_t n) { return std::to_string(n); }
+std::string count(std::size_t n) {
+  return std::to_string(n);
+}
 
 }  // namespace
 
@@ -112,9 +114,10 @@ Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
   }
   // Small holes in an otherwise clean single surface are filled (the shape is kept exactly);
   // anything else is alpha-wrapped below.
-  const bool only_holes = !watertight && report.boundary_edges > 0 && report.non_manifold_edges == 0 &&
-                          report.components == 1 && report.inconsistent_edges == 0 &&
-                          report.degenerate_triangles == 0 && report.duplicate_triangles == 0;
+  const bool only_holes = !watertight && report.boundary_edges > 0 &&
+                          report.non_manifold_edges == 0 && report.components == 1 &&
+                          report.inconsistent_edges == 0 && report.degenerate_triangles == 0 &&
+                          report.duplicate_triangles == 0;
   if (only_holes) {
     SurfaceMesh filled = to_surface_mesh(model);
     std::vector<SurfaceMesh::Halfedge_index> cycles;
@@ -123,7 +126,8 @@ Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
     for (auto h : cycles) {
       double perimeter = 0;
       for (auto e : CGAL::halfedges_around_face(h, filled)) {
-        perimeter += std::sqrt(CGAL::squared_distance(filled.point(filled.source(e)), filled.point(filled.target(e))));
+        perimeter += std::sqrt(
+            CGAL::squared_distance(filled.point(filled.source(e)), filled.point(filled.target(e))));
       }
       if (perimeter > options.max_hole_fraction * diag) small = false;
     }
@@ -144,7 +148,8 @@ Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
   if (!closed) {
     std::string why;
     if (report.boundary_edges) why += count(report.boundary_edges) + " boundary edges, ";
-    if (report.non_manifold_edges) why += count(report.non_manifold_edges) + " non-manifold edges, ";
+    if (report.non_manifold_edges)
+      why += count(report.non_manifold_edges) + " non-manifold edges, ";
     if (report.components > 1) why += count(report.components) + " parts, ";
     if (report.inconsistent_edges) why += count(report.inconsistent_edges) + " flipped edges, ";
     if (report.degenerate_triangles || report.duplicate_triangles) {
@@ -254,9 +259,9 @@ Skeleton mean_curvature_skeleton(const Proxy& proxy, const Mesh& original,
     out.edges.emplace_back(id[source(e, graph)], id[target(e, graph)]);
   }
   out.moved_inside = moved;
-  out.inside_fraction = out.points.empty() ? 0.0
-                                           : static_cast<double>(n_inside) /
-                                                 static_cast<double>(out.points.size());
+  out.inside_fraction =
+      out.points.empty() ? 0.0
+                         : static_cast<double>(n_inside) / static_cast<double>(out.points.size());
   if (progress) progress(1.0);
   return out;
 }

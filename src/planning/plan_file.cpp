@@ -22,7 +22,9 @@ json pose_mm(const Pose& T) {
   return a;
 }
 
-json vec_mm(const Vec3d& v) { return json::array({v.x() * kMm, v.y() * kMm, v.z() * kMm}); }
+json vec_mm(const Vec3d& v) {
+  return json::array({v.x() * kMm, v.y() * kMm, v.z() * kMm});
+}
 
 const char* covariance_name(CovarianceKind k) {
   return k == CovarianceKind::surface ? "surface" : "vertices";
@@ -68,19 +70,22 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
                {"twist_deg", p.twist_rad * 180 / 3.14159265358979323846}};
   json stations = json::array();
   for (const Station& st : p.stations) {
-    stations.push_back({{"s_mm", st.s * kMm}, {"lit", st.lit}, {"T_model_display", pose_mm(st.T_model_display)}});
+    stations.push_back(
+        {{"s_mm", st.s * kMm}, {"lit", st.lit}, {"T_model_display", pose_mm(st.T_model_display)}});
   }
   j["stations"] = std::move(stations);
-  j["checks"] = {{"coverage", p.coverage},
-                 {"multiply_swept", p.multiply_swept},
-                 {"sweep_valid", p.sweep_valid},
-                 {"min_radius_mm", std::isfinite(p.min_radius_m) ? json(p.min_radius_m * kMm) : json(nullptr)},
-                 {"lit_half_extent_mm", p.lit_half_extent_m * kMm},
-                 {"fold_margin_mm", std::isfinite(p.fold_margin_m) ? json(p.fold_margin_m * kMm) : json(nullptr)},
-                 {"fits_display", p.fits_display},
-                 {"needed_display_fraction", p.needed_display_fraction},
-                 {"largest_size_mm", p.largest_size_m * kMm},
-                 {"content_extent_mm", {p.content_extent_m.x() * kMm, p.content_extent_m.y() * kMm}}};
+  j["checks"] = {
+      {"coverage", p.coverage},
+      {"multiply_swept", p.multiply_swept},
+      {"sweep_valid", p.sweep_valid},
+      {"min_radius_mm", std::isfinite(p.min_radius_m) ? json(p.min_radius_m * kMm) : json(nullptr)},
+      {"lit_half_extent_mm", p.lit_half_extent_m * kMm},
+      {"fold_margin_mm",
+       std::isfinite(p.fold_margin_m) ? json(p.fold_margin_m * kMm) : json(nullptr)},
+      {"fits_display", p.fits_display},
+      {"needed_display_fraction", p.needed_display_fraction},
+      {"largest_size_mm", p.largest_size_m * kMm},
+      {"content_extent_mm", {p.content_extent_m.x() * kMm, p.content_extent_m.y() * kMm}}};
   j["evaluation"] = {{"gamma", p.gamma},
                      {"display_area_curved_mm2", p.display_area_curved_m2 * kMm * kMm},
                      {"display_area_linear_mm2", p.display_area_linear_m2 * kMm * kMm},
@@ -102,7 +107,8 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
 namespace {
 
 [[noreturn]] void bad(const std::filesystem::path& path, const std::string& what) {
-  throw InputError(path.string() + ": " + what + " (is it a plan.json written by `lightpaint plan`?)");
+  throw InputError(path.string() + ": " + what +
+                   " (is it a plan.json written by `lightpaint plan`?)");
 }
 
 const json& field(const json& j, const char* key, const std::filesystem::path& path,
@@ -114,7 +120,8 @@ const json& field(const json& j, const char* key, const std::filesystem::path& p
 double number(const json& j, const char* key, const std::filesystem::path& path,
               const std::string& where) {
   const json& v = field(j, key, path, where);
-  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(path, where + key + " is not a number");
+  if (!v.is_number() || !std::isfinite(v.get<double>()))
+    bad(path, where + key + " is not a number");
   return v.get<double>();
 }
 
@@ -147,7 +154,8 @@ PlanFile read_plan(const std::filesystem::path& path) {
   } catch (const json::exception& e) {
     bad(path, std::string("not valid JSON: ") + e.what());
   }
-  if (!j.is_object() || j.value("format", "") != "lightpaint-plan") bad(path, "not a lightpaint plan");
+  if (!j.is_object() || j.value("format", "") != "lightpaint-plan")
+    bad(path, "not a lightpaint plan");
   if (!j.contains("version") || j["version"] != 1) bad(path, "unsupported plan version");
   PlanFile p;
   const json& model = field(j, "model", path, "");
@@ -171,7 +179,8 @@ PlanFile read_plan(const std::filesystem::path& path) {
   const json& timing = field(j, "timing", path, "");
   p.fps = number(timing, "fps", path, "timing.");
   p.speed_m_s = number(timing, "speed_mm_s", path, "timing.") / kMm;
-  if (!(p.fps > 0) || !(p.speed_m_s > 0)) bad(path, "timing.fps and timing.speed_mm_s must be positive");
+  if (!(p.fps > 0) || !(p.speed_m_s > 0))
+    bad(path, "timing.fps and timing.speed_mm_s must be positive");
   p.lit_length_m = number(field(j, "path", path, ""), "lit_length_mm", path, "path.") / kMm;
   const json& stations = field(j, "stations", path, "");
   if (!stations.is_array() || stations.empty()) bad(path, "stations must be a non-empty array");
@@ -183,9 +192,10 @@ PlanFile read_plan(const std::filesystem::path& path) {
     const json& lit = field(stations[i], "lit", path, where);
     if (!lit.is_boolean()) bad(path, where + "lit is not true or false");
     st.lit = lit.get<bool>();
-    st.T_model_display = pose(field(stations[i], "T_model_display", path, where), path,
-                              where + "T_model_display");
-    if (!p.stations.empty() && !(st.s > p.stations.back().s)) bad(path, where + "s_mm does not increase");
+    st.T_model_display =
+        pose(field(stations[i], "T_model_display", path, where), path, where + "T_model_display");
+    if (!p.stations.empty() && !(st.s > p.stations.back().s))
+      bad(path, where + "s_mm does not increase");
     p.stations.push_back(st);
   }
   return p;

@@ -40,7 +40,8 @@ std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
         const Vec2& a = ext[i];
         const Vec2& b = ext[(i + 1) % 8];
         if (a == b) continue;
-        if ((b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x()) <= 0) return false;
+        if ((b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x()) <= 0)
+          return false;
       }
       return true;
     };
@@ -88,17 +89,18 @@ Rect rect_at(const std::vector<Vec2>& pts, double theta) {
   return {x1 - x0, y1 - y0, Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1))};
 }
 
-// Minimises cost(theta) over [0, range): a grid of 0.5 degrees, then golden-section refinement.
+// Minimises cost(x) over [lo, hi]: a grid of `steps` intervals, then golden-section refinement
+// around the best grid point.
 template <typename Cost>
-double minimise_angle(double range, Cost&& cost) {
-  const int n = static_cast<int>(std::ceil(range / (0.5 * kPi / 180)));
-  double best = 0, best_cost = cost(0.0);
-  for (int i = 1; i < n; ++i) {
-    const double th = range * i / n;
-    const double c = cost(th);
-    if (c < best_cost) best_cost = c, best = th;
+double minimise_on(double lo, double hi, int steps, Cost&& cost) {
+  double best = lo, best_cost = cost(lo);
+  for (int i = 1; i <= steps; ++i) {
+    const double x = lo + (hi - lo) * i / steps;
+    const double c = cost(x);
+    if (c < best_cost) best_cost = c, best = x;
   }
-  double a = best - range / n, b = best + range / n;
+  const double h = (hi - lo) / steps;
+  double a = best - h, b = best + h;
   const double g = 0.5 * (std::sqrt(5.0) - 1);
   for (int it = 0; it < 40; ++it) {
     const double m1 = b - g * (b - a), m2 = a + g * (b - a);
@@ -110,6 +112,12 @@ double minimise_angle(double range, Cost&& cost) {
   }
   const double refined = 0.5 * (a + b);
   return cost(refined) < best_cost ? refined : best;
+}
+
+// An angle in [0, range] on a grid of 0.5 degrees, refined.
+template <typename Cost>
+double minimise_angle(double range, Cost&& cost) {
+  return minimise_on(0.0, range, static_cast<int>(std::ceil(range / (0.5 * kPi / 180))), cost);
 }
 
 double min_rect_area(const std::vector<Vec2>& hull, Rect* rect = nullptr) {
@@ -187,12 +195,12 @@ struct Sweep {
   double before = 0, after = 0, run_up = 0, length = 0, lit_length = 0;
   std::vector<double> s;
   std::vector<Vec3d> origin, tangent, x_axis, y_axis, curvature;  // the RMF per station
-  std::vector<std::vector<Vec2>> hulls;   // per station, its cross-section's hull (RMF coords)
-  std::vector<Vec2> vertex_at;            // per vertex, RMF coords where the plane first passes
-  std::vector<int> crossings;             // per vertex
-  std::vector<double> vertex_t;           // per vertex, s / length where the plane first passes
+  std::vector<std::vector<Vec2>> hulls;  // per station, its cross-section's hull (RMF coords)
+  std::vector<Vec2> vertex_at;           // per vertex, RMF coords where the plane first passes
+  std::vector<int> crossings;            // per vertex
+  std::vector<double> vertex_t;          // per vertex, s / length where the plane first passes
   double twist = 0;
-  Vec2 center = Vec2::Zero();             // content centre after the twist
+  Vec2 center = Vec2::Zero();  // content centre after the twist
   bool valid = false;
   double min_radius = std::numeric_limits<double>::infinity();
   double half_extent = 0, margin = std::numeric_limits<double>::infinity();
@@ -279,8 +287,9 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     backbone_len += (backbone_pts[i] - backbone_pts[i - 1]).norm();
   }
   if (backbone_pts.size() < 2 || backbone_len < 0.05 * longest * plan.scale) {
-    plan.notes.push_back("the backbone is too short to follow: a straight sweep along the OBB's "
-                         "major axis is planned");
+    plan.notes.push_back(
+        "the backbone is too short to follow: a straight sweep along the OBB's "
+        "major axis is planned");
     backbone_pts = {plan.obb.center - plan.obb.half_extent.x() * axis,
                     plan.obb.center + plan.obb.half_extent.x() * axis};
   }
@@ -390,7 +399,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
             const Vec3d q = mesh.positions[v];
             const Vec2 a((q - sw.origin[k - 1]).dot(sw.x_axis[k - 1]),
                          (q - sw.origin[k - 1]).dot(sw.y_axis[k - 1]));
-            const Vec2 b((q - sw.origin[k]).dot(sw.x_axis[k]), (q - sw.origin[k]).dot(sw.y_axis[k]));
+            const Vec2 b((q - sw.origin[k]).dot(sw.x_axis[k]),
+                         (q - sw.origin[k]).dot(sw.y_axis[k]));
             sw.vertex_at[v] = (1 - lam) * a + lam * b;
             sw.vertex_t[v] = ((1 - lam) * sw.s[k - 1] + lam * sw.s[k]) / sw.length;
           }
@@ -419,7 +429,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     // whole cross-section exactly when it holds the hull).
     auto content = [&](std::size_t k, std::vector<Vec3d>& q) {
       q.clear();
-      for (const Vec2& h : sw.hulls[k]) q.push_back(sw.origin[k] + h.x() * sw.x_axis[k] + h.y() * sw.y_axis[k]);
+      for (const Vec2& h : sw.hulls[k])
+        q.push_back(sw.origin[k] + h.x() * sw.x_axis[k] + h.y() * sw.y_axis[k]);
     };
     std::vector<Vec3d> q;
     for (std::size_t k = 0; k + 1 < n; ++k) {
@@ -462,7 +473,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   // projection along the axis, so gamma never exceeds 1).
   std::vector<std::pair<std::string, std::vector<Vec3d>>> sources;
   sources.emplace_back("backbone", backbone_pts);
-  const std::vector<Vec3d> longest_pts = path_points(plan.backbone.longest, plan.branches, plan.skeleton);
+  const std::vector<Vec3d> longest_pts =
+      path_points(plan.backbone.longest, plan.branches, plan.skeleton);
   if (longest_pts.size() >= 2 && longest_pts != plan.backbone.points) {
     sources.emplace_back("longest path", longest_pts);
   }
@@ -514,7 +526,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     report("optimising", 0);
     const Vec3d across[2] = {plan.obb.axes.col(1), plan.obb.axes.col(2)};
     auto cost = [&](const std::vector<Vec3d>& c) {
-      const Sweep s2 = attempt_curve(PolynomialCurve::fit(c, static_cast<int>(c.size()) - 1), kCoarse);
+      const Sweep s2 =
+          attempt_curve(PolynomialCurve::fit(c, static_cast<int>(c.size()) - 1), kCoarse);
       return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
     };
     // Starts: the three best valid candidates, and the straight sweep.
@@ -526,9 +539,10 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     for (std::size_t i : starts) {
       if (ranked[i].first.rfind("straight", 0) == 0) straight_start.push_back(i);
     }
-    starts.erase(std::remove_if(starts.begin(), starts.end(),
-                                [&](std::size_t i) { return ranked[i].first.rfind("straight", 0) == 0; }),
-                 starts.end());
+    starts.erase(
+        std::remove_if(starts.begin(), starts.end(),
+                       [&](std::size_t i) { return ranked[i].first.rfind("straight", 0) == 0; }),
+        starts.end());
     if (starts.size() > 3) starts.resize(3);
     starts.insert(starts.end(), straight_start.begin(), straight_start.end());
     const int budget = o.optimize_evaluations;
@@ -538,7 +552,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     for (std::size_t start : starts) {
       const int nc = o.optimize_control_points;
       std::vector<Vec3d> ctrl(static_cast<std::size_t>(nc));
-      for (int i = 0; i < nc; ++i) ctrl[static_cast<std::size_t>(i)] = ranked[start].second.point(i / (nc - 1.0));
+      for (int i = 0; i < nc; ++i)
+        ctrl[static_cast<std::size_t>(i)] = ranked[start].second.point(i / (nc - 1.0));
       double best = cost(ctrl);
       double step = 0.1 * o.size_m;
       int used = 1;
@@ -558,7 +573,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
             }
           }
         }
-        report("optimising", std::min(1.0, (done_starts + static_cast<double>(used) / budget) / starts.size()));
+        report("optimising",
+               std::min(1.0, (done_starts + static_cast<double>(used) / budget) / starts.size()));
         if (!improved) step *= 0.5;
       }
       evaluations += used;
@@ -566,10 +582,12 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       if (best < best_area) best_area = best, best_ctrl = ctrl;
     }
     if (!best_ctrl.empty() && best_area < sw.area) {
-      plan.notes.push_back("optimised the path across the major axis from " + std::to_string(starts.size()) +
-                           " starts (" + std::to_string(evaluations) + " evaluations): display area " +
-                           std::to_string(sw.area * 1e6) + " -> " + std::to_string(best_area * 1e6) + " mm2");
-      ranked.emplace_back("optimised curve", PolynomialCurve::fit(best_ctrl, static_cast<int>(best_ctrl.size()) - 1));
+      plan.notes.push_back(
+          "optimised the path across the major axis from " + std::to_string(starts.size()) +
+          " starts (" + std::to_string(evaluations) + " evaluations): display area " +
+          std::to_string(sw.area * 1e6) + " -> " + std::to_string(best_area * 1e6) + " mm2");
+      ranked.emplace_back("optimised curve",
+                          PolynomialCurve::fit(best_ctrl, static_cast<int>(best_ctrl.size()) - 1));
       ranked_area.push_back(best_area);
     }
   }
@@ -618,7 +636,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       for (const Vec2& p : sw.hulls[k]) pts.push_back(rotate(p, rate * (station_t[k] - 0.5)));
     }
     for (std::size_t v = 0; v < nv; ++v) {
-      if (sw.crossings[v] > 0) pts.push_back(rotate(sw.vertex_at[v], rate * (sw.vertex_t[v] - 0.5)));
+      if (sw.crossings[v] > 0)
+        pts.push_back(rotate(sw.vertex_at[v], rate * (sw.vertex_t[v] - 0.5)));
     }
     return convex_hull(std::move(pts));
   };
@@ -627,29 +646,9 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   double area = min_rect_area(hull_all);
   if (o.optimize_twist && o.twist_rate) {
     auto area_at = [&](double r) { return min_rect_area(turned(r)); };
-    // Rates up to 90 degrees over the path: a grid of 5 degrees, then golden-section refinement.
-    double best_rate = 0, best_area = area;
-    for (int i = -18; i <= 18; ++i) {
-      if (i == 0) continue;
-      const double r = i * 5.0 * kPi / 180;
-      const double a = area_at(r);
-      if (a < best_area) best_area = a, best_rate = r;
-    }
-    if (best_rate != 0) {
-      double lo = best_rate - 5.0 * kPi / 180, hi = best_rate + 5.0 * kPi / 180;
-      const double g = 0.5 * (std::sqrt(5.0) - 1);
-      for (int it = 0; it < 20; ++it) {
-        const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
-        if (area_at(m1) < area_at(m2)) {
-          hi = m2;
-        } else {
-          lo = m1;
-        }
-      }
-      const double r = 0.5 * (lo + hi);
-      const double a = area_at(r);
-      if (a < best_area) best_area = a, best_rate = r;
-    }
+    // Rates up to 90 degrees over the path: a grid of 5 degrees, then refined.
+    const double best_rate = minimise_on(-kPi / 2, kPi / 2, 36, area_at);
+    const double best_area = area_at(best_rate);
     if (best_area < 0.99 * area) {
       plan.notes.push_back("the display turns by " + std::to_string(best_rate * 180 / kPi) +
                            " degrees along the path (display area " + std::to_string(area * 1e6) +
@@ -660,12 +659,13 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     }
   }
   // The constant part: the display's best fit, and the content centred on it.
-  const double twist0 =
-      o.optimize_twist ? minimise_angle(kPi, [&](double th) {
-        const Rect r = rect_at(hull_all, th);
-        return std::max(r.width / W, r.height / H);
-      })
-                       : 0.0;
+  const double twist0 = o.optimize_twist
+                            ? minimise_angle(kPi,
+                                             [&](double th) {
+                                               const Rect r = rect_at(hull_all, th);
+                                               return std::max(r.width / W, r.height / H);
+                                             })
+                            : 0.0;
   const Vec2 center = rect_at(hull_all, twist0).center;
   auto twist_at = [&](double t) { return twist0 + rate * (t - 0.5); };
   plan.twist_rad = twist_at(0.5);
@@ -712,10 +712,11 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   plan.fits_display = plan.needed_display_fraction <= 1 + 1e-9;
   plan.largest_size_m = o.size_m / plan.needed_display_fraction;
   if (!plan.fits_display) {
-    plan.notes.push_back("the cross-sections need " +
-                         std::to_string(static_cast<int>(std::ceil(plan.needed_display_fraction * 100))) +
-                         "% of the display's width or height: the largest model size that fits is " +
-                         std::to_string(plan.largest_size_m * 1000) + " mm");
+    plan.notes.push_back(
+        "the cross-sections need " +
+        std::to_string(static_cast<int>(std::ceil(plan.needed_display_fraction * 100))) +
+        "% of the display's width or height: the largest model size that fits this path is " +
+        std::to_string(plan.largest_size_m * 1000) + " mm");
   }
   plan.display_area_curved_m2 = std::min(area, used.width * used.height);
   std::vector<Vec2> projected;

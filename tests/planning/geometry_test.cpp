@@ -43,15 +43,16 @@ TEST(Obb, surface_covariance_ignores_tessellation_density_vertex_covariance_does
   const std::size_t base = m.positions.size();
   for (int i = 0; i <= 400; ++i) m.positions.emplace_back(0, 3.0 * i / 400, 0.0);
   for (int i = 0; i < 400; ++i) {
-    m.triangles.push_back({static_cast<std::uint32_t>(base + i), static_cast<std::uint32_t>(base + i + 1),
+    m.triangles.push_back({static_cast<std::uint32_t>(base + i),
+                           static_cast<std::uint32_t>(base + i + 1),
                            static_cast<std::uint32_t>(base + i)});
   }
   Vec3d mean_s, mean_v;
   Mat3d cov_s, cov_v;
   surface_covariance(m, mean_s, cov_s);  // the zero-area triangles add nothing
   point_covariance(m.positions, mean_v, cov_v);
-  EXPECT_NEAR(mean_s.x(), 5, 1e-9);      // the box's centre
-  EXPECT_LT(mean_v.x(), 0.5);            // dragged to the crowded end
+  EXPECT_NEAR(mean_s.x(), 5, 1e-9);  // the box's centre
+  EXPECT_LT(mean_v.x(), 0.5);        // dragged to the crowded end
 }
 
 TEST(Obb, principal_direction_runs_from_first_to_last_point) {
@@ -96,7 +97,7 @@ TEST(CurveFit, bad_input_is_refused) {
 Skeleton t_skeleton() {
   Skeleton s;
   for (int i = -10; i <= 10; ++i) s.points.emplace_back(i, 0, 0);  // 0..20, joint at index 10
-  for (int i = 1; i <= 4; ++i) s.points.emplace_back(0, -i, 0);     // 21..24
+  for (int i = 1; i <= 4; ++i) s.points.emplace_back(0, -i, 0);    // 21..24
   for (std::uint32_t i = 0; i < 20; ++i) s.edges.emplace_back(i, i + 1);
   s.edges.emplace_back(10, 21);
   for (std::uint32_t i = 21; i < 24; ++i) s.edges.emplace_back(i, i + 1);

@@ -19,24 +19,24 @@ using Pose = Eigen::Isometry3d;
 
 struct PlanOptions {
   DisplaySpec display = display_preset("ipad-pro-12.9");
-  double size_m = 0.2;        ///< the model is scaled so its longest OBB extent is this
-  double fps = 60;            ///< display frames per second
-  double speed_m_s = 0.01;    ///< display speed along the lit part; see exposure_s
-  double exposure_s = 0;      ///< when > 0: the speed that makes the lit part last this long
+  double size_m = 0.2;      ///< the model is scaled so its longest OBB extent is this
+  double fps = 60;          ///< display frames per second
+  double speed_m_s = 0.01;  ///< display speed along the lit part; see exposure_s
+  double exposure_s = 0;    ///< when > 0: the speed that makes the lit part last this long
   CovarianceKind covariance = CovarianceKind::surface;
-  int degree = 3;             ///< of the backbone's polynomial fit: 3 follows a bend, no wiggles
-  double clearance_m = 0.002; ///< the extended path's end planes clear the model by this much
+  int degree = 3;              ///< of the backbone's polynomial fit: 3 follows a bend, no wiggles
+  double clearance_m = 0.002;  ///< the extended path's end planes clear the model by this much
   /// Where the path bends, consecutive display planes cross on a line at the radius of
   /// curvature; that line must stay this far beyond the lit content (else the light folds).
   double fold_safety_m = 0.002;
-  double run_up_m = 0.02;     ///< straight, unlit, before and after the lit part (robot speed-up)
-  bool optimize_twist = true; ///< turn the display about the path so cross-sections fit best
+  double run_up_m = 0.02;      ///< straight, unlit, before and after the lit part (robot speed-up)
+  bool optimize_twist = true;  ///< turn the display about the path so cross-sections fit best
   /// Let that turn vary at a constant rate along the path when it shrinks the display area.
   bool twist_rate = true;
   /// Refine the chosen path (beyond the paper): move a cubic's control points across the major
   /// axis to reduce the display area, within this many evaluations.
   bool optimize_path = true;
-  int optimize_evaluations = 250;  ///< per start (four starts)
+  int optimize_evaluations = 250;   ///< per start (four starts)
   int optimize_control_points = 4;  ///< the optimised curve interpolates this many (a cubic: 4)
   Eigen::Vector3d model_position_m{0.6, 0.0, 0.3};  ///< where the model's OBB centre goes in base
   ProxyOptions proxy;
@@ -46,9 +46,9 @@ struct PlanOptions {
 
 /// One display pose of the sweep.
 struct Station {
-  double s = 0;            ///< arc length along the path from its start (run-up included), m
-  Pose T_model_display;    ///< the display frame in the model frame (architecture.md)
-  bool lit = false;        ///< in the lit part (between the run-up and the run-out)
+  double s = 0;          ///< arc length along the path from its start (run-up included), m
+  Pose T_model_display;  ///< the display frame in the model frame (architecture.md)
+  bool lit = false;      ///< in the lit part (between the run-up and the run-out)
 };
 
 /// A plan: where the model is, where the display goes, and how good that is.
@@ -75,15 +75,16 @@ struct Plan {
   std::vector<Station> stations;
 
   // Checks.
-  double coverage = 0;  ///< fraction of model vertices swept inside the display rectangle
-  double multiply_swept = 0;  ///< fraction of vertices the display plane passes more than once
-  bool sweep_valid = false;   ///< consecutive planes never cross inside the lit part
-  double min_radius_m = 0;    ///< smallest radius of curvature along the lit part
+  double coverage = 0;           ///< fraction of model vertices swept inside the display rectangle
+  double multiply_swept = 0;     ///< fraction of vertices the display plane passes more than once
+  bool sweep_valid = false;      ///< consecutive planes never cross inside the lit part
+  double min_radius_m = 0;       ///< smallest radius of curvature along the lit part
   double lit_half_extent_m = 0;  ///< largest reach of the lit content from the path, same place
-  double fold_margin_m = 0;   ///< smallest distance by which the planes' crossings clear the light
+  double fold_margin_m = 0;  ///< smallest distance by which the planes' crossings clear the light
   bool fits_display = false;
-  double needed_display_fraction = 0;  ///< largest of content width / display width, height / height
-  double largest_size_m = 0;           ///< the model size that would just fit the display
+  double needed_display_fraction =
+      0;                      ///< largest of content width / display width, height / height
+  double largest_size_m = 0;  ///< the model size that would just fit the display
   Eigen::Vector2d content_extent_m = Eigen::Vector2d::Zero();  ///< in display x, y (with twist)
 
   // Evaluation (§3.2.5).

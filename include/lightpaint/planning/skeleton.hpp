@@ -30,9 +30,9 @@ struct ProxyOptions {
 /// The mesh the skeleton is computed on, and what was done to make it.
 struct Proxy {
   Mesh mesh;
-  bool filled = false;     ///< small holes filled (CGAL's triangulate_hole)
-  bool wrapped = false;    ///< alpha-wrapped, because the model was not watertight
-  bool decimated = false;  ///< edge-collapsed to ProxyOptions::max_triangles
+  bool filled = false;               ///< small holes filled (CGAL's triangulate_hole)
+  bool wrapped = false;              ///< alpha-wrapped, because the model was not watertight
+  bool decimated = false;            ///< edge-collapsed to ProxyOptions::max_triangles
   std::vector<std::string> actions;  ///< for the user: what was done and why
 };
 
