@@ -4,7 +4,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mean_curvature_flow_skeletonization.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
-#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
@@ -71,15 +70,19 @@ std::string count(std::size_t n) {
   return std::to_string(n);
 }
 
-}  // namespace
-
-Mesh decimate(const Mesh& closed_mesh, std::size_t target) {
-  SurfaceMesh sm = to_surface_mesh(closed_mesh);
-  if (sm.number_of_faces() <= target) return from_surface_mesh(sm);
+// Edge collapse (Lindstrom-Turk) down to about `target` faces.
+void collapse_to(SurfaceMesh& sm, std::size_t target) {
   namespace SMS = CGAL::Surface_mesh_simplification;
   // The stop predicate counts edges: a closed mesh has 3/2 edges per face.
   SMS::edge_collapse(sm, SMS::Count_stop_predicate<SurfaceMesh>(target * 3 / 2));
   sm.collect_garbage();
+}
+
+}  // namespace
+
+Mesh decimate(const Mesh& closed_mesh, std::size_t target) {
+  SurfaceMesh sm = to_surface_mesh(closed_mesh);
+  if (sm.number_of_faces() > target) collapse_to(sm, target);
   return from_surface_mesh(sm);
 }
 
@@ -180,10 +183,8 @@ Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
                             " triangles)");
   }
   if (sm.number_of_faces() > options.max_triangles) {
-    namespace SMS = CGAL::Surface_mesh_simplification;
     const std::size_t before = sm.number_of_faces();
-    SMS::edge_collapse(sm, SMS::Count_stop_predicate<SurfaceMesh>(options.max_triangles * 3 / 2));
-    sm.collect_garbage();
+    collapse_to(sm, options.max_triangles);
     proxy.decimated = true;
     proxy.actions.push_back("decimated from " + count(before) + " to " +
                             count(sm.number_of_faces()) + " triangles for the skeleton");

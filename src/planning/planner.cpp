@@ -199,8 +199,6 @@ struct Sweep {
   std::vector<Vec2> vertex_at;           // per vertex, RMF coords where the plane first passes
   std::vector<int> crossings;            // per vertex
   std::vector<double> vertex_t;          // per vertex, s / length where the plane first passes
-  double twist = 0;
-  Vec2 center = Vec2::Zero();  // content centre after the twist
   bool valid = false;
   double min_radius = std::numeric_limits<double>::infinity();
   double half_extent = 0, margin = std::numeric_limits<double>::infinity();
@@ -408,20 +406,13 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
         prev[v] = d;
       }
     }
-    // The constant twist that fits all cross-sections in the smallest display.
+    // A_c of this path (the twist and the display's centre are chosen for the winner only).
     std::vector<Vec2> all;
     for (const auto& h : sw.hulls) all.insert(all.end(), h.begin(), h.end());
     for (std::size_t v = 0; v < nv; ++v) {
       if (sw.crossings[v] > 0) all.push_back(sw.vertex_at[v]);
     }
-    const std::vector<Vec2> hull = convex_hull(all);
-    auto fit_cost = [&](double th) {
-      const Rect r = rect_at(hull, th);
-      return std::max(r.width / W, r.height / H);
-    };
-    sw.twist = o.optimize_twist ? minimise_angle(kPi, fit_cost) : 0.0;
-    sw.area = min_rect_area(hull);
-    sw.center = rect_at(hull, sw.twist).center;
+    sw.area = min_rect_area(convex_hull(std::move(all)));
     // Fold check: the lit content of each station must lie behind the next plane, and the next
     // station's ahead of this one.
     sw.valid = true;
