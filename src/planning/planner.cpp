@@ -583,7 +583,14 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     }
   }
   // The candidates were compared on coarse stations: evaluate the best at the frame spacing, and
-  // fall back to the next one should it fold there.
+  // fall back to the next one should it fold there, or need more display than the straight
+  // sweep along the OBB axis (A_OBB: the model's projection along it), so gamma never exceeds 1.
+  std::vector<Vec2> projected;
+  projected.reserve(nv);
+  for (const Vec3d& p : mesh.positions) {
+    projected.emplace_back(p.dot(plan.obb.axes.col(1)), p.dot(plan.obb.axes.col(2)));
+  }
+  plan.display_area_linear_m2 = min_rect_area(convex_hull(projected));
   {
     std::vector<std::size_t> order(ranked.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -594,6 +601,13 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       Sweep full = attempt_curve(ranked[i].second, 0);
       if (!full.valid) {
         plan.notes.push_back(ranked[i].first + " folds at the frame spacing: next candidate");
+        continue;
+      }
+      if (full.area > plan.display_area_linear_m2 * (1 + 1e-9) &&
+          ranked[i].first.rfind("straight", 0) != 0) {
+        plan.notes.push_back(ranked[i].first +
+                             " needs more display than the straight sweep at the frame spacing: "
+                             "next candidate");
         continue;
       }
       full.label = ranked[i].first;
@@ -710,12 +724,6 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
         std::to_string(plan.largest_size_m * 1000) + " mm");
   }
   plan.display_area_curved_m2 = std::min(area, used.width * used.height);
-  std::vector<Vec2> projected;
-  projected.reserve(nv);
-  for (const Vec3d& p : mesh.positions) {
-    projected.emplace_back(p.dot(plan.obb.axes.col(1)), p.dot(plan.obb.axes.col(2)));
-  }
-  plan.display_area_linear_m2 = min_rect_area(convex_hull(projected));
   plan.obb_face_area_m2 = plan.obb.face_area();
   plan.gamma = plan.display_area_curved_m2 / plan.display_area_linear_m2;
   plan.seconds = seconds_since(t_start);
