@@ -9,6 +9,7 @@
 #include <string>
 
 #include "lightpaint/core/types.hpp"
+#include "lightpaint/planning/planner.hpp"
 
 namespace lightpaint::cli {
 
@@ -44,6 +45,9 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point last_{};
 };
+
+/// plan_sweep() with a progress bar per stage on a terminal.
+Plan plan_with_progress(const Mesh& model, const PlanOptions& options);
 
 double ms_since(std::chrono::steady_clock::time_point start);
 

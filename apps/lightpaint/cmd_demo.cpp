@@ -34,13 +34,7 @@ int run_demo(const DemoArgs& args) {
   const MeshReport report = validate(loaded.mesh);
 
   // Plan the sweep (default options: iPad Pro, 200 mm).
-  Progress plan_bar("planning", 1000);
-  std::string stage;
-  const Plan plan = plan_sweep(loaded.mesh, {}, [&](const std::string& st, double f) {
-    if (st != stage) stage = st, plan_bar = Progress("plan: " + st, 1000);
-    plan_bar.update(static_cast<std::size_t>(f * 1000));
-  });
-  plan_bar = Progress("", 0);
+  const Plan plan = plan_with_progress(loaded.mesh, PlanOptions{});
   const Mesh scaled = scaled_model(loaded.mesh, plan.scale);
 
   auto t0 = std::chrono::steady_clock::now();

@@ -109,16 +109,7 @@ int run_plan(const PlanArgs& a) {
   o.backbone.extend_angle_deg = a.extend_angle_deg;
   o.optimize_path = !a.no_optimize;
   const LoadedModel loaded = load_model(a.model);
-  Progress bar("planning", 1000);
-  std::string stage;
-  const Plan plan = plan_sweep(loaded.mesh, o, [&](const std::string& s, double f) {
-    if (s != stage) {
-      stage = s;
-      bar = Progress("plan: " + s, 1000);
-    }
-    bar.update(static_cast<std::size_t>(f * 1000));
-  });
-  bar = Progress("", 0);
+  const Plan plan = plan_with_progress(loaded.mesh, o);
   write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
   if (!a.image.empty()) {
     write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
@@ -142,6 +133,19 @@ int run_plan(const PlanArgs& a) {
 }
 
 }  // namespace
+
+Plan plan_with_progress(const Mesh& model, const PlanOptions& options) {
+  Progress bar("planning", 1000);
+  std::string stage;
+  Plan plan = plan_sweep(model, options, [&](const std::string& s, double f) {
+    if (s != stage) {
+      stage = s;
+      bar = Progress("plan: " + s, 1000);  // one bar per stage
+    }
+    bar.update(static_cast<std::size_t>(f * 1000));
+  });
+  return plan;
+}
 
 void add_plan(CLI::App& app, Action& run) {
   auto a = std::make_shared<PlanArgs>();
