@@ -17,7 +17,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -49,6 +50,7 @@ add_library(lightpaint_core
   src/core/morton.cpp
   src/core/obb.cpp
   src/core/plane.cpp
+  src/core/pose.cpp
   src/core/shapes.cpp
   src/core/subdivide.cpp
 )
@@ -93,10 +95,27 @@ target_include_directories(lightpaint_planning PUBLIC include)
 target_link_libraries(lightpaint_planning PUBLIC lightpaint_core lightpaint_slicing
   PRIVATE lightpaint_flags CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json)
 
+# --- calibration: chessboards, camera intrinsics, hand-eye and robot-world, the synthetic studio --
+# Ceres' templates are kept to one translation unit (hand_eye_ceres.cpp).
+add_library(lightpaint_calibration
+  src/calibration/calibration_files.cpp
+  src/calibration/camera_calibration.cpp
+  src/calibration/camera_model.cpp
+  src/calibration/chessboard.cpp
+  src/calibration/hand_eye.cpp
+  src/calibration/hand_eye_ceres.cpp
+  src/calibration/studio.cpp
+)
+target_link_libraries(lightpaint_calibration PUBLIC lightpaint_core
+  PRIVATE lightpaint_flags lightpaint_io Ceres::ceres opencv_core opencv_imgproc opencv_calib3d
+  nlohmann_json::nlohmann_json)
+
 # --- the command-line program -------------------------------------------------------------------
 add_executable(lightpaint
   apps/lightpaint/main.cpp
   apps/lightpaint/cli.cpp
+  apps/lightpaint/cmd_calibrate.cpp
+  apps/lightpaint/cmd_calibrate_bench.cpp
   apps/lightpaint/cmd_demo.cpp
   apps/lightpaint/cmd_info.cpp
   apps/lightpaint/cmd_plan.cpp
@@ -106,7 +125,7 @@ add_executable(lightpaint
   apps/lightpaint/render_stack.cpp
 )
 target_link_libraries(lightpaint PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
-  lightpaint_planning opencv_core opencv_imgproc
+  lightpaint_planning lightpaint_calibration opencv_core opencv_imgproc
   nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(lightpaint PRIVATE
   LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -38,3 +38,7 @@ lightpaint_test(planning_tests
 
 lightpaint_test(cli_tests SOURCES apps/cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests lightpaint)
+
+lightpaint_test(calibration_tests
+  SOURCES calibration/hand_eye_test.cpp
+  LIBS lightpaint_calibration lightpaint_io nlohmann_json::nlohmann_json)

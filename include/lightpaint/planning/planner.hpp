@@ -10,12 +10,11 @@
 #include "lightpaint/core/display_spec.hpp"
 #include "lightpaint/core/mesh.hpp"
 #include "lightpaint/core/obb.hpp"
+#include "lightpaint/core/pose.hpp"
 #include "lightpaint/planning/backbone.hpp"
 #include "lightpaint/planning/skeleton.hpp"
 
 namespace lightpaint {
-
-using Pose = Eigen::Isometry3d;
 
 struct PlanOptions {
   DisplaySpec display = display_preset("ipad-pro-12.9");

@@ -1,0 +1,425 @@
+// lightpaint calibrate pattern|camera|hand-eye|studio|poses: the paper's §3.1 and §3.4.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "lightpaint/calibration/calibration_files.hpp"
+#include "lightpaint/calibration/camera_calibration.hpp"
+#include "lightpaint/calibration/hand_eye.hpp"
+#include "lightpaint/calibration/studio.hpp"
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/io/image_io.hpp"
+
+namespace lightpaint::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+URPose parse_ur_pose(const std::string& text, const std::string& flag) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = text.find(',', start);
+    parts.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  if (parts.size() != 6)
+    throw InputError(flag + " must be six numbers x,y,z,rx,ry,rz (metres, rotation vector in "
+                            "radians); got '" + text + "'");
+  URPose p{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    std::size_t used = 0;
+    try {
+      p[k] = std::stod(parts[k], &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != parts[k].size() || !std::isfinite(p[k]))
+      throw InputError(flag + ": '" + parts[k] + "' is not a number");
+  }
+  return p;
+}
+
+void check_board_dims(int cols, int rows) {
+  if (cols < 2 || rows < 2 || cols > 100 || rows > 100)
+    throw InputError("--cols and --rows count inner corners: 2 to 100 each");
+}
+
+// --- pattern ---------------------------------------------------------------------------------------
+
+struct PatternArgs {
+  std::string display = "ipad-pro-12.9";
+  int cols = 9, rows = 6;
+  std::string out = "board.png";
+  bool json = false;
+};
+
+int run_pattern(const PatternArgs& a) {
+  check_board_dims(a.cols, a.rows);
+  const DisplaySpec d = display_preset(a.display);
+  const Pattern p = make_pattern(d, a.cols, a.rows);
+  write_image(a.out, p.image);
+  const json j = {{"image", a.out},
+                  {"display", d.name},
+                  {"width_px", d.width_px},
+                  {"height_px", d.height_px},
+                  {"cols", a.cols},
+                  {"rows", a.rows},
+                  {"square_px", p.square_px},
+                  {"square_mm", p.board.square_m * 1000},
+                  {"square_y_mm", p.square_y_m * 1000},
+                  {"first_corner_px", {p.first_corner_px.x(), p.first_corner_px.y()}},
+                  {"origin_display_mm",
+                   {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000}},
+                  {"board",
+                   {{"cols", a.cols},
+                    {"rows", a.rows},
+                    {"square_mm", p.board.square_m * 1000},
+                    {"origin_display_mm",
+                     {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000}}}}};
+  if (a.json) {
+    print_json(j);
+    return 0;
+  }
+  std::printf("wrote %s: %d x %d inner corners, squares of %d px = %.4f mm (%.4f mm across rows)\n",
+              a.out.c_str(), a.cols, a.rows, p.square_px, p.board.square_m * 1000,
+              p.square_y_m * 1000);
+  std::printf("first inner corner at pixel (%d, %d), at (%.4f, %.4f) mm in the display frame\n",
+              p.first_corner_px.x(), p.first_corner_px.y(), p.board.origin_display_m->x() * 1000,
+              p.board.origin_display_m->y() * 1000);
+  std::printf("show it full screen, without scaling; put this in samples.json:\n  \"board\": %s\n",
+              j["board"].dump().c_str());
+  return 0;
+}
+
+// --- camera ----------------------------------------------------------------------------------------
+
+struct CameraArgs {
+  std::vector<std::string> images;
+  int cols = 9, rows = 6;
+  double square_mm = 25;
+  std::string out = "camera.json";
+  bool estimate_k3 = false;
+  bool json = false;
+};
+
+int run_camera(const CameraArgs& a) {
+  check_board_dims(a.cols, a.rows);
+  if (!(a.square_mm >= 1 && a.square_mm <= 1000))
+    throw InputError("--square-mm must be the square's size in millimetres (1 to 1000)");
+  Board board;
+  board.cols = a.cols;
+  board.rows = a.rows;
+  board.square_m = a.square_mm / 1000;
+  std::vector<CameraView> views;
+  int width = 0, height = 0;
+  Progress bar("finding corners", a.images.size());
+  for (std::size_t i = 0; i < a.images.size(); ++i) {
+    const Image img = read_image(a.images[i]);
+    if (width == 0) {
+      width = img.width;
+      height = img.height;
+    } else if (img.width != width || img.height != height) {
+      throw InputError(a.images[i] + " is " + std::to_string(img.width) + " x " +
+                       std::to_string(img.height) + " px, the first image " +
+                       std::to_string(width) + " x " + std::to_string(height) +
+                       ": calibrate one camera at one resolution at a time");
+    }
+    views.push_back({a.images[i], detect_chessboard(img, a.cols, a.rows)});
+    bar.update(i + 1);
+  }
+  CameraCalibrationOptions o;
+  o.estimate_k3 = a.estimate_k3;
+  const CameraCalibration cal = calibrate_camera(views, board, width, height, o);
+  const std::string text = camera_to_json(cal, board);
+  write_text_file(a.out, text);
+  if (a.json) {
+    json j = json::parse(text);
+    j["camera_file"] = a.out;
+    print_json(j);
+    return 0;
+  }
+  std::printf("%d of %zu views used, RMS reprojection error %.3f px\n", cal.views_used,
+              views.size(), cal.rms_px);
+  std::printf("fx %.2f fy %.2f cx %.2f cy %.2f  k1 %.5f k2 %.5f p1 %.6f p2 %.6f k3 %.5f\n",
+              cal.camera.K(0, 0), cal.camera.K(1, 1), cal.camera.K(0, 2), cal.camera.K(1, 2),
+              cal.camera.dist[0], cal.camera.dist[1], cal.camera.dist[2], cal.camera.dist[3],
+              cal.camera.dist[4]);
+  for (const auto& v : cal.views) {
+    if (v.used)
+      std::printf("  %-40s %.3f px\n", v.name.c_str(), v.rms_px);
+    else
+      std::printf("  %-40s rejected: %s\n", v.name.c_str(), v.reason.c_str());
+  }
+  std::printf("wrote %s\n", a.out.c_str());
+  return 0;
+}
+
+// --- hand-eye --------------------------------------------------------------------------------------
+
+struct HandEyeArgs {
+  std::string samples, camera, setup, method = "bundle", out = "handeye.json";
+  double robot_sigma_deg = 0.05, robot_sigma_mm = 0.1;
+  bool json = false;
+};
+
+int run_hand_eye(const HandEyeArgs& a) {
+  const SamplesFile file = read_samples(a.samples);
+  const CameraModel camera = read_camera_file(a.camera);
+  Setup setup = file.setup;
+  if (!a.setup.empty()) {
+    setup = parse_setup(a.setup);
+    if (setup != file.setup && fs::exists(a.samples))
+      std::fprintf(stderr, "lightpaint: note: --setup %s overrides the samples file's %s\n",
+                   a.setup.c_str(), std::string(to_string(file.setup)).c_str());
+  }
+  if (a.robot_sigma_deg < 0 || a.robot_sigma_mm < 0)
+    throw InputError("--robot-sigma-deg and --robot-sigma-mm must be 0 (exact) or more");
+  HandEyeOptions o;
+  o.method = parse_hand_eye_method(a.method);
+  o.robot_rotation_sigma_deg = a.robot_sigma_deg;
+  o.robot_translation_sigma_mm = a.robot_sigma_mm;
+  const auto samples = load_hand_eye_samples(file, camera, a.samples);
+  const HandEyeResult r = calibrate_hand_eye(setup, file.board, camera, samples, o);
+  const std::string text = hand_eye_to_json(r, file.board);
+  write_text_file(a.out, text);
+  if (a.json) {
+    json j = json::parse(text);
+    j["handeye_file"] = a.out;
+    print_json(j);
+    return 0;
+  }
+  const auto [mounted, fixed] = transform_names(setup);
+  std::printf("%s (%s): %d of %zu samples used, %d informative motions, RMS %.3f px\n",
+              std::string(to_string(setup)).c_str(), a.method.c_str(), r.samples_used,
+              samples.size(), r.pairs_used, r.rms_px);
+  auto show = [&](const std::string& name, const Pose& T, int k) {
+    const auto p = ur_from_pose(T);
+    std::printf("%-15s t = (%.2f, %.2f, %.2f) mm, r = (%.5f, %.5f, %.5f) rad", name.c_str(),
+                p[0] * 1000, p[1] * 1000, p[2] * 1000, p[3], p[4], p[5]);
+    if (r.rotation_std_deg[k])
+      std::printf("  +- %.4f deg, %.3f mm", *r.rotation_std_deg[k], *r.translation_std_mm[k]);
+    std::printf("\n");
+  };
+  show(mounted, r.T_ee_mounted, 0);
+  show(fixed, r.T_base_fixed, 1);
+  for (const auto& s : r.samples)
+    if (!s.used) std::printf("  rejected %s: %s\n", s.name.c_str(), s.reason.c_str());
+  for (const auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
+  std::printf("wrote %s\n", a.out.c_str());
+  return 0;
+}
+
+// --- studio ----------------------------------------------------------------------------------------
+
+struct StudioArgs {
+  std::string out = "studio";
+  std::string setup = "display-on-robot";
+  std::string display = "ipad-pro-12.9";
+  int poses = 20;
+  double noise_px = 0.3, robot_deg = 0.05, robot_mm = 0.1;
+  std::uint64_t seed = 1;
+  bool no_images = false;
+  bool json = false;
+};
+
+int run_studio(const StudioArgs& a) {
+  if (a.poses < 3 || a.poses > 500) throw InputError("--poses must be 3 to 500");
+  if (a.noise_px < 0 || a.robot_deg < 0 || a.robot_mm < 0)
+    throw InputError("noise levels must be 0 or more");
+  StudioOptions o;
+  o.setup = parse_setup(a.setup);
+  o.poses = a.poses;
+  o.display = display_preset(a.display);
+  o.corner_noise_px = a.noise_px;
+  o.robot_rotation_noise_deg = a.robot_deg;
+  o.robot_translation_noise_mm = a.robot_mm;
+  o.seed = a.seed;
+  const StudioScene s = make_studio_scene(o);
+  const fs::path dir = a.out;
+  fs::create_directories(dir);
+  SamplesFile f;
+  f.setup = s.setup;
+  f.board = s.board;
+  Progress bar("rendering views", s.T_base_ee.size());
+  for (std::size_t i = 0; i < s.T_base_ee.size(); ++i) {
+    SampleEntry e;
+    e.robot_pose = ur_from_pose(s.T_base_ee[i]);
+    if (a.no_images) {
+      e.corners = s.corners[i];
+    } else {
+      char name[32];
+      std::snprintf(name, sizeof name, "view%02zu.png", i + 1);
+      write_image(dir / name, render_studio_view(s, i, RenderOptions{}, a.seed));
+      e.image = dir / name;
+    }
+    f.samples.push_back(e);
+    bar.update(i + 1);
+  }
+  write_text_file(dir / "samples.json", samples_to_json(f, dir));
+  write_text_file(dir / "camera.json", camera_model_to_json(s.camera));
+  write_text_file(dir / "truth.json", studio_truth_to_json(s));
+  if (a.json) {
+    print_json({{"folder", dir.string()},
+                {"samples", (dir / "samples.json").string()},
+                {"camera", (dir / "camera.json").string()},
+                {"truth", (dir / "truth.json").string()},
+                {"poses", a.poses},
+                {"images", !a.no_images}});
+    return 0;
+  }
+  std::printf("wrote %s: samples.json (%d %s), camera.json (true intrinsics), truth.json\n",
+              dir.string().c_str(), a.poses, a.no_images ? "corner sets" : "images");
+  return 0;
+}
+
+// --- poses -----------------------------------------------------------------------------------------
+
+struct PosesArgs {
+  std::string camera, fixed, mount, setup = "display-on-robot", display = "ipad-pro-12.9";
+  std::string out = "poses.json";
+  int cols = 9, rows = 6, count = 20;
+  double near_m = 0.6, far_m = 1.2;
+  bool json = false;
+};
+
+int run_poses(const PosesArgs& a) {
+  check_board_dims(a.cols, a.rows);
+  const CameraModel camera = read_camera_file(a.camera);
+  const Setup setup = parse_setup(a.setup);
+  const Board board = make_pattern(display_preset(a.display), a.cols, a.rows).board;
+  const Pose fixed = pose_from_ur(parse_ur_pose(a.fixed, "--fixed"));
+  const Pose mount = pose_from_ur(parse_ur_pose(a.mount, "--mount"));
+  if (a.count > 500) throw InputError("--count must be at most 500");
+  const auto poses =
+      suggest_calibration_poses(setup, camera, board, fixed, mount, a.count, a.near_m, a.far_m);
+  json list = json::array();
+  for (const Pose& T : poses) {
+    const auto p = ur_from_pose(T);
+    list.push_back(std::vector<double>(p.begin(), p.end()));
+  }
+  const json j = {{"setup", std::string(to_string(setup))}, {"robot_poses", list}};
+  write_text_file(a.out, j.dump(1) + "\n");
+  if (a.json) {
+    print_json({{"poses_file", a.out}, {"count", poses.size()}, {"robot_poses", list}});
+    return 0;
+  }
+  std::printf("wrote %zu robot poses to %s (UR [x, y, z, rx, ry, rz], metres and radians)\n",
+              poses.size(), a.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int run_calibrate_bench(int scenes, int poses, double noise_px, const std::string& setup,
+                        std::uint64_t seed, bool json_out);
+
+void add_calibrate(CLI::App& app, Action& run) {
+  CLI::App* cal = app.add_subcommand("calibrate", "Calibrate the camera and the robot's mounts");
+  cal->require_subcommand(1);
+
+  auto p = std::make_shared<PatternArgs>();
+  CLI::App* pat = cal->add_subcommand("pattern", "Draw the chessboard for a display (PNG)");
+  pat->add_option("--display", p->display, "ipad-pro-12.9, tv-50 or WxH in mm")
+      ->capture_default_str();
+  pat->add_option("--cols", p->cols, "inner corners along a row")->capture_default_str();
+  pat->add_option("--rows", p->rows, "inner corners across rows")->capture_default_str();
+  pat->add_option("--out", p->out, "image to write")->capture_default_str();
+  pat->add_flag("--json", p->json, "print the board's figures as JSON");
+  pat->callback([p, &run] { run = [p] { return run_pattern(*p); }; });
+
+  auto c = std::make_shared<CameraArgs>();
+  CLI::App* cam = cal->add_subcommand("camera", "Camera intrinsics from chessboard photographs");
+  cam->add_option("IMAGES", c->images, "photographs of the chessboard")->required();
+  cam->add_option("--cols", c->cols, "inner corners along a row")->capture_default_str();
+  cam->add_option("--rows", c->rows, "inner corners across rows")->capture_default_str();
+  cam->add_option("--square-mm", c->square_mm, "the square's size, mm")->capture_default_str();
+  cam->add_option("--out", c->out, "camera file to write")->capture_default_str();
+  cam->add_flag("--estimate-k3", c->estimate_k3, "also estimate the sixth-order radial term");
+  cam->add_flag("--json", c->json, "print the result as JSON");
+  cam->callback([c, &run] { run = [c] { return run_camera(*c); }; });
+
+  auto h = std::make_shared<HandEyeArgs>();
+  CLI::App* he = cal->add_subcommand("hand-eye", "Where the display (or camera) sits on the robot");
+  he->add_option("--samples", h->samples, "samples.json")->required();
+  he->add_option("--camera", h->camera, "camera.json")->required();
+  he->add_option("--setup", h->setup, "display-on-robot or camera-on-robot (default: the file's)");
+  he->add_option("--method", h->method,
+                 "bundle, paper, tsai, park, horaud, andreff, daniilidis, shah or li")
+      ->capture_default_str();
+  he->add_option("--robot-sigma-deg", h->robot_sigma_deg,
+                 "the robot's pose repeatability per axis, degrees (bundle; 0: exact)")
+      ->capture_default_str();
+  he->add_option("--robot-sigma-mm", h->robot_sigma_mm,
+                 "the robot's pose repeatability per axis, mm (bundle; 0: exact)")
+      ->capture_default_str();
+  he->add_option("--out", h->out, "hand-eye file to write")->capture_default_str();
+  he->add_flag("--json", h->json, "print the result as JSON");
+  he->callback([h, &run] { run = [h] { return run_hand_eye(*h); }; });
+
+  auto s = std::make_shared<StudioArgs>();
+  CLI::App* st = cal->add_subcommand(
+      "studio", "A synthetic calibration run with known answer: images, samples.json, truth.json");
+  st->add_option("--out", s->out, "folder to write")->capture_default_str();
+  st->add_option("--setup", s->setup, "display-on-robot or camera-on-robot")->capture_default_str();
+  st->add_option("--display", s->display, "the display showing the board")->capture_default_str();
+  st->add_option("--poses", s->poses, "robot poses")->capture_default_str();
+  st->add_option("--noise-px", s->noise_px, "corner noise of the corner sets (--no-images), px")
+      ->capture_default_str();
+  st->add_option("--robot-noise-deg", s->robot_deg, "robot pose noise per axis, degrees")
+      ->capture_default_str();
+  st->add_option("--robot-noise-mm", s->robot_mm, "robot pose noise per axis, mm")
+      ->capture_default_str();
+  st->add_option("--seed", s->seed, "random seed")->capture_default_str();
+  st->add_flag("--no-images", s->no_images, "write corner sets instead of photographs");
+  st->add_flag("--json", s->json, "print what was written as JSON");
+  st->callback([s, &run] { run = [s] { return run_studio(*s); }; });
+
+  auto q = std::make_shared<PosesArgs>();
+  CLI::App* po = cal->add_subcommand("poses", "Suggest robot poses for a calibration run");
+  po->add_option("--camera", q->camera, "camera.json")->required();
+  po->add_option("--fixed", q->fixed,
+                 "rough pose of the fixed camera (or display) in the base: x,y,z,rx,ry,rz")
+      ->required();
+  po->add_option("--mount", q->mount,
+                 "rough pose of the mounted display (or camera) on the flange: x,y,z,rx,ry,rz")
+      ->required();
+  po->add_option("--setup", q->setup, "display-on-robot or camera-on-robot")->capture_default_str();
+  po->add_option("--display", q->display, "the display showing the board")->capture_default_str();
+  po->add_option("--cols", q->cols, "inner corners along a row")->capture_default_str();
+  po->add_option("--rows", q->rows, "inner corners across rows")->capture_default_str();
+  po->add_option("--count", q->count, "how many poses")->capture_default_str();
+  po->add_option("--near", q->near_m, "nearest board distance from the camera, m")
+      ->capture_default_str();
+  po->add_option("--far", q->far_m, "farthest board distance, m")->capture_default_str();
+  po->add_option("--out", q->out, "poses file to write")->capture_default_str();
+  po->add_flag("--json", q->json, "print the poses as JSON");
+  po->callback([q, &run] { run = [q] { return run_poses(*q); }; });
+
+  struct BenchArgs {
+    int scenes = 50, poses = 20;
+    double noise_px = 0.3;
+    std::string setup = "display-on-robot";
+    std::uint64_t seed = 1;
+    bool json = false;
+  };
+  auto b = std::make_shared<BenchArgs>();
+  CLI::App* be = cal->add_subcommand(
+      "bench", "Every hand-eye method on random synthetic scenes with known answer, side by side");
+  be->add_option("--scenes", b->scenes, "random scenes")->capture_default_str();
+  be->add_option("--poses", b->poses, "robot poses per scene")->capture_default_str();
+  be->add_option("--noise-px", b->noise_px, "corner noise, px")->capture_default_str();
+  be->add_option("--setup", b->setup, "display-on-robot or camera-on-robot")->capture_default_str();
+  be->add_option("--seed", b->seed, "first scene's seed")->capture_default_str();
+  be->add_flag("--json", b->json, "print the table as JSON");
+  be->callback([b, &run] {
+    run = [b] {
+      return run_calibrate_bench(b->scenes, b->poses, b->noise_px, b->setup, b->seed, b->json);
+    };
+  });
+}
+
+}  // namespace lightpaint::cli

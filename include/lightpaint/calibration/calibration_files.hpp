@@ -1,0 +1,54 @@
+#pragma once
+// camera.json, samples.json and handeye.json (docs/calibration-files.md). Lengths in the files:
+// metres for transforms and robot poses (as UR reports them), millimetres for board sizes.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lightpaint/calibration/camera_calibration.hpp"
+#include "lightpaint/calibration/hand_eye.hpp"
+#include "lightpaint/calibration/studio.hpp"
+
+namespace lightpaint {
+
+/// Reads camera.json; throws InputError naming the file and the field.
+CameraModel read_camera_file(const std::filesystem::path& path);
+/// camera.json text for a calibration (the model plus its RMS and per-view report).
+std::string camera_to_json(const CameraCalibration& calibration, const Board& board);
+/// camera.json text for a bare model (e.g. the studio's ground truth).
+std::string camera_model_to_json(const CameraModel& camera);
+
+/// One entry of samples.json: the robot pose and the image or the corners.
+struct SampleEntry {
+  URPose robot_pose{};
+  std::optional<std::filesystem::path> image;  ///< resolved against the samples file's folder
+  std::optional<std::vector<Vec2d>> corners;
+};
+
+struct SamplesFile {
+  Setup setup = Setup::display_on_robot;
+  Board board;
+  std::vector<SampleEntry> samples;
+};
+
+/// Reads samples.json. Throws InputError naming the file, the sample and the field: missing or
+/// mistyped fields, a robot pose in millimetres or degrees, a board size in metres, a corner
+/// count that does not match the board, an entry with neither image nor corners.
+SamplesFile read_samples(const std::filesystem::path& path);
+/// samples.json text; image paths are written relative to `folder` when under it.
+std::string samples_to_json(const SamplesFile& samples, const std::filesystem::path& folder);
+
+/// The hand-eye samples of a file: corners as given, or found in the images (a sample whose board
+/// is not found keeps no corners, and calibrate_hand_eye() reports it). Throws InputError when an
+/// image cannot be read or its size is not the camera's.
+std::vector<HandEyeSample> load_hand_eye_samples(const SamplesFile& file, const CameraModel& camera,
+                                                 const std::string& file_name);
+
+/// handeye.json text (docs/calibration-files.md).
+std::string hand_eye_to_json(const HandEyeResult& result, const Board& board);
+
+/// The ground truth of a studio scene (truth.json).
+std::string studio_truth_to_json(const StudioScene& scene);
+
+}  // namespace lightpaint

@@ -1,0 +1,286 @@
+#include "lightpaint/calibration/calibration_files.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/io/image_io.hpp"
+
+namespace lightpaint {
+
+namespace {
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+json read_json(const fs::path& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open " + what + " " + path.string() + ": check the path");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(path.string() + " is not valid JSON (" + e.what() + ")");
+  }
+}
+
+const json& field(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key))
+    throw InputError(where + ": missing \"" + key + "\"");
+  return j.at(key);
+}
+
+double number(const json& j, const std::string& where) {
+  if (!j.is_number()) throw InputError(where + ": expected a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) throw InputError(where + ": not a finite number");
+  return v;
+}
+
+int integer(const json& j, const std::string& where) {
+  if (!j.is_number_integer()) throw InputError(where + ": expected a whole number");
+  return j.get<int>();
+}
+
+std::vector<double> numbers(const json& j, std::size_t count, const std::string& where) {
+  if (!j.is_array() || j.size() != count)
+    throw InputError(where + ": expected an array of " + std::to_string(count) + " numbers");
+  std::vector<double> v;
+  for (std::size_t i = 0; i < count; ++i) v.push_back(number(j[i], where + "[" + std::to_string(i) + "]"));
+  return v;
+}
+
+json pose_json(const Pose& T) {
+  const auto m = row_major(T);
+  return json(std::vector<double>(m.begin(), m.end()));
+}
+
+json camera_json(const CameraModel& c) {
+  std::vector<double> K;
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) K.push_back(c.K(r, col));
+  return {{"image_size", {c.width, c.height}},
+          {"K", K},
+          {"dist", std::vector<double>(c.dist.begin(), c.dist.end())}};
+}
+
+json board_json(const Board& b) {
+  json j = {{"cols", b.cols}, {"rows", b.rows}, {"square_mm", b.square_m * 1000}};
+  if (b.origin_display_m)
+    j["origin_display_mm"] = {b.origin_display_m->x() * 1000, b.origin_display_m->y() * 1000};
+  return j;
+}
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+}  // namespace
+
+CameraModel read_camera_file(const fs::path& path) {
+  const json j = read_json(path, "camera file");
+  const std::string w = path.string();
+  CameraModel c;
+  const auto size = numbers(field(j, "image_size", w), 2, w + ": image_size");
+  c.width = static_cast<int>(size[0]);
+  c.height = static_cast<int>(size[1]);
+  if (c.width != size[0] || c.height != size[1] || c.width < 16 || c.height < 16 ||
+      c.width > 100000 || c.height > 100000)
+    throw InputError(w + ": image_size must be two whole numbers of pixels (16 to 100000)");
+  const auto K = numbers(field(j, "K", w), 9, w + ": K");
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) c.K(r, col) = K[static_cast<std::size_t>(r * 3 + col)];
+  if (!(c.K(0, 0) > 0 && c.K(1, 1) > 0) || c.K(1, 0) != 0 || c.K(2, 0) != 0 || c.K(2, 1) != 0 ||
+      c.K(2, 2) != 1)
+    throw InputError(w + ": K must be [fx, s, cx, 0, fy, cy, 0, 0, 1] with fx, fy > 0 (pixels)");
+  const auto d = numbers(field(j, "dist", w), 5, w + ": dist (k1, k2, p1, p2, k3)");
+  for (std::size_t i = 0; i < 5; ++i) c.dist[i] = d[i];
+  return c;
+}
+
+std::string camera_model_to_json(const CameraModel& camera) { return camera_json(camera).dump(2) + "\n"; }
+
+std::string camera_to_json(const CameraCalibration& cal, const Board& board) {
+  json j = camera_json(cal.camera);
+  j["rms_px"] = cal.rms_px;
+  j["board"] = board_json(board);
+  j["views_used"] = cal.views_used;
+  json views = json::array();
+  for (const auto& v : cal.views) {
+    json e = {{"image", v.name}, {"used", v.used}};
+    if (v.used)
+      e["rms_px"] = v.rms_px;
+    else
+      e["reason"] = v.reason;
+    views.push_back(e);
+  }
+  j["views"] = views;
+  return j.dump(2) + "\n";
+}
+
+SamplesFile read_samples(const fs::path& path) {
+  const json j = read_json(path, "samples file");
+  const std::string w = path.string();
+  SamplesFile f;
+  if (j.contains("setup")) {
+    if (!j["setup"].is_string()) throw InputError(w + ": setup must be a string");
+    try {
+      f.setup = parse_setup(j["setup"].get<std::string>());
+    } catch (const InputError& e) {
+      throw InputError(w + ": " + e.what());
+    }
+  }
+  const json& b = field(j, "board", w);
+  f.board.cols = integer(field(b, "cols", w + ": board"), w + ": board.cols");
+  f.board.rows = integer(field(b, "rows", w + ": board"), w + ": board.rows");
+  if (f.board.cols < 2 || f.board.rows < 2 || f.board.cols > 100 || f.board.rows > 100)
+    throw InputError(w + ": board.cols and board.rows must be 2 to 100 inner corners");
+  const double square_mm = number(field(b, "square_mm", w + ": board"), w + ": board.square_mm");
+  if (!(square_mm > 0)) throw InputError(w + ": board.square_mm must be positive");
+  if (square_mm < 1)
+    throw InputError(w + ": board.square_mm is " + std::to_string(square_mm) +
+                     ": that looks like metres; give the square's size in millimetres");
+  if (square_mm > 1000) throw InputError(w + ": board.square_mm over a metre is not a chessboard square");
+  f.board.square_m = square_mm / 1000;
+  if (b.contains("origin_display_mm")) {
+    const auto o = numbers(b["origin_display_mm"], 2, w + ": board.origin_display_mm");
+    f.board.origin_display_m = Vec2d(o[0] / 1000, o[1] / 1000);
+  }
+  const json& ss = field(j, "samples", w);
+  if (!ss.is_array() || ss.empty()) throw InputError(w + ": samples must be a non-empty array");
+  const fs::path folder = path.parent_path();
+  for (std::size_t i = 0; i < ss.size(); ++i) {
+    const std::string where = w + ": samples[" + std::to_string(i) + "]";
+    const json& s = ss[i];
+    SampleEntry e;
+    const auto p = numbers(field(s, "robot_pose", where), 6, where + ".robot_pose");
+    std::copy(p.begin(), p.end(), e.robot_pose.begin());
+    const double reach = std::hypot(p[0], p[1], p[2]);
+    if (reach > 5)
+      throw InputError(where + ".robot_pose is " + std::to_string(reach) +
+                       " from the base: that looks like millimetres; UR poses are in metres");
+    if (std::hypot(p[3], p[4], p[5]) > 2 * M_PI + 1e-6)
+      throw InputError(where + ".robot_pose's rotation vector is longer than 2 pi: that looks "
+                               "like degrees; UR's rotation vector is in radians");
+    const bool has_image = s.contains("image"), has_corners = s.contains("corners");
+    if (has_image == has_corners)
+      throw InputError(where + ": give either \"image\" (a file) or \"corners\" (pixels), not " +
+                       (has_image ? "both" : "neither"));
+    if (has_image) {
+      if (!s["image"].is_string()) throw InputError(where + ".image must be a file name");
+      fs::path img = s["image"].get<std::string>();
+      e.image = img.is_absolute() ? img : folder / img;
+    } else {
+      const json& c = s["corners"];
+      const auto n = static_cast<std::size_t>(f.board.corner_count());
+      if (!c.is_array() || c.size() != n)
+        throw InputError(where + ".corners must hold the board's " + std::to_string(n) + " (" +
+                         std::to_string(f.board.cols) + " x " + std::to_string(f.board.rows) +
+                         ") corners, row by row; got " + (c.is_array() ? std::to_string(c.size()) : "no array"));
+      std::vector<Vec2d> corners;
+      for (std::size_t k = 0; k < n; ++k) {
+        const auto uv = numbers(c[k], 2, where + ".corners[" + std::to_string(k) + "]");
+        corners.emplace_back(uv[0], uv[1]);
+      }
+      e.corners = std::move(corners);
+    }
+    f.samples.push_back(std::move(e));
+  }
+  return f;
+}
+
+std::string samples_to_json(const SamplesFile& f, const fs::path& folder) {
+  json j;
+  j["setup"] = std::string(to_string(f.setup));
+  j["board"] = board_json(f.board);
+  json ss = json::array();
+  for (const SampleEntry& e : f.samples) {
+    json s = {{"robot_pose", std::vector<double>(e.robot_pose.begin(), e.robot_pose.end())}};
+    if (e.image) {
+      const fs::path rel = e.image->lexically_relative(folder);
+      s["image"] = (rel.empty() || *rel.begin() == "..") ? e.image->string() : rel.string();
+    } else if (e.corners) {
+      json c = json::array();
+      for (const Vec2d& p : *e.corners) c.push_back({p.x(), p.y()});
+      s["corners"] = c;
+    }
+    ss.push_back(s);
+  }
+  j["samples"] = ss;
+  return j.dump(1) + "\n";
+}
+
+std::vector<HandEyeSample> load_hand_eye_samples(const SamplesFile& file, const CameraModel& camera,
+                                                 const std::string& file_name) {
+  std::vector<HandEyeSample> out;
+  for (std::size_t i = 0; i < file.samples.size(); ++i) {
+    const SampleEntry& e = file.samples[i];
+    HandEyeSample s;
+    s.T_base_ee = pose_from_ur(e.robot_pose);
+    if (e.image) {
+      s.name = e.image->filename().string();
+      const Image img = read_image(*e.image);
+      if (img.width != camera.width || img.height != camera.height)
+        throw InputError(file_name + ": samples[" + std::to_string(i) + "] image " +
+                         e.image->string() + " is " + std::to_string(img.width) + " x " +
+                         std::to_string(img.height) + " px but the camera file is for " +
+                         std::to_string(camera.width) + " x " + std::to_string(camera.height) +
+                         ": use the camera calibration of this camera and resolution");
+      Detection d = detect_chessboard(img, file.board.cols, file.board.rows);
+      if (d.found()) s.corners = std::move(d.corners);
+    } else {
+      s.name = "sample " + std::to_string(i + 1);
+      s.corners = *e.corners;
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::string hand_eye_to_json(const HandEyeResult& r, const Board& board) {
+  const auto [mounted, fixed] = transform_names(r.setup);
+  json j;
+  j["setup"] = std::string(to_string(r.setup));
+  j["method"] = std::string(to_string(r.method));
+  j[mounted] = pose_json(r.T_ee_mounted);
+  j[fixed] = pose_json(r.T_base_fixed);
+  j["frame"] = r.in_display_frame ? "display" : "board";
+  j["board"] = board_json(board);
+  j["rms_px"] = r.rms_px;
+  j["corner_sigma_px"] = r.corner_sigma_px > 0 ? json(r.corner_sigma_px) : json(nullptr);
+  j["rotation_std_deg"] = {{mounted, optional_number(r.rotation_std_deg[0])},
+                           {fixed, optional_number(r.rotation_std_deg[1])}};
+  j["translation_std_mm"] = {{mounted, optional_number(r.translation_std_mm[0])},
+                             {fixed, optional_number(r.translation_std_mm[1])}};
+  j["samples_used"] = r.samples_used;
+  j["pairs_used"] = r.pairs_used;
+  json rejected = json::array(), samples = json::array();
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const auto& s = r.samples[i];
+    if (s.used)
+      samples.push_back({{"index", i}, {"name", s.name}, {"rms_px", s.rms_px}});
+    else
+      rejected.push_back({{"index", i}, {"name", s.name}, {"reason", s.reason}});
+  }
+  j["samples"] = samples;
+  j["rejected"] = rejected;
+  j["warnings"] = r.warnings;
+  return j.dump(2) + "\n";
+}
+
+std::string studio_truth_to_json(const StudioScene& s) {
+  const auto [mounted, fixed] = transform_names(s.setup);
+  json j;
+  j["setup"] = std::string(to_string(s.setup));
+  j[mounted] = pose_json(s.true_mounted());
+  j[fixed] = pose_json(s.true_fixed());
+  j["frame"] = s.board.origin_display_m ? "display" : "board";
+  j["camera"] = camera_json(s.camera);
+  j["board"] = board_json(s.board);
+  json poses = json::array();
+  for (const Pose& T : s.T_base_ee_true) {
+    const auto p = ur_from_pose(T);
+    poses.push_back(std::vector<double>(p.begin(), p.end()));
+  }
+  j["robot_poses_true"] = poses;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace lightpaint

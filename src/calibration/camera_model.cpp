@@ -1,0 +1,63 @@
+#include "lightpaint/calibration/camera_model.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace lightpaint {
+
+CameraModel ideal_camera(int width, int height, double focal_px) {
+  CameraModel c;
+  c.width = width;
+  c.height = height;
+  c.K << focal_px, 0, (width - 1) / 2.0, 0, focal_px, (height - 1) / 2.0, 0, 0, 1;
+  return c;
+}
+
+namespace {
+std::array<double, 9> row_major_K(const CameraModel& c) {
+  std::array<double, 9> k{};
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) k[static_cast<std::size_t>(r * 3 + col)] = c.K(r, col);
+  return k;
+}
+
+// The distortion map of normalised coordinates, and its Jacobian.
+Vec2d distort(const std::array<double, 5>& d, const Vec2d& p, Eigen::Matrix2d* J) {
+  const double x = p.x(), y = p.y(), r2 = x * x + y * y;
+  const double radial = 1 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
+  const double dradial_dr2 = d[0] + r2 * (2 * d[1] + 3 * r2 * d[4]);
+  const Vec2d out(x * radial + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x),
+                  y * radial + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y);
+  if (J) {
+    (*J)(0, 0) = radial + x * dradial_dr2 * 2 * x + 2 * d[2] * y + d[3] * 6 * x;
+    (*J)(0, 1) = x * dradial_dr2 * 2 * y + 2 * d[2] * x + d[3] * 2 * y;
+    (*J)(1, 0) = y * dradial_dr2 * 2 * x + d[2] * 2 * x + 2 * d[3] * y;
+    (*J)(1, 1) = radial + y * dradial_dr2 * 2 * y + d[2] * 6 * y + 2 * d[3] * x;
+  }
+  return out;
+}
+}  // namespace
+
+Vec2d project(const CameraModel& camera, const Vec3d& p_camera) {
+  const auto k = row_major_K(camera);
+  Vec2d pixel;
+  project_point(k.data(), camera.dist.data(), p_camera.data(), pixel.data());
+  return pixel;
+}
+
+Vec3d unproject(const CameraModel& camera, const Vec2d& pixel) {
+  const double fx = camera.K(0, 0), fy = camera.K(1, 1), s = camera.K(0, 1);
+  const double cx = camera.K(0, 2), cy = camera.K(1, 2);
+  const double yd = (pixel.y() - cy) / fy;
+  const Vec2d target((pixel.x() - cx - s * yd) / fx, yd);
+  Vec2d p = target;
+  for (int it = 0; it < 50; ++it) {
+    Eigen::Matrix2d J;
+    const Vec2d r = distort(camera.dist, p, &J) - target;
+    if (r.norm() < 1e-14) break;
+    p -= J.lu().solve(r);
+  }
+  return {p.x(), p.y(), 1.0};
+}
+
+}  // namespace lightpaint
