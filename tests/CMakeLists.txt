@@ -40,5 +40,6 @@ lightpaint_test(cli_tests SOURCES apps/cli_test.cpp LIBS nlohmann_json::nlohmann
 add_dependencies(cli_tests lightpaint)
 
 lightpaint_test(calibration_tests
-  SOURCES calibration/hand_eye_test.cpp
+  SOURCES calibration/hand_eye_test.cpp calibration/camera_calibration_test.cpp
+          calibration/chessboard_test.cpp
   LIBS lightpaint_calibration lightpaint_io nlohmann_json::nlohmann_json)

@@ -189,13 +189,25 @@ Image render_studio_view(const StudioScene& scene, std::size_t i, const RenderOp
   const Vec3d n = Binv.linear().row(2).transpose();  // board plane z = 0: n . (R^T p) + t_z = 0
   const double n0 = Binv.translation().z();
   const int ss = std::max(1, o.supersample);
+  // Rays through the pixels' corners, once each; sub-pixel rays interpolate them bilinearly (the
+  // distortion map is smooth: the error is far below a thousandth of a pixel).
+  const int gw = iu1 - iu0 + 1, gh = iv1 - iv0 + 1;
+  std::vector<Vec3d> grid(static_cast<std::size_t>(gw) * gh);
+  for (int v = 0; v < gh; ++v)
+    for (int u = 0; u < gw; ++u)
+      grid[static_cast<std::size_t>(v) * gw + u] = unproject(cam, Vec2d(iu0 + u - 0.5, iv0 + v - 0.5));
   for (int v = iv0; v < iv1; ++v)
     for (int u = iu0; u < iu1; ++u) {
+      const std::size_t g = static_cast<std::size_t>(v - iv0) * gw + (u - iu0);
+      const Vec3d& r00 = grid[g];
+      const Vec3d& r10 = grid[g + 1];
+      const Vec3d& r01 = grid[g + gw];
+      const Vec3d& r11 = grid[g + gw + 1];
       double sum = 0;
       for (int sy = 0; sy < ss; ++sy)
         for (int sx = 0; sx < ss; ++sx) {
-          const Vec2d px(u - 0.5 + (sx + 0.5) / ss, v - 0.5 + (sy + 0.5) / ss);
-          const Vec3d ray = unproject(cam, px);
+          const double fx = (sx + 0.5) / ss, fy = (sy + 0.5) / ss;
+          const Vec3d ray = (1 - fy) * ((1 - fx) * r00 + fx * r10) + fy * ((1 - fx) * r01 + fx * r11);
           const double denom = n.dot(ray);
           double value = o.background;
           if (std::abs(denom) > 1e-12) {

@@ -60,7 +60,7 @@ struct RenderOptions {
   double noise_sigma = 2.0;     ///< sensor noise, grey levels of 255
   double white = 230, black = 25;  ///< the display's white and black as the camera records them
   double background = 8;           ///< the dark studio beyond the display
-  int supersample = 4;             ///< per axis, for anti-aliased edges
+  int supersample = 3;             ///< per axis, for anti-aliased edges
 };
 
 /// The photograph of view i (8-bit grey in RGBA): the display's chessboard in perspective, with
