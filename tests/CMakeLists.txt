@@ -14,7 +14,7 @@ endfunction()
 
 lightpaint_test(core_tests
   SOURCES core/mesh_validation_test.cpp core/morton_test.cpp core/plane_test.cpp
-          core/subdivide_test.cpp core/image_test.cpp
+          core/subdivide_test.cpp core/image_test.cpp core/pose_test.cpp
   LIBS lightpaint_core)
 
 lightpaint_test(slicing_tests
@@ -41,5 +41,5 @@ add_dependencies(cli_tests lightpaint)
 
 lightpaint_test(calibration_tests
   SOURCES calibration/hand_eye_test.cpp calibration/camera_calibration_test.cpp
-          calibration/chessboard_test.cpp
+          calibration/chessboard_test.cpp calibration/calibration_files_test.cpp
   LIBS lightpaint_calibration lightpaint_io nlohmann_json::nlohmann_json)

@@ -27,8 +27,10 @@ URPose parse_ur_pose(const std::string& text, const std::string& flag) {
     start = end + 1;
   }
   if (parts.size() != 6)
-    throw InputError(flag + " must be six numbers x,y,z,rx,ry,rz (metres, rotation vector in "
-                            "radians); got '" + text + "'");
+    throw InputError(flag +
+                     " must be six numbers x,y,z,rx,ry,rz (metres, rotation vector in "
+                     "radians); got '" +
+                     text + "'");
   URPose p{};
   for (std::size_t k = 0; k < 6; ++k) {
     std::size_t used = 0;
@@ -48,7 +50,8 @@ void check_board_dims(int cols, int rows) {
     throw InputError("--cols and --rows count inner corners: 2 to 100 each");
 }
 
-// --- pattern ---------------------------------------------------------------------------------------
+// --- pattern
+// ---------------------------------------------------------------------------------------
 
 struct PatternArgs {
   std::string display = "ipad-pro-12.9";
@@ -62,24 +65,25 @@ int run_pattern(const PatternArgs& a) {
   const DisplaySpec d = display_preset(a.display);
   const Pattern p = make_pattern(d, a.cols, a.rows);
   write_image(a.out, p.image);
-  const json j = {{"image", a.out},
-                  {"display", d.name},
-                  {"width_px", d.width_px},
-                  {"height_px", d.height_px},
-                  {"cols", a.cols},
-                  {"rows", a.rows},
-                  {"square_px", p.square_px},
-                  {"square_mm", p.board.square_m * 1000},
-                  {"square_y_mm", p.square_y_m * 1000},
-                  {"first_corner_px", {p.first_corner_px.x(), p.first_corner_px.y()}},
-                  {"origin_display_mm",
-                   {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000}},
-                  {"board",
-                   {{"cols", a.cols},
-                    {"rows", a.rows},
-                    {"square_mm", p.board.square_m * 1000},
-                    {"origin_display_mm",
-                     {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000}}}}};
+  const json j = {
+      {"image", a.out},
+      {"display", d.name},
+      {"width_px", d.width_px},
+      {"height_px", d.height_px},
+      {"cols", a.cols},
+      {"rows", a.rows},
+      {"square_px", p.square_px},
+      {"square_mm", p.board.square_m * 1000},
+      {"square_y_mm", p.square_y_m * 1000},
+      {"first_corner_px", {p.first_corner_px.x(), p.first_corner_px.y()}},
+      {"origin_display_mm",
+       {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000}},
+      {"board",
+       {{"cols", a.cols},
+        {"rows", a.rows},
+        {"square_mm", p.board.square_m * 1000},
+        {"origin_display_mm",
+         {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000}}}}};
   if (a.json) {
     print_json(j);
     return 0;
@@ -95,7 +99,8 @@ int run_pattern(const PatternArgs& a) {
   return 0;
 }
 
-// --- camera ----------------------------------------------------------------------------------------
+// --- camera
+// ----------------------------------------------------------------------------------------
 
 struct CameraArgs {
   std::vector<std::string> images;
@@ -158,7 +163,8 @@ int run_camera(const CameraArgs& a) {
   return 0;
 }
 
-// --- hand-eye --------------------------------------------------------------------------------------
+// --- hand-eye
+// --------------------------------------------------------------------------------------
 
 struct HandEyeArgs {
   std::string samples, camera, setup, method = "bundle", out = "handeye.json";
@@ -213,7 +219,8 @@ int run_hand_eye(const HandEyeArgs& a) {
   return 0;
 }
 
-// --- studio ----------------------------------------------------------------------------------------
+// --- studio
+// ----------------------------------------------------------------------------------------
 
 struct StudioArgs {
   std::string out = "studio";
@@ -276,7 +283,8 @@ int run_studio(const StudioArgs& a) {
   return 0;
 }
 
-// --- poses -----------------------------------------------------------------------------------------
+// --- poses
+// -----------------------------------------------------------------------------------------
 
 struct PosesArgs {
   std::string camera, fixed, mount, setup = "display-on-robot", display = "ipad-pro-12.9";

@@ -52,10 +52,14 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
       try {
         const HandEyeResult r = calibrate_hand_eye(setup, s.board, s.camera, samples, ho);
         st.ms.push_back(ms_since(t0));
-        const double xr = rotation_angle_between(r.T_ee_mounted.linear(), s.true_mounted().linear()) / kDeg;
-        const double xt = (r.T_ee_mounted.translation() - s.true_mounted().translation()).norm() * 1000;
-        const double yr = rotation_angle_between(r.T_base_fixed.linear(), s.true_fixed().linear()) / kDeg;
-        const double yt = (r.T_base_fixed.translation() - s.true_fixed().translation()).norm() * 1000;
+        const double xr =
+            rotation_angle_between(r.T_ee_mounted.linear(), s.true_mounted().linear()) / kDeg;
+        const double xt =
+            (r.T_ee_mounted.translation() - s.true_mounted().translation()).norm() * 1000;
+        const double yr =
+            rotation_angle_between(r.T_base_fixed.linear(), s.true_fixed().linear()) / kDeg;
+        const double yt =
+            (r.T_base_fixed.translation() - s.true_fixed().translation()).norm() * 1000;
         st.x_rot_deg.push_back(std::isfinite(xr) ? xr : 180);
         st.x_trans_mm.push_back(std::isfinite(xt) ? xt : 1e9);
         st.y_rot_deg.push_back(std::isfinite(yr) ? yr : 180);
@@ -84,8 +88,9 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
                           {"gross_failures", st.gross},
                           {"errors", st.errors},
                           {"median_ms", median(st.ms)}};
-    row["within_3sigma"] = st.with_sigma > 0 ? nlohmann::json(static_cast<double>(st.within_3sigma) / st.with_sigma)
-                                             : nlohmann::json(nullptr);
+    row["within_3sigma"] =
+        st.with_sigma > 0 ? nlohmann::json(static_cast<double>(st.within_3sigma) / st.with_sigma)
+                          : nlohmann::json(nullptr);
     rows.push_back(row);
   }
   const auto [mounted, fixed] = transform_names(setup);
@@ -102,17 +107,21 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
   }
   std::printf("%s, %d scenes, n = %d poses, corners %.2f px, robot 0.05 deg / 0.1 mm; medians\n",
               setup_name.c_str(), scenes, poses, noise_px);
-  std::printf("| method | %s rot (deg) | %s trans (mm) | %s rot (deg) | %s trans (mm) | gross | "
-              "within 3 sigma | ms |\n|---|---|---|---|---|---|---|---|\n",
-              mounted.c_str(), mounted.c_str(), fixed.c_str(), fixed.c_str());
+  std::printf(
+      "| method | %s rot (deg) | %s trans (mm) | %s rot (deg) | %s trans (mm) | gross | "
+      "within 3 sigma | ms |\n|---|---|---|---|---|---|---|---|\n",
+      mounted.c_str(), mounted.c_str(), fixed.c_str(), fixed.c_str());
   for (const auto& row : rows) {
     std::printf("| %s | %.3f | %.2f | %.3f | %.2f | %d | %s | %.1f |\n",
                 row["method"].get<std::string>().c_str(), row["mounted_rotation_deg"].get<double>(),
-                row["mounted_translation_mm"].get<double>(), row["fixed_rotation_deg"].get<double>(),
-                row["fixed_translation_mm"].get<double>(), row["gross_failures"].get<int>(),
-                row["within_3sigma"].is_null()
-                    ? "-"
-                    : (std::to_string(static_cast<int>(std::lround(row["within_3sigma"].get<double>() * 100))) + "%").c_str(),
+                row["mounted_translation_mm"].get<double>(),
+                row["fixed_rotation_deg"].get<double>(), row["fixed_translation_mm"].get<double>(),
+                row["gross_failures"].get<int>(),
+                row["within_3sigma"].is_null() ? "-"
+                                               : (std::to_string(static_cast<int>(std::lround(
+                                                      row["within_3sigma"].get<double>() * 100))) +
+                                                  "%")
+                                                     .c_str(),
                 row["median_ms"].get<double>());
   }
   return 0;

@@ -25,8 +25,7 @@ json read_json(const fs::path& path, const std::string& what) {
 }
 
 const json& field(const json& j, const char* key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key))
-    throw InputError(where + ": missing \"" + key + "\"");
+  if (!j.is_object() || !j.contains(key)) throw InputError(where + ": missing \"" + key + "\"");
   return j.at(key);
 }
 
@@ -46,7 +45,8 @@ std::vector<double> numbers(const json& j, std::size_t count, const std::string&
   if (!j.is_array() || j.size() != count)
     throw InputError(where + ": expected an array of " + std::to_string(count) + " numbers");
   std::vector<double> v;
-  for (std::size_t i = 0; i < count; ++i) v.push_back(number(j[i], where + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < count; ++i)
+    v.push_back(number(j[i], where + "[" + std::to_string(i) + "]"));
   return v;
 }
 
@@ -71,7 +71,9 @@ json board_json(const Board& b) {
   return j;
 }
 
-json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json optional_number(const std::optional<double>& v) {
+  return v ? json(*v) : json(nullptr);
+}
 }  // namespace
 
 CameraModel read_camera_file(const fs::path& path) {
@@ -95,7 +97,9 @@ CameraModel read_camera_file(const fs::path& path) {
   return c;
 }
 
-std::string camera_model_to_json(const CameraModel& camera) { return camera_json(camera).dump(2) + "\n"; }
+std::string camera_model_to_json(const CameraModel& camera) {
+  return camera_json(camera).dump(2) + "\n";
+}
 
 std::string camera_to_json(const CameraCalibration& cal, const Board& board) {
   json j = camera_json(cal.camera);
@@ -137,7 +141,8 @@ SamplesFile read_samples(const fs::path& path) {
   if (square_mm < 1)
     throw InputError(w + ": board.square_mm is " + std::to_string(square_mm) +
                      ": that looks like metres; give the square's size in millimetres");
-  if (square_mm > 1000) throw InputError(w + ": board.square_mm over a metre is not a chessboard square");
+  if (square_mm > 1000)
+    throw InputError(w + ": board.square_mm over a metre is not a chessboard square");
   f.board.square_m = square_mm / 1000;
   if (b.contains("origin_display_mm")) {
     const auto o = numbers(b["origin_display_mm"], 2, w + ": board.origin_display_mm");
@@ -157,8 +162,9 @@ SamplesFile read_samples(const fs::path& path) {
       throw InputError(where + ".robot_pose is " + std::to_string(reach) +
                        " from the base: that looks like millimetres; UR poses are in metres");
     if (std::hypot(p[3], p[4], p[5]) > 2 * M_PI + 1e-6)
-      throw InputError(where + ".robot_pose's rotation vector is longer than 2 pi: that looks "
-                               "like degrees; UR's rotation vector is in radians");
+      throw InputError(where +
+                       ".robot_pose's rotation vector is longer than 2 pi: that looks "
+                       "like degrees; UR's rotation vector is in radians");
     const bool has_image = s.contains("image"), has_corners = s.contains("corners");
     if (has_image == has_corners)
       throw InputError(where + ": give either \"image\" (a file) or \"corners\" (pixels), not " +
@@ -173,7 +179,8 @@ SamplesFile read_samples(const fs::path& path) {
       if (!c.is_array() || c.size() != n)
         throw InputError(where + ".corners must hold the board's " + std::to_string(n) + " (" +
                          std::to_string(f.board.cols) + " x " + std::to_string(f.board.rows) +
-                         ") corners, row by row; got " + (c.is_array() ? std::to_string(c.size()) : "no array"));
+                         ") corners, row by row; got " +
+                         (c.is_array() ? std::to_string(c.size()) : "no array"));
       std::vector<Vec2d> corners;
       for (std::size_t k = 0; k < n; ++k) {
         const auto uv = numbers(c[k], 2, where + ".corners[" + std::to_string(k) + "]");

@@ -19,7 +19,8 @@ std::vector<cv::Point3f> object_points(const Board& board) {
 std::vector<cv::Point2f> image_points(const std::vector<Vec2d>& corners) {
   std::vector<cv::Point2f> p;
   p.reserve(corners.size());
-  for (const Vec2d& c : corners) p.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
+  for (const Vec2d& c : corners)
+    p.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
   return p;
 }
 
@@ -108,9 +109,9 @@ CameraCalibration calibrate_camera(const std::vector<CameraView>& views, const B
     for (std::size_t i : active) img.push_back(image_points(views[i].detection.corners));
     cv::Mat K, dist;
     std::vector<cv::Mat> rvecs, tvecs;
-    cv::calibrateCamera(obj, img, cv::Size(image_width, image_height), K, dist, rvecs, tvecs, flags,
-                        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100,
-                                         1e-12));
+    cv::calibrateCamera(
+        obj, img, cv::Size(image_width, image_height), K, dist, rvecs, tvecs, flags,
+        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12));
     CameraModel cam;
     cam.width = image_width;
     cam.height = image_height;
@@ -135,8 +136,9 @@ CameraCalibration calibrate_camera(const std::vector<CameraView>& views, const B
     if (*worst > limit && active.size() > 3) {
       const std::size_t k = static_cast<std::size_t>(worst - rms.begin());
       char buf[160];
-      std::snprintf(buf, sizeof buf, "outlier: %.2f px RMS, over %.1f x the median view's (%.2f px)",
-                    *worst, options.outlier_factor, median);
+      std::snprintf(buf, sizeof buf,
+                    "outlier: %.2f px RMS, over %.1f x the median view's (%.2f px)", *worst,
+                    options.outlier_factor, median);
       out.views[active[k]].reason = buf;
       active.erase(active.begin() + static_cast<long>(k));
       continue;

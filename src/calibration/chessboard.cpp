@@ -66,7 +66,8 @@ Pattern make_pattern(const DisplaySpec& display, int cols, int rows) {
 
 namespace {
 cv::Mat to_gray(const Image& image) {
-  const cv::Mat rgba(image.height, image.width, CV_8UC4, const_cast<std::uint8_t*>(image.rgba.data()));
+  const cv::Mat rgba(image.height, image.width, CV_8UC4,
+                     const_cast<std::uint8_t*>(image.rgba.data()));
   cv::Mat gray;
   cv::cvtColor(rgba, gray, cv::COLOR_RGBA2GRAY);
   return gray;

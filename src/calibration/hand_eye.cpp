@@ -16,10 +16,14 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 const std::pair<HandEyeMethod, std::string_view> kMethods[] = {
-    {HandEyeMethod::bundle, "bundle"}, {HandEyeMethod::paper, "paper"},
-    {HandEyeMethod::tsai, "tsai"},     {HandEyeMethod::park, "park"},
-    {HandEyeMethod::horaud, "horaud"}, {HandEyeMethod::andreff, "andreff"},
-    {HandEyeMethod::daniilidis, "daniilidis"}, {HandEyeMethod::shah, "shah"},
+    {HandEyeMethod::bundle, "bundle"},
+    {HandEyeMethod::paper, "paper"},
+    {HandEyeMethod::tsai, "tsai"},
+    {HandEyeMethod::park, "park"},
+    {HandEyeMethod::horaud, "horaud"},
+    {HandEyeMethod::andreff, "andreff"},
+    {HandEyeMethod::daniilidis, "daniilidis"},
+    {HandEyeMethod::shah, "shah"},
     {HandEyeMethod::li, "li"}};
 }  // namespace
 
@@ -116,12 +120,23 @@ XY opencv_hand_eye(const Chain& chain, HandEyeMethod method) {
   }
   cv::HandEyeCalibrationMethod m = cv::CALIB_HAND_EYE_TSAI;
   switch (method) {
-    case HandEyeMethod::tsai: m = cv::CALIB_HAND_EYE_TSAI; break;
-    case HandEyeMethod::park: m = cv::CALIB_HAND_EYE_PARK; break;
-    case HandEyeMethod::horaud: m = cv::CALIB_HAND_EYE_HORAUD; break;
-    case HandEyeMethod::andreff: m = cv::CALIB_HAND_EYE_ANDREFF; break;
-    case HandEyeMethod::daniilidis: m = cv::CALIB_HAND_EYE_DANIILIDIS; break;
-    default: throw Error("opencv_hand_eye: not a calibrateHandEye method");
+    case HandEyeMethod::tsai:
+      m = cv::CALIB_HAND_EYE_TSAI;
+      break;
+    case HandEyeMethod::park:
+      m = cv::CALIB_HAND_EYE_PARK;
+      break;
+    case HandEyeMethod::horaud:
+      m = cv::CALIB_HAND_EYE_HORAUD;
+      break;
+    case HandEyeMethod::andreff:
+      m = cv::CALIB_HAND_EYE_ANDREFF;
+      break;
+    case HandEyeMethod::daniilidis:
+      m = cv::CALIB_HAND_EYE_DANIILIDIS;
+      break;
+    default:
+      throw Error("opencv_hand_eye: not a calibrateHandEye method");
   }
   cv::Mat R, t;
   cv::calibrateHandEye(Ra, ta, Rc, tc, R, t, m);
@@ -298,7 +313,9 @@ Chain make_chain(Setup setup, const std::vector<PoseSample>& samples) {
   return c;
 }
 
-bool finite(const XY& xy) { return xy.X.matrix().allFinite() && xy.Y.matrix().allFinite(); }
+bool finite(const XY& xy) {
+  return xy.X.matrix().allFinite() && xy.Y.matrix().allFinite();
+}
 
 // Closed forms and the paper's method on poses.
 XY solve_poses(const Chain& chain, HandEyeMethod method, Eigen::Matrix<double, 6, 6>* paper_cov) {
@@ -331,7 +348,9 @@ XY solve_poses(const Chain& chain, HandEyeMethod method, Eigen::Matrix<double, 6
   return {};
 }
 
-double sqrt_trace(const Eigen::Matrix3d& m) { return std::sqrt(std::max(0.0, m.trace())); }
+double sqrt_trace(const Eigen::Matrix3d& m) {
+  return std::sqrt(std::max(0.0, m.trace()));
+}
 
 void set_std(HandEyeResult& r, int which, const Eigen::Matrix<double, 6, 6>& cov) {
   r.rotation_std_deg[which] = sqrt_trace(cov.topLeftCorner<3, 3>()) / kDeg;
@@ -391,10 +410,10 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
     const HandEyeSample& s = samples[i];
     r.samples[i].name = s.name;
     if (s.corners.size() != static_cast<std::size_t>(board.corner_count())) {
-      r.samples[i].reason = s.corners.empty() ? "board not found"
-                                              : "has " + std::to_string(s.corners.size()) +
-                                                    " corners, the board " +
-                                                    std::to_string(board.corner_count());
+      r.samples[i].reason = s.corners.empty()
+                                ? "board not found"
+                                : "has " + std::to_string(s.corners.size()) +
+                                      " corners, the board " + std::to_string(board.corner_count());
       continue;
     }
     bool inside = true;
@@ -413,9 +432,9 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
     std::string why;
     for (const auto& s : r.samples)
       if (!s.reason.empty()) why += "\n  " + s.name + ": " + s.reason;
-    throw InputError("hand-eye calibration needs at least 3 samples with the whole board in view; " +
-                     std::to_string(usable.size()) + " of " + std::to_string(samples.size()) +
-                     " usable." + why);
+    throw InputError(
+        "hand-eye calibration needs at least 3 samples with the whole board in view; " +
+        std::to_string(usable.size()) + " of " + std::to_string(samples.size()) + " usable." + why);
   }
   Chain chain = make_chain(setup, poses);
   r.pairs_used = check_motions(chain, options, r.warnings);
@@ -451,8 +470,9 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
       if (*worst <= limit || rejected >= max_rejected || used.size() <= 3) break;
       const auto k = static_cast<std::size_t>(worst - sol.sample_rms_px.begin());
       char buf[160];
-      std::snprintf(buf, sizeof buf, "outlier: %.2f px RMS, over %.1f x the median sample's (%.2f px)",
-                    *worst, options.outlier_factor, med);
+      std::snprintf(buf, sizeof buf,
+                    "outlier: %.2f px RMS, over %.1f x the median sample's (%.2f px)", *worst,
+                    options.outlier_factor, med);
       r.samples[used[k]].reason = buf;
       used.erase(used.begin() + static_cast<long>(k));
       bp.T_base_ee.erase(bp.T_base_ee.begin() + static_cast<long>(k));
@@ -486,9 +506,10 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
         set_std(r, 1, right_multiplied(sol.cov_Y, xy.Y, F));
     }
   } else if (options.method == HandEyeMethod::paper && paper_cov.allFinite()) {
-    set_std(r, 0, board.origin_display_m && setup == Setup::display_on_robot
-                      ? right_multiplied(paper_cov, xy.X, board.T_display_board().inverse())
-                      : paper_cov);
+    set_std(r, 0,
+            board.origin_display_m && setup == Setup::display_on_robot
+                ? right_multiplied(paper_cov, xy.X, board.T_display_board().inverse())
+                : paper_cov);
   }
   rms = detail::reprojection_rms(bp, xy);
   double sum = 0;
@@ -510,8 +531,9 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
     else
       r.T_base_fixed = xy.Y * T_board_display;
   } else if (setup == Setup::display_on_robot) {
-    r.warnings.push_back("the board's placement on the display is not known: T_ee_display is "
-                         "given for the board frame (origin at its first inner corner)");
+    r.warnings.push_back(
+        "the board's placement on the display is not known: T_ee_display is "
+        "given for the board frame (origin at its first inner corner)");
   }
   if (r.rms_px > 2.0)
     r.warnings.push_back("RMS reprojection error " + std::to_string(r.rms_px) +

@@ -31,8 +31,8 @@ struct Local {
     T q[3];
     ceres::AngleAxisRotatePoint(d, p, q);
     for (int r = 0; r < 3; ++r)
-      out[r] = T(R[r * 3]) * q[0] + T(R[r * 3 + 1]) * q[1] + T(R[r * 3 + 2]) * q[2] + T(t[r]) +
-               d[3 + r];
+      out[r] =
+          T(R[r * 3]) * q[0] + T(R[r * 3 + 1]) * q[1] + T(R[r * 3 + 2]) * q[2] + T(t[r]) + d[3 + r];
   }
   template <class T>
   void apply_inverse(const T* d, const T* p, T* out) const {
@@ -124,16 +124,17 @@ struct ChainCost {
   }
 };
 
-// --- reprojection ---------------------------------------------------------------------------------
+// --- reprojection
+// ---------------------------------------------------------------------------------
 
 struct CornerCost {
   const Local* x0;
   const Local* y0;
   Setup setup;
-  double A[12];      // T_base_ee, rows of [R | t]
+  double A[12];  // T_base_ee, rows of [R | t]
   double K[9];
   double dist[5];
-  double point[3];   // board frame
+  double point[3];  // board frame
   double pixel[2];
   double inv_sigma;
   template <class T>
@@ -147,7 +148,8 @@ struct CornerCost {
       ceres::AngleAxisRotatePoint(xi, q, e);
       for (int r = 0; r < 3; ++r) e[r] += xi[3 + r];
       for (int r = 0; r < 3; ++r)
-        a[r] = T(A[r * 4]) * e[0] + T(A[r * 4 + 1]) * e[1] + T(A[r * 4 + 2]) * e[2] + T(A[r * 4 + 3]);
+        a[r] =
+            T(A[r * 4]) * e[0] + T(A[r * 4 + 1]) * e[1] + T(A[r * 4 + 2]) * e[2] + T(A[r * 4 + 3]);
       y0->apply_inverse(dy, a, c);
     } else {
       // camera <- ee <- base ((A Exp(xi))^-1) <- board
@@ -203,8 +205,8 @@ ceres::Solver::Options solver_options() {
 Pose refine_paper(const Chain& chain, const Pose& X0, Mat6* covariance) {
   const Eigen::Matrix3d R0 = X0.linear();
   double x[6] = {std::atan2(R0(2, 1), R0(2, 2)), std::asin(std::clamp(-R0(2, 0), -1.0, 1.0)),
-                 std::atan2(R0(1, 0), R0(0, 0)), X0.translation().x(), X0.translation().y(),
-                 X0.translation().z()};
+                 std::atan2(R0(1, 0), R0(0, 0)), X0.translation().x(),
+                 X0.translation().y(),           X0.translation().z()};
   ceres::Problem problem;
   const std::size_t n = chain.A.size();
   int residuals = 0;
@@ -261,7 +263,8 @@ XY refine_chain(const Chain& chain, const XY& start, double translation_scale_m)
                                        Vec3d(0, 0, translation_scale_m)};
   for (std::size_t i = 0; i < chain.A.size(); ++i) {
     auto* c = new ChainCost{&x0, &y0, chain.A[i].matrix(), {}, probes, translation_scale_m};
-    for (int k = 0; k < 4; ++k) c->Cp[static_cast<std::size_t>(k)] = chain.C[i] * probes[static_cast<std::size_t>(k)];
+    for (int k = 0; k < 4; ++k)
+      c->Cp[static_cast<std::size_t>(k)] = chain.C[i] * probes[static_cast<std::size_t>(k)];
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ChainCost, 12, 6, 6>(c), nullptr, dx,
                              dy);
   }
@@ -323,8 +326,8 @@ BundleSolution bundle_adjust(const BundleProblem& p, const XY& start, bool want_
     }
     if (robot_noise)
       problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<PriorCost, 6, 6>(new PriorCost{
-              1.0 / p.robot_rotation_sigma_rad, 1.0 / p.robot_translation_sigma_m}),
+          new ceres::AutoDiffCostFunction<PriorCost, 6, 6>(
+              new PriorCost{1.0 / p.robot_rotation_sigma_rad, 1.0 / p.robot_translation_sigma_m}),
           nullptr, xi[i].data());
     else
       problem.SetParameterBlockConstant(xi[i].data());

@@ -31,8 +31,8 @@ Pose mean_y(const Chain& chain, const Pose& X);
 // --- Ceres (hand_eye_ceres.cpp) -----------------------------------------------------------------
 
 /// The paper's Eq. 2: X as three Euler angles and a translation, Levenberg-Marquardt on
-/// sum_{i<j} ||A_i X C_i - A_j X C_j||_F^2. Returns X and the 6x6 covariance (rotation, translation)
-/// scaled by the residual variance.
+/// sum_{i<j} ||A_i X C_i - A_j X C_j||_F^2. Returns X and the 6x6 covariance (rotation,
+/// translation) scaled by the residual variance.
 Pose refine_paper(const Chain& chain, const Pose& X0, Eigen::Matrix<double, 6, 6>* covariance);
 
 /// Levenberg-Marquardt on both transforms' chain residuals log(Y^-1 A_i X C_i) (rotation in

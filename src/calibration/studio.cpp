@@ -117,7 +117,8 @@ StudioScene make_studio_scene(const StudioOptions& o) {
     bool ok = false;
     for (int attempt = 0; attempt < 10000 && !ok; ++attempt) {
       // A point of the central field of view (the middle 60% of the image) at a random distance.
-      const Vec2d px(o.camera.width * (0.2 + 0.6 * u01(rng)), o.camera.height * (0.2 + 0.6 * u01(rng)));
+      const Vec2d px(o.camera.width * (0.2 + 0.6 * u01(rng)),
+                     o.camera.height * (0.2 + 0.6 * u01(rng)));
       const Vec3d ray = unproject(o.camera, px).normalized();
       const double d = o.min_distance_m + (o.max_distance_m - o.min_distance_m) * u01(rng);
       const double tilt = (o.min_tilt_deg + (o.max_tilt_deg - o.min_tilt_deg) * u01(rng)) * kDeg;
@@ -163,7 +164,8 @@ Image render_studio_view(const StudioScene& scene, std::size_t i, const RenderOp
   }
   // Only pixels near the display's image are traced.
   double u0 = cam.width, v0 = cam.height, u1 = 0, v1 = 0;
-  for (const Vec3d& corner : {Vec3d(x0, y0, 0), Vec3d(x1, y0, 0), Vec3d(x0, y1, 0), Vec3d(x1, y1, 0)}) {
+  for (const Vec3d& corner :
+       {Vec3d(x0, y0, 0), Vec3d(x1, y0, 0), Vec3d(x0, y1, 0), Vec3d(x1, y1, 0)}) {
     const Vec3d c = B * corner;
     if (c.z() <= 0.01) {
       u0 = v0 = 0;
@@ -195,7 +197,8 @@ Image render_studio_view(const StudioScene& scene, std::size_t i, const RenderOp
   std::vector<Vec3d> grid(static_cast<std::size_t>(gw) * gh);
   for (int v = 0; v < gh; ++v)
     for (int u = 0; u < gw; ++u)
-      grid[static_cast<std::size_t>(v) * gw + u] = unproject(cam, Vec2d(iu0 + u - 0.5, iv0 + v - 0.5));
+      grid[static_cast<std::size_t>(v) * gw + u] =
+          unproject(cam, Vec2d(iu0 + u - 0.5, iv0 + v - 0.5));
   for (int v = iv0; v < iv1; ++v)
     for (int u = iu0; u < iu1; ++u) {
       const std::size_t g = static_cast<std::size_t>(v - iv0) * gw + (u - iu0);
@@ -207,7 +210,8 @@ Image render_studio_view(const StudioScene& scene, std::size_t i, const RenderOp
       for (int sy = 0; sy < ss; ++sy)
         for (int sx = 0; sx < ss; ++sx) {
           const double fx = (sx + 0.5) / ss, fy = (sy + 0.5) / ss;
-          const Vec3d ray = (1 - fy) * ((1 - fx) * r00 + fx * r10) + fy * ((1 - fx) * r01 + fx * r11);
+          const Vec3d ray =
+              (1 - fy) * ((1 - fx) * r00 + fx * r10) + fy * ((1 - fx) * r01 + fx * r11);
           const double denom = n.dot(ray);
           double value = o.background;
           if (std::abs(denom) > 1e-12) {
@@ -240,7 +244,8 @@ Image render_studio_view(const StudioScene& scene, std::size_t i, const RenderOp
   out.rgba.resize(static_cast<std::size_t>(cam.width) * cam.height * 4);
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
-      const auto g8 = static_cast<std::uint8_t>(std::clamp(std::lround(img.at<float>(v, u)), 0L, 255L));
+      const auto g8 =
+          static_cast<std::uint8_t>(std::clamp(std::lround(img.at<float>(v, u)), 0L, 255L));
       auto* p = &out.rgba[(static_cast<std::size_t>(v) * cam.width + u) * 4];
       p[0] = p[1] = p[2] = g8;
       p[3] = 255;
@@ -252,7 +257,9 @@ std::vector<Pose> suggest_calibration_poses(Setup setup, const CameraModel& came
                                             const Board& board, const Pose& T_base_fixed_guess,
                                             const Pose& T_ee_mounted_guess, int count,
                                             double near_m, double far_m) {
-  if (count < 3) throw InputError("a calibration run needs at least 3 poses; asked for " + std::to_string(count));
+  if (count < 3)
+    throw InputError("a calibration run needs at least 3 poses; asked for " +
+                     std::to_string(count));
   if (!(near_m > 0 && far_m >= near_m))
     throw InputError("the distance range must have 0 < near <= far");
   // The mounted guess is for the display frame when the board is placed on it: back to the board.
@@ -272,7 +279,8 @@ std::vector<Pose> suggest_calibration_poses(Setup setup, const CameraModel& came
     const double r = std::sqrt(1 - z * z);
     const Vec3d axis(r * std::cos(golden * i), r * std::sin(golden * i), z * 0.5);
     const double tilt = (15 + 10 * (i % 3)) * kDeg;
-    const double d = count > 1 ? near_m + (far_m - near_m) * ((i * 7) % count) / (count - 1.0) : near_m;
+    const double d =
+        count > 1 ? near_m + (far_m - near_m) * ((i * 7) % count) / (count - 1.0) : near_m;
     bool placed = false;
     // Aim the board at points spread over the central image, nearer the centre if it must be.
     for (double spread = 0.25; spread >= 0 && !placed; spread -= 0.05) {

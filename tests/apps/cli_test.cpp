@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -293,6 +295,144 @@ TEST(CliPlan, bad_input_exits_with_status_2_and_writes_nothing) {
     EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
+  fs::remove_all(dir);
+}
+
+TEST(CliCalibrate, pattern_reports_whole_pixel_squares_and_their_size) {
+  const fs::path dir = temp_dir("pattern");
+  const Result r = run("calibrate pattern --display ipad-pro-12.9 --out " +
+                       (dir / "board.png").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["square_px"], 227);
+  EXPECT_NEAR(j["square_mm"].get<double>(), 227 * 262.9 / 2732, 1e-9);
+  EXPECT_EQ(j["board"]["cols"], 9);
+  EXPECT_TRUE(j["board"].contains("origin_display_mm"));
+  EXPECT_TRUE(fs::exists(dir / "board.png"));
+  fs::remove_all(dir);
+}
+
+double rotation_error_deg(const nlohmann::json& a, const nlohmann::json& b) {
+  double trace = 0;  // of A^T B over the rotation parts (row-major 4x4)
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) trace += a[r * 4 + c].get<double>() * b[r * 4 + c].get<double>();
+  return std::acos(std::clamp((trace - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+}
+
+double translation_error_mm(const nlohmann::json& a, const nlohmann::json& b) {
+  double s = 0;
+  for (int r = 0; r < 3; ++r)
+    s += std::pow(a[r * 4 + 3].get<double>() - b[r * 4 + 3].get<double>(), 2);
+  return std::sqrt(s) * 1000;
+}
+
+TEST(CliCalibrate, studio_photographs_through_hand_eye_match_the_truth) {
+  const fs::path dir = temp_dir("studio");
+  Result r = run("calibrate studio --poses 8 --seed 5 --out " + dir.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "view08.png"));
+  r = run("calibrate hand-eye --samples " + (dir / "samples.json").string() + " --camera " +
+          (dir / "camera.json").string() + " --out " + (dir / "handeye.json").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"T_ee_display", "T_base_camera", "rms_px", "rotation_std_deg",
+                          "translation_std_mm", "samples_used", "rejected"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["samples_used"], 8);
+  EXPECT_EQ(j["frame"], "display");
+  const auto truth = nlohmann::json::parse(slurp(dir / "truth.json"));
+  EXPECT_LT(rotation_error_deg(j["T_ee_display"], truth["T_ee_display"]), 0.1);
+  EXPECT_LT(translation_error_mm(j["T_ee_display"], truth["T_ee_display"]), 1.0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "handeye.json"))["T_ee_display"], j["T_ee_display"]);
+  fs::remove_all(dir);
+}
+
+TEST(CliCalibrate, camera_on_robot_corner_sets_solve_for_the_camera_mount) {
+  const fs::path dir = temp_dir("kinetic");
+  Result r =
+      run("calibrate studio --setup camera-on-robot --no-images --poses 12 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("calibrate hand-eye --samples " + (dir / "samples.json").string() + " --camera " +
+          (dir / "camera.json").string() + " --method paper --out " + (dir / "he.json").string() +
+          " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "paper");
+  EXPECT_TRUE(j.contains("T_ee_camera"));
+  EXPECT_TRUE(j.contains("T_base_display"));
+  const auto truth = nlohmann::json::parse(slurp(dir / "truth.json"));
+  EXPECT_LT(rotation_error_deg(j["T_ee_camera"], truth["T_ee_camera"]), 1.0);
+  fs::remove_all(dir);
+}
+
+TEST(CliCalibrate, poses_suggests_the_count_asked_for) {
+  const fs::path dir = temp_dir("poses");
+  Result r = run("calibrate studio --no-images --poses 3 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("calibrate poses --camera " + (dir / "camera.json").string() +
+          " --fixed 1.2,0,0.5,1.2092,-1.2092,1.2092 --mount 0,0,0.05,0,0,0 --count 12 --out " +
+          (dir / "poses.json").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["count"], 12);
+  EXPECT_EQ(j["robot_poses"].size(), 12u);
+  EXPECT_EQ(j["robot_poses"][0].size(), 6u);
+  fs::remove_all(dir);
+}
+
+TEST(CliCalibrate, bench_prints_every_method) {
+  const Result r = run("calibrate bench --scenes 2 --poses 8 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["methods"].size(), 9u);
+  EXPECT_EQ(j["methods"][0]["method"], "bundle");
+  EXPECT_EQ(j["methods"][0]["gross_failures"], 0);
+}
+
+TEST(CliCalibrate, bad_input_exits_with_status_2_and_writes_nothing) {
+  const fs::path dir = temp_dir("calbad");
+  Result r = run("calibrate studio --no-images --poses 6 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string samples = (dir / "samples.json").string(),
+                    camera = (dir / "camera.json").string();
+  // A samples file with two poses only.
+  auto two = nlohmann::json::parse(slurp(samples));
+  while (two["samples"].size() > 2) two["samples"].erase(two["samples"].size() - 1);
+  std::ofstream(dir / "two.json") << two.dump();
+  const fs::path out = dir / "out.json";
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {"calibrate hand-eye --samples /no/such.json --camera " + camera + " --out " + out.string(),
+       "no/such"},
+      {"calibrate hand-eye --samples " + samples + " --camera " + camera + " --method tsay --out " +
+           out.string(),
+       "unknown hand-eye method"},
+      {"calibrate hand-eye --samples " + samples + " --camera " + camera +
+           " --setup upside-down --out " + out.string(),
+       "unknown setup"},
+      {"calibrate hand-eye --samples " + (dir / "two.json").string() + " --camera " + camera +
+           " --out " + out.string(),
+       "at least 3"},
+      {"calibrate hand-eye --samples " + samples + " --camera " + samples + " --out " +
+           out.string(),
+       "image_size"},
+      {"calibrate pattern --cols 8 --rows 6 --out " + (dir / "b.png").string(), "180 degrees"},
+      {"calibrate camera " + camera + " --out " + out.string(), "cannot"},
+      {"calibrate studio --poses 1 --out " + (dir / "s").string(), "--poses"},
+      {"calibrate poses --camera " + camera + " --fixed 1,2,3 --mount 0,0,0,0,0,0 --out " +
+           out.string(),
+       "six numbers"},
+      {"calibrate bench --scenes 0", "--scenes"},
+  };
+  for (const Case& c : cases) {
+    r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  EXPECT_FALSE(fs::exists(dir / "b.png"));
   fs::remove_all(dir);
 }
 

@@ -36,7 +36,8 @@ Board board_9x6() {
 
 TEST(CameraCalibration, opencv_sample_photographs_below_half_a_pixel) {
   const auto views = opencv_left_views();
-  for (const auto& v : views) ASSERT_TRUE(v.detection.found()) << v.name << ": " << v.detection.failure;
+  for (const auto& v : views)
+    ASSERT_TRUE(v.detection.found()) << v.name << ": " << v.detection.failure;
   const CameraCalibration c = calibrate_camera(views, board_9x6(), 640, 480);
   EXPECT_LT(c.rms_px, 0.5);
   EXPECT_EQ(c.views_used, 13);

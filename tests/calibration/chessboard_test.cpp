@@ -86,7 +86,8 @@ TEST(Detection, a_board_seen_upside_down_keeps_its_corner_order) {
   half.linear() = rotation_from_vector(Vec3d(0, 0, M_PI));
   s.T_camera_board[0] = s.T_camera_board[0] * C * half * C.inverse();
   s.corners_true[0].clear();
-  for (const Vec3d& p : s.board.corners()) s.corners_true[0].push_back(project(s.camera, s.T_camera_board[0] * p));
+  for (const Vec3d& p : s.board.corners())
+    s.corners_true[0].push_back(project(s.camera, s.T_camera_board[0] * p));
   const Detection d = detect_chessboard(render_studio_view(s, 0), s.board.cols, s.board.rows);
   ASSERT_TRUE(d.found()) << d.failure;
   EXPECT_LT((d.corners.front() - s.corners_true[0].front()).norm(), 0.5);
@@ -126,8 +127,10 @@ TEST(StudioEndToEnd, photographs_to_hand_eye_within_bounds) {
     EXPECT_NEAR(cam.camera.K(0, 0) / 1400, 1.0, 0.01);
     const HandEyeResult r = calibrate_hand_eye(setup, s.board, cam.camera, samples);
     EXPECT_TRUE(r.in_display_frame);
-    const double rot = rotation_angle_between(r.T_ee_mounted.linear(), s.true_mounted().linear()) / kDeg;
-    const double trans = (r.T_ee_mounted.translation() - s.true_mounted().translation()).norm() * 1000;
+    const double rot =
+        rotation_angle_between(r.T_ee_mounted.linear(), s.true_mounted().linear()) / kDeg;
+    const double trans =
+        (r.T_ee_mounted.translation() - s.true_mounted().translation()).norm() * 1000;
     EXPECT_LT(rot, 0.15) << to_string(setup);
     EXPECT_LT(trans, setup == Setup::display_on_robot ? 1.0 : 3.0) << to_string(setup);
   }

@@ -51,21 +51,21 @@ TEST_P(EveryMethod, recovers_noise_free_transforms_to_1e9) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    HandEye, EveryMethod,
-    ::testing::Combine(::testing::Values(Setup::display_on_robot, Setup::camera_on_robot),
-                       ::testing::ValuesIn(all_hand_eye_methods())),
-    [](const auto& param_info) {
-      std::string name = std::string(to_string(std::get<0>(param_info.param))) + "_" +
-                         std::string(to_string(std::get<1>(param_info.param)));
-      std::replace(name.begin(), name.end(), '-', '_');
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(HandEye, EveryMethod,
+                         ::testing::Combine(::testing::Values(Setup::display_on_robot,
+                                                              Setup::camera_on_robot),
+                                            ::testing::ValuesIn(all_hand_eye_methods())),
+                         [](const auto& param_info) {
+                           std::string name =
+                               std::string(to_string(std::get<0>(param_info.param))) + "_" +
+                               std::string(to_string(std::get<1>(param_info.param)));
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
-
-// The data of OpenCV issue 24871 (OpenCV's regression test Calib3d_CalibrateHandEye.regression_24871):
-// a camera on the gripper, five poses, exact data. Debian's OpenCV 4.6 gets TSAI, HORAUD and
-// DANIILIDIS wrong on it; our default must not.
+// The data of OpenCV issue 24871 (OpenCV's regression test
+// Calib3d_CalibrateHandEye.regression_24871): a camera on the gripper, five poses, exact data.
+// Debian's OpenCV 4.6 gets TSAI, HORAUD and DANIILIDIS wrong on it; our default must not.
 TEST(HandEye, default_solves_opencv_issue_24871) {
   auto R = [](std::initializer_list<double> v) {
     Eigen::Matrix3d m;
@@ -116,8 +116,7 @@ TEST(HandEye, default_solves_opencv_issue_24871) {
   // OpenCV's test lists four pose pairs; the fifth robot pose of the issue has no board pose.
   s.resize(4);
   const Pose X_true = pose(R({0, 0, -1, 1, 0, 0, 0, -1, 0}), {0.1, 0.2, 0.3});
-  const HandEyeResult r =
-      solve_hand_eye_poses(Setup::camera_on_robot, s, HandEyeMethod::bundle);
+  const HandEyeResult r = solve_hand_eye_poses(Setup::camera_on_robot, s, HandEyeMethod::bundle);
   EXPECT_LT(rotation_angle_between(r.T_ee_mounted.linear(), X_true.linear()), 1e-9);
   EXPECT_LT((r.T_ee_mounted.translation() - X_true.translation()).norm(), 1e-9);
   // PARK and ANDREFF are right on these data in OpenCV 4.6 too (docs/calibration.md).
@@ -159,7 +158,8 @@ TEST(HandEye, bundle_error_is_within_its_reported_3_sigma_on_most_seeds) {
       const HandEyeResult r = calibrate_hand_eye(setup, s.board, s.camera, s.samples());
       ASSERT_TRUE(r.rotation_std_deg[0] && r.translation_std_mm[0]);
       const Errors e = mounted_error(r, s);
-      within += e.rot_deg <= 3 * *r.rotation_std_deg[0] && e.trans_mm <= 3 * *r.translation_std_mm[0];
+      within +=
+          e.rot_deg <= 3 * *r.rotation_std_deg[0] && e.trans_mm <= 3 * *r.translation_std_mm[0];
       // The reported uncertainty is not absurdly pessimistic either. With the camera on the
       // robot, the arm's 0.05 degree repeatability moves the view of a board a metre away by
       // about 2 px, which dominates: millimetres, honestly reported.
@@ -175,12 +175,14 @@ TEST(HandEye, bundle_beats_every_closed_form_from_10_poses) {
   for (int poses : {10, 20}) {
     std::vector<std::vector<double>> rot(all_hand_eye_methods().size()), trans(rot.size());
     for (int seed = 200; seed < 215; ++seed) {
-      const StudioScene s = noisy_scene(Setup::display_on_robot, poses, static_cast<std::uint64_t>(seed), 0.3);
+      const StudioScene s =
+          noisy_scene(Setup::display_on_robot, poses, static_cast<std::uint64_t>(seed), 0.3);
       const auto methods = all_hand_eye_methods();
       for (std::size_t m = 0; m < methods.size(); ++m) {
         HandEyeOptions o;
         o.method = methods[m];
-        const Errors e = mounted_error(calibrate_hand_eye(s.setup, s.board, s.camera, s.samples(), o), s);
+        const Errors e =
+            mounted_error(calibrate_hand_eye(s.setup, s.board, s.camera, s.samples(), o), s);
         rot[m].push_back(e.rot_deg);
         trans[m].push_back(e.trans_mm);
       }
@@ -189,7 +191,8 @@ TEST(HandEye, bundle_beats_every_closed_form_from_10_poses) {
     ASSERT_EQ(methods[0], HandEyeMethod::bundle);
     for (std::size_t m = 1; m < methods.size(); ++m) {
       EXPECT_LT(median_of(rot[0]), median_of(rot[m])) << to_string(methods[m]) << " n=" << poses;
-      EXPECT_LT(median_of(trans[0]), median_of(trans[m])) << to_string(methods[m]) << " n=" << poses;
+      EXPECT_LT(median_of(trans[0]), median_of(trans[m]))
+          << to_string(methods[m]) << " n=" << poses;
     }
     if (poses == 20) {  // the issue's bar, here on 15 seeds (the benchmark uses 50)
       EXPECT_LE(median_of(rot[0]), 0.05);
@@ -281,7 +284,7 @@ TEST(HandEyeInput, rotations_about_one_axis_are_refused) {
 TEST(HandEyeInput, board_not_visible_leaves_the_sample_out_and_too_few_is_refused) {
   const StudioScene s = noise_free(Setup::display_on_robot, 6, 4, false);
   auto samples = s.samples();
-  samples[1].corners.clear();  // board not found in that image
+  samples[1].corners.clear();                                  // board not found in that image
   for (auto& c : samples[2].corners) c.x() += s.camera.width;  // off the image
   const HandEyeResult r = calibrate_hand_eye(s.setup, s.board, s.camera, samples);
   EXPECT_EQ(r.samples_used, 4);
@@ -322,6 +325,36 @@ TEST(HandEye, names_round_trip_and_unknown_names_are_refused) {
   for (HandEyeMethod m : all_hand_eye_methods()) EXPECT_EQ(parse_hand_eye_method(to_string(m)), m);
   EXPECT_THROW(parse_hand_eye_method("tsay"), InputError);
   EXPECT_THROW(parse_setup("robot-on-display"), InputError);
+}
+
+TEST(SuggestedPoses, keep_the_board_in_view_and_make_a_well_posed_run) {
+  for (lightpaint::Setup setup : {Setup::display_on_robot, Setup::camera_on_robot}) {
+    StudioScene s = noise_free(setup, 1, 9, true);
+    const auto poses = suggest_calibration_poses(setup, s.camera, s.board, s.true_fixed(),
+                                                 s.true_mounted(), 12, 0.6, 1.2);
+    ASSERT_EQ(poses.size(), 12u);
+    std::vector<HandEyeSample> samples;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const Pose B =
+          setup == Setup::display_on_robot
+              ? Pose(s.T_base_fixed.inverse() * poses[i] * s.T_ee_board_or_camera)
+              : Pose(s.T_ee_board_or_camera.inverse() * poses[i].inverse() * s.T_base_fixed);
+      HandEyeSample h{"suggested " + std::to_string(i), poses[i], {}};
+      for (const Vec3d& p : s.board.corners()) {
+        const Vec3d c = B * p;
+        ASSERT_GT(c.z(), 0.5);
+        const Vec2d px = project(s.camera, c);
+        EXPECT_TRUE(px.x() > 0 && px.y() > 0 && px.x() < s.camera.width &&
+                    px.y() < s.camera.height);
+        h.corners.push_back(px);
+      }
+      samples.push_back(h);
+    }
+    const HandEyeResult r = calibrate_hand_eye(setup, s.board, s.camera, samples);
+    EXPECT_EQ(r.samples_used, 12);
+    EXPECT_GE(r.pairs_used, 60);  // of 66 motions, nearly all turn enough to inform
+    EXPECT_LT(trans_err_mm(r.T_ee_mounted, s.true_mounted()), 1e-6);
+  }
 }
 
 }  // namespace

@@ -10,9 +10,9 @@
 namespace lightpaint {
 
 struct CameraModel {
-  int width = 0;   ///< image size, pixels
+  int width = 0;  ///< image size, pixels
   int height = 0;
-  Mat3d K = Mat3d::Identity();  ///< [fx 0 cx; 0 fy cy; 0 0 1], pixels
+  Mat3d K = Mat3d::Identity();   ///< [fx 0 cx; 0 fy cy; 0 0 1], pixels
   std::array<double, 5> dist{};  ///< k1, k2, p1, p2, k3 (OpenCV's order)
 };
 

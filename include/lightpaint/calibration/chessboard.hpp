@@ -32,8 +32,8 @@ struct Board {
 
 /// A chessboard image for a display at its native resolution, squares a whole number of pixels.
 struct Pattern {
-  Image image;          ///< display's width x height, RGBA
-  Board board;          ///< square_m from the pixel pitch, origin_display_m set
+  Image image;  ///< display's width x height, RGBA
+  Board board;  ///< square_m from the pixel pitch, origin_display_m set
   int square_px = 0;
   Eigen::Vector2i first_corner_px{0, 0};  ///< the first inner corner, in pixel-edge coordinates
   double square_y_m = 0;                  ///< the square's height, from the pitch across rows

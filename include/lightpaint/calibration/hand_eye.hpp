@@ -21,10 +21,16 @@ namespace lightpaint {
 enum class Setup { display_on_robot, camera_on_robot };
 
 enum class HandEyeMethod {
-  bundle,  ///< default: closed-form start, then the corners' reprojection error (maximum likelihood)
+  bundle,  ///< default: closed-form start, then the corners' reprojection error (maximum
+           ///< likelihood)
   paper,   ///< the paper's Eq. 2: Tsai start, Levenberg-Marquardt on the pairwise objective
-  tsai, park, horaud, andreff, daniilidis,  ///< OpenCV's calibrateHandEye closed forms
-  shah, li,  ///< OpenCV's calibrateRobotWorldHandEye closed forms
+  tsai,
+  park,
+  horaud,
+  andreff,
+  daniilidis,  ///< OpenCV's calibrateHandEye closed forms
+  shah,
+  li,  ///< OpenCV's calibrateRobotWorldHandEye closed forms
 };
 
 std::string_view to_string(Setup setup);
@@ -67,7 +73,7 @@ struct HandEyeOptions {
 struct HandEyeSampleResult {
   std::string name;
   bool used = false;
-  double rms_px = 0;  ///< reprojection error of its corners through the solved chain
+  double rms_px = 0;   ///< reprojection error of its corners through the solved chain
   std::string reason;  ///< why not used
 };
 

@@ -25,7 +25,7 @@ struct StudioOptions {
   double max_distance_m = 1.5;
   double min_tilt_deg = 10;  ///< each view turned from facing the camera, about a random axis
   double max_tilt_deg = 40;
-  double corner_noise_px = 0.3;        ///< Gaussian, per coordinate
+  double corner_noise_px = 0.3;            ///< Gaussian, per coordinate
   double robot_rotation_noise_deg = 0.05;  ///< per axis, in the tool frame (UR repeatability)
   double robot_translation_noise_mm = 0.1;
   std::uint64_t seed = 1;
@@ -37,10 +37,10 @@ struct StudioScene {
   CameraModel camera;
   Board board;
   std::optional<DisplaySpec> display;
-  Pose T_ee_board_or_camera = Pose::Identity();  ///< X: T_ee_board or T_ee_camera
-  Pose T_base_fixed = Pose::Identity();          ///< Y: T_base_camera or T_base_board
-  std::vector<Pose> T_camera_board;              ///< true, per pose
-  std::vector<Pose> T_base_ee_true, T_base_ee;   ///< true, and as the robot reports it
+  Pose T_ee_board_or_camera = Pose::Identity();           ///< X: T_ee_board or T_ee_camera
+  Pose T_base_fixed = Pose::Identity();                   ///< Y: T_base_camera or T_base_board
+  std::vector<Pose> T_camera_board;                       ///< true, per pose
+  std::vector<Pose> T_base_ee_true, T_base_ee;            ///< true, and as the robot reports it
   std::vector<std::vector<Vec2d>> corners_true, corners;  ///< exact, and with noise
 
   /// The samples a calibration receives (measured poses and noisy corners).
@@ -56,8 +56,8 @@ struct StudioScene {
 StudioScene make_studio_scene(const StudioOptions& options);
 
 struct RenderOptions {
-  double blur_sigma_px = 0.7;   ///< optics (Gaussian)
-  double noise_sigma = 2.0;     ///< sensor noise, grey levels of 255
+  double blur_sigma_px = 0.7;      ///< optics (Gaussian)
+  double noise_sigma = 2.0;        ///< sensor noise, grey levels of 255
   double white = 230, black = 25;  ///< the display's white and black as the camera records them
   double background = 8;           ///< the dark studio beyond the display
   int supersample = 3;             ///< per axis, for anti-aliased edges
