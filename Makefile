@@ -22,13 +22,16 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # Release benchmarks (README, "Performance"): slicing with CGAL's slicer as the anchor in the
-# same run, then path planning.
+# same run, then path planning, then calibration accuracy (every hand-eye method side by side).
 bench: build
 	mkdir -p out
 	$(BUILD)/bench/slicing_bench --benchmark_out=out/slicing_bench.json --benchmark_out_format=json
 	scripts/bench_tables.py out/slicing_bench.json
 	$(BUILD)/bench/planning_bench --benchmark_out=out/planning_bench.json --benchmark_out_format=json
 	scripts/plan_table.py out/planning_bench.json
+	$(BUILD)/lightpaint calibrate bench --scenes 50 --poses 20 --noise-px 0.3
+	$(BUILD)/lightpaint calibrate bench --scenes 50 --poses 5 --noise-px 1
+	$(BUILD)/lightpaint calibrate bench --scenes 50 --poses 20 --noise-px 0.3 --setup camera-on-robot
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 asan: setup

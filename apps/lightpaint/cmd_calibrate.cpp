@@ -178,7 +178,7 @@ int run_hand_eye(const HandEyeArgs& a) {
   Setup setup = file.setup;
   if (!a.setup.empty()) {
     setup = parse_setup(a.setup);
-    if (setup != file.setup && fs::exists(a.samples))
+    if (setup != file.setup)
       std::fprintf(stderr, "lightpaint: note: --setup %s overrides the samples file's %s\n",
                    a.setup.c_str(), std::string(to_string(file.setup)).c_str());
   }

@@ -33,7 +33,18 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
   if (poses < 3 || poses > 500) throw InputError("--poses must be 3 to 500");
   if (!(noise_px >= 0 && noise_px <= 20)) throw InputError("--noise-px must be 0 to 20");
   const Setup setup = parse_setup(setup_name);
-  const auto methods = all_hand_eye_methods();
+  // Every method, plus the bundle adjustment with the robot poses taken as exact (the
+  // reference's bundle adjustment) to show what estimating the robot's own error adds.
+  struct Variant {
+    std::string name;
+    HandEyeMethod method;
+    bool robot_exact;
+  };
+  std::vector<Variant> methods;
+  for (HandEyeMethod m : all_hand_eye_methods()) {
+    methods.push_back({std::string(to_string(m)), m, false});
+    if (m == HandEyeMethod::bundle) methods.push_back({"bundle-robot-exact", m, true});
+  }
   std::vector<MethodStats> stats(methods.size());
   Progress bar("hand-eye scenes", static_cast<std::size_t>(scenes));
   for (int k = 0; k < scenes; ++k) {
@@ -46,7 +57,8 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
     const auto samples = s.samples();
     for (std::size_t m = 0; m < methods.size(); ++m) {
       HandEyeOptions ho;
-      ho.method = methods[m];
+      ho.method = methods[m].method;
+      if (methods[m].robot_exact) ho.robot_rotation_sigma_deg = ho.robot_translation_sigma_mm = 0;
       MethodStats& st = stats[m];
       const auto t0 = std::chrono::steady_clock::now();
       try {
@@ -80,7 +92,7 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t m = 0; m < methods.size(); ++m) {
     const MethodStats& st = stats[m];
-    nlohmann::json row = {{"method", std::string(to_string(methods[m]))},
+    nlohmann::json row = {{"method", methods[m].name},
                           {"mounted_rotation_deg", median(st.x_rot_deg)},
                           {"mounted_translation_mm", median(st.x_trans_mm)},
                           {"fixed_rotation_deg", median(st.y_rot_deg)},

@@ -296,6 +296,11 @@ int check_motions(const Chain& chain, const HandEyeOptions& o, std::vector<std::
       throw InputError("the robot's motions are " + std::to_string(ratio) +
                        " times the size the camera saw: inconsistent units. robot_pose must be "
                        "in metres and the board's square_mm in millimetres");
+    // A few per cent: the square size of another board (25 mm printed, 21.84 mm on the iPad).
+    if (pitch_ratio.size() >= 20 && std::abs(ratio - 1) > 0.04)
+      warnings.push_back("the robot's motions are " + std::to_string(ratio) +
+                         " times the size the camera saw: check board.square_mm (calibrate "
+                         "pattern prints the displayed square's size)");
   }
   if (informative < static_cast<int>(ms.size()) / 2)
     warnings.push_back(std::to_string(ms.size() - static_cast<std::size_t>(informative)) + " of " +

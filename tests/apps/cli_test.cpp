@@ -384,7 +384,7 @@ TEST(CliCalibrate, bench_prints_every_method) {
   const Result r = run("calibrate bench --scenes 2 --poses 8 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["methods"].size(), 9u);
+  ASSERT_EQ(j["methods"].size(), 10u);  // nine methods and the bundle with exact robot poses
   EXPECT_EQ(j["methods"][0]["method"], "bundle");
   EXPECT_EQ(j["methods"][0]["gross_failures"], 0);
 }

@@ -80,7 +80,7 @@ TEST(HandEye, default_solves_opencv_issue_24871) {
     T.translation() = t;
     return T;
   };
-  std::vector<PoseSample> s(5);
+  std::vector<PoseSample> s(4);
   s[0].T_camera_board = pose(R({0.04964505493834381, 0.5136826827431226, 0.8565427426404346,
                                 -0.3923117691818854, 0.7987004864191318, -0.4562554205214679,
                                 -0.9184916136152514, -0.3133809733274676, 0.2411752915926112}),
@@ -113,8 +113,6 @@ TEST(HandEye, default_solves_opencv_issue_24871) {
                            -0.2760629007224059, 0.01884966191381591, 0.9609547154213178,
                            -0.9540714578526358, -0.1264034452126562, -0.2716060057313114}),
                         {-2.551899142554571, -2.986937398237611, 1.317613923218308});
-  // OpenCV's test lists four pose pairs; the fifth robot pose of the issue has no board pose.
-  s.resize(4);
   const Pose X_true = pose(R({0, 0, -1, 1, 0, 0, 0, -1, 0}), {0.1, 0.2, 0.3});
   const HandEyeResult r = solve_hand_eye_poses(Setup::camera_on_robot, s, HandEyeMethod::bundle);
   EXPECT_LT(rotation_angle_between(r.T_ee_mounted.linear(), X_true.linear()), 1e-9);
@@ -355,6 +353,18 @@ TEST(SuggestedPoses, keep_the_board_in_view_and_make_a_well_posed_run) {
     EXPECT_GE(r.pairs_used, 60);  // of 66 motions, nearly all turn enough to inform
     EXPECT_LT(trans_err_mm(r.T_ee_mounted, s.true_mounted()), 1e-6);
   }
+}
+
+TEST(HandEyeInput, a_wrong_square_size_is_warned_about) {
+  StudioScene s = noisy_scene(Setup::display_on_robot, 15, 31, 0.3);
+  const HandEyeResult right = calibrate_hand_eye(s.setup, s.board, s.camera, s.samples());
+  for (const auto& w : right.warnings) EXPECT_EQ(w.find("square_mm"), std::string::npos) << w;
+  Board printed = s.board;
+  printed.square_m = 0.025 * 25 / 21.8442;  // the printed board's size given for the displayed one
+  const HandEyeResult wrong = calibrate_hand_eye(s.setup, printed, s.camera, s.samples());
+  bool warned = false;
+  for (const auto& w : wrong.warnings) warned = warned || w.find("square_mm") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 }  // namespace
