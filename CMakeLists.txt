@@ -33,6 +33,10 @@ if(LIGHTPAINT_SANITIZE)
   target_compile_options(lightpaint_flags INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(lightpaint_flags INTERFACE -fsanitize=address,undefined)
+  # Under ASan, Eigen switches to its own aligned allocator (it does not trust ASan's malloc to be
+  # 16-byte aligned, which it is on x86-64). Ceres, a prebuilt library, frees with plain free():
+  # Eigen's inline functions from both would then mix. Keep Eigen's default allocation.
+  target_compile_definitions(lightpaint_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(LIGHTPAINT_FUZZ)
   target_compile_options(lightpaint_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined)
