@@ -114,6 +114,14 @@ target_link_libraries(lightpaint_calibration PUBLIC lightpaint_core
   PRIVATE lightpaint_flags lightpaint_io Ceres::ceres opencv_core opencv_imgproc opencv_calib3d
   nlohmann_json::nlohmann_json)
 
+# --- render: the display model, display frames (later: the long-exposure simulation) ----------
+add_library(lightpaint_render
+  src/render/display_model.cpp
+  src/render/frame.cpp
+)
+target_link_libraries(lightpaint_render PUBLIC lightpaint_core lightpaint_slicing
+  PRIVATE lightpaint_flags)
+
 # --- the command-line program -------------------------------------------------------------------
 add_executable(lightpaint
   apps/lightpaint/main.cpp

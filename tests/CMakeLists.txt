@@ -43,3 +43,7 @@ lightpaint_test(calibration_tests
   SOURCES calibration/hand_eye_test.cpp calibration/camera_calibration_test.cpp
           calibration/chessboard_test.cpp calibration/calibration_files_test.cpp
   LIBS lightpaint_calibration lightpaint_io nlohmann_json::nlohmann_json)
+
+lightpaint_test(render_tests
+  SOURCES render/frame_test.cpp
+  LIBS lightpaint_render)

@@ -188,7 +188,9 @@ int run_hand_eye(const HandEyeArgs& a) {
   o.method = parse_hand_eye_method(a.method);
   o.robot_rotation_sigma_deg = a.robot_sigma_deg;
   o.robot_translation_sigma_mm = a.robot_sigma_mm;
-  const auto samples = load_hand_eye_samples(file, camera, a.samples);
+  Progress bar("finding corners", file.samples.size());
+  const auto samples = load_hand_eye_samples(
+      file, camera, a.samples, [&](std::size_t done, std::size_t) { bar.update(done); });
   const HandEyeResult r = calibrate_hand_eye(setup, file.board, camera, samples, o);
   const std::string text = hand_eye_to_json(r, file.board);
   write_text_file(a.out, text);

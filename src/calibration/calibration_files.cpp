@@ -214,8 +214,9 @@ std::string samples_to_json(const SamplesFile& f, const fs::path& folder) {
   return j.dump(1) + "\n";
 }
 
-std::vector<HandEyeSample> load_hand_eye_samples(const SamplesFile& file, const CameraModel& camera,
-                                                 const std::string& file_name) {
+std::vector<HandEyeSample> load_hand_eye_samples(
+    const SamplesFile& file, const CameraModel& camera, const std::string& file_name,
+    const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<HandEyeSample> out;
   for (std::size_t i = 0; i < file.samples.size(); ++i) {
     const SampleEntry& e = file.samples[i];
@@ -237,6 +238,7 @@ std::vector<HandEyeSample> load_hand_eye_samples(const SamplesFile& file, const 
       s.corners = *e.corners;
     }
     out.push_back(std::move(s));
+    if (progress) progress(i + 1, file.samples.size());
   }
   return out;
 }

@@ -2,6 +2,7 @@
 // camera.json, samples.json and handeye.json (docs/calibration-files.md). Lengths in the files:
 // metres for transforms and robot poses (as UR reports them), millimetres for board sizes.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,8 +43,10 @@ std::string samples_to_json(const SamplesFile& samples, const std::filesystem::p
 /// The hand-eye samples of a file: corners as given, or found in the images (a sample whose board
 /// is not found keeps no corners, and calibrate_hand_eye() reports it). Throws InputError when an
 /// image cannot be read or its size is not the camera's.
-std::vector<HandEyeSample> load_hand_eye_samples(const SamplesFile& file, const CameraModel& camera,
-                                                 const std::string& file_name);
+/// `progress` (optional) is told after each sample: (done, total).
+std::vector<HandEyeSample> load_hand_eye_samples(
+    const SamplesFile& file, const CameraModel& camera, const std::string& file_name,
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /// handeye.json text (docs/calibration-files.md).
 std::string hand_eye_to_json(const HandEyeResult& result, const Board& board);

@@ -1,0 +1,92 @@
+#include "lightpaint/render/frame.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/core/shapes.hpp"
+
+namespace lightpaint {
+namespace {
+
+Pose display_at(const Vec3d& origin) {
+  Pose T = Pose::Identity();
+  T.translation() = origin;
+  return T;
+}
+
+TEST(FrameRenderer, a_sphere_cut_through_its_centre_lights_a_circle_of_its_radius) {
+  const double r = 0.05;
+  const Mesh sphere = shapes::uv_sphere(r, 256, 128);
+  const DisplayModel d = display_model("ipad-pro-12.9");
+  FrameOptions o;
+  o.line_width_m = 0.0005;
+  FrameRenderer renderer(sphere, d, o);
+  const Frame f = renderer.render(display_at(Vec3d::Zero()));
+  ASSERT_EQ(f.width, 2732);
+  EXPECT_NEAR(f.contour_length_m, 2 * M_PI * r, 2 * M_PI * r * 0.002);
+  const double px = d.spec.width_m / d.spec.width_px, py = d.spec.height_m / d.spec.height_px;
+  double lit = 0;
+  for (std::size_t k = 0; k < f.pixels.size(); ++k) {
+    const int x = static_cast<int>(f.pixels[k] % 2732), y = static_cast<int>(f.pixels[k] / 2732);
+    const double u = (x + 0.5 - 1366) * px, v = (y + 0.5 - 1024) * py;
+    // Every lit pixel is within half the line width and one pixel of the circle.
+    EXPECT_LT(std::abs(std::hypot(u, v) - r), 0.5 * o.line_width_m + 1.5 * px);
+    lit += f.rgb[k][0];
+  }
+  // The light drawn is the line's area, in pixels (coverage sums to length x width).
+  EXPECT_NEAR(lit * px * py, 2 * M_PI * r * o.line_width_m, 2 * M_PI * r * o.line_width_m * 0.05);
+}
+
+TEST(FrameRenderer, a_plane_that_misses_the_model_lights_nothing) {
+  const Mesh sphere = shapes::uv_sphere(0.05, 64, 32);
+  FrameRenderer renderer(sphere, display_model("ipad-pro-12.9"));
+  const Frame f = renderer.render(display_at(Vec3d(0, 0, 0.2)));
+  EXPECT_TRUE(f.pixels.empty());
+  EXPECT_EQ(f.contour_points, 0u);
+}
+
+TEST(FrameRenderer, consecutive_frames_do_not_leak_into_each_other) {
+  const Mesh sphere = shapes::uv_sphere(0.05, 64, 32);
+  FrameRenderer renderer(sphere, display_model("ipad-pro-12.9"));
+  const Frame a = renderer.render(display_at(Vec3d(0, 0, 0.0)));
+  const Frame b = renderer.render(display_at(Vec3d(0, 0, 0.049)));
+  const Frame a2 = renderer.render(display_at(Vec3d(0, 0, 0.0)));
+  EXPECT_LT(b.pixels.size(), a.pixels.size());
+  EXPECT_EQ(a.pixels.size(), a2.pixels.size());
+}
+
+TEST(FrameRenderer, normal_colours_point_outwards) {
+  const Mesh sphere = shapes::uv_sphere(0.05, 128, 64);
+  FrameOptions o;
+  o.color = ColorMode::normal;
+  FrameRenderer renderer(sphere, display_model("ipad-pro-12.9"), o);
+  const Frame f = renderer.render(display_at(Vec3d::Zero()));
+  ASSERT_FALSE(f.pixels.empty());
+  // A pixel on the right of the circle (+x): its normal is +x, so red is high, green at half.
+  std::size_t best = 0;
+  for (std::size_t k = 0; k < f.pixels.size(); ++k)
+    if (f.pixels[k] % 2732 > f.pixels[best] % 2732) best = k;
+  const float cov = std::max({f.rgb[best][0], f.rgb[best][1], f.rgb[best][2]});
+  EXPECT_GT(f.rgb[best][0], 0.9f * cov);
+}
+
+TEST(FrameRendererInput, texture_colours_without_a_texture_are_refused) {
+  FrameOptions o;
+  o.color = ColorMode::texture;
+  EXPECT_THROW(FrameRenderer(shapes::uv_sphere(0.05, 16, 8), display_model("ipad-pro-12.9"), o),
+               InputError);
+  EXPECT_THROW(parse_color_mode("rainbow"), InputError);
+}
+
+TEST(DisplayModel, black_level_and_falloff) {
+  const DisplayModel d = display_model("ipad-pro-12.9");
+  EXPECT_DOUBLE_EQ(d.black_nits(), 0.6);
+  EXPECT_DOUBLE_EQ(d.falloff(1.0), 1.0);
+  EXPECT_DOUBLE_EQ(d.falloff(-0.5), 0.0);  // behind the display
+  EXPECT_LT(d.falloff(0.5), 0.5);
+}
+
+}  // namespace
+}  // namespace lightpaint
