@@ -17,7 +17,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -129,6 +129,7 @@ add_executable(lightpaint
   apps/lightpaint/cmd_calibrate.cpp
   apps/lightpaint/cmd_calibrate_bench.cpp
   apps/lightpaint/cmd_demo.cpp
+  apps/lightpaint/cmd_frames.cpp
   apps/lightpaint/cmd_info.cpp
   apps/lightpaint/cmd_plan.cpp
   apps/lightpaint/cmd_slice.cpp
@@ -137,7 +138,7 @@ add_executable(lightpaint
   apps/lightpaint/render_stack.cpp
 )
 target_link_libraries(lightpaint PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
-  lightpaint_planning lightpaint_calibration opencv_core opencv_imgproc
+  lightpaint_planning lightpaint_calibration lightpaint_render opencv_core opencv_imgproc opencv_videoio
   nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(lightpaint PRIVATE
   LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

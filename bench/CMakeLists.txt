@@ -3,7 +3,7 @@ find_package(CGAL REQUIRED)
 # One translation unit holds all of CGAL's templates (slicer, AABB tree, simplification).
 add_executable(slicing_bench slicing_bench.cpp)
 target_link_libraries(slicing_bench PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
-  CGAL::CGAL benchmark::benchmark)
+  lightpaint_render CGAL::CGAL benchmark::benchmark)
 target_compile_definitions(slicing_bench PRIVATE LIGHTPAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(planning_bench planning_bench.cpp)

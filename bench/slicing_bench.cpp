@@ -25,6 +25,7 @@
 #include "lightpaint/core/mesh_topology.hpp"
 #include "lightpaint/core/subdivide.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/render/frame.hpp"
 #include "lightpaint/slicing/octree.hpp"
 #include "lightpaint/slicing/plane_sets.hpp"
 #include "lightpaint/slicing/slicer.hpp"
@@ -172,6 +173,52 @@ void build_cgal(benchmark::State& state, const std::string& name) {
   state.counters["triangles"] = static_cast<double>(m.triangles.size());
 }
 
+// A display frame (issue 5): slice by the display's plane and draw the contour at the iPad's
+// 2732 x 2048, the model scaled to 200 mm, along the sweep above (what a live frame costs).
+void frame_ours(benchmark::State& state, const std::string& name) {
+  const Mesh& m = mesh(name);
+  const std::vector<Plane> planes = sweep_planes(m);
+  Vec3d lo = m.positions[0], hi = lo;
+  for (const Vec3d& p : m.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double scale = 0.2 / (hi - lo).maxCoeff();
+  const Vec3d centre = 0.5 * (lo + hi);
+  Mesh scaled = m;
+  for (Vec3d& p : scaled.positions) p = (p - centre) * scale;
+  std::vector<Pose> poses;
+  for (const Plane& p : planes) {
+    // The display centred on the model's axis, facing along the plane's normal.
+    Pose T = Pose::Identity();
+    const Vec3d z = p.normal;
+    const Vec3d x = (std::abs(z.x()) < 0.9 ? Vec3d::UnitX() : Vec3d::UnitY()).cross(z).normalized();
+    T.linear().col(0) = x;
+    T.linear().col(1) = z.cross(x);
+    T.linear().col(2) = z;
+    T.translation() = -(p.normal.dot(centre) - p.offset) * scale * z;
+    poses.push_back(T);
+  }
+  FrameRenderer renderer(scaled, display_model("ipad-pro-12.9"));
+  Frame f;
+  for (const Pose& T : poses) renderer.render(T, f);  // warm up
+  std::vector<double> times;
+  std::size_t i = 0, lit = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    renderer.render(poses[i], f);
+    benchmark::DoNotOptimize(f.pixels.data());
+    times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    lit += f.pixels.size();
+    if (++i == poses.size()) i = 0;
+  }
+  std::sort(times.begin(), times.end());
+  state.counters["median_us"] = times[times.size() / 2];
+  state.counters["p95_us"] = times[std::min(times.size() - 1, times.size() * 95 / 100)];
+  state.counters["lit_px"] = static_cast<double>(lit) / static_cast<double>(times.size());
+  state.counters["triangles"] = static_cast<double>(m.triangles.size());
+}
+
 void register_all() {
   const std::pair<const char*, SliceMethod> methods[] = {{"traversal", SliceMethod::traversal},
                                                          {"octree", SliceMethod::octree},
@@ -193,6 +240,10 @@ void register_all() {
           ->Unit(benchmark::kMicrosecond)
           ->MinTime(0.3);
     }
+    benchmark::RegisterBenchmark(("frame/sweep/" + n).c_str(),
+                                 [n](benchmark::State& s) { frame_ours(s, n); })
+        ->Unit(benchmark::kMicrosecond)
+        ->MinTime(0.3);
     for (const auto& [label, method] : methods) {
       benchmark::RegisterBenchmark(
           ("build/" + std::string(label) + "/" + n).c_str(),

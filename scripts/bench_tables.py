@@ -55,6 +55,16 @@ def main(path):
         cells = [f"**{t:.3f}**" if l == best else f"{t:.3f}" for l, t in enumerate(times)]
         print(f"| {m} | " + " | ".join(cells) + " |")
 
+    print("\nDisplay frame (slice + draw the contour at 2732 x 2048, solid colour), the sweep's planes:"
+          " ms per frame, one thread\n")
+    print("| mesh | triangles | lit pixels | median | p95 |")
+    print("|---|---:|---:|---:|---:|")
+    for m in MESHES:
+        r = rows.get(f"frame/sweep/{m}")
+        if r:
+            print(f"| {m} | {int(r['triangles']):,} | {int(r['lit_px']):,} | "
+                  f"**{r['median_us'] / 1000:.2f}** | {r['p95_us'] / 1000:.2f} |")
+
 
 if __name__ == "__main__":
     main(sys.argv[1] if len(sys.argv) > 1 else "out/slicing_bench.json")

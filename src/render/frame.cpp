@@ -101,14 +101,42 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out) {
   out.contour_points = contour_.points.size();
   out.contour_length_m = 0;
 
+  px_.resize(contour_.points.size());
+  for (std::size_t i = 0; i < contour_.points.size(); ++i) px_[i] = to_px(contour_.points[i]);
+  // In solid colour, runs of segments that stay within a twentieth of a pixel of one chord are
+  // drawn as that chord: a fine mesh's contour has segments shorter than a pixel, and each would
+  // visit the same pixels again.
+  const bool merge = options_.merge_runs && options_.color == ColorMode::solid;
+  constexpr double kMergeTolerancePx = 0.05;
+  constexpr std::uint32_t kMaxRun = 64;
+
   for (const Contour::Range& r : contour_.polylines) {
     const std::uint32_t count = r.end - r.begin;
     const std::uint32_t segments = r.closed ? count : (count > 0 ? count - 1 : 0);
-    for (std::uint32_t k = 0; k < segments; ++k) {
-      const std::uint32_t i = r.begin + k;
-      const std::uint32_t j = k + 1 < count ? i + 1 : r.begin;
-      out.contour_length_m += (contour_.points[j] - contour_.points[i]).norm();
-      const Vec2d a = to_px(contour_.points[i]), b = to_px(contour_.points[j]);
+    auto vertex = [&](std::uint32_t m) { return r.begin + (m < count ? m : 0); };
+    for (std::uint32_t k = 0; k < segments; ++k)
+      out.contour_length_m += (contour_.points[vertex(k + 1)] - contour_.points[vertex(k)]).norm();
+    for (std::uint32_t k = 0; k < segments;) {
+      const std::uint32_t i = vertex(k);
+      std::uint32_t e = k + 1;  // the run's last vertex
+      if (merge) {
+        while (e < segments && e - k < kMaxRun) {
+          const Vec2d& a = px_[i];
+          const Vec2d chord = px_[vertex(e + 1)] - a;
+          const double len = chord.norm();
+          bool ok = len > 0;
+          for (std::uint32_t m = k + 1; ok && m <= e; ++m) {
+            const Vec2d d = px_[vertex(m)] - a;
+            ok = std::abs(chord.x() * d.y() - chord.y() * d.x()) <= kMergeTolerancePx * len &&
+                 d.dot(chord) >= 0 && d.dot(chord) <= len * len;
+          }
+          if (!ok) break;
+          ++e;
+        }
+      }
+      const std::uint32_t j = vertex(e);
+      k = e;
+      const Vec2d a = px_[i], b = px_[j];
       const SegmentSource& src = contour_.sources[i];
       std::array<float, 3> colour = options_.solid_rgb;
       if (options_.color == ColorMode::normal) {
@@ -125,13 +153,26 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out) {
       const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + reach)));
       const Vec2d ab = b - a;
       const double len2 = ab.squaredNorm();
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          const Vec2d c(x + 0.5, y + 0.5);
+      const double reach2 = reach * reach;
+      for (int y = y0; y <= y1; ++y) {
+        // The row's pixels that can be within reach: the segment clipped to the band
+        // |y' - yc| < reach, widened by reach (tighter than the box for slanted segments).
+        const double yc = y + 0.5;
+        double xa = a.x(), xb = b.x();
+        if (std::abs(ab.y()) > 1e-12) {
+          const double t0 = std::clamp((yc - reach - a.y()) / ab.y(), 0.0, 1.0);
+          const double t1 = std::clamp((yc + reach - a.y()) / ab.y(), 0.0, 1.0);
+          xa = a.x() + std::min(t0, t1) * ab.x();
+          xb = a.x() + std::max(t0, t1) * ab.x();
+        }
+        const int rx0 = std::max(x0, static_cast<int>(std::floor(std::min(xa, xb) - reach)));
+        const int rx1 = std::min(x1, static_cast<int>(std::ceil(std::max(xa, xb) + reach)));
+        for (int x = rx0; x <= rx1; ++x) {
+          const Vec2d c(x + 0.5, yc);
           const double t = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-          const double d = (c - (a + t * ab)).norm();
-          const float cov = static_cast<float>(std::clamp(reach - d, 0.0, 1.0));
-          if (cov <= 0) continue;
+          const double d2 = (c - (a + t * ab)).squaredNorm();
+          if (d2 >= reach2) continue;
+          const float cov = static_cast<float>(std::min(1.0, reach - std::sqrt(d2)));
           const std::size_t idx = static_cast<std::size_t>(y) * W + x;
           std::uint32_t& slot = slot_[idx];
           if (slot == 0) {
@@ -150,6 +191,7 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out) {
             colour_[slot - 1] = colour;
           }
         }
+      }
     }
   }
   out.width = W;

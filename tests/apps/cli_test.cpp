@@ -436,4 +436,52 @@ TEST(CliCalibrate, bad_input_exits_with_status_2_and_writes_nothing) {
   fs::remove_all(dir);
 }
 
+TEST(CliFrames, writes_one_png_per_lit_station_and_a_video) {
+  const fs::path dir = temp_dir("frames");
+  Result r = run("plan " + kTriceratops + " --exposure 0.5 --out " + (dir / "plan.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto plan = nlohmann::json::parse(slurp(dir / "plan.json"));
+  std::size_t lit = 0;
+  for (const auto& s : plan["stations"]) lit += s["lit"].get<bool>() ? 1 : 0;
+  r = run("frames " + (dir / "plan.json").string() + " --out " + (dir / "frames").string() +
+          " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"], lit);
+  EXPECT_EQ(j["width_px"], 2732);
+  EXPECT_GT(j["mean_lit_pixels"].get<double>(), 100);
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir / "frames"))
+    files += e.path().extension() == ".png";
+  EXPECT_EQ(files, lit);
+  r = run("frames " + (dir / "plan.json").string() + " --color normal --out " +
+          (dir / "sweep.avi").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(fs::file_size(dir / "sweep.avi"), 10000u);
+  fs::remove_all(dir);
+}
+
+TEST(CliFrames, bad_input_exits_with_status_2) {
+  const fs::path dir = temp_dir("framesbad");
+  Result r = run("plan " + kTriceratops + " --exposure 0.5 --out " + (dir / "plan.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string plan = (dir / "plan.json").string();
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {"frames /no/such/plan.json --out " + (dir / "f").string(), "no/such"},
+      {"frames " + plan + " --color rainbow --out " + (dir / "f").string(), "colour mode"},
+      {"frames " + plan + " --color texture --out " + (dir / "f").string(), "texture"},
+      {"frames " + plan + " --line-width-mm 0 --out " + (dir / "f").string(), "line-width"},
+  };
+  for (const Case& c : cases) {
+    r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "f"));
+  fs::remove_all(dir);
+}
+
 }  // namespace

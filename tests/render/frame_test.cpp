@@ -39,6 +39,22 @@ TEST(FrameRenderer, a_sphere_cut_through_its_centre_lights_a_circle_of_its_radiu
   EXPECT_NEAR(lit * px * py, 2 * M_PI * r * o.line_width_m, 2 * M_PI * r * o.line_width_m * 0.05);
 }
 
+TEST(FrameRenderer, merged_runs_light_the_same_pixels_as_every_segment) {
+  const Mesh sphere = shapes::uv_sphere(0.05, 64, 2048);  // sub-pixel segments on the equator
+  const Pose T = display_at(Vec3d(0, 0, 0.013));
+  FrameOptions merged, each;
+  each.merge_runs = false;
+  const Frame a = FrameRenderer(sphere, display_model("ipad-pro-12.9"), merged).render(T);
+  const Frame b = FrameRenderer(sphere, display_model("ipad-pro-12.9"), each).render(T);
+  ASSERT_GT(b.pixels.size(), 1000u);
+  EXPECT_NEAR(static_cast<double>(a.pixels.size()), static_cast<double>(b.pixels.size()),
+              0.01 * static_cast<double>(b.pixels.size()));
+  double la = 0, lb = 0;
+  for (const auto& c : a.rgb) la += c[0];
+  for (const auto& c : b.rgb) lb += c[0];
+  EXPECT_NEAR(la, lb, 0.005 * lb);
+}
+
 TEST(FrameRenderer, a_plane_that_misses_the_model_lights_nothing) {
   const Mesh sphere = shapes::uv_sphere(0.05, 64, 32);
   FrameRenderer renderer(sphere, display_model("ipad-pro-12.9"));

@@ -28,6 +28,9 @@ struct FrameOptions {
   double line_width_m = 0.0003;  ///< about 3 pixels of an iPad Pro 12.9"
   ColorMode color = ColorMode::solid;
   std::array<float, 3> solid_rgb{1.f, 1.f, 1.f};
+  /// Solid colour: draw runs of segments within 0.05 px of one chord as that chord (a fine mesh's
+  /// contour has sub-pixel segments that would each visit the same pixels again).
+  bool merge_runs = true;
 };
 
 /// A display frame, sparse: only its lit pixels. Intensities are linear in [0, 1] of the
@@ -62,6 +65,7 @@ class FrameRenderer {
   FrameOptions options_;
   Slicer slicer_;
   Contour contour_;
+  std::vector<Vec2d> px_;               // the contour's points in display pixels
   std::vector<std::uint32_t> slot_;     // width * height: 1 + the pixel's place in touched_, or 0
   std::vector<std::uint32_t> touched_;  // the lit pixels of this frame
   std::vector<float> coverage_;         // parallel to touched_
