@@ -17,7 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-URPose parse_ur_pose(const std::string& text, const std::string& flag) {
+// Comma-separated numbers, exactly `count` of them; `form` says what they are in the message.
+std::vector<double> parse_numbers(const std::string& text, std::size_t count,
+                                  const std::string& flag, const std::string& form) {
   std::vector<std::string> parts;
   std::size_t start = 0;
   while (true) {
@@ -26,22 +28,28 @@ URPose parse_ur_pose(const std::string& text, const std::string& flag) {
     if (end == std::string::npos) break;
     start = end + 1;
   }
-  if (parts.size() != 6)
-    throw InputError(flag +
-                     " must be six numbers x,y,z,rx,ry,rz (metres, rotation vector in "
-                     "radians); got '" +
+  if (parts.size() != count)
+    throw InputError(flag + " must be " + std::to_string(count) + " numbers " + form + "; got '" +
                      text + "'");
-  URPose p{};
-  for (std::size_t k = 0; k < 6; ++k) {
+  std::vector<double> v(count);
+  for (std::size_t k = 0; k < count; ++k) {
     std::size_t used = 0;
     try {
-      p[k] = std::stod(parts[k], &used);
+      v[k] = std::stod(parts[k], &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != parts[k].size() || !std::isfinite(p[k]))
+    if (used == 0 || used != parts[k].size() || !std::isfinite(v[k]))
       throw InputError(flag + ": '" + parts[k] + "' is not a number");
   }
+  return v;
+}
+
+URPose parse_ur_pose(const std::string& text, const std::string& flag) {
+  const auto v =
+      parse_numbers(text, 6, flag, "x,y,z,rx,ry,rz (metres, rotation vector in radians)");
+  URPose p{};
+  std::copy(v.begin(), v.end(), p.begin());
   return p;
 }
 
@@ -231,6 +239,7 @@ struct StudioArgs {
   int poses = 20;
   double noise_px = 0.3, robot_deg = 0.05, robot_mm = 0.1;
   std::uint64_t seed = 1;
+  std::string distortion;
   bool no_images = false;
   bool json = false;
 };
@@ -247,6 +256,15 @@ int run_studio(const StudioArgs& a) {
   o.robot_rotation_noise_deg = a.robot_deg;
   o.robot_translation_noise_mm = a.robot_mm;
   o.seed = a.seed;
+  if (!a.distortion.empty()) {
+    const auto d = parse_numbers(a.distortion, 5, "--distortion", "k1,k2,p1,p2,k3");
+    for (std::size_t k = 0; k < 5; ++k) {
+      if (std::abs(d[k]) > 1)
+        throw InputError("--distortion: coefficients beyond +-1 are not a lens; got " +
+                         std::to_string(d[k]));
+      o.camera.dist[k] = d[k];
+    }
+  }
   const StudioScene s = make_studio_scene(o);
   const fs::path dir = a.out;
   fs::create_directories(dir);
@@ -384,6 +402,8 @@ void add_calibrate(CLI::App& app, Action& run) {
   st->add_option("--robot-noise-mm", s->robot_mm, "robot pose noise per axis, mm")
       ->capture_default_str();
   st->add_option("--seed", s->seed, "random seed")->capture_default_str();
+  st->add_option("--distortion", s->distortion,
+                 "the camera's lens distortion k1,k2,p1,p2,k3 (OpenCV's model; default none)");
   st->add_flag("--no-images", s->no_images, "write corner sets instead of photographs");
   st->add_flag("--json", s->json, "print what was written as JSON");
   st->callback([s, &run] { run = [s] { return run_studio(*s); }; });

@@ -365,6 +365,19 @@ TEST(CliCalibrate, camera_on_robot_corner_sets_solve_for_the_camera_mount) {
   fs::remove_all(dir);
 }
 
+TEST(CliCalibrate, studio_camera_can_have_lens_distortion) {
+  const fs::path dir = temp_dir("distort");
+  Result r = run("calibrate studio --no-images --poses 4 --distortion -0.1,0.02,0,0,0 --out " +
+                 dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto cam = nlohmann::json::parse(slurp(dir / "camera.json"));
+  EXPECT_DOUBLE_EQ(cam["dist"][0].get<double>(), -0.1);
+  r = run("calibrate studio --no-images --distortion -0.1,0.02 --out " + (dir / "x").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("5 numbers k1,k2,p1,p2,k3"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
 TEST(CliCalibrate, poses_suggests_the_count_asked_for) {
   const fs::path dir = temp_dir("poses");
   Result r = run("calibrate studio --no-images --poses 3 --out " + dir.string());
@@ -423,7 +436,7 @@ TEST(CliCalibrate, bad_input_exits_with_status_2_and_writes_nothing) {
       {"calibrate studio --poses 1 --out " + (dir / "s").string(), "--poses"},
       {"calibrate poses --camera " + camera + " --fixed 1,2,3 --mount 0,0,0,0,0,0 --out " +
            out.string(),
-       "six numbers"},
+       "6 numbers"},
       {"calibrate bench --scenes 0", "--scenes"},
   };
   for (const Case& c : cases) {
