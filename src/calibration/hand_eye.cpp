@@ -441,7 +441,7 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
         "hand-eye calibration needs at least 3 samples with the whole board in view; " +
         std::to_string(usable.size()) + " of " + std::to_string(samples.size()) + " usable." + why);
   }
-  Chain chain = make_chain(setup, poses);
+  const Chain chain = make_chain(setup, poses);
   r.pairs_used = check_motions(chain, options, r.warnings);
 
   detail::BundleProblem bp;
@@ -482,8 +482,6 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
       used.erase(used.begin() + static_cast<long>(k));
       bp.T_base_ee.erase(bp.T_base_ee.begin() + static_cast<long>(k));
       bp.corners.erase(bp.corners.begin() + static_cast<long>(k));
-      chain.A.erase(chain.A.begin() + static_cast<long>(k));
-      chain.C.erase(chain.C.begin() + static_cast<long>(k));
       ++rejected;
       sol = detail::bundle_adjust(bp, sol.xy, false);
     }
