@@ -7,6 +7,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "lightpaint/core/types.hpp"
 #include "lightpaint/planning/planner.hpp"
@@ -25,6 +26,11 @@ void add_frames(CLI::App& app, Action& run);
 
 /// Parses "x,y,z"; throws InputError naming the flag otherwise.
 Vec3d parse_vec3(const std::string& text, const std::string& flag);
+
+/// Exactly `count` comma-separated finite numbers; throws InputError naming the flag, the count
+/// and `form` (what they are, e.g. "k1,k2,p1,p2,k3") otherwise.
+std::vector<double> parse_numbers(const std::string& text, std::size_t count,
+                                  const std::string& flag, const std::string& form);
 
 /// Prints a JSON document on stdout.
 void print_json(const nlohmann::json& j);
