@@ -116,8 +116,12 @@ target_link_libraries(lightpaint_calibration PUBLIC lightpaint_core
 
 # --- render: the display model, display frames (later: the long-exposure simulation) ----------
 add_library(lightpaint_render
+  src/render/camera.cpp
   src/render/display_model.cpp
+  src/render/exposure.cpp
   src/render/frame.cpp
+  src/render/model_view.cpp
+  src/render/triangle_tree.cpp
 )
 target_link_libraries(lightpaint_render PUBLIC lightpaint_core lightpaint_slicing
   PRIVATE lightpaint_flags)
@@ -132,6 +136,7 @@ add_executable(lightpaint
   apps/lightpaint/cmd_frames.cpp
   apps/lightpaint/cmd_info.cpp
   apps/lightpaint/cmd_plan.cpp
+  apps/lightpaint/cmd_preview.cpp
   apps/lightpaint/cmd_slice.cpp
   apps/lightpaint/cmd_slice_bench.cpp
   apps/lightpaint/plan_image.cpp
@@ -139,6 +144,7 @@ add_executable(lightpaint
 )
 target_link_libraries(lightpaint PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
   lightpaint_planning lightpaint_calibration lightpaint_render opencv_core opencv_imgproc opencv_videoio
+  opencv_imgcodecs opencv_calib3d
   nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(lightpaint PRIVATE
   LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -10,3 +10,8 @@ add_executable(planning_bench planning_bench.cpp)
 target_link_libraries(planning_bench PRIVATE lightpaint_flags lightpaint_planning lightpaint_io
   benchmark::benchmark)
 target_compile_definitions(planning_bench PRIVATE LIGHTPAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+add_executable(preview_bench preview_bench.cpp)
+target_link_libraries(preview_bench PRIVATE lightpaint_flags lightpaint_planning lightpaint_render
+  lightpaint_io benchmark::benchmark)
+target_compile_definitions(preview_bench PRIVATE LIGHTPAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

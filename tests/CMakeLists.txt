@@ -45,5 +45,5 @@ lightpaint_test(calibration_tests
   LIBS lightpaint_calibration lightpaint_io nlohmann_json::nlohmann_json)
 
 lightpaint_test(render_tests
-  SOURCES render/frame_test.cpp
+  SOURCES render/frame_test.cpp render/exposure_test.cpp render/triangle_tree_test.cpp
   LIBS lightpaint_render)

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   lightpaint::cli::add_plan(app, run);
   lightpaint::cli::add_calibrate(app, run);
   lightpaint::cli::add_frames(app, run);
+  lightpaint::cli::add_preview(app, run);
   lightpaint::cli::add_demo(app, run);
   try {
     app.parse(argc, argv);

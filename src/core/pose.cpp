@@ -78,4 +78,18 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M) {
   return svd.matrixU() * D * svd.matrixV().transpose();
 }
 
+Pose interpolate(const Pose& a, const Pose& b, double t) {
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  Pose out = Pose::Identity();
+  if (t >= 0 && t <= 1) {
+    out.linear() = qa.slerp(t, qb).toRotationMatrix();
+  } else {
+    // Eigen's slerp clamps nothing but is meant for [0, 1]: extrapolate by the relative rotation.
+    const Eigen::AngleAxisd rel(a.linear().transpose() * b.linear());
+    out.linear() = a.linear() * Eigen::AngleAxisd(rel.angle() * t, rel.axis()).toRotationMatrix();
+  }
+  out.translation() = (1 - t) * a.translation() + t * b.translation();
+  return out;
+}
+
 }  // namespace lightpaint

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/render/model_view.hpp"
 #include "lightpaint/slicing/texture.hpp"
 
 namespace lightpaint {
@@ -26,6 +28,16 @@ ColorMode parse_color_mode(std::string_view name) {
   if (name == "normal") return ColorMode::normal;
   throw InputError("unknown colour mode \"" + std::string(name) +
                    "\": use solid, texture or normal");
+}
+
+std::string_view to_string(FrameMode mode) {
+  return mode == FrameMode::slab ? "slab" : "contour";
+}
+
+FrameMode parse_frame_mode(std::string_view name) {
+  if (name == "contour") return FrameMode::contour;
+  if (name == "slab") return FrameMode::slab;
+  throw InputError("unknown frame mode \"" + std::string(name) + "\": use contour or slab");
 }
 
 namespace {
@@ -60,8 +72,10 @@ FrameRenderer::FrameRenderer(const Mesh& model, const DisplayModel& display,
     throw InputError("the line width must be between 0 and 50 mm");
   if (options.color == ColorMode::texture && !(model.has_uv() && model.has_texture()))
     throw InputError("colour mode texture needs a model with texture coordinates and a texture");
+  if (options.uniform_spacing_m < 0) throw InputError("the uniform spacing must be >= 0");
   const auto n = static_cast<std::size_t>(display.spec.width_px) * display.spec.height_px;
   slot_.assign(n, 0);
+  if (options.mode == FrameMode::slab) tree_ = std::make_unique<TriangleTree>(mesh_);
   if (options.color == ColorMode::normal) {
     triangle_normals_.reserve(model.triangles.size());
     for (const Triangle& t : model.triangles) {
@@ -72,13 +86,204 @@ FrameRenderer::FrameRenderer(const Mesh& model, const DisplayModel& display,
   }
 }
 
-Frame FrameRenderer::render(const Pose& T_model_display) {
+Frame FrameRenderer::render(const Pose& T_model_display, const Pose* previous, const Pose* next) {
   Frame f;
-  render(T_model_display, f);
+  render(T_model_display, f, previous, next);
   return f;
 }
 
-void FrameRenderer::render(const Pose& T_model_display, Frame& out) {
+namespace {
+// The neighbours of a frame, a missing one mirrored from the other: T * (T^-1 * other)^-1.
+bool neighbours(const Pose& T, const Pose* previous, const Pose* next, Pose& prev, Pose& nxt) {
+  if (!previous && !next) return false;
+  prev = previous ? *previous : Pose(T * next->inverse() * T);
+  nxt = next ? *next : Pose(T * previous->inverse() * T);
+  return true;
+}
+
+// Height along the unit normal n from p to the plane through `plane_pose` normal to its z.
+double height_to(const Pose& plane_pose, const Vec3d& p, const Vec3d& n) {
+  const Vec3d m = plane_pose.linear().col(2);
+  return m.dot(plane_pose.translation() - p) / m.dot(n);
+}
+}  // namespace
+
+double FrameRenderer::local_spacing(const Pose& T, const Pose* previous, const Pose* next,
+                                    const Vec2d& q) {
+  Pose prev, nxt;
+  if (!neighbours(T, previous, next, prev, nxt)) return 0;
+  const Vec3d p = T * Vec3d(q.x(), q.y(), 0);
+  const Vec3d n = T.linear().col(2);
+  return 0.5 * (height_to(nxt, p, n) - height_to(prev, p, n));
+}
+
+double FrameRenderer::max_contour_spacing(const Pose& T, const Pose* previous, const Pose* next) {
+  const Vec3d normal = T.linear().col(2);
+  Plane plane;
+  plane.normal = normal;
+  plane.offset = normal.dot(T.translation());
+  slicer_.slice(plane, contour_);
+  const Pose T_display_model = T.inverse();
+  double best = 0;
+  for (const Vec3d& p : contour_.points) {
+    const Vec3d q = T_display_model * p;
+    best = std::max(best, local_spacing(T, previous, next, Vec2d(q.x(), q.y())));
+  }
+  return best;
+}
+
+void FrameRenderer::splat(std::size_t idx, float cov, const std::array<float, 3>& colour) {
+  std::uint32_t& slot = slot_[idx];
+  if (slot == 0) {
+    touched_.push_back(static_cast<std::uint32_t>(idx));
+    coverage_.push_back(0.f);
+    colour_.push_back(colour);
+    slot = static_cast<std::uint32_t>(touched_.size());
+  }
+  if (cov > coverage_[slot - 1]) {
+    coverage_[slot - 1] = cov;
+    colour_[slot - 1] = colour;
+  }
+}
+
+void FrameRenderer::draw_slab(const Pose& T, const Pose& lower, const Pose& upper) {
+  const DisplaySpec& spec = display_.spec;
+  const int W = spec.width_px, H = spec.height_px;
+  const double sx = W / spec.width_m, sy = H / spec.height_m;
+  const Vec3d n = T.linear().col(2);
+  const double d = n.dot(T.translation());
+  const Vec3d n_lo = lower.linear().col(2), n_hi = upper.linear().col(2);
+  const double e_lo = n_lo.dot(lower.translation()), e_hi = n_hi.dot(upper.translation());
+  // The slab's extent along n over the display's rectangle (the planes may be tilted).
+  double h_min = 0, h_max = 0;
+  for (int cx = -1; cx <= 1; cx += 2)
+    for (int cy = -1; cy <= 1; cy += 2) {
+      const Vec3d corner = T * Vec3d(cx * spec.width_m / 2, cy * spec.height_m / 2, 0);
+      h_min = std::min(h_min, height_to(lower, corner, n));
+      h_max = std::max(h_max, height_to(upper, corner, n));
+    }
+  const Pose T_display_model = T.inverse();
+  const double margin = 1e-9;
+  std::array<Vec3d, 8> poly, clipped;
+  tree_->for_each_in_slab(n, d + h_min - margin, d + h_max + margin, [&](std::uint32_t t) {
+    const Triangle& tri = mesh_.triangles[t];
+    int count = 3;
+    for (int k = 0; k < 3; ++k)
+      poly[static_cast<std::size_t>(k)] = mesh_.positions[tri[static_cast<std::size_t>(k)]];
+    // Sutherland-Hodgman against n_lo·x >= e_lo, then e_hi - n_hi·x > 0: half-open, so a
+    // triangle lying exactly on the plane between two frames belongs to one of them.
+    auto clip = [&](auto&& dist, bool strict) {
+      int out_count = 0;
+      for (int k = 0; k < count; ++k) {
+        const Vec3d& a = poly[static_cast<std::size_t>(k)];
+        const Vec3d& b = poly[static_cast<std::size_t>((k + 1) % count)];
+        const double da = dist(a), db = dist(b);
+        const bool ina = strict ? da > 0 : da >= 0, inb = strict ? db > 0 : db >= 0;
+        if (ina) clipped[static_cast<std::size_t>(out_count++)] = a;
+        if (ina != inb)
+          clipped[static_cast<std::size_t>(out_count++)] = a + (da / (da - db)) * (b - a);
+      }
+      count = out_count;
+      poly = clipped;
+    };
+    clip([&](const Vec3d& x) { return n_lo.dot(x) - e_lo; }, false);
+    if (count < 3) return;
+    clip([&](const Vec3d& x) { return e_hi - n_hi.dot(x); }, true);
+    if (count < 3) return;
+    Vec3d centroid = Vec3d::Zero();
+    for (int k = 0; k < count; ++k) centroid += poly[static_cast<std::size_t>(k)];
+    centroid /= count;
+    if (occlusion_ && !occlusion_->visible(centroid)) return;
+
+    std::array<Vec2d, 8> px;
+    double area2 = 0;
+    for (int k = 0; k < count; ++k) {
+      const Vec3d q = T_display_model * poly[static_cast<std::size_t>(k)];
+      px[static_cast<std::size_t>(k)] = Vec2d(q.x() * sx + W / 2.0, q.y() * sy + H / 2.0);
+    }
+    for (int k = 0; k < count; ++k) {
+      const Vec2d& a = px[static_cast<std::size_t>(k)];
+      const Vec2d& b = px[static_cast<std::size_t>((k + 1) % count)];
+      area2 += a.x() * b.y() - a.y() * b.x();
+    }
+    if (std::abs(area2) < 1e-9) return;  // seen edge-on: the contour line draws it
+    const double orient = area2 > 0 ? 1 : -1;
+
+    std::array<float, 3> colour = options_.solid_rgb;
+    if (options_.color == ColorMode::normal) {
+      const Vec3d& nn = triangle_normals_[t];
+      colour = {static_cast<float>(0.5 * (nn.x() + 1)), static_cast<float>(0.5 * (nn.y() + 1)),
+                static_cast<float>(0.5 * (nn.z() + 1))};
+    } else if (options_.color == ColorMode::texture) {
+      // The texture at the clipped polygon's centroid (the polygon is a sliver of the triangle).
+      const Vec3d& a = mesh_.positions[tri[0]];
+      const Vec3d e1 = mesh_.positions[tri[1]] - a, e2 = mesh_.positions[tri[2]] - a;
+      const Vec3d cn = e1.cross(e2);
+      const double w1 = (centroid - a).cross(e2).dot(cn) / cn.squaredNorm();
+      const double w2 = e1.cross(centroid - a).dot(cn) / cn.squaredNorm();
+      const Vec2f uv = static_cast<float>(1 - w1 - w2) * mesh_.corner_uvs[3 * t] +
+                       static_cast<float>(w1) * mesh_.corner_uvs[3 * t + 1] +
+                       static_cast<float>(w2) * mesh_.corner_uvs[3 * t + 2];
+      const auto rgba = mesh_.texture.sample(uv.x(), uv.y());
+      colour = {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
+    }
+
+    double xmin = px[0].x(), xmax = xmin, ymin = px[0].y(), ymax = ymin;
+    for (int k = 1; k < count; ++k) {
+      xmin = std::min(xmin, px[static_cast<std::size_t>(k)].x());
+      xmax = std::max(xmax, px[static_cast<std::size_t>(k)].x());
+      ymin = std::min(ymin, px[static_cast<std::size_t>(k)].y());
+      ymax = std::max(ymax, px[static_cast<std::size_t>(k)].y());
+    }
+    const int x0 = std::max(0, static_cast<int>(std::floor(xmin)));
+    const int x1 = std::min(W - 1, static_cast<int>(std::floor(xmax)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(ymin)));
+    const int y1 = std::min(H - 1, static_cast<int>(std::floor(ymax)));
+    // Edge k as inside-positive distance: (ex, ey, c) with dist = ex x + ey y + c.
+    std::array<std::array<double, 3>, 8> edge;
+    int edges = 0;
+    for (int k = 0; k < count; ++k) {
+      const Vec2d& a = px[static_cast<std::size_t>(k)];
+      const Vec2d& b = px[static_cast<std::size_t>((k + 1) % count)];
+      const Vec2d e = b - a;
+      const double len = e.norm();
+      if (!(len > 1e-12)) continue;
+      const double ex = -orient * e.y() / len, ey = orient * e.x() / len;
+      edge[static_cast<std::size_t>(edges++)] = {ex, ey, -(ex * a.x() + ey * a.y())};
+    }
+    auto min_dist = [&](double x, double y) {
+      double m = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < edges; ++k) {
+        const auto& e = edge[static_cast<std::size_t>(k)];
+        m = std::min(m, e[0] * x + e[1] * y + e[2]);
+      }
+      return m;
+    };
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double m = min_dist(x + 0.5, y + 0.5);
+        float cov;
+        if (m >= 0.7072) {
+          cov = 1;  // the whole pixel is inside
+        } else if (m <= -0.7072) {
+          continue;  // the whole pixel is outside one edge
+        } else {
+          // Near an edge: the fraction of 4 x 4 samples inside (exact enough for slivers,
+          // which a distance ramp would paint at half intensity).
+          int inside = 0;
+          for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 4; ++i)
+              inside += min_dist(x + (i + 0.5) / 4, y + (j + 0.5) / 4) >= 0;
+          if (inside == 0) continue;
+          cov = inside / 16.f;
+        }
+        splat(static_cast<std::size_t>(y) * W + x, cov, colour);
+      }
+  });
+}
+
+void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* previous,
+                           const Pose* next) {
   const DisplaySpec& spec = display_.spec;
   const int W = spec.width_px, H = spec.height_px;
   const Vec3d normal = T_model_display.linear().col(2);
@@ -103,6 +308,11 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out) {
 
   px_.resize(contour_.points.size());
   for (std::size_t i = 0; i < contour_.points.size(); ++i) px_[i] = to_px(contour_.points[i]);
+  // Occlusion: a segment is drawn when both its ends are seen by the camera.
+  visible_.assign(contour_.points.size(), 1);
+  if (occlusion_)
+    for (std::size_t i = 0; i < contour_.points.size(); ++i)
+      visible_[i] = occlusion_->visible(contour_.points[i]) ? 1 : 0;
   // In solid colour, runs of segments that stay within a twentieth of a pixel of one chord are
   // drawn as that chord: a fine mesh's contour has segments shorter than a pixel, and each would
   // visit the same pixels again.
@@ -118,9 +328,13 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out) {
       out.contour_length_m += (contour_.points[vertex(k + 1)] - contour_.points[vertex(k)]).norm();
     for (std::uint32_t k = 0; k < segments;) {
       const std::uint32_t i = vertex(k);
+      if (!visible_[i] || !visible_[vertex(k + 1)]) {
+        ++k;
+        continue;
+      }
       std::uint32_t e = k + 1;  // the run's last vertex
       if (merge) {
-        while (e < segments && e - k < kMaxRun) {
+        while (e < segments && e - k < kMaxRun && visible_[vertex(e + 1)]) {
           const Vec2d& a = px_[i];
           const Vec2d chord = px_[vertex(e + 1)] - a;
           const double len = chord.norm();
@@ -194,6 +408,20 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out) {
       }
     }
   }
+  Pose prev, nxt;
+  const bool around = neighbours(T_model_display, previous, next, prev, nxt);
+  if (around && options_.mode == FrameMode::slab)
+    draw_slab(T_model_display, interpolate(prev, T_model_display, 0.5),
+              interpolate(T_model_display, nxt, 0.5));
+  // Uniform brightness: the local spacing is affine over the display (a rigid step moves the
+  // display's plane to a plane): its value at the centre and its slopes per pixel.
+  const bool uniform = around && options_.uniform_spacing_m > 0;
+  double s0 = 0, sxp = 0, syp = 0;
+  if (uniform) {
+    s0 = local_spacing(T_model_display, &prev, &nxt, Vec2d(0, 0));
+    sxp = (local_spacing(T_model_display, &prev, &nxt, Vec2d(1 / sx, 0)) - s0);
+    syp = (local_spacing(T_model_display, &prev, &nxt, Vec2d(0, 1 / sy)) - s0);
+  }
   out.width = W;
   out.height = H;
   out.pixels.resize(touched_.size());
@@ -201,7 +429,13 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out) {
   for (std::size_t k = 0; k < touched_.size(); ++k) {
     const std::uint32_t idx = touched_[k];
     out.pixels[k] = idx;
-    const float cov = coverage_[k];
+    float cov = coverage_[k];
+    if (uniform) {
+      const double x = idx % static_cast<std::uint32_t>(W) + 0.5 - W / 2.0;
+      const double y = idx / static_cast<std::uint32_t>(W) + 0.5 - H / 2.0;
+      const double spacing = s0 + sxp * x + syp * y;
+      cov *= static_cast<float>(std::clamp(spacing / options_.uniform_spacing_m, 0.0, 1.0));
+    }
     out.rgb[k] = {colour_[k][0] * cov, colour_[k][1] * cov, colour_[k][2] * cov};
     slot_[idx] = 0;
   }

@@ -33,4 +33,8 @@ Pose pose_from_row_major(std::span<const double> m, const std::string& what);
 /// The nearest rotation (in the Frobenius sense) to a 3x3 matrix, by SVD.
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M);
 
+/// The pose a fraction t of the way from a to b: translation linearly, rotation along the
+/// shortest great arc (slerp). t outside [0, 1] extrapolates.
+Pose interpolate(const Pose& a, const Pose& b, double t);
+
 }  // namespace lightpaint

@@ -11,6 +11,7 @@
 #include "lightpaint/core/mesh.hpp"
 #include "lightpaint/core/obb.hpp"
 #include "lightpaint/core/pose.hpp"
+#include "lightpaint/core/station.hpp"
 #include "lightpaint/planning/backbone.hpp"
 #include "lightpaint/planning/skeleton.hpp"
 
@@ -41,13 +42,6 @@ struct PlanOptions {
   ProxyOptions proxy;
   SkeletonOptions skeleton;
   BackboneOptions backbone;
-};
-
-/// One display pose of the sweep.
-struct Station {
-  double s = 0;          ///< arc length along the path from its start (run-up included), m
-  Pose T_model_display;  ///< the display frame in the model frame (architecture.md)
-  bool lit = false;      ///< in the lit part (between the run-up and the run-out)
 };
 
 /// A plan: where the model is, where the display goes, and how good that is.

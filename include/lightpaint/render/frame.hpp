@@ -3,6 +3,7 @@
 // anti-aliased with a line width in millimetres (issue 5, "Display frames").
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "lightpaint/core/mesh.hpp"
 #include "lightpaint/core/pose.hpp"
 #include "lightpaint/render/display_model.hpp"
+#include "lightpaint/render/triangle_tree.hpp"
 #include "lightpaint/slicing/slicer.hpp"
 
 namespace lightpaint {
@@ -24,6 +26,20 @@ std::string_view to_string(ColorMode mode);
 /// "solid", "texture" or "normal"; throws InputError otherwise.
 ColorMode parse_color_mode(std::string_view name);
 
+enum class FrameMode {
+  contour,  ///< the instantaneous contour (the paper)
+  /// The contour and, filled, the part of the surface inside the slab of space the display
+  /// sweeps during the frame (from halfway to the previous frame's pose to halfway to the next),
+  /// projected onto the display: where the surface is nearly parallel to the display the
+  /// contour jumps between frames, and the slab fills the gap.
+  slab,
+};
+std::string_view to_string(FrameMode mode);
+/// "contour" or "slab"; throws InputError otherwise.
+FrameMode parse_frame_mode(std::string_view name);
+
+class ModelView;
+
 struct FrameOptions {
   double line_width_m = 0.0003;  ///< about 3 pixels of an iPad Pro 12.9"
   ColorMode color = ColorMode::solid;
@@ -31,6 +47,12 @@ struct FrameOptions {
   /// Solid colour: draw runs of segments within 0.05 px of one chord as that chord (a fine mesh's
   /// contour has sub-pixel segments that would each visit the same pixels again).
   bool merge_runs = true;
+  FrameMode mode = FrameMode::contour;
+  /// Uniform brightness (beyond the paper): when > 0, each pixel is dimmed by its local sweep
+  /// spacing (how far that point of the display moves along the normal between frames; on a
+  /// curve the inner side moves less and would collect more light) over this reference,
+  /// clamped to 1. Use the largest spacing of the sweep (FrameRenderer::local_spacing).
+  double uniform_spacing_m = 0;
 };
 
 /// A display frame, sparse: only its lit pixels. Intensities are linear in [0, 1] of the
@@ -52,9 +74,29 @@ class FrameRenderer {
  public:
   /// `model` is in the model frame (the plan's scaled model), metres.
   FrameRenderer(const Mesh& model, const DisplayModel& display, const FrameOptions& options = {});
+  FrameRenderer(const FrameRenderer&) = delete;  // its structures refer to its own copy of the mesh
+  FrameRenderer& operator=(const FrameRenderer&) = delete;
 
-  void render(const Pose& T_model_display, Frame& out);
-  Frame render(const Pose& T_model_display);
+  /// The frame for the display at T_model_display. Slab mode and uniform brightness need the
+  /// neighbouring frames' poses (either may be null at the ends of a sweep: the step to the
+  /// other one is mirrored; with neither, the frame is the contour at full brightness).
+  void render(const Pose& T_model_display, Frame& out, const Pose* previous = nullptr,
+              const Pose* next = nullptr);
+  Frame render(const Pose& T_model_display, const Pose* previous = nullptr,
+               const Pose* next = nullptr);
+
+  /// Occlusion (the paper's future work): draw only what `view`'s camera sees of the model as a
+  /// solid. Null turns it off. The view must outlive its use here.
+  void set_occlusion(const ModelView* view) { occlusion_ = view; }
+
+  /// How far the point (x, y) (metres, display frame) of the display at T moves along its normal
+  /// between frames: half the distance from the previous frame's plane to the next one's,
+  /// along T's normal.
+  static double local_spacing(const Pose& T, const Pose* previous, const Pose* next,
+                              const Vec2d& point_display_m);
+  /// The largest local spacing over the contour at T (slices, draws nothing): the reference
+  /// for uniform brightness is the largest of these over a sweep.
+  double max_contour_spacing(const Pose& T, const Pose* previous, const Pose* next);
 
   const DisplayModel& display() const { return display_; }
   const Contour& last_contour() const { return contour_; }  ///< in the model frame
@@ -71,6 +113,12 @@ class FrameRenderer {
   std::vector<float> coverage_;         // parallel to touched_
   std::vector<std::array<float, 3>> colour_;  // of the segment that covers each pixel most
   std::vector<Vec3d> triangle_normals_;
+  std::vector<std::uint8_t> visible_;  // per contour point, with occlusion
+  const ModelView* occlusion_ = nullptr;
+  std::unique_ptr<TriangleTree> tree_;  // slab mode
+
+  void draw_slab(const Pose& T, const Pose& lower, const Pose& upper);
+  void splat(std::size_t idx, float cov, const std::array<float, 3>& colour);
 };
 
 }  // namespace lightpaint

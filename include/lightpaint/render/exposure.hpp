@@ -1,0 +1,105 @@
+#pragma once
+// The photo before the shoot (issue 5): a long exposure of the display's light, frame by frame,
+// accumulated in linear floating point in a camera's image, with the figures that say how
+// faithful the light painting will be.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "lightpaint/core/image.hpp"
+#include "lightpaint/core/mesh.hpp"
+#include "lightpaint/core/station.hpp"
+#include "lightpaint/render/camera.hpp"
+#include "lightpaint/render/display_model.hpp"
+#include "lightpaint/render/frame.hpp"
+
+namespace lightpaint {
+
+struct ExposureOptions {
+  FrameOptions frame;               ///< line width, colour, contour or slab mode
+  bool occlusion = false;           ///< draw only what the camera sees of the model as a solid
+  bool uniform_brightness = false;  ///< dim each pixel by its local sweep spacing (FrameOptions)
+  /// Kinetic photography: the display stays where the sweep's first lit frame is and the camera
+  /// moves by the inverse motion. The geometry is the same; the program computes it that way.
+  bool kinetic = false;
+
+  // Imperfections, on demand.
+  /// The frame shown at time t was computed for the pose at t - latency (real-time slicing).
+  double latency_s = 0;
+  /// Frames computed beforehand for the plan's constant-speed schedule (the paper's
+  /// motivation for real-time slicing): they drift from the robot's actual motion.
+  bool prerendered = false;
+  /// The robot's speed varies by this fraction (sinusoidally, at ripple_hz) about the plan's.
+  double speed_ripple = 0;
+  double ripple_hz = 1.5;
+  /// The display's true mount differs from the calibrated one by this rotation (about a fixed
+  /// axis, (1, 2, 3) normalised, in the display frame) and translation (along (2, -1, 1)).
+  double calib_error_deg = 0;
+  double calib_error_mm = 0;
+
+  int haze_downsample = 4;  ///< the black level is accumulated at 1/this of the image's resolution
+  std::size_t error_samples = 200000;    ///< painted points measured against the surface
+  std::size_t surface_samples = 400000;  ///< surface points for coverage and brightness
+  /// Called after each frame with (frames done, frames).
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct ExposureFigures {
+  std::size_t frames = 0;  ///< display frames exposed (the lit stations)
+  double exposure_s = 0;   ///< frames / fps
+  /// Distance from each painted point of light, at its true position, to the model's surface,
+  /// weighted by its light.
+  double mean_error_mm = 0, p95_error_mm = 0, max_error_mm = 0;
+  /// How far each painted point is from where its frame meant it to be (latency, ripple,
+  /// calibration error), weighted by light.
+  double mean_displacement_mm = 0;
+  /// Fraction of the model's surface visible from the camera that received light.
+  double coverage = 0;
+  /// The display's black level over the model's image, relative to the model's light there.
+  double haze = 0;
+  /// Coefficient of variation of the light per unit area over the painted surface (in cells
+  /// of 1/32 of the model's size).
+  double brightness_cv = 0;
+  /// The simulated photo's lit region against the reference render's silhouette.
+  double silhouette_iou = 0;
+  double mean_lit_pixels = 0;  ///< per frame
+  /// The largest local sweep spacing (uniform brightness's reference), mm.
+  double reference_spacing_mm = 0;
+  std::size_t haze_frames_skipped = 0;  ///< frames whose display crossed the camera's plane
+  double seconds = 0;
+};
+
+/// The simulated exposure: linear light in the camera's image (cd/m² x s, i.e. radiance times
+/// time: a pixel's value is what the sensor integrates, up to the camera's gain).
+struct Exposure {
+  int width = 0, height = 0;
+  std::vector<float> light;              ///< RGB per pixel: the model's light
+  std::vector<float> haze;               ///< per pixel: the display's black level (grey)
+  Image reference;                       ///< the shaded reference render, same camera and size
+  std::vector<std::uint8_t> silhouette;  ///< the reference's model pixels (1) and background (0)
+  ExposureFigures figures;
+
+  /// Linear RGB (light + haze) at pixel i, channel c.
+  float value(std::size_t i, int c) const { return light[3 * i + c] + haze[i]; }
+  /// The scale that maps the exposure to the photo's white: the 99.5th percentile of the lit
+  /// pixels' brightest channel, times 2^ev (a camera's exposure compensation).
+  double white(double ev = 0) const;
+  /// The 95th percentile of the lit pixels' model light (haze left out: the photographer
+  /// exposes for the model), divided by 2^ev: where the photo's curve bends.
+  double key(double ev = 0) const;
+};
+
+/// Exposes the camera to every lit station of the sweep. `stations` are at one per display
+/// frame (time = index / fps); `model` is in the model frame. Throws InputError for a sweep
+/// without lit stations, a camera inside the model's bounding sphere, or bad options.
+Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
+                           const std::vector<Station>& stations, double fps,
+                           const PinholeCamera& camera, const ExposureOptions& options = {});
+
+/// The photo: key(ev) at the shoulder, highlights rolled off towards white(ev) (Reinhard), sRGB.
+Image tone_map(const Exposure& exposure, double ev = 0);
+/// The photo in linear light for grading: RGB, 16 bits a channel, scaled by white(ev) with
+/// headroom (white at 1/4 of the range: two stops above it still unclipped).
+std::vector<std::uint16_t> linear16(const Exposure& exposure, double ev = 0);
+
+}  // namespace lightpaint

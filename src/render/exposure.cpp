@@ -1,0 +1,647 @@
+#include "lightpaint/render/exposure.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "lightpaint/core/aabb.hpp"
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/render/model_view.hpp"
+#include "lightpaint/render/triangle_tree.hpp"
+
+namespace lightpaint {
+
+namespace {
+
+constexpr double kNear = 0.001;  // m: light closer to the camera than this is not imaged
+
+// The robot's motion: arc length at time t, and the pose at an arc length, from the stations.
+class Motion {
+ public:
+  Motion(const std::vector<Station>& stations, double fps, const ExposureOptions& o)
+      : stations_(stations), fps_(fps), ripple_(o.speed_ripple), ripple_hz_(o.ripple_hz) {
+    const double duration = (stations.size() - 1) / fps;
+    speed_ = duration > 0 ? (stations.back().s - stations.front().s) / duration : 0;
+  }
+
+  /// The plan's arc length at time t (stations at index / fps), extrapolated at the ends.
+  double planned_s(double t) const {
+    const double f = t * fps_;
+    const auto last = static_cast<double>(stations_.size() - 1);
+    if (f <= 0) return stations_.front().s + f / fps_ * speed_;
+    if (f >= last) return stations_.back().s + (f - last) / fps_ * speed_;
+    const auto i = static_cast<std::size_t>(f);
+    const double w = f - static_cast<double>(i);
+    return (1 - w) * stations_[i].s + w * stations_[std::min(i + 1, stations_.size() - 1)].s;
+  }
+
+  /// The robot's actual arc length: the plan's, plus the integral of a sinusoidal speed ripple
+  /// (zero at t = 0).
+  double actual_s(double t) const {
+    if (ripple_ == 0) return planned_s(t);
+    const double w = 2 * std::numbers::pi * ripple_hz_;
+    return planned_s(t) + ripple_ * speed_ * (1 - std::cos(w * t)) / w;
+  }
+
+  Pose pose_at_s(double s) const {
+    const auto it = std::lower_bound(stations_.begin(), stations_.end(), s,
+                                     [](const Station& st, double v) { return st.s < v; });
+    std::size_t j = static_cast<std::size_t>(it - stations_.begin());
+    j = std::clamp<std::size_t>(j, 1, stations_.size() - 1);
+    const Station& a = stations_[j - 1];
+    const Station& b = stations_[j];
+    const double len = b.s - a.s;
+    const double w = len > 0 ? (s - a.s) / len : 0;
+    return interpolate(a.T_model_display, b.T_model_display, w);
+  }
+
+ private:
+  const std::vector<Station>& stations_;
+  double fps_, ripple_, ripple_hz_, speed_ = 0;
+};
+
+// Falloff by table: pow() per pixel would cost more than the rest of the work.
+class FalloffTable {
+ public:
+  explicit FalloffTable(const DisplayModel& d) {
+    for (int i = 0; i <= kSize; ++i)
+      table_[static_cast<std::size_t>(i)] = static_cast<float>(d.falloff(i / double(kSize)));
+  }
+  float operator()(double cos_theta) const {
+    if (!(cos_theta > 0)) return 0;
+    const double f = std::min(cos_theta, 1.0) * kSize;
+    const auto i = std::min(static_cast<int>(f), kSize - 1);
+    const double w = f - i;
+    return static_cast<float>((1 - w) * table_[static_cast<std::size_t>(i)] +
+                              w * table_[static_cast<std::size_t>(i + 1)]);
+  }
+
+ private:
+  static constexpr int kSize = 1024;
+  std::array<float, kSize + 1> table_{};
+};
+
+// A bit per cell of a regular grid over a box: which cells received light.
+class BitGrid {
+ public:
+  // The origin is offset by a fraction of a cell so that a model's flat faces (often at its
+  // box's sides) do not lie on cell boundaries.
+  BitGrid(const AABB& box, double cell)
+      : origin_(box.min - Vec3d::Constant(2.37 * cell)), inv_(1 / cell) {
+    for (int a = 0; a < 3; ++a)
+      n_[static_cast<std::size_t>(a)] =
+          static_cast<std::int64_t>(std::ceil((box.max[a] - box.min[a]) * inv_)) + 6;
+    bits_.assign(static_cast<std::size_t>((n_[0] * n_[1] * n_[2] + 63) / 64), 0);
+  }
+  std::int64_t index(const Vec3d& p) const {
+    const Vec3d f = (p - origin_) * inv_;
+    const std::int64_t x = static_cast<std::int64_t>(std::floor(f.x()));
+    const std::int64_t y = static_cast<std::int64_t>(std::floor(f.y()));
+    const std::int64_t z = static_cast<std::int64_t>(std::floor(f.z()));
+    if (x < 0 || y < 0 || z < 0 || x >= n_[0] || y >= n_[1] || z >= n_[2]) return -1;
+    return (z * n_[1] + y) * n_[0] + x;
+  }
+  void set(const Vec3d& p) {
+    const std::int64_t i = index(p);
+    if (i >= 0) bits_[static_cast<std::size_t>(i >> 6)] |= 1ull << (i & 63);
+  }
+  bool get(const Vec3d& p) const {
+    const std::int64_t i = index(p);
+    return i >= 0 && (bits_[static_cast<std::size_t>(i >> 6)] >> (i & 63) & 1);
+  }
+
+ private:
+  Vec3d origin_;
+  double inv_;
+  std::array<std::int64_t, 3> n_{};
+  std::vector<std::uint64_t> bits_;
+};
+
+// Points uniformly distributed over the surface (area-weighted triangles, uniform barycentric).
+std::vector<Vec3d> sample_surface(const Mesh& mesh, std::size_t count, double& total_area) {
+  std::vector<double> cumulative(mesh.triangles.size());
+  double sum = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Triangle& tri = mesh.triangles[t];
+    const Vec3d& a = mesh.positions[tri[0]];
+    sum += 0.5 * (mesh.positions[tri[1]] - a).cross(mesh.positions[tri[2]] - a).norm();
+    cumulative[t] = sum;
+  }
+  total_area = sum;
+  std::vector<Vec3d> out;
+  if (!(sum > 0)) return out;
+  out.reserve(count);
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (std::size_t k = 0; k < count; ++k) {
+    const double r = U(rng) * sum;
+    const std::size_t t = std::min<std::size_t>(
+        static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), r) -
+                                 cumulative.begin()),
+        mesh.triangles.size() - 1);
+    double u = U(rng), v = U(rng);
+    if (u + v > 1) {
+      u = 1 - u;
+      v = 1 - v;
+    }
+    const Triangle& tri = mesh.triangles[t];
+    const Vec3d& a = mesh.positions[tri[0]];
+    out.push_back(a + u * (mesh.positions[tri[1]] - a) + v * (mesh.positions[tri[2]] - a));
+  }
+  return out;
+}
+
+double weighted_quantile(std::vector<std::pair<double, double>>& v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  double total = 0;
+  for (const auto& [x, w] : v) total += w;
+  double acc = 0;
+  for (const auto& [x, w] : v) {
+    acc += w;
+    if (acc >= q * total) return x;
+  }
+  return v.back().first;
+}
+
+}  // namespace
+
+double Exposure::white(double ev) const {
+  std::vector<float> lit;
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float m = std::max({light[3 * i], light[3 * i + 1], light[3 * i + 2]});
+    if (m > 0) lit.push_back(m + haze[i]);
+  }
+  if (lit.empty()) return 1;
+  const std::size_t k = std::min(lit.size() - 1, static_cast<std::size_t>(0.995 * lit.size()));
+  std::nth_element(lit.begin(), lit.begin() + static_cast<std::ptrdiff_t>(k), lit.end());
+  const double w = lit[k];
+  return w > 0 ? w / std::exp2(ev) : 1;
+}
+
+double Exposure::key(double ev) const {
+  std::vector<float> lit;
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float m = std::max({light[3 * i], light[3 * i + 1], light[3 * i + 2]});
+    if (m > 0) lit.push_back(m);  // the model's light: the photographer exposes for it
+  }
+  if (lit.empty()) return 1;
+  const auto mid =
+      lit.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(lit.size() - 1));
+  std::nth_element(lit.begin(), mid, lit.end());
+  return *mid > 0 ? *mid / std::exp2(ev) : 1;
+}
+
+Image tone_map(const Exposure& e, double ev) {
+  // A photographer's exposure for the model's light: its 95th percentile at the curve's
+  // shoulder, and highlights rolled off (Reinhard's curve with its white at the 99.5th
+  // percentile) rather than clipped, so both a single pass of the line and the places where
+  // many frames stack along the line of sight keep their detail.
+  const double key = e.key(ev);
+  const double white = std::max(1.0, e.white(ev) / key);
+  const double w2 = white * white;
+  Image img;
+  img.width = e.width;
+  img.height = e.height;
+  img.rgba.resize(static_cast<std::size_t>(e.width) * e.height * 4);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(e.width) * e.height; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double x = e.value(i, c) / key;
+      const double v = std::clamp(x * (1 + x / w2) / (1 + x), 0.0, 1.0);
+      const double s = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+      img.rgba[4 * i + static_cast<std::size_t>(c)] =
+          static_cast<std::uint8_t>(std::lround(s * 255));
+    }
+    img.rgba[4 * i + 3] = 255;
+  }
+  return img;
+}
+
+std::vector<std::uint16_t> linear16(const Exposure& e, double ev) {
+  const double scale = 65535.0 / 4 / e.white(ev);
+  const std::size_t n = static_cast<std::size_t>(e.width) * e.height;
+  std::vector<std::uint16_t> out(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
+      out[3 * i + static_cast<std::size_t>(c)] =
+          static_cast<std::uint16_t>(std::lround(std::clamp(e.value(i, c) * scale, 0.0, 65535.0)));
+  return out;
+}
+
+Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
+                           const std::vector<Station>& stations, double fps,
+                           const PinholeCamera& camera, const ExposureOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!(fps > 0)) throw InputError("the frame rate must be positive");
+  if (o.haze_downsample < 1 || o.haze_downsample > 64)
+    throw InputError("the haze downsampling must be between 1 and 64");
+  if (!(o.latency_s >= 0 && o.latency_s < 10)) throw InputError("the latency must be in [0, 10) s");
+  if (!(o.speed_ripple >= 0 && o.speed_ripple < 1))
+    throw InputError("the speed ripple must be a fraction in [0, 1)");
+  if (!(o.ripple_hz > 0)) throw InputError("the ripple frequency must be positive");
+  if (!(std::abs(o.calib_error_deg) < 90 && std::abs(o.calib_error_mm) < 1000))
+    throw InputError("the calibration error must be under 90 degrees and 1000 mm");
+  std::vector<std::size_t> lit;
+  for (std::size_t i = 0; i < stations.size(); ++i)
+    if (stations[i].lit) lit.push_back(i);
+  if (lit.empty() || stations.size() < 2)
+    throw InputError("the sweep has no lit stations to expose");
+  AABB box;
+  const Pose T_camera_model_check = camera.T_model_camera.inverse();
+  for (const Vec3d& p : model.positions) {
+    box.add(p);
+    if (!((T_camera_model_check * p).z() > 0.01))
+      throw InputError(
+          "part of the model is behind the camera or within 10 mm of it: move the camera back "
+          "or turn it towards the model");
+  }
+
+  Exposure ex;
+  ex.width = camera.width;
+  ex.height = camera.height;
+  const int W = camera.width, H = camera.height;
+  const std::size_t npx = static_cast<std::size_t>(W) * H;
+  ex.light.assign(3 * npx, 0.f);
+
+  const ModelView view(model, camera);
+  ex.reference = view.shaded();
+  ex.silhouette.resize(npx);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      ex.silhouette[static_cast<std::size_t>(y) * W + x] = view.covered(x, y);
+
+  const Motion motion(stations, fps, o);
+  auto content_pose = [&](std::ptrdiff_t j) {
+    if (o.prerendered)
+      return stations[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(
+                          j, 0, static_cast<std::ptrdiff_t>(stations.size()) - 1))]
+          .T_model_display;
+    return motion.pose_at_s(motion.actual_s(static_cast<double>(j) / fps - o.latency_s));
+  };
+  Pose E = Pose::Identity();  // the true display frame in the calibrated one
+  E.linear() =
+      Eigen::AngleAxisd(o.calib_error_deg * std::numbers::pi / 180, Vec3d(1, 2, 3).normalized())
+          .toRotationMatrix();
+  E.translation() = o.calib_error_mm / 1000 * Vec3d(2, -1, 1).normalized();
+  auto shown_pose = [&](std::size_t j) {
+    return Pose(motion.pose_at_s(motion.actual_s(static_cast<double>(j) / fps)) * E);
+  };
+
+  FrameOptions fo = o.frame;
+  double reference_spacing = 0;
+  {
+    FrameRenderer probe(model, display, [&] {
+      FrameOptions p = fo;
+      p.mode = FrameMode::contour;
+      p.uniform_spacing_m = 0;
+      return p;
+    }());
+    if (o.uniform_brightness) {
+      // The largest local spacing over the contours of the sweep, every 4th frame.
+      for (std::size_t k = 0; k < lit.size(); k += std::max<std::size_t>(1, lit.size() / 256)) {
+        const auto j = static_cast<std::ptrdiff_t>(lit[k]);
+        const Pose prev = content_pose(j - 1), at = content_pose(j), next = content_pose(j + 1);
+        reference_spacing =
+            std::max(reference_spacing, probe.max_contour_spacing(at, &prev, &next));
+      }
+      fo.uniform_spacing_m = reference_spacing;
+    }
+  }
+  FrameRenderer renderer(model, display, fo);
+  if (o.occlusion) renderer.set_occlusion(&view);
+
+  const DisplaySpec& spec = display.spec;
+  const double pw = spec.width_m / spec.width_px, ph = spec.height_m / spec.height_px;
+  const double A_pix = pw * ph;
+  const double dt = 1 / fps;
+  const double white_nits = display.peak_nits - display.black_nits();
+  const FalloffTable falloff(display);
+  const Pose T_camera_model = camera.T_model_camera.inverse();
+  const Pose D = shown_pose(lit.front());  // kinetic: where the display stays
+
+  // Haze at a coarse resolution: unit rays per coarse pixel.
+  const int ds = o.haze_downsample;
+  const int Wc = (W + ds - 1) / ds, Hc = (H + ds - 1) / ds;
+  std::vector<float> haze_c(static_cast<std::size_t>(Wc) * Hc, 0.f);
+  std::vector<Vec3d> ray(haze_c.size());
+  for (int j = 0; j < Hc; ++j)
+    for (int i = 0; i < Wc; ++i) {
+      const double u = (i + 0.5) * ds - 0.5, v = (j + 0.5) * ds - 0.5;  // OpenCV coordinates
+      ray[static_cast<std::size_t>(j) * Wc + i] =
+          Vec3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1).normalized();
+    }
+
+  // Fidelity accumulators.
+  const double size = box.extent().maxCoeff();
+  const double lit_cell = std::max(0.0004, size / 600);
+  BitGrid lit_cells(box, lit_cell);
+  const double coarse = size / 32;
+  const Vec3d coarse_origin = box.min - Vec3d::Constant(1.37 * coarse);  // as BitGrid's
+  const std::array<int, 3> cn{static_cast<int>(box.extent().x() / coarse) + 3,
+                              static_cast<int>(box.extent().y() / coarse) + 3,
+                              static_cast<int>(box.extent().z() / coarse) + 3};
+  std::vector<double> cell_energy(static_cast<std::size_t>(cn[0]) * cn[1] * cn[2], 0.0);
+  auto coarse_cell = [&](const Vec3d& p) -> std::int64_t {
+    const Vec3d f = (p - coarse_origin) / coarse;
+    const int x = static_cast<int>(std::floor(f.x())), y = static_cast<int>(std::floor(f.y())),
+              z = static_cast<int>(std::floor(f.z()));
+    if (x < 0 || y < 0 || z < 0 || x >= cn[0] || y >= cn[1] || z >= cn[2]) return -1;
+    return (static_cast<std::int64_t>(z) * cn[1] + y) * cn[0] + x;
+  };
+  std::vector<Vec3d> error_points;
+  std::vector<double> error_weights;
+  double displacement_sum = 0, weight_sum = 0;
+  std::size_t lit_pixels = 0;
+  // A uniform sample of the painted points, of a size fixed in advance (reservoir sampling,
+  // Li's Algorithm L: each point costs a counter comparison), their light kept as weights.
+  const std::size_t reservoir = std::max<std::size_t>(1, o.error_samples);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(std::numeric_limits<double>::min(), 1.0);
+  double Wr = std::exp(std::log(U(rng)) / static_cast<double>(reservoir));
+  std::size_t counter = 0, next_pick = 0;
+  auto advance = [&] {
+    next_pick += static_cast<std::size_t>(std::floor(std::log(U(rng)) / std::log(1 - Wr))) + 1;
+  };
+
+  Frame frame;
+  for (std::size_t k = 0; k < lit.size(); ++k) {
+    const std::size_t j = lit[k];
+    const auto sj = static_cast<std::ptrdiff_t>(j);
+    const Pose C = content_pose(sj), S = shown_pose(j);
+    const Pose Cp = content_pose(sj - 1), Cn = content_pose(sj + 1);
+    renderer.render(C, frame, &Cp, &Cn);
+    lit_pixels += frame.pixels.size();
+
+    Pose T_camera_display;
+    if (o.kinetic) {
+      const Pose T_world_camera = D * S.inverse() * camera.T_model_camera;
+      T_camera_display = T_world_camera.inverse() * D;
+    } else {
+      T_camera_display = T_camera_model * S;
+    }
+    const Mat3d R = T_camera_display.linear();
+    const Vec3d t = T_camera_display.translation();
+    const Vec3d r0 = R.col(0) * pw, r1 = R.col(1) * ph, r3 = R.col(2);
+    // Pixel (x, y)'s centre in the camera frame: base + x r0 + y r1.
+    const Vec3d base =
+        t + R.col(0) * (0.5 * pw - spec.width_m / 2) + R.col(1) * (0.5 * ph - spec.height_m / 2);
+    const Mat3d RS = S.linear();
+    const Vec3d sbase = S.translation() + RS.col(0) * (0.5 * pw - spec.width_m / 2) +
+                        RS.col(1) * (0.5 * ph - spec.height_m / 2);
+    const Vec3d s0 = RS.col(0) * pw, s1 = RS.col(1) * ph;
+    const Mat3d RC = C.linear();
+    const Vec3d cbase = C.translation() + RC.col(0) * (0.5 * pw - spec.width_m / 2) +
+                        RC.col(1) * (0.5 * ph - spec.height_m / 2);
+    const Vec3d c0 = RC.col(0) * pw, c1 = RC.col(1) * ph;
+
+    for (std::size_t m = 0; m < frame.pixels.size(); ++m) {
+      const std::uint32_t idx = frame.pixels[m];
+      const double x = idx % static_cast<std::uint32_t>(spec.width_px);
+      const double y = idx / static_cast<std::uint32_t>(spec.width_px);
+      const auto& rgb = frame.rgb[m];
+      const double intensity = (rgb[0] + rgb[1] + rgb[2]) / 3.0;
+      if (!(intensity > 0)) continue;
+      const Vec3d p_true = sbase + x * s0 + y * s1;  // model frame
+      lit_cells.set(p_true);
+      const std::int64_t cell = coarse_cell(p_true);
+      if (cell >= 0)
+        cell_energy[static_cast<std::size_t>(cell)] += intensity * white_nits * A_pix * dt;
+      const Vec3d p_meant = cbase + x * c0 + y * c1;
+      displacement_sum += intensity * (p_true - p_meant).norm();
+      weight_sum += intensity;
+      if (counter < reservoir) {
+        error_points.push_back(p_true);
+        error_weights.push_back(intensity);
+        if (++counter == reservoir) {
+          next_pick = counter;
+          advance();
+        }
+      } else if (++counter == next_pick) {
+        const auto slot =
+            static_cast<std::size_t>(U(rng) * static_cast<double>(reservoir)) % reservoir;
+        error_points[slot] = p_true;
+        error_weights[slot] = intensity;
+        Wr *= std::exp(std::log(U(rng)) / static_cast<double>(reservoir));
+        advance();
+      }
+
+      const Vec3d pc = base + x * r0 + y * r1;
+      if (!(pc.z() > kNear)) continue;
+      const double dist = pc.norm();
+      const float f = falloff(r3.dot(pc) / dist);
+      if (f <= 0) continue;
+      const double iz = 1 / pc.z();
+      const double u = camera.fx * pc.x() * iz + camera.cx + 0.5;  // pixel-edge coordinates
+      const double v = camera.fy * pc.y() * iz + camera.cy + 0.5;
+      // The display pixel's image: area fx fy A |n·p| / z³ (the Jacobian of the plane's
+      // projection), splatted as a square of that area with exact overlaps.
+      const double area = camera.fx * camera.fy * A_pix * std::abs(r3.dot(pc)) * iz * iz * iz;
+      const double half = 0.5 * std::sqrt(area);
+      const double ua = u - half, ub = u + half, va = v - half, vb = v + half;
+      if (ub <= 0 || vb <= 0 || ua >= W || va >= H) continue;
+      const int xa = std::max(0, static_cast<int>(std::floor(ua)));
+      const int xb = std::min(W - 1, static_cast<int>(std::floor(ub)));
+      const int ya = std::max(0, static_cast<int>(std::floor(va)));
+      const int yb = std::min(H - 1, static_cast<int>(std::floor(vb)));
+      const double scale = white_nits * f * dt;  // radiance x time per unit image area covered
+      const float lr = static_cast<float>(rgb[0] * scale), lg = static_cast<float>(rgb[1] * scale),
+                  lb = static_cast<float>(rgb[2] * scale);
+      for (int py = ya; py <= yb; ++py) {
+        const double oy = std::min<double>(py + 1, vb) - std::max<double>(py, va);
+        for (int px = xa; px <= xb; ++px) {
+          const double ox = std::min<double>(px + 1, ub) - std::max<double>(px, ua);
+          const float w = static_cast<float>(ox * oy);
+          float* dst = &ex.light[3 * (static_cast<std::size_t>(py) * W + px)];
+          dst[0] += w * lr;
+          dst[1] += w * lg;
+          dst[2] += w * lb;
+        }
+      }
+    }
+
+    // The black level of the whole display: its rectangle's image, at the coarse resolution.
+    {
+      std::array<Vec2d, 4> q;
+      bool behind = false;
+      const double hw = spec.width_m / 2, hh = spec.height_m / 2;
+      const Vec3d corners[4] = {
+          t - hw * R.col(0) - hh * R.col(1), t + hw * R.col(0) - hh * R.col(1),
+          t + hw * R.col(0) + hh * R.col(1), t - hw * R.col(0) + hh * R.col(1)};
+      for (int c = 0; c < 4; ++c) {
+        const Vec3d& p = corners[c];
+        if (!(p.z() > kNear)) behind = true;
+        // Coarse-pixel units, with coarse pixel (i, j)'s centre at (i + 0.5, j + 0.5).
+        q[static_cast<std::size_t>(c)] = Vec2d((camera.fx * p.x() / p.z() + camera.cx + 0.5) / ds,
+                                               (camera.fy * p.y() / p.z() + camera.cy + 0.5) / ds);
+      }
+      if (behind) {
+        ++ex.figures.haze_frames_skipped;
+      } else {
+        double area2 = 0;
+        for (int c = 0; c < 4; ++c) {
+          const Vec2d& a = q[static_cast<std::size_t>(c)];
+          const Vec2d& b = q[static_cast<std::size_t>((c + 1) % 4)];
+          area2 += a.x() * b.y() - a.y() * b.x();
+        }
+        const double orient = area2 >= 0 ? 1 : -1;
+        double xmin = q[0].x(), xmax = xmin, ymin = q[0].y(), ymax = ymin;
+        for (const Vec2d& p : q) {
+          xmin = std::min(xmin, p.x());
+          xmax = std::max(xmax, p.x());
+          ymin = std::min(ymin, p.y());
+          ymax = std::max(ymax, p.y());
+        }
+        const int i0 = std::max(0, static_cast<int>(std::floor(xmin)));
+        const int i1 = std::min(Wc - 1, static_cast<int>(std::floor(xmax)));
+        const int j0 = std::max(0, static_cast<int>(std::floor(ymin)));
+        const int j1 = std::min(Hc - 1, static_cast<int>(std::floor(ymax)));
+        const float black = static_cast<float>(display.black_nits() * dt);
+        for (int jj = j0; jj <= j1; ++jj) {
+          // The row's span inside the convex quad: intersect the four edge half-planes.
+          double lo = i0, hi = i1 + 1;
+          const double yc = jj + 0.5;
+          bool empty = false;
+          for (int c = 0; c < 4 && !empty; ++c) {
+            const Vec2d& a = q[static_cast<std::size_t>(c)];
+            const Vec2d& b = q[static_cast<std::size_t>((c + 1) % 4)];
+            // Inside: orient * cross(b - a, p - a) >= 0, linear in p.x: A x + B >= 0.
+            const double A = -orient * (b.y() - a.y());
+            const double B = orient * ((b.x() - a.x()) * (yc - a.y()) + (b.y() - a.y()) * a.x());
+            if (std::abs(A) < 1e-15) {
+              if (B < 0) empty = true;
+            } else if (A > 0) {
+              lo = std::max(lo, -B / A - 0.5);
+            } else {
+              hi = std::min(hi, -B / A - 0.5);
+            }
+          }
+          if (empty) continue;
+          const int ia = std::max(i0, static_cast<int>(std::ceil(lo)));
+          const int ib = std::min(i1, static_cast<int>(std::floor(hi)));
+          for (int ii = ia; ii <= ib; ++ii) {
+            const std::size_t ci = static_cast<std::size_t>(jj) * Wc + ii;
+            haze_c[ci] += black * falloff(r3.dot(ray[ci]));
+          }
+        }
+      }
+    }
+    if (o.progress) o.progress(k + 1, lit.size());
+  }
+
+  // Haze back to the full resolution, bilinearly.
+  ex.haze.resize(npx);
+  for (int y = 0; y < H; ++y) {
+    const double fy = std::clamp((y + 0.5) / ds - 0.5, 0.0, Hc - 1.0);
+    const int j0 = static_cast<int>(fy), j1 = std::min(j0 + 1, Hc - 1);
+    const double wy = fy - j0;
+    for (int x = 0; x < W; ++x) {
+      const double fx = std::clamp((x + 0.5) / ds - 0.5, 0.0, Wc - 1.0);
+      const int i0 = static_cast<int>(fx), i1 = std::min(i0 + 1, Wc - 1);
+      const double wx = fx - i0;
+      auto at = [&](int i, int jj) { return haze_c[static_cast<std::size_t>(jj) * Wc + i]; };
+      ex.haze[static_cast<std::size_t>(y) * W + x] =
+          static_cast<float>((1 - wy) * ((1 - wx) * at(i0, j0) + wx * at(i1, j0)) +
+                             wy * ((1 - wx) * at(i0, j1) + wx * at(i1, j1)));
+    }
+  }
+
+  ExposureFigures& fig = ex.figures;
+  fig.frames = lit.size();
+  fig.exposure_s = static_cast<double>(lit.size()) / fps;
+  fig.mean_lit_pixels = static_cast<double>(lit_pixels) / static_cast<double>(lit.size());
+  fig.reference_spacing_mm = reference_spacing * 1000;
+  fig.mean_displacement_mm = weight_sum > 0 ? 1000 * displacement_sum / weight_sum : 0;
+
+  // Error: painted points to the surface.
+  {
+    const TriangleTree tree(model);
+    std::vector<std::pair<double, double>> d;
+    d.reserve(error_points.size());
+    double sum = 0, wsum = 0;
+    for (std::size_t i = 0; i < error_points.size(); ++i) {
+      const double e = tree.closest(error_points[i]).distance * 1000;
+      d.emplace_back(e, error_weights[i]);
+      sum += e * error_weights[i];
+      wsum += error_weights[i];
+      fig.max_error_mm = std::max(fig.max_error_mm, e);
+    }
+    fig.mean_error_mm = wsum > 0 ? sum / wsum : 0;
+    fig.p95_error_mm = weighted_quantile(d, 0.95);
+  }
+
+  // Coverage of the visible surface, and light per unit area over the painted surface.
+  {
+    double total_area = 0;
+    const std::vector<Vec3d> samples = sample_surface(model, o.surface_samples, total_area);
+    std::size_t visible = 0, covered = 0;
+    std::vector<std::uint32_t> cell_samples(cell_energy.size(), 0);
+    for (const Vec3d& p : samples) {
+      const std::int64_t c = coarse_cell(p);
+      if (c >= 0) ++cell_samples[static_cast<std::size_t>(c)];
+      if (!view.visible(p)) continue;
+      ++visible;
+      // Lit if light fell in its cell or within a quarter cell of it along an axis (a sample
+      // near a cell's face whose light fell just across it).
+      bool lit_here = lit_cells.get(p);
+      for (int axis = 0; axis < 3 && !lit_here; ++axis)
+        for (int sign = -1; sign <= 1 && !lit_here; sign += 2)
+          lit_here = lit_cells.get(p + sign * 0.25 * lit_cell * Vec3d::Unit(axis));
+      covered += lit_here;
+    }
+    fig.coverage = visible > 0 ? static_cast<double>(covered) / static_cast<double>(visible) : 0;
+    // Cells with at least 40 samples (so their area is known to ~15%) that received light.
+    const double sample_area =
+        samples.empty() ? 0 : total_area / static_cast<double>(samples.size());
+    double a_sum = 0, r_sum = 0, r2_sum = 0;
+    for (std::size_t c = 0; c < cell_energy.size(); ++c) {
+      if (cell_samples[c] < 40 || !(cell_energy[c] > 0)) continue;
+      const double a = cell_samples[c] * sample_area;
+      const double r = cell_energy[c] / a;
+      a_sum += a;
+      r_sum += a * r;
+      r2_sum += a * r * r;
+    }
+    if (a_sum > 0) {
+      const double mean = r_sum / a_sum;
+      fig.brightness_cv = std::sqrt(std::max(0.0, r2_sum / a_sum - mean * mean)) / mean;
+    }
+  }
+
+  // Silhouette, and haze against the model's light over it. A pixel is lit when it received at
+  // least a quarter of what one pass of the line at full white deposits (the line's image
+  // width at the middle frame's distance, at most a pixel, times one frame's radiance).
+  {
+    std::vector<float> lum(npx);
+    for (std::size_t i = 0; i < npx; ++i)
+      lum[i] = std::max({ex.light[3 * i], ex.light[3 * i + 1], ex.light[3 * i + 2]});
+    const Pose mid = shown_pose(lit[lit.size() / 2]);
+    const Vec3d pc = T_camera_model * mid.translation();
+    const double line_px = fo.line_width_m * camera.fx / std::max(pc.z(), kNear);
+    const double one_pass =
+        white_nits * dt * std::min(1.0, line_px) *
+        falloff((T_camera_model.linear() * mid.linear().col(2)).dot(pc.normalized()));
+    const auto threshold = static_cast<float>(0.25 * one_pass);
+    std::size_t inter = 0, uni = 0;
+    double haze_sum = 0, light_sum = 0;
+    for (std::size_t i = 0; i < npx; ++i) {
+      const bool a = ex.silhouette[i] != 0, b = lum[i] > threshold;
+      inter += a && b;
+      uni += a || b;
+      if (a) {
+        haze_sum += ex.haze[i];
+        light_sum += (ex.light[3 * i] + ex.light[3 * i + 1] + ex.light[3 * i + 2]) / 3;
+      }
+    }
+    fig.silhouette_iou = uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0;
+    fig.haze = light_sum > 0 ? haze_sum / light_sum : 0;
+  }
+  fig.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return ex;
+}
+
+}  // namespace lightpaint
