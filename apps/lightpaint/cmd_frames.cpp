@@ -20,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct FramesArgs {
-  std::string plan, out, color = "solid";
+  std::string plan, out, color = "solid", mode = "contour";
+  bool uniform = false;
   double line_width_mm = 0.3;
   bool all = false;
   bool json = false;
@@ -38,17 +39,37 @@ int run_frames(const FramesArgs& a) {
   if (!(a.line_width_mm > 0 && a.line_width_mm <= 50))
     throw InputError("--line-width-mm must be between 0 and 50");
   fo.line_width_m = a.line_width_mm / 1000;
+  fo.mode = parse_frame_mode(a.mode);
   LoadedModel loaded = load_model(plan.model_file);
   Mesh& model = loaded.mesh;
   for (Vec3d& p : model.positions) p *= plan.scale;  // the plan's model frame
   DisplayModel display = display_model(plan.display.name);
   display.spec = plan.display;
-  FrameRenderer renderer(model, display, fo);
-
   std::vector<const Station*> stations;
   for (const Station& s : plan.stations)
     if (a.all || s.lit) stations.push_back(&s);
   if (stations.empty()) throw InputError(a.plan + " has no lit stations");
+  // The neighbours of station i in the plan (slab mode, uniform brightness).
+  auto neighbour = [&](const Station* s, int step) -> const Pose* {
+    const std::ptrdiff_t i = s - plan.stations.data() + step;
+    if (i < 0 || i >= static_cast<std::ptrdiff_t>(plan.stations.size())) return nullptr;
+    return &plan.stations[static_cast<std::size_t>(i)].T_model_display;
+  };
+  if (a.uniform) {
+    // The reference: the largest local spacing over the lit contours (every few frames).
+    FrameOptions probe_options = fo;
+    probe_options.mode = FrameMode::contour;
+    FrameRenderer probe(model, display, probe_options);
+    double reference = 0;
+    for (std::size_t i = 0; i < stations.size();
+         i += std::max<std::size_t>(1, stations.size() / 256))
+      if (stations[i]->lit)
+        reference = std::max(reference, probe.max_contour_spacing(stations[i]->T_model_display,
+                                                                  neighbour(stations[i], -1),
+                                                                  neighbour(stations[i], 1)));
+    fo.uniform_spacing_m = reference;
+  }
+  FrameRenderer renderer(model, display, fo);
 
   const fs::path out = a.out;
   const bool video = is_video(out);
@@ -61,7 +82,8 @@ int run_frames(const FramesArgs& a) {
   auto render_one = [&](std::size_t i) {
     const auto t0 = std::chrono::steady_clock::now();
     if (stations[i]->lit)
-      renderer.render(stations[i]->T_model_display, frame);
+      renderer.render(stations[i]->T_model_display, frame, neighbour(stations[i], -1),
+                      neighbour(stations[i], 1));
     else
       frame = Frame{display.spec.width_px, display.spec.height_px, {}, {}, 0, 0};  // dark run-up
     const double ms = ms_since(t0);
@@ -107,6 +129,8 @@ int run_frames(const FramesArgs& a) {
                 {"height_px", display.spec.height_px},
                 {"fps", plan.fps},
                 {"color", a.color},
+                {"mode", a.mode},
+                {"uniform_brightness", a.uniform},
                 {"line_width_mm", a.line_width_mm},
                 {"mean_lit_pixels", static_cast<double>(lit_pixels) / stations.size()},
                 {"mean_frame_ms", mean_ms},
@@ -131,6 +155,9 @@ void add_frames(CLI::App& app, Action& run) {
   cmd->add_option("--out", a->out, "a folder for PNG frames, or a .mp4/.avi/.mkv video")
       ->required();
   cmd->add_option("--color", a->color, "solid, texture or normal")->capture_default_str();
+  cmd->add_option("--mode", a->mode, "contour, or slab (fills the surface swept in each frame)")
+      ->capture_default_str();
+  cmd->add_flag("--uniform", a->uniform, "uniform brightness: dim by the local sweep spacing");
   cmd->add_option("--line-width-mm", a->line_width_mm, "contour line width on the display, mm")
       ->capture_default_str();
   cmd->add_flag("--all", a->all, "include the dark run-up and run-out frames");

@@ -487,6 +487,7 @@ TEST(CliFrames, bad_input_exits_with_status_2) {
       {"frames " + plan + " --color rainbow --out " + (dir / "f").string(), "colour mode"},
       {"frames " + plan + " --color texture --out " + (dir / "f").string(), "texture"},
       {"frames " + plan + " --line-width-mm 0 --out " + (dir / "f").string(), "line-width"},
+      {"frames " + plan + " --mode thick --out " + (dir / "f").string(), "frame mode"},
   };
   for (const Case& c : cases) {
     r = run(c.args);
@@ -495,6 +496,128 @@ TEST(CliFrames, bad_input_exits_with_status_2) {
   }
   EXPECT_FALSE(fs::exists(dir / "f"));
   fs::remove_all(dir);
+}
+
+TEST(CliFrames, slab_mode_with_uniform_brightness_lights_at_least_the_contour) {
+  const fs::path dir = temp_dir("frameslab");
+  Result r = run("plan " + kTriceratops + " --exposure 0.25 --out " + (dir / "plan.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("frames " + (dir / "plan.json").string() + " --out " + (dir / "c").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double contour = nlohmann::json::parse(r.out)["mean_lit_pixels"].get<double>();
+  r = run("frames " + (dir / "plan.json").string() + " --mode slab --uniform --out " +
+          (dir / "s").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mode"], "slab");
+  EXPECT_EQ(j["uniform_brightness"], true);
+  EXPECT_GE(j["mean_lit_pixels"].get<double>(), contour);
+  fs::remove_all(dir);
+}
+
+struct PreviewPlan {
+  fs::path dir;
+  std::string plan;
+};
+
+PreviewPlan preview_plan(const std::string& name) {
+  PreviewPlan p{temp_dir(name), ""};
+  p.plan = (p.dir / "plan.json").string();
+  const Result r = run("plan " + kTriceratops + " --exposure 1 --out " + p.plan);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return p;
+}
+
+TEST(CliPreview, writes_the_photo_the_reference_and_the_figures) {
+  const PreviewPlan p = preview_plan("preview");
+  const fs::path photo = p.dir / "photo.png", ref = p.dir / "ref.png", cmp = p.dir / "cmp.png",
+                 lin = p.dir / "linear.png";
+  const Result r = run("preview " + p.plan + " --image-size 480x270 --view front --out " +
+                       photo.string() + " --reference " + ref.string() + " --compare " +
+                       cmp.string() + " --linear " + lin.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"], 60);
+  EXPECT_EQ(j["view"], "front");
+  EXPECT_EQ(j["mode"], "slab");
+  for (const char* key : {"mean_error_mm", "p95_error_mm", "coverage", "haze", "brightness_cv",
+                          "silhouette_iou", "seconds", "exposure_s", "mean_displacement_mm"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  // A 1 s exposure sweeps fast: slab mode paints the surface within half a frame's spacing of
+  // the display's plane at the display (docs/preview.md), plus the line's half width.
+  const auto plan = nlohmann::json::parse(slurp(p.plan));
+  EXPECT_LE(j["p95_error_mm"].get<double>(),
+            0.5 * plan["timing"]["spacing_mm"].get<double>() + 0.2);
+  EXPECT_EQ(j["mean_displacement_mm"].get<double>(), 0.0);
+  EXPECT_GT(j["haze"].get<double>(), 0.0);
+  for (const fs::path& f : {photo, ref, cmp, lin}) EXPECT_GT(fs::file_size(f), 1000u) << f;
+  // The PNG header's width: the comparison is the reference and the photo side by side.
+  auto png_width = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    unsigned char h[24];
+    in.read(reinterpret_cast<char*>(h), 24);
+    return (h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19];
+  };
+  EXPECT_EQ(png_width(photo), 480);
+  EXPECT_EQ(png_width(cmp), 960);
+  // 16 bits a channel: the IHDR's bit depth.
+  std::ifstream in(lin, std::ios::binary);
+  unsigned char h[25];
+  in.read(reinterpret_cast<char*>(h), 25);
+  EXPECT_EQ(h[24], 16);
+  fs::remove_all(p.dir);
+}
+
+TEST(CliPreview, latency_and_the_imperfections_show_in_the_figures) {
+  const PreviewPlan p = preview_plan("previewlag");
+  const std::string base = "preview " + p.plan + " --image-size 320x180 --mode contour --out " +
+                           (p.dir / "x.png").string() + " --json ";
+  Result r = run(base + "--latency-ms 30");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  // The plan's speed for a 1 s exposure, in mm/s, times 30 ms.
+  const auto plan = nlohmann::json::parse(slurp(p.plan));
+  const double speed = plan["timing"]["speed_mm_s"].get<double>();
+  EXPECT_NEAR(j["mean_displacement_mm"].get<double>(), speed * 0.03, 0.02 * speed * 0.03);
+  r = run(base + "--calib-error 0,2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["mean_displacement_mm"].get<double>(), 2.0, 1e-6);
+  EXPECT_GT(j["p95_error_mm"].get<double>(), 0.5);
+  fs::remove_all(p.dir);
+}
+
+TEST(CliPreview, bad_input_exits_with_status_2_and_writes_nothing) {
+  const PreviewPlan p = preview_plan("previewbad");
+  const fs::path out = p.dir / "photo.png";
+  const std::string base = "preview " + p.plan + " --image-size 320x180 --out " + out.string();
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {"preview /no/such/plan.json --out " + out.string(), "no/such"},
+      {"preview " + p.plan + " --image-size 12x --out " + out.string(), "WIDTHxHEIGHT"},
+      {"preview " + p.plan + " --image-size 8x8 --out " + out.string(), "16 to 16384"},
+      {base + " --view sideways", "unknown view"},
+      {base + " --view front --camera-pose 0,0,0,0,0,0", "not both"},
+      {"preview " + p.plan + " --out " + (p.dir / "photo.jpg").string(), ".png"},
+      {base + " --camera /no/such/camera.json", "no/such"},
+      {base + " --camera-pose 1,2,3", "6 numbers"},
+      {base + " --calib-error 1", "2 numbers"},
+      {base + " --mode thick", "frame mode"},
+      {base + " --latency-ms -5", "latency"},
+      {base + " --speed-ripple 2", "ripple"},
+      // The camera at the base origin, looking along base z: the model is not in front of it.
+      {base + " --camera-pose 600,0,300,0,0,0", "behind the camera"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  EXPECT_FALSE(fs::exists(p.dir / "photo.jpg"));
+  fs::remove_all(p.dir);
 }
 
 }  // namespace

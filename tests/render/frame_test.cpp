@@ -104,5 +104,83 @@ TEST(DisplayModel, black_level_and_falloff) {
   EXPECT_LT(d.falloff(0.5), 0.5);
 }
 
+// A 20 x 20 mm square plate parallel to the display, at depth z.
+Mesh plate_at(double z) {
+  Mesh m;
+  m.positions = {{-0.01, -0.01, z}, {0.01, -0.01, z}, {0.01, 0.01, z}, {-0.01, 0.01, z}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+TEST(FrameRendererSlab, fills_a_face_parallel_to_the_display_inside_its_slab) {
+  // The plate at z = 10.05 mm; frames every 0.2 mm at 9.8, 10.0 and 10.2 mm.
+  const Mesh plate = plate_at(0.01005);
+  const DisplayModel d = display_model("ipad-pro-12.9");
+  const Pose prev = display_at(Vec3d(0, 0, 0.0098)), at = display_at(Vec3d(0, 0, 0.01)),
+             next = display_at(Vec3d(0, 0, 0.0102));
+  FrameOptions contour_options, slab_options;
+  slab_options.mode = FrameMode::slab;
+  FrameRenderer contour(plate, d, contour_options), slab(plate, d, slab_options);
+  EXPECT_TRUE(contour.render(at, &prev, &next).pixels.empty());  // the plane misses the cube
+  const Frame f = slab.render(at, &prev, &next);
+  double light = 0;
+  for (const auto& c : f.rgb) light += c[0];
+  const double px = d.spec.width_m / d.spec.width_px, py = d.spec.height_m / d.spec.height_px;
+  EXPECT_NEAR(light * px * py, 0.02 * 0.02, 0.02 * 0.02 * 0.01);  // the face's area, lit once
+  // The next frame's slab [10.1, 10.3) mm does not hold it again.
+  const Pose after = display_at(Vec3d(0, 0, 0.0104));
+  EXPECT_TRUE(slab.render(next, &at, &after).pixels.empty());
+}
+
+TEST(FrameRendererSlab, a_face_on_the_plane_between_two_frames_is_drawn_by_exactly_one) {
+  const Mesh plate = plate_at(0.0101);
+  FrameOptions o;
+  o.mode = FrameMode::slab;
+  FrameRenderer slab(plate, display_model("ipad-pro-12.9"), o);
+  const Pose a = display_at(Vec3d(0, 0, 0.0098)), b = display_at(Vec3d(0, 0, 0.01)),
+             c = display_at(Vec3d(0, 0, 0.0102)), e = display_at(Vec3d(0, 0, 0.0104));
+  const std::size_t first = slab.render(b, &a, &c).pixels.size();
+  const std::size_t second = slab.render(c, &b, &e).pixels.size();
+  EXPECT_TRUE((first == 0) != (second == 0)) << first << " " << second;
+  EXPECT_GT(first + second, 40000u);
+}
+
+TEST(FrameRendererUniform, dims_the_inner_side_of_a_turn_by_its_spacing) {
+  // A turn about the axis x = -0.1 m (display frame), 0.2 mm per frame at the centre: a point
+  // at x moves (0.1 + x) / 0.1 as far. A plate in the plane y = 0 is cut along the x axis.
+  Mesh plate;
+  plate.positions = {{-0.05, 0, -0.05}, {0.05, 0, -0.05}, {0.05, 0, 0.05}, {-0.05, 0, 0.05}};
+  plate.triangles = {{0, 1, 2}, {0, 2, 3}};
+  auto turned = [](double angle) {
+    Pose T = Pose::Identity();
+    T.linear() = Eigen::AngleAxisd(-angle, Vec3d::UnitY()).toRotationMatrix();
+    T.translation() = Vec3d(-0.1, 0, 0) + T.linear() * Vec3d(0.1, 0, 0);
+    return T;
+  };
+  const double step = 0.0002 / 0.1;
+  const Pose prev = turned(-step), at = turned(0), next = turned(step);
+  EXPECT_NEAR(FrameRenderer::local_spacing(at, &prev, &next, Vec2d(0, 0)), 0.0002, 1e-9);
+  EXPECT_NEAR(FrameRenderer::local_spacing(at, &prev, &next, Vec2d(0.05, 0)), 0.0003, 1e-8);
+  EXPECT_NEAR(FrameRenderer::local_spacing(at, &prev, &next, Vec2d(-0.05, 0)), 0.0001, 1e-8);
+  FrameOptions o;
+  o.uniform_spacing_m = 0.0003;
+  FrameRenderer r(plate, display_model("ipad-pro-12.9"), o);
+  const Frame f = r.render(at, &prev, &next);
+  ASSERT_GT(f.pixels.size(), 1000u);
+  const DisplaySpec& d = r.display().spec;
+  // On the line's centre row, intensity = spacing / 0.3 mm.
+  int checked = 0;
+  for (std::size_t k = 0; k < f.pixels.size(); ++k) {
+    const int x = static_cast<int>(f.pixels[k] % d.width_px),
+              y = static_cast<int>(f.pixels[k] / d.width_px);
+    if (y != d.height_px / 2 && y != d.height_px / 2 - 1) continue;
+    const double u = (x + 0.5) * d.width_m / d.width_px - d.width_m / 2;
+    if (std::abs(u) > 0.045) continue;
+    EXPECT_NEAR(f.rgb[k][0], (0.1 + u) / 0.15, 0.01) << u;
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+}
+
 }  // namespace
 }  // namespace lightpaint
