@@ -1,6 +1,6 @@
-// lightpaint demo: the main job on the bundled model. For now: load, report, plan the sweep,
-// slice the model at the plan's display stations and picture the stack of contours (the light
-// painting in outline). Later: display frames and the simulated photo.
+// lightpaint demo: the main job on the bundled model: load, report, plan the sweep, picture the
+// stack of contours (the light painting in outline), render the display frames, and simulate
+// the photo (slab and contour modes) beside a reference render, with the fidelity figures.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -12,8 +12,10 @@
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/render/frame.hpp"
 #include "lightpaint/slicing/slicer.hpp"
 #include "plan_image.hpp"
+#include "preview.hpp"
 #include "render_stack.hpp"
 
 namespace lightpaint::cli {
@@ -23,6 +25,7 @@ struct DemoArgs {
   std::string out = "out/demo";
   std::string model;
   int planes = 120;
+  std::string image_size = "1920x1080";
   bool json = false;
 };
 
@@ -75,6 +78,53 @@ int run_demo(const DemoArgs& args) {
   write_text_file(plan_path, plan_to_json(plan, std::filesystem::absolute(model).string()));
   write_image(plan_image, render_plan(plan, scaled, 1200, 900));
 
+  // Every lit display frame (slice + draw), three of them written out.
+  DisplayModel display = display_model(plan.display.name);
+  display.spec = plan.display;
+  FrameRenderer renderer(scaled, display);
+  Frame frame;
+  double frame_ms = 0, frame_max_ms = 0;
+  std::vector<std::string> frame_images;
+  {
+    Progress bar("frames", lit.size());
+    for (std::size_t k = 0; k < lit.size(); ++k) {
+      t0 = std::chrono::steady_clock::now();
+      renderer.render(plan.stations[lit[k]].T_model_display, frame);
+      const double ms = ms_since(t0);
+      frame_ms += ms;
+      frame_max_ms = std::max(frame_max_ms, ms);
+      for (int q = 1; q <= 3; ++q)
+        if (k == lit.size() * static_cast<std::size_t>(q) / 4) {
+          const std::string name =
+              (std::filesystem::path(args.out) / ("frame_" + std::to_string(25 * q) + ".png"))
+                  .string();
+          write_image(name, frame.to_image());
+          frame_images.push_back(name);
+        }
+      bar.update(k + 1);
+    }
+  }
+
+  // The photo before the shoot, in both modes, from three-quarter.
+  auto out_file = [&](const char* name) {
+    return (std::filesystem::path(args.out) / name).string();
+  };
+  PreviewArgs pa;
+  pa.plan = plan_path;
+  pa.image_size = args.image_size;
+  pa.view = "three-quarter";
+  pa.mode = "slab";
+  pa.out = out_file("photo.png");
+  pa.reference = out_file("reference.png");
+  pa.compare = out_file("compare.png");
+  const PreviewResult slab = run_preview(pa);
+  PreviewArgs pc = pa;
+  pc.mode = "contour";
+  pc.out = out_file("photo_contour.png");
+  pc.reference.clear();
+  pc.compare.clear();
+  const PreviewResult contour = run_preview(pc);
+
   nlohmann::json j = {
       {"model", model},
       {"triangles", report.triangles},
@@ -102,6 +152,16 @@ int run_demo(const DemoArgs& args) {
       {"open_chains", open},
       {"total_contour_length", length},
       {"image", image_path},
+      {"frames",
+       {{"count", lit.size()},
+        {"mean_ms", frame_ms / static_cast<double>(lit.size())},
+        {"max_ms", frame_max_ms},
+        {"images", frame_images}}},
+      {"preview", preview_json(pa, slab)},
+      {"preview_contour", preview_json(pc, contour)},
+      {"photo", pa.out},
+      {"reference", pa.reference},
+      {"compare", pa.compare},
       {"seconds", ms_since(start) / 1000.0},
   };
   write_text_file(std::filesystem::path(args.out) / "report.json", j.dump(2) + "\n");
@@ -119,8 +179,22 @@ int run_demo(const DemoArgs& args) {
             << to_string(slicer.method()) << ": build " << build_ms << " ms, "
             << slice_ms / args.planes << " ms per plane\n"
             << "contours  " << loops << " closed loops, " << open << " open chains\n"
-            << "wrote     " << image_path << ", " << plan_image << ", " << plan_path << " and "
-            << args.out << "/report.json\n";
+            << "frames    " << lit.size() << " display frames, " << frame_ms / lit.size()
+            << " ms each on average (slice + draw at " << display.spec.width_px << " x "
+            << display.spec.height_px << ")\n";
+  const ExposureFigures& fs = slab.figures;
+  const ExposureFigures& fc = contour.figures;
+  std::printf(
+      "photo     %zu frames, %.1f s exposure, three-quarter view (%s)\n"
+      "          slab mode:    p95 error %.3f mm, coverage %.4f, silhouette IoU %.4f, "
+      "brightness CV %.3f, haze %.3f\n"
+      "          contour mode: p95 error %.3f mm, coverage %.4f, silhouette IoU %.4f\n",
+      fs.frames, fs.exposure_s, args.image_size.c_str(), fs.p95_error_mm, fs.coverage,
+      fs.silhouette_iou, fs.brightness_cv, fs.haze, fc.p95_error_mm, fc.coverage,
+      fc.silhouette_iou);
+  std::cout << "wrote     " << image_path << ", " << plan_image << ", " << plan_path << ", "
+            << pa.out << ", " << pa.reference << ", " << pa.compare << ", " << pc.out
+            << ", three frames and " << args.out << "/report.json\n";
   return 0;
 }
 
@@ -132,6 +206,8 @@ void add_demo(CLI::App& app, Action& run) {
   cmd->add_option("--out", a->out, "output folder")->capture_default_str();
   cmd->add_option("--model", a->model, "another model instead of the bundled dragon");
   cmd->add_option("--planes", a->planes, "number of slicing planes")->capture_default_str();
+  cmd->add_option("--image-size", a->image_size, "the simulated photo's size, WIDTHxHEIGHT")
+      ->capture_default_str();
   cmd->add_flag("--json", a->json, "print the report as JSON");
   cmd->callback([a, &run] { run = [a] { return run_demo(*a); }; });
 }

@@ -1,6 +1,7 @@
 // lightpaint preview plan.json: the photo before the shoot, with its fidelity figures (issue 5).
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -21,9 +22,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Checked before the simulation, so a typo costs no time.
 void require_png(const std::string& path, const std::string& flag) {
-  if (!path.empty() && fs::path(path).extension() != ".png")
+  if (path.empty()) return;
+  if (fs::path(path).extension() != ".png")
     throw InputError(flag + " " + path + ": the file must be a .png");
+  const fs::path dir = fs::absolute(path).parent_path();
+  if (!fs::is_directory(dir))
+    throw InputError(flag + " " + path + ": the folder " + dir.string() +
+                     " does not exist; create it first");
 }
 
 std::pair<int, int> parse_size(const std::string& text) {
@@ -74,6 +81,37 @@ Image from_mat(const cv::Mat& rgba) {
   img.height = rgba.rows;
   img.rgba.assign(rgba.datastart, rgba.dataend);
   return img;
+}
+
+// docs/preview.md: "t_s,x_mm,y_mm,z_mm,rx,ry,rz", T_base_display per row.
+std::vector<TimedPose> read_pose_log(const std::string& path, const Pose& T_base_model) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read the pose log " + path + ": no such file or no access");
+  auto trim = [](std::string t) {
+    while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
+    return t;
+  };
+  std::string line;
+  if (!std::getline(in, line) || trim(line) != "t_s,x_mm,y_mm,z_mm,rx,ry,rz")
+    throw InputError(path + ": the first line must be the header t_s,x_mm,y_mm,z_mm,rx,ry,rz");
+  const Pose T_model_base = T_base_model.inverse();
+  std::vector<TimedPose> log;
+  for (int number = 2; std::getline(in, line); ++number) {
+    line = trim(line);
+    if (line.empty()) continue;
+    const std::string where = path + " line " + std::to_string(number);
+    const std::vector<double> v = parse_numbers(line, 7, where, "t_s,x_mm,y_mm,z_mm,rx,ry,rz");
+    if (!log.empty() && !(v[0] > log.back().t_s))
+      throw InputError(where + ": the time " + std::to_string(v[0]) +
+                       " s does not increase; the log must be in time order");
+    TimedPose p;
+    p.t_s = v[0];
+    p.T_model_display =
+        T_model_base * pose_from_ur({v[1] / 1000, v[2] / 1000, v[3] / 1000, v[4], v[5], v[6]});
+    log.push_back(p);
+  }
+  if (log.size() < 2) throw InputError(path + ": the pose log needs at least two samples");
+  return log;
 }
 
 }  // namespace
@@ -129,10 +167,13 @@ PreviewResult run_preview(const PreviewArgs& a) {
     camera.T_model_camera = plan.T_base_model.inverse() * T_base_camera;
   } else {
     view_name = a.view.empty() ? "three-quarter" : a.view;
-    place_camera(camera, parse_view(view_name), model.positions, plan.stations);
+    // Upright in the world: the base's z, in the model frame.
+    place_camera(camera, parse_view(view_name), model.positions, plan.stations,
+                 plan.T_base_model.linear().transpose() * Vec3d::UnitZ());
   }
 
   ExposureOptions o;
+  if (!a.pose_log.empty()) o.pose_log = read_pose_log(a.pose_log, plan.T_base_model);
   o.frame.mode = parse_frame_mode(a.mode);
   o.frame.color = parse_color_mode(a.color);
   o.frame.line_width_m = a.line_width_mm / 1000;
@@ -201,6 +242,7 @@ nlohmann::json preview_json(const PreviewArgs& a, const PreviewResult& r) {
           {"latency_ms", a.latency_ms},
           {"prerendered", a.prerendered},
           {"speed_ripple", a.speed_ripple},
+          {"pose_log", a.pose_log},
           {"frames", f.frames},
           {"exposure_s", f.exposure_s},
           {"mean_error_mm", f.mean_error_mm},
@@ -251,6 +293,8 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   cmd->add_flag("--occlusion", a.occlusion, "draw only what the camera sees of the solid model");
   cmd->add_flag("--uniform", a.uniform, "uniform brightness: dim by the local sweep spacing");
   cmd->add_flag("--kinetic", a.kinetic, "kinetic photography: the camera moves, the display stays");
+  cmd->add_option("--pose-log", a.pose_log,
+                  "recorded display poses, CSV t_s,x_mm,y_mm,z_mm,rx,ry,rz (docs/preview.md)");
   cmd->add_option("--latency-ms", a.latency_ms, "frames shown this late for their pose")
       ->capture_default_str();
   cmd->add_flag("--prerendered", a.prerendered,

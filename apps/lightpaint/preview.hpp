@@ -15,7 +15,7 @@ struct PreviewArgs {
   double line_width_mm = 0.3;
   bool occlusion = false, uniform = false, kinetic = false, prerendered = false;
   double latency_ms = 0, speed_ripple = 0, ripple_hz = 1.5;
-  std::string calib_error;
+  std::string calib_error, pose_log;
   double contrast = 0, peak_nits = 0, ev = 0;
   bool json = false;
 };

@@ -52,7 +52,7 @@ std::string_view to_string(View view) {
 }
 
 void place_camera(PinholeCamera& camera, View view, const std::vector<Vec3d>& model_points,
-                  const std::vector<Station>& stations) {
+                  const std::vector<Station>& stations, const Vec3d& up_model) {
   if (model_points.empty()) throw InputError("the model has no points to frame");
   // The sweep's mean direction of travel (display z) and screen vertical (display y, down).
   Vec3d z = Vec3d::Zero(), y = Vec3d::Zero();
@@ -63,11 +63,16 @@ void place_camera(PinholeCamera& camera, View view, const std::vector<Vec3d>& mo
   }
   if (!(z.norm() > 0)) throw InputError("the plan has no lit stations to look along");
   z.normalize();
-  y = (y - y.dot(z) * z).normalized();
-  if (!(y.norm() > 0.5)) y = z.unitOrthogonal();
+  // The camera stands upright in the world (its down along -up) unless it looks nearly along
+  // the vertical; then the screen's vertical serves.
+  Vec3d world_down = -up_model.normalized();
+  if (!(up_model.norm() > 0) || std::abs(world_down.dot(z)) > 0.95) world_down = y.normalized();
+  y = world_down - world_down.dot(z) * z;
+  if (!(y.norm() > 1e-6)) y = z.unitOrthogonal();
+  y.normalize();
   Vec3d x = y.cross(z);
 
-  // A Ritter-style bounding sphere is not needed: the box's centre and the farthest point.
+  // The box's centre and the farthest point from it.
   AABB box;
   for (const Vec3d& p : model_points) box.add(p);
   const Vec3d centre = box.center();

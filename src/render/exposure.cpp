@@ -276,12 +276,37 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
       ex.silhouette[static_cast<std::size_t>(y) * W + x] = view.covered(x, y);
 
   const Motion motion(stations, fps, o);
+  // The display's actual pose at time t: the log's, or the plan's timing with ripple.
+  const std::vector<TimedPose>& log = o.pose_log;
+  if (!log.empty()) {
+    for (std::size_t i = 1; i < log.size(); ++i)
+      if (!(log[i].t_s > log[i - 1].t_s))
+        throw InputError("the pose log's times must increase (sample " + std::to_string(i + 1) +
+                         ")");
+    const double first = static_cast<double>(lit.front()) / fps - o.latency_s;
+    const double last = static_cast<double>(lit.back()) / fps;
+    if (log.front().t_s > first || log.back().t_s < last)
+      throw InputError("the pose log covers " + std::to_string(log.front().t_s) + " to " +
+                       std::to_string(log.back().t_s) + " s, but the lit part needs " +
+                       std::to_string(first) + " to " + std::to_string(last) +
+                       " s from the sweep's start: record the whole sweep");
+  }
+  auto actual_pose = [&](double t) {
+    if (log.empty()) return motion.pose_at_s(motion.actual_s(t));
+    const auto it = std::lower_bound(log.begin(), log.end(), t,
+                                     [](const TimedPose& p, double v) { return p.t_s < v; });
+    const std::size_t j =
+        std::clamp<std::size_t>(static_cast<std::size_t>(it - log.begin()), 1, log.size() - 1);
+    const TimedPose& a = log[j - 1];
+    const TimedPose& b = log[j];
+    return interpolate(a.T_model_display, b.T_model_display, (t - a.t_s) / (b.t_s - a.t_s));
+  };
   auto content_pose = [&](std::ptrdiff_t j) {
     if (o.prerendered)
       return stations[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(
                           j, 0, static_cast<std::ptrdiff_t>(stations.size()) - 1))]
           .T_model_display;
-    return motion.pose_at_s(motion.actual_s(static_cast<double>(j) / fps - o.latency_s));
+    return actual_pose(static_cast<double>(j) / fps - o.latency_s);
   };
   Pose E = Pose::Identity();  // the true display frame in the calibrated one
   E.linear() =
@@ -289,7 +314,7 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
           .toRotationMatrix();
   E.translation() = o.calib_error_mm / 1000 * Vec3d(2, -1, 1).normalized();
   auto shown_pose = [&](std::size_t j) {
-    return Pose(motion.pose_at_s(motion.actual_s(static_cast<double>(j) / fps)) * E);
+    return Pose(actual_pose(static_cast<double>(j) / fps) * E);
   };
 
   FrameOptions fo = o.frame;

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "lightpaint/planning/plan_file.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -233,7 +235,7 @@ TEST(CliSliceBench, octree_study_reports_each_level) {
 
 TEST(CliDemo, writes_the_contour_stack_and_report) {
   const fs::path out = temp_dir("demo");
-  const Result r = run("demo --planes 40 --out " + out.string() + " --json");
+  const Result r = run("demo --planes 40 --image-size 480x270 --out " + out.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::file_size(out / "contour_stack.png") > 1000);
   const auto j = nlohmann::json::parse(slurp(out / "report.json"));
@@ -245,6 +247,15 @@ TEST(CliDemo, writes_the_contour_stack_and_report) {
   EXPECT_LE(j["plan"]["gamma"].get<double>(), 1.0);
   EXPECT_TRUE(fs::file_size(out / "plan.png") > 1000);
   EXPECT_EQ(nlohmann::json::parse(slurp(out / "plan.json"))["format"], "lightpaint-plan");
+  // Display frames, and the simulated photo in both modes beside the reference render.
+  EXPECT_GT(j["frames"]["count"].get<int>(), 500);
+  for (const char* f : {"frame_25.png", "frame_50.png", "frame_75.png", "photo.png",
+                        "photo_contour.png", "reference.png", "compare.png"})
+    EXPECT_GT(fs::file_size(out / f), 1000u) << f;
+  EXPECT_LE(j["preview"]["p95_error_mm"].get<double>(), 0.2);
+  EXPECT_EQ(j["preview"]["coverage"].get<double>(), 1.0);
+  EXPECT_LT(j["preview_contour"]["coverage"].get<double>(), 1.0);
+  EXPECT_GT(j["preview"]["silhouette_iou"].get<double>(), 0.95);
 }
 
 }  // namespace
@@ -605,6 +616,7 @@ TEST(CliPreview, bad_input_exits_with_status_2_and_writes_nothing) {
       {base + " --camera-pose 1,2,3", "6 numbers"},
       {base + " --calib-error 1", "2 numbers"},
       {base + " --mode thick", "frame mode"},
+      {base + " --compare " + (p.dir / "no" / "cmp.png").string(), "does not exist"},
       {base + " --latency-ms -5", "latency"},
       {base + " --speed-ripple 2", "ripple"},
       // The camera at the base origin, looking along base z: the model is not in front of it.
@@ -617,6 +629,66 @@ TEST(CliPreview, bad_input_exits_with_status_2_and_writes_nothing) {
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
   EXPECT_FALSE(fs::exists(p.dir / "photo.jpg"));
+  fs::remove_all(p.dir);
+}
+
+TEST(CliPreview, a_pose_log_replaces_the_plans_timing) {
+  const PreviewPlan p = preview_plan("previewlog");
+  const lightpaint::PlanFile plan = lightpaint::read_plan(p.plan);
+  // The robot 20 ms behind the plan: station i's pose at i / fps + 0.02 s.
+  const fs::path log = p.dir / "poses.csv";
+  {
+    std::ofstream out(log);
+    out << "t_s,x_mm,y_mm,z_mm,rx,ry,rz\n";
+    for (std::size_t i = 0; i < plan.stations.size(); ++i) {
+      const lightpaint::URPose u =
+          lightpaint::ur_from_pose(plan.T_base_model * plan.stations[i].T_model_display);
+      char row[256];
+      std::snprintf(row, sizeof row, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                    static_cast<double>(i) / plan.fps + (i == 0 ? 0.0 : 0.02), u[0] * 1000,
+                    u[1] * 1000, u[2] * 1000, u[3], u[4], u[5]);
+      out << row;
+    }
+  }
+  const std::string base = "preview " + p.plan + " --image-size 320x180 --mode contour --out " +
+                           (p.dir / "x.png").string() + " --json --pose-log " + log.string();
+  Result r = run(base);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(nlohmann::json::parse(r.out)["mean_displacement_mm"].get<double>(), 1e-6);
+  r = run(base + " --prerendered");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double speed_mm_s = plan.speed_m_s * 1000;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["mean_displacement_mm"].get<double>(), speed_mm_s * 0.02,
+              0.02 * speed_mm_s * 0.02);
+  fs::remove_all(p.dir);
+}
+
+TEST(CliPreview, bad_pose_logs_exit_with_status_2_and_say_where) {
+  const PreviewPlan p = preview_plan("previewbadlog");
+  const fs::path out = p.dir / "photo.png", log = p.dir / "poses.csv";
+  auto write = [&](const std::string& text) { std::ofstream(log) << text; };
+  struct Case {
+    std::string text, says;
+  };
+  const Case cases[] = {
+      {"time,x,y\n0,1,2\n", "header"},
+      {"t_s,x_mm,y_mm,z_mm,rx,ry,rz\n0,1,2,3,0,0,0\n0.1,1,2,x,0,0,0\n", "line 3"},
+      {"t_s,x_mm,y_mm,z_mm,rx,ry,rz\n0,1,2,3,0,0,0\n0.1,1,2,3,0,0\n", "7 numbers"},
+      {"t_s,x_mm,y_mm,z_mm,rx,ry,rz\n0.2,1,2,3,0,0,0\n0.1,1,2,3,0,0,0\n", "does not increase"},
+      {"t_s,x_mm,y_mm,z_mm,rx,ry,rz\n0,1,2,3,0,0,0\n", "at least two"},
+      {"t_s,x_mm,y_mm,z_mm,rx,ry,rz\n0,1,2,3,0,0,0\n0.1,1,2,3,0,0,0\n", "record the whole sweep"},
+  };
+  for (const Case& c : cases) {
+    write(c.text);
+    const Result r = run("preview " + p.plan + " --image-size 320x180 --out " + out.string() +
+                         " --pose-log " + log.string());
+    EXPECT_EQ(r.code, 2) << c.text << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.text << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const Result r = run("preview " + p.plan + " --out " + out.string() + " --pose-log /no/such.csv");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/no/such.csv"), std::string::npos) << r.err;
   fs::remove_all(p.dir);
 }
 

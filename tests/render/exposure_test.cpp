@@ -60,9 +60,9 @@ TEST(Exposure, a_sphere_in_slab_mode_is_painted_on_its_surface_covered_and_true_
   const Mesh sphere = shapes::uv_sphere(r, 64, 128);
   const auto sweep = straight_sweep(-r - 0.001, r + 0.001, 0.0002);  // 12 mm/s at 60 fps
   // At 640 x 480 the outline is 400 pixels across: a pixel at the edge is 0.5% of the area.
-  const Exposure e = simulate_exposure(sphere, small_display("90x90"), sweep, kFps,
-                                       front_camera(sphere, sweep, View::front, 640, 480),
-                                       quick(FrameMode::slab));
+  const Exposure e =
+      simulate_exposure(sphere, small_display("90x90"), sweep, kFps,
+                        front_camera(sphere, sweep, View::front, 640, 480), quick(FrameMode::slab));
   const ExposureFigures& f = e.figures;
   EXPECT_EQ(f.frames, sweep.size());
   EXPECT_NEAR(f.exposure_s, sweep.size() / kFps, 1e-12);
@@ -79,8 +79,8 @@ TEST(Exposure, a_cube_facing_the_display_has_gaps_in_contour_mode_that_slab_mode
   const Mesh cube = shapes::box(Vec3d(-0.03, -0.03, -0.03), Vec3d(0.03, 0.03, 0.03));
   const auto sweep = straight_sweep(-0.0313, 0.0313, 0.0002);
   const PinholeCamera cam = front_camera(cube, sweep, View::three_quarter, 640, 480);
-  const Exposure contour = simulate_exposure(cube, small_display("90x90"), sweep, kFps, cam,
-                                             quick(FrameMode::contour));
+  const Exposure contour =
+      simulate_exposure(cube, small_display("90x90"), sweep, kFps, cam, quick(FrameMode::contour));
   const Exposure slab =
       simulate_exposure(cube, small_display("90x90"), sweep, kFps, cam, quick(FrameMode::slab));
   // Seen from three-quarter, about half the visible surface is the face towards the camera,
@@ -123,6 +123,27 @@ TEST(Exposure, prerendered_frames_drift_with_speed_ripple_and_real_time_ones_do_
   // Ripple of 10% at 1 Hz on 12 mm/s: the robot is ahead by up to 0.1 * 12 / pi = 0.38 mm.
   EXPECT_GT(pre.figures.mean_displacement_mm, 0.1);
   EXPECT_LT(pre.figures.mean_displacement_mm, 0.39);
+}
+
+TEST(Exposure, a_pose_log_drives_the_display_and_prerendered_frames_drift_from_it) {
+  const Mesh sphere = shapes::uv_sphere(0.012, 32, 64);
+  const double speed = 0.012;
+  std::vector<Station> s = straight_sweep(-0.03, 0.03, speed / kFps);
+  for (Station& st : s) st.lit = std::abs(st.T_model_display.translation().z()) < 0.014;
+  // The robot ran 25 ms behind the plan: it reached station i's pose at i / fps + 0.025.
+  ExposureOptions o = quick(FrameMode::contour);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    o.pose_log.push_back({static_cast<double>(i) / kFps + 0.025, s[i].T_model_display});
+  o.pose_log.insert(o.pose_log.begin(), {0.0, s[0].T_model_display});
+  const PinholeCamera cam = front_camera(sphere, s);
+  const Exposure live = simulate_exposure(sphere, small_display(), s, kFps, cam, o);
+  EXPECT_LT(live.figures.mean_displacement_mm, 1e-9);  // frames follow the logged poses
+  o.prerendered = true;
+  const Exposure pre = simulate_exposure(sphere, small_display(), s, kFps, cam, o);
+  EXPECT_NEAR(pre.figures.mean_displacement_mm, speed * 0.025 * 1000, 0.003);
+  // A log that stops before the lit part ends is refused.
+  o.pose_log.resize(o.pose_log.size() / 2);
+  EXPECT_THROW(simulate_exposure(sphere, small_display(), s, kFps, cam, o), InputError);
 }
 
 TEST(Exposure, a_calibration_offset_moves_every_point_of_light_by_that_offset) {

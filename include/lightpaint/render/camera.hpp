@@ -34,11 +34,13 @@ std::string_view to_string(View view);
 /// `model_points` (the scaled model), swept by the lit `stations`. A display sends its light
 /// out of its screen side, towards -z of its frame (docs/plan-format.md: z points into the
 /// screen for a viewer), so every view looks along the sweep's mean direction of travel from
-/// before its start: front looks straight along it; three-quarter turns 35° about the screen's
-/// vertical and looks 15° down; side turns 60° (at 90° the display's light would not reach
-/// the camera at all); top looks 60° down. The distance is the nearest that keeps every point
-/// inside 90% of the image (and outside the model's bounding sphere).
+/// before its start: front looks straight along it; three-quarter turns 35° about the vertical
+/// and looks 15° down; side turns 60° (at 90° the display's light would not reach the camera at
+/// all); top looks 60° down. The camera stands upright: `up_model` is the world's up in the
+/// model frame (the robot base's z: plans place the model without turning it). The distance is
+/// the nearest that keeps every point inside 90% of the image (and outside the model's
+/// bounding sphere).
 void place_camera(PinholeCamera& camera, View view, const std::vector<Vec3d>& model_points,
-                  const std::vector<Station>& stations);
+                  const std::vector<Station>& stations, const Vec3d& up_model = Vec3d::UnitZ());
 
 }  // namespace lightpaint

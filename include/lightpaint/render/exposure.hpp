@@ -15,6 +15,12 @@
 
 namespace lightpaint {
 
+/// A recorded display pose: time from the sweep's start (station 0), and the pose.
+struct TimedPose {
+  double t_s = 0;
+  Pose T_model_display = Pose::Identity();
+};
+
 struct ExposureOptions {
   FrameOptions frame;               ///< line width, colour, contour or slab mode
   bool occlusion = false;           ///< draw only what the camera sees of the model as a solid
@@ -22,6 +28,10 @@ struct ExposureOptions {
   /// Kinetic photography: the display stays where the sweep's first lit frame is and the camera
   /// moves by the inverse motion. The geometry is the same; the program computes it that way.
   bool kinetic = false;
+
+  /// The display's poses as recorded (increasing times, covering the lit part), instead of the
+  /// plan's timing; speed ripple does not apply then (the log is what happened).
+  std::vector<TimedPose> pose_log;
 
   // Imperfections, on demand.
   /// The frame shown at time t was computed for the pose at t - latency (real-time slicing).
