@@ -92,6 +92,7 @@ include(CGAL_Eigen3_support)
 add_library(lightpaint_planning
   src/planning/backbone.cpp
   src/planning/cgal_skeleton.cpp
+  src/planning/deterministic_heap.cpp
   src/planning/plan_file.cpp
   src/planning/planner.cpp
 )

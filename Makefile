@@ -1,12 +1,12 @@
 # The two set-up commands of the README:
 #   make demo   installs what is missing, builds, and runs the main job on the bundled model
 #   make test   installs what is missing, builds, and runs every test (CTest)
-# and, for developers: make bench, make asan, make fuzz, make format.
+# and, for developers: make bench, make figures, make asan, make fuzz, make format.
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: setup build demo test bench asan fuzz format clean
+.PHONY: setup build demo test bench figures asan fuzz format clean
 
 setup:
 	@scripts/setup
@@ -32,6 +32,12 @@ bench: build
 	$(BUILD)/lightpaint calibrate bench --scenes 50 --poses 20 --noise-px 0.3
 	$(BUILD)/lightpaint calibrate bench --scenes 50 --poses 5 --noise-px 1
 	$(BUILD)/lightpaint calibrate bench --scenes 50 --poses 20 --noise-px 0.3 --setup camera-on-robot
+	$(BUILD)/bench/preview_bench --benchmark_out=out/preview_bench.json --benchmark_out_format=json
+	scripts/preview_table.py out/preview_bench.json
+
+# The README's simulated photos: every preview mode and imperfection on the demo's plan.
+figures: demo
+	scripts/preview_figures.py $(BUILD)/lightpaint out/demo/plan.json docs/images
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 asan: setup

@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "deterministic_heap.hpp"
 #include "lightpaint/core/aabb.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/mesh_topology.hpp"
@@ -87,6 +88,8 @@ Mesh decimate(const Mesh& closed_mesh, std::size_t target) {
 }
 
 Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
+  // Alpha wrapping's triangulation orders its cells by address too (deterministic_heap.hpp).
+  const detail::DeterministicHeapScope deterministic_heap;
   // CGAL's algorithms draw from one process-wide generator: seed it so the same model always
   // gives the same proxy and skeleton, in any process and on any call.
   CGAL::get_default_random() = CGAL::Random(0);
@@ -193,12 +196,19 @@ Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
     CGAL::Polygon_mesh_processing::reverse_face_orientations(sm);
   }
   proxy.mesh = from_surface_mesh(sm);
-  return proxy;
+  Proxy result;  // from the ordinary heap: it outlives the scope
+  {
+    const detail::DeterministicHeapPause pause;
+    result = proxy;
+  }
+  return result;
 }
 
 Skeleton mean_curvature_skeleton(const Proxy& proxy, const Mesh& original,
                                  const SkeletonOptions& options,
                                  const std::function<void(double)>& progress) {
+  // The flow's meso-skeleton orders its edges by address (deterministic_heap.hpp).
+  const detail::DeterministicHeapScope deterministic_heap;
   // The flow's Delaunay step shuffles its points with std::rand (CGAL's spatial sort): seed both
   // generators so the same proxy always gives the same skeleton.
   CGAL::get_default_random() = CGAL::Random(0);
@@ -264,7 +274,12 @@ Skeleton mean_curvature_skeleton(const Proxy& proxy, const Mesh& original,
       out.points.empty() ? 0.0
                          : static_cast<double>(n_inside) / static_cast<double>(out.points.size());
   if (progress) progress(1.0);
-  return out;
+  Skeleton result;  // from the ordinary heap: it outlives the scope
+  {
+    const detail::DeterministicHeapPause pause;
+    result = out;
+  }
+  return result;
 }
 
 }  // namespace lightpaint

@@ -11,6 +11,7 @@
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/planner.hpp"
+#include "lightpaint/planning/skeleton.hpp"
 
 namespace lightpaint {
 namespace {
@@ -142,6 +143,28 @@ TEST(Planner, every_sample_model_plans_with_full_coverage_and_gamma_at_most_one)
     // are moved to their surface vertices' centroid. docs/planning.md gives the fractions.
     EXPECT_GT(p.skeleton.inside_fraction, 0.95);
   }
+}
+
+TEST(Planner, the_skeleton_does_not_depend_on_the_heaps_history) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "sanitizer builds keep their own allocator (deterministic_heap.hpp)";
+#endif
+  // CGAL's flow orders its meso-skeleton's edges by address; the dragon's skeleton used to change
+  // with the length of a command-line argument. Compute it twice with a different heap between.
+  const Mesh dragon =
+      load_model(std::string(LIGHTPAINT_TEST_DATA) + "/ChineseDragon-10kv.off").mesh;
+  const Proxy proxy = make_skeleton_proxy(dragon);
+  const Skeleton first = mean_curvature_skeleton(proxy, dragon);
+  std::vector<std::vector<char>> clutter;
+  for (int i = 0; i < 2000; ++i)
+    clutter.emplace_back(static_cast<std::size_t>(17 + (i * 7919) % 3001));
+  for (std::size_t i = 0; i < clutter.size(); i += 3)
+    clutter[i].clear(), clutter[i].shrink_to_fit();
+  const Skeleton second = mean_curvature_skeleton(make_skeleton_proxy(dragon), dragon);
+  ASSERT_EQ(first.points.size(), second.points.size());
+  for (std::size_t i = 0; i < first.points.size(); ++i)
+    EXPECT_EQ(first.points[i], second.points[i]) << i;
+  EXPECT_EQ(first.edges, second.edges);
 }
 
 TEST(Planner, a_display_too_small_says_the_largest_size_that_fits) {

@@ -1,0 +1,209 @@
+#include "deterministic_heap.hpp"
+
+#include <sys/mman.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <mutex>
+#include <new>
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define LIGHTPAINT_NO_HEAP_REPLACEMENT 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || \
+    __has_feature(thread_sanitizer)
+#define LIGHTPAINT_NO_HEAP_REPLACEMENT 1
+#endif
+#endif
+
+namespace lightpaint::detail {
+
+#ifdef LIGHTPAINT_NO_HEAP_REPLACEMENT
+
+DeterministicHeapScope::DeterministicHeapScope() = default;
+DeterministicHeapScope::~DeterministicHeapScope() = default;
+DeterministicHeapPause::DeterministicHeapPause() = default;
+DeterministicHeapPause::~DeterministicHeapPause() = default;
+bool DeterministicHeapScope::active_in_this_build() {
+  return false;
+}
+
+#else
+
+namespace {
+
+// 64 GiB of address space, reserved without backing: only what is touched costs memory.
+constexpr std::size_t kReserve = std::size_t{64} << 30;
+constexpr std::size_t kHeader = 16;        // each block's size, keeping 16-byte alignment
+constexpr std::size_t kSmall = 64 * 1024;  // sizes up to this have a free list per 16 bytes
+constexpr std::size_t kClasses = kSmall / 16 + 1;
+
+struct FreeBlock {
+  FreeBlock* next;
+};
+
+// An epoch is one outermost scope: blocks come from its free lists or fresh from the top, so the
+// same sequence of allocations gets addresses in the same relative order whatever came before.
+// Blocks of earlier epochs that are freed later are dropped; an epoch whose blocks are all freed
+// by its end gives its pages back and its addresses to the next one.
+struct Arena {
+  std::mutex mutex;
+  std::atomic<char*> begin{nullptr};  // set once; read without the lock by operator delete
+  std::atomic<char*> end{nullptr};
+  char* top = nullptr;
+  char* epoch = nullptr;  // where the current epoch began
+  std::size_t live = 0;   // the current epoch's blocks not yet freed
+  int depth = 0;          // open scopes (on any thread)
+  FreeBlock* small[kClasses] = {};
+  FreeBlock* large = nullptr;  // first fit, in order of freeing
+};
+
+Arena& arena() {
+  static Arena a;  // constructed on first use; blocks may still be freed during exit
+  return a;
+}
+
+thread_local int t_depth = 0;
+
+bool in_arena(const void* p) {
+  Arena& a = arena();
+  const char* b = a.begin.load(std::memory_order_acquire);
+  return b != nullptr && p >= b && p < a.end.load(std::memory_order_relaxed);
+}
+
+std::size_t& block_size(void* user) {
+  return *reinterpret_cast<std::size_t*>(static_cast<char*>(user) - kHeader);
+}
+
+void clear_free_lists(Arena& a) {
+  for (FreeBlock*& head : a.small) head = nullptr;
+  a.large = nullptr;
+}
+
+void* arena_allocate(std::size_t n) {
+  Arena& a = arena();
+  const std::size_t size = n == 0 ? 16 : (n + 15) / 16 * 16;  // room for the free-list link
+  std::lock_guard<std::mutex> lock(a.mutex);
+  if (size <= kSmall) {
+    FreeBlock*& head = a.small[size / 16];
+    if (head != nullptr) {
+      FreeBlock* b = head;
+      head = b->next;
+      ++a.live;
+      return b;
+    }
+  } else {
+    for (FreeBlock** link = &a.large; *link != nullptr; link = &(*link)->next) {
+      if (block_size(*link) >= size) {
+        FreeBlock* b = *link;
+        *link = b->next;
+        ++a.live;
+        return b;
+      }
+    }
+  }
+  if (static_cast<std::size_t>(a.end.load(std::memory_order_relaxed) - a.top) < size + kHeader)
+    return nullptr;
+  char* user = a.top + kHeader;
+  a.top += size + kHeader;
+  block_size(user) = size;
+  ++a.live;
+  return user;
+}
+
+void arena_free(void* p) {
+  Arena& a = arena();
+  std::lock_guard<std::mutex> lock(a.mutex);
+  if (static_cast<char*>(p) < a.epoch || static_cast<char*>(p) >= a.top) return;  // older epoch
+  --a.live;
+  const std::size_t size = block_size(p);
+  FreeBlock* b = static_cast<FreeBlock*>(p);
+  if (size <= kSmall) {
+    b->next = a.small[size / 16];
+    a.small[size / 16] = b;
+  } else {
+    b->next = a.large;
+    a.large = b;
+  }
+}
+
+void open_scope() {
+  Arena& a = arena();
+  std::lock_guard<std::mutex> lock(a.mutex);
+  if (a.begin.load(std::memory_order_relaxed) == nullptr) {
+    void* p = mmap(nullptr, kReserve, PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    a.top = a.epoch = static_cast<char*>(p);
+    a.end.store(a.top + kReserve, std::memory_order_relaxed);
+    a.begin.store(a.top, std::memory_order_release);
+  }
+  if (a.depth++ == 0) {
+    a.epoch = a.top;
+    a.live = 0;
+    clear_free_lists(a);
+  }
+}
+
+void close_scope() {
+  Arena& a = arena();
+  std::lock_guard<std::mutex> lock(a.mutex);
+  if (--a.depth > 0 || a.live > 0) return;
+  // Every block of the epoch is free: give the pages back and the addresses to the next epoch.
+  const auto page = static_cast<std::uintptr_t>(4096);
+  const auto from = (reinterpret_cast<std::uintptr_t>(a.epoch) + page - 1) / page * page;
+  const auto to = reinterpret_cast<std::uintptr_t>(a.top) / page * page;
+  if (to > from) madvise(reinterpret_cast<void*>(from), to - from, MADV_DONTNEED);
+  a.top = a.epoch;
+  clear_free_lists(a);
+}
+
+}  // namespace
+
+DeterministicHeapScope::DeterministicHeapScope() {
+  open_scope();
+  ++t_depth;
+}
+DeterministicHeapScope::~DeterministicHeapScope() {
+  --t_depth;
+  close_scope();
+}
+DeterministicHeapPause::DeterministicHeapPause() : saved_(t_depth) {
+  t_depth = 0;
+}
+DeterministicHeapPause::~DeterministicHeapPause() {
+  t_depth = saved_;
+}
+bool DeterministicHeapScope::active_in_this_build() {
+  return true;
+}
+
+}  // namespace lightpaint::detail
+
+// The replaceable global allocation functions: libstdc++'s array, nothrow and sized forms call
+// these two, so replacing them covers every `new` and `delete` that is not over-aligned.
+void* operator new(std::size_t n) {
+  void* p = lightpaint::detail::t_depth > 0 ? lightpaint::detail::arena_allocate(n)
+                                            : std::malloc(n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+
+void operator delete(void* p) noexcept {
+  if (p == nullptr) return;
+  if (lightpaint::detail::in_arena(p))
+    lightpaint::detail::arena_free(p);
+  else
+    std::free(p);
+}
+
+void operator delete(void* p, std::size_t) noexcept {
+  operator delete(p);
+}
+
+namespace lightpaint::detail {
+#endif
+
+}  // namespace lightpaint::detail
