@@ -84,6 +84,118 @@ class FalloffTable {
   std::array<float, kSize + 1> table_{};
 };
 
+// The display's black level in the camera, accumulated at a coarse resolution (the display moves
+// between frames, so the haze is smooth): each frame, the display rectangle's image is filled,
+// each coarse pixel getting black x falloff(angle of its ray to the display's normal) x time.
+class BlackLevel {
+ public:
+  BlackLevel(const PinholeCamera& camera, int downsample)
+      : camera_(camera),
+        ds_(downsample),
+        wc_((camera.width + downsample - 1) / downsample),
+        hc_((camera.height + downsample - 1) / downsample),
+        sum_(static_cast<std::size_t>(wc_) * hc_, 0.f),
+        ray_(sum_.size()) {
+    for (int j = 0; j < hc_; ++j)
+      for (int i = 0; i < wc_; ++i) {
+        const double u = (i + 0.5) * ds_ - 0.5, v = (j + 0.5) * ds_ - 0.5;  // OpenCV coordinates
+        ray_[static_cast<std::size_t>(j) * wc_ + i] =
+            Vec3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1).normalized();
+      }
+  }
+
+  /// Adds one frame of the display at R, t (display in the camera frame). False, adding
+  /// nothing, when part of the display is behind the camera.
+  bool add(const Mat3d& R, const Vec3d& t, const DisplaySpec& spec, float black_dt,
+           const FalloffTable& falloff) {
+    std::array<Vec2d, 4> q;
+    const double hw = spec.width_m / 2, hh = spec.height_m / 2;
+    const Vec3d corners[4] = {t - hw * R.col(0) - hh * R.col(1), t + hw * R.col(0) - hh * R.col(1),
+                              t + hw * R.col(0) + hh * R.col(1), t - hw * R.col(0) + hh * R.col(1)};
+    for (int c = 0; c < 4; ++c) {
+      const Vec3d& p = corners[c];
+      if (!(p.z() > kNear)) return false;
+      // Coarse-pixel units, with coarse pixel (i, j)'s centre at (i + 0.5, j + 0.5).
+      q[static_cast<std::size_t>(c)] = Vec2d((camera_.fx * p.x() / p.z() + camera_.cx + 0.5) / ds_,
+                                             (camera_.fy * p.y() / p.z() + camera_.cy + 0.5) / ds_);
+    }
+    double area2 = 0;
+    for (int c = 0; c < 4; ++c) {
+      const Vec2d& a = q[static_cast<std::size_t>(c)];
+      const Vec2d& b = q[static_cast<std::size_t>((c + 1) % 4)];
+      area2 += a.x() * b.y() - a.y() * b.x();
+    }
+    const double orient = area2 >= 0 ? 1 : -1;
+    double xmin = q[0].x(), xmax = xmin, ymin = q[0].y(), ymax = ymin;
+    for (const Vec2d& p : q) {
+      xmin = std::min(xmin, p.x());
+      xmax = std::max(xmax, p.x());
+      ymin = std::min(ymin, p.y());
+      ymax = std::max(ymax, p.y());
+    }
+    const int i0 = std::max(0, static_cast<int>(std::floor(xmin)));
+    const int i1 = std::min(wc_ - 1, static_cast<int>(std::floor(xmax)));
+    const int j0 = std::max(0, static_cast<int>(std::floor(ymin)));
+    const int j1 = std::min(hc_ - 1, static_cast<int>(std::floor(ymax)));
+    const Vec3d r3 = R.col(2);
+    for (int jj = j0; jj <= j1; ++jj) {
+      // The row's span inside the convex quad: intersect the four edge half-planes.
+      double lo = i0, hi = i1 + 1;
+      const double yc = jj + 0.5;
+      bool empty = false;
+      for (int c = 0; c < 4 && !empty; ++c) {
+        const Vec2d& a = q[static_cast<std::size_t>(c)];
+        const Vec2d& b = q[static_cast<std::size_t>((c + 1) % 4)];
+        // Inside: orient * cross(b - a, p - a) >= 0, linear in p.x: A x + B >= 0.
+        const double A = -orient * (b.y() - a.y());
+        const double B = orient * ((b.x() - a.x()) * (yc - a.y()) + (b.y() - a.y()) * a.x());
+        if (std::abs(A) < 1e-15) {
+          if (B < 0) empty = true;
+        } else if (A > 0) {
+          lo = std::max(lo, -B / A - 0.5);
+        } else {
+          hi = std::min(hi, -B / A - 0.5);
+        }
+      }
+      if (empty) continue;
+      const int ia = std::max(i0, static_cast<int>(std::ceil(lo)));
+      const int ib = std::min(i1, static_cast<int>(std::floor(hi)));
+      for (int ii = ia; ii <= ib; ++ii) {
+        const std::size_t ci = static_cast<std::size_t>(jj) * wc_ + ii;
+        sum_[ci] += black_dt * falloff(r3.dot(ray_[ci]));
+      }
+    }
+    return true;
+  }
+
+  /// The accumulated black level at the camera's resolution, bilinearly.
+  std::vector<float> full_resolution() const {
+    const int W = camera_.width, H = camera_.height;
+    std::vector<float> out(static_cast<std::size_t>(W) * H);
+    auto at = [&](int i, int j) { return sum_[static_cast<std::size_t>(j) * wc_ + i]; };
+    for (int y = 0; y < H; ++y) {
+      const double fy = std::clamp((y + 0.5) / ds_ - 0.5, 0.0, hc_ - 1.0);
+      const int j0 = static_cast<int>(fy), j1 = std::min(j0 + 1, hc_ - 1);
+      const double wy = fy - j0;
+      for (int x = 0; x < W; ++x) {
+        const double fx = std::clamp((x + 0.5) / ds_ - 0.5, 0.0, wc_ - 1.0);
+        const int i0 = static_cast<int>(fx), i1 = std::min(i0 + 1, wc_ - 1);
+        const double wx = fx - i0;
+        out[static_cast<std::size_t>(y) * W + x] =
+            static_cast<float>((1 - wy) * ((1 - wx) * at(i0, j0) + wx * at(i1, j0)) +
+                               wy * ((1 - wx) * at(i0, j1) + wx * at(i1, j1)));
+      }
+    }
+    return out;
+  }
+
+ private:
+  const PinholeCamera& camera_;
+  int ds_, wc_, hc_;
+  std::vector<float> sum_;
+  std::vector<Vec3d> ray_;
+};
+
 // A bit per cell of a regular grid over a box: which cells received light.
 class BitGrid {
  public:
@@ -165,6 +277,24 @@ double weighted_quantile(std::vector<std::pair<double, double>>& v, double q) {
     if (acc >= q * total) return x;
   }
   return v.back().first;
+}
+
+// The distance of sampled points of light to the surface, weighted by their light.
+void error_figures(const Mesh& model, const std::vector<Vec3d>& points,
+                   const std::vector<double>& weights, ExposureFigures& fig) {
+  const TriangleTree tree(model);
+  std::vector<std::pair<double, double>> d;
+  d.reserve(points.size());
+  double sum = 0, wsum = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double e = tree.closest(points[i]).distance * 1000;
+    d.emplace_back(e, weights[i]);
+    sum += e * weights[i];
+    wsum += weights[i];
+    fig.max_error_mm = std::max(fig.max_error_mm, e);
+  }
+  fig.mean_error_mm = wsum > 0 ? sum / wsum : 0;
+  fig.p95_error_mm = weighted_quantile(d, 0.95);
 }
 
 }  // namespace
@@ -349,17 +479,7 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   const Pose T_camera_model = camera.T_model_camera.inverse();
   const Pose D = shown_pose(lit.front());  // kinetic: where the display stays
 
-  // Haze at a coarse resolution: unit rays per coarse pixel.
-  const int ds = o.haze_downsample;
-  const int Wc = (W + ds - 1) / ds, Hc = (H + ds - 1) / ds;
-  std::vector<float> haze_c(static_cast<std::size_t>(Wc) * Hc, 0.f);
-  std::vector<Vec3d> ray(haze_c.size());
-  for (int j = 0; j < Hc; ++j)
-    for (int i = 0; i < Wc; ++i) {
-      const double u = (i + 0.5) * ds - 0.5, v = (j + 0.5) * ds - 0.5;  // OpenCV coordinates
-      ray[static_cast<std::size_t>(j) * Wc + i] =
-          Vec3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1).normalized();
-    }
+  BlackLevel black_level(camera, o.haze_downsample);
 
   // Fidelity accumulators.
   const double size = box.extent().maxCoeff();
@@ -489,91 +609,13 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
       }
     }
 
-    // The black level of the whole display: its rectangle's image, at the coarse resolution.
-    {
-      std::array<Vec2d, 4> q;
-      bool behind = false;
-      const double hw = spec.width_m / 2, hh = spec.height_m / 2;
-      const Vec3d corners[4] = {
-          t - hw * R.col(0) - hh * R.col(1), t + hw * R.col(0) - hh * R.col(1),
-          t + hw * R.col(0) + hh * R.col(1), t - hw * R.col(0) + hh * R.col(1)};
-      for (int c = 0; c < 4; ++c) {
-        const Vec3d& p = corners[c];
-        if (!(p.z() > kNear)) behind = true;
-        // Coarse-pixel units, with coarse pixel (i, j)'s centre at (i + 0.5, j + 0.5).
-        q[static_cast<std::size_t>(c)] = Vec2d((camera.fx * p.x() / p.z() + camera.cx + 0.5) / ds,
-                                               (camera.fy * p.y() / p.z() + camera.cy + 0.5) / ds);
-      }
-      if (behind) {
-        ++ex.figures.haze_frames_skipped;
-      } else {
-        double area2 = 0;
-        for (int c = 0; c < 4; ++c) {
-          const Vec2d& a = q[static_cast<std::size_t>(c)];
-          const Vec2d& b = q[static_cast<std::size_t>((c + 1) % 4)];
-          area2 += a.x() * b.y() - a.y() * b.x();
-        }
-        const double orient = area2 >= 0 ? 1 : -1;
-        double xmin = q[0].x(), xmax = xmin, ymin = q[0].y(), ymax = ymin;
-        for (const Vec2d& p : q) {
-          xmin = std::min(xmin, p.x());
-          xmax = std::max(xmax, p.x());
-          ymin = std::min(ymin, p.y());
-          ymax = std::max(ymax, p.y());
-        }
-        const int i0 = std::max(0, static_cast<int>(std::floor(xmin)));
-        const int i1 = std::min(Wc - 1, static_cast<int>(std::floor(xmax)));
-        const int j0 = std::max(0, static_cast<int>(std::floor(ymin)));
-        const int j1 = std::min(Hc - 1, static_cast<int>(std::floor(ymax)));
-        const float black = static_cast<float>(display.black_nits() * dt);
-        for (int jj = j0; jj <= j1; ++jj) {
-          // The row's span inside the convex quad: intersect the four edge half-planes.
-          double lo = i0, hi = i1 + 1;
-          const double yc = jj + 0.5;
-          bool empty = false;
-          for (int c = 0; c < 4 && !empty; ++c) {
-            const Vec2d& a = q[static_cast<std::size_t>(c)];
-            const Vec2d& b = q[static_cast<std::size_t>((c + 1) % 4)];
-            // Inside: orient * cross(b - a, p - a) >= 0, linear in p.x: A x + B >= 0.
-            const double A = -orient * (b.y() - a.y());
-            const double B = orient * ((b.x() - a.x()) * (yc - a.y()) + (b.y() - a.y()) * a.x());
-            if (std::abs(A) < 1e-15) {
-              if (B < 0) empty = true;
-            } else if (A > 0) {
-              lo = std::max(lo, -B / A - 0.5);
-            } else {
-              hi = std::min(hi, -B / A - 0.5);
-            }
-          }
-          if (empty) continue;
-          const int ia = std::max(i0, static_cast<int>(std::ceil(lo)));
-          const int ib = std::min(i1, static_cast<int>(std::floor(hi)));
-          for (int ii = ia; ii <= ib; ++ii) {
-            const std::size_t ci = static_cast<std::size_t>(jj) * Wc + ii;
-            haze_c[ci] += black * falloff(r3.dot(ray[ci]));
-          }
-        }
-      }
-    }
+    // The black level of the whole display, every pixel of it, during the whole frame.
+    if (!black_level.add(R, t, spec, static_cast<float>(display.black_nits() * dt), falloff))
+      ++ex.figures.haze_frames_skipped;
     if (o.progress) o.progress(k + 1, lit.size());
   }
 
-  // Haze back to the full resolution, bilinearly.
-  ex.haze.resize(npx);
-  for (int y = 0; y < H; ++y) {
-    const double fy = std::clamp((y + 0.5) / ds - 0.5, 0.0, Hc - 1.0);
-    const int j0 = static_cast<int>(fy), j1 = std::min(j0 + 1, Hc - 1);
-    const double wy = fy - j0;
-    for (int x = 0; x < W; ++x) {
-      const double fx = std::clamp((x + 0.5) / ds - 0.5, 0.0, Wc - 1.0);
-      const int i0 = static_cast<int>(fx), i1 = std::min(i0 + 1, Wc - 1);
-      const double wx = fx - i0;
-      auto at = [&](int i, int jj) { return haze_c[static_cast<std::size_t>(jj) * Wc + i]; };
-      ex.haze[static_cast<std::size_t>(y) * W + x] =
-          static_cast<float>((1 - wy) * ((1 - wx) * at(i0, j0) + wx * at(i1, j0)) +
-                             wy * ((1 - wx) * at(i0, j1) + wx * at(i1, j1)));
-    }
-  }
+  ex.haze = black_level.full_resolution();
 
   ExposureFigures& fig = ex.figures;
   fig.frames = lit.size();
@@ -582,22 +624,7 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   fig.reference_spacing_mm = reference_spacing * 1000;
   fig.mean_displacement_mm = weight_sum > 0 ? 1000 * displacement_sum / weight_sum : 0;
 
-  // Error: painted points to the surface.
-  {
-    const TriangleTree tree(model);
-    std::vector<std::pair<double, double>> d;
-    d.reserve(error_points.size());
-    double sum = 0, wsum = 0;
-    for (std::size_t i = 0; i < error_points.size(); ++i) {
-      const double e = tree.closest(error_points[i]).distance * 1000;
-      d.emplace_back(e, error_weights[i]);
-      sum += e * error_weights[i];
-      wsum += error_weights[i];
-      fig.max_error_mm = std::max(fig.max_error_mm, e);
-    }
-    fig.mean_error_mm = wsum > 0 ? sum / wsum : 0;
-    fig.p95_error_mm = weighted_quantile(d, 0.95);
-  }
+  error_figures(model, error_points, error_weights, fig);
 
   // Coverage of the visible surface, and light per unit area over the painted surface.
   {
