@@ -57,7 +57,7 @@ struct Arena {
   std::size_t live = 0;   // the current epoch's blocks not yet freed
   int depth = 0;          // open scopes (on any thread)
   FreeBlock* small[kClasses] = {};
-  FreeBlock* large = nullptr;  // first fit, in order of freeing
+  FreeBlock* large[40] = {};  // powers of two from kSmall up (kReserve is 2^36)
 };
 
 Arena& arena() {
@@ -79,30 +79,33 @@ std::size_t& block_size(void* user) {
 
 void clear_free_lists(Arena& a) {
   for (FreeBlock*& head : a.small) head = nullptr;
-  a.large = nullptr;
+  for (FreeBlock*& head : a.large) head = nullptr;
+}
+
+// Sizes above kSmall are rounded up to a power of two, one free list each.
+std::size_t large_class(std::size_t size) {
+  std::size_t c = 0;
+  while ((kSmall << c) < size) ++c;
+  return c;
 }
 
 void* arena_allocate(std::size_t n) {
   Arena& a = arena();
-  const std::size_t size = n == 0 ? 16 : (n + 15) / 16 * 16;  // room for the free-list link
-  std::lock_guard<std::mutex> lock(a.mutex);
+  std::size_t size = n == 0 ? 16 : (n + 15) / 16 * 16;  // room for the free-list link
+  FreeBlock** head;
   if (size <= kSmall) {
-    FreeBlock*& head = a.small[size / 16];
-    if (head != nullptr) {
-      FreeBlock* b = head;
-      head = b->next;
-      ++a.live;
-      return b;
-    }
+    head = &a.small[size / 16];
   } else {
-    for (FreeBlock** link = &a.large; *link != nullptr; link = &(*link)->next) {
-      if (block_size(*link) >= size) {
-        FreeBlock* b = *link;
-        *link = b->next;
-        ++a.live;
-        return b;
-      }
-    }
+    const std::size_t c = large_class(size);
+    size = kSmall << c;
+    head = &a.large[c];
+  }
+  std::lock_guard<std::mutex> lock(a.mutex);
+  if (*head != nullptr) {
+    FreeBlock* b = *head;
+    *head = b->next;
+    ++a.live;
+    return b;
   }
   if (static_cast<std::size_t>(a.end.load(std::memory_order_relaxed) - a.top) < size + kHeader)
     return nullptr;
@@ -119,14 +122,10 @@ void arena_free(void* p) {
   if (static_cast<char*>(p) < a.epoch || static_cast<char*>(p) >= a.top) return;  // older epoch
   --a.live;
   const std::size_t size = block_size(p);
+  FreeBlock*& head = size <= kSmall ? a.small[size / 16] : a.large[large_class(size)];
   FreeBlock* b = static_cast<FreeBlock*>(p);
-  if (size <= kSmall) {
-    b->next = a.small[size / 16];
-    a.small[size / 16] = b;
-  } else {
-    b->next = a.large;
-    a.large = b;
-  }
+  b->next = head;
+  head = b;
 }
 
 void open_scope() {
