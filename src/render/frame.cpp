@@ -132,7 +132,7 @@ double FrameRenderer::max_contour_spacing(const Pose& T, const Pose* previous, c
   return best;
 }
 
-void FrameRenderer::splat(std::size_t idx, float cov, const std::array<float, 3>& colour) {
+std::uint32_t FrameRenderer::slot_of(std::size_t idx, const std::array<float, 3>& colour) {
   std::uint32_t& slot = slot_[idx];
   if (slot == 0) {
     touched_.push_back(static_cast<std::uint32_t>(idx));
@@ -140,9 +140,14 @@ void FrameRenderer::splat(std::size_t idx, float cov, const std::array<float, 3>
     colour_.push_back(colour);
     slot = static_cast<std::uint32_t>(touched_.size());
   }
-  if (cov > coverage_[slot - 1]) {
-    coverage_[slot - 1] = cov;
-    colour_[slot - 1] = colour;
+  return slot - 1;
+}
+
+void FrameRenderer::splat(std::size_t idx, float cov, const std::array<float, 3>& colour) {
+  const std::uint32_t k = slot_of(idx, colour);
+  if (cov > coverage_[k]) {
+    coverage_[k] = cov;
+    colour_[k] = colour;
   }
 }
 
@@ -388,21 +393,15 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
           if (d2 >= reach2) continue;
           const float cov = static_cast<float>(std::min(1.0, reach - std::sqrt(d2)));
           const std::size_t idx = static_cast<std::size_t>(y) * W + x;
-          std::uint32_t& slot = slot_[idx];
-          if (slot == 0) {
-            touched_.push_back(static_cast<std::uint32_t>(idx));
-            coverage_.push_back(0.f);
-            colour_.push_back(colour);
-            slot = static_cast<std::uint32_t>(touched_.size());
-          }
-          if (cov > coverage_[slot - 1]) {
-            coverage_[slot - 1] = cov;
+          const std::uint32_t s = slot_of(idx, colour);
+          if (cov > coverage_[s]) {
+            coverage_[s] = cov;
             if (options_.color == ColorMode::texture) {
               // Texture images hold sRGB values; the display's light is linear.
               const auto rgba = segment_color(mesh_, src, static_cast<float>(t));
               colour = {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
             }
-            colour_[slot - 1] = colour;
+            colour_[s] = colour;
           }
         }
       }

@@ -118,6 +118,8 @@ class FrameRenderer {
   std::unique_ptr<TriangleTree> tree_;  // slab mode
 
   void draw_slab(const Pose& T, const Pose& lower, const Pose& upper);
+  // The pixel's place in touched_, registering it (with `colour`) on its first touch.
+  std::uint32_t slot_of(std::size_t idx, const std::array<float, 3>& colour);
   void splat(std::size_t idx, float cov, const std::array<float, 3>& colour);
 };
 
