@@ -101,6 +101,15 @@ bool neighbours(const Pose& T, const Pose* previous, const Pose* next, Pose& pre
   return true;
 }
 
+// The display's plane at T, in the model frame.
+Plane display_plane(const Pose& T) {
+  const Vec3d normal = T.linear().col(2);
+  Plane plane;
+  plane.normal = normal;
+  plane.offset = normal.dot(T.translation());
+  return plane;
+}
+
 // Height along the unit normal n from p to the plane through `plane_pose` normal to its z.
 double height_to(const Pose& plane_pose, const Vec3d& p, const Vec3d& n) {
   const Vec3d m = plane_pose.linear().col(2);
@@ -118,16 +127,18 @@ double FrameRenderer::local_spacing(const Pose& T, const Pose* previous, const P
 }
 
 double FrameRenderer::max_contour_spacing(const Pose& T, const Pose* previous, const Pose* next) {
-  const Vec3d normal = T.linear().col(2);
-  Plane plane;
-  plane.normal = normal;
-  plane.offset = normal.dot(T.translation());
-  slicer_.slice(plane, contour_);
+  slicer_.slice(display_plane(T), contour_);
+  // The spacing is affine over the display: its value at the centre and its slopes per metre.
+  Pose prev, nxt;
+  if (!neighbours(T, previous, next, prev, nxt)) return 0;
+  const double s0 = local_spacing(T, &prev, &nxt, Vec2d(0, 0));
+  const double sx = local_spacing(T, &prev, &nxt, Vec2d(1, 0)) - s0;
+  const double sy = local_spacing(T, &prev, &nxt, Vec2d(0, 1)) - s0;
   const Pose T_display_model = T.inverse();
   double best = 0;
   for (const Vec3d& p : contour_.points) {
     const Vec3d q = T_display_model * p;
-    best = std::max(best, local_spacing(T, previous, next, Vec2d(q.x(), q.y())));
+    best = std::max(best, s0 + sx * q.x() + sy * q.y());
   }
   return best;
 }
@@ -291,11 +302,7 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
                            const Pose* next) {
   const DisplaySpec& spec = display_.spec;
   const int W = spec.width_px, H = spec.height_px;
-  const Vec3d normal = T_model_display.linear().col(2);
-  Plane plane;
-  plane.normal = normal;
-  plane.offset = normal.dot(T_model_display.translation());
-  slicer_.slice(plane, contour_);
+  slicer_.slice(display_plane(T_model_display), contour_);
 
   // Model frame -> display pixels (pixel-edge coordinates: pixel (i, j) covers [i, i+1)).
   const Pose T_display_model = T_model_display.inverse();
