@@ -127,6 +127,15 @@ add_library(lightpaint_render
 target_link_libraries(lightpaint_render PUBLIC lightpaint_core lightpaint_slicing
   PRIVATE lightpaint_flags)
 
+# --- robot: UR kinematics, the sweep's timing and checks, URScript, RTDE/dashboard/secondary
+# clients and the simulated controller. Plain POSIX sockets (docs/robot.md says why not Asio).
+find_package(Threads REQUIRED)
+add_library(lightpaint_robot
+  src/robot/kinematics.cpp
+)
+target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
+  PRIVATE lightpaint_flags)
+
 # --- the command-line program -------------------------------------------------------------------
 add_executable(lightpaint
   apps/lightpaint/main.cpp

@@ -48,3 +48,7 @@ lightpaint_test(calibration_tests
 lightpaint_test(render_tests
   SOURCES render/frame_test.cpp render/exposure_test.cpp render/triangle_tree_test.cpp
   LIBS lightpaint_render)
+
+lightpaint_test(robot_tests
+  SOURCES robot/kinematics_test.cpp
+  LIBS lightpaint_robot)
