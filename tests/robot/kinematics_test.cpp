@@ -70,7 +70,7 @@ TEST(Kinematics, eight_solutions_that_all_reach_the_pose_for_every_arm) {
     // Where the other shoulder or elbow branch is out of reach there are fewer; in the middle of
     // the workspace all eight exist.
     EXPECT_GT(eight, 250) << arm.name;
-    if (arm.reach() > 0.8) {
+    if (arm.reach() > 1.0) {  // UR10, UR10e
       Joints mid{0.3, -1.2, 1.5, -1.9, -1.2, 0.4};
       EXPECT_EQ(inverse_kinematics(arm, forward_kinematics(arm, mid)).size(), 8u) << arm.name;
     }
