@@ -132,6 +132,13 @@ target_link_libraries(lightpaint_render PUBLIC lightpaint_core lightpaint_slicin
 find_package(Threads REQUIRED)
 add_library(lightpaint_robot
   src/robot/kinematics.cpp
+  src/robot/rtde_client.cpp
+  src/robot/rtde_protocol.cpp
+  src/robot/sim_robot.cpp
+  src/robot/socket.cpp
+  src/robot/sweep.cpp
+  src/robot/urscript.cpp
+  src/robot/urscript_program.cpp
 )
 target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
   PRIVATE lightpaint_flags)
@@ -147,13 +154,15 @@ add_executable(lightpaint
   apps/lightpaint/cmd_info.cpp
   apps/lightpaint/cmd_plan.cpp
   apps/lightpaint/cmd_preview.cpp
+  apps/lightpaint/cmd_program.cpp
+  apps/lightpaint/cmd_robot.cpp
   apps/lightpaint/cmd_slice.cpp
   apps/lightpaint/cmd_slice_bench.cpp
   apps/lightpaint/plan_image.cpp
   apps/lightpaint/render_stack.cpp
 )
 target_link_libraries(lightpaint PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
-  lightpaint_planning lightpaint_calibration lightpaint_render opencv_core opencv_imgproc opencv_videoio
+  lightpaint_planning lightpaint_calibration lightpaint_render lightpaint_robot opencv_core opencv_imgproc opencv_videoio
   opencv_imgcodecs opencv_calib3d
   nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(lightpaint PRIVATE

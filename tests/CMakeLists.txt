@@ -50,5 +50,5 @@ lightpaint_test(render_tests
   LIBS lightpaint_render)
 
 lightpaint_test(robot_tests
-  SOURCES robot/kinematics_test.cpp
-  LIBS lightpaint_robot)
+  SOURCES robot/kinematics_test.cpp robot/sim_e2e_test.cpp
+  LIBS lightpaint_robot lightpaint_planning)

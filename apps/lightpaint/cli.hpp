@@ -24,6 +24,9 @@ void add_plan(CLI::App& app, Action& run);
 void add_calibrate(CLI::App& app, Action& run);
 void add_frames(CLI::App& app, Action& run);
 void add_preview(CLI::App& app, Action& run);
+void add_program(CLI::App& app, Action& run);
+void add_robot(CLI::App& app, Action& run);
+void add_sim_robot(CLI::App& app, Action& run);
 
 /// Parses "x,y,z"; throws InputError naming the flag otherwise.
 Vec3d parse_vec3(const std::string& text, const std::string& flag);

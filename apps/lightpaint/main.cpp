@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   lightpaint::cli::add_calibrate(app, run);
   lightpaint::cli::add_frames(app, run);
   lightpaint::cli::add_preview(app, run);
+  lightpaint::cli::add_program(app, run);
+  lightpaint::cli::add_robot(app, run);
+  lightpaint::cli::add_sim_robot(app, run);
   lightpaint::cli::add_demo(app, run);
   try {
     app.parse(argc, argv);

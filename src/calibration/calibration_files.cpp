@@ -274,6 +274,26 @@ std::string hand_eye_to_json(const HandEyeResult& r, const Board& board) {
   return j.dump(2) + "\n";
 }
 
+HandEyeFile read_hand_eye_file(const fs::path& path) {
+  const json j = read_json(path, "hand-eye file");
+  const std::string where = path.string();
+  HandEyeFile f;
+  const json& setup = field(j, "setup", where);
+  if (!setup.is_string()) throw InputError(where + ": \"setup\" must be a string");
+  try {
+    f.setup = parse_setup(setup.get<std::string>());
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+  const auto [mounted, fixed] = transform_names(f.setup);
+  f.T_ee_mounted = pose_from_row_major(numbers(field(j, mounted.c_str(), where), 16, where + ": " + mounted),
+                                       where + ": " + mounted);
+  f.T_base_fixed = pose_from_row_major(numbers(field(j, fixed.c_str(), where), 16, where + ": " + fixed),
+                                       where + ": " + fixed);
+  if (j.contains("frame")) f.in_display_frame = j.at("frame") == "display";
+  return f;
+}
+
 std::string studio_truth_to_json(const StudioScene& s) {
   const auto [mounted, fixed] = transform_names(s.setup);
   json j;

@@ -48,6 +48,16 @@ std::vector<HandEyeSample> load_hand_eye_samples(
     const SamplesFile& file, const CameraModel& camera, const std::string& file_name,
     const std::function<void(std::size_t, std::size_t)>& progress = {});
 
+/// What the robot program and the preview need from handeye.json.
+struct HandEyeFile {
+  Setup setup = Setup::display_on_robot;
+  Pose T_ee_mounted = Pose::Identity();  ///< T_ee_display or T_ee_camera
+  Pose T_base_fixed = Pose::Identity();  ///< T_base_camera or T_base_display
+  bool in_display_frame = true;          ///< false: the board's frame stands for the display's
+};
+/// Reads handeye.json; throws InputError naming the file and field for anything malformed.
+HandEyeFile read_hand_eye_file(const std::filesystem::path& path);
+
 /// handeye.json text (docs/calibration-files.md).
 std::string hand_eye_to_json(const HandEyeResult& result, const Board& board);
 

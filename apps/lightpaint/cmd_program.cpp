@@ -1,0 +1,187 @@
+// lightpaint program PLAN: the robot's URScript for a shoot, timed and checked against the arm.
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "cli.hpp"
+#include "lightpaint/calibration/calibration_files.hpp"
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/robot/urscript.hpp"
+
+namespace lightpaint::cli {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180;
+
+struct ProgramArgs {
+  std::string plan, robot = "ur10", handeye, mount, camera_pose;
+  double exposure_s = 0, slow = 1;
+  std::string strategy = "servoj";
+  std::string out = "sweep.script";
+  bool dry_run = false, json = false;
+  double floor_mm = 0, max_tcp_speed_mm_s = 1000, max_joint_accel = 4, joint_speed_fraction = 0.9;
+  double servo_hz = 0;
+};
+
+Pose pose_mm_rad(const std::string& text, const std::string& flag) {
+  const auto v = parse_numbers(text, 6, flag, "x,y,z (mm),rx,ry,rz (rotation vector, rad)");
+  return pose_from_ur({v[0] / 1000, v[1] / 1000, v[2] / 1000, v[3], v[4], v[5]});
+}
+
+nlohmann::json figures_json(const Sweep& sw, const Script* script, const ProgramArgs& a) {
+  const SweepFigures& f = sw.figures;
+  nlohmann::json per_joint = nlohmann::json::array(), accel = nlohmann::json::array(),
+                 start = nlohmann::json::array();
+  double max_joint = 0;
+  for (int i = 0; i < 6; ++i) {
+    per_joint.push_back(f.max_joint_speed[i] / kDeg);
+    accel.push_back(f.max_joint_accel[i]);
+    max_joint = std::max(max_joint, f.max_joint_speed[i] / kDeg);
+    if (!sw.samples.empty()) start.push_back(sw.samples.front().q[i] / kDeg);
+  }
+  nlohmann::json j = {
+      {"plan", a.plan},
+      {"robot", sw.arm.name},
+      {"mode", sw.mode == SweepMode::kinetic ? "kinetic" : "light-painting"},
+      {"strategy", a.strategy},
+      {"dry_run", a.dry_run},
+      {"reachable", f.reachable},
+      {"feasible", sw.problems.empty()},
+      {"problems", sw.problems},
+      {"duration_s", f.duration_s},
+      {"lit_duration_s", f.lit_duration_s},
+      {"run_up_s", f.run_up_s},
+      {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
+      {"max_tcp_speed_mm_s", f.max_tcp_speed_m_s * 1000},
+      {"max_tcp_accel_m_s2", f.max_tcp_accel_m_s2},
+      {"max_joint_speed_deg_s", max_joint},
+      {"joint_speed_deg_s", per_joint},
+      {"joint_speed_fraction", f.max_joint_speed_fraction},
+      {"joint_accel_rad_s2", accel},
+      {"min_singularity_margin", f.min_singularity_margin},
+      {"singularity",
+       {{"wrist_deg", f.min_margin.wrist_rad / kDeg},
+        {"elbow_deg", f.min_margin.elbow_rad / kDeg},
+        {"shoulder_mm", f.min_margin.shoulder_m * 1000}}},
+      {"min_height_mm", f.min_height_m * 1000},
+      {"start_joints_deg", start},
+      {"sample_hz", sw.sample_dt > 0 ? 1 / sw.sample_dt : 0},
+  };
+  if (script) {
+    j["waypoints"] = script->motion_commands;
+    j["script"] = a.out;
+    j["script_bytes"] = script->text.size();
+    if (script->strategy == ScriptStrategy::movep) j["movep_accel_m_s2"] = script->movep_accel_m_s2;
+  } else {
+    j["waypoints"] = 0;
+  }
+  return j;
+}
+
+int run_program(const ProgramArgs& a) {
+  const URArm& arm = ur_arm(a.robot);
+  const ScriptStrategy strategy = parse_strategy(a.strategy);
+  if (a.handeye.empty() == a.mount.empty())
+    throw InputError("give the display's (camera's) mount on the flange: --handeye handeye.json "
+                     "(from lightpaint calibrate hand-eye) or --mount x,y,z,rx,ry,rz");
+  if (a.exposure_s < 0) throw InputError("--exposure must be positive");
+  if (!(a.slow > 0 && a.slow <= 1)) throw InputError("--slow must be in (0, 1]: 0.5 sweeps at half speed");
+  if (!(a.max_tcp_speed_mm_s > 0)) throw InputError("--max-tcp-speed must be positive");
+  if (!(a.max_joint_accel > 0)) throw InputError("--max-joint-accel must be positive");
+  if (!(a.joint_speed_fraction > 0 && a.joint_speed_fraction <= 1))
+    throw InputError("--joint-speed-fraction must be in (0, 1]");
+  if (a.servo_hz < 0 || a.servo_hz > arm.controller_hz)
+    throw InputError("--servo-hz must be at most the controller's " +
+                     std::to_string(static_cast<int>(arm.controller_hz)) + " Hz");
+  const PlanFile plan = read_plan(a.plan);
+
+  SweepInput in;
+  in.stations = plan.stations;
+  in.T_base_model = plan.T_base_model;
+  in.display = plan.display;
+  in.plan_speed_m_s = plan.speed_m_s;
+  if (!a.handeye.empty()) {
+    const HandEyeFile he = read_hand_eye_file(a.handeye);
+    in.T_ee_tool = he.T_ee_mounted;
+    if (he.setup == Setup::camera_on_robot) {
+      in.mode = SweepMode::kinetic;
+      in.T_base_display_fixed = he.T_base_fixed;
+      if (a.camera_pose.empty())
+        throw InputError("kinetic photography (" + a.handeye + " is camera-on-robot): give "
+                         "--camera-pose, where the camera of the equivalent light painting "
+                         "would be (T_base_camera, x,y,z mm, rx,ry,rz rad)");
+      in.T_base_camera_virtual = pose_mm_rad(a.camera_pose, "--camera-pose");
+    }
+  } else {
+    in.T_ee_tool = pose_mm_rad(a.mount, "--mount");
+  }
+  SweepOptions so;
+  so.exposure_s = a.exposure_s;
+  so.slow_factor = a.slow;
+  so.sample_hz = a.servo_hz;
+  so.floor_m = a.floor_mm / 1000;
+  so.max_tcp_speed_m_s = a.max_tcp_speed_mm_s / 1000;
+  so.max_joint_accel_rad_s2 = a.max_joint_accel;
+  so.max_joint_speed_fraction = a.joint_speed_fraction;
+  const Sweep sw = plan_robot_sweep(arm, in, so);
+  if (!sw.problems.empty()) {
+    if (a.json) print_json(figures_json(sw, nullptr, a));
+    require_feasible(sw);  // throws: exit 2, nothing written
+  }
+  ScriptOptions sco;
+  sco.strategy = strategy;
+  sco.dry_run = a.dry_run;
+  const Script script = write_urscript(sw, sco);
+  write_text_file(a.out, script.text);
+  if (a.json) {
+    print_json(figures_json(sw, &script, a));
+    return 0;
+  }
+  const SweepFigures& f = sw.figures;
+  std::cout << "wrote " << a.out << ": " << script.motion_commands << " "
+            << (strategy == ScriptStrategy::servoj ? "servoj steps" : "movep waypoints") << " for a "
+            << arm.name << (a.dry_run ? " (dry run, display dark)" : "") << "\n"
+            << "sweep " << f.duration_s << " s, lit " << f.lit_duration_s << " s at "
+            << f.lit_speed_m_s * 1000 << " mm/s; fastest joint at "
+            << f.max_joint_speed_fraction * 100 << "% of its rated speed; tool up to "
+            << f.max_tcp_speed_m_s * 1000 << " mm/s\n"
+            << "singularity margins: wrist " << f.min_margin.wrist_rad / kDeg << " deg, elbow "
+            << f.min_margin.elbow_rad / kDeg << " deg, shoulder " << f.min_margin.shoulder_m * 1000
+            << " mm\n";
+  return 0;
+}
+}  // namespace
+
+void add_program(CLI::App& app, Action& run) {
+  auto a = std::make_shared<ProgramArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "program", "Write the robot's URScript for a plan, checked against the arm's limits");
+  cmd->add_option("PLAN", a->plan, "plan.json from lightpaint plan")->required();
+  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e")->capture_default_str();
+  cmd->add_option("--handeye", a->handeye, "handeye.json from lightpaint calibrate hand-eye");
+  cmd->add_option("--mount", a->mount,
+                  "instead of --handeye: T_ee_display as x,y,z (mm),rx,ry,rz (rad)");
+  cmd->add_option("--camera-pose", a->camera_pose,
+                  "kinetic mode: the equivalent light painting's T_base_camera, x,y,z mm,rx,ry,rz rad");
+  cmd->add_option("--exposure", a->exposure_s, "lit duration in seconds (default: the plan's speed)");
+  cmd->add_option("--strategy", a->strategy,
+                  "servoj (default: exact timing) or movep (constant tool speed, blended waypoints)")
+      ->capture_default_str();
+  cmd->add_flag("--dry-run", a->dry_run, "sweep with the display dark (register 24 = 3)");
+  cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]")->capture_default_str();
+  cmd->add_option("--servo-hz", a->servo_hz, "servoj rate (default: the controller's 125/500 Hz)");
+  cmd->add_option("--floor", a->floor_mm, "nothing goes below this height in the base frame, mm")
+      ->capture_default_str();
+  cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s")->capture_default_str();
+  cmd->add_option("--max-joint-accel", a->max_joint_accel, "joint acceleration limit, rad/s²")
+      ->capture_default_str();
+  cmd->add_option("--joint-speed-fraction", a->joint_speed_fraction,
+                  "joints stay under this fraction of their rated speed")
+      ->capture_default_str();
+  cmd->add_option("--out", a->out, "URScript file to write")->capture_default_str();
+  cmd->add_flag("--json", a->json, "print the figures as JSON");
+  cmd->callback([a, &run] { run = [a] { return run_program(*a); }; });
+}
+
+}  // namespace lightpaint::cli

@@ -1,0 +1,342 @@
+// lightpaint robot ...: talk to a UR controller (or lightpaint sim-robot): record the pose
+// stream, send a program, run a shoot while recording, dashboard commands.
+// lightpaint sim-robot: the simulated controller.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "cli.hpp"
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/robot/rtde_client.hpp"
+#include "lightpaint/robot/sim_robot.hpp"
+#include "lightpaint/robot/urscript.hpp"
+
+namespace lightpaint::cli {
+namespace {
+using clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted = true; }
+void catch_interrupt() {
+  g_interrupted = false;
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
+}
+
+std::uint16_t port_of(int p, const char* flag) {
+  if (p < 0 || p > 65535) throw InputError(std::string(flag) + " must be a port number 0..65535");
+  return static_cast<std::uint16_t>(p);
+}
+
+/// The pose log of docs/preview.md: t_s,x_mm,y_mm,z_mm,rx,ry,rz, t from the first row.
+std::string pose_csv(const std::vector<rtde::RobotState>& s) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "t_s,x_mm,y_mm,z_mm,rx,ry,rz\n";
+  for (const auto& x : s) {
+    const auto& p = x.actual_TCP_pose;
+    out << x.timestamp - s.front().timestamp << "," << p[0] * 1000 << "," << p[1] * 1000 << ","
+        << p[2] * 1000 << "," << p[3] << "," << p[4] << "," << p[5] << "\n";
+  }
+  return out.str();
+}
+
+double measured_rate(const std::vector<rtde::RobotState>& s) {
+  if (s.size() < 2) return 0;
+  return static_cast<double>(s.size() - 1) / (s.back().timestamp - s.front().timestamp);
+}
+
+/// Restores time order by the controller's timestamps and drops duplicates (a reconnect can
+/// repeat a sample).
+void order_by_timestamp(std::vector<rtde::RobotState>& s) {
+  std::stable_sort(s.begin(), s.end(),
+                   [](const auto& a, const auto& b) { return a.timestamp < b.timestamp; });
+  s.erase(std::unique(s.begin(), s.end(),
+                      [](const auto& a, const auto& b) { return a.timestamp == b.timestamp; }),
+          s.end());
+}
+
+struct RecordArgs {
+  std::string host;
+  int port = 30004;
+  double frequency = 125, duration_s = 0;
+  std::string out;
+  bool sweep_only = false, json = false;
+};
+
+nlohmann::json stream_json(const RtdeClient& c, const std::vector<rtde::RobotState>& s) {
+  const RtdeStats st = c.stats();
+  return {{"controller_version", c.version().text()},
+          {"requested_hz", 0},
+          {"controller_rate_hz", c.actual_frequency()},
+          {"samples", s.size()},
+          {"measured_hz", measured_rate(s)},
+          {"duration_s", s.size() > 1 ? s.back().timestamp - s.front().timestamp : 0.0},
+          {"skipped", st.skipped},
+          {"stalls", st.stalls},
+          {"longest_silence_ms", st.longest_silence_s * 1000},
+          {"drops", st.drops},
+          {"reconnects", st.reconnects}};
+}
+
+int run_record(const RecordArgs& a) {
+  if (a.out.empty()) throw InputError("give --out poses.csv");
+  if (a.duration_s < 0) throw InputError("--duration must be positive (0: until Ctrl-C)");
+  RtdeClientOptions o;
+  o.host = a.host;
+  o.port = port_of(a.port, "--port");
+  o.frequency = a.frequency;
+  RtdeClient client(o);
+  client.start();
+  catch_interrupt();
+  std::vector<rtde::RobotState> samples;
+  samples.reserve(static_cast<std::size_t>(std::max(1.0, a.duration_s) * 510));
+  const auto t0 = clock::now();
+  Progress bar("recording", a.duration_s > 0 ? static_cast<std::size_t>(a.duration_s * 10) : 0);
+  while (!g_interrupted) {
+    const double elapsed = std::chrono::duration<double>(clock::now() - t0).count();
+    if (a.duration_s > 0 && elapsed >= a.duration_s) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    client.drain(samples);
+    bar.update(static_cast<std::size_t>(elapsed * 10));
+  }
+  client.stop();
+  client.drain(samples);
+  order_by_timestamp(samples);
+  if (a.sweep_only)
+    std::erase_if(samples, [](const auto& s) { return s.output_int_register[kSweepRegister] == kIdle; });
+  if (samples.empty())
+    throw Error("no pose samples were received" +
+                std::string(a.sweep_only ? " while a sweep ran (register 24 stayed 0)" : ""));
+  write_text_file(a.out, pose_csv(samples));
+  nlohmann::json j = stream_json(client, samples);
+  j["requested_hz"] = a.frequency;
+  j["out"] = a.out;
+  if (a.json)
+    print_json(j);
+  else
+    std::cout << "recorded " << samples.size() << " poses at " << measured_rate(samples)
+              << " Hz (controller " << client.version().text() << ") to " << a.out << "\n";
+  return 0;
+}
+
+struct RunArgs {
+  std::string script, host, out;
+  int rtde_port = 30004, script_port = 30002, dashboard_port = 29999;
+  double frequency = 125, timeout_s = 600;
+  bool json = false;
+};
+
+int run_run(const RunArgs& a) {
+  std::ifstream in(a.script);
+  if (!in) throw InputError("cannot open " + a.script + ": check the path");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  RtdeClientOptions o;
+  o.host = a.host;
+  o.port = port_of(a.rtde_port, "--rtde-port");
+  o.frequency = a.frequency;
+  RtdeClient client(o);
+  client.start();
+  send_script(a.host, port_of(a.script_port, "--script-port"), text);
+  catch_interrupt();
+  std::vector<rtde::RobotState> samples;
+  samples.reserve(1 << 16);
+  bool started = false, finished = false;
+  const auto t0 = clock::now();
+  Progress bar("sweep", 0);
+  while (!finished) {
+    if (g_interrupted) {
+      DashboardClient d(a.host, port_of(a.dashboard_port, "--dashboard-port"));
+      d.command("stop");
+      client.stop();
+      throw Error("interrupted: the program was stopped (dashboard stop); nothing was written");
+    }
+    if (std::chrono::duration<double>(clock::now() - t0).count() > a.timeout_s) {
+      DashboardClient d(a.host, port_of(a.dashboard_port, "--dashboard-port"));
+      d.command("stop");
+      throw Error("the program did not finish within --timeout " + std::to_string(a.timeout_s) +
+                  " s: stopped it");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const std::size_t before = samples.size();
+    client.drain(samples);
+    for (std::size_t i = before; i < samples.size(); ++i) {
+      if (samples[i].runtime_state == 2) started = true;
+      if (started && samples[i].runtime_state == 1) finished = true;
+      if (samples[i].safety_status == 3) {
+        client.stop();
+        throw Error("the robot went into a protective stop during the sweep: nothing was written");
+      }
+    }
+    bar.update(0);
+  }
+  client.stop();
+  order_by_timestamp(samples);
+  std::erase_if(samples, [](const auto& s) { return s.output_int_register[kSweepRegister] == kIdle; });
+  if (samples.empty()) throw Error("the program ran but never reported a sweep (register 24)");
+  if (!a.out.empty()) write_text_file(a.out, pose_csv(samples));
+  std::size_t lit = 0;
+  for (const auto& s : samples) lit += s.output_int_register[kSweepRegister] == kLit;
+  nlohmann::json j = stream_json(client, samples);
+  j["lit_samples"] = lit;
+  j["lit_duration_s"] = static_cast<double>(lit) / std::max(1.0, client.actual_frequency());
+  j["out"] = a.out;
+  if (a.json)
+    print_json(j);
+  else
+    std::cout << "sweep done: " << samples.size() << " poses (" << lit << " lit) at "
+              << measured_rate(samples) << " Hz" << (a.out.empty() ? "" : " to " + a.out) << "\n";
+  return 0;
+}
+
+struct SendArgs {
+  std::string script, host;
+  int port = 30002;
+};
+
+int run_send(const SendArgs& a) {
+  std::ifstream in(a.script);
+  if (!in) throw InputError("cannot open " + a.script + ": check the path");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  send_script(a.host, port_of(a.port, "--port"), ss.str());
+  std::cout << "sent " << a.script << " to " << a.host << ":" << a.port << "\n";
+  return 0;
+}
+
+struct DashArgs {
+  std::string host;
+  int port = 29999;
+  std::vector<std::string> words;
+};
+
+int run_dashboard(const DashArgs& a) {
+  std::string cmd;
+  for (const auto& w : a.words) cmd += (cmd.empty() ? "" : " ") + w;
+  DashboardClient d(a.host, port_of(a.port, "--port"));
+  std::cout << d.command(cmd) << "\n";
+  return 0;
+}
+
+struct SimArgs {
+  std::string robot = "ur10", host = "127.0.0.1", programs = ".";
+  int rtde_port = 30004, script_port = 30002, dashboard_port = 29999;
+  double jitter_ms = 0, drop_rate = 0, duration_s = 0, stop_at_s = -1, close_at_s = -1;
+  unsigned seed = 1;
+  bool power_off = false, quiet = false;
+};
+
+int run_sim(const SimArgs& a) {
+  SimRobotOptions o;
+  o.arm = a.robot;
+  o.host = a.host;
+  o.rtde_port = port_of(a.rtde_port, "--rtde-port");
+  o.script_port = port_of(a.script_port, "--script-port");
+  o.dashboard_port = port_of(a.dashboard_port, "--dashboard-port");
+  o.jitter_ms = a.jitter_ms;
+  o.drop_rate = a.drop_rate;
+  o.seed = a.seed;
+  o.powered = !a.power_off;
+  o.programs_dir = a.programs;
+  if (!a.quiet) o.log = [](const std::string& l) { std::cerr << l << "\n"; };
+  if (a.duration_s < 0) throw InputError("--duration must be positive (0: until Ctrl-C)");
+  SimRobot sim(o);
+  sim.start();
+  std::cout << "{\"rtde_port\": " << sim.rtde_port() << ", \"script_port\": " << sim.script_port()
+            << ", \"dashboard_port\": " << sim.dashboard_port() << "}" << std::endl;
+  catch_interrupt();
+  const auto t0 = clock::now();
+  bool stopped = false, closed = false;
+  while (!g_interrupted) {
+    const double t = std::chrono::duration<double>(clock::now() - t0).count();
+    if (a.duration_s > 0 && t >= a.duration_s) break;
+    if (!stopped && a.stop_at_s >= 0 && t >= a.stop_at_s) {
+      sim.protective_stop("--protective-stop-at");
+      stopped = true;
+    }
+    if (!closed && a.close_at_s >= 0 && t >= a.close_at_s) {
+      sim.close_rtde_connections();
+      closed = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  sim.stop();
+  return 0;
+}
+}  // namespace
+
+void add_robot(CLI::App& app, Action& run) {
+  CLI::App* robot = app.add_subcommand("robot", "Talk to a UR controller (or lightpaint sim-robot)");
+  robot->require_subcommand(1);
+
+  auto r = std::make_shared<RecordArgs>();
+  CLI::App* rec = robot->add_subcommand("record", "Record the pose stream (RTDE) to a CSV pose log");
+  rec->add_option("--robot", r->host, "the controller's address")->required();
+  rec->add_option("--port", r->port, "RTDE port")->capture_default_str();
+  rec->add_option("--frequency", r->frequency, "Hz (CB3: up to 125, e-Series: 500)")->capture_default_str();
+  rec->add_option("--duration", r->duration_s, "seconds (0: until Ctrl-C)")->capture_default_str();
+  rec->add_flag("--sweep-only", r->sweep_only, "keep only samples while a lightpaint sweep runs");
+  rec->add_option("--out", r->out, "pose log to write (t_s,x_mm,y_mm,z_mm,rx,ry,rz)")->required();
+  rec->add_flag("--json", r->json, "print the figures as JSON");
+  rec->callback([r, &run] { run = [r] { return run_record(*r); }; });
+
+  auto u = std::make_shared<RunArgs>();
+  CLI::App* rn = robot->add_subcommand("run", "Send a sweep program and record its poses until it ends");
+  rn->add_option("SCRIPT", u->script, "URScript from lightpaint program")->required();
+  rn->add_option("--robot", u->host, "the controller's address")->required();
+  rn->add_option("--out", u->out, "pose log of the sweep to write");
+  rn->add_option("--rtde-port", u->rtde_port)->capture_default_str();
+  rn->add_option("--script-port", u->script_port)->capture_default_str();
+  rn->add_option("--dashboard-port", u->dashboard_port)->capture_default_str();
+  rn->add_option("--frequency", u->frequency, "RTDE rate, Hz")->capture_default_str();
+  rn->add_option("--timeout", u->timeout_s, "stop the program after this many seconds")->capture_default_str();
+  rn->add_flag("--json", u->json, "print the figures as JSON");
+  rn->callback([u, &run] { run = [u] { return run_run(*u); }; });
+
+  auto s = std::make_shared<SendArgs>();
+  CLI::App* snd = robot->add_subcommand("send", "Send a URScript program (secondary interface)");
+  snd->add_option("SCRIPT", s->script, "URScript file")->required();
+  snd->add_option("--robot", s->host, "the controller's address")->required();
+  snd->add_option("--port", s->port)->capture_default_str();
+  snd->callback([s, &run] { run = [s] { return run_send(*s); }; });
+
+  auto d = std::make_shared<DashArgs>();
+  CLI::App* dash = robot->add_subcommand(
+      "dashboard", "One dashboard command: play, stop, pause, robotmode, programState, safetystatus ...");
+  dash->add_option("COMMAND", d->words, "the command and its arguments")->required();
+  dash->add_option("--robot", d->host, "the controller's address")->required();
+  dash->add_option("--port", d->port)->capture_default_str();
+  dash->callback([d, &run] { run = [d] { return run_dashboard(*d); }; });
+}
+
+void add_sim_robot(CLI::App& app, Action& run) {
+  auto a = std::make_shared<SimArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sim-robot", "A simulated UR controller on loopback: RTDE, script and dashboard ports");
+  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e")->capture_default_str();
+  cmd->add_option("--host", a->host, "address to listen on")->capture_default_str();
+  cmd->add_option("--rtde-port", a->rtde_port, "0: any free port")->capture_default_str();
+  cmd->add_option("--script-port", a->script_port)->capture_default_str();
+  cmd->add_option("--dashboard-port", a->dashboard_port)->capture_default_str();
+  cmd->add_option("--jitter-ms", a->jitter_ms, "send each data package up to this late")->capture_default_str();
+  cmd->add_option("--drop-rate", a->drop_rate, "probability of skipping a data package")->capture_default_str();
+  cmd->add_option("--seed", a->seed)->capture_default_str();
+  cmd->add_option("--programs", a->programs, "folder where dashboard load finds programs")->capture_default_str();
+  cmd->add_flag("--power-off", a->power_off, "start powered off (power on, brake release first)");
+  cmd->add_option("--duration", a->duration_s, "exit after this many seconds (0: until Ctrl-C)")
+      ->capture_default_str();
+  cmd->add_option("--protective-stop-at", a->stop_at_s, "fault: a protective stop after S seconds");
+  cmd->add_option("--close-rtde-at", a->close_at_s, "fault: close every RTDE connection after S seconds");
+  cmd->add_flag("--quiet", a->quiet, "no event log on stderr");
+  cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
+}
+
+}  // namespace lightpaint::cli

@@ -1,0 +1,113 @@
+#pragma once
+// The robot's side of a shoot: from a plan's stations and the calibrated mount to a timed,
+// checked motion of the arm (docs/robot.md). The lit part of the path runs at constant speed;
+// the robot accelerates on the run-up and stops on the run-out. Everything the arm would do is
+// checked (reach, joint limits, joint speed and acceleration, tool speed, singularities, the
+// floor) before a program is written; a sweep that fails a check is refused with what to change.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lightpaint/core/display_spec.hpp"
+#include "lightpaint/core/pose.hpp"
+#include "lightpaint/core/station.hpp"
+#include "lightpaint/core/types.hpp"
+#include "lightpaint/robot/kinematics.hpp"
+
+namespace lightpaint {
+
+/// The poses of the moving tool (display, or camera in kinetic mode) along the plan's path, in
+/// the robot base frame, by arc length (stations interpolated: translation linearly, rotation by
+/// slerp).
+class ToolPath {
+ public:
+  ToolPath(std::vector<double> s, std::vector<Pose> T_base_tool);
+  Pose at(double s) const;
+  double start() const { return s_.front(); }
+  double end() const { return s_.back(); }
+  /// The arc length whose pose is nearest (in position) to p, searched from hint (m).
+  double nearest_s(const Vec3d& p, double hint) const;
+  const std::vector<double>& s() const { return s_; }
+  const std::vector<Pose>& poses() const { return T_; }
+
+ private:
+  std::vector<double> s_;
+  std::vector<Pose> T_;
+};
+
+enum class SweepMode { light_painting, kinetic };
+
+struct SweepInput {
+  std::vector<Station> stations;
+  Pose T_base_model = Pose::Identity();
+  DisplaySpec display;
+  double plan_speed_m_s = 0;
+  SweepMode mode = SweepMode::light_painting;
+  /// Light painting: T_ee_display. Kinetic: T_ee_camera.
+  Pose T_ee_tool = Pose::Identity();
+  /// Kinetic only: where the (fixed) display is, and where the camera of the equivalent light
+  /// painting would be (T_base_camera in the plan's base frame): the robot moves the camera so
+  /// that its pose relative to the display is the same as in that light painting.
+  Pose T_base_display_fixed = Pose::Identity();
+  Pose T_base_camera_virtual = Pose::Identity();
+};
+
+struct SweepOptions {
+  double exposure_s = 0;        ///< > 0: the lit part lasts this long (else the plan's speed)
+  double slow_factor = 1;       ///< dry run slower: every speed times this (<= 1)
+  double sample_hz = 0;         ///< the trajectory's rate; 0: the controller's (125 or 500 Hz)
+  double max_tcp_speed_m_s = 1.0;      ///< below UR's default safety limit (1.5 m/s)
+  double max_joint_speed_fraction = 0.9;  ///< of each joint's rated maximum speed
+  double max_joint_accel_rad_s2 = 4.0;    ///< UR does not publish these; conservative
+  double min_wrist_deg = 5;     ///< |q5| from 0 and 180 degrees
+  double min_elbow_deg = 5;     ///< |q3| from 0 and 180 degrees
+  double min_shoulder_m = 0.05; ///< wrist centre from the base-shoulder plane
+  /// No part of the flange or of the display's (camera's) centre and corners goes below this
+  /// height in the base frame (the table the arm stands on is at 0).
+  double floor_m = 0.0;
+};
+
+/// One sample of the timed motion.
+struct SweepSample {
+  double t = 0;  ///< s from the start of the sweep (at rest at the first station)
+  double s = 0;  ///< arc length, m
+  bool lit = false;
+  Pose T_base_tool;  ///< the display (camera) pose: what actual_TCP_pose reports with the TCP set
+  Joints q{};
+};
+
+struct SweepFigures {
+  double duration_s = 0, lit_duration_s = 0, run_up_s = 0;
+  double lit_speed_m_s = 0;
+  double lit_start_s_m = 0, lit_end_s_m = 0;  ///< arc lengths where the lit part begins and ends
+  double max_tcp_speed_m_s = 0, max_tcp_accel_m_s2 = 0;
+  Joints max_joint_speed{}, max_joint_accel{};  ///< rad/s, rad/s² per joint
+  double max_joint_speed_fraction = 0;          ///< of the rated speed, worst joint
+  SingularityMargin min_margin;                  ///< each the smallest along the path
+  double min_singularity_margin = 0;             ///< SingularityMargin::normalized, smallest
+  double min_height_m = 0;                       ///< lowest flange or tool point
+  bool reachable = false;
+  int branch = -1;  ///< which of the 8 IK solutions at the start the path follows
+};
+
+struct Sweep {
+  URArm arm;
+  SweepMode mode = SweepMode::light_painting;
+  Pose T_ee_tool = Pose::Identity();
+  double sample_dt = 0;
+  std::vector<SweepSample> samples;  ///< at sample_dt, from rest to rest
+  SweepFigures figures;
+  /// What makes the sweep impossible or unsafe, each with what to change. Empty: the arm can do it.
+  std::vector<std::string> problems;
+  ToolPath path{{0, 1}, {Pose::Identity(), Pose::Identity()}};
+};
+
+/// Times the plan's path and solves and checks the arm's motion along it. Never throws for a
+/// sweep the arm cannot do (see `problems`); throws InputError for malformed input (fewer than
+/// two stations, no lit part, no run-up, a non-positive speed).
+Sweep plan_robot_sweep(const URArm& arm, const SweepInput& input, const SweepOptions& options);
+
+/// Throws InputError listing sweep.problems, when there are any.
+void require_feasible(const Sweep& sweep);
+
+}  // namespace lightpaint

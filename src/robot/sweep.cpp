@@ -1,0 +1,358 @@
+#include "lightpaint/robot/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/core/types.hpp"
+
+namespace lightpaint {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180;
+
+std::string fmt(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+std::string mm(double m) { return fmt("%.1f mm", m * 1000); }
+
+/// Arc length at time t of the motion: a cosine speed ramp from rest over the run-up (length La,
+/// duration Ta = 2 La / v), constant speed v over the lit part, the mirror ramp to rest.
+struct Timing {
+  double s0 = 0, La = 0, Ll = 0, Lc = 0, v = 0;
+  double Ta() const { return 2 * La / v; }
+  double Tl() const { return Ll / v; }
+  double Tc() const { return 2 * Lc / v; }
+  double total() const { return Ta() + Tl() + Tc(); }
+  double s(double t) const {
+    const double ta = Ta(), tl = Tl(), tc = Tc();
+    if (t <= 0) return s0;
+    if (t < ta) return s0 + v * (t / 2 - ta / (2 * kPi) * std::sin(kPi * t / ta));
+    if (t <= ta + tl) return s0 + La + v * (t - ta);
+    const double u = std::min(t - ta - tl, tc);
+    // Mirror of the run-up: speed v (1 + cos(pi u / tc)) / 2.
+    return s0 + La + Ll + v * (u / 2 + tc / (2 * kPi) * std::sin(kPi * u / tc));
+  }
+};
+
+double joint_step_limit(const URArm& arm, int i, double dt) {
+  // A step larger than twice the joint's rated speed allows is a jump between IK branches (or a
+  // passage through a singularity), not motion.
+  return std::max(2 * arm.max_speed[i] * dt, 1e-3);
+}
+}  // namespace
+
+ToolPath::ToolPath(std::vector<double> s, std::vector<Pose> T) : s_(std::move(s)), T_(std::move(T)) {
+  if (s_.size() < 2 || s_.size() != T_.size())
+    throw InputError("a tool path needs at least two poses, one per arc length");
+  for (std::size_t i = 1; i < s_.size(); ++i)
+    if (!(s_[i] > s_[i - 1])) throw InputError("the path's arc lengths must increase");
+}
+
+Pose ToolPath::at(double s) const {
+  if (s <= s_.front()) return T_.front();
+  if (s >= s_.back()) return T_.back();
+  const auto it = std::upper_bound(s_.begin(), s_.end(), s);
+  const std::size_t i = static_cast<std::size_t>(it - s_.begin()) - 1;
+  // Cubic Hermite (Catmull-Rom with the arc-length spacing) through the stations, for the
+  // position and for the rotation as a rotation vector relative to station i: smooth in speed
+  // and turn rate across stations, so the arm's joints see no kinks (a piecewise-linear path
+  // would jerk the wrist at every station).
+  const std::size_t n = s_.size();
+  const std::size_t a = i == 0 ? 0 : i - 1, d = std::min(n - 1, i + 2), b = i, c = i + 1;
+  const double h = s_[c] - s_[b];
+  const double u = (s - s_[b]) / h;
+  const Mat3d Rb_t = T_[b].linear().transpose();
+  auto rel = [&](std::size_t k) { return vector_from_rotation(Rb_t * T_[k].linear()); };
+  const Vec3d rb = Vec3d::Zero(), rc = rel(c), ra = rel(a), rd = rel(d);
+  const Vec3d pb = T_[b].translation(), pc = T_[c].translation();
+  auto tangent = [&](const Vec3d& prev, const Vec3d& next, double sp, double sn) {
+    return sn > sp ? Vec3d((next - prev) / (sn - sp)) : Vec3d::Zero();
+  };
+  const Vec3d mpb = tangent(T_[a].translation(), pc, s_[a], s_[c]) * h;
+  const Vec3d mpc = tangent(pb, T_[d].translation(), s_[b], s_[d]) * h;
+  const Vec3d mrb = tangent(ra, rc, s_[a], s_[c]) * h;
+  const Vec3d mrc = tangent(rb, rd, s_[b], s_[d]) * h;
+  const double u2 = u * u, u3 = u2 * u;
+  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+               h11 = u3 - u2;
+  Pose P = Pose::Identity();
+  P.translation() = h00 * pb + h10 * mpb + h01 * pc + h11 * mpc;
+  P.linear() = T_[b].linear() * rotation_from_vector(h00 * rb + h10 * mrb + h01 * rc + h11 * mrc);
+  return P;
+}
+
+double ToolPath::nearest_s(const Vec3d& p, double hint) const {
+  // Search the segments around the hint, widening until the distance stops improving.
+  const auto it = std::upper_bound(s_.begin(), s_.end(), hint);
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(s_.size());
+  const std::ptrdiff_t c = std::clamp<std::ptrdiff_t>(it - s_.begin() - 1, 0, n - 2);
+  double best_d = std::numeric_limits<double>::infinity(), best_s = hint;
+  auto try_segment = [&](std::ptrdiff_t i) {
+    const Vec3d a = T_[static_cast<std::size_t>(i)].translation();
+    const Vec3d b = T_[static_cast<std::size_t>(i + 1)].translation();
+    const Vec3d ab = b - a;
+    const double u = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-30), 0.0, 1.0);
+    const double d = (a + u * ab - p).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      const auto si = static_cast<std::size_t>(i);
+      best_s = s_[si] + u * (s_[si + 1] - s_[si]);
+    }
+  };
+  const std::ptrdiff_t window = 64;
+  for (std::ptrdiff_t i = std::max<std::ptrdiff_t>(0, c - window);
+       i <= std::min(n - 2, c + window); ++i)
+    try_segment(i);
+  return best_s;
+}
+
+Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOptions& o) {
+  if (in.stations.size() < 2) throw InputError("the plan has fewer than two stations");
+  Sweep sw;
+  sw.arm = arm;
+  sw.mode = in.mode;
+  sw.T_ee_tool = in.T_ee_tool;
+
+  // The tool's poses at the stations, in the base frame.
+  std::vector<double> s;
+  std::vector<Pose> T;
+  const Pose T_model_camera = in.T_base_model.inverse() * in.T_base_camera_virtual;
+  double lit_start = std::numeric_limits<double>::quiet_NaN(), lit_end = lit_start;
+  for (const Station& st : in.stations) {
+    s.push_back(st.s);
+    if (in.mode == SweepMode::light_painting)
+      T.push_back(in.T_base_model * st.T_model_display);
+    else
+      T.push_back(in.T_base_display_fixed * st.T_model_display.inverse() * T_model_camera);
+    if (st.lit) {
+      if (std::isnan(lit_start)) lit_start = st.s;
+      lit_end = st.s;
+    }
+  }
+  sw.path = ToolPath(s, T);
+  if (std::isnan(lit_start) || !(lit_end > lit_start))
+    throw InputError("the plan has no lit part: re-plan it (lightpaint plan)");
+  Timing tm;
+  tm.s0 = s.front();
+  tm.La = lit_start - s.front();
+  tm.Ll = lit_end - lit_start;
+  tm.Lc = s.back() - lit_end;
+  if (tm.La <= 0 || tm.Lc <= 0)
+    throw InputError("the plan has no run-up before or after the lit part, so the arm cannot be "
+                     "at speed when the light starts: re-plan with a run-up (plan --run-up)");
+  if (!(o.slow_factor > 0 && o.slow_factor <= 1))
+    throw InputError("the slow-down factor must be in (0, 1]");
+  double v = o.exposure_s > 0 ? tm.Ll / o.exposure_s : in.plan_speed_m_s;
+  if (!(v > 0) || !std::isfinite(v))
+    throw InputError("the sweep's speed must be positive: give --exposure S");
+  v *= o.slow_factor;
+  tm.v = v;
+
+  SweepFigures& f = sw.figures;
+  f.lit_speed_m_s = v;
+  f.lit_duration_s = tm.Tl();
+  f.run_up_s = tm.Ta();
+  f.lit_start_s_m = lit_start;
+  f.lit_end_s_m = lit_end;
+  const double hz = o.sample_hz > 0 ? o.sample_hz : arm.controller_hz;
+  sw.sample_dt = 1 / hz;
+  const double dt = sw.sample_dt;
+  const auto n = static_cast<std::size_t>(std::ceil(tm.total() / dt - 1e-9)) + 1;
+  f.duration_s = static_cast<double>(n - 1) * dt;
+
+  sw.samples.resize(n);
+  const Pose T_tool_ee = in.T_ee_tool.inverse();
+  std::vector<Pose> T_base_ee(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    SweepSample& x = sw.samples[k];
+    x.t = static_cast<double>(k) * dt;
+    x.s = tm.s(x.t);
+    x.lit = x.s >= lit_start - 1e-12 && x.s <= lit_end + 1e-12 && x.t >= tm.Ta() - 1e-9 &&
+            x.t <= tm.Ta() + tm.Tl() + 1e-9;
+    x.T_base_tool = sw.path.at(x.s);
+    T_base_ee[k] = x.T_base_tool * T_tool_ee;
+  }
+
+  // Follow each of the start's IK solutions along the path; keep the branch that stays
+  // continuous and furthest from singularities.
+  const auto starts = inverse_kinematics(arm, T_base_ee[0]);
+  std::vector<Joints> best;
+  double best_margin = -1;
+  std::size_t furthest = 0;
+  for (std::size_t b = 0; b < starts.size(); ++b) {
+    std::vector<Joints> q(n);
+    q[0] = starts[b];
+    bool ok = true;
+    double margin = singularity_margin(arm, q[0]).normalized();
+    for (std::size_t k = 1; k < n && ok; ++k) {
+      if (!nearest_inverse(arm, T_base_ee[k], q[k - 1], q[k])) {
+        ok = false;
+        furthest = std::max(furthest, k);
+        break;
+      }
+      for (int i = 0; i < 6; ++i)
+        if (std::abs(q[k][i] - q[k - 1][i]) > joint_step_limit(arm, i, dt)) ok = false;
+      if (!ok) furthest = std::max(furthest, k);
+      if (k % 8 == 0) margin = std::min(margin, singularity_margin(arm, q[k]).normalized());
+    }
+    if (ok && margin > best_margin) {
+      best_margin = margin;
+      best = std::move(q);
+      f.branch = static_cast<int>(b);
+    }
+  }
+  if (best.empty()) {
+    f.reachable = false;
+    const SweepSample& x = sw.samples[std::min(furthest, n - 1)];
+    const Vec3d p = T_base_ee[std::min(furthest, n - 1)].translation();
+    if (starts.empty() || !inverse_kinematics(arm, T_base_ee[std::min(furthest, n - 1)]).size()) {
+      sw.problems.push_back(
+          "out of reach: the " + arm.name + " cannot put the flange at (" + mm(p.x()) + ", " +
+          mm(p.y()) + ", " + mm(p.z()) + ") in its base frame, " + mm(x.s) +
+          " along the path (its reach is " + mm(arm.reach() + arm.d6) +
+          "): move the model closer to the robot (plan --position), plan a smaller --size, or "
+          "mount the display closer to the flange");
+    } else {
+      sw.problems.push_back(
+          "no continuous arm motion: every branch of the arm's inverse kinematics flips or passes "
+          "through a singularity " + mm(x.s) + " along the path (flange at (" + mm(p.x()) + ", " +
+          mm(p.y()) + ", " + mm(p.z()) +
+          ")): move or turn the model (plan --position) so the path stays clear of the base "
+          "axis and of the stretched-out arm");
+    }
+    return sw;
+  }
+  f.reachable = true;
+
+  // Joint limits: shift a joint's whole motion by whole turns when that centres it.
+  for (int i = 0; i < 6; ++i) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Joints& q : best) lo = std::min(lo, q[i]), hi = std::max(hi, q[i]);
+    const double shift = -2 * kPi * std::round((lo + hi) / 2 / (2 * kPi));
+    for (Joints& q : best) q[i] += shift;
+    lo += shift, hi += shift;
+    if (hi > arm.position_limit[i] || lo < -arm.position_limit[i])
+      sw.problems.push_back("joint " + std::to_string(i + 1) + " would turn from " +
+                            fmt("%.0f", lo / kDeg) + " to " + fmt("%.0f", hi / kDeg) +
+                            " degrees, beyond its ±" +
+                            fmt("%.0f", arm.position_limit[i] / kDeg) +
+                            " degree limit: turn the model about the path or mount the display "
+                            "turned on the flange");
+  }
+  for (std::size_t k = 0; k < n; ++k) sw.samples[k].q = best[k];
+
+  // Speeds, accelerations, margins, height.
+  f.min_margin.wrist_rad = f.min_margin.elbow_rad = f.min_margin.shoulder_m = 1e9;
+  f.min_margin.reach_m = arm.reach();
+  f.min_singularity_margin = 1;
+  f.min_height_m = std::numeric_limits<double>::infinity();
+  double worst_speed_fraction = 0;
+  int worst_joint = 0;
+  double worst_speed_s = 0, worst_margin_s = 0, low_s = 0;
+  std::string worst_kind;
+  const double hw = in.display.width_m / 2, hh = in.display.height_m / 2;
+  for (std::size_t k = 0; k < n; ++k) {
+    const SweepSample& x = sw.samples[k];
+    if (k > 0 && k + 1 < n) {
+      for (int i = 0; i < 6; ++i) {
+        const double qd = (best[k + 1][i] - best[k - 1][i]) / (2 * dt);
+        const double qdd = (best[k + 1][i] - 2 * best[k][i] + best[k - 1][i]) / (dt * dt);
+        f.max_joint_speed[i] = std::max(f.max_joint_speed[i], std::abs(qd));
+        f.max_joint_accel[i] = std::max(f.max_joint_accel[i], std::abs(qdd));
+        const double frac = std::abs(qd) / arm.max_speed[i];
+        if (frac > worst_speed_fraction) worst_speed_fraction = frac, worst_joint = i, worst_speed_s = x.s;
+      }
+      const Vec3d a = sw.samples[k - 1].T_base_tool.translation(),
+                  c = sw.samples[k + 1].T_base_tool.translation(), b = x.T_base_tool.translation();
+      f.max_tcp_speed_m_s = std::max(f.max_tcp_speed_m_s, (c - a).norm() / (2 * dt));
+      f.max_tcp_accel_m_s2 = std::max(f.max_tcp_accel_m_s2, (c - 2 * b + a).norm() / (dt * dt));
+    }
+    const SingularityMargin m = singularity_margin(arm, x.q);
+    f.min_margin.wrist_rad = std::min(f.min_margin.wrist_rad, m.wrist_rad);
+    f.min_margin.elbow_rad = std::min(f.min_margin.elbow_rad, m.elbow_rad);
+    f.min_margin.shoulder_m = std::min(f.min_margin.shoulder_m, m.shoulder_m);
+    if (m.normalized() < f.min_singularity_margin) {
+      f.min_singularity_margin = m.normalized();
+      worst_margin_s = x.s;
+    }
+    // Height of the flange and of the tool's centre and corners (a display's rectangle).
+    double low = T_base_ee[k].translation().z();
+    const Pose& P = x.T_base_tool;
+    for (double sx : {-1.0, 0.0, 1.0})
+      for (double sy : {-1.0, 0.0, 1.0}) {
+        if (in.mode == SweepMode::kinetic && (sx != 0 || sy != 0)) continue;
+        low = std::min(low, (P * Vec3d(sx * hw, sy * hh, 0)).z());
+      }
+    if (low < f.min_height_m) f.min_height_m = low, low_s = x.s;
+  }
+  f.max_joint_speed_fraction = worst_speed_fraction;
+
+  const double exposure_now = f.lit_duration_s;
+  const double allowed = o.max_joint_speed_fraction;
+  if (worst_speed_fraction > allowed) {
+    const double factor = worst_speed_fraction / allowed;
+    sw.problems.push_back(
+        "too fast: joint " + std::to_string(worst_joint + 1) + " would turn at " +
+        fmt("%.0f", f.max_joint_speed[worst_joint] / kDeg) + " deg/s " + mm(worst_speed_s) +
+        " along the path, over " + fmt("%.0f", allowed * 100) + "% of its " +
+        fmt("%.0f", arm.max_speed[worst_joint] / kDeg) +
+        " deg/s: slow down, e.g. --exposure " + fmt("%.1f", exposure_now * factor * 1.05) +
+        " (now " + fmt("%.1f", exposure_now) + " s)");
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (f.max_joint_accel[i] > o.max_joint_accel_rad_s2) {
+      // Where the path bends sharply the spike grows with the speed (over one station interval)
+      // or its square (over a fixed length): slowing by the ratio itself always suffices.
+      const double factor = f.max_joint_accel[i] / o.max_joint_accel_rad_s2;
+      sw.problems.push_back(
+          "joint " + std::to_string(i + 1) + " would accelerate at " +
+          fmt("%.1f", f.max_joint_accel[i]) + " rad/s², over the " +
+          fmt("%.1f", o.max_joint_accel_rad_s2) +
+          " rad/s² limit: slow down (--exposure " + fmt("%.1f", exposure_now * factor * 1.05) +
+          ") or re-plan with a longer run-up (plan --run-up)");
+      break;
+    }
+  }
+  if (f.max_tcp_speed_m_s > o.max_tcp_speed_m_s)
+    sw.problems.push_back("the tool would move at " + fmt("%.0f", f.max_tcp_speed_m_s * 1000) +
+                          " mm/s, over the " + fmt("%.0f", o.max_tcp_speed_m_s * 1000) +
+                          " mm/s limit: lengthen --exposure");
+  if (f.min_margin.wrist_rad < o.min_wrist_deg * kDeg || f.min_margin.elbow_rad < o.min_elbow_deg * kDeg ||
+      f.min_margin.shoulder_m < o.min_shoulder_m) {
+    std::string which;
+    if (f.min_margin.wrist_rad < o.min_wrist_deg * kDeg)
+      which = "the wrist singularity (wrist 2 at " + fmt("%.1f", f.min_margin.wrist_rad / kDeg) +
+              " deg from 0/180, limit " + fmt("%.0f", o.min_wrist_deg) + ")";
+    else if (f.min_margin.elbow_rad < o.min_elbow_deg * kDeg)
+      which = "the elbow singularity (the arm stretched out: elbow at " +
+              fmt("%.1f", f.min_margin.elbow_rad / kDeg) + " deg, limit " +
+              fmt("%.0f", o.min_elbow_deg) + ")";
+    else
+      which = "the shoulder singularity (wrist " + mm(f.min_margin.shoulder_m) +
+              " from the base axis plane, limit " + mm(o.min_shoulder_m) + ")";
+    sw.problems.push_back("the path passes too near " + which + " around " + mm(worst_margin_s) +
+                          " along the path: move the model (plan --position) or turn the "
+                          "display on its mount so the wrist stays bent");
+  }
+  if (f.min_height_m < o.floor_m)
+    sw.problems.push_back("the arm would go down to " + mm(f.min_height_m) + " (below the floor at " +
+                          mm(o.floor_m) + ") " + mm(low_s) +
+                          " along the path: raise the model (plan --position) or lower --floor");
+  return sw;
+}
+
+void require_feasible(const Sweep& sweep) {
+  if (sweep.problems.empty()) return;
+  std::string msg = "the " + sweep.arm.name + " cannot do this sweep, nothing was written:";
+  for (const std::string& p : sweep.problems) msg += "\n  - " + p;
+  throw InputError(msg);
+}
+
+}  // namespace lightpaint
