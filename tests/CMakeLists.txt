@@ -50,5 +50,6 @@ lightpaint_test(render_tests
   LIBS lightpaint_render)
 
 lightpaint_test(robot_tests
-  SOURCES robot/kinematics_test.cpp robot/sim_e2e_test.cpp
+  SOURCES robot/kinematics_test.cpp robot/sim_e2e_test.cpp robot/rtde_protocol_test.cpp
+          robot/rtde_client_test.cpp robot/sim_robot_test.cpp robot/sweep_test.cpp
   LIBS lightpaint_robot lightpaint_planning)

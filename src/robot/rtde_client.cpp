@@ -169,10 +169,10 @@ void RtdeClient::run() {
       const double silence = std::chrono::duration<double>(clock::now() - last_package).count();
       if (!stalled && silence * 1000 >= stall_ms) {
         stalled = true;
-        connected_ = false;
         std::lock_guard lock(mutex_);
         ++stats_.stalls;
         stats_.last_stall_detect_s = silence;
+        connected_ = false;  // after the figures, so a reader of connected() sees them
       }
       if (silence * 1000 >= o_.reconnect_after_ms) dropped = true;
     }

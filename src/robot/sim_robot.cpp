@@ -504,7 +504,10 @@ void SimRobot::rtde_session(net::Socket socket_in) {
               }
               bool ok = negotiated;
               for (const std::string& nm : names) {
-                const auto fld = rtde::output_field(nm);
+                auto fld = rtde::output_field(nm);
+                if (std::find(o_.missing_outputs.begin(), o_.missing_outputs.end(), nm) !=
+                    o_.missing_outputs.end())
+                  fld.reset();
                 types.emplace_back(fld ? rtde::type_name(fld->type) : "NOT_FOUND");
                 ok = ok && fld.has_value();
               }

@@ -303,7 +303,7 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
         fmt("%.0f", f.max_joint_speed[worst_joint] / kDeg) + " deg/s " + mm(worst_speed_s) +
         " along the path, over " + fmt("%.0f", allowed * 100) + "% of its " +
         fmt("%.0f", arm.max_speed[worst_joint] / kDeg) +
-        " deg/s: slow down, e.g. --exposure " + fmt("%.1f", exposure_now * factor * 1.05) +
+        " deg/s: slow down, e.g. --exposure " + fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) +
         " (now " + fmt("%.1f", exposure_now) + " s)");
   }
   for (int i = 0; i < 6; ++i) {
@@ -315,7 +315,7 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
           "joint " + std::to_string(i + 1) + " would accelerate at " +
           fmt("%.1f", f.max_joint_accel[i]) + " rad/s², over the " +
           fmt("%.1f", o.max_joint_accel_rad_s2) +
-          " rad/s² limit: slow down (--exposure " + fmt("%.1f", exposure_now * factor * 1.05) +
+          " rad/s² limit: slow down (--exposure " + fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) +
           ") or re-plan with a longer run-up (plan --run-up)");
       break;
     }

@@ -35,6 +35,8 @@ struct SimRobotOptions {
   Joints home{0, -1.5708, 1.5708, -1.5708, -1.5708, 0};
   bool powered = true;           ///< start RUNNING (powered, brakes released); else POWER_OFF
   bool text_in_handshake = false;  ///< fault: a text message before the version reply
+  /// Outputs this controller does not have (as an older software version): NOT_FOUND.
+  std::vector<std::string> missing_outputs;
   std::filesystem::path programs_dir = ".";  ///< where dashboard `load` finds programs
   std::function<void(const std::string&)> log;  ///< every event, as a line
 };

@@ -1,0 +1,153 @@
+// The simulated controller: the dashboard's answers, programs it refuses (and why), motion with
+// the arm's timing, a protective stop, and its own joint limits.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/robot/rtde_client.hpp"
+#include "lightpaint/robot/sim_robot.hpp"
+#include "lightpaint/robot/urscript_program.hpp"
+#include "robot_test_util.hpp"
+
+namespace lightpaint {
+namespace {
+
+TEST(SimRobot, dashboard_answers_like_the_controller) {
+  const auto dir = std::filesystem::temp_directory_path() / "lightpaint_sim_dashboard";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "wave.script") << "def wave():\n  movej([0,-1.5708,1.5708,-1.5708,-1.5708,0.05], a=2, v=1)\nend\n";
+  }
+  SimRobotOptions so = test::sim_options("ur10e");
+  so.powered = false;
+  so.programs_dir = dir;
+  SimRobot sim(so);
+  sim.start();
+  DashboardClient d("127.0.0.1", sim.dashboard_port());
+  EXPECT_EQ(d.banner(), "Connected: Universal Robots Dashboard Server");
+  EXPECT_EQ(d.command("robotmode"), "Robotmode: POWER_OFF");
+  EXPECT_EQ(d.command("programState"), "STOPPED <unnamed>");
+  EXPECT_EQ(d.command("get robot model"), "UR10");
+  EXPECT_EQ(d.command("safetystatus"), "Safetystatus: NORMAL");
+  EXPECT_EQ(d.command("load missing.urp"), "File not found: missing.urp");
+  EXPECT_EQ(d.command("load wave.script"), "Loading program: wave.script");
+  EXPECT_EQ(d.command("play"), "Failed to execute: play");  // powered off
+  // A program sent while the arm is off is refused, saying what to do.
+  try {
+    send_script("127.0.0.1", sim.script_port(), "def a():\n  sleep(0.1)\nend\n");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("power on"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(d.command("power on"), "Powering on");
+  EXPECT_EQ(d.command("robotmode"), "Robotmode: IDLE");
+  EXPECT_EQ(d.command("brake release"), "Brake releasing");
+  EXPECT_EQ(d.command("robotmode"), "Robotmode: RUNNING");
+  EXPECT_EQ(d.command("play"), "Starting program");
+  EXPECT_EQ(d.command("running"), "Program running: true");
+  EXPECT_EQ(d.command("pause"), "Pausing program");
+  EXPECT_EQ(d.command("programState"), "PAUSED wave.script");
+  EXPECT_EQ(d.command("play"), "Starting program");
+  EXPECT_TRUE(sim.wait_idle(5));
+  EXPECT_EQ(d.command("programState"), "STOPPED wave.script");
+  EXPECT_NEAR(sim.state().actual_q[5], 0.05, 1e-12);
+  EXPECT_EQ(d.command("stop"), "Failed to execute: stop");
+  EXPECT_EQ(d.command("fly"), "could not understand: 'fly'");
+  EXPECT_EQ(d.command("quit"), "Disconnected");
+}
+
+TEST(SimRobot, programs_it_cannot_run_are_refused_with_line_and_reason) {
+  SimRobot sim(test::sim_options("ur5e"));
+  sim.start();
+  auto refused = [&](const std::string& text, const std::string& expect) {
+    try {
+      send_script("127.0.0.1", sim.script_port(), text);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  };
+  refused("def a():\n  popup(\"hi\")\nend\n", "does not understand \"popup\"");
+  refused("def a():\n  movel(p[0.1,0.2], a=1, v=0.1)\nend\n", "line 2");
+  refused("def a():\n  servoj([0,0,0,0,0,0], t=0.002, lookahead_time=0.5, gain=300)\nend\n",
+          "lookahead_time");
+  refused("def a():\n  sleep(1\nend\n", "line 2");
+  // Not a def/end program: refused by the client before sending.
+  EXPECT_THROW(send_script("127.0.0.1", sim.script_port(), "movej([0,0,0,0,0,0])\n"), InputError);
+  urscript::Program p;
+  urscript::CompileError e;
+  EXPECT_FALSE(urscript::parse_program("def a():\nmovej([0,0,0,0,0,0])\nend\n", p, e));
+  EXPECT_EQ(e.line, 2);  // not indented
+  EXPECT_TRUE(urscript::parse_program(
+      "def a():\n  # comment\n  set_tcp(p[0,0,0.1,0,3.14,0])\n  movej([0,-1.5,1.5,-1.5,-1.5,0], a=1.4, v=1.05)\n"
+      "  movep(p[0.3,0.1,0.4,0,3.14,0], a=0.5, v=0.1, r=0.001)\n  write_output_integer_register(24, 2)\n"
+      "  textmsg(\"done\")\nend\n",
+      p, e))
+      << e.message;
+  EXPECT_EQ(p.name, "a");
+  EXPECT_EQ(p.statements.size(), 5u);
+}
+
+TEST(SimRobot, movej_takes_the_trapezoid_time_of_the_leading_joint) {
+  SimRobot sim(test::sim_options("ur10"));
+  sim.start();
+  const rtde::RobotState before = sim.state();
+  // 0.2 rad at a = 2 rad/s2 never reaches v = 1 rad/s: triangular, 2 sqrt(0.2 / 2) = 0.632 s.
+  ASSERT_TRUE(sim.run_program("def m():\n  movej([0.2,-1.5708,1.5708,-1.5708,-1.5708,0], a=2, v=1)\nend\n"));
+  ASSERT_TRUE(sim.wait_idle(5));
+  const rtde::RobotState after = sim.state();
+  EXPECT_NEAR(after.actual_q[0], 0.2, 1e-12);
+  // The program ends on the first period at rest: within two periods of the profile's end.
+  EXPECT_NEAR(after.timestamp - before.timestamp, 0.632, 0.2);  // (the start waits for a tick)
+}
+
+TEST(SimRobot, a_protective_stop_halts_the_arm_until_unlocked) {
+  SimRobot sim(test::sim_options("ur10e"));
+  sim.start();
+  ASSERT_TRUE(sim.run_program("def m():\n  movej([1.0,-1.5708,1.5708,-1.5708,-1.5708,0], a=0.5, v=0.5)\nend\n"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  sim.protective_stop();
+  const double q_stop = sim.state().actual_q[0];
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(sim.state().actual_q[0], q_stop);
+  EXPECT_EQ(sim.state().safety_status, 3);
+  DashboardClient d("127.0.0.1", sim.dashboard_port());
+  EXPECT_EQ(d.command("safetystatus"), "Safetystatus: PROTECTIVE_STOP");
+  EXPECT_EQ(d.command("play"), "Failed to execute: play");
+  EXPECT_EQ(d.command("unlock protective stop"), "Protective stop releasing");
+  EXPECT_EQ(d.command("play"), "Starting program");
+  ASSERT_TRUE(sim.wait_idle(10));
+  EXPECT_NEAR(sim.state().actual_q[0], 1.0, 1e-12);
+}
+
+TEST(SimRobot, commanding_a_joint_beyond_its_speed_is_a_protective_stop) {
+  SimRobot sim(test::sim_options("ur10"));
+  sim.start();
+  // 0.1 rad in one 8 ms servoj step: 12.5 rad/s, far beyond the base's 120 deg/s.
+  ASSERT_TRUE(sim.run_program("def m():\n  servoj([0.1,-1.5708,1.5708,-1.5708,-1.5708,0], t=0.008, lookahead_time=0.1, gain=300)\nend\n"));
+  ASSERT_TRUE(sim.wait_idle(2));
+  EXPECT_EQ(sim.state().safety_status, 3);
+  EXPECT_NEAR(sim.state().actual_q[0], 0, 1e-12);  // it did not move
+  bool reported = false;
+  for (const std::string& e : sim.events()) reported = reported || e.find("joint 1 speed limit") != std::string::npos;
+  EXPECT_TRUE(reported);
+}
+
+TEST(SimRobot, bad_options_are_refused) {
+  SimRobotOptions o = test::sim_options("ur10");
+  o.drop_rate = 1.5;
+  EXPECT_THROW(SimRobot{o}, InputError);
+  o = test::sim_options("ur11");
+  EXPECT_THROW(SimRobot{o}, InputError);
+  o = test::sim_options("ur10");
+  o.host = "not-an-address";
+  SimRobot sim(o);
+  EXPECT_THROW(sim.start(), InputError);
+}
+
+}  // namespace
+}  // namespace lightpaint

@@ -1,0 +1,293 @@
+// The sweep's timing and checks, and the programs written from it: the lit part at constant
+// speed, every command within the arm's limits, and refusals that say what to change.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/robot/urscript.hpp"
+#include "lightpaint/robot/urscript_program.hpp"
+#include "robot_test_util.hpp"
+
+namespace lightpaint {
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+const Plan& arc() {
+  static const Plan p = test::arc_plan();
+  return p;
+}
+
+bool mentions(const Sweep& sw, const std::string& word) {
+  for (const std::string& p : sw.problems)
+    if (p.find(word) != std::string::npos) return true;
+  return false;
+}
+
+std::string all_problems(const Sweep& sw) {
+  std::string s;
+  for (const std::string& p : sw.problems) s += p + "\n";
+  return s;
+}
+
+TEST(Sweep, the_lit_part_runs_at_constant_speed_and_the_ends_at_rest) {
+  const Sweep sw = test::sweep_for(arc(), "ur10e");
+  ASSERT_TRUE(sw.problems.empty()) << all_problems(sw);
+  const auto& x = sw.samples;
+  const double v = sw.figures.lit_speed_m_s;
+  EXPECT_NEAR(v, arc().speed_m_s, 1e-12);
+  // The lit part runs from the first lit station to the last: within a frame of the exposure.
+  EXPECT_NEAR(sw.figures.lit_duration_s, 4, 1.0 / arc().fps + 1e-9);
+  EXPECT_DOUBLE_EQ(x.front().s, arc().stations.front().s);
+  EXPECT_NEAR(x.back().s, arc().stations.back().s, 1e-12);
+  std::size_t lit = 0;
+  for (std::size_t k = 1; k < x.size(); ++k) {
+    EXPECT_GE(x[k].s, x[k - 1].s);
+    if (x[k].lit && x[k - 1].lit) {
+      EXPECT_NEAR((x[k].s - x[k - 1].s) / sw.sample_dt, v, 1e-9);
+      ++lit;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(lit) * sw.sample_dt, sw.figures.lit_duration_s, 2 * sw.sample_dt);
+  // From rest and to rest.
+  EXPECT_LT((x[1].s - x[0].s) / sw.sample_dt, 0.01 * v);
+  EXPECT_LT((x.back().s - x[x.size() - 2].s) / sw.sample_dt, 0.01 * v);
+  // Every sample's joints put the display where the path says.
+  for (std::size_t k = 0; k < x.size(); k += 37) {
+    const Pose T = forward_kinematics(sw.arm, x[k].q) * sw.T_ee_tool;
+    EXPECT_LT((T.translation() - x[k].T_base_tool.translation()).norm(), 1e-9);
+  }
+  EXPECT_TRUE(sw.figures.reachable);
+  EXPECT_GT(sw.figures.min_singularity_margin, 0.05);
+}
+
+TEST(Sweep, an_exposure_sets_the_speed_and_a_slow_dry_run_divides_it) {
+  SweepOptions o = test::e2e_options();
+  o.exposure_s = 8;
+  const Sweep sw = test::sweep_for(arc(), "ur10", o);
+  EXPECT_NEAR(sw.figures.lit_duration_s, 8, 1e-9);
+  o.slow_factor = 0.5;
+  const Sweep slow = test::sweep_for(arc(), "ur10", o);
+  EXPECT_NEAR(slow.figures.lit_duration_s, 16, 1e-9);
+  EXPECT_NEAR(slow.figures.max_tcp_speed_m_s, sw.figures.max_tcp_speed_m_s / 2, 1e-3);
+}
+
+TEST(Sweep, servoj_program_stays_within_the_limits_and_marks_the_lit_part) {
+  const Sweep sw = test::sweep_for(arc(), "ur10");
+  ASSERT_TRUE(sw.problems.empty()) << all_problems(sw);
+  const Script s = write_urscript(sw, ScriptOptions{});
+  EXPECT_EQ(s.motion_commands, sw.samples.size() - 1);
+  urscript::Program p;
+  urscript::CompileError e;
+  ASSERT_TRUE(urscript::parse_program(s.text, p, e)) << e.line << ": " << e.message;
+  Joints prev = sw.samples.front().q;
+  std::vector<int> registers;
+  std::size_t servo = 0;
+  for (const auto& st : p.statements) {
+    if (auto* j = std::get_if<urscript::ServoJ>(&st.command)) {
+      ++servo;
+      for (int i = 0; i < 6; ++i) {
+        ASSERT_LE(std::abs(j->q[i] - prev[i]) / j->t, 0.9 * sw.arm.max_speed[i] + 1e-6);
+        ASSERT_LE(std::abs(j->q[i]), 2 * kPi);
+      }
+      prev = j->q;
+    }
+    if (auto* w = std::get_if<urscript::WriteRegister>(&st.command)) registers.push_back(w->value);
+    if (auto* t = std::get_if<urscript::SetTcp>(&st.command)) {
+      const Pose T = pose_from_ur(t->pose);
+      EXPECT_LT((T.translation() - test::display_mount().translation()).norm(), 1e-6);
+    }
+  }
+  EXPECT_EQ(servo, s.motion_commands);
+  EXPECT_EQ(registers, (std::vector<int>{kIdle, kRunUp, kLit, kRunUp, kIdle}));
+
+  ScriptOptions dry;
+  dry.dry_run = true;
+  const Script d = write_urscript(sw, dry);
+  ASSERT_TRUE(urscript::parse_program(d.text, p, e));
+  registers.clear();
+  for (const auto& st : p.statements)
+    if (auto* w = std::get_if<urscript::WriteRegister>(&st.command)) registers.push_back(w->value);
+  EXPECT_EQ(registers, (std::vector<int>{kIdle, kDryRun, kDryRun, kDryRun, kIdle}));
+}
+
+TEST(Sweep, movep_program_blends_short_of_overlap_and_within_the_path) {
+  const Sweep sw = test::sweep_for(arc(), "ur10e");
+  ScriptOptions o;
+  o.strategy = ScriptStrategy::movep;
+  const Script s = write_urscript(sw, o);
+  ASSERT_GT(s.waypoints.size(), 3u);
+  for (std::size_t k = 1; k + 1 < s.waypoints.size(); ++k) {
+    const double a = (s.waypoints[k].T_base_tool.translation() - s.waypoints[k - 1].T_base_tool.translation()).norm();
+    const double b = (s.waypoints[k + 1].T_base_tool.translation() - s.waypoints[k].T_base_tool.translation()).norm();
+    EXPECT_LT(s.waypoints[k].blend_m, 0.5 * std::min(a, b));
+    EXPECT_GT(s.waypoints[k].blend_m, 0);
+  }
+  EXPECT_EQ(s.waypoints.back().blend_m, 0);  // stops at the end
+  // Every station lies within the tolerance of the waypoint chords.
+  for (const Station& st : arc().stations) {
+    const Pose P = arc().T_base_model * st.T_model_display;
+    std::size_t k = 1;
+    while (k + 1 < s.waypoints.size() && s.waypoints[k].s < st.s) ++k;
+    const Waypoint &a = s.waypoints[k - 1], &b = s.waypoints[k];
+    const Pose Q = interpolate(a.T_base_tool, b.T_base_tool, (st.s - a.s) / (b.s - a.s));
+    EXPECT_LT((P.translation() - Q.translation()).norm(), o.movep_tolerance_m + 1e-9);
+  }
+  // movep's acceleration reaches the speed within the run-up.
+  EXPECT_LE(sw.figures.lit_speed_m_s * sw.figures.lit_speed_m_s / (2 * s.movep_accel_m_s2),
+            sw.figures.lit_start_s_m - sw.path.start());
+}
+
+TEST(Sweep, a_path_out_of_reach_is_refused_with_what_to_change) {
+  const Plan far = test::arc_plan(4, {1.6, 0.0, 0.3});
+  const Sweep sw = test::sweep_for(far, "ur5e");
+  EXPECT_FALSE(sw.figures.reachable);
+  ASSERT_TRUE(mentions(sw, "out of reach")) << all_problems(sw);
+  EXPECT_TRUE(mentions(sw, "closer"));
+  EXPECT_THROW(require_feasible(sw), InputError);
+  EXPECT_THROW(write_urscript(sw, ScriptOptions{}), InputError);
+}
+
+TEST(Sweep, a_path_too_fast_is_refused_and_the_suggested_exposure_is_enough) {
+  SweepOptions o = test::e2e_options();
+  o.exposure_s = 0.2;  // 130 mm in 0.2 s
+  const Sweep fast = test::sweep_for(arc(), "ur10", o);
+  ASSERT_TRUE(mentions(fast, "--exposure")) << all_problems(fast);
+  EXPECT_TRUE(mentions(fast, "too fast") || mentions(fast, "mm/s"));
+  // Take the suggestion of the speed problem.
+  double suggested = 0;
+  for (const std::string& p : fast.problems)
+    if (p.find("too fast") != std::string::npos)
+      suggested = std::stod(p.substr(p.find("--exposure ") + 11));
+  ASSERT_GT(suggested, 0.2);
+  o.exposure_s = suggested;
+  const Sweep ok = test::sweep_for(arc(), "ur10", o);
+  EXPECT_FALSE(mentions(ok, "too fast")) << all_problems(ok);
+  EXPECT_LE(ok.figures.max_joint_speed_fraction, 0.9);
+}
+
+TEST(Sweep, joint_acceleration_over_the_limit_is_refused) {
+  SweepOptions o;  // the default 4 rad/s2
+  o.exposure_s = 1.5;
+  const Sweep sw = test::sweep_for(arc(), "ur10e", o);
+  ASSERT_TRUE(mentions(sw, "accelerate")) << all_problems(sw);
+}
+
+/// A straight sweep of the flange through the pose of a given joint state, orientation fixed.
+SweepInput straight_through(const URArm& arm, const Joints& q, const Vec3d& dir, double half_m) {
+  const Pose T = forward_kinematics(arm, q) * test::display_mount();
+  SweepInput in;
+  in.display = display_preset("ipad-pro-12.9");
+  in.T_ee_tool = test::display_mount();
+  in.plan_speed_m_s = 0.02;
+  const int n = 200;
+  for (int k = 0; k <= n; ++k) {
+    Station st;
+    st.s = 2 * half_m * k / n;
+    st.lit = k > 20 && k < n - 20;
+    st.T_model_display = T;
+    st.T_model_display.translation() += (st.s - half_m) * dir;
+    in.stations.push_back(st);
+  }
+  return in;
+}
+
+TEST(Sweep, a_path_through_the_elbow_singularity_is_refused) {
+  // The arm nearly stretched out (elbow 1 degree from straight) in the middle of the sweep: every
+  // branch of the inverse kinematics is (the elbow's reach does not depend on the shoulder side).
+  const URArm& arm = ur_arm("ur10");
+  const Joints q{0.2, -1.0, 0.02, -1.9, -1.2, 0.3};
+  const Pose F = forward_kinematics(arm, q);
+  const Sweep sw = plan_robot_sweep(arm, straight_through(arm, q, F.linear().col(0), 0.03), {});
+  ASSERT_TRUE(mentions(sw, "singularity") || mentions(sw, "out of reach")) << all_problems(sw);
+  EXPECT_THROW(require_feasible(sw), InputError);
+  // The same sweep with the elbow well bent is fine.
+  const Joints bent{0.2, -1.0, 1.2, -1.9, -1.2, 0.3};
+  const Pose G = forward_kinematics(arm, bent);
+  SweepOptions o;
+  o.exposure_s = 10;
+  const Sweep ok = plan_robot_sweep(arm, straight_through(arm, bent, G.linear().col(0), 0.03), o);
+  EXPECT_TRUE(ok.problems.empty()) << all_problems(ok);
+}
+
+TEST(Sweep, a_path_over_the_base_axis_is_refused_as_the_shoulder_singularity) {
+  const URArm& arm = ur_arm("ur5e");
+  // A pose with the wrist centre near the base axis, swept across it.
+  Joints q{0.0, -2.0, 1.3, -1.0, -1.57, 0.0};
+  const Pose F = forward_kinematics(arm, q);
+  const Vec3d p05 = F.translation() - arm.d6 * F.linear().col(2);
+  // Move the sweep so its middle is where the wrist centre is d4 from the axis (singular).
+  const Vec3d radial = Vec3d(p05.x(), p05.y(), 0).normalized();
+  SweepInput in = straight_through(arm, q, radial, 0.08);
+  const double r = std::hypot(p05.x(), p05.y());
+  const double shift = std::sqrt(std::max(0.0, r * r - arm.d4 * arm.d4));
+  for (Station& st : in.stations) st.T_model_display.translation() -= radial * (shift * 0.98);
+  const Sweep sw = plan_robot_sweep(arm, in, {});
+  EXPECT_FALSE(sw.problems.empty());
+  EXPECT_TRUE(mentions(sw, "singularity") || mentions(sw, "no continuous") || mentions(sw, "out of reach"))
+      << all_problems(sw);
+}
+
+TEST(Sweep, a_display_below_the_floor_is_refused) {
+  const Plan low = test::arc_plan(4, {0.6, 0.15, 0.02});
+  const Sweep sw = test::sweep_for(low, "ur10");
+  ASSERT_TRUE(mentions(sw, "floor")) << all_problems(sw);
+  SweepOptions o = test::e2e_options();
+  o.floor_m = -1;
+  EXPECT_FALSE(mentions(test::sweep_for(low, "ur10", o), "floor"));
+}
+
+TEST(Sweep, spinning_the_display_beyond_the_wrist_range_is_refused) {
+  const URArm& arm = ur_arm("ur10");
+  SweepInput in = straight_through(arm, {0.2, -1.3, 1.6, -1.9, -1.2, 0.3}, Vec3d::UnitZ(), 0.05);
+  // Turn the display 2.2 turns about its normal along the path: wrist 3 would need 792 degrees.
+  for (Station& st : in.stations)
+    st.T_model_display.linear() =
+        st.T_model_display.linear() * Eigen::AngleAxisd(2.2 * 2 * kPi * st.s / 0.1, Vec3d::UnitZ()).toRotationMatrix();
+  SweepOptions o;
+  o.max_joint_accel_rad_s2 = 1e3;
+  o.exposure_s = 60;
+  const Sweep sw = plan_robot_sweep(arm, in, o);
+  ASSERT_TRUE(mentions(sw, "joint 6 would turn")) << all_problems(sw);
+}
+
+TEST(Sweep, kinetic_mode_moves_the_camera_so_the_relative_pose_is_the_light_paintings) {
+  const Plan& p = arc();
+  SweepInput in = test::sweep_input(p);
+  in.mode = SweepMode::kinetic;
+  in.T_base_display_fixed = Pose::Identity();
+  in.T_base_display_fixed.translation() = Vec3d(0.5, -0.3, 0.4);
+  in.T_base_camera_virtual = Pose::Identity();
+  in.T_base_camera_virtual.linear() = Eigen::AngleAxisd(kPi / 2, Vec3d::UnitY()).toRotationMatrix();
+  in.T_base_camera_virtual.translation() = Vec3d(0.1, 0.15, 0.35);
+  SweepOptions o = test::e2e_options();
+  o.floor_m = -10;
+  const Sweep sw = plan_robot_sweep(ur_arm("ur10e"), in, o);
+  for (std::size_t k = 0; k < p.stations.size(); k += 25) {
+    const Pose cam = sw.path.poses()[k];
+    // camera-to-display in kinetic = camera-to-display in light painting
+    const Pose kinetic = cam.inverse() * in.T_base_display_fixed;
+    const Pose painting = in.T_base_camera_virtual.inverse() * p.T_base_model * p.stations[k].T_model_display;
+    EXPECT_LT((kinetic.translation() - painting.translation()).norm(), 1e-12);
+    EXPECT_LT(rotation_angle_between(kinetic.linear(), painting.linear()), 1e-12);
+  }
+}
+
+TEST(Sweep, malformed_input_is_an_input_error) {
+  SweepInput in = test::sweep_input(arc());
+  for (Station& st : in.stations) st.lit = false;
+  EXPECT_THROW(plan_robot_sweep(ur_arm("ur10"), in, {}), InputError);
+  in = test::sweep_input(arc());
+  in.stations.resize(1);
+  EXPECT_THROW(plan_robot_sweep(ur_arm("ur10"), in, {}), InputError);
+  in = test::sweep_input(arc());
+  in.stations.front().lit = true;  // no run-up
+  EXPECT_THROW(plan_robot_sweep(ur_arm("ur10"), in, {}), InputError);
+  SweepOptions o;
+  o.slow_factor = 2;
+  EXPECT_THROW(plan_robot_sweep(ur_arm("ur10"), test::sweep_input(arc()), o), InputError);
+}
+
+}  // namespace
+}  // namespace lightpaint
