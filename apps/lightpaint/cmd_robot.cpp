@@ -13,6 +13,7 @@
 #include "cli.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/robot/rtde_client.hpp"
 #include "lightpaint/robot/sim_robot.hpp"
 #include "lightpaint/robot/urscript.hpp"
@@ -127,7 +128,7 @@ int run_record(const RecordArgs& a) {
 }
 
 struct RunArgs {
-  std::string script, host, out;
+  std::string script, host, out, plan;
   int rtde_port = 30004, script_port = 30002, dashboard_port = 29999;
   double frequency = 125, timeout_s = 600;
   bool json = false;
@@ -186,6 +187,38 @@ int run_run(const RunArgs& a) {
   std::size_t lit = 0;
   for (const auto& s : samples) lit += s.output_int_register[kSweepRegister] == kLit;
   nlohmann::json j = stream_json(client, samples);
+  if (!a.plan.empty()) {
+    // How the arm followed the plan (light painting: the recorded TCP is the display).
+    const PlanFile plan = read_plan(a.plan);
+    std::vector<double> s, t;
+    std::vector<Pose> T, poses;
+    double lit_start = -1, lit_end = -1;
+    for (const Station& st : plan.stations) {
+      s.push_back(st.s);
+      poses.push_back(plan.T_base_model * st.T_model_display);
+      if (st.lit) {
+        if (lit_start < 0) lit_start = st.s;
+        lit_end = st.s;
+      }
+    }
+    std::vector<bool> lit_flags;
+    bool any_lit_register = false;
+    for (const auto& x : samples) {
+      t.push_back(x.timestamp);
+      T.push_back(pose_from_ur(x.actual_TCP_pose));
+      lit_flags.push_back(x.output_int_register[kSweepRegister] == kLit);
+      any_lit_register = any_lit_register || lit_flags.back();
+    }
+    const FollowFigures f = compare_to_path(ToolPath(s, poses), t, T, lit_start, lit_end, 0,
+                                            any_lit_register ? &lit_flags : nullptr);
+    j["follow"] = {{"max_mm", f.max_mm},
+                   {"mean_mm", f.mean_mm},
+                   {"max_deg", f.max_deg},
+                   {"mean_deg", f.mean_deg},
+                   {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
+                   {"worst_window_speed_mm_s", f.worst_window_speed_m_s * 1000},
+                   {"lit_duration_s", f.lit_duration_s}};
+  }
   j["lit_samples"] = lit;
   j["lit_duration_s"] = static_cast<double>(lit) / std::max(1.0, client.actual_frequency());
   j["out"] = a.out;
@@ -293,6 +326,7 @@ void add_robot(CLI::App& app, Action& run) {
   rn->add_option("SCRIPT", u->script, "URScript from lightpaint program")->required();
   rn->add_option("--robot", u->host, "the controller's address")->required();
   rn->add_option("--out", u->out, "pose log of the sweep to write");
+  rn->add_option("--plan", u->plan, "plan.json: also report how closely the arm followed it");
   rn->add_option("--rtde-port", u->rtde_port)->capture_default_str();
   rn->add_option("--script-port", u->script_port)->capture_default_str();
   rn->add_option("--dashboard-port", u->dashboard_port)->capture_default_str();

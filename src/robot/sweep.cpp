@@ -348,6 +348,57 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
   return sw;
 }
 
+FollowFigures compare_to_path(const ToolPath& path, const std::vector<double>& t,
+                              const std::vector<Pose>& T, double lit_start, double lit_end,
+                              double requested, const std::vector<bool>* lit, double window_s) {
+  FollowFigures f;
+  f.samples = t.size();
+  if (t.size() < 2 || T.size() != t.size()) return f;
+  double hint = path.start(), sum_mm = 0, sum_deg = 0;
+  std::vector<double> lt, ls;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double s = path.nearest_s(T[i].translation(), hint);
+    hint = s;
+    const Pose Q = path.at(s);
+    const double mm = (T[i].translation() - Q.translation()).norm() * 1000;
+    const double deg = rotation_angle_between(T[i].linear(), Q.linear()) * 180 / kPi;
+    sum_mm += mm, sum_deg += deg;
+    if (mm > f.max_mm) f.max_mm = mm, f.worst_s_m = s;
+    f.max_deg = std::max(f.max_deg, deg);
+    const bool is_lit = lit ? (*lit)[i] : (s >= lit_start && s <= lit_end);
+    if (is_lit) lt.push_back(t[i]), ls.push_back(s);
+  }
+  f.mean_mm = sum_mm / static_cast<double>(t.size());
+  f.mean_deg = sum_deg / static_cast<double>(t.size());
+  f.rate_hz = static_cast<double>(t.size() - 1) / (t.back() - t.front());
+  f.lit_samples = lt.size();
+  if (lt.size() < 3) return f;
+  auto slope = [&](std::size_t a, std::size_t b) {
+    double st = 0, ss = 0, stt = 0, sts = 0;
+    const double n = static_cast<double>(b - a);
+    const double t0 = lt[a];
+    for (std::size_t k = a; k < b; ++k) {
+      const double x = lt[k] - t0;
+      st += x, ss += ls[k], stt += x * x, sts += x * ls[k];
+    }
+    return (n * sts - st * ss) / (n * stt - st * st);
+  };
+  f.lit_speed_m_s = slope(0, lt.size());
+  f.lit_duration_s = lt.back() - lt.front() + 1 / f.rate_hz;
+  f.worst_window_speed_m_s = f.lit_speed_m_s;
+  const double ref = requested > 0 ? requested : f.lit_speed_m_s;
+  for (std::size_t a = 0; a < lt.size();) {
+    std::size_t b = a;
+    while (b < lt.size() && lt[b] < lt[a] + window_s) ++b;
+    if (b - a >= 3 && lt[b - 1] - lt[a] > 0.5 * window_s) {
+      const double v = slope(a, b);
+      if (std::abs(v - ref) > std::abs(f.worst_window_speed_m_s - ref)) f.worst_window_speed_m_s = v;
+    }
+    a = b;
+  }
+  return f;
+}
+
 void require_feasible(const Sweep& sweep) {
   if (sweep.problems.empty()) return;
   std::string msg = "the " + sweep.arm.name + " cannot do this sweep, nothing was written:";

@@ -10,41 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "cli_util.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 
 namespace {
-
-namespace fs = std::filesystem;
-
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-fs::path temp_dir(const std::string& name) {
-  std::random_device rd;
-  const fs::path dir =
-      fs::temp_directory_path() / ("lightpaint-cli-" + name + std::to_string(rd()));
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-Result run(const std::string& args) {
-  const fs::path err = temp_dir("stderr") / "err.txt";
-  const std::string cmd = std::string(LIGHTPAINT_BINARY) + " " + args + " 2>" + err.string();
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
-  const int status = pclose(pipe);
-  return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
-}
 
 const std::string kDragon = std::string(LIGHTPAINT_TEST_DATA) + "/ChineseDragon-10kv.off";
 const std::string kTriceratops = std::string(LIGHTPAINT_TEST_DATA) + "/triceratops.off";

@@ -138,14 +138,8 @@ TEST(RtdeClient, a_silent_connection_is_noticed_within_two_periods_then_re_estab
   c.start();
   collect(c, 0.2);
   ASSERT_TRUE(c.connected());
-  std::uint64_t seq = 0;
-  rtde::RobotState x;
-  c.newest(x, &seq);
-  sim.stall_rtde(0.6);
-  // When does connected() turn false, counted from the last package received?
-  const std::uint64_t last = c.wait_newer(seq, 100);
-  (void)last;
   const RtdeStats before = c.stats();
+  sim.stall_rtde(0.6);
   while (c.connected()) std::this_thread::sleep_for(std::chrono::microseconds(200));
   const RtdeStats stalled = c.stats();
   EXPECT_GE(stalled.stalls, before.stalls + 1);

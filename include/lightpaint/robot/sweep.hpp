@@ -107,6 +107,25 @@ struct Sweep {
 /// two stations, no lit part, no run-up, a non-positive speed).
 Sweep plan_robot_sweep(const URArm& arm, const SweepInput& input, const SweepOptions& options);
 
+/// How a recorded motion followed a path: each pose's distance and turn from the path's pose at
+/// the nearest arc length, and the speed along the path in the lit part (arc length against the
+/// controller's timestamps: a least-squares line, and in windows of `window_s`).
+struct FollowFigures {
+  std::size_t samples = 0, lit_samples = 0;
+  double max_mm = 0, mean_mm = 0, max_deg = 0, mean_deg = 0;
+  double worst_s_m = 0;             ///< arc length of the largest distance
+  double lit_speed_m_s = 0;         ///< the fit over the whole lit part
+  double worst_window_speed_m_s = 0;  ///< the window whose speed is furthest from the request
+  double lit_duration_s = 0;
+  double rate_hz = 0;               ///< samples per second of controller time
+};
+/// `t` are controller timestamps (s), `T` the recorded tool poses; lit samples are those with
+/// arc length in [lit_start, lit_end], or the `lit` flags when given (same size as t).
+FollowFigures compare_to_path(const ToolPath& path, const std::vector<double>& t,
+                              const std::vector<Pose>& T, double lit_start, double lit_end,
+                              double requested_speed_m_s, const std::vector<bool>* lit = nullptr,
+                              double window_s = 0.25);
+
 /// Throws InputError listing sweep.problems, when there are any.
 void require_feasible(const Sweep& sweep);
 
