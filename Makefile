@@ -34,6 +34,7 @@ bench: build
 	$(BUILD)/lightpaint calibrate bench --scenes 50 --poses 20 --noise-px 0.3 --setup camera-on-robot
 	$(BUILD)/bench/preview_bench --benchmark_out=out/preview_bench.json --benchmark_out_format=json
 	scripts/preview_table.py out/preview_bench.json
+	scripts/robot_table.py $(BUILD)/lightpaint --exposure 20
 
 # The README's simulated photos: every preview mode and imperfection on the demo's plan.
 figures: demo

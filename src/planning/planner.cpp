@@ -130,7 +130,58 @@ double min_rect_area(const std::vector<Vec2>& hull, Rect* rect = nullptr) {
   return r.width * r.height;
 }
 
-// The path: straight lead-in, the fitted polynomial by arc length, straight lead-out.
+// Where the path leaves the fitted curve, its curvature fades linearly to zero over a length L
+// (a clothoid-like transition), then the path goes straight. Without it the curvature would step
+// from the curve's end value to zero, and with it the display's turn rate and (its content being
+// off the path) the speed of its centre: the robot's joints would see that step as an
+// acceleration spike (docs/robot.md). Outward from the curve's end point P with unit tangent T
+// and curvature vector K, by the parameter c: p(c) = P + T c + K (c²/2 - c³/(6L)); tabulated by
+// arc length so that stations stay evenly spaced in space.
+class Fade {
+ public:
+  Fade() = default;
+  Fade(const Vec3d& P, const Vec3d& T, const Vec3d& K, double L) : P_(P), T_(T), K_(K), L_(L) {
+    const int n = 256;
+    c_.resize(n + 1);
+    sigma_.resize(n + 1);
+    for (int i = 0; i <= n; ++i) {
+      c_[i] = L_ * i / n;
+      sigma_[i] = i == 0 ? 0.0 : sigma_[i - 1] + (point(c_[i]) - point(c_[i - 1])).norm();
+    }
+    end_ = point(L_);
+    direction_ = derivative(L_).normalized();
+  }
+  double length() const { return sigma_.empty() ? 0.0 : sigma_.back(); }
+  const Vec3d& end() const { return end_; }
+  const Vec3d& direction() const { return direction_; }  ///< outward, beyond the fade
+  /// Position, outward unit tangent and curvature vector at outward arc length sigma.
+  void evaluate(double sigma, Vec3d& p, Vec3d& t, Vec3d& k) const {
+    if (sigma >= length()) {
+      p = end_ + (sigma - length()) * direction_, t = direction_, k.setZero();
+      return;
+    }
+    const auto it = std::upper_bound(sigma_.begin(), sigma_.end(), sigma);
+    const std::size_t i = std::min(static_cast<std::size_t>(it - sigma_.begin()), sigma_.size() - 1) - 1;
+    const double f = (sigma - sigma_[i]) / std::max(sigma_[i + 1] - sigma_[i], 1e-300);
+    const double c = c_[i] + f * (c_[i + 1] - c_[i]);
+    p = point(c);
+    const Vec3d d1 = derivative(c), d2 = K_ * (1 - c / L_);
+    const double n = d1.norm();
+    t = d1 / n;
+    k = (d2 - t * t.dot(d2)) / (n * n);
+  }
+
+ private:
+  Vec3d point(double c) const { return P_ + T_ * c + K_ * (c * c / 2 - c * c * c / (6 * L_)); }
+  Vec3d derivative(double c) const { return T_ + K_ * (c - c * c / (2 * L_)); }
+  Vec3d P_ = Vec3d::Zero(), T_ = Vec3d::UnitZ(), K_ = Vec3d::Zero();
+  double L_ = 0;
+  std::vector<double> c_, sigma_;
+  Vec3d end_ = Vec3d::Zero(), direction_ = Vec3d::UnitZ();
+};
+
+// The path: the lead-in (a curvature fade, then straight), the fitted polynomial by arc length,
+// the lead-out.
 class SweepPath {
  public:
   SweepPath(PolynomialCurve curve, int samples = 4096) : curve_(std::move(curve)) {
@@ -145,9 +196,16 @@ class SweepPath {
     }
     p0_ = curve_.point(0);
     p1_ = curve_.point(1);
-    t0_ = curve_.first_derivative(0).normalized();
-    t1_ = curve_.first_derivative(1).normalized();
+    curve_frame(0, t0_, k0_);
+    curve_frame(1, t1_, k1_);
   }
+  /// The fades at both ends (their lengths along the parameter, m); 0 makes an end straight.
+  void set_fades(double start, double end) {
+    start_fade_ = Fade(p0_, -t0_, k0_, std::max(start, 1e-9));
+    end_fade_ = Fade(p1_, t1_, k1_, std::max(end, 1e-9));
+  }
+  const Fade& start_fade() const { return start_fade_; }
+  const Fade& end_fade() const { return end_fade_; }
   void set_extensions(double before, double after) {
     before_ = before;
     after_ = after;
@@ -163,11 +221,12 @@ class SweepPath {
   void evaluate(double s, Vec3d& p, Vec3d& t, Vec3d& k) const {
     const double c = s - before_;
     if (c <= 0) {
-      p = p0_ + c * t0_, t = t0_, k.setZero();
+      start_fade_.evaluate(-c, p, t, k);
+      t = -t;  // the fade runs outward, the path inward
       return;
     }
     if (c >= curve_length()) {
-      p = p1_ + (c - curve_length()) * t1_, t = t1_, k.setZero();
+      end_fade_.evaluate(c - curve_length(), p, t, k);
       return;
     }
     const auto it = std::upper_bound(s_.begin(), s_.end(), c);
@@ -182,9 +241,16 @@ class SweepPath {
   }
 
  private:
+  void curve_frame(double u, Vec3d& t, Vec3d& k) const {
+    const Vec3d d1 = curve_.first_derivative(u), d2 = curve_.second_derivative(u);
+    const double n = d1.norm();
+    t = d1 / n;
+    k = (d2 - t * t.dot(d2)) / (n * n);
+  }
   PolynomialCurve curve_;
   std::vector<double> u_, s_;
-  Vec3d p0_, p1_, t0_, t1_;
+  Vec3d p0_, p1_, t0_, t1_, k0_, k1_;
+  Fade start_fade_, end_fade_;
   double before_ = 0, after_ = 0;
 };
 
@@ -309,14 +375,24 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     sw.degree = curve.degree();
     sw.curve = curve;
     SweepPath path(sw.curve);
-    // Extend along the end tangents until the end planes clear every vertex.
+    // Extend along the end tangents until the end planes clear every vertex; the curvature fades
+    // over the first part of each extension (at most fade_m), so the extension ends turned a
+    // little further and is measured again from there.
     double before = 0, after = 0;
     for (const Vec3d& v : mesh.positions) {
       before = std::max(before, (path.start_point() - v).dot(path.start_tangent()));
       after = std::max(after, (v - path.end_point()).dot(path.end_tangent()));
     }
-    sw.before = before + o.clearance_m;
-    sw.after = after + o.clearance_m;
+    before += o.clearance_m, after += o.clearance_m;
+    path.set_fades(std::min(before, o.fade_m), std::min(after, o.fade_m));
+    const Fade &fs = path.start_fade(), &fe = path.end_fade();
+    double beyond_start = -1e300, beyond_end = -1e300;
+    for (const Vec3d& v : mesh.positions) {
+      beyond_start = std::max(beyond_start, (v - fs.end()).dot(fs.direction()));
+      beyond_end = std::max(beyond_end, (v - fe.end()).dot(fe.direction()));
+    }
+    sw.before = fs.length() + std::max(0.0, beyond_start + o.clearance_m);
+    sw.after = fe.length() + std::max(0.0, beyond_end + o.clearance_m);
     sw.run_up = o.run_up_m;
     path.set_extensions(sw.run_up + sw.before, sw.after + sw.run_up);
     sw.length = path.length();

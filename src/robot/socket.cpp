@@ -134,7 +134,7 @@ Listener::Listener(const std::string& host, std::uint16_t port) {
   if (::bind(socket_.fd(), reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0)
     throw InputError("cannot listen on " + where(host, port) + " (" + std::strerror(errno) +
                      "): choose another port");
-  ::listen(socket_.fd(), 8);
+  ::listen(socket_.fd(), SOMAXCONN);
   socklen_t len = sizeof addr;
   ::getsockname(socket_.fd(), reinterpret_cast<sockaddr*>(&addr), &len);
   port_ = ntohs(addr.sin_port);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <thread>
 
 #include "lightpaint/core/error.hpp"
@@ -147,6 +148,44 @@ TEST(SimRobot, bad_options_are_refused) {
   o.host = "not-an-address";
   SimRobot sim(o);
   EXPECT_THROW(sim.start(), InputError);
+}
+
+}  // namespace
+}  // namespace lightpaint
+
+namespace lightpaint {
+namespace {
+
+TEST(SimRobot, garbage_on_every_port_does_not_break_it) {
+  SimRobot sim(test::sim_options("ur10"));
+  sim.start();
+  std::mt19937 rng(5);
+  for (int k = 0; k < 20; ++k) {
+    std::vector<std::uint8_t> junk(1 + rng() % 300);
+    for (auto& b : junk) b = static_cast<std::uint8_t>(rng());
+    if (k % 3 == 0) junk[0] = 0, junk[1] = 2;  // a size under the header's
+    for (std::uint16_t port : {sim.rtde_port(), sim.script_port(), sim.dashboard_port()}) {
+      net::Socket s = net::connect_tcp("127.0.0.1", port, 1000);
+      s.send_all(junk);
+    }
+  }
+  // Random text to the URScript parser: refused or accepted, never a crash.
+  const std::string alphabet = "def end():[],p=.0123456789 movejservoj\n\t#\"abc-+e";
+  for (int k = 0; k < 2000; ++k) {
+    std::string text = k % 2 ? "def a():\n  " : "";
+    for (int i = 0; i < 60; ++i) text += alphabet[rng() % alphabet.size()];
+    urscript::Program p;
+    urscript::CompileError e;
+    if (!urscript::parse_program(text, p, e)) EXPECT_FALSE(e.message.empty());
+  }
+  // Still a controller.
+  RtdeClientOptions o;
+  o.port = sim.rtde_port();
+  RtdeClient c(o);
+  c.start();
+  EXPECT_GT(c.wait_newer(0, 500), 0u);
+  DashboardClient d("127.0.0.1", sim.dashboard_port());
+  EXPECT_EQ(d.command("robotmode"), "Robotmode: RUNNING");
 }
 
 }  // namespace

@@ -30,6 +30,9 @@ struct PlanOptions {
   /// curvature; that line must stay this far beyond the lit content (else the light folds).
   double fold_safety_m = 0.002;
   double run_up_m = 0.02;      ///< straight, unlit, before and after the lit part (robot speed-up)
+  /// Over this much of each extension the path's curvature fades from the curve's end value to
+  /// zero (a smooth turn rate for the robot, docs/robot.md); the rest is straight.
+  double fade_m = 0.005;
   bool optimize_twist = true;  ///< turn the display about the path so cross-sections fit best
   /// Let that turn vary at a constant rate along the path when it shrinks the display area.
   bool twist_rate = true;
