@@ -42,9 +42,8 @@ struct Timing {
 };
 
 double joint_step_limit(const URArm& arm, int i, double dt) {
-  // A step larger than twice the joint's rated speed allows is a jump between IK branches (or a
-  // passage through a singularity), not motion.
-  return std::max(2 * arm.max_speed[i] * dt, 1e-3);
+  // Twice what the joint's rated speed allows in a period.
+  return 2 * arm.max_speed[i] * dt;
 }
 }  // namespace
 
@@ -197,8 +196,14 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
         furthest = std::max(furthest, k);
         break;
       }
-      for (int i = 0; i < 6; ++i)
-        if (std::abs(q[k][i] - q[k - 1][i]) > joint_step_limit(arm, i, dt)) ok = false;
+      // A flip between branches (or a passage through a singularity) is a sudden jump: a step
+      // unlike the one before by more than any motion the arm could make in a period. (A fast
+      // but smooth motion is not a flip: the speed check says it is too fast.)
+      for (int i = 0; i < 6; ++i) {
+        const double step = q[k][i] - q[k - 1][i];
+        const double before = k >= 2 ? q[k - 1][i] - q[k - 2][i] : 0.0;
+        if (std::abs(step - before) > std::max(0.25, joint_step_limit(arm, i, dt))) ok = false;
+      }
       if (!ok) furthest = std::max(furthest, k);
       if (k % 8 == 0) margin = std::min(margin, singularity_margin(arm, q[k]).normalized());
     }

@@ -222,10 +222,8 @@ TEST(CliDemo, writes_the_contour_stack_and_report) {
                         "photo_contour.png", "reference.png", "compare.png"})
     EXPECT_GT(fs::file_size(out / f), 1000u) << f;
   EXPECT_LE(j["preview"]["p95_error_mm"].get<double>(), 0.2);
-  // Slab mode paints every visible surface sample but, on the demo's plan since the path's ends
-  // fade their curvature (docs/planning.md), one in about 50,000 (docs/preview.md, Coverage).
-  EXPECT_GE(j["preview"]["coverage"].get<double>(), 0.99995);
-  EXPECT_LT(j["preview_contour"]["coverage"].get<double>(), j["preview"]["coverage"].get<double>());
+  EXPECT_EQ(j["preview"]["coverage"].get<double>(), 1.0);
+  EXPECT_LT(j["preview_contour"]["coverage"].get<double>(), 1.0);
   EXPECT_GT(j["preview"]["silhouette_iou"].get<double>(), 0.95);
 }
 

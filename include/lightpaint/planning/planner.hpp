@@ -32,7 +32,7 @@ struct PlanOptions {
   double run_up_m = 0.02;      ///< straight, unlit, before and after the lit part (robot speed-up)
   /// Over this much of each extension the path's curvature fades from the curve's end value to
   /// zero (a smooth turn rate for the robot, docs/robot.md); the rest is straight.
-  double fade_m = 0.005;
+  double fade_m = 0.001;
   bool optimize_twist = true;  ///< turn the display about the path so cross-sections fit best
   /// Let that turn vary at a constant rate along the path when it shrinks the display area.
   bool twist_rate = true;
