@@ -72,7 +72,10 @@ nlohmann::json figures_json(const Sweep& sw, const Script* script, const Program
     j["waypoints"] = script->motion_commands;
     j["script"] = a.out;
     j["script_bytes"] = script->text.size();
-    if (script->strategy == ScriptStrategy::movep) j["movep_accel_m_s2"] = script->movep_accel_m_s2;
+    if (script->strategy == ScriptStrategy::movep) {
+      j["movep_accel_m_s2"] = script->movep_accel_m_s2;
+      j["movep_tool_speed_mm_s"] = script->movep_speed_m_s * 1000;
+    }
   } else {
     j["waypoints"] = 0;
   }

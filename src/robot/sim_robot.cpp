@@ -63,9 +63,11 @@ struct PosePath {
     if (T.empty()) {
       s.push_back(0);
     } else {
+      // Tool speed is the speed of the TCP's position (movep: "constant tool speed"); only a
+      // turn in place is timed by its angle (as 0.05 m per radian).
       const double d = (P.translation() - T.back().translation()).norm();
       const double ang = rotation_angle_between(T.back().linear(), P.linear());
-      s.push_back(s.back() + std::max(d, 0.05 * ang));  // a turn in place counts as motion
+      s.push_back(s.back() + (d > 1e-7 ? d : 0.05 * ang));
     }
     T.push_back(P);
   }

@@ -134,8 +134,18 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
     append(t, "  stopj(2.0)\n");
   } else {
     out.waypoints = pick_waypoints(sw.path, o.movep_tolerance_m, o.movep_tolerance_deg * kDeg);
-    const double v = f.lit_speed_m_s;
-    // Reach speed v within half the run-up (and stop within half the run-out).
+    // movep keeps the TCP's (the display centre's) speed constant. Where the path bends with
+    // the content off the path, the centre travels a longer or shorter way than the path itself:
+    // the tool speed is the one that covers the centre's way over the lit part in the exposure.
+    double lit_way = 0;
+    const auto& ps = sw.path.s();
+    const auto& pT = sw.path.poses();
+    for (std::size_t k = 1; k < ps.size(); ++k)
+      if (ps[k - 1] >= f.lit_start_s_m - 1e-12 && ps[k] <= f.lit_end_s_m + 1e-12)
+        lit_way += (pT[k].translation() - pT[k - 1].translation()).norm();
+    const double v = lit_way > 0 ? lit_way / f.lit_duration_s : f.lit_speed_m_s;
+    out.movep_speed_m_s = v;
+    // Reach speed v within half the run-up (and stop within half the run-out; both straight).
     const double run = std::min(f.lit_start_s_m - sw.path.start(), sw.path.end() - f.lit_end_s_m);
     const double a = v * v / run;
     if (a > o.movep_max_accel_m_s2)

@@ -51,6 +51,7 @@ struct Script {
   std::size_t motion_commands = 0;  ///< servoj lines or movep waypoints
   std::vector<Waypoint> waypoints;  ///< movep only
   double movep_accel_m_s2 = 0;      ///< movep only
+  double movep_speed_m_s = 0;       ///< movep only: the display centre's constant speed
   double servo_dt = 0;              ///< servoj only
 };
 
