@@ -86,10 +86,12 @@ int run_program(const ProgramArgs& a) {
   const URArm& arm = ur_arm(a.robot);
   const ScriptStrategy strategy = parse_strategy(a.strategy);
   if (a.handeye.empty() == a.mount.empty())
-    throw InputError("give the display's (camera's) mount on the flange: --handeye handeye.json "
-                     "(from lightpaint calibrate hand-eye) or --mount x,y,z,rx,ry,rz");
+    throw InputError(
+        "give the display's (camera's) mount on the flange: --handeye handeye.json "
+        "(from lightpaint calibrate hand-eye) or --mount x,y,z,rx,ry,rz");
   if (a.exposure_s < 0) throw InputError("--exposure must be positive");
-  if (!(a.slow > 0 && a.slow <= 1)) throw InputError("--slow must be in (0, 1]: 0.5 sweeps at half speed");
+  if (!(a.slow > 0 && a.slow <= 1))
+    throw InputError("--slow must be in (0, 1]: 0.5 sweeps at half speed");
   if (!(a.max_tcp_speed_mm_s > 0)) throw InputError("--max-tcp-speed must be positive");
   if (!(a.max_joint_accel > 0)) throw InputError("--max-joint-accel must be positive");
   if (!(a.joint_speed_fraction > 0 && a.joint_speed_fraction <= 1))
@@ -111,7 +113,8 @@ int run_program(const ProgramArgs& a) {
       in.mode = SweepMode::kinetic;
       in.T_base_display_fixed = he.T_base_fixed;
       if (a.camera_pose.empty())
-        throw InputError("kinetic photography (" + a.handeye + " is camera-on-robot): give "
+        throw InputError("kinetic photography (" + a.handeye +
+                         " is camera-on-robot): give "
                          "--camera-pose, where the camera of the equivalent light painting "
                          "would be (T_base_camera, x,y,z mm, rx,ry,rz rad)");
       in.T_base_camera_virtual = pose_mm_rad(a.camera_pose, "--camera-pose");
@@ -143,8 +146,8 @@ int run_program(const ProgramArgs& a) {
   }
   const SweepFigures& f = sw.figures;
   std::cout << "wrote " << a.out << ": " << script.motion_commands << " "
-            << (strategy == ScriptStrategy::servoj ? "servoj steps" : "movep waypoints") << " for a "
-            << arm.name << (a.dry_run ? " (dry run, display dark)" : "") << "\n"
+            << (strategy == ScriptStrategy::servoj ? "servoj steps" : "movep waypoints")
+            << " for a " << arm.name << (a.dry_run ? " (dry run, display dark)" : "") << "\n"
             << "sweep " << f.duration_s << " s, lit " << f.lit_duration_s << " s at "
             << f.lit_speed_m_s * 1000 << " mm/s; fastest joint at "
             << f.max_joint_speed_fraction * 100 << "% of its rated speed; tool up to "
@@ -161,22 +164,28 @@ void add_program(CLI::App& app, Action& run) {
   CLI::App* cmd = app.add_subcommand(
       "program", "Write the robot's URScript for a plan, checked against the arm's limits");
   cmd->add_option("PLAN", a->plan, "plan.json from lightpaint plan")->required();
-  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e")->capture_default_str();
+  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e")
+      ->capture_default_str();
   cmd->add_option("--handeye", a->handeye, "handeye.json from lightpaint calibrate hand-eye");
   cmd->add_option("--mount", a->mount,
                   "instead of --handeye: T_ee_display as x,y,z (mm),rx,ry,rz (rad)");
-  cmd->add_option("--camera-pose", a->camera_pose,
-                  "kinetic mode: the equivalent light painting's T_base_camera, x,y,z mm,rx,ry,rz rad");
-  cmd->add_option("--exposure", a->exposure_s, "lit duration in seconds (default: the plan's speed)");
-  cmd->add_option("--strategy", a->strategy,
-                  "servoj (default: exact timing) or movep (constant tool speed, blended waypoints)")
+  cmd->add_option(
+      "--camera-pose", a->camera_pose,
+      "kinetic mode: the equivalent light painting's T_base_camera, x,y,z mm,rx,ry,rz rad");
+  cmd->add_option("--exposure", a->exposure_s,
+                  "lit duration in seconds (default: the plan's speed)");
+  cmd->add_option(
+         "--strategy", a->strategy,
+         "servoj (default: exact timing) or movep (constant tool speed, blended waypoints)")
       ->capture_default_str();
   cmd->add_flag("--dry-run", a->dry_run, "sweep with the display dark (register 24 = 3)");
-  cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]")->capture_default_str();
+  cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]")
+      ->capture_default_str();
   cmd->add_option("--servo-hz", a->servo_hz, "servoj rate (default: the controller's 125/500 Hz)");
   cmd->add_option("--floor", a->floor_mm, "nothing goes below this height in the base frame, mm")
       ->capture_default_str();
-  cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s")->capture_default_str();
+  cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s")
+      ->capture_default_str();
   cmd->add_option("--max-joint-accel", a->max_joint_accel, "joint acceleration limit, rad/s²")
       ->capture_default_str();
   cmd->add_option("--joint-speed-fraction", a->joint_speed_fraction,

@@ -23,7 +23,9 @@ namespace {
 using clock = std::chrono::steady_clock;
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) { g_interrupted = true; }
+extern "C" void on_sigint(int) {
+  g_interrupted = true;
+}
 void catch_interrupt() {
   g_interrupted = false;
   std::signal(SIGINT, on_sigint);
@@ -111,7 +113,8 @@ int run_record(const RecordArgs& a) {
   client.drain(samples);
   order_by_timestamp(samples);
   if (a.sweep_only)
-    std::erase_if(samples, [](const auto& s) { return s.output_int_register[kSweepRegister] == kIdle; });
+    std::erase_if(samples,
+                  [](const auto& s) { return s.output_int_register[kSweepRegister] == kIdle; });
   if (samples.empty())
     throw Error("no pose samples were received" +
                 std::string(a.sweep_only ? " while a sweep ran (register 24 stayed 0)" : ""));
@@ -181,7 +184,8 @@ int run_run(const RunArgs& a) {
   }
   client.stop();
   order_by_timestamp(samples);
-  std::erase_if(samples, [](const auto& s) { return s.output_int_register[kSweepRegister] == kIdle; });
+  std::erase_if(samples,
+                [](const auto& s) { return s.output_int_register[kSweepRegister] == kIdle; });
   if (samples.empty()) throw Error("the program ran but never reported a sweep (register 24)");
   if (!a.out.empty()) write_text_file(a.out, pose_csv(samples));
   std::size_t lit = 0;
@@ -307,14 +311,17 @@ int run_sim(const SimArgs& a) {
 }  // namespace
 
 void add_robot(CLI::App& app, Action& run) {
-  CLI::App* robot = app.add_subcommand("robot", "Talk to a UR controller (or lightpaint sim-robot)");
+  CLI::App* robot =
+      app.add_subcommand("robot", "Talk to a UR controller (or lightpaint sim-robot)");
   robot->require_subcommand(1);
 
   auto r = std::make_shared<RecordArgs>();
-  CLI::App* rec = robot->add_subcommand("record", "Record the pose stream (RTDE) to a CSV pose log");
+  CLI::App* rec =
+      robot->add_subcommand("record", "Record the pose stream (RTDE) to a CSV pose log");
   rec->add_option("--robot", r->host, "the controller's address")->required();
   rec->add_option("--port", r->port, "RTDE port")->capture_default_str();
-  rec->add_option("--frequency", r->frequency, "Hz (CB3: up to 125, e-Series: 500)")->capture_default_str();
+  rec->add_option("--frequency", r->frequency, "Hz (CB3: up to 125, e-Series: 500)")
+      ->capture_default_str();
   rec->add_option("--duration", r->duration_s, "seconds (0: until Ctrl-C)")->capture_default_str();
   rec->add_flag("--sweep-only", r->sweep_only, "keep only samples while a lightpaint sweep runs");
   rec->add_option("--out", r->out, "pose log to write (t_s,x_mm,y_mm,z_mm,rx,ry,rz)")->required();
@@ -322,7 +329,8 @@ void add_robot(CLI::App& app, Action& run) {
   rec->callback([r, &run] { run = [r] { return run_record(*r); }; });
 
   auto u = std::make_shared<RunArgs>();
-  CLI::App* rn = robot->add_subcommand("run", "Send a sweep program and record its poses until it ends");
+  CLI::App* rn =
+      robot->add_subcommand("run", "Send a sweep program and record its poses until it ends");
   rn->add_option("SCRIPT", u->script, "URScript from lightpaint program")->required();
   rn->add_option("--robot", u->host, "the controller's address")->required();
   rn->add_option("--out", u->out, "pose log of the sweep to write");
@@ -331,7 +339,8 @@ void add_robot(CLI::App& app, Action& run) {
   rn->add_option("--script-port", u->script_port)->capture_default_str();
   rn->add_option("--dashboard-port", u->dashboard_port)->capture_default_str();
   rn->add_option("--frequency", u->frequency, "RTDE rate, Hz")->capture_default_str();
-  rn->add_option("--timeout", u->timeout_s, "stop the program after this many seconds")->capture_default_str();
+  rn->add_option("--timeout", u->timeout_s, "stop the program after this many seconds")
+      ->capture_default_str();
   rn->add_flag("--json", u->json, "print the figures as JSON");
   rn->callback([u, &run] { run = [u] { return run_run(*u); }; });
 
@@ -344,7 +353,8 @@ void add_robot(CLI::App& app, Action& run) {
 
   auto d = std::make_shared<DashArgs>();
   CLI::App* dash = robot->add_subcommand(
-      "dashboard", "One dashboard command: play, stop, pause, robotmode, programState, safetystatus ...");
+      "dashboard",
+      "One dashboard command: play, stop, pause, robotmode, programState, safetystatus ...");
   dash->add_option("COMMAND", d->words, "the command and its arguments")->required();
   dash->add_option("--robot", d->host, "the controller's address")->required();
   dash->add_option("--port", d->port)->capture_default_str();
@@ -355,20 +365,25 @@ void add_sim_robot(CLI::App& app, Action& run) {
   auto a = std::make_shared<SimArgs>();
   CLI::App* cmd = app.add_subcommand(
       "sim-robot", "A simulated UR controller on loopback: RTDE, script and dashboard ports");
-  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e")->capture_default_str();
+  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e")
+      ->capture_default_str();
   cmd->add_option("--host", a->host, "address to listen on")->capture_default_str();
   cmd->add_option("--rtde-port", a->rtde_port, "0: any free port")->capture_default_str();
   cmd->add_option("--script-port", a->script_port)->capture_default_str();
   cmd->add_option("--dashboard-port", a->dashboard_port)->capture_default_str();
-  cmd->add_option("--jitter-ms", a->jitter_ms, "send each data package up to this late")->capture_default_str();
-  cmd->add_option("--drop-rate", a->drop_rate, "probability of skipping a data package")->capture_default_str();
+  cmd->add_option("--jitter-ms", a->jitter_ms, "send each data package up to this late")
+      ->capture_default_str();
+  cmd->add_option("--drop-rate", a->drop_rate, "probability of skipping a data package")
+      ->capture_default_str();
   cmd->add_option("--seed", a->seed)->capture_default_str();
-  cmd->add_option("--programs", a->programs, "folder where dashboard load finds programs")->capture_default_str();
+  cmd->add_option("--programs", a->programs, "folder where dashboard load finds programs")
+      ->capture_default_str();
   cmd->add_flag("--power-off", a->power_off, "start powered off (power on, brake release first)");
   cmd->add_option("--duration", a->duration_s, "exit after this many seconds (0: until Ctrl-C)")
       ->capture_default_str();
   cmd->add_option("--protective-stop-at", a->stop_at_s, "fault: a protective stop after S seconds");
-  cmd->add_option("--close-rtde-at", a->close_at_s, "fault: close every RTDE connection after S seconds");
+  cmd->add_option("--close-rtde-at", a->close_at_s,
+                  "fault: close every RTDE connection after S seconds");
   cmd->add_flag("--quiet", a->quiet, "no event log on stderr");
   cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
 }

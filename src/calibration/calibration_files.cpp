@@ -286,10 +286,11 @@ HandEyeFile read_hand_eye_file(const fs::path& path) {
     throw InputError(where + ": " + e.what());
   }
   const auto [mounted, fixed] = transform_names(f.setup);
-  f.T_ee_mounted = pose_from_row_major(numbers(field(j, mounted.c_str(), where), 16, where + ": " + mounted),
-                                       where + ": " + mounted);
-  f.T_base_fixed = pose_from_row_major(numbers(field(j, fixed.c_str(), where), 16, where + ": " + fixed),
-                                       where + ": " + fixed);
+  f.T_ee_mounted =
+      pose_from_row_major(numbers(field(j, mounted.c_str(), where), 16, where + ": " + mounted),
+                          where + ": " + mounted);
+  f.T_base_fixed = pose_from_row_major(
+      numbers(field(j, fixed.c_str(), where), 16, where + ": " + fixed), where + ": " + fixed);
   if (j.contains("frame")) f.in_display_frame = j.at("frame") == "display";
   return f;
 }

@@ -161,7 +161,8 @@ class Fade {
       return;
     }
     const auto it = std::upper_bound(sigma_.begin(), sigma_.end(), sigma);
-    const std::size_t i = std::min(static_cast<std::size_t>(it - sigma_.begin()), sigma_.size() - 1) - 1;
+    const std::size_t i =
+        std::min(static_cast<std::size_t>(it - sigma_.begin()), sigma_.size() - 1) - 1;
     const double f = (sigma - sigma_[i]) / std::max(sigma_[i + 1] - sigma_[i], 1e-300);
     const double c = c_[i] + f * (c_[i + 1] - c_[i]);
     p = point(c);

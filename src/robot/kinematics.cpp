@@ -43,18 +43,26 @@ Pose link(double theta, double d, double a, double alpha) {
 
 constexpr std::array<double, 6> kAlpha{kPi / 2, 0, 0, kPi / 2, -kPi / 2, 0};
 
-std::array<double, 6> ds(const URArm& r) { return {r.d1, 0, 0, r.d4, r.d5, r.d6}; }
-std::array<double, 6> as(const URArm& r) { return {0, r.a2, r.a3, 0, 0, 0}; }
+std::array<double, 6> ds(const URArm& r) {
+  return {r.d1, 0, 0, r.d4, r.d5, r.d6};
+}
+std::array<double, 6> as(const URArm& r) {
+  return {0, r.a2, r.a3, 0, 0, 0};
+}
 
 double wrap(double x) {
   x = std::remainder(x, 2 * kPi);
   return x <= -kPi ? x + 2 * kPi : x;
 }
 
-double clamp_unit(double c) { return std::clamp(c, -1.0, 1.0); }
+double clamp_unit(double c) {
+  return std::clamp(c, -1.0, 1.0);
+}
 }  // namespace
 
-double URArm::reach() const { return std::abs(a2) + std::abs(a3); }
+double URArm::reach() const {
+  return std::abs(a2) + std::abs(a3);
+}
 
 const std::vector<URArm>& ur_arms() {
   // DH lengths (m) from the reference's table; speeds (deg/s) from joint_limits.yaml.
@@ -118,8 +126,8 @@ std::vector<Joints> inverse_kinematics(const URArm& arm, const Pose& T06, double
       const double sn5 = std::sin(q5);
       double q6 = q6_hint;
       if (std::abs(sn5) > kZero) {
-        q6 = std::atan2((-R(0, 1) * sn1 + R(1, 1) * c1) / sn5,
-                        (R(0, 0) * sn1 - R(1, 0) * c1) / sn5);
+        q6 =
+            std::atan2((-R(0, 1) * sn1 + R(1, 1) * c1) / sn5, (R(0, 0) * sn1 - R(1, 0) * c1) / sn5);
       }
       const Pose T01 = link(q1, d[0], a[0], kAlpha[0]);
       const Pose T46 = link(q5, d[4], a[4], kAlpha[4]) * link(q6, d[5], a[5], kAlpha[5]);

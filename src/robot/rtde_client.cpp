@@ -28,7 +28,9 @@ RtdeClient::RtdeClient(RtdeClientOptions options) : o_(std::move(options)) {
   messages_.reserve(64);
 }
 
-RtdeClient::~RtdeClient() { stop(); }
+RtdeClient::~RtdeClient() {
+  stop();
+}
 
 void RtdeClient::note(const rtde::TextMessage& m) {
   {
@@ -78,10 +80,12 @@ void RtdeClient::handshake() {
 
   socket_.send_all(rtde::request_protocol_version(2));
   if (!await_reply(rtde::kRequestProtocolVersion, reply))
-    throw Error("RTDE: no answer from " + where + " to the protocol version request: is it a UR "
+    throw Error("RTDE: no answer from " + where +
+                " to the protocol version request: is it a UR "
                 "controller's RTDE port (30004)?");
   if (reply.size() != 1 || reply[0] != 1)
-    throw Error("RTDE: the controller at " + where + " refused protocol version 2: it needs "
+    throw Error("RTDE: the controller at " + where +
+                " refused protocol version 2: it needs "
                 "software 3.3 or newer");
 
   socket_.send_all(rtde::package(rtde::kGetUrcontrolVersion));
@@ -94,9 +98,11 @@ void RtdeClient::handshake() {
   }
   const double max_hz = version_.max_frequency();
   if (!(o_.frequency >= 1 && o_.frequency <= max_hz))
-    throw InputError("RTDE: a frequency of " + std::to_string(o_.frequency) + " Hz is out of range "
-                     "for this controller (" + version_.text() + "): give 1 to " +
-                     std::to_string(static_cast<int>(max_hz)) + " Hz");
+    throw InputError("RTDE: a frequency of " + std::to_string(o_.frequency) +
+                     " Hz is out of range "
+                     "for this controller (" +
+                     version_.text() + "): give 1 to " + std::to_string(static_cast<int>(max_hz)) +
+                     " Hz");
   actual_hz_ = max_hz / std::floor(max_hz / o_.frequency);
 
   socket_.send_all(rtde::setup_outputs(o_.frequency, o_.outputs));
@@ -155,11 +161,13 @@ void RtdeClient::run() {
   rtde::RobotState state{};
   double last_ts = -1;
   auto last_package = clock::now();
-  const int stall_ms = std::max(1, static_cast<int>(std::ceil(o_.stall_periods * 1000.0 / actual_hz_)));
+  const int stall_ms =
+      std::max(1, static_cast<int>(std::ceil(o_.stall_periods * 1000.0 / actual_hz_)));
   bool stalled = false;
   while (!stop_) {
     const auto since = clock::now() - last_package;
-    const int since_ms = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(since).count());
+    const int since_ms =
+        static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(since).count());
     // Wait for data until the stall mark, then in steps until the reconnect mark.
     const int wait_ms = stalled ? std::max(1, std::min(10, o_.reconnect_after_ms - since_ms))
                                 : std::max(1, stall_ms - since_ms);
@@ -186,8 +194,9 @@ void RtdeClient::run() {
             if (!recipe_.decode(payload, state)) continue;
             const auto now = clock::now();
             std::lock_guard lock(mutex_);
-            stats_.longest_silence_s = std::max(stats_.longest_silence_s,
-                                                std::chrono::duration<double>(now - last_package).count());
+            stats_.longest_silence_s =
+                std::max(stats_.longest_silence_s,
+                         std::chrono::duration<double>(now - last_package).count());
             last_package = now;
             if (stalled) stalled = false, connected_ = true;
             if (last_ts >= 0) {
@@ -235,7 +244,8 @@ void RtdeClient::run() {
         break;
       } catch (const Error&) {
         socket_.close();
-        for (int i = 0; i < 10 && !stop_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        for (int i = 0; i < 10 && !stop_; ++i)
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     }
   }
@@ -264,8 +274,12 @@ std::size_t RtdeClient::drain(std::vector<rtde::RobotState>& out) {
   return n;
 }
 
-ControllerVersion RtdeClient::version() const { return version_; }
-double RtdeClient::actual_frequency() const { return actual_hz_; }
+ControllerVersion RtdeClient::version() const {
+  return version_;
+}
+double RtdeClient::actual_frequency() const {
+  return actual_hz_;
+}
 RtdeStats RtdeClient::stats() const {
   std::lock_guard lock(mutex_);
   return stats_;
@@ -303,7 +317,8 @@ void dashboard_expect(DashboardClient& d, const std::string& command, const std:
 
 // --- secondary interface --------------------------------------------------------------------
 
-void send_script(const std::string& host, std::uint16_t port, const std::string& script, int wait_ms) {
+void send_script(const std::string& host, std::uint16_t port, const std::string& script,
+                 int wait_ms) {
   // UR's rules: the first line a def or sec in the first column, the last an end in the first
   // column, every other line indented.
   std::vector<std::string> lines;
@@ -314,10 +329,12 @@ void send_script(const std::string& host, std::uint16_t port, const std::string&
     if (!l.empty()) lines.push_back(l);
     a = b + 1;
   }
-  if (lines.empty() || !(lines.front().rfind("def ", 0) == 0 || lines.front().rfind("sec ", 0) == 0) ||
+  if (lines.empty() ||
+      !(lines.front().rfind("def ", 0) == 0 || lines.front().rfind("sec ", 0) == 0) ||
       lines.back() != "end")
-    throw InputError("a URScript program must start with \"def name():\" (or sec) and end with "
-                     "\"end\", both in the first column");
+    throw InputError(
+        "a URScript program must start with \"def name():\" (or sec) and end with "
+        "\"end\", both in the first column");
   net::Socket s = net::connect_tcp(host, port, 2000);
   std::string text = script;
   if (text.back() != '\n') text += '\n';

@@ -23,9 +23,24 @@ constexpr std::array<std::pair<Type, std::string_view>, 10> kTypes{{
 }};
 
 enum FieldId {
-  kTimestamp, kActualTcpPose, kTargetTcpPose, kActualTcpSpeed, kTcpOffset, kActualQ, kTargetQ,
-  kActualQd, kRobotMode, kRuntimeState, kSafetyMode, kSafetyStatus, kSpeedScaling,
-  kTargetSpeedFraction, kScriptControlLine, kDigitalOutputs, kIntRegister, kDoubleRegister,
+  kTimestamp,
+  kActualTcpPose,
+  kTargetTcpPose,
+  kActualTcpSpeed,
+  kTcpOffset,
+  kActualQ,
+  kTargetQ,
+  kActualQd,
+  kRobotMode,
+  kRuntimeState,
+  kSafetyMode,
+  kSafetyStatus,
+  kSpeedScaling,
+  kTargetSpeedFraction,
+  kScriptControlLine,
+  kDigitalOutputs,
+  kIntRegister,
+  kDoubleRegister,
 };
 
 struct Named {
@@ -57,8 +72,8 @@ std::optional<int> register_number(std::string_view name, std::string_view prefi
   const std::string_view digits = name.substr(prefix.size());
   int n = -1;
   const auto [p, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
-  if (ec != std::errc{} || p != digits.data() + digits.size() || digits.empty() || n < 0 || n > 47 ||
-      (digits.size() > 1 && digits[0] == '0'))
+  if (ec != std::errc{} || p != digits.data() + digits.size() || digits.empty() || n < 0 ||
+      n > 47 || (digits.size() > 1 && digits[0] == '0'))
     return std::nullopt;
   return n;
 }
@@ -82,15 +97,20 @@ std::string_view type_name(Type t) {
 std::size_t type_size(Type t) {
   switch (t) {
     case Type::BOOL:
-    case Type::UINT8: return 1;
+    case Type::UINT8:
+      return 1;
     case Type::UINT32:
-    case Type::INT32: return 4;
+    case Type::INT32:
+      return 4;
     case Type::UINT64:
-    case Type::DOUBLE: return 8;
+    case Type::DOUBLE:
+      return 8;
     case Type::VECTOR3D:
     case Type::VECTOR6INT32:
-    case Type::VECTOR6UINT32: return 24;
-    case Type::VECTOR6D: return 48;
+    case Type::VECTOR6UINT32:
+      return 24;
+    case Type::VECTOR6D:
+      return 48;
   }
   return 0;
 }
@@ -104,7 +124,8 @@ std::optional<Type> parse_type(std::string_view name) {
 std::optional<Field> output_field(std::string_view name) {
   for (const Named& f : kFields)
     if (f.name == name) return Field{f.type, f.id, 0};
-  if (auto n = register_number(name, "output_int_register_")) return Field{Type::INT32, kIntRegister, *n};
+  if (auto n = register_number(name, "output_int_register_"))
+    return Field{Type::INT32, kIntRegister, *n};
   if (auto n = register_number(name, "output_double_register_"))
     return Field{Type::DOUBLE, kDoubleRegister, *n};
   return std::nullopt;
@@ -119,11 +140,14 @@ void Writer::u32(std::uint32_t v) {
 void Writer::u64(std::uint64_t v) {
   for (int s = 56; s >= 0; s -= 8) u8(static_cast<std::uint8_t>(v >> s));
 }
-void Writer::f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+void Writer::f64(double v) {
+  u64(std::bit_cast<std::uint64_t>(v));
+}
 
 void Reader::need(std::size_t n) const {
-  if (left() < n) throw Error("RTDE: a package ended " + std::to_string(n - left()) +
-                              " bytes early (malformed or truncated)");
+  if (left() < n)
+    throw Error("RTDE: a package ended " + std::to_string(n - left()) +
+                " bytes early (malformed or truncated)");
 }
 std::uint8_t Reader::u8() {
   need(1);
@@ -147,14 +171,18 @@ std::uint64_t Reader::u64() {
   for (int i = 0; i < 8; ++i) v = (v << 8) | in_[at_++];
   return v;
 }
-double Reader::f64() { return std::bit_cast<double>(u64()); }
+double Reader::f64() {
+  return std::bit_cast<double>(u64());
+}
 std::string Reader::str(std::size_t n) {
   need(n);
   std::string s(reinterpret_cast<const char*>(in_.data() + at_), n);
   at_ += n;
   return s;
 }
-std::string Reader::rest() { return str(left()); }
+std::string Reader::rest() {
+  return str(left());
+}
 
 std::vector<std::uint8_t> package(Command type, std::span<const std::uint8_t> payload) {
   if (payload.size() + 3 > 0xFFFF) throw InputError("RTDE: a package cannot exceed 65535 bytes");
@@ -168,7 +196,8 @@ std::vector<std::uint8_t> package(Command type, std::span<const std::uint8_t> pa
 }
 
 std::vector<std::uint8_t> package(Command type, std::string_view payload) {
-  return package(type, std::span(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()));
+  return package(type,
+                 std::span(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()));
 }
 
 std::vector<std::uint8_t> request_protocol_version(std::uint16_t version) {
@@ -216,7 +245,8 @@ std::vector<std::uint8_t> version_reply(std::uint32_t major, std::uint32_t minor
   return package(kGetUrcontrolVersion, p);
 }
 
-std::vector<std::uint8_t> setup_outputs_reply(std::uint8_t id, const std::vector<std::string>& types) {
+std::vector<std::uint8_t> setup_outputs_reply(std::uint8_t id,
+                                              const std::vector<std::string>& types) {
   std::vector<std::uint8_t> p;
   Writer w(p);
   w.u8(id);
@@ -258,24 +288,60 @@ void Recipe::encode(const RobotState& s, std::vector<std::uint8_t>& out) const {
   w.u8(id_);
   for (const Field& f : fields_) {
     switch (f.id) {
-      case kTimestamp: w.f64(s.timestamp); break;
-      case kActualTcpPose: put(w, s.actual_TCP_pose); break;
-      case kTargetTcpPose: put(w, s.target_TCP_pose); break;
-      case kActualTcpSpeed: put(w, s.actual_TCP_speed); break;
-      case kTcpOffset: put(w, s.tcp_offset); break;
-      case kActualQ: put(w, s.actual_q); break;
-      case kTargetQ: put(w, s.target_q); break;
-      case kActualQd: put(w, s.actual_qd); break;
-      case kRobotMode: w.i32(s.robot_mode); break;
-      case kRuntimeState: w.u32(s.runtime_state); break;
-      case kSafetyMode: w.i32(s.safety_mode); break;
-      case kSafetyStatus: w.i32(s.safety_status); break;
-      case kSpeedScaling: w.f64(s.speed_scaling); break;
-      case kTargetSpeedFraction: w.f64(s.target_speed_fraction); break;
-      case kScriptControlLine: w.u32(s.script_control_line); break;
-      case kDigitalOutputs: w.u64(s.actual_digital_output_bits); break;
-      case kIntRegister: w.i32(s.output_int_register[static_cast<std::size_t>(f.index)]); break;
-      case kDoubleRegister: w.f64(s.output_double_register[static_cast<std::size_t>(f.index)]); break;
+      case kTimestamp:
+        w.f64(s.timestamp);
+        break;
+      case kActualTcpPose:
+        put(w, s.actual_TCP_pose);
+        break;
+      case kTargetTcpPose:
+        put(w, s.target_TCP_pose);
+        break;
+      case kActualTcpSpeed:
+        put(w, s.actual_TCP_speed);
+        break;
+      case kTcpOffset:
+        put(w, s.tcp_offset);
+        break;
+      case kActualQ:
+        put(w, s.actual_q);
+        break;
+      case kTargetQ:
+        put(w, s.target_q);
+        break;
+      case kActualQd:
+        put(w, s.actual_qd);
+        break;
+      case kRobotMode:
+        w.i32(s.robot_mode);
+        break;
+      case kRuntimeState:
+        w.u32(s.runtime_state);
+        break;
+      case kSafetyMode:
+        w.i32(s.safety_mode);
+        break;
+      case kSafetyStatus:
+        w.i32(s.safety_status);
+        break;
+      case kSpeedScaling:
+        w.f64(s.speed_scaling);
+        break;
+      case kTargetSpeedFraction:
+        w.f64(s.target_speed_fraction);
+        break;
+      case kScriptControlLine:
+        w.u32(s.script_control_line);
+        break;
+      case kDigitalOutputs:
+        w.u64(s.actual_digital_output_bits);
+        break;
+      case kIntRegister:
+        w.i32(s.output_int_register[static_cast<std::size_t>(f.index)]);
+        break;
+      case kDoubleRegister:
+        w.f64(s.output_double_register[static_cast<std::size_t>(f.index)]);
+        break;
     }
   }
 }
@@ -285,24 +351,60 @@ bool Recipe::decode(std::span<const std::uint8_t> payload, RobotState& s) const 
   Reader r(payload.subspan(1));
   for (const Field& f : fields_) {
     switch (f.id) {
-      case kTimestamp: s.timestamp = r.f64(); break;
-      case kActualTcpPose: get(r, s.actual_TCP_pose); break;
-      case kTargetTcpPose: get(r, s.target_TCP_pose); break;
-      case kActualTcpSpeed: get(r, s.actual_TCP_speed); break;
-      case kTcpOffset: get(r, s.tcp_offset); break;
-      case kActualQ: get(r, s.actual_q); break;
-      case kTargetQ: get(r, s.target_q); break;
-      case kActualQd: get(r, s.actual_qd); break;
-      case kRobotMode: s.robot_mode = r.i32(); break;
-      case kRuntimeState: s.runtime_state = r.u32(); break;
-      case kSafetyMode: s.safety_mode = r.i32(); break;
-      case kSafetyStatus: s.safety_status = r.i32(); break;
-      case kSpeedScaling: s.speed_scaling = r.f64(); break;
-      case kTargetSpeedFraction: s.target_speed_fraction = r.f64(); break;
-      case kScriptControlLine: s.script_control_line = r.u32(); break;
-      case kDigitalOutputs: s.actual_digital_output_bits = r.u64(); break;
-      case kIntRegister: s.output_int_register[static_cast<std::size_t>(f.index)] = r.i32(); break;
-      case kDoubleRegister: s.output_double_register[static_cast<std::size_t>(f.index)] = r.f64(); break;
+      case kTimestamp:
+        s.timestamp = r.f64();
+        break;
+      case kActualTcpPose:
+        get(r, s.actual_TCP_pose);
+        break;
+      case kTargetTcpPose:
+        get(r, s.target_TCP_pose);
+        break;
+      case kActualTcpSpeed:
+        get(r, s.actual_TCP_speed);
+        break;
+      case kTcpOffset:
+        get(r, s.tcp_offset);
+        break;
+      case kActualQ:
+        get(r, s.actual_q);
+        break;
+      case kTargetQ:
+        get(r, s.target_q);
+        break;
+      case kActualQd:
+        get(r, s.actual_qd);
+        break;
+      case kRobotMode:
+        s.robot_mode = r.i32();
+        break;
+      case kRuntimeState:
+        s.runtime_state = r.u32();
+        break;
+      case kSafetyMode:
+        s.safety_mode = r.i32();
+        break;
+      case kSafetyStatus:
+        s.safety_status = r.i32();
+        break;
+      case kSpeedScaling:
+        s.speed_scaling = r.f64();
+        break;
+      case kTargetSpeedFraction:
+        s.target_speed_fraction = r.f64();
+        break;
+      case kScriptControlLine:
+        s.script_control_line = r.u32();
+        break;
+      case kDigitalOutputs:
+        s.actual_digital_output_bits = r.u64();
+        break;
+      case kIntRegister:
+        s.output_int_register[static_cast<std::size_t>(f.index)] = r.i32();
+        break;
+      case kDoubleRegister:
+        s.output_double_register[static_cast<std::size_t>(f.index)] = r.f64();
+        break;
     }
   }
   return true;
@@ -320,8 +422,9 @@ bool PackageSplitter::next(std::uint8_t& type, std::span<const std::uint8_t>& pa
   const std::size_t left = buffer_.size() - at_;
   if (left < 3) return false;
   const std::size_t size = (static_cast<std::size_t>(buffer_[at_]) << 8) | buffer_[at_ + 1];
-  if (size < 3) throw Error("RTDE: a package declares " + std::to_string(size) +
-                            " bytes, fewer than its 3-byte header (the stream is corrupt)");
+  if (size < 3)
+    throw Error("RTDE: a package declares " + std::to_string(size) +
+                " bytes, fewer than its 3-byte header (the stream is corrupt)");
   if (left < size) return false;
   type = buffer_[at_ + 2];
   payload = std::span<const std::uint8_t>(buffer_.data() + at_ + 3, size - 3);

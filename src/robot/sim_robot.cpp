@@ -17,16 +17,22 @@ namespace {
 using clock = std::chrono::steady_clock;
 constexpr double kPi = std::numbers::pi;
 constexpr std::size_t kHistory = 4096;
-constexpr double kBootTime = 100.0;  ///< the controller "booted" this long ago (URCL waits for 40 s)
+constexpr double kBootTime =
+    100.0;  ///< the controller "booted" this long ago (URCL waits for 40 s)
 enum Kind { kRtde = 0, kScript = 1, kDashboard = 2 };
 
 const char* robot_mode_name(int m) {
   switch (m) {
-    case 3: return "POWER_OFF";
-    case 4: return "POWER_ON";
-    case 5: return "IDLE";
-    case 7: return "RUNNING";
-    default: return "UNKNOWN";
+    case 3:
+      return "POWER_OFF";
+    case 4:
+      return "POWER_ON";
+    case 5:
+      return "IDLE";
+    case 7:
+      return "RUNNING";
+    default:
+      return "UNKNOWN";
   }
 }
 
@@ -109,7 +115,9 @@ SimRobot::SimRobot(SimRobotOptions options)
   update_state_locked();
 }
 
-SimRobot::~SimRobot() { stop(); }
+SimRobot::~SimRobot() {
+  stop();
+}
 
 void SimRobot::event(const std::string& line) {
   {
@@ -171,8 +179,9 @@ void SimRobot::update_state_locked() {
   for (int i = 0; i < 6; ++i) s.actual_qd[i] = (q_[i] - q_prev_[i]) / dt_;
   s.actual_TCP_pose = s.target_TCP_pose = ur_from_pose(tool);
   for (int i = 0; i < 3; ++i) s.actual_TCP_speed[i] = (s.actual_TCP_pose[i] - before[i]) / dt_;
-  const Vec3d w =
-      vector_from_rotation(pose_from_ur(s.actual_TCP_pose).linear() * pose_from_ur(before).linear().transpose()) / dt_;
+  const Vec3d w = vector_from_rotation(pose_from_ur(s.actual_TCP_pose).linear() *
+                                       pose_from_ur(before).linear().transpose()) /
+                  dt_;
   for (int i = 0; i < 3; ++i) s.actual_TCP_speed[3 + i] = tick_ == 0 ? 0 : w[i];
   s.tcp_offset = ur_from_pose(tcp_);
   s.runtime_state = running_ ? (paused_ ? 4u : 2u) : 1u;
@@ -266,8 +275,8 @@ bool SimRobot::begin_statement_locked() {
         for (int q = 1; q <= 8; ++q) {  // quadratic Bezier E -> (b) -> X, rotation slerped
           const double u = q / 8.0;
           Pose P = interpolate(E, X, u);
-          P.translation() = (1 - u) * (1 - u) * E.translation() + 2 * (1 - u) * u * b +
-                            u * u * X.translation();
+          P.translation() =
+              (1 - u) * (1 - u) * E.translation() + 2 * (1 - u) * u * b + u * u * X.translation();
           path.add(P);
         }
       }
@@ -347,7 +356,8 @@ void SimRobot::step() {
   q_ = q;
   if (++m.next >= m.size()) {
     for (const auto& [tick, wr] : m.writes)
-      if (tick >= m.size()) state_.output_int_register[static_cast<std::size_t>(wr.index)] = wr.value;
+      if (tick >= m.size())
+        state_.output_int_register[static_cast<std::size_t>(wr.index)] = wr.value;
     pc_ = m.end_pc;
     motion_.reset();
   }
@@ -394,7 +404,8 @@ bool SimRobot::program_running() const {
 
 bool SimRobot::wait_idle(double timeout_s) const {
   std::unique_lock lock(mutex_);
-  return ticked_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return !running_; });
+  return ticked_.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                          [&] { return !running_; });
 }
 
 void SimRobot::close_rtde_connections() {
@@ -444,11 +455,14 @@ void SimRobot::accept_loop(net::Listener& listener, int kind) {
     net::Socket s = listener.accept(50);
     if (!s.valid()) continue;
     if (kind == kRtde)
-      sessions.emplace_back([this, sock = std::move(s)]() mutable { rtde_session(std::move(sock)); });
+      sessions.emplace_back(
+          [this, sock = std::move(s)]() mutable { rtde_session(std::move(sock)); });
     else if (kind == kScript)
-      sessions.emplace_back([this, sock = std::move(s)]() mutable { script_session(std::move(sock)); });
+      sessions.emplace_back(
+          [this, sock = std::move(s)]() mutable { script_session(std::move(sock)); });
     else
-      sessions.emplace_back([this, sock = std::move(s)]() mutable { dashboard_session(std::move(sock)); });
+      sessions.emplace_back(
+          [this, sock = std::move(s)]() mutable { dashboard_session(std::move(sock)); });
   }
   for (std::thread& t : sessions) t.join();
 }
@@ -569,7 +583,8 @@ void SimRobot::rtde_session(net::Socket socket_in) {
             case rtde::kDataPackage:
               break;  // inputs: the simulator has none
             default:
-              alive = send(rtde::text_message("unknown package type " + std::to_string(type), "RTDE", 1));
+              alive = send(
+                  rtde::text_message("unknown package type " + std::to_string(type), "RTDE", 1));
           }
         }
       } catch (const Error&) {
@@ -585,7 +600,8 @@ void SimRobot::rtde_session(net::Socket socket_in) {
       std::unique_lock lock(mutex_);
       ticked_.wait_for(lock, std::chrono::duration<double>(2 * dt_),
                        [&] { return tick_ > sent_tick || stop_; });
-      if (tick_ > sent_tick + kHistory - 8) sent_tick = tick_ - (kHistory - 8);  // fell behind: skip
+      if (tick_ > sent_tick + kHistory - 8)
+        sent_tick = tick_ - (kHistory - 8);  // fell behind: skip
       for (std::uint64_t t = sent_tick + 1; t <= tick_; ++t)
         if (t % period == 0) due.push_back(history_[t % kHistory]);
       sent_tick = tick_;
@@ -602,7 +618,8 @@ void SimRobot::rtde_session(net::Socket socket_in) {
     }
     if (stalled) continue;
     for (const rtde::RobotState& s : due) {
-      if (jitter > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(jitter));
+      if (jitter > 0)
+        std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(jitter));
       recipe->encode(s, out);
       if (!send(out)) {
         alive = false;
@@ -724,7 +741,8 @@ std::string SimRobot::dashboard_reply(const std::string& cmd_in, bool& quit) {
   if (cmd == "robotmode") return std::string("Robotmode: ") + robot_mode_name(state_.robot_mode);
   if (cmd == "programState")
     return std::string(running_ ? (paused_ ? "PAUSED " : "PLAYING ") : "STOPPED ") + program_name_;
-  if (cmd == "running") return std::string("Program running: ") + (running_ && !paused_ ? "true" : "false");
+  if (cmd == "running")
+    return std::string("Program running: ") + (running_ && !paused_ ? "true" : "false");
   if (cmd == "power on") {
     if (state_.robot_mode == 3) state_.robot_mode = 5;
     return "Powering on";
@@ -741,7 +759,8 @@ std::string SimRobot::dashboard_reply(const std::string& cmd_in, bool& quit) {
     return "Brake releasing";
   }
   if (cmd == "unlock protective stop") {
-    if (!stopped_by_safety) return "Cannot unlock protective stop, safety status is not protective stop";
+    if (!stopped_by_safety)
+      return "Cannot unlock protective stop, safety status is not protective stop";
     state_.safety_mode = state_.safety_status = 1;
     return "Protective stop releasing";
   }
@@ -757,7 +776,8 @@ std::string SimRobot::dashboard_reply(const std::string& cmd_in, bool& quit) {
     return m.substr(0, m.size() - (arm_.e_series ? 1 : 0));
   }
   if (cmd == "get serial number") return "lightpaint-sim";
-  if (cmd == "version") return arm_.e_series ? "URSoftware 5.11.1.108318" : "URSoftware 3.15.7.106331";
+  if (cmd == "version")
+    return arm_.e_series ? "URSoftware 5.11.1.108318" : "URSoftware 3.15.7.106331";
   if (cmd == "quit") {
     quit = true;
     return "Disconnected";

@@ -20,7 +20,9 @@ std::string fmt(const char* f, double a) {
   std::snprintf(buf, sizeof buf, f, a);
   return buf;
 }
-std::string mm(double m) { return fmt("%.1f mm", m * 1000); }
+std::string mm(double m) {
+  return fmt("%.1f mm", m * 1000);
+}
 
 /// Arc length at time t of the motion: a cosine speed ramp from rest over the run-up (length La,
 /// duration Ta = 2 La / v), constant speed v over the lit part, the mirror ramp to rest.
@@ -47,7 +49,8 @@ double joint_step_limit(const URArm& arm, int i, double dt) {
 }
 }  // namespace
 
-ToolPath::ToolPath(std::vector<double> s, std::vector<Pose> T) : s_(std::move(s)), T_(std::move(T)) {
+ToolPath::ToolPath(std::vector<double> s, std::vector<Pose> T)
+    : s_(std::move(s)), T_(std::move(T)) {
   if (s_.size() < 2 || s_.size() != T_.size())
     throw InputError("a tool path needs at least two poses, one per arc length");
   for (std::size_t i = 1; i < s_.size(); ++i)
@@ -106,8 +109,8 @@ double ToolPath::nearest_s(const Vec3d& p, double hint) const {
     }
   };
   const std::ptrdiff_t window = 64;
-  for (std::ptrdiff_t i = std::max<std::ptrdiff_t>(0, c - window);
-       i <= std::min(n - 2, c + window); ++i)
+  for (std::ptrdiff_t i = std::max<std::ptrdiff_t>(0, c - window); i <= std::min(n - 2, c + window);
+       ++i)
     try_segment(i);
   return best_s;
 }
@@ -144,8 +147,9 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
   tm.Ll = lit_end - lit_start;
   tm.Lc = s.back() - lit_end;
   if (tm.La <= 0 || tm.Lc <= 0)
-    throw InputError("the plan has no run-up before or after the lit part, so the arm cannot be "
-                     "at speed when the light starts: re-plan with a run-up (plan --run-up)");
+    throw InputError(
+        "the plan has no run-up before or after the lit part, so the arm cannot be "
+        "at speed when the light starts: re-plan with a run-up (plan --run-up)");
   if (!(o.slow_factor > 0 && o.slow_factor <= 1))
     throw InputError("the slow-down factor must be in (0, 1]");
   double v = o.exposure_s > 0 ? tm.Ll / o.exposure_s : in.plan_speed_m_s;
@@ -227,8 +231,9 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     } else {
       sw.problems.push_back(
           "no continuous arm motion: every branch of the arm's inverse kinematics flips or passes "
-          "through a singularity " + mm(x.s) + " along the path (flange at (" + mm(p.x()) + ", " +
-          mm(p.y()) + ", " + mm(p.z()) +
+          "through a singularity " +
+          mm(x.s) + " along the path (flange at (" + mm(p.x()) + ", " + mm(p.y()) + ", " +
+          mm(p.z()) +
           ")): move or turn the model (plan --position) so the path stays clear of the base "
           "axis and of the stretched-out arm");
     }
@@ -246,8 +251,7 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     if (hi > arm.position_limit[i] || lo < -arm.position_limit[i])
       sw.problems.push_back("joint " + std::to_string(i + 1) + " would turn from " +
                             fmt("%.0f", lo / kDeg) + " to " + fmt("%.0f", hi / kDeg) +
-                            " degrees, beyond its ±" +
-                            fmt("%.0f", arm.position_limit[i] / kDeg) +
+                            " degrees, beyond its ±" + fmt("%.0f", arm.position_limit[i] / kDeg) +
                             " degree limit: turn the model about the path or mount the display "
                             "turned on the flange");
   }
@@ -272,7 +276,8 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
         f.max_joint_speed[i] = std::max(f.max_joint_speed[i], std::abs(qd));
         f.max_joint_accel[i] = std::max(f.max_joint_accel[i], std::abs(qdd));
         const double frac = std::abs(qd) / arm.max_speed[i];
-        if (frac > worst_speed_fraction) worst_speed_fraction = frac, worst_joint = i, worst_speed_s = x.s;
+        if (frac > worst_speed_fraction)
+          worst_speed_fraction = frac, worst_joint = i, worst_speed_s = x.s;
       }
       const Vec3d a = sw.samples[k - 1].T_base_tool.translation(),
                   c = sw.samples[k + 1].T_base_tool.translation(), b = x.T_base_tool.translation();
@@ -307,21 +312,21 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
         "too fast: joint " + std::to_string(worst_joint + 1) + " would turn at " +
         fmt("%.0f", f.max_joint_speed[worst_joint] / kDeg) + " deg/s " + mm(worst_speed_s) +
         " along the path, over " + fmt("%.0f", allowed * 100) + "% of its " +
-        fmt("%.0f", arm.max_speed[worst_joint] / kDeg) +
-        " deg/s: slow down, e.g. --exposure " + fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) +
-        " (now " + fmt("%.1f", exposure_now) + " s)");
+        fmt("%.0f", arm.max_speed[worst_joint] / kDeg) + " deg/s: slow down, e.g. --exposure " +
+        fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) + " (now " +
+        fmt("%.1f", exposure_now) + " s)");
   }
   for (int i = 0; i < 6; ++i) {
     if (f.max_joint_accel[i] > o.max_joint_accel_rad_s2) {
       // Where the path bends sharply the spike grows with the speed (over one station interval)
       // or its square (over a fixed length): slowing by the ratio itself always suffices.
       const double factor = f.max_joint_accel[i] / o.max_joint_accel_rad_s2;
-      sw.problems.push_back(
-          "joint " + std::to_string(i + 1) + " would accelerate at " +
-          fmt("%.1f", f.max_joint_accel[i]) + " rad/s², over the " +
-          fmt("%.1f", o.max_joint_accel_rad_s2) +
-          " rad/s² limit: slow down (--exposure " + fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) +
-          ") or re-plan with a longer run-up (plan --run-up)");
+      sw.problems.push_back("joint " + std::to_string(i + 1) + " would accelerate at " +
+                            fmt("%.1f", f.max_joint_accel[i]) + " rad/s², over the " +
+                            fmt("%.1f", o.max_joint_accel_rad_s2) +
+                            " rad/s² limit: slow down (--exposure " +
+                            fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) +
+                            ") or re-plan with a longer run-up (plan --run-up)");
       break;
     }
   }
@@ -329,7 +334,8 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     sw.problems.push_back("the tool would move at " + fmt("%.0f", f.max_tcp_speed_m_s * 1000) +
                           " mm/s, over the " + fmt("%.0f", o.max_tcp_speed_m_s * 1000) +
                           " mm/s limit: lengthen --exposure");
-  if (f.min_margin.wrist_rad < o.min_wrist_deg * kDeg || f.min_margin.elbow_rad < o.min_elbow_deg * kDeg ||
+  if (f.min_margin.wrist_rad < o.min_wrist_deg * kDeg ||
+      f.min_margin.elbow_rad < o.min_elbow_deg * kDeg ||
       f.min_margin.shoulder_m < o.min_shoulder_m) {
     std::string which;
     if (f.min_margin.wrist_rad < o.min_wrist_deg * kDeg)
@@ -347,8 +353,8 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
                           "display on its mount so the wrist stays bent");
   }
   if (f.min_height_m < o.floor_m)
-    sw.problems.push_back("the arm would go down to " + mm(f.min_height_m) + " (below the floor at " +
-                          mm(o.floor_m) + ") " + mm(low_s) +
+    sw.problems.push_back("the arm would go down to " + mm(f.min_height_m) +
+                          " (below the floor at " + mm(o.floor_m) + ") " + mm(low_s) +
                           " along the path: raise the model (plan --position) or lower --floor");
   return sw;
 }
@@ -397,7 +403,8 @@ FollowFigures compare_to_path(const ToolPath& path, const std::vector<double>& t
     while (b < lt.size() && lt[b] < lt[a] + window_s) ++b;
     if (b - a >= 3 && lt[b - 1] - lt[a] > 0.5 * window_s) {
       const double v = slope(a, b);
-      if (std::abs(v - ref) > std::abs(f.worst_window_speed_m_s - ref)) f.worst_window_speed_m_s = v;
+      if (std::abs(v - ref) > std::abs(f.worst_window_speed_m_s - ref))
+        f.worst_window_speed_m_s = v;
     }
     a = b;
   }

@@ -66,7 +66,8 @@ std::vector<Waypoint> pick_waypoints(const ToolPath& path, double tol_m, double 
       for (int q = 1; q < 8 && ok; ++q) {
         const double u = q / 8.0;
         Pose P = interpolate(E, X, u);
-        P.translation() = (1 - u) * (1 - u) * E.translation() + 2 * (1 - u) * u * b + u * u * X.translation();
+        P.translation() =
+            (1 - u) * (1 - u) * E.translation() + 2 * (1 - u) * u * b + u * u * X.translation();
         const Pose Q = path.at(se + u * (sx - se));
         ok = (P.translation() - Q.translation()).norm() <= 2 * tol_m &&
              rotation_angle_between(P.linear(), Q.linear()) <= 2 * tol_rad;
@@ -124,7 +125,8 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
     for (std::size_t k = 1; k < sw.samples.size(); ++k) {
       const SweepSample& x = sw.samples[k];
       if (x.lit != was_lit) {
-        append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, x.lit ? lit : moving);
+        append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister,
+               x.lit ? lit : moving);
         was_lit = x.lit;
       }
       append(t, "  servoj(%s, t=%.4f, lookahead_time=%.3f, gain=%.0f)\n", joints_text(x.q).c_str(),
@@ -155,8 +157,8 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
     out.movep_accel_m_s2 = a;
     for (std::size_t k = 1; k < out.waypoints.size(); ++k) {
       const Waypoint& w = out.waypoints[k];
-      append(t, "  movep(%s, a=%.5f, v=%.6f, r=%.6f)\n", urscript_pose(w.T_base_tool).c_str(), a,
-             v, w.blend_m);
+      append(t, "  movep(%s, a=%.5f, v=%.6f, r=%.6f)\n", urscript_pose(w.T_base_tool).c_str(), a, v,
+             w.blend_m);
       ++out.motion_commands;
     }
   }

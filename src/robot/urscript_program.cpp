@@ -167,7 +167,8 @@ bool vec(const Call& c, Value::Kind kind, std::array<double, N>& out, CompileErr
   return true;
 }
 
-bool known_arguments(const Call& c, std::initializer_list<const char*> names, CompileError& e, int line) {
+bool known_arguments(const Call& c, std::initializer_list<const char*> names, CompileError& e,
+                     int line) {
   for (const auto& [k, v] : c.named) {
     bool ok = false;
     for (const char* n : names) ok = ok || k == n;
@@ -262,7 +263,8 @@ bool parse_program(const std::string& text, Program& out, CompileError& e) {
           !arg(c, 4, "lookahead_time", x.lookahead, e, ln) || !arg(c, 5, "gain", x.gain, e, ln))
         return false;
       if (!(x.t > 0) || x.lookahead < 0.03 || x.lookahead > 0.2 || x.gain < 100 || x.gain > 2000) {
-        e = {ln, 1, "servoj: t must be positive, lookahead_time in 0.03..0.2 and gain in 100..2000"};
+        e = {ln, 1,
+             "servoj: t must be positive, lookahead_time in 0.03..0.2 and gain in 100..2000"};
         return false;
       }
       st.command = x;

@@ -34,8 +34,9 @@ TEST(CliProgram, writes_a_checked_program_and_reports_its_figures) {
                  " --exposure 12 --out " + out.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"duration_s", "lit_duration_s", "max_tcp_speed_mm_s", "max_joint_speed_deg_s",
-                          "min_singularity_margin", "reachable", "waypoints"})
+  for (const char* key :
+       {"duration_s", "lit_duration_s", "max_tcp_speed_mm_s", "max_joint_speed_deg_s",
+        "min_singularity_margin", "reachable", "waypoints"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["reachable"], true);
   EXPECT_NEAR(j["lit_duration_s"].get<double>(), 12, 0.05);
@@ -43,17 +44,20 @@ TEST(CliProgram, writes_a_checked_program_and_reports_its_figures) {
   EXPECT_EQ(j["strategy"], "servoj");
   const std::string text = slurp(out);
   EXPECT_EQ(text.rfind("def lightpaint_sweep():", 0), 0u);
-  EXPECT_EQ(j["waypoints"].get<std::size_t>() + 13,  // def, comments, set-up, register writes, stopj, end
-            static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
+  EXPECT_EQ(
+      j["waypoints"].get<std::size_t>() + 13,  // def, comments, set-up, register writes, stopj, end
+      static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
 
   r = run("program " + plan_file().string() + " --robot ur10e " + kMount +
-          " --exposure 12 --strategy movep --dry-run --out " + (dir / "p.script").string() + " --json");
+          " --exposure 12 --strategy movep --dry-run --out " + (dir / "p.script").string() +
+          " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto m = nlohmann::json::parse(r.out);
   EXPECT_EQ(m["strategy"], "movep");
   EXPECT_GT(m["waypoints"].get<int>(), 2);
   EXPECT_NE(slurp(dir / "p.script").find("movep(p["), std::string::npos);
-  EXPECT_NE(slurp(dir / "p.script").find("write_output_integer_register(24, 3)"), std::string::npos);
+  EXPECT_NE(slurp(dir / "p.script").find("write_output_integer_register(24, 3)"),
+            std::string::npos);
 }
 
 TEST(CliProgram, an_impossible_sweep_is_refused_and_nothing_is_written) {
@@ -80,7 +84,8 @@ TEST(CliProgram, each_kind_of_bad_input_is_a_clear_error) {
   const std::string plan = plan_file().string(), out = " --out " + (dir / "s.script").string();
   std::ofstream(dir / "bad.json") << "{\"setup\": \"display-on-robot\", \"T_ee_display\": [1, 2]}";
   std::ofstream(dir / "kinetic.json")
-      << "{\"setup\": \"camera-on-robot\", \"T_ee_camera\": [1,0,0,0, 0,1,0,0, 0,0,1,0.05, 0,0,0,1],"
+      << "{\"setup\": \"camera-on-robot\", \"T_ee_camera\": [1,0,0,0, 0,1,0,0, 0,0,1,0.05, "
+         "0,0,0,1],"
          " \"T_base_display\": [1,0,0,0.5, 0,1,0,0, 0,0,1,0.3, 0,0,0,1]}";
   const std::vector<std::pair<std::string, std::string>> cases{
       {"program /no/such/plan.json " + kMount, "no/such"},
@@ -128,8 +133,8 @@ class Simulator {
     if (pid_ == 0) {
       dup2(fds[1], 1);
       close(fds[0]);
-      execl(LIGHTPAINT_BINARY, LIGHTPAINT_BINARY, "sim-robot", "--robot", "ur10e", "--rtde-port", "0",
-            "--script-port", "0", "--dashboard-port", "0", "--quiet", "--duration", "120",
+      execl(LIGHTPAINT_BINARY, LIGHTPAINT_BINARY, "sim-robot", "--robot", "ur10e", "--rtde-port",
+            "0", "--script-port", "0", "--dashboard-port", "0", "--quiet", "--duration", "120",
             static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -163,8 +168,9 @@ TEST(CliRobot, a_shoot_on_loopback_records_a_pose_log_the_preview_reads) {
   r = run("robot dashboard robotmode" + where + " --port " + sim.port("dashboard_port"));
   EXPECT_EQ(r.out, "Robotmode: RUNNING\n") << r.err;
   r = run("robot run " + script.string() + where + " --rtde-port " + sim.port("rtde_port") +
-          " --script-port " + sim.port("script_port") + " --dashboard-port " + sim.port("dashboard_port") +
-          " --frequency 500 --out " + poses.string() + " --plan " + plan_file().string() + " --json");
+          " --script-port " + sim.port("script_port") + " --dashboard-port " +
+          sim.port("dashboard_port") + " --frequency 500 --out " + poses.string() + " --plan " +
+          plan_file().string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["controller_rate_hz"].get<double>(), 500, 1e-9);
@@ -180,7 +186,8 @@ TEST(CliRobot, a_shoot_on_loopback_records_a_pose_log_the_preview_reads) {
   EXPECT_EQ(r.out.rfind("STOPPED", 0), 0u) << r.out;
   // A program the controller rejects: the robot's reason, exit status 1.
   std::ofstream(dir / "bad.script") << "def bad():\n  fly()\nend\n";
-  r = run("robot send " + (dir / "bad.script").string() + where + " --port " + sim.port("script_port"));
+  r = run("robot send " + (dir / "bad.script").string() + where + " --port " +
+          sim.port("script_port"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("fly"), std::string::npos) << r.err;
   // The recorded log drives the preview (docs/preview.md's pose-log format).

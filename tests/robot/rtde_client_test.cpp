@@ -156,7 +156,8 @@ TEST(RtdeClient, a_silent_connection_is_noticed_within_two_periods_then_re_estab
   EXPECT_GT(s.size(), 20u);
 }
 
-TEST(RtdeClient, skipped_packages_are_counted_from_the_timestamps_and_jitter_does_not_reorder_time) {
+TEST(RtdeClient,
+     skipped_packages_are_counted_from_the_timestamps_and_jitter_does_not_reorder_time) {
   SimRobotOptions so = test::sim_options("ur10e");
   so.drop_rate = 0.2;
   so.jitter_ms = 1.5;

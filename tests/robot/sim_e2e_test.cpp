@@ -23,7 +23,8 @@ struct SweepRun {
   double rate_hz = 0;
 };
 
-SweepRun execute(const std::string& arm, const Script& script, double frequency, const Joints& home) {
+SweepRun execute(const std::string& arm, const Script& script, double frequency,
+                 const Joints& home) {
   SimRobotOptions so = test::sim_options(arm);
   so.home = home;  // near the start: the approach takes no time
   SimRobot sim(so);
@@ -53,7 +54,8 @@ SweepRun execute(const std::string& arm, const Script& script, double frequency,
   return run;
 }
 
-void check_follows_plan(const Sweep& sw, const SweepRun& run, bool use_register, const std::string& what) {
+void check_follows_plan(const Sweep& sw, const SweepRun& run, bool use_register,
+                        const std::string& what) {
   ASSERT_GT(run.samples.size(), 100u) << what;
   std::vector<double> t;
   std::vector<Pose> T;
@@ -79,12 +81,14 @@ void check_follows_plan(const Sweep& sw, const SweepRun& run, bool use_register,
   ASSERT_GT(f.lit_samples, 50u) << what;
   EXPECT_NEAR(f.lit_speed_m_s / v, 1, 0.01) << what;
   EXPECT_NEAR(f.worst_window_speed_m_s / v, 1, 0.01) << what;
-  EXPECT_NEAR(f.lit_duration_s, sw.figures.lit_duration_s, 2 / run.rate_hz + 0.01 * sw.figures.lit_duration_s)
+  EXPECT_NEAR(f.lit_duration_s, sw.figures.lit_duration_s,
+              2 / run.rate_hz + 0.01 * sw.figures.lit_duration_s)
       << what;
   std::cout << what << ": " << f.samples << " samples at " << f.rate_hz << " Hz, max " << f.max_mm
             << " mm / " << f.max_deg << " deg from the plan, lit speed " << f.lit_speed_m_s * 1000
-            << " mm/s for " << v * 1000 << " (worst 0.25 s window " << f.worst_window_speed_m_s * 1000
-            << "), stalls " << run.stats.stalls << ", reconnects " << run.stats.reconnects << "\n";
+            << " mm/s for " << v * 1000 << " (worst 0.25 s window "
+            << f.worst_window_speed_m_s * 1000 << "), stalls " << run.stats.stalls
+            << ", reconnects " << run.stats.reconnects << "\n";
 }
 
 TEST(SimEndToEnd, servoj_sweep_follows_the_plan_at_constant_speed_on_an_e_series) {
@@ -108,8 +112,9 @@ TEST(SimEndToEnd, movep_sweep_follows_the_plan_at_constant_speed_on_a_cb3) {
   // whose arc length is in the lit part.
   const SweepRun run = execute("ur10", script, 125, sw.samples.front().q);
   EXPECT_EQ(run.rate_hz, 125);
-  check_follows_plan(sw, run, false, "movep ur10 125 Hz (" + std::to_string(script.motion_commands) +
-                                         " waypoints)");
+  check_follows_plan(
+      sw, run, false,
+      "movep ur10 125 Hz (" + std::to_string(script.motion_commands) + " waypoints)");
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ TEST(SimRobot, dashboard_answers_like_the_controller) {
   const auto dir = std::filesystem::temp_directory_path() / "lightpaint_sim_dashboard";
   std::filesystem::create_directories(dir);
   {
-    std::ofstream(dir / "wave.script") << "def wave():\n  movej([0,-1.5708,1.5708,-1.5708,-1.5708,0.05], a=2, v=1)\nend\n";
+    std::ofstream(dir / "wave.script")
+        << "def wave():\n  movej([0,-1.5708,1.5708,-1.5708,-1.5708,0.05], a=2, v=1)\nend\n";
   }
   SimRobotOptions so = test::sim_options("ur10e");
   so.powered = false;
@@ -83,11 +84,13 @@ TEST(SimRobot, programs_it_cannot_run_are_refused_with_line_and_reason) {
   urscript::CompileError e;
   EXPECT_FALSE(urscript::parse_program("def a():\nmovej([0,0,0,0,0,0])\nend\n", p, e));
   EXPECT_EQ(e.line, 2);  // not indented
-  EXPECT_TRUE(urscript::parse_program(
-      "def a():\n  # comment\n  set_tcp(p[0,0,0.1,0,3.14,0])\n  movej([0,-1.5,1.5,-1.5,-1.5,0], a=1.4, v=1.05)\n"
-      "  movep(p[0.3,0.1,0.4,0,3.14,0], a=0.5, v=0.1, r=0.001)\n  write_output_integer_register(24, 2)\n"
-      "  textmsg(\"done\")\nend\n",
-      p, e))
+  EXPECT_TRUE(
+      urscript::parse_program("def a():\n  # comment\n  set_tcp(p[0,0,0.1,0,3.14,0])\n  "
+                              "movej([0,-1.5,1.5,-1.5,-1.5,0], a=1.4, v=1.05)\n"
+                              "  movep(p[0.3,0.1,0.4,0,3.14,0], a=0.5, v=0.1, r=0.001)\n  "
+                              "write_output_integer_register(24, 2)\n"
+                              "  textmsg(\"done\")\nend\n",
+                              p, e))
       << e.message;
   EXPECT_EQ(p.name, "a");
   EXPECT_EQ(p.statements.size(), 5u);
@@ -98,7 +101,8 @@ TEST(SimRobot, movej_takes_the_trapezoid_time_of_the_leading_joint) {
   sim.start();
   const rtde::RobotState before = sim.state();
   // 0.2 rad at a = 2 rad/s2 never reaches v = 1 rad/s: triangular, 2 sqrt(0.2 / 2) = 0.632 s.
-  ASSERT_TRUE(sim.run_program("def m():\n  movej([0.2,-1.5708,1.5708,-1.5708,-1.5708,0], a=2, v=1)\nend\n"));
+  ASSERT_TRUE(sim.run_program(
+      "def m():\n  movej([0.2,-1.5708,1.5708,-1.5708,-1.5708,0], a=2, v=1)\nend\n"));
   ASSERT_TRUE(sim.wait_idle(5));
   const rtde::RobotState after = sim.state();
   EXPECT_NEAR(after.actual_q[0], 0.2, 1e-12);
@@ -109,7 +113,8 @@ TEST(SimRobot, movej_takes_the_trapezoid_time_of_the_leading_joint) {
 TEST(SimRobot, a_protective_stop_halts_the_arm_until_unlocked) {
   SimRobot sim(test::sim_options("ur10e"));
   sim.start();
-  ASSERT_TRUE(sim.run_program("def m():\n  movej([1.0,-1.5708,1.5708,-1.5708,-1.5708,0], a=0.5, v=0.5)\nend\n"));
+  ASSERT_TRUE(sim.run_program(
+      "def m():\n  movej([1.0,-1.5708,1.5708,-1.5708,-1.5708,0], a=0.5, v=0.5)\nend\n"));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   sim.protective_stop();
   const double q_stop = sim.state().actual_q[0];
@@ -129,12 +134,15 @@ TEST(SimRobot, commanding_a_joint_beyond_its_speed_is_a_protective_stop) {
   SimRobot sim(test::sim_options("ur10"));
   sim.start();
   // 0.1 rad in one 8 ms servoj step: 12.5 rad/s, far beyond the base's 120 deg/s.
-  ASSERT_TRUE(sim.run_program("def m():\n  servoj([0.1,-1.5708,1.5708,-1.5708,-1.5708,0], t=0.008, lookahead_time=0.1, gain=300)\nend\n"));
+  ASSERT_TRUE(
+      sim.run_program("def m():\n  servoj([0.1,-1.5708,1.5708,-1.5708,-1.5708,0], t=0.008, "
+                      "lookahead_time=0.1, gain=300)\nend\n"));
   ASSERT_TRUE(sim.wait_idle(2));
   EXPECT_EQ(sim.state().safety_status, 3);
   EXPECT_NEAR(sim.state().actual_q[0], 0, 1e-12);  // it did not move
   bool reported = false;
-  for (const std::string& e : sim.events()) reported = reported || e.find("joint 1 speed limit") != std::string::npos;
+  for (const std::string& e : sim.events())
+    reported = reported || e.find("joint 1 speed limit") != std::string::npos;
   EXPECT_TRUE(reported);
 }
 
@@ -176,7 +184,9 @@ TEST(SimRobot, garbage_on_every_port_does_not_break_it) {
     for (int i = 0; i < 60; ++i) text += alphabet[rng() % alphabet.size()];
     urscript::Program p;
     urscript::CompileError e;
-    if (!urscript::parse_program(text, p, e)) EXPECT_FALSE(e.message.empty());
+    if (!urscript::parse_program(text, p, e)) {
+      EXPECT_FALSE(e.message.empty());
+    }
   }
   // Still a controller.
   RtdeClientOptions o;

@@ -119,8 +119,12 @@ TEST(Sweep, movep_program_blends_short_of_overlap_and_within_the_path) {
   const Script s = write_urscript(sw, o);
   ASSERT_GT(s.waypoints.size(), 3u);
   for (std::size_t k = 1; k + 1 < s.waypoints.size(); ++k) {
-    const double a = (s.waypoints[k].T_base_tool.translation() - s.waypoints[k - 1].T_base_tool.translation()).norm();
-    const double b = (s.waypoints[k + 1].T_base_tool.translation() - s.waypoints[k].T_base_tool.translation()).norm();
+    const double a =
+        (s.waypoints[k].T_base_tool.translation() - s.waypoints[k - 1].T_base_tool.translation())
+            .norm();
+    const double b =
+        (s.waypoints[k + 1].T_base_tool.translation() - s.waypoints[k].T_base_tool.translation())
+            .norm();
     EXPECT_LT(s.waypoints[k].blend_m, 0.5 * std::min(a, b));
     EXPECT_GT(s.waypoints[k].blend_m, 0);
   }
@@ -225,7 +229,8 @@ TEST(Sweep, a_path_over_the_base_axis_is_refused_as_the_shoulder_singularity) {
   for (Station& st : in.stations) st.T_model_display.translation() -= radial * (shift * 0.98);
   const Sweep sw = plan_robot_sweep(arm, in, {});
   EXPECT_FALSE(sw.problems.empty());
-  EXPECT_TRUE(mentions(sw, "singularity") || mentions(sw, "no continuous") || mentions(sw, "out of reach"))
+  EXPECT_TRUE(mentions(sw, "singularity") || mentions(sw, "no continuous") ||
+              mentions(sw, "out of reach"))
       << all_problems(sw);
 }
 
@@ -244,7 +249,8 @@ TEST(Sweep, spinning_the_display_beyond_the_wrist_range_is_refused) {
   // Turn the display 2.2 turns about its normal along the path: wrist 3 would need 792 degrees.
   for (Station& st : in.stations)
     st.T_model_display.linear() =
-        st.T_model_display.linear() * Eigen::AngleAxisd(2.2 * 2 * kPi * st.s / 0.1, Vec3d::UnitZ()).toRotationMatrix();
+        st.T_model_display.linear() *
+        Eigen::AngleAxisd(2.2 * 2 * kPi * st.s / 0.1, Vec3d::UnitZ()).toRotationMatrix();
   SweepOptions o;
   o.max_joint_accel_rad_s2 = 1e3;
   o.exposure_s = 60;
@@ -268,7 +274,8 @@ TEST(Sweep, kinetic_mode_moves_the_camera_so_the_relative_pose_is_the_light_pain
     const Pose cam = sw.path.poses()[k];
     // camera-to-display in kinetic = camera-to-display in light painting
     const Pose kinetic = cam.inverse() * in.T_base_display_fixed;
-    const Pose painting = in.T_base_camera_virtual.inverse() * p.T_base_model * p.stations[k].T_model_display;
+    const Pose painting =
+        in.T_base_camera_virtual.inverse() * p.T_base_model * p.stations[k].T_model_display;
     EXPECT_LT((kinetic.translation() - painting.translation()).norm(), 1e-12);
     EXPECT_LT(rotation_angle_between(kinetic.linear(), painting.linear()), 1e-12);
   }

@@ -29,7 +29,7 @@ struct PlanOptions {
   /// Where the path bends, consecutive display planes cross on a line at the radius of
   /// curvature; that line must stay this far beyond the lit content (else the light folds).
   double fold_safety_m = 0.002;
-  double run_up_m = 0.02;      ///< straight, unlit, before and after the lit part (robot speed-up)
+  double run_up_m = 0.02;  ///< straight, unlit, before and after the lit part (robot speed-up)
   /// Over this much of each extension the path's curvature fades from the curve's end value to
   /// zero (a smooth turn rate for the robot, docs/robot.md); the rest is straight.
   double fade_m = 0.001;

@@ -48,10 +48,10 @@ bool nearest_inverse(const URArm& arm, const Pose& T_base_flange, const Joints& 
 
 /// How far a joint state is from the three singularities of the UR arm.
 struct SingularityMargin {
-  double wrist_rad = 0;     ///< |q5| from 0 or pi: wrist 1 and wrist 3 axes align
-  double elbow_rad = 0;     ///< |q3| from 0 or pi: arm stretched out or folded
-  double shoulder_m = 0;    ///< wrist centre from the plane of the base and shoulder axes
-  double reach_m = 1;       ///< the arm's reach, to make shoulder_m dimensionless
+  double wrist_rad = 0;   ///< |q5| from 0 or pi: wrist 1 and wrist 3 axes align
+  double elbow_rad = 0;   ///< |q3| from 0 or pi: arm stretched out or folded
+  double shoulder_m = 0;  ///< wrist centre from the plane of the base and shoulder axes
+  double reach_m = 1;     ///< the arm's reach, to make shoulder_m dimensionless
   /// The smallest of sin(wrist), sin(elbow) and shoulder / reach: 0 at a singularity, 1 far.
   double normalized() const;
 };

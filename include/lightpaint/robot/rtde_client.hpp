@@ -29,9 +29,9 @@ struct RtdeClientOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 30004;
   double frequency = 125;  ///< requested output rate, Hz (at most 125 on CB3, 500 on e-Series)
-  std::vector<std::string> outputs{"timestamp",   "actual_TCP_pose", "target_TCP_pose",
-                                   "actual_q",    "robot_mode",      "runtime_state",
-                                   "speed_scaling", "output_int_register_24"};
+  std::vector<std::string> outputs{
+      "timestamp",  "actual_TCP_pose", "target_TCP_pose", "actual_q",
+      "robot_mode", "runtime_state",   "speed_scaling",   "output_int_register_24"};
   int connect_timeout_ms = 2000;
   int reply_timeout_ms = 2000;  ///< for each handshake reply
   bool reconnect = true;        ///< after a drop, handshake again until stop()
@@ -47,13 +47,13 @@ struct RtdeClientOptions {
 
 struct RtdeStats {
   std::uint64_t packages = 0;
-  std::uint64_t skipped = 0;     ///< controller periods with no package (from the timestamps)
-  std::uint64_t overwritten = 0; ///< samples lost from the ring because drain() was late
+  std::uint64_t skipped = 0;      ///< controller periods with no package (from the timestamps)
+  std::uint64_t overwritten = 0;  ///< samples lost from the ring because drain() was late
   std::uint64_t reconnects = 0;
-  std::uint64_t drops = 0;       ///< connections lost (closed, or silent past reconnect_after_ms)
-  std::uint64_t stalls = 0;      ///< silences of stall_periods or more
-  double longest_silence_s = 0;  ///< between two packages, on the same connection
-  double last_stall_detect_s = 0; ///< how long after its last package the last stall was noticed
+  std::uint64_t drops = 0;         ///< connections lost (closed, or silent past reconnect_after_ms)
+  std::uint64_t stalls = 0;        ///< silences of stall_periods or more
+  double longest_silence_s = 0;    ///< between two packages, on the same connection
+  double last_stall_detect_s = 0;  ///< how long after its last package the last stall was noticed
 };
 
 class RtdeClient {
@@ -132,7 +132,8 @@ class DashboardClient {
 
 /// The dashboard commands lightpaint uses, each checked against its success reply; throws Error
 /// with the robot's reply otherwise.
-void dashboard_expect(DashboardClient& d, const std::string& command, const std::string& reply_prefix);
+void dashboard_expect(DashboardClient& d, const std::string& command,
+                      const std::string& reply_prefix);
 
 /// Sends a URScript program to the secondary interface (port 30002) and listens for wait_ms for
 /// the controller's answer: a runtime exception (a syntax error, a rejected command) throws Error

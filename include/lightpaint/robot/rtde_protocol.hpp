@@ -27,7 +27,18 @@ enum Command : std::uint8_t {
   kPause = 80,                   // 'P'
 };
 
-enum class Type { BOOL, UINT8, UINT32, UINT64, INT32, DOUBLE, VECTOR3D, VECTOR6D, VECTOR6INT32, VECTOR6UINT32 };
+enum class Type {
+  BOOL,
+  UINT8,
+  UINT32,
+  UINT64,
+  INT32,
+  DOUBLE,
+  VECTOR3D,
+  VECTOR6D,
+  VECTOR6INT32,
+  VECTOR6UINT32
+};
 std::string_view type_name(Type t);
 std::size_t type_size(Type t);
 std::optional<Type> parse_type(std::string_view name);
@@ -37,9 +48,9 @@ struct RobotState {
   double timestamp = 0;  ///< s since the controller started
   URPose actual_TCP_pose{}, target_TCP_pose{}, actual_TCP_speed{}, tcp_offset{};
   Joints actual_q{}, target_q{}, actual_qd{};
-  std::int32_t robot_mode = 7;       ///< 7 RUNNING
-  std::uint32_t runtime_state = 1;   ///< 1 STOPPED, 2 PLAYING, 4 PAUSED
-  std::int32_t safety_mode = 1;      ///< 1 NORMAL, 3 PROTECTIVE_STOP
+  std::int32_t robot_mode = 7;      ///< 7 RUNNING
+  std::uint32_t runtime_state = 1;  ///< 1 STOPPED, 2 PLAYING, 4 PAUSED
+  std::int32_t safety_mode = 1;     ///< 1 NORMAL, 3 PROTECTIVE_STOP
   std::int32_t safety_status = 1;
   double speed_scaling = 1, target_speed_fraction = 1;
   std::uint32_t script_control_line = 0;
@@ -103,7 +114,8 @@ std::vector<std::uint8_t> text_message(std::string_view message, std::string_vie
 std::vector<std::uint8_t> accepted_reply(Command type, bool accepted);
 std::vector<std::uint8_t> version_reply(std::uint32_t major, std::uint32_t minor,
                                         std::uint32_t bugfix, std::uint32_t build);
-std::vector<std::uint8_t> setup_outputs_reply(std::uint8_t recipe_id, const std::vector<std::string>& types);
+std::vector<std::uint8_t> setup_outputs_reply(std::uint8_t recipe_id,
+                                              const std::vector<std::string>& types);
 
 struct TextMessage {
   std::string message, source;

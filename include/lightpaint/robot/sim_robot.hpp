@@ -33,11 +33,11 @@ struct SimRobotOptions {
   double drop_rate = 0;  ///< probability that a data package is skipped
   unsigned seed = 1;
   Joints home{0, -1.5708, 1.5708, -1.5708, -1.5708, 0};
-  bool powered = true;           ///< start RUNNING (powered, brakes released); else POWER_OFF
+  bool powered = true;             ///< start RUNNING (powered, brakes released); else POWER_OFF
   bool text_in_handshake = false;  ///< fault: a text message before the version reply
   /// Outputs this controller does not have (as an older software version): NOT_FOUND.
   std::vector<std::string> missing_outputs;
-  std::filesystem::path programs_dir = ".";  ///< where dashboard `load` finds programs
+  std::filesystem::path programs_dir = ".";     ///< where dashboard `load` finds programs
   std::function<void(const std::string&)> log;  ///< every event, as a line
 };
 

@@ -53,15 +53,15 @@ struct SweepInput {
 };
 
 struct SweepOptions {
-  double exposure_s = 0;        ///< > 0: the lit part lasts this long (else the plan's speed)
-  double slow_factor = 1;       ///< dry run slower: every speed times this (<= 1)
-  double sample_hz = 0;         ///< the trajectory's rate; 0: the controller's (125 or 500 Hz)
-  double max_tcp_speed_m_s = 1.0;      ///< below UR's default safety limit (1.5 m/s)
+  double exposure_s = 0;           ///< > 0: the lit part lasts this long (else the plan's speed)
+  double slow_factor = 1;          ///< dry run slower: every speed times this (<= 1)
+  double sample_hz = 0;            ///< the trajectory's rate; 0: the controller's (125 or 500 Hz)
+  double max_tcp_speed_m_s = 1.0;  ///< below UR's default safety limit (1.5 m/s)
   double max_joint_speed_fraction = 0.9;  ///< of each joint's rated maximum speed
   double max_joint_accel_rad_s2 = 4.0;    ///< UR does not publish these; conservative
-  double min_wrist_deg = 5;     ///< |q5| from 0 and 180 degrees
-  double min_elbow_deg = 5;     ///< |q3| from 0 and 180 degrees
-  double min_shoulder_m = 0.05; ///< wrist centre from the base-shoulder plane
+  double min_wrist_deg = 5;               ///< |q5| from 0 and 180 degrees
+  double min_elbow_deg = 5;               ///< |q3| from 0 and 180 degrees
+  double min_shoulder_m = 0.05;           ///< wrist centre from the base-shoulder plane
   /// No part of the flange or of the display's (camera's) centre and corners goes below this
   /// height in the base frame (the table the arm stands on is at 0).
   double floor_m = 0.0;
@@ -83,9 +83,9 @@ struct SweepFigures {
   double max_tcp_speed_m_s = 0, max_tcp_accel_m_s2 = 0;
   Joints max_joint_speed{}, max_joint_accel{};  ///< rad/s, rad/s² per joint
   double max_joint_speed_fraction = 0;          ///< of the rated speed, worst joint
-  SingularityMargin min_margin;                  ///< each the smallest along the path
-  double min_singularity_margin = 0;             ///< SingularityMargin::normalized, smallest
-  double min_height_m = 0;                       ///< lowest flange or tool point
+  SingularityMargin min_margin;                 ///< each the smallest along the path
+  double min_singularity_margin = 0;            ///< SingularityMargin::normalized, smallest
+  double min_height_m = 0;                      ///< lowest flange or tool point
   bool reachable = false;
   int branch = -1;  ///< which of the 8 IK solutions at the start the path follows
 };
@@ -113,11 +113,11 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& input, const SweepOpt
 struct FollowFigures {
   std::size_t samples = 0, lit_samples = 0;
   double max_mm = 0, mean_mm = 0, max_deg = 0, mean_deg = 0;
-  double worst_s_m = 0;             ///< arc length of the largest distance
-  double lit_speed_m_s = 0;         ///< the fit over the whole lit part
+  double worst_s_m = 0;               ///< arc length of the largest distance
+  double lit_speed_m_s = 0;           ///< the fit over the whole lit part
   double worst_window_speed_m_s = 0;  ///< the window whose speed is furthest from the request
   double lit_duration_s = 0;
-  double rate_hz = 0;               ///< samples per second of controller time
+  double rate_hz = 0;  ///< samples per second of controller time
 };
 /// `t` are controller timestamps (s), `T` the recorded tool poses; lit samples are those with
 /// arc length in [lit_start, lit_end], or the `lit` flags when given (same size as t).

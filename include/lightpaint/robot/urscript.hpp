@@ -20,29 +20,30 @@ ScriptStrategy parse_strategy(std::string_view name);
 /// The general-purpose output register (24..47 are for external clients) and its values.
 constexpr int kSweepRegister = 24;
 enum SweepState : int {
-  kIdle = 0,      ///< approaching the start, or done
-  kRunUp = 1,     ///< moving, not lit (run-up and run-out)
-  kLit = 2,       ///< the lit part: the display shows the contours
-  kDryRun = 3,    ///< moving in a dry run: the display stays dark
+  kIdle = 0,    ///< approaching the start, or done
+  kRunUp = 1,   ///< moving, not lit (run-up and run-out)
+  kLit = 2,     ///< the lit part: the display shows the contours
+  kDryRun = 3,  ///< moving in a dry run: the display stays dark
 };
 
 struct ScriptOptions {
   ScriptStrategy strategy = ScriptStrategy::servoj;
-  bool dry_run = false;             ///< register kDryRun instead of kRunUp/kLit: display dark
+  bool dry_run = false;  ///< register kDryRun instead of kRunUp/kLit: display dark
   std::string name = "lightpaint_sweep";
-  double approach_speed_rad_s = 0.5;   ///< movej to the start (leading joint)
+  double approach_speed_rad_s = 0.5;  ///< movej to the start (leading joint)
   double approach_accel_rad_s2 = 0.5;
-  double servo_lookahead_s = 0.1;      ///< servoj lookahead_time (0.03..0.2)
-  double servo_gain = 300;             ///< servoj gain (100..2000)
-  double movep_tolerance_m = 2e-5;     ///< waypoints: chord from the path at most this
-  double movep_tolerance_deg = 0.02;   ///< and the orientation between them at most this
-  double movep_max_accel_m_s2 = 1.2;   ///< movep's a (UR's default); refused if the run-up needs more
+  double servo_lookahead_s = 0.1;     ///< servoj lookahead_time (0.03..0.2)
+  double servo_gain = 300;            ///< servoj gain (100..2000)
+  double movep_tolerance_m = 2e-5;    ///< waypoints: chord from the path at most this
+  double movep_tolerance_deg = 0.02;  ///< and the orientation between them at most this
+  double movep_max_accel_m_s2 =
+      1.2;  ///< movep's a (UR's default); refused if the run-up needs more
 };
 
 struct Waypoint {
   Pose T_base_tool;
-  double s = 0;       ///< arc length, m
-  double blend_m = 0; ///< movep's r
+  double s = 0;        ///< arc length, m
+  double blend_m = 0;  ///< movep's r
 };
 
 struct Script {

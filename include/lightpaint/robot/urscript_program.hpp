@@ -11,14 +11,35 @@
 
 namespace lightpaint::urscript {
 
-struct SetTcp { URPose pose{}; };
-struct MoveJ { Joints q{}; double a = 1.4, v = 1.05, t = 0; };
-struct MoveL { URPose pose{}; double a = 1.2, v = 0.25, r = 0; bool process = false; };  ///< movel / movep
-struct ServoJ { Joints q{}; double t = 0.002, lookahead = 0.1, gain = 300; };
-struct Sleep { double t = 0; };
-struct WriteRegister { int index = 0; int value = 0; };
-struct StopJ { double a = 2; };
-struct TextMsg { std::string text; };
+struct SetTcp {
+  URPose pose{};
+};
+struct MoveJ {
+  Joints q{};
+  double a = 1.4, v = 1.05, t = 0;
+};
+struct MoveL {
+  URPose pose{};
+  double a = 1.2, v = 0.25, r = 0;
+  bool process = false;
+};  ///< movel / movep
+struct ServoJ {
+  Joints q{};
+  double t = 0.002, lookahead = 0.1, gain = 300;
+};
+struct Sleep {
+  double t = 0;
+};
+struct WriteRegister {
+  int index = 0;
+  int value = 0;
+};
+struct StopJ {
+  double a = 2;
+};
+struct TextMsg {
+  std::string text;
+};
 
 using Command = std::variant<SetTcp, MoveJ, MoveL, ServoJ, Sleep, WriteRegister, StopJ, TextMsg>;
 
