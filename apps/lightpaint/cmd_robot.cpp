@@ -137,12 +137,16 @@ struct RunArgs {
   bool json = false;
 };
 
-int run_run(const RunArgs& a) {
-  std::ifstream in(a.script);
-  if (!in) throw InputError("cannot open " + a.script + ": check the path");
+std::string read_script(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open " + path + ": check the path");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
+  return ss.str();
+}
+
+int run_run(const RunArgs& a) {
+  const std::string text = read_script(a.script);
   RtdeClientOptions o;
   o.host = a.host;
   o.port = port_of(a.rtde_port, "--rtde-port");
@@ -240,11 +244,7 @@ struct SendArgs {
 };
 
 int run_send(const SendArgs& a) {
-  std::ifstream in(a.script);
-  if (!in) throw InputError("cannot open " + a.script + ": check the path");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  send_script(a.host, port_of(a.port, "--port"), ss.str());
+  send_script(a.host, port_of(a.port, "--port"), read_script(a.script));
   std::cout << "sent " << a.script << " to " << a.host << ":" << a.port << "\n";
   return 0;
 }

@@ -109,13 +109,8 @@ void RtdeClient::handshake() {
   if (!await_reply(rtde::kSetupOutputs, reply) || reply.empty())
     throw Error("RTDE: no answer to the output recipe from " + where);
   const std::uint8_t id = reply[0];
-  const std::string list(reply.begin() + 1, reply.end());
-  std::vector<std::string> types;
-  for (std::size_t a = 0; a <= list.size();) {
-    const std::size_t b = std::min(list.find(',', a), list.size());
-    types.push_back(list.substr(a, b - a));
-    a = b + 1;
-  }
+  const std::vector<std::string> types =
+      rtde::split_list(std::string(reply.begin() + 1, reply.end()));
   if (types.size() != o_.outputs.size())
     throw Error("RTDE: the controller answered " + std::to_string(types.size()) + " types for " +
                 std::to_string(o_.outputs.size()) + " outputs");

@@ -1,5 +1,6 @@
 #include "lightpaint/robot/rtde_protocol.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cstring>
@@ -254,6 +255,16 @@ std::vector<std::uint8_t> setup_outputs_reply(std::uint8_t id,
   for (const std::string& t : types) list += (list.empty() ? "" : ",") + t;
   w.bytes(list);
   return package(kSetupOutputs, p);
+}
+
+std::vector<std::string> split_list(std::string_view list) {
+  std::vector<std::string> out;
+  for (std::size_t a = 0; a <= list.size();) {
+    const std::size_t b = std::min(list.find(',', a), list.size());
+    out.emplace_back(list.substr(a, b - a));
+    a = b + 1;
+  }
+  return out;
 }
 
 TextMessage parse_text_message(std::span<const std::uint8_t> payload) {

@@ -511,13 +511,8 @@ void SimRobot::rtde_session(net::Socket socket_in) {
               break;
             case rtde::kSetupOutputs: {
               const double f = r.f64();
-              const std::string list = r.rest();
-              std::vector<std::string> names, types;
-              for (std::size_t a = 0; a <= list.size();) {
-                const std::size_t b = std::min(list.find(',', a), list.size());
-                names.push_back(list.substr(a, b - a));
-                a = b + 1;
-              }
+              const std::vector<std::string> names = rtde::split_list(r.rest());
+              std::vector<std::string> types;
               bool ok = negotiated;
               for (const std::string& nm : names) {
                 auto fld = rtde::output_field(nm);
@@ -549,13 +544,8 @@ void SimRobot::rtde_session(net::Socket socket_in) {
               break;
             }
             case rtde::kSetupInputs: {
-              const std::string list = r.rest();
-              std::vector<std::string> types;
-              for (std::size_t a = 0; a <= list.size();) {
-                const std::size_t b = std::min(list.find(',', a), list.size());
-                types.emplace_back("NOT_FOUND");  // the simulator takes no inputs
-                a = b + 1;
-              }
+              // The simulator takes no inputs.
+              const std::vector<std::string> types(rtde::split_list(r.rest()).size(), "NOT_FOUND");
               auto reply = rtde::setup_outputs_reply(0, types);
               reply[2] = rtde::kSetupInputs;  // the same layout: recipe id, then the types
               alive = send(reply);

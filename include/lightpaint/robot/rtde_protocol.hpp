@@ -117,6 +117,9 @@ std::vector<std::uint8_t> version_reply(std::uint32_t major, std::uint32_t minor
 std::vector<std::uint8_t> setup_outputs_reply(std::uint8_t recipe_id,
                                               const std::vector<std::string>& types);
 
+/// The comma-separated names or types of a setup package ("a,b,c"; "" is one empty name).
+std::vector<std::string> split_list(std::string_view list);
+
 struct TextMessage {
   std::string message, source;
   std::uint8_t level = 3;  ///< 0 EXCEPTION, 1 ERROR, 2 WARNING, 3 INFO
