@@ -500,10 +500,10 @@ struct PreviewPlan {
   std::string plan;
 };
 
-PreviewPlan preview_plan(const std::string& name) {
+PreviewPlan preview_plan(const std::string& name, const std::string& options = "") {
   PreviewPlan p{temp_dir(name), ""};
   p.plan = (p.dir / "plan.json").string();
-  const Result r = run("plan " + kTriceratops + " --exposure 1 --out " + p.plan);
+  const Result r = run("plan " + kTriceratops + " --exposure 1 " + options + " --out " + p.plan);
   EXPECT_EQ(r.code, 0) << r.err;
   return p;
 }
@@ -549,7 +549,9 @@ TEST(CliPreview, writes_the_photo_the_reference_and_the_figures) {
 }
 
 TEST(CliPreview, latency_and_the_imperfections_show_in_the_figures) {
-  const PreviewPlan p = preview_plan("previewlag");
+  // A straight path: every point of the content moves at the path's speed (where a path bends,
+  // content off the path moves faster or slower, and the displacement with it).
+  const PreviewPlan p = preview_plan("previewlag", "--degree 1 --no-optimize");
   const std::string base = "preview " + p.plan + " --image-size 320x180 --mode contour --out " +
                            (p.dir / "x.png").string() + " --json ";
   Result r = run(base + "--latency-ms 30");
@@ -602,7 +604,7 @@ TEST(CliPreview, bad_input_exits_with_status_2_and_writes_nothing) {
 }
 
 TEST(CliPreview, a_pose_log_replaces_the_plans_timing) {
-  const PreviewPlan p = preview_plan("previewlog");
+  const PreviewPlan p = preview_plan("previewlog", "--degree 1 --no-optimize");  // as above
   const lightpaint::PlanFile plan = lightpaint::read_plan(p.plan);
   // The robot 20 ms behind the plan: station i's pose at i / fps + 0.02 s.
   const fs::path log = p.dir / "poses.csv";
