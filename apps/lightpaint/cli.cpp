@@ -10,6 +10,11 @@
 
 namespace lightpaint::cli {
 
+Pose parse_pose_mm(const std::string& text, const std::string& flag) {
+  const auto v = parse_numbers(text, 6, flag, "x,y,z (mm),rx,ry,rz (rotation vector, rad)");
+  return pose_from_ur({v[0] / 1000, v[1] / 1000, v[2] / 1000, v[3], v[4], v[5]});
+}
+
 Vec3d parse_vec3(const std::string& text, const std::string& flag) {
   std::stringstream in(text);
   Vec3d v;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "lightpaint/core/pose.hpp"
 #include "lightpaint/core/types.hpp"
 #include "lightpaint/planning/planner.hpp"
 
@@ -35,6 +36,10 @@ Vec3d parse_vec3(const std::string& text, const std::string& flag);
 /// and `form` (what they are, e.g. "k1,k2,p1,p2,k3") otherwise.
 std::vector<double> parse_numbers(const std::string& text, std::size_t count,
                                   const std::string& flag, const std::string& form);
+
+/// A pose as the pendant shows it, "x,y,z,rx,ry,rz" (millimetres, rotation vector in radians);
+/// throws InputError naming the flag otherwise.
+Pose parse_pose_mm(const std::string& text, const std::string& flag);
 
 /// Prints a JSON document on stdout.
 void print_json(const nlohmann::json& j);

@@ -160,10 +160,7 @@ PreviewResult run_preview(const PreviewArgs& a) {
   }
   std::string view_name = "camera-pose";
   if (!a.camera_pose.empty()) {
-    const std::vector<double> v =
-        parse_numbers(a.camera_pose, 6, "--camera-pose", "x,y,z,rx,ry,rz");
-    const Pose T_base_camera =
-        pose_from_ur({v[0] / 1000, v[1] / 1000, v[2] / 1000, v[3], v[4], v[5]});
+    const Pose T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
     camera.T_model_camera = plan.T_base_model.inverse() * T_base_camera;
   } else {
     view_name = a.view.empty() ? "three-quarter" : a.view;

@@ -24,11 +24,6 @@ struct ProgramArgs {
   double servo_hz = 0;
 };
 
-Pose pose_mm_rad(const std::string& text, const std::string& flag) {
-  const auto v = parse_numbers(text, 6, flag, "x,y,z (mm),rx,ry,rz (rotation vector, rad)");
-  return pose_from_ur({v[0] / 1000, v[1] / 1000, v[2] / 1000, v[3], v[4], v[5]});
-}
-
 nlohmann::json figures_json(const Sweep& sw, const Script* script, const ProgramArgs& a) {
   const SweepFigures& f = sw.figures;
   nlohmann::json per_joint = nlohmann::json::array(), accel = nlohmann::json::array(),
@@ -117,10 +112,10 @@ int run_program(const ProgramArgs& a) {
                          " is camera-on-robot): give "
                          "--camera-pose, where the camera of the equivalent light painting "
                          "would be (T_base_camera, x,y,z mm, rx,ry,rz rad)");
-      in.T_base_camera_virtual = pose_mm_rad(a.camera_pose, "--camera-pose");
+      in.T_base_camera_virtual = parse_pose_mm(a.camera_pose, "--camera-pose");
     }
   } else {
-    in.T_ee_tool = pose_mm_rad(a.mount, "--mount");
+    in.T_ee_tool = parse_pose_mm(a.mount, "--mount");
   }
   SweepOptions so;
   so.exposure_s = a.exposure_s;

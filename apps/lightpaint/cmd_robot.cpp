@@ -7,6 +7,7 @@
 #include <csignal>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -88,15 +89,23 @@ nlohmann::json stream_json(const RtdeClient& c, const std::vector<rtde::RobotSta
           {"reconnects", st.reconnects}};
 }
 
+/// Connects, handshakes and starts reading (throws what RtdeClient::start throws).
+std::unique_ptr<RtdeClient> start_client(const std::string& host, int port, const char* flag,
+                                         double frequency) {
+  RtdeClientOptions o;
+  o.host = host;
+  o.port = port_of(port, flag);
+  o.frequency = frequency;
+  auto client = std::make_unique<RtdeClient>(o);
+  client->start();
+  return client;
+}
+
 int run_record(const RecordArgs& a) {
   if (a.out.empty()) throw InputError("give --out poses.csv");
   if (a.duration_s < 0) throw InputError("--duration must be positive (0: until Ctrl-C)");
-  RtdeClientOptions o;
-  o.host = a.host;
-  o.port = port_of(a.port, "--port");
-  o.frequency = a.frequency;
-  RtdeClient client(o);
-  client.start();
+  const auto client_ptr = start_client(a.host, a.port, "--port", a.frequency);
+  RtdeClient& client = *client_ptr;
   catch_interrupt();
   std::vector<rtde::RobotState> samples;
   samples.reserve(static_cast<std::size_t>(std::max(1.0, a.duration_s) * 510));
@@ -147,12 +156,8 @@ std::string read_script(const std::string& path) {
 
 int run_run(const RunArgs& a) {
   const std::string text = read_script(a.script);
-  RtdeClientOptions o;
-  o.host = a.host;
-  o.port = port_of(a.rtde_port, "--rtde-port");
-  o.frequency = a.frequency;
-  RtdeClient client(o);
-  client.start();
+  const auto client_ptr = start_client(a.host, a.rtde_port, "--rtde-port", a.frequency);
+  RtdeClient& client = *client_ptr;
   send_script(a.host, port_of(a.script_port, "--script-port"), text);
   catch_interrupt();
   std::vector<rtde::RobotState> samples;
@@ -198,17 +203,10 @@ int run_run(const RunArgs& a) {
   if (!a.plan.empty()) {
     // How the arm followed the plan (light painting: the recorded TCP is the display).
     const PlanFile plan = read_plan(a.plan);
-    std::vector<double> s, t;
-    std::vector<Pose> T, poses;
-    double lit_start = -1, lit_end = -1;
-    for (const Station& st : plan.stations) {
-      s.push_back(st.s);
-      poses.push_back(plan.T_base_model * st.T_model_display);
-      if (st.lit) {
-        if (lit_start < 0) lit_start = st.s;
-        lit_end = st.s;
-      }
-    }
+    double lit_start = 0, lit_end = 0;
+    lit_range(plan.stations, lit_start, lit_end);
+    std::vector<double> t;
+    std::vector<Pose> T;
     std::vector<bool> lit_flags;
     bool any_lit_register = false;
     for (const auto& x : samples) {
@@ -217,8 +215,9 @@ int run_run(const RunArgs& a) {
       lit_flags.push_back(x.output_int_register[kSweepRegister] == kLit);
       any_lit_register = any_lit_register || lit_flags.back();
     }
-    const FollowFigures f = compare_to_path(ToolPath(s, poses), t, T, lit_start, lit_end, 0,
-                                            any_lit_register ? &lit_flags : nullptr);
+    const FollowFigures f =
+        compare_to_path(display_path(plan.stations, plan.T_base_model), t, T, lit_start, lit_end, 0,
+                        any_lit_register ? &lit_flags : nullptr);
     j["follow"] = {{"max_mm", f.max_mm},
                    {"mean_mm", f.mean_mm},
                    {"max_deg", f.max_deg},

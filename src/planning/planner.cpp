@@ -130,6 +130,14 @@ double min_rect_area(const std::vector<Vec2>& hull, Rect* rect = nullptr) {
   return r.width * r.height;
 }
 
+// The unit tangent and the curvature vector (dT/ds) of a curve from its first two derivatives
+// by any parameter.
+void tangent_and_curvature(const Vec3d& d1, const Vec3d& d2, Vec3d& t, Vec3d& k) {
+  const double n = d1.norm();
+  t = d1 / n;
+  k = (d2 - t * t.dot(d2)) / (n * n);
+}
+
 // Where the path leaves the fitted curve, its curvature fades linearly to zero over a length L
 // (a clothoid-like transition), then the path goes straight. Without it the curvature would step
 // from the curve's end value to zero, and with it the display's turn rate and (its content being
@@ -166,10 +174,7 @@ class Fade {
     const double f = (sigma - sigma_[i]) / std::max(sigma_[i + 1] - sigma_[i], 1e-300);
     const double c = c_[i] + f * (c_[i + 1] - c_[i]);
     p = point(c);
-    const Vec3d d1 = derivative(c), d2 = K_ * (1 - c / L_);
-    const double n = d1.norm();
-    t = d1 / n;
-    k = (d2 - t * t.dot(d2)) / (n * n);
+    tangent_and_curvature(derivative(c), K_ * (1 - c / L_), t, k);
   }
 
  private:
@@ -235,18 +240,12 @@ class SweepPath {
     const double f = (c - s_[i]) / std::max(s_[i + 1] - s_[i], 1e-300);
     const double u = u_[i] + f * (u_[i + 1] - u_[i]);
     p = curve_.point(u);
-    const Vec3d d1 = curve_.first_derivative(u), d2 = curve_.second_derivative(u);
-    const double n = d1.norm();
-    t = d1 / n;
-    k = (d2 - t * t.dot(d2)) / (n * n);
+    curve_frame(u, t, k);
   }
 
  private:
   void curve_frame(double u, Vec3d& t, Vec3d& k) const {
-    const Vec3d d1 = curve_.first_derivative(u), d2 = curve_.second_derivative(u);
-    const double n = d1.norm();
-    t = d1 / n;
-    k = (d2 - t * t.dot(d2)) / (n * n);
+    tangent_and_curvature(curve_.first_derivative(u), curve_.second_derivative(u), t, k);
   }
   PolynomialCurve curve_;
   std::vector<double> u_, s_;

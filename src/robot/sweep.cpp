@@ -115,6 +115,27 @@ double ToolPath::nearest_s(const Vec3d& p, double hint) const {
   return best_s;
 }
 
+ToolPath display_path(const std::vector<Station>& stations, const Pose& T_base_model) {
+  std::vector<double> s;
+  std::vector<Pose> T;
+  for (const Station& st : stations) {
+    s.push_back(st.s);
+    T.push_back(T_base_model * st.T_model_display);
+  }
+  return ToolPath(std::move(s), std::move(T));
+}
+
+bool lit_range(const std::vector<Station>& stations, double& start, double& end) {
+  bool any = false;
+  for (const Station& st : stations) {
+    if (!st.lit) continue;
+    if (!any) start = st.s;
+    end = st.s;
+    any = true;
+  }
+  return any;
+}
+
 Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOptions& o) {
   if (in.stations.size() < 2) throw InputError("the plan has fewer than two stations");
   Sweep sw;
@@ -123,24 +144,22 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
   sw.T_ee_tool = in.T_ee_tool;
 
   // The tool's poses at the stations, in the base frame.
-  std::vector<double> s;
-  std::vector<Pose> T;
-  const Pose T_model_camera = in.T_base_model.inverse() * in.T_base_camera_virtual;
-  double lit_start = std::numeric_limits<double>::quiet_NaN(), lit_end = lit_start;
-  for (const Station& st : in.stations) {
-    s.push_back(st.s);
-    if (in.mode == SweepMode::light_painting)
-      T.push_back(in.T_base_model * st.T_model_display);
-    else
+  if (in.mode == SweepMode::light_painting) {
+    sw.path = display_path(in.stations, in.T_base_model);
+  } else {
+    const Pose T_model_camera = in.T_base_model.inverse() * in.T_base_camera_virtual;
+    std::vector<double> s;
+    std::vector<Pose> T;
+    for (const Station& st : in.stations) {
+      s.push_back(st.s);
       T.push_back(in.T_base_display_fixed * st.T_model_display.inverse() * T_model_camera);
-    if (st.lit) {
-      if (std::isnan(lit_start)) lit_start = st.s;
-      lit_end = st.s;
     }
+    sw.path = ToolPath(s, T);
   }
-  sw.path = ToolPath(s, T);
-  if (std::isnan(lit_start) || !(lit_end > lit_start))
+  double lit_start = 0, lit_end = 0;
+  if (!lit_range(in.stations, lit_start, lit_end) || !(lit_end > lit_start))
     throw InputError("the plan has no lit part: re-plan it (lightpaint plan)");
+  const std::vector<double>& s = sw.path.s();
   Timing tm;
   tm.s0 = s.front();
   tm.La = lit_start - s.front();

@@ -35,6 +35,11 @@ class ToolPath {
   std::vector<Pose> T_;
 };
 
+/// The display's poses of a plan in the base frame (T_base_model · T_model_display per station).
+ToolPath display_path(const std::vector<Station>& stations, const Pose& T_base_model);
+/// The arc lengths of the first and last lit stations; false when no station is lit.
+bool lit_range(const std::vector<Station>& stations, double& start, double& end);
+
 enum class SweepMode { light_painting, kinetic };
 
 struct SweepInput {
