@@ -310,6 +310,9 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   if (o.degree < 1 || o.degree > 12) {
     throw InputError("curve degree " + std::to_string(o.degree) + " is out of range 1..12");
   }
+  if (o.refine_evaluations < 0 || (o.refine_evaluations > 0 && o.refine_stations < 8)) {
+    throw InputError("the path's refinement needs at least 8 stations and a non-negative budget");
+  }
   check_mesh(model, "the model");
 
   Plan plan;
@@ -369,8 +372,10 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   const double W = o.display.width_m, H = o.display.height_m;
 
   // Everything that depends on the curve; `coarse_stations` > 0 spaces the stations for that many
-  // over the path instead of the frame spacing (for the optimiser).
-  auto attempt_curve = [&](const PolynomialCurve& curve, int coarse_stations) {
+  // over the path instead of the frame spacing (for the optimiser), and then the skeleton's proxy
+  // is sliced and where the vertices are swept is not worked out, unless `on_model`.
+  auto attempt_curve = [&](const PolynomialCurve& curve, int coarse_stations,
+                           bool on_model = false) {
     Sweep sw;
     sw.degree = curve.degree();
     sw.curve = curve;
@@ -445,7 +450,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     std::vector<Vec2> pts;
     for (std::size_t k = 0; k < n; ++k) {
       if (k % 64 == 0 && coarse_stations == 0) report("cross-sections", static_cast<double>(k) / n);
-      (coarse_stations > 0 ? proxy_slicer : slicer)
+      (coarse_stations > 0 && !on_model ? proxy_slicer : slicer)
           .slice(Plane{sw.tangent[k], sw.tangent[k].dot(sw.origin[k])}, contour);
       if (contour.points.empty()) continue;
       pts.clear();
@@ -461,8 +466,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     sw.vertex_t.assign(nv, 0.0);
     sw.crossings.assign(nv, 0);
     std::vector<double> prev(nv);
-    for (std::size_t k = 0; k < n && coarse_stations == 0; ++k) {
-      if (k % 64 == 0) report("coverage", static_cast<double>(k) / n);
+    for (std::size_t k = 0; k < n && (coarse_stations == 0 || on_model); ++k) {
+      if (k % 64 == 0 && coarse_stations == 0) report("coverage", static_cast<double>(k) / n);
       const Vec3d& t = sw.tangent[k];
       const double off = t.dot(sw.origin[k]);
       for (std::size_t v = 0; v < nv; ++v) {
@@ -648,6 +653,52 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       ++done_starts;
       if (best < best_area) best_area = best, best_ctrl = ctrl;
     }
+    // The coarse search judges paths by the proxy's cross-sections at 80 stations, which miss a
+    // little of the model (on the dragon, 2% of A_c). Refine its result on the model itself, by
+    // its cross-sections and where the display passes each vertex (which does not depend on the
+    // station spacing, so A_c comes out as at the frame spacing), with small steps.
+    std::vector<Vec3d> refined;
+    std::string refine_note;
+    double refined_gain = 1;  // A_c after the refinement over before, on the model
+    if (!best_ctrl.empty() && o.refine_evaluations > 0) {
+      refined = best_ctrl;
+      auto fine_cost = [&](const std::vector<Vec3d>& c) {
+        const Sweep s2 = attempt_curve(PolynomialCurve::fit(c, static_cast<int>(c.size()) - 1),
+                                       o.refine_stations, true);
+        return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
+      };
+      double fine = fine_cost(refined);
+      const double first = fine;
+      int used = 1;
+      const Vec3d dirs[3] = {across[0], across[1], plan.obb.axes.col(0)};
+      for (double step = 0.02 * o.size_m; step > 0.001 * o.size_m && used < o.refine_evaluations;) {
+        bool improved = false;
+        for (std::size_t i = 0; i < refined.size() && used < o.refine_evaluations; ++i) {
+          for (const Vec3d& dir : dirs) {
+            for (double sign : {1.0, -1.0}) {
+              std::vector<Vec3d> c = refined;
+              c[i] += sign * step * dir;
+              const double v = fine_cost(c);
+              ++used;
+              if (v < fine) {
+                fine = v, refined = c, improved = true;
+                break;
+              }
+            }
+          }
+        }
+        report("refining", std::min(1.0, static_cast<double>(used) / o.refine_evaluations));
+        if (!improved) step *= 0.5;
+      }
+      if (std::isfinite(first) && fine < first) {
+        refined_gain = fine / first;
+        refine_note = "refined on the model (" + std::to_string(used) +
+                      " evaluations): display area " + std::to_string(first * 1e6) + " -> " +
+                      std::to_string(fine * 1e6) + " mm2";
+      } else {
+        refined.clear();
+      }
+    }
     if (!best_ctrl.empty() && best_area < sw.area) {
       plan.notes.push_back(
           "optimised the path across the major axis from " + std::to_string(starts.size()) +
@@ -656,6 +707,13 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       ranked.emplace_back("optimised curve",
                           PolynomialCurve::fit(best_ctrl, static_cast<int>(best_ctrl.size()) - 1));
       ranked_area.push_back(best_area);
+      // Tried first; should it fold at the frame spacing, the coarse optimum is next.
+      if (!refined.empty()) {
+        plan.notes.push_back(refine_note);
+        ranked.emplace_back("refined curve",
+                            PolynomialCurve::fit(refined, static_cast<int>(refined.size()) - 1));
+        ranked_area.push_back(best_area * refined_gain);
+      }
     }
   }
   // The candidates were compared on coarse stations: evaluate the best at the frame spacing, and

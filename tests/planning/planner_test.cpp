@@ -145,6 +145,26 @@ TEST(Planner, every_sample_model_plans_with_full_coverage_and_gamma_at_most_one)
   }
 }
 
+TEST(Planner, refining_on_the_model_never_needs_a_larger_display) {
+  // The coarse search judges paths on the skeleton's proxy at 80 stations; the refinement works
+  // on the model itself and is tried first, the coarse optimum next should it fold. So with it
+  // A_c is never larger; on the dragon, whose coarse optimum misses 2% of the model's cross-
+  // sections, it is smaller.
+  const Mesh dragon =
+      load_model(std::string(LIGHTPAINT_TEST_DATA) + "/ChineseDragon-10kv.off").mesh;
+  PlanOptions o = test_options();
+  o.refine_evaluations = 0;
+  const Plan coarse = plan_sweep(dragon, o);
+  o.refine_evaluations = 40;
+  const Plan refined = plan_sweep(dragon, o);
+  expect_sound(refined);
+  EXPECT_LT(refined.display_area_curved_m2, coarse.display_area_curved_m2 * (1 - 1e-3));
+  bool noted = false;
+  for (const std::string& n : refined.notes)
+    noted = noted || n.rfind("refined on the model", 0) == 0;
+  EXPECT_TRUE(noted);
+}
+
 TEST(Planner, the_skeleton_does_not_depend_on_the_heaps_history) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "sanitizer builds keep their own allocator (deterministic_heap.hpp)";
@@ -217,6 +237,12 @@ TEST(PlannerBadInput, options_out_of_range_are_refused) {
   EXPECT_THROW(plan_sweep(m, o), InputError);
   o = test_options();
   o.speed_m_s = 1e-9;  // hundreds of millions of stations
+  EXPECT_THROW(plan_sweep(m, o), InputError);
+  o = test_options();
+  o.refine_stations = 2;
+  EXPECT_THROW(plan_sweep(m, o), InputError);
+  o = test_options();
+  o.refine_evaluations = -1;
   EXPECT_THROW(plan_sweep(m, o), InputError);
   EXPECT_THROW(display_preset("ipad"), InputError);
   EXPECT_THROW(display_preset("0x10"), InputError);

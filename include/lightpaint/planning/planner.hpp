@@ -41,6 +41,10 @@ struct PlanOptions {
   bool optimize_path = true;
   int optimize_evaluations = 250;   ///< per start (four starts)
   int optimize_control_points = 4;  ///< the optimised curve interpolates this many (a cubic: 4)
+  /// Then refined on the model itself (not the skeleton's proxy), on this many stations, within
+  /// this many evaluations (0: not refined).
+  int refine_stations = 80;
+  int refine_evaluations = 80;
   Eigen::Vector3d model_position_m{0.6, 0.0, 0.3};  ///< where the model's OBB centre goes in base
   ProxyOptions proxy;
   SkeletonOptions skeleton;
