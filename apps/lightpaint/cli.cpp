@@ -28,6 +28,22 @@ Vec3d parse_vec3(const std::string& text, const std::string& flag) {
   return v;
 }
 
+// "x", "-y", ... or a direction "X,Y,Z" in model coordinates.
+Vec3d parse_up(const std::string& text) {
+  static const std::pair<const char*, Vec3d> kAxes[] = {
+      {"x", Vec3d::UnitX()},   {"y", Vec3d::UnitY()},   {"z", Vec3d::UnitZ()},
+      {"-x", -Vec3d::UnitX()}, {"-y", -Vec3d::UnitY()}, {"-z", -Vec3d::UnitZ()}};
+  for (const auto& [name, axis] : kAxes) {
+    if (text == name) return axis;
+  }
+  if (text.find(',') == std::string::npos) {
+    throw InputError("--up must be x, y, z, -x, -y, -z or a direction X,Y,Z, got '" + text + "'");
+  }
+  const Vec3d v = parse_vec3(text, "--up");
+  if (!(v.norm() > 1e-9)) throw InputError("--up must be a non-zero direction, got '" + text + "'");
+  return v;
+}
+
 std::vector<double> parse_numbers(const std::string& text, std::size_t count,
                                   const std::string& flag, const std::string& form) {
   std::vector<std::string> parts;

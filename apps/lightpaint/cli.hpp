@@ -31,6 +31,8 @@ void add_sim_robot(CLI::App& app, Action& run);
 
 /// Parses "x,y,z"; throws InputError naming the flag otherwise.
 Vec3d parse_vec3(const std::string& text, const std::string& flag);
+/// --up: "x", "y", "z", "-x", "-y", "-z" or a direction "X,Y,Z"; throws InputError otherwise.
+Vec3d parse_up(const std::string& text);
 
 /// Exactly `count` comma-separated finite numbers; throws InputError naming the flag, the count
 /// and `form` (what they are, e.g. "k1,k2,p1,p2,k3") otherwise.

@@ -26,6 +26,7 @@ struct DemoArgs {
   std::string model;
   int planes = 120;
   std::string image_size = "1920x1080";
+  std::string up;  // empty: y for the bundled dragon (a y-up file), z for --model
   bool json = false;
 };
 
@@ -36,8 +37,10 @@ int run_demo(const DemoArgs& args) {
   const LoadedModel loaded = load_model(model);
   const MeshReport report = validate(loaded.mesh);
 
-  // Plan the sweep (default options: iPad Pro, 200 mm).
-  const Plan plan = plan_with_progress(loaded.mesh, PlanOptions{});
+  // Plan the sweep (default options: iPad Pro, 200 mm), the model upright.
+  PlanOptions plan_options;
+  plan_options.model_up = parse_up(!args.up.empty() ? args.up : args.model.empty() ? "y" : "z");
+  const Plan plan = plan_with_progress(loaded.mesh, plan_options);
   const Mesh scaled = scaled_model(loaded.mesh, plan.scale);
 
   auto t0 = std::chrono::steady_clock::now();
@@ -206,6 +209,9 @@ void add_demo(CLI::App& app, Action& run) {
   cmd->add_option("--out", a->out, "output folder")->capture_default_str();
   cmd->add_option("--model", a->model, "another model instead of the bundled dragon");
   cmd->add_option("--planes", a->planes, "number of slicing planes")->capture_default_str();
+  cmd->add_option("--up", a->up,
+                  "the model's up axis, as for plan (default: y for the bundled dragon, which is "
+                  "y-up; z for --model)");
   cmd->add_option("--image-size", a->image_size, "the simulated photo's size, WIDTHxHEIGHT")
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "print the report as JSON");

@@ -27,6 +27,7 @@ struct PlanArgs {
   bool json = false;
   bool no_twist = false;
   std::string position = "600,0,300";
+  std::string up = "z";
   double run_up_mm = 20;
   double clearance_mm = 2;
   double fold_safety_mm = 2;
@@ -83,6 +84,7 @@ int run_plan(const PlanArgs& a) {
   o.degree = a.degree;
   o.optimize_twist = !a.no_twist;
   o.model_position_m = parse_vec3(a.position, "--position") / 1000;
+  o.model_up = parse_up(a.up);
   if (a.covariance == "surface") {
     o.covariance = CovarianceKind::surface;
   } else if (a.covariance == "vertices") {
@@ -168,6 +170,10 @@ void add_plan(CLI::App& app, Action& run) {
       ->capture_default_str();
   cmd->add_option("--position", a->position,
                   "where the model's OBB centre goes in the robot base frame, mm")
+      ->capture_default_str();
+  cmd->add_option("--up", a->up,
+                  "the model's axis that points up in the robot's frame: x, y, z, -x, -y, -z or "
+                  "X,Y,Z (y for y-up files)")
       ->capture_default_str();
   cmd->add_flag("--no-twist", a->no_twist, "keep the rotation-minimising frame (no display turn)");
   cmd->add_flag("--no-optimize", a->no_optimize,

@@ -310,6 +310,9 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   if (o.degree < 1 || o.degree > 12) {
     throw InputError("curve degree " + std::to_string(o.degree) + " is out of range 1..12");
   }
+  if (!(o.model_up.allFinite() && o.model_up.norm() > 1e-9)) {
+    throw InputError("the model's up axis must be a non-zero direction");
+  }
   if (o.refine_evaluations < 0 || (o.refine_evaluations > 0 && o.refine_stations < 8)) {
     throw InputError("the path's refinement needs at least 8 stations and a non-negative budget");
   }
@@ -329,8 +332,14 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   plan.scale = o.size_m / longest;
   const Mesh mesh = scaled_model(model, plan.scale);
   plan.obb = obb_of_mesh(mesh, o.covariance);
+  // Placement: the model's up axis to the base's +z (the smallest turn), its OBB centre to the
+  // requested position.
   plan.T_base_model = Pose::Identity();
-  plan.T_base_model.translation() = o.model_position_m - plan.obb.center;
+  plan.T_base_model.linear() =
+      Eigen::Quaterniond::FromTwoVectors(o.model_up.normalized(), Vec3d::UnitZ())
+          .toRotationMatrix();
+  plan.T_base_model.translation() =
+      o.model_position_m - plan.T_base_model.linear() * plan.obb.center;
   const Vec3d axis = plan.obb.major_axis();
 
   // Skeleton and backbone.

@@ -255,6 +255,21 @@ TEST(CliPlan, json_has_the_documented_keys_and_the_plan_file_is_written) {
   fs::remove_all(dir);
 }
 
+TEST(CliPlan, up_turns_a_y_up_model_upright_in_the_robot_frame) {
+  const fs::path dir = temp_dir("planup");
+  const fs::path out = dir / "plan.json";
+  const Result r =
+      run("plan " + kTriceratops + " --speed 30 --no-optimize --up y --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto T = nlohmann::json::parse(slurp(out))["model"]["T_base_model"];
+  ASSERT_EQ(T.size(), 16u);
+  // Row-major: the model's +y (the second column of the rotation) is the base's +z.
+  EXPECT_NEAR(T[1].get<double>(), 0, 1e-12);
+  EXPECT_NEAR(T[5].get<double>(), 0, 1e-12);
+  EXPECT_NEAR(T[9].get<double>(), 1, 1e-12);
+  fs::remove_all(dir);
+}
+
 TEST(CliPlan, bad_input_exits_with_status_2_and_writes_nothing) {
   const fs::path dir = temp_dir("planbad");
   const fs::path out = dir / "plan.json";
@@ -268,6 +283,9 @@ TEST(CliPlan, bad_input_exits_with_status_2_and_writes_nothing) {
       {"plan " + kTriceratops + " --covariance mean --out " + out.string(), "covariance"},
       {"plan " + kTriceratops + " --speed 10 --exposure 5 --out " + out.string(), "exclude"},
       {"plan " + kTriceratops + " --fps 0 --out " + out.string(), "frame rate"},
+      {"plan " + kTriceratops + " --up w --out " + out.string(), "--up must be x, y, z"},
+      {"plan " + kTriceratops + " --up 0,0,0 --out " + out.string(), "non-zero direction"},
+      {"plan " + kTriceratops + " --up 1,2 --out " + out.string(), "three finite numbers"},
   };
   for (const Case& c : cases) {
     const Result r = run(c.args);

@@ -72,6 +72,33 @@ TEST(Planner, a_straight_capsule_is_swept_along_its_axis_with_gamma_one) {
   EXPECT_NEAR(2 * p.obb.half_extent.x(), 0.2, 1e-9);
 }
 
+TEST(Planner, the_model_is_turned_so_its_up_axis_points_up_in_the_base_frame) {
+  // Placement only: the same sweep in model coordinates, the model turned and its OBB centre at
+  // the requested position.
+  std::vector<Vec3d> axis;
+  for (int i = 0; i <= 30; ++i) axis.emplace_back(0.2 * i, 0.1 * i, 0.05 * i);
+  const Mesh m = shapes::tube(axis, 0.8, 24);
+  PlanOptions o = test_options();
+  o.optimize_path = false;
+  const Plan z_up = plan_sweep(m, o);
+  EXPECT_TRUE(z_up.T_base_model.linear().isIdentity(1e-12));
+  for (const Vec3d& up : {Vec3d(0, 1, 0), Vec3d(0, 0, -1), Vec3d(1, 1, 0)}) {
+    SCOPED_TRACE(up.transpose());
+    o.model_up = up;
+    const Plan p = plan_sweep(m, o);
+    const Pose& T = p.T_base_model;
+    EXPECT_NEAR((T.linear() * up.normalized() - Vec3d::UnitZ()).norm(), 0, 1e-12);
+    EXPECT_NEAR(T.linear().determinant(), 1, 1e-12);
+    EXPECT_NEAR((T * p.obb.center - o.model_position_m).norm(), 0, 1e-12);
+    ASSERT_EQ(p.stations.size(), z_up.stations.size());
+    for (std::size_t k = 0; k < p.stations.size(); k += 50) {
+      EXPECT_TRUE(p.stations[k].T_model_display.isApprox(z_up.stations[k].T_model_display, 1e-9));
+    }
+  }
+  o.model_up = Vec3d::Zero();
+  EXPECT_THROW(plan_sweep(m, o), InputError);
+}
+
 TEST(Planner, a_bent_tube_is_swept_along_its_arc_with_a_small_display) {
   const double radius = 100, tube = 12;
   const Plan p = plan_sweep(shapes::tube(arc_points(radius, kPi, 60), tube, 24), test_options());

@@ -46,6 +46,9 @@ struct PlanOptions {
   int refine_stations = 80;
   int refine_evaluations = 80;
   Eigen::Vector3d model_position_m{0.6, 0.0, 0.3};  ///< where the model's OBB centre goes in base
+  /// The model's axis that points up in the robot's base frame (base +z): the model is turned
+  /// by the smallest rotation that takes it there. Many files are y-up (the bundled dragon).
+  Eigen::Vector3d model_up{0.0, 0.0, 1.0};
   ProxyOptions proxy;
   SkeletonOptions skeleton;
   BackboneOptions backbone;
