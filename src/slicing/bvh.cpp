@@ -58,8 +58,8 @@ __attribute__((target_clones("avx2", "default"))) void test_leaf(const std::uint
 }  // namespace
 
 Bvh::Bvh(const SliceMesh& mesh, int leaf_size) : mesh_(mesh), leaf_size_(leaf_size) {
-  if (leaf_size < 1 || leaf_size > 256) {
-    throw InputError("bvh leaf size must be between 1 and 256, got " + std::to_string(leaf_size));
+  if (leaf_size < 1 || leaf_size > 64) {  // a leaf's candidates are bits of one word
+    throw InputError("bvh leaf size must be between 1 and 64, got " + std::to_string(leaf_size));
   }
   const std::size_t n = mesh.triangles.size();
   // Halving runs of at least leaf_size / 2 triangles makes at most 4 n / leaf_size nodes.
@@ -196,9 +196,17 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
     const std::uint32_t first = node.index, count = node.count;
     std::uint8_t* maybe = maybe_.data();
     test_leaf(quantized_.data() + 9 * std::size_t{first}, count, mx, my, mz, cf, margin, maybe);
-    for (std::uint32_t j = 0; j < count; ++j) {
-      if (!maybe[j]) continue;
-      candidates_.push_back(first + j);
+    // The candidates as bits, visited by their lowest set bit: a branch per triangle on
+    // maybe[j] is mispredicted about as often as the plane is near (a quarter of this pass).
+    std::uint64_t bits = 0;
+    for (std::uint32_t j = 0; j < count; ++j) bits |= std::uint64_t{maybe[j]} << j;
+    const std::size_t at = candidates_.size();
+    candidates_.resize(at + static_cast<std::size_t>(__builtin_popcountll(bits)));
+    std::uint32_t* out = candidates_.data() + at;
+    while (bits != 0) {
+      const std::uint32_t j = static_cast<std::uint32_t>(__builtin_ctzll(bits));
+      bits &= bits - 1;
+      *out++ = first + j;
       __builtin_prefetch(&mesh_.triangles[first + j]);
     }
   }

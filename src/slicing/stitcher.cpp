@@ -1,6 +1,7 @@
 #include "lightpaint/slicing/stitcher.hpp"
 
 #include <algorithm>
+#include <bit>
 
 namespace lightpaint {
 namespace {
@@ -56,31 +57,38 @@ void Stitcher::grow_table() {
 }
 
 // Pairs segment ends that lie on the same mesh edge as they arrive. Inlined into add_crossed:
-// the call itself was 40% of its instructions.
+// the call itself was 40% of its instructions. Whether the edge is new this plane or its second
+// end arrives is a coin toss per end, so both cases are written as one with selects rather than a
+// branch: a mispredicted branch costs more than the whole insert.
 [[gnu::always_inline]] inline void Stitcher::insert_end(std::uint64_t key, std::uint32_t end) {
   partner_.push_back(kNone);
   if (2 * (table_used_ + 1) > table_mask_) grow_table();  // keep it at most half full
   const std::size_t mask = table_mask_;
   std::size_t h = (key * 0x9E3779B97F4A7C15ull) >> 32 & mask;
-  while (table_[h].frame == frame_ && table_[h].key != key) h = (h + 1) & mask;
+  while ((table_[h].frame == frame_) & (table_[h].key != key)) h = (h + 1) & mask;
   EdgeSlot& e = table_[h];
-  if (e.frame != frame_) {
-    e = EdgeSlot{key, frame_, 1, {end, kNone}};
-    ++table_used_;
+  const bool fresh = e.frame != frame_;
+  if (!fresh && e.count >= 2) [[unlikely]] {
+    // Three or more ends on one edge (a non-manifold edge): undo the pair, sort them out in
+    // link().
+    if (++e.count == 3) {
+      partner_[e.end[0]] = partner_[e.end[1]] = kNone;
+      for (std::uint32_t x : e.end) pending_.push_back(Pending{key, segments_[x >> 1].tri, x});
+    }
+    pending_.push_back(Pending{key, segments_[end >> 1].tri, end});
     return;
   }
-  if (++e.count == 2) {
-    e.end[1] = end;
-    partner_[e.end[0]] = end;
-    partner_[end] = e.end[0];
-    return;
-  }
-  // Three or more ends on one edge (a non-manifold edge): undo the pair, sort them out in link().
-  if (e.count == 3) {
-    partner_[e.end[0]] = partner_[e.end[1]] = kNone;
-    for (std::uint32_t x : e.end) pending_.push_back(Pending{key, segments_[x >> 1].tri, x});
-  }
-  pending_.push_back(Pending{key, segments_[end >> 1].tri, end});
+  // All ones when fresh: the selects below as masks, since the compiler makes branches of `?:`.
+  const std::uint32_t m = 0u - static_cast<std::uint32_t>(fresh);
+  const std::uint32_t first = e.end[0];  // a stale value when fresh: then not used
+  e.key = key;
+  e.frame = frame_;
+  e.count = 2 - static_cast<std::uint32_t>(fresh);
+  e.end[0] = (end & m) | (first & ~m);
+  e.end[1] = (kNone & m) | (end & ~m);
+  table_used_ += static_cast<std::size_t>(fresh);
+  partner_[(end & m) | (first & ~m)] = (kNone & m) | (end & ~m);
+  partner_[end] = (kNone & m) | (first & ~m);
 }
 
 void Stitcher::add_crossed(std::uint32_t t, unsigned mask, double s0, double s1, double s2) {
@@ -93,27 +101,32 @@ void Stitcher::add_crossed(std::uint32_t t, unsigned mask, double s0, double s1,
   seg.edge[1] = edges.end;
   for (int k = 0; k < 2; ++k) {
     const int e = seg.edge[k];
-    const int f = e == 2 ? 0 : e + 1;
+    constexpr int kNext[3] = {1, 2, 0};
+    const int f = kNext[e];
     // Compute the crossing from the end with the lower vertex index, so that both triangles of
-    // the edge get the very same point.
+    // the edge get the very same point. Selects, not branches: `forward` is a coin toss.
     const bool forward = tri[e] < tri[f];
-    const int lo = forward ? e : f;
-    const int hi = forward ? f : e;
+    const int fm = -static_cast<int>(forward);  // all ones when forward
+    const int lo = (e & fm) | (f & ~fm);
+    const int hi = e + f - lo;
     seg.key[k] = std::uint64_t{tri[lo]} << 32 | tri[hi];
     const Vec3d& a = mesh_.vertices[tri[lo]];
     const Vec3d& b = mesh_.vertices[tri[hi]];
-    double u;  // parameter from a to b
-    if (s[lo] == 0) {
-      seg.p[k] = a;
-      u = 0;
-    } else if (s[hi] == 0) {
-      seg.p[k] = b;
-      u = 1;
-    } else {
-      u = s[lo] / (s[lo] - s[hi]);
-      seg.p[k] = a + u * (b - a);
+    // The edge is crossed, so s[lo] and s[hi] have opposite signs (zero counting as positive)
+    // and at most one is zero. s[lo] == 0 gives u = 0 and the point a; s[hi] == 0 gives u = 1,
+    // where a + (b - a) may round away from b, so b is taken.
+    const bool at_b = s[hi] == 0;
+    double u = s[lo] / (s[lo] - s[hi]);
+    for (int c = 0; c < 3; ++c) {
+      const double q = a[c] + u * (b[c] - a[c]);
+      seg.p[k][c] = at_b ? b[c] : q;
     }
-    seg.t[k] = static_cast<float>(forward ? u : 1.0 - u);
+    u = at_b ? 1.0 : u;
+    const float along = static_cast<float>(u), back = static_cast<float>(1.0 - u);
+    const std::uint32_t bits =
+        (std::bit_cast<std::uint32_t>(along) & static_cast<std::uint32_t>(fm)) |
+        (std::bit_cast<std::uint32_t>(back) & ~static_cast<std::uint32_t>(fm));
+    seg.t[k] = std::bit_cast<float>(bits);
   }
   const std::uint32_t i = static_cast<std::uint32_t>(segments_.size());
   segments_.push_back(seg);

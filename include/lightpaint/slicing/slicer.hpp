@@ -28,8 +28,9 @@ struct SlicerOptions {
   SliceMethod method = SliceMethod::automatic;
   /// Octree depth; -1 picks octree_level_for(triangle count), the level study's choice.
   int octree_level = -1;
-  /// Most triangles in a BVH leaf. 32 measured best or equal among 4 to 64 from 20k to 1.3M
-  /// triangles: leaves are tested with SIMD on 16-bit coordinates, so wide leaves are cheap.
+  /// Most triangles in a BVH leaf, 1 to 64. 32 measured best or equal among 4 to 64 from 20k
+  /// to 3.3M triangles: leaves are tested with SIMD on 8-bit coordinates, so wide leaves are
+  /// cheap.
   int bvh_leaf_size = 32;
 };
 
