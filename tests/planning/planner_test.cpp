@@ -172,11 +172,14 @@ TEST(Planner, every_sample_model_plans_with_full_coverage_and_gamma_at_most_one)
   }
 }
 
-TEST(Planner, refining_on_the_model_never_needs_a_larger_display) {
-  // The coarse search judges paths on the skeleton's proxy at 80 stations; the refinement works
-  // on the model itself and is tried first, the coarse optimum next should it fold. So with it
-  // A_c is never larger; on the dragon, whose coarse optimum misses 2% of the model's cross-
-  // sections, it is smaller.
+TEST(Planner, refining_on_the_model_shrinks_the_dragons_display) {
+#if defined(__SANITIZE_ADDRESS__)
+  // Two plans in one process must start from the same skeleton to be compared.
+  GTEST_SKIP() << "sanitizer builds keep their own allocator (deterministic_heap.hpp)";
+#endif
+  // The coarse search judges paths on the skeleton's proxy at 80 stations, and on the dragon
+  // its optimum needs 2% more display on the model than it measured; the refinement on the model
+  // itself finds a smaller one.
   const Mesh dragon =
       load_model(std::string(LIGHTPAINT_TEST_DATA) + "/ChineseDragon-10kv.off").mesh;
   PlanOptions o = test_options();
