@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/slicing/slicer.hpp"
@@ -87,6 +88,37 @@ Rect rect_at(const std::vector<Vec2>& pts, double theta) {
   }
   if (pts.empty()) return {};
   return {x1 - x0, y1 - y0, Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1))};
+}
+
+// Pattern search over control points: each point moved by +-step along each direction in turn,
+// the first move that lowers `cost` kept; after a round without one the step halves, until it is
+// at most `min_step` or `budget` evaluations are spent (the start's counted). `ctrl` and `best`
+// (its cost) end at the best found; `round_done(evaluations)` after each round. Returns the
+// evaluations.
+template <typename Cost, typename Round>
+int pattern_search(std::vector<Vec3d>& ctrl, double& best, std::span<const Vec3d> directions,
+                   double step, double min_step, int budget, Cost&& cost, Round&& round_done) {
+  int used = 1;
+  while (step > min_step && used < budget) {
+    bool improved = false;
+    for (std::size_t i = 0; i < ctrl.size() && used < budget; ++i) {
+      for (const Vec3d& dir : directions) {
+        for (double sign : {1.0, -1.0}) {
+          std::vector<Vec3d> c = ctrl;
+          c[i] += sign * step * dir;
+          const double v = cost(c);
+          ++used;
+          if (v < best) {
+            best = v, ctrl = c, improved = true;
+            break;
+          }
+        }
+      }
+    }
+    round_done(used);
+    if (!improved) step *= 0.5;
+  }
+  return used;
 }
 
 // Minimises cost(x) over [lo, hi]: a grid of `steps` intervals, then golden-section refinement
@@ -636,28 +668,11 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       for (int i = 0; i < nc; ++i)
         ctrl[static_cast<std::size_t>(i)] = ranked[start].second.point(i / (nc - 1.0));
       double best = cost(ctrl);
-      double step = 0.1 * o.size_m;
-      int used = 1;
-      while (step > 0.004 * o.size_m && used < budget) {
-        bool improved = false;
-        for (std::size_t i = 0; i < ctrl.size() && used < budget; ++i) {
-          for (const Vec3d& dir : across) {
-            for (double sign : {1.0, -1.0}) {
-              std::vector<Vec3d> c = ctrl;
-              c[i] += sign * step * dir;
-              const double v = cost(c);
-              ++used;
-              if (v < best) {
-                best = v, ctrl = c, improved = true;
-                break;
-              }
-            }
-          }
-        }
-        report("optimising",
-               std::min(1.0, (done_starts + static_cast<double>(used) / budget) / starts.size()));
-        if (!improved) step *= 0.5;
-      }
+      const int used = pattern_search(
+          ctrl, best, across, 0.1 * o.size_m, 0.004 * o.size_m, budget, cost, [&](int u) {
+            report("optimising",
+                   std::min(1.0, (done_starts + static_cast<double>(u) / budget) / starts.size()));
+          });
       evaluations += used;
       ++done_starts;
       if (best < best_area) best_area = best, best_ctrl = ctrl;
@@ -678,27 +693,12 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
       };
       double fine = fine_cost(refined);
       const double first = fine;
-      int used = 1;
       const Vec3d dirs[3] = {across[0], across[1], plan.obb.axes.col(0)};
-      for (double step = 0.02 * o.size_m; step > 0.001 * o.size_m && used < o.refine_evaluations;) {
-        bool improved = false;
-        for (std::size_t i = 0; i < refined.size() && used < o.refine_evaluations; ++i) {
-          for (const Vec3d& dir : dirs) {
-            for (double sign : {1.0, -1.0}) {
-              std::vector<Vec3d> c = refined;
-              c[i] += sign * step * dir;
-              const double v = fine_cost(c);
-              ++used;
-              if (v < fine) {
-                fine = v, refined = c, improved = true;
-                break;
-              }
-            }
-          }
-        }
-        report("refining", std::min(1.0, static_cast<double>(used) / o.refine_evaluations));
-        if (!improved) step *= 0.5;
-      }
+      const int used = pattern_search(
+          refined, fine, dirs, 0.02 * o.size_m, 0.001 * o.size_m, o.refine_evaluations, fine_cost,
+          [&](int u) {
+            report("refining", std::min(1.0, static_cast<double>(u) / o.refine_evaluations));
+          });
       if (std::isfinite(first) && fine < first) {
         refined_gain = fine / first;
         refine_note = "refined on the model (" + std::to_string(used) +
