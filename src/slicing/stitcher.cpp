@@ -24,6 +24,7 @@ constexpr EdgePair kEdges[8] = {
     {2, 0},  // 110: corner 0 alone negative
     {0, 0},  // 111: not crossed
 };
+constexpr int kNext[3] = {1, 2, 0};  // edge e joins corners e and kNext[e]
 }  // namespace
 
 Stitcher::Stitcher(const SliceMesh& mesh) : mesh_(mesh) {}
@@ -31,38 +32,17 @@ Stitcher::Stitcher(const SliceMesh& mesh) : mesh_(mesh) {}
 void Stitcher::begin() {
   segments_.clear();
   pending_.clear();
-  partner_.clear();
-  table_used_ = 0;
-  if (table_.empty()) {
-    table_.assign(4096, EdgeSlot{0, 0, 0, {kNone, kNone}});
-    table_mask_ = table_.size() - 1;
-  }
   if (++frame_ == 0) {  // the stamp wrapped after 2^32 planes: forget every old stamp
     for (EdgeSlot& e : table_) e.frame = 0;
     frame_ = 1;
   }
 }
 
-void Stitcher::grow_table() {
-  std::vector<EdgeSlot> old(2 * table_.size(), EdgeSlot{0, 0, 0, {kNone, kNone}});
-  old.swap(table_);
-  table_mask_ = table_.size() - 1;
-  const std::size_t mask = table_mask_;
-  for (const EdgeSlot& e : old) {
-    if (e.frame != frame_) continue;
-    std::size_t h = (e.key * 0x9E3779B97F4A7C15ull) >> 32 & mask;
-    while (table_[h].frame == frame_) h = (h + 1) & mask;
-    table_[h] = e;
-  }
-}
-
-// Pairs segment ends that lie on the same mesh edge as they arrive. Inlined into add_crossed:
-// the call itself was 40% of its instructions. Whether the edge is new this plane or its second
-// end arrives is a coin toss per end, so both cases are written as one with selects rather than a
-// branch: a mispredicted branch costs more than the whole insert.
+// Pairs the segment ends that lie on the same mesh edge, in the order they were added. Whether
+// the edge is new this plane or its second end arrives is a coin toss per end, so both cases are
+// written as one with selects rather than a branch: a mispredicted branch costs more than the
+// whole insert.
 [[gnu::always_inline]] inline void Stitcher::insert_end(std::uint64_t key, std::uint32_t end) {
-  partner_.push_back(kNone);
-  if (2 * (table_used_ + 1) > table_mask_) grow_table();  // keep it at most half full
   const std::size_t mask = table_mask_;
   std::size_t h = (key * 0x9E3779B97F4A7C15ull) >> 32 & mask;
   while ((table_[h].frame == frame_) & (table_[h].key != key)) h = (h + 1) & mask;
@@ -75,6 +55,7 @@ void Stitcher::grow_table() {
       partner_[e.end[0]] = partner_[e.end[1]] = kNone;
       for (std::uint32_t x : e.end) pending_.push_back(Pending{key, segments_[x >> 1].tri, x});
     }
+    partner_[end] = kNone;
     pending_.push_back(Pending{key, segments_[end >> 1].tri, end});
     return;
   }
@@ -86,52 +67,74 @@ void Stitcher::grow_table() {
   e.count = 2 - static_cast<std::uint32_t>(fresh);
   e.end[0] = (end & m) | (first & ~m);
   e.end[1] = (kNone & m) | (end & ~m);
-  table_used_ += static_cast<std::size_t>(fresh);
   partner_[(end & m) | (first & ~m)] = (kNone & m) | (end & ~m);
   partner_[end] = (kNone & m) | (first & ~m);
 }
 
+void Stitcher::pair_ends() {
+  const std::size_t ends = 2 * segments_.size();
+  partner_.resize(ends);
+  // At most half full even if no two ends shared an edge, so a probe soon meets a free slot.
+  if (2 * ends > table_.size()) {
+    std::size_t size = 4096;
+    while (size < 2 * ends) size *= 2;
+    table_.assign(size, EdgeSlot{0, 0, 0, {kNone, kNone}});  // stamps 0: free this plane
+    table_mask_ = size - 1;
+  }
+  const std::uint32_t n = static_cast<std::uint32_t>(segments_.size());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    insert_end(segments_[i].key[0], 2 * i);
+    insert_end(segments_[i].key[1], 2 * i + 1);
+  }
+}
+
 void Stitcher::add_crossed(std::uint32_t t, unsigned mask, double s0, double s1, double s2) {
+  // Only what the segment's ends are: the points are computed once each, in emit(), for the
+  // ends the polylines keep.
   const Triangle& tri = mesh_.triangles[t];
-  const double s[3] = {s0, s1, s2};
   const EdgePair edges = kEdges[mask];
   Segment seg;
+  seg.s[0] = s0;
+  seg.s[1] = s1;
+  seg.s[2] = s2;
   seg.tri = t;
   seg.edge[0] = edges.start;
   seg.edge[1] = edges.end;
   for (int k = 0; k < 2; ++k) {
     const int e = seg.edge[k];
-    constexpr int kNext[3] = {1, 2, 0};
     const int f = kNext[e];
-    // Compute the crossing from the end with the lower vertex index, so that both triangles of
-    // the edge get the very same point. Selects, not branches: `forward` is a coin toss.
-    const bool forward = tri[e] < tri[f];
-    const int fm = -static_cast<int>(forward);  // all ones when forward
+    // The crossing is computed from the end with the lower vertex index, so that both triangles
+    // of the edge get the very same point. Selects, not branches: `forward` is a coin toss.
+    const int fm = -static_cast<int>(tri[e] < tri[f]);  // all ones when forward
     const int lo = (e & fm) | (f & ~fm);
     const int hi = e + f - lo;
     seg.key[k] = std::uint64_t{tri[lo]} << 32 | tri[hi];
-    const Vec3d& a = mesh_.vertices[tri[lo]];
-    const Vec3d& b = mesh_.vertices[tri[hi]];
-    // The edge is crossed, so s[lo] and s[hi] have opposite signs (zero counting as positive)
-    // and at most one is zero. s[lo] == 0 gives u = 0 and the point a; s[hi] == 0 gives u = 1,
-    // where a + (b - a) may round away from b, so b is taken.
-    const bool at_b = s[hi] == 0;
-    double u = s[lo] / (s[lo] - s[hi]);
+    seg.lo[k] = static_cast<std::uint8_t>(lo);
+  }
+  segments_.push_back(seg);
+}
+
+float Stitcher::end_param(const Segment& seg, int k, Vec3d* point) const {
+  const int e = seg.edge[k];
+  const int lo = seg.lo[k];
+  const int hi = e + kNext[e] - lo;
+  // The edge is crossed, so s[lo] and s[hi] have opposite signs (zero counting as positive)
+  // and at most one is zero. s[lo] == 0 gives u = 0 and the point a; s[hi] == 0 gives u = 1,
+  // where a + (b - a) may round away from b, so b is taken.
+  const double slo = seg.s[lo], shi = seg.s[hi];
+  const bool at_b = shi == 0;
+  double u = slo / (slo - shi);
+  if (point != nullptr) {
+    const Vec3d& a = mesh_.vertices[seg.key[k] >> 32];
+    const Vec3d& b = mesh_.vertices[seg.key[k] & 0xffffffffu];
     for (int c = 0; c < 3; ++c) {
       const double q = a[c] + u * (b[c] - a[c]);
-      seg.p[k][c] = at_b ? b[c] : q;
+      (*point)[c] = at_b ? b[c] : q;
     }
-    u = at_b ? 1.0 : u;
-    const float along = static_cast<float>(u), back = static_cast<float>(1.0 - u);
-    const std::uint32_t bits =
-        (std::bit_cast<std::uint32_t>(along) & static_cast<std::uint32_t>(fm)) |
-        (std::bit_cast<std::uint32_t>(back) & ~static_cast<std::uint32_t>(fm));
-    seg.t[k] = std::bit_cast<float>(bits);
   }
-  const std::uint32_t i = static_cast<std::uint32_t>(segments_.size());
-  segments_.push_back(seg);
-  insert_end(seg.key[0], 2 * i);
-  insert_end(seg.key[1], 2 * i + 1);
+  u = at_b ? 1.0 : u;
+  // The parameter from corner e: u when corner e is the edge's lower-index end.
+  return lo == e ? static_cast<float>(u) : static_cast<float>(1.0 - u);
 }
 
 void Stitcher::link() {
@@ -211,16 +214,6 @@ void Stitcher::walk() {
 }
 
 void Stitcher::emit(Contour& out) const {
-  auto source_of = [&](const Segment& seg, bool flipped) {
-    SegmentSource src;
-    src.triangle = mesh_.source[seg.tri];
-    const int a = flipped ? 1 : 0;
-    src.edge[0] = seg.edge[a];
-    src.edge[1] = seg.edge[1 - a];
-    src.t[0] = seg.t[a];
-    src.t[1] = seg.t[1 - a];
-    return src;
-  };
   for (const Component& c : components_) {
     const std::uint32_t begin = static_cast<std::uint32_t>(out.points.size());
     auto push = [&](const Vec3d& p, const SegmentSource& src) {
@@ -231,11 +224,18 @@ void Stitcher::emit(Contour& out) const {
       out.points.push_back(p);
       out.sources.push_back(src);
     };
+    Vec3d p;
     for (std::uint32_t k = 0; k < c.count; ++k) {
       const std::uint32_t entry = chain_[c.offset + k];
       const Segment& seg = segments_[entry >> 1];
-      const bool flipped = entry & 1u;
-      push(seg.p[flipped ? 1 : 0], source_of(seg, flipped));
+      const int a = static_cast<int>(entry & 1u);  // the end it is entered by: 1 when flipped
+      SegmentSource src;
+      src.triangle = mesh_.source[seg.tri];
+      src.edge[0] = seg.edge[a];
+      src.edge[1] = seg.edge[1 - a];
+      src.t[0] = end_param(seg, a, &p);
+      src.t[1] = end_param(seg, 1 - a, nullptr);
+      push(p, src);
     }
     if (c.closed) {
       if (out.points.size() - begin > 1 && out.points.back() == out.points[begin]) {
@@ -245,9 +245,9 @@ void Stitcher::emit(Contour& out) const {
     } else {
       const std::uint32_t entry = chain_[c.offset + c.count - 1];
       const Segment& seg = segments_[entry >> 1];
-      const bool flipped = entry & 1u;
+      end_param(seg, 1 - static_cast<int>(entry & 1u), &p);
       const SegmentSource last = out.sources.back();
-      push(seg.p[flipped ? 0 : 1], last);
+      push(p, last);
     }
     const std::uint32_t end = static_cast<std::uint32_t>(out.points.size());
     if (end - begin < 2) {  // the plane only touched the mesh at a point
@@ -262,6 +262,7 @@ void Stitcher::emit(Contour& out) const {
 void Stitcher::finish(Contour& out) {
   out.clear();
   out.triangles_crossed = segments_.size();
+  pair_ends();
   link();
   walk();
   emit(out);

@@ -45,11 +45,11 @@ class Stitcher {
 
  private:
   struct Segment {
-    Vec3d p[2];            // start, end
-    std::uint64_t key[2];  // the mesh edge of each end: its two vertex indices
+    std::uint64_t key[2];  // the mesh edge of each end: its two vertex indices, lower first
+    double s[3];           // plane_distance() of the triangle's corners
     std::uint32_t tri;
-    std::uint8_t edge[2];
-    float t[2];
+    std::uint8_t edge[2];  // the triangle edge of each end (start, end)
+    std::uint8_t lo[2];    // the corner of that edge with the lower vertex index
   };
   struct EdgeSlot {  // one crossed edge of this plane
     std::uint64_t key;
@@ -73,7 +73,10 @@ class Stitcher {
 
   void add_crossed(std::uint32_t t, unsigned mask, double s0, double s1, double s2);
   void insert_end(std::uint64_t key, std::uint32_t end);
-  void grow_table();
+  void pair_ends();
+  /// Parameter along triangle edge seg.edge[k] from its corner e (SegmentSource::t) and, given
+  /// `point`, the crossing point there.
+  float end_param(const Segment& seg, int k, Vec3d* point) const;
   void link();
   void walk();
   void emit(Contour& out) const;
@@ -81,8 +84,7 @@ class Stitcher {
   const SliceMesh& mesh_;
   std::uint32_t frame_ = 0;
   std::vector<EdgeSlot> table_;  // open addressing, a power of two in size
-  std::size_t table_used_ = 0;
-  std::size_t table_mask_ = 0;  // table_.size() - 1
+  std::size_t table_mask_ = 0;   // table_.size() - 1
   std::vector<Segment> segments_;
   std::vector<std::uint32_t> partner_;  // per segment end point (2i start, 2i+1 end)
   std::vector<Pending> pending_;        // ends on non-manifold edges
