@@ -1,6 +1,8 @@
 #include "lightpaint/slicing/bvh.hpp"
 
+#include <immintrin.h>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -25,34 +27,110 @@ float round_up(double x) {
   return f;
 }
 
-// maybe[j] = 1 when triangle j of a leaf's quantised block may be cut by the plane
-// m . q + c = 0, within `margin`. Branch-free over the leaf, on restrict pointers, in whole vectors
-// of 16 lanes (lanes past `count` read the next block or the padding and are ignored), so the
-// compiler vectorises it; a branch per triangle would be mispredicted about as often as the plane
-// is near. Cloned for AVX2, where widening bytes to floats takes a third of SSE2's instructions.
-__attribute__((target_clones("avx2", "default"))) void test_leaf(const std::uint8_t* block,
-                                                                 std::uint32_t count, float mx,
-                                                                 float my, float mz, float cf,
-                                                                 float margin,
-                                                                 std::uint8_t* __restrict maybe) {
-  const std::uint8_t* __restrict q0 = block;
-  const std::uint8_t* __restrict q1 = block + count;
-  const std::uint8_t* __restrict q2 = block + 2 * count;
-  const std::uint8_t* __restrict q3 = block + 3 * count;
-  const std::uint8_t* __restrict q4 = block + 4 * count;
-  const std::uint8_t* __restrict q5 = block + 5 * count;
-  const std::uint8_t* __restrict q6 = block + 6 * count;
-  const std::uint8_t* __restrict q7 = block + 7 * count;
-  const std::uint8_t* __restrict q8 = block + 8 * count;
-  const std::uint32_t lanes = (count + 15) & ~15u;
-  for (std::uint32_t j = 0; j < lanes; ++j) {
-    const float s0 = mx * float(q0[j]) + my * float(q1[j]) + mz * float(q2[j]) + cf;
-    const float s1 = mx * float(q3[j]) + my * float(q4[j]) + mz * float(q5[j]) + cf;
-    const float s2 = mx * float(q6[j]) + my * float(q7[j]) + mz * float(q8[j]) + cf;
+// The triangles of a leaf's quantised block that the plane m . q + c = 0 may cut, within
+// `margin`, as bit j for triangle j. Each version runs in whole vectors (lanes past `count` read
+// the next block or the padding and are masked off) and takes the bits straight from the vector
+// compare, with no branch per triangle: such a branch would be mispredicted about as often as the
+// plane is near.
+using LeafTest = std::uint64_t (*)(const std::uint8_t*, std::uint32_t, float, float, float, float,
+                                   float);
+
+std::uint64_t low_bits(std::uint32_t count) {
+  return count >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << count) - 1;
+}
+
+std::uint64_t leaf_bits_scalar(const std::uint8_t* block, std::uint32_t count, float mx, float my,
+                               float mz, float cf, float margin) {
+  std::uint64_t bits = 0;
+  for (std::uint32_t j = 0; j < count; ++j) {
+    const std::uint8_t* q = block + j;
+    const float s0 = mx * float(q[0]) + my * float(q[count]) + mz * float(q[2 * count]) + cf;
+    const float s1 =
+        mx * float(q[3 * count]) + my * float(q[4 * count]) + mz * float(q[5 * count]) + cf;
+    const float s2 =
+        mx * float(q[6 * count]) + my * float(q[7 * count]) + mz * float(q[8 * count]) + cf;
     const float lo = std::min(s0, std::min(s1, s2));
     const float hi = std::max(s0, std::max(s1, s2));
-    maybe[j] = static_cast<std::uint8_t>((lo <= margin) & (hi >= -margin));
+    bits |= std::uint64_t((lo <= margin) & (hi >= -margin)) << j;
   }
+  return bits;
+}
+
+// A row of 8 (or 16) quantised values as floats, and one corner's distance m . q + c.
+__attribute__((target("avx2,fma"), always_inline)) inline __m256 row8(const std::uint8_t* p) {
+  return _mm256_cvtepi32_ps(
+      _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+}
+__attribute__((target("avx2,fma"), always_inline)) inline __m256 corner8(const std::uint8_t* p,
+                                                                         std::uint32_t count,
+                                                                         __m256 vx, __m256 vy,
+                                                                         __m256 vz, __m256 vc) {
+  return _mm256_fmadd_ps(
+      vx, row8(p),
+      _mm256_fmadd_ps(vy, row8(p + count), _mm256_fmadd_ps(vz, row8(p + 2 * count), vc)));
+}
+__attribute__((target("avx512f"), always_inline)) inline __m512 row16(const std::uint8_t* p) {
+  return _mm512_cvtepi32_ps(
+      _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
+}
+__attribute__((target("avx512f"), always_inline)) inline __m512 corner16(const std::uint8_t* p,
+                                                                         std::uint32_t count,
+                                                                         __m512 vx, __m512 vy,
+                                                                         __m512 vz, __m512 vc) {
+  return _mm512_fmadd_ps(
+      vx, row16(p),
+      _mm512_fmadd_ps(vy, row16(p + count), _mm512_fmadd_ps(vz, row16(p + 2 * count), vc)));
+}
+
+__attribute__((target("avx2,fma"))) std::uint64_t leaf_bits_avx2(const std::uint8_t* block,
+                                                                 std::uint32_t count, float mx,
+                                                                 float my, float mz, float cf,
+                                                                 float margin) {
+  const __m256 vx = _mm256_set1_ps(mx), vy = _mm256_set1_ps(my), vz = _mm256_set1_ps(mz);
+  const __m256 vc = _mm256_set1_ps(cf), vlo = _mm256_set1_ps(margin), vhi = _mm256_set1_ps(-margin);
+  std::uint64_t bits = 0;
+  for (std::uint32_t j = 0; j < count; j += 8) {
+    const std::uint8_t* p = block + j;
+    const __m256 s0 = corner8(p, count, vx, vy, vz, vc);
+    const __m256 s1 = corner8(p + 3 * count, count, vx, vy, vz, vc);
+    const __m256 s2 = corner8(p + 6 * count, count, vx, vy, vz, vc);
+    const __m256 lo = _mm256_min_ps(s0, _mm256_min_ps(s1, s2));
+    const __m256 hi = _mm256_max_ps(s0, _mm256_max_ps(s1, s2));
+    const __m256 in =
+        _mm256_and_ps(_mm256_cmp_ps(lo, vlo, _CMP_LE_OQ), _mm256_cmp_ps(hi, vhi, _CMP_GE_OQ));
+    bits |= std::uint64_t(unsigned(_mm256_movemask_ps(in))) << j;
+  }
+  return bits & low_bits(count);
+}
+
+__attribute__((target("avx512f"))) std::uint64_t leaf_bits_avx512(const std::uint8_t* block,
+                                                                  std::uint32_t count, float mx,
+                                                                  float my, float mz, float cf,
+                                                                  float margin) {
+  const __m512 vx = _mm512_set1_ps(mx), vy = _mm512_set1_ps(my), vz = _mm512_set1_ps(mz);
+  const __m512 vc = _mm512_set1_ps(cf), vlo = _mm512_set1_ps(margin), vhi = _mm512_set1_ps(-margin);
+  std::uint64_t bits = 0;
+  for (std::uint32_t j = 0; j < count; j += 16) {
+    const std::uint8_t* p = block + j;
+    const __m512 s0 = corner16(p, count, vx, vy, vz, vc);
+    const __m512 s1 = corner16(p + 3 * count, count, vx, vy, vz, vc);
+    const __m512 s2 = corner16(p + 6 * count, count, vx, vy, vz, vc);
+    const __m512 lo = _mm512_min_ps(s0, _mm512_min_ps(s1, s2));
+    const __m512 hi = _mm512_max_ps(s0, _mm512_max_ps(s1, s2));
+    const __mmask16 in =
+        _mm512_cmp_ps_mask(lo, vlo, _CMP_LE_OQ) & _mm512_cmp_ps_mask(hi, vhi, _CMP_GE_OQ);
+    bits |= std::uint64_t(in) << j;
+  }
+  return bits & low_bits(count);
+}
+
+// The widest this processor runs; the same bits from each (the margin covers the rounding of
+// either order of operations).
+LeafTest pick_leaf_test() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return leaf_bits_avx512;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return leaf_bits_avx2;
+  return leaf_bits_scalar;
 }
 
 }  // namespace
@@ -67,7 +145,7 @@ Bvh::Bvh(const SliceMesh& mesh, int leaf_size) : mesh_(mesh), leaf_size_(leaf_si
   // Padded so the leaf test may run in whole vectors of 16 past a leaf's last triangle.
   reserve_huge(quantized_, 9 * n + 9 * 16);
   quantized_.resize(9 * n + 9 * 16);
-  maybe_.resize(static_cast<std::size_t>(leaf_size) + 16);
+  leaf_test_ = pick_leaf_test();
   build(0, static_cast<std::uint32_t>(n));
   stack_.reserve(128);
 }
@@ -172,8 +250,12 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
   // fetched meanwhile, so that the cache misses overlap instead of following one another.
   // Passes 2 and 3 are split from the descent because each of its steps depends on the last.
   constexpr std::size_t kAhead = 8;
-  candidates_.clear();
   const std::size_t nl = leaves_.size();
+  // Room for every triangle of the cut leaves; grown, never cleared, so no per-plane fill.
+  if (candidates_.size() < nl * static_cast<std::size_t>(leaf_size_)) {
+    candidates_.resize(nl * static_cast<std::size_t>(leaf_size_));
+  }
+  std::uint32_t* out = candidates_.data();
   for (std::size_t i = 0; i < nl; ++i) {
     if (i + kAhead < nl) {
       const Node& ahead = nodes_[leaves_[i + kAhead]];
@@ -193,30 +275,26 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
     const double c = nx * node.lo[0] + ny * node.lo[1] + nz * node.lo[2] - plane.offset;
     const float mx = float(m[0]), my = float(m[1]), mz = float(m[2]), cf = float(c);
     const float margin = float(0.5 * abs_m + 1e-6 * (std::abs(c) + kLevels * abs_m) + tol);
-    const std::uint32_t first = node.index, count = node.count;
-    std::uint8_t* maybe = maybe_.data();
-    test_leaf(quantized_.data() + 9 * std::size_t{first}, count, mx, my, mz, cf, margin, maybe);
-    // The candidates as bits, visited by their lowest set bit: a branch per triangle on
-    // maybe[j] is mispredicted about as often as the plane is near (a quarter of this pass).
-    std::uint64_t bits = 0;
-    for (std::uint32_t j = 0; j < count; ++j) bits |= std::uint64_t{maybe[j]} << j;
-    const std::size_t at = candidates_.size();
-    candidates_.resize(at + static_cast<std::size_t>(__builtin_popcountll(bits)));
-    std::uint32_t* out = candidates_.data() + at;
+    const std::uint32_t first = node.index;
+    // The candidates as bits, visited by their lowest set bit.
+    std::uint64_t bits =
+        leaf_test_(quantized_.data() + 9 * std::size_t{first}, node.count, mx, my, mz, cf, margin);
     while (bits != 0) {
-      const std::uint32_t j = static_cast<std::uint32_t>(__builtin_ctzll(bits));
+      const std::uint32_t j = static_cast<std::uint32_t>(std::countr_zero(bits));
       bits &= bits - 1;
       *out++ = first + j;
       __builtin_prefetch(&mesh_.triangles[first + j]);
     }
   }
+  const std::uint32_t* const candidates = candidates_.data();
+  const std::size_t nc = static_cast<std::size_t>(out - candidates);
 
   // Pass 3: the candidates' vertices fetched together; pass 4: the exact test and the segment
   // of each candidate, its data now in cache.
-  for (std::uint32_t t : candidates_) {
-    for (std::uint32_t v : mesh_.triangles[t]) __builtin_prefetch(&mesh_.vertices[v]);
+  for (std::size_t i = 0; i < nc; ++i) {
+    for (std::uint32_t v : mesh_.triangles[candidates[i]]) __builtin_prefetch(&mesh_.vertices[v]);
   }
-  for (std::uint32_t t : candidates_) stitcher.add_triangle(plane, t);
+  for (std::size_t i = 0; i < nc; ++i) stitcher.add_triangle(plane, candidates[i]);
 }
 
 }  // namespace lightpaint

@@ -39,7 +39,9 @@ class Bvh final : public SliceIndex {
   // Per leaf of triangles [f, f + c): a block at 9 f holding, for corner k and axis a, the c
   // values at 9 f + (3k + a) c: 0 at the leaf box's min, 255 at its max.
   std::vector<std::uint8_t> quantized_;
-  std::vector<std::uint8_t> maybe_;  // per leaf triangle: may the plane cut it?
+  // The quantised test of one leaf, for the widest vectors this processor has (bvh.cpp).
+  std::uint64_t (*leaf_test_)(const std::uint8_t*, std::uint32_t, float, float, float, float,
+                              float) = nullptr;
   std::vector<std::uint32_t> stack_;
   std::vector<std::uint32_t> leaves_;      // per plane: the leaves it cuts
   std::vector<std::uint32_t> candidates_;  // per plane: triangles that may cross
