@@ -284,6 +284,7 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
       bits &= bits - 1;
       *out++ = first + j;
       __builtin_prefetch(&mesh_.triangles[first + j]);
+      stitcher.prefetch(first + j);
     }
   }
   const std::uint32_t* const candidates = candidates_.data();

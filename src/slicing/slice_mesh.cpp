@@ -2,12 +2,58 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "lightpaint/core/error.hpp"
 #include "lightpaint/core/huge_pages.hpp"
 #include "lightpaint/core/mesh_topology.hpp"  // weld_by_position
 #include "lightpaint/core/morton.hpp"
 
 namespace lightpaint {
+namespace {
+
+// SliceMesh::neighbours: every triangle edge keyed by its two welded vertices and sorted, so the
+// edges of one mesh edge meet in a run.
+std::vector<std::uint32_t> neighbours_of(const SliceMesh& mesh) {
+  const std::size_t n = mesh.triangles.size();
+  if (n >= SliceMesh::kMaxTriangles) {
+    throw InputError("the mesh has " + std::to_string(n) + " triangles; slicing takes at most " +
+                     std::to_string(SliceMesh::kMaxTriangles - 1) + ": decimate it");
+  }
+  const std::uint64_t nv = mesh.vertices.size();
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint32_t> half;  // 4 t + k: edge k of triangle t
+  reserve_huge(keys, 3 * n);
+  reserve_huge(half, 3 * n);
+  for (std::size_t t = 0; t < n; ++t) {
+    const Triangle& tri = mesh.triangles[t];
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint64_t a = tri[k], b = tri[k == 2 ? 0 : k + 1];
+      keys.push_back(std::min(a, b) * nv + std::max(a, b));
+      half.push_back(static_cast<std::uint32_t>(4 * t + k));
+    }
+  }
+  radix_sort_pairs(keys, half);
+  std::vector<std::uint32_t> neighbours;
+  reserve_huge(neighbours, 3 * n);
+  neighbours.resize(3 * n);
+  auto slot = [&](std::uint32_t h) -> std::uint32_t& { return neighbours[3 * (h >> 2) + (h & 3)]; };
+  for (std::size_t run = 0; run < keys.size();) {
+    std::size_t end = run + 1;
+    while (end < keys.size() && keys[end] == keys[run]) ++end;
+    if (end - run == 2) {
+      slot(half[run]) = half[run + 1];
+      slot(half[run + 1]) = half[run];
+    } else {
+      for (std::size_t i = run; i < end; ++i)
+        slot(half[i]) = end - run == 1 ? SliceMesh::kBoundary : SliceMesh::kShared;
+    }
+    run = end;
+  }
+  return neighbours;
+}
+
+}  // namespace
 
 SliceMesh::SliceMesh(const Mesh& mesh) {
   check_mesh(mesh, "slicing");
@@ -75,6 +121,7 @@ SliceMesh::SliceMesh(const Mesh& mesh) {
     run = end;
   }
   dropped_triangles = n - triangles.size();
+  neighbours = neighbours_of(*this);
 }
 
 }  // namespace lightpaint

@@ -27,18 +27,21 @@ constexpr EdgePair kEdges[8] = {
 constexpr int kNext[3] = {1, 2, 0};  // edge e joins corners e and kNext[e]
 }  // namespace
 
-Stitcher::Stitcher(const SliceMesh& mesh) : mesh_(mesh) {}
+Stitcher::Stitcher(const SliceMesh& mesh)
+    : mesh_(mesh), segment_of_(mesh.triangles.size(), SegmentOf{0, 0}) {}
 
 void Stitcher::begin() {
   segments_.clear();
   pending_.clear();
   if (++frame_ == 0) {  // the stamp wrapped after 2^32 planes: forget every old stamp
     for (EdgeSlot& e : table_) e.frame = 0;
+    for (SegmentOf& s : segment_of_) s.frame = 0;
     frame_ = 1;
   }
 }
 
-// Pairs the segment ends that lie on the same mesh edge, in the order they were added. Whether
+// Pairs the segment ends on a non-manifold edge (or on one whose triangles are not both known),
+// in the order they were added, through a hash table of this plane's such edges. Whether
 // the edge is new this plane or its second end arrives is a coin toss per end, so both cases are
 // written as one with selects rather than a branch: a mispredicted branch costs more than the
 // whole insert.
@@ -81,10 +84,36 @@ void Stitcher::pair_ends() {
     table_.assign(size, EdgeSlot{0, 0, 0, {kNone, kNone}});  // stamps 0: free this plane
     table_mask_ = size - 1;
   }
+  // An end on an edge two triangles share meets the other triangle's segment through the mesh's
+  // neighbours, the segment of that triangle this plane through segment_of_: two loads near
+  // where this triangle's own data lie (Morton order), no hashing. Ends on boundary edges stay
+  // open; those on non-manifold edges go through the hash table.
+  const std::uint32_t* neighbours = mesh_.neighbours.data();
+  const SegmentOf* segment_of = segment_of_.data();
+  std::uint32_t* partner = partner_.data();
+  const std::uint32_t frame = frame_;
   const std::uint32_t n = static_cast<std::uint32_t>(segments_.size());
   for (std::uint32_t i = 0; i < n; ++i) {
-    insert_end(segments_[i].key[0], 2 * i);
-    insert_end(segments_[i].key[1], 2 * i + 1);
+    const Segment& seg = segments_[i];
+    for (std::uint32_t k = 0; k < 2; ++k) {
+      const std::uint32_t end = 2 * i + k;
+      const std::uint32_t h = neighbours[3 * std::size_t{seg.tri} + seg.edge[k]];
+      if (h >= SliceMesh::kShared) [[unlikely]] {
+        if (h == SliceMesh::kShared) {
+          insert_end(seg.key[k], end);
+        } else {
+          partner[end] = kNone;
+        }
+        continue;
+      }
+      // The other triangle shares the crossed edge's two vertices, hence their sides: it is
+      // crossed and was added this plane, with the shared edge as one of its two ends.
+      const SegmentOf other = segment_of[h >> 2];
+      const std::uint32_t j = other.segment >> 2;
+      const std::uint32_t its_end =
+          2 * j + static_cast<std::uint32_t>((other.segment & 3u) != (h & 3u));
+      partner[end] = other.frame == frame ? its_end : kNone;
+    }
   }
 }
 
@@ -111,6 +140,8 @@ void Stitcher::add_crossed(std::uint32_t t, unsigned mask, double s0, double s1,
     seg.key[k] = std::uint64_t{tri[lo]} << 32 | tri[hi];
     seg.lo[k] = static_cast<std::uint8_t>(lo);
   }
+  segment_of_[t] =
+      SegmentOf{frame_, static_cast<std::uint32_t>(segments_.size()) << 2 | edges.start};
   segments_.push_back(seg);
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -9,6 +10,7 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/slicing/octree.hpp"
+#include "lightpaint/slicing/slice_mesh.hpp"
 
 namespace lightpaint {
 namespace {
@@ -211,6 +213,58 @@ TEST(Slicer, non_manifold_edge_still_gives_closed_loops) {
     EXPECT_EQ(c.closed_count(), c.size());
     EXPECT_NEAR(c.length(), 8.0, 1e-12);
   }
+}
+
+TEST(Slicer, a_face_turned_inside_out_still_gives_one_closed_loop) {
+  // Both triangles of the cube's x = 1 face in reversed corner order: their edges run the same
+  // way as their neighbours', so the ends on them meet start to start and end to end.
+  Mesh m = shapes::box(Vec3d(0, 0, 0), Vec3d(1, 1, 1));
+  int flipped = 0;
+  for (Triangle& t : m.triangles) {
+    if (m.positions[t[0]].x() == 1 && m.positions[t[1]].x() == 1 && m.positions[t[2]].x() == 1) {
+      std::swap(t[1], t[2]);
+      ++flipped;
+    }
+  }
+  ASSERT_EQ(flipped, 2);
+  for (SliceMethod method : kMethods) {
+    const Contour c = cut(m, Vec3d(0, 0, 1), 0.5, method);
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_TRUE(c.polylines[0].closed);
+    EXPECT_NEAR(c.length(), 4.0, 1e-12);
+  }
+}
+
+TEST(SliceMesh, neighbours_pair_each_edge_of_two_triangles_and_mark_the_others) {
+  // A cube: every edge has two triangles, each pair naming the other edge back.
+  const SliceMesh cube(shapes::box(Vec3d(0, 0, 0), Vec3d(1, 1, 1)));
+  ASSERT_EQ(cube.neighbours.size(), 3 * cube.triangles.size());
+  for (std::uint32_t t = 0; t < cube.triangles.size(); ++t) {
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t h = cube.neighbours[3 * t + k];
+      ASSERT_LT(h, SliceMesh::kShared);
+      EXPECT_NE(h >> 2, t);
+      EXPECT_EQ(cube.neighbours[3 * (h >> 2) + (h & 3)], 4 * t + k);
+      // The same two vertices.
+      const Triangle& a = cube.triangles[t];
+      const Triangle& b = cube.triangles[h >> 2];
+      const std::uint32_t k2 = h & 3;
+      EXPECT_EQ(std::minmax(a[k], a[(k + 1) % 3]), std::minmax(b[k2], b[(k2 + 1) % 3]));
+    }
+  }
+  // One triangle: three boundary edges. Three triangles on one edge: it is shared.
+  Mesh fan;
+  fan.positions = {Vec3d(0, 0, 0), Vec3d(1, 0, 0), Vec3d(0, 1, 0), Vec3d(0, -1, 0), Vec3d(0, 0, 1)};
+  fan.triangles = {{0, 1, 2}};
+  const SliceMesh one(fan);
+  for (std::uint32_t h : one.neighbours) EXPECT_EQ(h, SliceMesh::kBoundary);
+  fan.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  const SliceMesh three(fan);
+  int shared = 0;
+  for (std::uint32_t h : three.neighbours) shared += h == SliceMesh::kShared;
+  EXPECT_EQ(shared, 3);
+  for (std::uint32_t h : three.neighbours)
+    EXPECT_TRUE(h == SliceMesh::kShared || h == SliceMesh::kBoundary);
 }
 
 TEST(Slicer, reusing_a_contour_gives_the_same_result_as_a_fresh_one) {

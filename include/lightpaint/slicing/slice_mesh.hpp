@@ -20,6 +20,15 @@ struct SliceMesh {
   std::vector<Vec3d> vertices;
   std::vector<Triangle> triangles;    ///< welded vertex indices, in the input's corner order
   std::vector<std::uint32_t> source;  ///< input triangle index of each triangle
+  /// Per triangle t and edge k (corners k and k + 1), at 3 t + k: the edge's other triangle as
+  /// 4 n + k' (its edge k') when exactly two triangles share the mesh edge; kBoundary when one
+  /// does, kShared when three or more do (a non-manifold edge). The stitcher pairs segment ends
+  /// through it.
+  std::vector<std::uint32_t> neighbours;
+  static constexpr std::uint32_t kBoundary = 0xffffffffu;
+  static constexpr std::uint32_t kShared = 0xfffffffeu;
+  /// 4 n + k must stay below kShared.
+  static constexpr std::size_t kMaxTriangles = std::size_t{1} << 30;
   /// Morton code of each triangle's centroid (ascending), for building an index; the Slicer
   /// frees it once its index is built.
   std::vector<std::uint64_t> morton;

@@ -42,6 +42,12 @@ class Stitcher {
         plane_distance(plane, v[tri[2]]));
   }
   void finish(Contour& out);
+  /// Fetches what add() and finish() will read and write for triangle t, so that a method may
+  /// overlap those cache misses with its own work.
+  void prefetch(std::uint32_t t) const {
+    __builtin_prefetch(&segment_of_[t], 1);
+    __builtin_prefetch(&mesh_.neighbours[3 * std::size_t{t}]);
+  }
 
  private:
   struct Segment {
@@ -56,6 +62,10 @@ class Stitcher {
     std::uint32_t frame;
     std::uint32_t count;
     std::uint32_t end[2];  // the first two segment ends on it (2 * segment + 0 start / 1 end)
+  };
+  struct SegmentOf {        // per mesh triangle: its segment this plane
+    std::uint32_t frame;    // the plane that wrote it
+    std::uint32_t segment;  // 4 * segment index + the triangle edge its segment starts on
   };
   struct Pending {
     std::uint64_t edge_key;
@@ -86,6 +96,7 @@ class Stitcher {
   std::vector<EdgeSlot> table_;  // open addressing, a power of two in size
   std::size_t table_mask_ = 0;   // table_.size() - 1
   std::vector<Segment> segments_;
+  std::vector<SegmentOf> segment_of_;   // per mesh triangle
   std::vector<std::uint32_t> partner_;  // per segment end point (2i start, 2i+1 end)
   std::vector<Pending> pending_;        // ends on non-manifold edges
   std::vector<char> visited_;
