@@ -12,43 +12,64 @@
 namespace lightpaint {
 namespace {
 
-// SliceMesh::neighbours: every triangle edge keyed by its two welded vertices and sorted, so the
-// edges of one mesh edge meet in a run.
+// SliceMesh::neighbours. Each triangle edge is filed under its lower vertex (a bucket per vertex,
+// by counting), so the edges of one mesh edge meet in a bucket of a few entries: one pass over
+// the triangles to count, one to file, one over the buckets, in Morton order throughout (a sort
+// of all edges by key took twice as long at 3.3M triangles).
 std::vector<std::uint32_t> neighbours_of(const SliceMesh& mesh) {
   const std::size_t n = mesh.triangles.size();
   if (n >= SliceMesh::kMaxTriangles) {
     throw InputError("the mesh has " + std::to_string(n) + " triangles; slicing takes at most " +
                      std::to_string(SliceMesh::kMaxTriangles - 1) + ": decimate it");
   }
-  const std::uint64_t nv = mesh.vertices.size();
-  std::vector<std::uint64_t> keys;
-  std::vector<std::uint32_t> half;  // 4 t + k: edge k of triangle t
-  reserve_huge(keys, 3 * n);
-  reserve_huge(half, 3 * n);
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<std::uint32_t> start(nv + 1, 0);  // where each vertex's bucket starts
+  for (const Triangle& tri : mesh.triangles) {
+    ++start[std::min(tri[0], tri[1]) + 1];
+    ++start[std::min(tri[1], tri[2]) + 1];
+    ++start[std::min(tri[2], tri[0]) + 1];
+  }
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  // 3 n entries index as 32 bits (n < 2^30).
+  // Per entry: the edge's higher vertex in the high half, 4 t + k (edge k of triangle t) in the
+  // low, so that sorting a bucket's few entries as integers brings each mesh edge's together.
+  HugeArray<std::uint64_t> filed(3 * n);
   for (std::size_t t = 0; t < n; ++t) {
     const Triangle& tri = mesh.triangles[t];
     for (std::uint32_t k = 0; k < 3; ++k) {
-      const std::uint64_t a = tri[k], b = tri[k == 2 ? 0 : k + 1];
-      keys.push_back(std::min(a, b) * nv + std::max(a, b));
-      half.push_back(static_cast<std::uint32_t>(4 * t + k));
+      const std::uint32_t a = tri[k], b = tri[k == 2 ? 0 : k + 1];
+      filed.data[start[std::min(a, b)]++] = std::uint64_t{std::max(a, b)} << 32 | (4 * t + k);
     }
   }
-  radix_sort_pairs(keys, half);
+  // Filing moved each start to the next bucket's: bucket v is now [start[v - 1], start[v]).
   std::vector<std::uint32_t> neighbours;
   reserve_huge(neighbours, 3 * n);
   neighbours.resize(3 * n);
-  auto slot = [&](std::uint32_t h) -> std::uint32_t& { return neighbours[3 * (h >> 2) + (h & 3)]; };
-  for (std::size_t run = 0; run < keys.size();) {
-    std::size_t end = run + 1;
-    while (end < keys.size() && keys[end] == keys[run]) ++end;
-    if (end - run == 2) {
-      slot(half[run]) = half[run + 1];
-      slot(half[run + 1]) = half[run];
-    } else {
-      for (std::size_t i = run; i < end; ++i)
-        slot(half[i]) = end - run == 1 ? SliceMesh::kBoundary : SliceMesh::kShared;
+  auto slot = [&](std::uint64_t e) -> std::uint32_t& {
+    const std::uint32_t h = static_cast<std::uint32_t>(e);
+    return neighbours[3 * std::size_t{h >> 2} + (h & 3)];
+  };
+  for (std::size_t v = 0; v < nv; ++v) {
+    std::uint64_t* first = filed.data + (v == 0 ? 0 : start[v - 1]);
+    std::uint64_t* last = filed.data + start[v];
+    for (std::uint64_t* i = first + 1; i < last; ++i) {  // insertion sort: a handful of entries
+      const std::uint64_t x = *i;
+      std::uint64_t* j = i;
+      for (; j > first && *(j - 1) > x; --j) *j = *(j - 1);
+      *j = x;
     }
-    run = end;
+    for (std::uint64_t* run = first; run != last;) {
+      std::uint64_t* end = run + 1;
+      while (end != last && (*end >> 32) == (*run >> 32)) ++end;
+      if (end - run == 2) {
+        slot(run[0]) = static_cast<std::uint32_t>(run[1]);
+        slot(run[1]) = static_cast<std::uint32_t>(run[0]);
+      } else {
+        const std::uint32_t mark = end - run == 1 ? SliceMesh::kBoundary : SliceMesh::kShared;
+        for (std::uint64_t* f = run; f != end; ++f) slot(*f) = mark;
+      }
+      run = end;
+    }
   }
   return neighbours;
 }
