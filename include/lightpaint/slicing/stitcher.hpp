@@ -47,6 +47,7 @@ class Stitcher {
   void prefetch(std::uint32_t t) const {
     __builtin_prefetch(&segment_of_[t], 1);
     __builtin_prefetch(&mesh_.neighbours[3 * std::size_t{t}]);
+    __builtin_prefetch(&mesh_.source[t]);
   }
 
  private:
