@@ -213,13 +213,10 @@ std::uint32_t Bvh::build(std::uint32_t begin, std::uint32_t end) {
   return id;
 }
 
-void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
-  const double tol = cull_tolerance(mesh_, plane);
+void Bvh::descend(const Plane& plane, double tol, std::vector<std::uint32_t>& leaves) {
   const double nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z();
   const double ax = std::abs(nx), ay = std::abs(ny), az = std::abs(nz);
-
-  // Pass 1: the leaves whose boxes the plane cuts.
-  leaves_.clear();
+  leaves.clear();
   stack_.clear();
   std::uint32_t id = 0;
   for (;;) {
@@ -240,10 +237,88 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
       ++id;
       continue;
     }
-    if (cut) leaves_.push_back(id);
+    if (cut) leaves.push_back(id);
     if (stack_.empty()) break;
     id = stack_.back();
     stack_.pop_back();
+  }
+}
+
+double Bvh::shift(const Plane& a, const Plane& b) const {
+  // The largest change of the signed distance over the model's box: a linear function of x, so
+  // its largest magnitude is at a corner: at the centre plus the half extents weighted by the
+  // normal's change. With a margin for the rounding of either plane's distances.
+  const Vec3d dn = b.normal - a.normal;
+  const Vec3d c = mesh_.bbox.center(), h = 0.5 * mesh_.bbox.extent();
+  return std::abs(dn.dot(c) - (b.offset - a.offset)) + dn.cwiseAbs().dot(h) +
+         1e-12 * (std::abs(a.offset) + std::abs(b.offset) + 6 * mesh_.max_abs_coordinate);
+}
+
+void Bvh::build_slab(const Plane& plane, double reach) {
+  slab_plane_ = plane;
+  slab_reach_ = reach;
+  descend(plane, reach, slab_leaves_);
+  const std::size_t n = slab_leaves_.size();
+  for (auto& v : slab_box_) v.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Node& node = nodes_[slab_leaves_[i]];
+    for (int a = 0; a < 3; ++a) {
+      // Centre to the nearest float (the filter's margin covers it), half extent rounded up.
+      slab_box_[a][i] = static_cast<float>(0.5 * (double(node.lo[a]) + double(node.hi[a])));
+      slab_box_[3 + a][i] = round_up(0.5 * (double(node.hi[a]) - double(node.lo[a])));
+    }
+  }
+}
+
+void Bvh::filter_slab(const Plane& plane, double tol) {
+  const std::size_t n = slab_leaves_.size();
+  leaves_.resize(n);
+  const float nx = float(plane.normal.x()), ny = float(plane.normal.y()),
+              nz = float(plane.normal.z()), d = float(plane.offset);
+  const float ax = std::abs(nx), ay = std::abs(ny), az = std::abs(nz);
+  // Float rounding of the normal, the offset and the sums, relative to the coordinates' size: a
+  // few units of 2^-24 of it; far more is allowed, since a leaf kept in vain costs little and
+  // one dropped would lose triangles.
+  const float margin =
+      float(tol + 1e-5 * (std::abs(plane.offset) + 3.0 * mesh_.max_abs_coordinate));
+  const float* __restrict cx = slab_box_[0].data();
+  const float* __restrict cy = slab_box_[1].data();
+  const float* __restrict cz = slab_box_[2].data();
+  const float* __restrict ex = slab_box_[3].data();
+  const float* __restrict ey = slab_box_[4].data();
+  const float* __restrict ez = slab_box_[5].data();
+  std::uint32_t* out = leaves_.data();
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {  // branch-free: written always, kept by the count
+    const float center = nx * cx[i] + ny * cy[i] + nz * cz[i] - d;
+    const float radius = ax * ex[i] + ay * ey[i] + az * ez[i] + margin;
+    out[kept] = slab_leaves_[i];
+    kept += static_cast<std::size_t>(std::abs(center) <= radius);
+  }
+  leaves_.resize(kept);
+}
+
+void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
+  const double tol = cull_tolerance(mesh_, plane);
+  const double nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z();
+
+  // Pass 1: the leaves whose boxes the plane cuts. Consecutive planes of a sweep are close, so
+  // rather than descend the tree for each, descend once for a slab around the plane, wide enough
+  // for the next few, and test only the slab's leaves (in the tree's order, so the leaves come
+  // out as a descent would give them) while the planes stay inside it.
+  const double moved = has_last_ ? shift(last_plane_, plane) : kInfinity;
+  last_plane_ = plane;
+  has_last_ = true;
+  const double diagonal = mesh_.bbox.extent().norm();
+  if (has_slab_ && shift(slab_plane_, plane) + tol <= slab_reach_) {
+    filter_slab(plane, tol);
+  } else if (moved <= kSweepStep * diagonal) {
+    build_slab(plane, tol + std::max(kSlabPlanes * moved, kSlabMin * diagonal));
+    has_slab_ = true;
+    filter_slab(plane, tol);
+  } else {
+    has_slab_ = false;
+    descend(plane, tol, leaves_);
   }
 
   // Pass 2: the leaves' triangles on their quantised corners, the data of leaves a few ahead

@@ -46,6 +46,39 @@ TEST_P(MethodsAgree, on_random_planes_every_method_and_setting_gives_identical_c
   }
 }
 
+TEST_P(MethodsAgree, on_sweeps_the_bvh_gives_the_traversals_contours_plane_after_plane) {
+  // The bvh finds a sweep's leaves in a slab around a recent plane: planes close together (the
+  // benchmark's sweep), a sweep run back the other way, steps too large for a slab, and two
+  // sweeps interleaved (each plane far from the last) must all give what traversal gives.
+  const Mesh mesh = load_model(std::string(LIGHTPAINT_TEST_DATA) + "/" + GetParam()).mesh;
+  Slicer reference(mesh, SlicerOptions{SliceMethod::traversal});
+  std::vector<Slicer> bvhs;
+  for (int leaf : {4, 32}) {
+    SlicerOptions o{SliceMethod::bvh};
+    o.bvh_leaf_size = leaf;
+    bvhs.emplace_back(mesh, o);
+  }
+  const std::vector<Plane> fine = sweep_planes(mesh, 200.0, 0.2);
+  const std::vector<Plane> coarse = sweep_planes(mesh, 200.0, 5.0, 1.0);
+  std::vector<Plane> planes = fine;
+  planes.insert(planes.end(), fine.rbegin(), fine.rend());
+  planes.insert(planes.end(), coarse.begin(), coarse.end());
+  for (std::size_t i = 0; i < coarse.size(); ++i) {
+    planes.push_back(fine[i * fine.size() / coarse.size()]);
+    planes.push_back(coarse[i]);
+  }
+  Contour expected, got;
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    reference.slice(planes[i], expected);
+    for (std::size_t k = 0; k < bvhs.size(); ++k) {
+      bvhs[k].slice(planes[i], got);
+      expect_same(
+          expected, got,
+          std::string(GetParam()) + " plane " + std::to_string(i) + " bvh " + std::to_string(k));
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(SampleModels, MethodsAgree,
                          ::testing::Values("ChineseDragon-10kv.off", "triceratops.off", "cow.off",
                                            "dino.off", "elephant.off", "elephant-with-holes.off"));

@@ -32,6 +32,19 @@ class Bvh final : public SliceIndex {
     std::uint32_t count;  // 0 for an inner node
   };
   std::uint32_t build(std::uint32_t begin, std::uint32_t end);
+  /// The leaves whose boxes come within `tol` of the plane, in depth-first order.
+  void descend(const Plane& plane, double tol, std::vector<std::uint32_t>& leaves);
+  /// How far any point of the model's box is from plane b, at most, given its distance from a.
+  double shift(const Plane& a, const Plane& b) const;
+  void build_slab(const Plane& plane, double reach);
+  void filter_slab(const Plane& plane, double tol);
+
+  // A sweep: planes that moved at most this fraction of the model's diagonal from the last one
+  // get a slab of leaves, reaching kSlabPlanes such moves (at least kSlabMin of the diagonal).
+  static constexpr double kSweepStep = 0.01;
+  static constexpr double kSlabPlanes = 6.0;
+  static constexpr double kSlabMin = 0.001;
+  static constexpr double kInfinity = 1e300;
 
   const SliceMesh& mesh_;
   int leaf_size_;
@@ -45,6 +58,15 @@ class Bvh final : public SliceIndex {
   std::vector<std::uint32_t> stack_;
   std::vector<std::uint32_t> leaves_;      // per plane: the leaves it cuts
   std::vector<std::uint32_t> candidates_;  // per plane: triangles that may cross
+  Plane last_plane_{};
+  bool has_last_ = false;
+  // The slab: the leaves within slab_reach_ of slab_plane_, and their boxes as float centres
+  // (x, y, z) and half extents (x, y, z), one array each.
+  Plane slab_plane_{};
+  double slab_reach_ = 0;
+  bool has_slab_ = false;
+  std::vector<std::uint32_t> slab_leaves_;
+  std::vector<float> slab_box_[6];
 };
 
 }  // namespace lightpaint
