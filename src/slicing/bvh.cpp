@@ -332,6 +332,8 @@ void Bvh::collect(const Plane& plane, Stitcher& stitcher) {
   }
   std::uint32_t* out = candidates_.data();
   for (std::size_t i = 0; i < nl; ++i) {
+    // Leaf nodes twice as far ahead: from a slab, unlike a descent, they are not in cache yet.
+    if (i + 2 * kAhead < nl) __builtin_prefetch(&nodes_[leaves_[i + 2 * kAhead]]);
     if (i + kAhead < nl) {
       const Node& ahead = nodes_[leaves_[i + kAhead]];
       const std::uint8_t* block = quantized_.data() + 9 * std::size_t{ahead.index};
