@@ -6,24 +6,6 @@
 namespace lightpaint {
 namespace {
 
-// For a sign mask (bit k set when corner k is on the positive side), the edge where the contour
-// enters the triangle and the edge where it leaves. Edge k joins corners k and k+1. The segment
-// starts on the edge that goes from the positive to the negative side in the corner order and
-// ends on the one that comes back: on an outward-oriented mesh that runs counter-clockwise seen
-// from the positive side, and the end of one triangle's segment is the start of its neighbour's.
-struct EdgePair {
-  std::uint8_t start, end;
-};
-constexpr EdgePair kEdges[8] = {
-    {0, 0},  // 000: not crossed
-    {0, 2},  // 001: corner 0 alone positive
-    {1, 0},  // 010: corner 1
-    {1, 2},  // 011: corner 2 alone negative
-    {2, 1},  // 100: corner 2
-    {0, 1},  // 101: corner 1 alone negative
-    {2, 0},  // 110: corner 0 alone negative
-    {0, 0},  // 111: not crossed
-};
 constexpr int kNext[3] = {1, 2, 0};  // edge e joins corners e and kNext[e]
 }  // namespace
 
@@ -100,7 +82,7 @@ void Stitcher::pair_ends() {
       const std::uint32_t h = neighbours[3 * std::size_t{seg.tri} + seg.edge[k]];
       if (h >= SliceMesh::kShared) [[unlikely]] {
         if (h == SliceMesh::kShared) {
-          insert_end(seg.key[k], end);
+          insert_end(edge_key(seg, k), end);
         } else {
           partner[end] = kNone;
         }
@@ -117,38 +99,20 @@ void Stitcher::pair_ends() {
   }
 }
 
-void Stitcher::add_crossed(std::uint32_t t, unsigned mask, double s0, double s1, double s2) {
-  // Only what the segment's ends are: the points are computed once each, in emit(), for the
-  // ends the polylines keep.
-  const Triangle& tri = mesh_.triangles[t];
-  const EdgePair edges = kEdges[mask];
-  Segment seg;
-  seg.s[0] = s0;
-  seg.s[1] = s1;
-  seg.s[2] = s2;
-  seg.tri = t;
-  seg.edge[0] = edges.start;
-  seg.edge[1] = edges.end;
-  for (int k = 0; k < 2; ++k) {
-    const int e = seg.edge[k];
-    const int f = kNext[e];
-    // The crossing is computed from the end with the lower vertex index, so that both triangles
-    // of the edge get the very same point. Selects, not branches: `forward` is a coin toss.
-    const int fm = -static_cast<int>(tri[e] < tri[f]);  // all ones when forward
-    const int lo = (e & fm) | (f & ~fm);
-    const int hi = e + f - lo;
-    seg.key[k] = std::uint64_t{tri[lo]} << 32 | tri[hi];
-    seg.lo[k] = static_cast<std::uint8_t>(lo);
-  }
-  segment_of_[t] =
-      SegmentOf{frame_, static_cast<std::uint32_t>(segments_.size()) << 2 | edges.start};
-  segments_.push_back(seg);
+std::uint64_t Stitcher::edge_key(const Segment& seg, int k) const {
+  const Triangle& tri = mesh_.triangles[seg.tri];
+  const std::uint32_t a = tri[seg.edge[k]], b = tri[kNext[seg.edge[k]]];
+  return std::uint64_t{std::min(a, b)} << 32 | std::max(a, b);
 }
 
 float Stitcher::end_param(const Segment& seg, int k, Vec3d* point) const {
+  const Triangle& tri = mesh_.triangles[seg.tri];
   const int e = seg.edge[k];
-  const int lo = seg.lo[k];
-  const int hi = e + kNext[e] - lo;
+  const int f = kNext[e];
+  // The crossing is computed from the end with the lower vertex index, so that both triangles of
+  // the edge get the very same point.
+  const int lo = tri[e] < tri[f] ? e : f;
+  const int hi = e + f - lo;
   // The edge is crossed, so s[lo] and s[hi] have opposite signs (zero counting as positive)
   // and at most one is zero. s[lo] == 0 gives u = 0 and the point a; s[hi] == 0 gives u = 1,
   // where a + (b - a) may round away from b, so b is taken.
@@ -156,8 +120,8 @@ float Stitcher::end_param(const Segment& seg, int k, Vec3d* point) const {
   const bool at_b = shi == 0;
   double u = slo / (slo - shi);
   if (point != nullptr) {
-    const Vec3d& a = mesh_.vertices[seg.key[k] >> 32];
-    const Vec3d& b = mesh_.vertices[seg.key[k] & 0xffffffffu];
+    const Vec3d& a = mesh_.vertices[tri[lo]];
+    const Vec3d& b = mesh_.vertices[tri[hi]];
     for (int c = 0; c < 3; ++c) {
       const double q = a[c] + u * (b[c] - a[c]);
       (*point)[c] = at_b ? b[c] : q;

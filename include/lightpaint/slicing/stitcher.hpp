@@ -51,12 +51,10 @@ class Stitcher {
   }
 
  private:
-  struct Segment {
-    std::uint64_t key[2];  // the mesh edge of each end: its two vertex indices, lower first
-    double s[3];           // plane_distance() of the triangle's corners
+  struct Segment {  // 32 bytes: what a triangle's segment is, computed only in emit()
+    double s[3];    // plane_distance() of the triangle's corners
     std::uint32_t tri;
     std::uint8_t edge[2];  // the triangle edge of each end (start, end)
-    std::uint8_t lo[2];    // the corner of that edge with the lower vertex index
   };
   struct EdgeSlot {  // one crossed edge of this plane
     std::uint64_t key;
@@ -82,7 +80,22 @@ class Stitcher {
   };
   static constexpr std::uint32_t kNone = 0xffffffffu;
 
-  void add_crossed(std::uint32_t t, unsigned mask, double s0, double s1, double s2);
+  // For a sign mask (bit k set when corner k is on the positive side), the edge where the
+  // segment starts and the one where it ends; edge k joins corners k and k + 1. The segment
+  // starts on the edge that goes from the positive to the negative side in the corner order and
+  // ends on the one that comes back: on an outward-oriented mesh that runs counter-clockwise seen
+  // from the positive side, and one triangle's end is its neighbour's start. Masks 0 and 7 (not
+  // crossed) never get here. By mask: 001 corner 0 alone positive: edges 0 to 2; 010: 1 to 0;
+  // 011 (corner 2 alone negative): 1 to 2; 100: 2 to 1; 101: 0 to 1; 110: 2 to 0.
+  static constexpr std::uint8_t kStart[8] = {0, 0, 1, 1, 2, 0, 2, 0};
+  static constexpr std::uint8_t kEnd[8] = {0, 2, 0, 2, 1, 1, 0, 0};
+  void add_crossed(std::uint32_t t, unsigned mask, double s0, double s1, double s2) {
+    const std::uint32_t i = static_cast<std::uint32_t>(segments_.size());
+    segments_.push_back(Segment{{s0, s1, s2}, t, {kStart[mask], kEnd[mask]}});
+    segment_of_[t] = SegmentOf{frame_, i << 2 | kStart[mask]};
+  }
+  /// The mesh edge of end k: its two welded vertex indices, lower first.
+  std::uint64_t edge_key(const Segment& seg, int k) const;
   void insert_end(std::uint64_t key, std::uint32_t end);
   void pair_ends();
   /// Parameter along triangle edge seg.edge[k] from its corner e (SegmentSource::t) and, given
