@@ -110,8 +110,9 @@ float Stitcher::end_param(const Segment& seg, int k, Vec3d* point) const {
   const int e = seg.edge[k];
   const int f = kNext[e];
   // The crossing is computed from the end with the lower vertex index, so that both triangles of
-  // the edge get the very same point.
-  const int lo = tri[e] < tri[f] ? e : f;
+  // the edge get the very same point. Selects, not branches: `forward` is a coin toss.
+  const int fm = -static_cast<int>(tri[e] < tri[f]);  // all ones when forward
+  const int lo = (e & fm) | (f & ~fm);
   const int hi = e + f - lo;
   // The edge is crossed, so s[lo] and s[hi] have opposite signs (zero counting as positive)
   // and at most one is zero. s[lo] == 0 gives u = 0 and the point a; s[hi] == 0 gives u = 1,
@@ -129,7 +130,10 @@ float Stitcher::end_param(const Segment& seg, int k, Vec3d* point) const {
   }
   u = at_b ? 1.0 : u;
   // The parameter from corner e: u when corner e is the edge's lower-index end.
-  return lo == e ? static_cast<float>(u) : static_cast<float>(1.0 - u);
+  const std::uint32_t along = std::bit_cast<std::uint32_t>(static_cast<float>(u));
+  const std::uint32_t back = std::bit_cast<std::uint32_t>(static_cast<float>(1.0 - u));
+  const std::uint32_t m = static_cast<std::uint32_t>(fm);
+  return std::bit_cast<float>((along & m) | (back & ~m));
 }
 
 void Stitcher::link() {
