@@ -105,7 +105,7 @@ std::uint64_t Stitcher::edge_key(const Segment& seg, int k) const {
   return std::uint64_t{std::min(a, b)} << 32 | std::max(a, b);
 }
 
-float Stitcher::end_param(const Segment& seg, int k, Vec3d* point) const {
+double Stitcher::end_point(const Segment& seg, int k, Vec3d& point) const {
   const Triangle& tri = mesh_.triangles[seg.tri];
   const int e = seg.edge[k];
   const int f = kNext[e];
@@ -119,20 +119,23 @@ float Stitcher::end_param(const Segment& seg, int k, Vec3d* point) const {
   // where a + (b - a) may round away from b, so b is taken.
   const double slo = seg.s[lo], shi = seg.s[hi];
   const bool at_b = shi == 0;
-  double u = slo / (slo - shi);
-  if (point != nullptr) {
-    const Vec3d& a = mesh_.vertices[tri[lo]];
-    const Vec3d& b = mesh_.vertices[tri[hi]];
-    for (int c = 0; c < 3; ++c) {
-      const double q = a[c] + u * (b[c] - a[c]);
-      (*point)[c] = at_b ? b[c] : q;
-    }
+  const double u = slo / (slo - shi);
+  const Vec3d& a = mesh_.vertices[tri[lo]];
+  const Vec3d& b = mesh_.vertices[tri[hi]];
+  for (int c = 0; c < 3; ++c) {
+    const double q = a[c] + u * (b[c] - a[c]);
+    point[c] = at_b ? b[c] : q;
   }
-  u = at_b ? 1.0 : u;
-  // The parameter from corner e: u when corner e is the edge's lower-index end.
+  return at_b ? 1.0 : u;
+}
+
+float Stitcher::end_param(const Segment& seg, int k, double u) const {
+  // u runs from the edge's lower-index end; the parameter from corner e is u when that is e.
+  const Triangle& tri = mesh_.triangles[seg.tri];
+  const int e = seg.edge[k];
+  const std::uint32_t m = 0u - static_cast<std::uint32_t>(tri[e] < tri[kNext[e]]);
   const std::uint32_t along = std::bit_cast<std::uint32_t>(static_cast<float>(u));
   const std::uint32_t back = std::bit_cast<std::uint32_t>(static_cast<float>(1.0 - u));
-  const std::uint32_t m = static_cast<std::uint32_t>(fm);
   return std::bit_cast<float>((along & m) | (back & ~m));
 }
 
@@ -212,8 +215,24 @@ void Stitcher::walk() {
             [](const Component& x, const Component& y) { return x.min_tri < y.min_tri; });
 }
 
-void Stitcher::emit(Contour& out) const {
+void Stitcher::emit(Contour& out) {
   for (const Component& c : components_) {
+    const std::uint32_t n = c.count;
+    // Each point once: consecutive segments of a polyline meet on one mesh edge, so the end of
+    // one is the start of the next, the same point and the same u along the edge.
+    u_.resize(n + 1);
+    points_.resize(n + 1);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const std::uint32_t entry = chain_[c.offset + k];  // entered by end 1 when flipped
+      u_[k] = end_point(segments_[entry >> 1], static_cast<int>(entry & 1u), points_[k]);
+    }
+    const std::uint32_t last = chain_[c.offset + n - 1];
+    if (c.closed) {
+      u_[n] = u_[0];
+      points_[n] = points_[0];
+    } else {
+      u_[n] = end_point(segments_[last >> 1], 1 - static_cast<int>(last & 1u), points_[n]);
+    }
     const std::uint32_t begin = static_cast<std::uint32_t>(out.points.size());
     auto push = [&](const Vec3d& p, const SegmentSource& src) {
       if (out.points.size() > begin && out.points.back() == p) {
@@ -223,18 +242,17 @@ void Stitcher::emit(Contour& out) const {
       out.points.push_back(p);
       out.sources.push_back(src);
     };
-    Vec3d p;
-    for (std::uint32_t k = 0; k < c.count; ++k) {
+    for (std::uint32_t k = 0; k < n; ++k) {
       const std::uint32_t entry = chain_[c.offset + k];
       const Segment& seg = segments_[entry >> 1];
-      const int a = static_cast<int>(entry & 1u);  // the end it is entered by: 1 when flipped
+      const int a = static_cast<int>(entry & 1u);
       SegmentSource src;
       src.triangle = mesh_.source[seg.tri];
       src.edge[0] = seg.edge[a];
       src.edge[1] = seg.edge[1 - a];
-      src.t[0] = end_param(seg, a, &p);
-      src.t[1] = end_param(seg, 1 - a, nullptr);
-      push(p, src);
+      src.t[0] = end_param(seg, a, u_[k]);
+      src.t[1] = end_param(seg, 1 - a, u_[k + 1]);
+      push(points_[k], src);
     }
     if (c.closed) {
       if (out.points.size() - begin > 1 && out.points.back() == out.points[begin]) {
@@ -242,11 +260,8 @@ void Stitcher::emit(Contour& out) const {
         out.sources.pop_back();
       }
     } else {
-      const std::uint32_t entry = chain_[c.offset + c.count - 1];
-      const Segment& seg = segments_[entry >> 1];
-      end_param(seg, 1 - static_cast<int>(entry & 1u), &p);
-      const SegmentSource last = out.sources.back();
-      push(p, last);
+      const SegmentSource final_source = out.sources.back();
+      push(points_[n], final_source);
     }
     const std::uint32_t end = static_cast<std::uint32_t>(out.points.size());
     if (end - begin < 2) {  // the plane only touched the mesh at a point

@@ -98,12 +98,13 @@ class Stitcher {
   std::uint64_t edge_key(const Segment& seg, int k) const;
   void insert_end(std::uint64_t key, std::uint32_t end);
   void pair_ends();
-  /// Parameter along triangle edge seg.edge[k] from its corner e (SegmentSource::t) and, given
-  /// `point`, the crossing point there.
-  float end_param(const Segment& seg, int k, Vec3d* point) const;
+  /// The crossing point of end k, and its parameter u from the edge's lower-index vertex.
+  double end_point(const Segment& seg, int k, Vec3d& point) const;
+  /// The parameter of end k from its triangle edge's first corner (SegmentSource::t), given u.
+  float end_param(const Segment& seg, int k, double u) const;
   void link();
   void walk();
-  void emit(Contour& out) const;
+  void emit(Contour& out);
 
   const SliceMesh& mesh_;
   std::uint32_t frame_ = 0;
@@ -117,6 +118,8 @@ class Stitcher {
   std::vector<std::uint32_t> chain_;  // segment * 2 + flipped, per component
   std::vector<std::uint32_t> back_;
   std::vector<Component> components_;
+  std::vector<double> u_;  // per point of a polyline: its u along its edge
+  std::vector<Vec3d> points_;
 };
 
 }  // namespace lightpaint
