@@ -13,7 +13,7 @@ namespace lightpaint {
 namespace {
 
 // Corners are quantised to 8 bits within their leaf's box: a step of 1/255 of a leaf (a few
-// triangles across) makes few false candidates, and a leaf of 32 triangles is 288 bytes.
+// triangles across) makes few false candidates, and a leaf of 64 triangles is 576 bytes.
 constexpr double kLevels = 255.0;
 
 float round_down(double x) {

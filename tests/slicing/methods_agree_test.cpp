@@ -53,7 +53,7 @@ TEST_P(MethodsAgree, on_sweeps_the_bvh_gives_the_traversals_contours_plane_after
   const Mesh mesh = load_model(std::string(LIGHTPAINT_TEST_DATA) + "/" + GetParam()).mesh;
   Slicer reference(mesh, SlicerOptions{SliceMethod::traversal});
   std::vector<Slicer> bvhs;
-  for (int leaf : {4, 32}) {
+  for (int leaf : {4, 32, 64}) {
     SlicerOptions o{SliceMethod::bvh};
     o.bvh_leaf_size = leaf;
     bvhs.emplace_back(mesh, o);

@@ -15,10 +15,13 @@ namespace lightpaint {
 /// tests its triangles on corners quantised to 8 bits within the leaf's own box (9 bytes a
 /// triangle, with a margin that covers the quantisation), and only those that may cross get the
 /// exact test on their double-precision vertices: on large meshes the cost is the memory a plane
-/// reads, and most triangles of a crossed leaf are not crossed.
+/// reads, and most triangles of a crossed leaf are not crossed. On a sweep (each plane close to
+/// the last) one descent collects a slab of leaves around the plane, wide enough for the next
+/// few planes, and each plane then tests only the slab's leaf boxes while it stays inside it.
+/// Stateful (the last plane, the slab): one per thread, like the Slicer that owns it.
 class Bvh final : public SliceIndex {
  public:
-  explicit Bvh(const SliceMesh& mesh, int leaf_size = 32);
+  explicit Bvh(const SliceMesh& mesh, int leaf_size = 64);
   void collect(const Plane& plane, Stitcher& stitcher) override;
   std::size_t memory_bytes() const override {
     return nodes_.capacity() * sizeof(Node) + quantized_.capacity();

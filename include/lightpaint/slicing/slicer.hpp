@@ -28,10 +28,11 @@ struct SlicerOptions {
   SliceMethod method = SliceMethod::automatic;
   /// Octree depth; -1 picks octree_level_for(triangle count), the level study's choice.
   int octree_level = -1;
-  /// Most triangles in a BVH leaf, 1 to 64. 32 measured best or equal among 4 to 64 from 20k
-  /// to 3.3M triangles: leaves are tested with SIMD on 8-bit coordinates, so wide leaves are
-  /// cheap.
-  int bvh_leaf_size = 32;
+  /// Most triangles in a BVH leaf, 1 to 64. 64 measured best or equal against 32 from 52k to
+  /// 3.3M triangles (6-8% faster at 3.3M, random and sweep planes, alternate runs;
+  /// docs/slicing.md): leaves are tested 16 triangles a vector on 8-bit coordinates, so wide leaves
+  /// are cheap.
+  int bvh_leaf_size = 64;
 };
 
 /// Slices one mesh by plane after plane: the structure is built once, in the constructor, and

@@ -8,12 +8,12 @@
 namespace lightpaint {
 
 /// Turns the crossed triangles of one plane into stitched polylines. Every slicing method finds
-/// the crossed triangles its own way and hands each to add(); the stitcher computes the segment
-/// and joins segments whose ends lie on the same mesh edge (same pair of welded vertices), through
-/// a small hash table of this plane's crossed edges that stays in cache, so all methods give the
-/// same contour, bit for bit. (Looking the neighbour up in a mesh-sized adjacency array instead
-/// costs a cache miss per segment on large meshes: it was 40% of the slice time at 1.3M
-/// triangles.)
+/// the crossed triangles its own way and hands each to add(); the stitcher records the segment
+/// and joins segments whose ends lie on the same mesh edge: through the mesh's edge neighbours
+/// (SliceMesh::neighbours) and a per-triangle stamp of this plane's segment, or, on non-manifold
+/// edges, through a small hash table of the plane's such edges keyed by their welded vertices. So
+/// all methods give the same contour, bit for bit. A method should prefetch() each candidate's
+/// lines while it works: on large meshes they are cache misses otherwise.
 ///
 /// Robustness: a vertex exactly on the plane counts as on its positive side (as if the plane were
 /// moved by an infinitesimal toward its negative side). Each triangle then has either no crossed
