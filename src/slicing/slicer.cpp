@@ -79,7 +79,9 @@ std::size_t Slicer::dropped_triangles() const {
 std::size_t Slicer::memory_bytes() const {
   const SliceMesh& m = *mesh_;
   return m.vertices.capacity() * sizeof(Vec3d) + m.triangles.capacity() * sizeof(Triangle) +
-         m.source.capacity() * sizeof(std::uint32_t) + index_->memory_bytes();
+         m.source.capacity() * sizeof(std::uint32_t) +
+         m.neighbours.capacity() * sizeof(std::uint32_t) + index_->memory_bytes() +
+         stitcher_->memory_bytes();
 }
 
 Contour slice(const Mesh& mesh, const Plane& plane) {

@@ -42,6 +42,11 @@ class Stitcher {
         plane_distance(plane, v[tri[2]]));
   }
   void finish(Contour& out);
+  /// Its per-triangle stamps and the per-plane buffers grown so far.
+  std::size_t memory_bytes() const {
+    return segment_of_.capacity() * sizeof(SegmentOf) + table_.capacity() * sizeof(EdgeSlot) +
+           segments_.capacity() * sizeof(Segment) + partner_.capacity() * sizeof(std::uint32_t);
+  }
   /// Fetches what add() and finish() will read and write for triangle t, so that a method may
   /// overlap those cache misses with its own work.
   void prefetch(std::uint32_t t) const {
