@@ -22,8 +22,8 @@ void Stitcher::begin() {
   }
 }
 
-// Pairs the segment ends on a non-manifold edge (or on one whose triangles are not both known),
-// in the order they were added, through a hash table of this plane's such edges. Whether
+// Pairs the segment ends on non-manifold edges (three or more triangles), in the order they were
+// added, through a hash table of this plane's such edges. Whether
 // the edge is new this plane or its second end arrives is a coin toss per end, so both cases are
 // written as one with selects rather than a branch: a mispredicted branch costs more than the
 // whole insert.
@@ -59,7 +59,8 @@ void Stitcher::begin() {
 void Stitcher::pair_ends() {
   const std::size_t ends = 2 * segments_.size();
   partner_.resize(ends);
-  // At most half full even if no two ends shared an edge, so a probe soon meets a free slot.
+  // Sized for every end, a bound on the non-manifold ones: at most half full, so a probe soon
+  // meets a free slot. Grown once to the largest plane; only non-manifold ends touch it.
   if (2 * ends > table_.size()) {
     std::size_t size = 4096;
     while (size < 2 * ends) size *= 2;
