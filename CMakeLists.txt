@@ -47,6 +47,7 @@ endif()
 add_library(lightpaint_core
   src/core/curve_fit.cpp
   src/core/display_spec.cpp
+  src/core/distance.cpp
   src/core/image.cpp
   src/core/mesh.cpp
   src/core/mesh_topology.cpp
@@ -131,6 +132,8 @@ target_link_libraries(lightpaint_render PUBLIC lightpaint_core lightpaint_slicin
 # clients and the simulated controller. Plain POSIX sockets (docs/robot.md says why not Asio).
 find_package(Threads REQUIRED)
 add_library(lightpaint_robot
+  src/robot/arm_geometry.cpp
+  src/robot/collision.cpp
   src/robot/kinematics.cpp
   src/robot/rtde_client.cpp
   src/robot/rtde_protocol.cpp

@@ -52,4 +52,5 @@ lightpaint_test(render_tests
 lightpaint_test(robot_tests
   SOURCES robot/kinematics_test.cpp robot/sim_e2e_test.cpp robot/rtde_protocol_test.cpp
           robot/rtde_client_test.cpp robot/sim_robot_test.cpp robot/sweep_test.cpp
-  LIBS lightpaint_robot lightpaint_planning)
+          robot/collision_test.cpp
+  LIBS lightpaint_robot lightpaint_planning lightpaint_io)

@@ -8,8 +8,11 @@
 namespace lightpaint {
 
 DisplaySpec display_preset(std::string_view name) {
-  if (name == "ipad-pro-12.9") return {"ipad-pro-12.9", 2732, 2048, 0.2629, 0.1971, 120};
-  if (name == "tv-50") return {"tv-50", 1920, 1080, 1.107, 0.623, 60};
+  // Outer sizes: Apple's specification of the 12.9-inch iPad Pro (3rd to 6th generation); a
+  // typical 50-inch television's panel and back (its stand not included).
+  if (name == "ipad-pro-12.9")
+    return {"ipad-pro-12.9", 2732, 2048, 0.2629, 0.1971, 120, 0.2806, 0.2149, 0.0064};
+  if (name == "tv-50") return {"tv-50", 1920, 1080, 1.107, 0.623, 60, 1.117, 0.648, 0.08};
   const std::string text(name);
   const std::size_t x = text.find('x');
   if (x != std::string::npos) {

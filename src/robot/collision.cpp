@@ -1,0 +1,168 @@
+#include "lightpaint/robot/collision.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lightpaint {
+
+namespace {
+// Capsule pairs a joint keeps at a fixed distance at every joint state: the upper arm's housing
+// about the shoulder axis turns only about that axis over the shoulder, and so stays where it is
+// over the base (whose capsule is round about the base axis); wrist 3 turns about its own axis,
+// which wrist 2 carries round wrist 1's housing about the wrist 2 axis, so its capsule keeps its
+// distance from that housing. These capsules come closer than a clearance by construction (the
+// housings sit side by side); the links cannot meet there. The rest of each pair is checked
+// (the upper arm's tube can swing down beside the base). Each entry: link, capsule (its index in
+// link_capsules: the fit script gives each link's joint-axis housings first), link, capsule (-1:
+// all). Test: Collision.the_skipped_capsules_keep_their_distance_and_the_rest_can_meet.
+struct SkippedCapsules {
+  int link_a, capsule_a, link_b, capsule_b;
+};
+constexpr SkippedCapsules kFixedDistance[] = {
+    {kBase, -1, kUpperArm, 0},
+    {kWrist1, 1, kWrist3, -1},
+};
+
+bool skipped(int la, std::size_t ca, int lb, std::size_t cb) {
+  for (const SkippedCapsules& k : kFixedDistance) {
+    const auto match = [](int c, std::size_t i) {
+      return c < 0 || static_cast<std::size_t>(c) == i;
+    };
+    if (la == k.link_a && lb == k.link_b && match(k.capsule_a, ca) && match(k.capsule_b, cb))
+      return true;
+    if (lb == k.link_a && la == k.link_b && match(k.capsule_a, cb) && match(k.capsule_b, ca))
+      return true;
+  }
+  return false;
+}
+
+void keep(Clearance& best, double d, std::string_view a, std::string_view b) {
+  if (d < best.distance_m) {
+    best.distance_m = d;
+    best.a = a;
+    best.b = b;
+  }
+}
+}  // namespace
+
+Box display_body(const DisplaySpec& d) {
+  Box b;
+  b.half_extent = Vec3d(0.5 * d.outer_width_m(), 0.5 * d.outer_height_m(), 0.5 * d.thickness_m);
+  b.T_frame_box.translation() = Vec3d(0, 0, 0.5 * d.thickness_m);
+  return b;
+}
+
+Box camera_body() {
+  // A full-frame body with a standard zoom (the paper's Canon 5D Mark II with a 24-105 mm lens:
+  // body 152 x 114 x 75 mm, lens 84 mm across and 107 mm long), the optical centre taken at the
+  // lens' middle: 160 x 160 mm across, from 140 mm behind the centre to 60 mm in front of it.
+  Box b;
+  b.half_extent = Vec3d(0.08, 0.08, 0.10);
+  b.T_frame_box.translation() = Vec3d(0, 0, -0.04);
+  return b;
+}
+
+std::vector<NamedBox> camera_and_tripod(const Pose& T_base_camera, double floor_z_m) {
+  std::vector<NamedBox> out;
+  const Box cam = transformed(T_base_camera, camera_body());
+  out.push_back({"camera", cam});
+  // The tripod: a 300 x 300 mm column under the camera, from the floor to the camera's lowest
+  // point (its legs spread wider at the floor, where the arm does not reach).
+  const double low = floor_z_m + box_floor_clearance(cam, floor_z_m);  // the camera's lowest z
+  if (low > floor_z_m + 0.1) {
+    Box t;
+    t.half_extent = Vec3d(0.15, 0.15, 0.5 * (low - floor_z_m));
+    const Vec3d c = cam.T_frame_box.translation();
+    t.T_frame_box.translation() = Vec3d(c.x(), c.y(), 0.5 * (low + floor_z_m));
+    out.push_back({"tripod", t});
+  }
+  return out;
+}
+
+CollisionChecker::CollisionChecker(const URArm& arm, CollisionScene scene)
+    : arm_(arm), scene_(std::move(scene)) {
+  link_capsules(arm_);  // throws for an arm without a collision model
+  for (int i = 0; i < kArmLinks; ++i) {
+    for (int j = i + 2; j < kArmLinks; ++j) link_pairs_.emplace_back(i, j);
+  }
+}
+
+std::vector<std::string> CollisionChecker::pairs() const {
+  std::vector<std::string> out;
+  auto add = [&](std::string_view a, std::string_view b) {
+    out.push_back(std::string(a) + " / " + std::string(b));
+  };
+  for (int i = kUpperArm; i < kArmLinks; ++i) add(link_name(i), "floor");
+  for (const NamedBox& t : scene_.tool) add(t.name, "floor");
+  for (const NamedBox& o : scene_.obstacles) {
+    for (int i = 0; i < kArmLinks; ++i) add(link_name(i), o.name);
+    for (const NamedBox& t : scene_.tool) add(t.name, o.name);
+  }
+  for (const auto& [i, j] : link_pairs_) add(link_name(i), link_name(j));
+  for (const NamedBox& t : scene_.tool) {
+    for (int i = 0; i < kWrist3; ++i) add(t.name, link_name(i));
+  }
+  return out;
+}
+
+Clearance CollisionChecker::clearance(const Joints& q) const {
+  const auto& caps = link_capsules(arm_);
+  const std::array<Pose, kArmLinks> L = link_frames(arm_, q);
+  // The capsules in the base frame (at most three per link).
+  std::array<std::array<Capsule, 4>, kArmLinks> world;
+  std::array<std::size_t, kArmLinks> count{};
+  for (int i = 0; i < kArmLinks; ++i) {
+    const auto& c = caps[static_cast<std::size_t>(i)];
+    count[static_cast<std::size_t>(i)] = std::min<std::size_t>(c.size(), 4);
+    for (std::size_t k = 0; k < count[static_cast<std::size_t>(i)]; ++k)
+      world[static_cast<std::size_t>(i)][k] = transformed(L[static_cast<std::size_t>(i)], c[k]);
+  }
+  const Pose T_base_flange = L[kWrist3] * T_wrist3_flange();
+  std::vector<Box> tool;
+  tool.reserve(scene_.tool.size());
+  for (const NamedBox& t : scene_.tool) tool.push_back(transformed(T_base_flange, t.box));
+
+  Clearance best;
+  auto link_vs = [&](int i, auto&& distance) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < count[static_cast<std::size_t>(i)]; ++k)
+      d = std::min(d, distance(world[static_cast<std::size_t>(i)][k]));
+    return d;
+  };
+  // The base stands on the floor and the shoulder turns about the vertical base axis above it:
+  // their heights never change (on the CB3 arms the shoulder's capsule reaches below the
+  // flange of the base). Every link from the upper arm on can come down.
+  for (int i = kUpperArm; i < kArmLinks; ++i) {
+    keep(best,
+         link_vs(i, [&](const Capsule& c) { return capsule_floor_clearance(c, scene_.floor_z_m); }),
+         link_name(i), "floor");
+  }
+  for (std::size_t t = 0; t < tool.size(); ++t)
+    keep(best, box_floor_clearance(tool[t], scene_.floor_z_m), scene_.tool[t].name, "floor");
+  for (const NamedBox& o : scene_.obstacles) {
+    for (int i = 0; i < kArmLinks; ++i) {
+      keep(best, link_vs(i, [&](const Capsule& c) { return capsule_box_distance(c, o.box); }),
+           link_name(i), o.name);
+    }
+    for (std::size_t t = 0; t < tool.size(); ++t)
+      keep(best, box_box_distance(tool[t], o.box), scene_.tool[t].name, o.name);
+  }
+  for (const auto& [i, j] : link_pairs_) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < count[static_cast<std::size_t>(i)]; ++a)
+      for (std::size_t b = 0; b < count[static_cast<std::size_t>(j)]; ++b)
+        if (!skipped(i, a, j, b))
+          d = std::min(d, capsule_capsule_distance(world[static_cast<std::size_t>(i)][a],
+                                                   world[static_cast<std::size_t>(j)][b]));
+    keep(best, d, link_name(i), link_name(j));
+  }
+  for (std::size_t t = 0; t < tool.size(); ++t) {
+    for (int i = 0; i < kWrist3; ++i) {
+      keep(best, link_vs(i, [&](const Capsule& c) { return capsule_box_distance(c, tool[t]); }),
+           scene_.tool[t].name, link_name(i));
+    }
+  }
+  return best;
+}
+
+}  // namespace lightpaint

@@ -1,0 +1,245 @@
+// The arm's bodies and the collision check: link frames against the DH kinematics, capsules
+// against UR's collision meshes, the distance primitives on cases with known answers, and the
+// checker on placements that force each kind of contact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "lightpaint/core/distance.hpp"
+#include "lightpaint/io/model.hpp"
+#include "lightpaint/robot/arm_geometry.hpp"
+#include "lightpaint/robot/collision.hpp"
+
+namespace lightpaint {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Joints random_joints(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  Joints q;
+  for (double& x : q) x = u(rng);
+  return q;
+}
+
+Box axis_box(const Vec3d& center, const Vec3d& half) {
+  Box b;
+  b.T_frame_box.translation() = center;
+  b.half_extent = half;
+  return b;
+}
+
+TEST(Distance, segments_with_known_answers) {
+  // Skew lines 1 apart, crossing in projection.
+  EXPECT_NEAR(segment_segment_distance({-1, 0, 0}, {1, 0, 0}, {0, -1, 1}, {0, 1, 1}), 1, 1e-12);
+  // Parallel, overlapping: the gap between them.
+  EXPECT_NEAR(segment_segment_distance({0, 0, 0}, {2, 0, 0}, {1, 0.5, 0}, {3, 0.5, 0}), 0.5, 1e-12);
+  // Collinear, apart: end to end.
+  EXPECT_NEAR(segment_segment_distance({0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {4, 0, 0}), 2, 1e-12);
+  // A point (degenerate segment) against a segment.
+  EXPECT_NEAR(segment_segment_distance({0, 3, 0}, {0, 3, 0}, {-1, 0, 0}, {1, 0, 0}), 3, 1e-12);
+}
+
+TEST(Distance, boxes_segments_and_the_floor) {
+  const Box b = axis_box({0, 0, 0}, {1, 2, 3});
+  EXPECT_DOUBLE_EQ(point_box_distance({0.5, 0.5, 0.5}, b), 0);
+  EXPECT_NEAR(point_box_distance({4, 0, 0}, b), 3, 1e-12);
+  EXPECT_NEAR(point_box_distance({4, 6, 3}, b), 5, 1e-12);  // corner: (3, 4, 0)
+  // A segment passing through the box, one passing beside an edge.
+  EXPECT_DOUBLE_EQ(segment_box_distance({-5, 0, 0}, {5, 0, 0}, b), 0);
+  EXPECT_NEAR(segment_box_distance({2, 3, -10}, {2, 3, 10}, b), std::sqrt(2.0), 1e-12);
+  // A turned box: a cube of half-size 1 turned 45 degrees about z reaches sqrt(2) along x.
+  Box t = axis_box({0, 0, 0}, {1, 1, 1});
+  t.T_frame_box.linear() = Eigen::AngleAxisd(kPi / 4, Vec3d::UnitZ()).toRotationMatrix();
+  EXPECT_NEAR(point_box_distance({3, 0, 0}, t), 3 - std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(box_floor_clearance(t, -5), 4, 1e-12);
+  // Box to box: face to face, edge to edge (crossed), overlapping.
+  EXPECT_NEAR(box_box_distance(axis_box({0, 0, 0}, {1, 1, 1}), axis_box({3, 0.5, 0}, {1, 1, 1})), 1,
+              1e-12);
+  Box crossed = axis_box({0, 0, 3}, {1, 1, 1});
+  crossed.T_frame_box.linear() = Eigen::AngleAxisd(kPi / 4, Vec3d::UnitZ()).toRotationMatrix();
+  Box under = axis_box({0, 0, 0}, {1, 1, 1});
+  EXPECT_NEAR(box_box_distance(under, crossed), 1, 1e-12);
+  crossed.T_frame_box.linear() = Eigen::AngleAxisd(kPi / 4, Vec3d::UnitX()).toRotationMatrix();
+  crossed.T_frame_box.translation() = Vec3d(0, 0, 3);
+  // Now its lower edge (along x) is at 3 - sqrt(2): above the face at 1.
+  EXPECT_NEAR(box_box_distance(under, crossed), 2 - std::sqrt(2.0), 1e-12);
+  EXPECT_DOUBLE_EQ(box_box_distance(under, axis_box({1.5, 0, 0}, {1, 1, 1})), 0);
+  const Capsule c{{0, 0, 2}, {0, 0, 5}, 0.5};
+  EXPECT_NEAR(capsule_floor_clearance(c, 0), 1.5, 1e-12);
+  EXPECT_NEAR(capsule_box_distance(c, b), -0.5, 1e-12);  // its end cap dips into the box top
+  EXPECT_NEAR(capsule_capsule_distance(c, Capsule{{3, 0, 0}, {3, 0, 9}, 1}), 1.5, 1e-12);
+}
+
+TEST(Distance, box_distance_matches_sampling) {
+  // The exact distance against a dense sampling of both boxes' surfaces, on random pairs.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 30; ++trial) {
+    Box a = axis_box({0, 0, 0}, {0.3 + 0.2 * std::abs(u(rng)), 0.2, 0.1});
+    Box b = axis_box({2 * u(rng), 2 * u(rng), 2 * u(rng)}, {0.1, 0.4, 0.2});
+    b.T_frame_box.linear() =
+        Eigen::AngleAxisd(kPi * u(rng), Vec3d(u(rng), u(rng), u(rng)).normalized())
+            .toRotationMatrix();
+    const double exact = box_box_distance(a, b);
+    double sampled = 1e9;
+    const int n = 12;
+    auto surface = [&](const Box& x, int i, int j, int f) {
+      const double s = -1 + 2.0 * i / n, t = -1 + 2.0 * j / n, w = (f & 1) ? 1 : -1;
+      Vec3d l;
+      if (f / 2 == 0) l = {w, s, t};
+      if (f / 2 == 1) l = {s, w, t};
+      if (f / 2 == 2) l = {s, t, w};
+      return Vec3d(x.T_frame_box * Vec3d(l.cwiseProduct(x.half_extent)));
+    };
+    for (int f = 0; f < 6; ++f)
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+          sampled = std::min(sampled, point_box_distance(surface(a, i, j, f), b));
+          sampled = std::min(sampled, point_box_distance(surface(b, i, j, f), a));
+        }
+    EXPECT_LE(exact, sampled + 1e-12) << trial;
+    EXPECT_GE(exact, sampled - 0.1) << trial;  // the sampling's spacing bounds its error
+  }
+}
+
+TEST(ArmGeometry, the_urdf_link_frames_end_where_the_dh_flange_is) {
+  std::mt19937 rng(1);
+  for (const URArm& arm : ur_arms()) {
+    for (int i = 0; i < 200; ++i) {
+      const Joints q = random_joints(rng);
+      const Pose F = link_frames(arm, q)[kWrist3] * T_wrist3_flange();
+      const Pose D = forward_kinematics(arm, q);
+      EXPECT_LT((F.translation() - D.translation()).norm(), 1e-12) << arm.name;
+      EXPECT_LT((F.linear() - D.linear()).norm(), 1e-12) << arm.name;
+    }
+  }
+}
+
+// The <collision> origins of UR's ur_macro.xacro and the arm's offsets (data/ur/<arm>/*.yaml).
+double yaml_number(const std::string& text, const std::string& section, const std::string& key) {
+  const std::string part = text.substr(text.find(section + ":"));
+  std::istringstream in(part.substr(part.find(key + ":") + key.size() + 1));
+  double v = 0;
+  in >> v;
+  return v;
+}
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+Pose urdf_origin(const Vec3d& xyz, double r, double p, double y) {
+  Pose T = Pose::Identity();
+  T.translation() = xyz;
+  T.linear() = (Eigen::AngleAxisd(y, Vec3d::UnitZ()) * Eigen::AngleAxisd(p, Vec3d::UnitY()) *
+                Eigen::AngleAxisd(r, Vec3d::UnitX()))
+                   .toRotationMatrix();
+  return T;
+}
+std::string mesh_file(const std::string& root, const std::string& vis, const std::string& link) {
+  // visual_parameters.yaml names each link's collision mesh (the UR16e shares some of the
+  // UR10e's): meshes/<arm>/collision/<file>.
+  std::string part = vis.substr(vis.find("\n  " + link + ":"));
+  part = part.substr(part.find("collision:"));
+  std::istringstream in(part.substr(part.find("path:") + 5));
+  std::string rel;
+  in >> rel;
+  const std::size_t c = rel.rfind("/collision/");
+  const std::size_t a = rel.rfind('/', c - 1);
+  return root + "/" + rel.substr(a + 1, c - a - 1) + "/collision/" + rel.substr(c + 11);
+}
+
+/// UR's collision mesh of every link of the arm, placed in the link's frame by ur_macro.xacro's
+/// <collision> origins.
+std::array<Mesh, kArmLinks> placed_meshes(const URArm& arm) {
+  const std::string root = std::string(LIGHTPAINT_TEST_DATA) + "/ur";
+  const char* links[kArmLinks] = {"base",    "shoulder", "upper_arm", "forearm",
+                                  "wrist_1", "wrist_2",  "wrist_3"};
+  const std::string phys = read_text(root + "/" + arm.name + "/physical_parameters.yaml");
+  const std::string vis = read_text(root + "/" + arm.name + "/visual_parameters.yaml");
+  EXPECT_FALSE(phys.empty() || vis.empty()) << arm.name;
+  const double so = yaml_number(phys, "offsets", "shoulder_offset");
+  const double eo = yaml_number(phys, "offsets", "elbow_offset");
+  const Pose origin[kArmLinks] = {
+      urdf_origin({0, 0, 0}, 0, 0, kPi),
+      urdf_origin({0, 0, 0}, 0, 0, kPi),
+      urdf_origin({0, 0, so}, kPi / 2, 0, -kPi / 2),
+      urdf_origin({0, 0, eo}, kPi / 2, 0, -kPi / 2),
+      urdf_origin({0, 0, yaml_number(vis, "wrist_1", "visual_offset")}, kPi / 2, 0, 0),
+      urdf_origin({0, 0, yaml_number(vis, "wrist_2", "visual_offset")}, 0, 0, 0),
+      urdf_origin({0, 0, yaml_number(vis, "wrist_3", "visual_offset")}, kPi / 2, 0, 0)};
+  std::array<Mesh, kArmLinks> out;
+  for (int l = 0; l < kArmLinks; ++l) {
+    out[static_cast<std::size_t>(l)] = load_model(mesh_file(root, vis, links[l])).mesh;
+    for (Vec3d& p : out[static_cast<std::size_t>(l)].positions) p = origin[l] * p;
+  }
+  return out;
+}
+
+TEST(ArmGeometry, the_capsules_hold_every_vertex_of_urs_collision_meshes) {
+  const char* links[kArmLinks] = {"base",    "shoulder", "upper_arm", "forearm",
+                                  "wrist_1", "wrist_2",  "wrist_3"};
+  for (const URArm& arm : ur_arms()) {
+    const std::array<Mesh, kArmLinks> meshes = placed_meshes(arm);
+    const auto& caps = link_capsules(arm);
+    double volume = 0, mesh_volume = 0, worst_slack = 0;
+    for (int l = 0; l < kArmLinks; ++l) {
+      const Mesh& mesh = meshes[static_cast<std::size_t>(l)];
+      ASSERT_FALSE(mesh.positions.empty()) << arm.name << " " << links[l];
+      const auto& c = caps[static_cast<std::size_t>(l)];
+      ASSERT_FALSE(c.empty()) << arm.name << " " << links[l];
+      for (const Triangle& t : mesh.triangles)  // divergence theorem: the meshes are closed
+        mesh_volume +=
+            mesh.positions[t[0]].dot(mesh.positions[t[1]].cross(mesh.positions[t[2]])) / 6;
+      double farthest_inside = -1;  // how deep the closest-to-the-surface vertex is
+      for (const Vec3d& x : mesh.positions) {
+        double inside = -1e9;  // the largest margin by which a capsule holds x
+        for (const Capsule& k : c)
+          inside = std::max(inside, k.radius - segment_segment_distance(x, x, k.a, k.b));
+        EXPECT_GE(inside, 0) << arm.name << " " << links[l] << " vertex " << x.transpose();
+        farthest_inside = farthest_inside < 0 ? inside : std::min(farthest_inside, inside);
+      }
+      worst_slack = std::max(worst_slack, farthest_inside);
+      for (const Capsule& k : c)
+        volume += kPi * k.radius * k.radius * ((k.b - k.a).norm() + 4 * k.radius / 3);
+    }
+    // Tight: on every link some vertex lies within a millimetre of the capsules' surface, and
+    // the capsules hold not much more than the arm itself.
+    EXPECT_LT(worst_slack, 0.001) << arm.name;
+    // (e-Series: 1.6-1.7 times the meshes' volume; the CB3 meshes' flat-sided housings 2.9-3.1.)
+    EXPECT_LT(volume, (arm.e_series ? 1.8 : 3.2) * std::abs(mesh_volume)) << arm.name;
+  }
+}
+
+TEST(Collision, the_skipped_capsules_keep_their_distance) {
+  // The checker skips two capsule pairs (collision.cpp): the base and the upper arm's housing
+  // about the shoulder axis; wrist 1's housing about the wrist 2 axis and wrist 3. Over random
+  // joint states their distance does not change: no motion can bring them together.
+  std::mt19937 rng(3);
+  for (const URArm& arm : ur_arms()) {
+    const auto& caps = link_capsules(arm);
+    auto d = [&](const std::array<Pose, kArmLinks>& L, int i, std::size_t a, int j, std::size_t b) {
+      return capsule_capsule_distance(
+          transformed(L[static_cast<std::size_t>(i)], caps[static_cast<std::size_t>(i)][a]),
+          transformed(L[static_cast<std::size_t>(j)], caps[static_cast<std::size_t>(j)][b]));
+    };
+    const auto zero = link_frames(arm, Joints{});
+    for (int n = 0; n < 5000; ++n) {
+      const auto L = link_frames(arm, random_joints(rng));
+      EXPECT_NEAR(d(L, kBase, 0, kUpperArm, 0), d(zero, kBase, 0, kUpperArm, 0), 1e-9) << arm.name;
+      for (std::size_t w = 0; w < caps[kWrist3].size(); ++w)
+        EXPECT_NEAR(d(L, kWrist1, 1, kWrist3, w), d(zero, kWrist1, 1, kWrist3, w), 1e-9)
+            << arm.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lightpaint
