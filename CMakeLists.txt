@@ -135,6 +135,7 @@ add_library(lightpaint_robot
   src/robot/arm_geometry.cpp
   src/robot/collision.cpp
   src/robot/kinematics.cpp
+  src/robot/obstacles.cpp
   src/robot/rtde_client.cpp
   src/robot/rtde_protocol.cpp
   src/robot/sim_robot.cpp
@@ -144,7 +145,7 @@ add_library(lightpaint_robot
   src/robot/urscript_program.cpp
 )
 target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
-  PRIVATE lightpaint_flags)
+  PRIVATE lightpaint_flags nlohmann_json::nlohmann_json)
 
 # --- the command-line program -------------------------------------------------------------------
 add_executable(lightpaint

@@ -131,6 +131,12 @@ def main():
         for li, (name, (t, r, axes)) in enumerate(zip(LINKS, placement)):
             R = rpy(*r)
             pts = [apply(R, t, p) for p in read_stl(mesh_path(root, vis, name))]
+            # A tube (along x) runs through the middle of the mesh's cross-section: the meshes are
+            # convex hulls, and on the UR10 the upper arm's is 46 mm off the shoulder offset.
+            for k, (o, d) in enumerate(axes):
+                if d == x:
+                    mid = [0.5 * (min(p[i] for p in pts) + max(p[i] for p in pts)) for i in (1, 2)]
+                    axes[k] = ((o[0], mid[0], mid[1]), d)
             for a, b, rad in fit(pts, axes):
                 nums = ", ".join("%.6f" % v for v in a + b + (rad,))
                 print('{"%s", %d, %s},' % (arm, li, nums))

@@ -1,6 +1,8 @@
 // lightpaint plan MODEL: the display's sweep for a model (skeleton, backbone, path, checks).
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <numbers>
 
 #include "cli.hpp"
 #include "lightpaint/core/error.hpp"
@@ -28,6 +30,7 @@ struct PlanArgs {
   bool no_twist = false;
   std::string position = "600,0,300";
   std::string up = "z";
+  std::string heading = "auto";
   double run_up_mm = 20;
   double clearance_mm = 2;
   double fold_safety_mm = 2;
@@ -85,6 +88,15 @@ int run_plan(const PlanArgs& a) {
   o.optimize_twist = !a.no_twist;
   o.model_position_m = parse_vec3(a.position, "--position") / 1000;
   o.model_up = parse_up(a.up);
+  if (a.heading != "auto") {
+    char* end = nullptr;
+    const double deg = std::strtod(a.heading.c_str(), &end);
+    if (a.heading.empty() || end != a.heading.c_str() + a.heading.size() || !std::isfinite(deg) ||
+        std::abs(deg) > 360)
+      throw InputError("--heading must be auto or an angle in degrees within ±360, not '" +
+                       a.heading + "'");
+    o.heading_rad = deg * std::numbers::pi / 180;
+  }
   if (a.covariance == "surface") {
     o.covariance = CovarianceKind::surface;
   } else if (a.covariance == "vertices") {
@@ -170,6 +182,10 @@ void add_plan(CLI::App& app, Action& run) {
       ->capture_default_str();
   cmd->add_option("--position", a->position,
                   "where the model's OBB centre goes in the robot base frame, mm")
+      ->capture_default_str();
+  cmd->add_option("--heading", a->heading,
+                  "the model's turn about the vertical, degrees, or auto: turned so the display "
+                  "heads toward the robot's base")
       ->capture_default_str();
   cmd->add_option("--up", a->up,
                   "the model's axis that points up in the robot's frame: x, y, z, -x, -y, -z or "

@@ -8,6 +8,7 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/robot/obstacles.hpp"
 #include "lightpaint/robot/urscript.hpp"
 
 namespace lightpaint::cli {
@@ -15,12 +16,13 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180;
 
 struct ProgramArgs {
-  std::string plan, robot = "ur10", handeye, mount, camera_pose;
+  std::string plan, robot = "ur10", handeye, mount, camera_pose, obstacles;
   double exposure_s = 0, slow = 1;
   std::string strategy = "servoj";
   std::string out = "sweep.script";
   bool dry_run = false, json = false;
-  double floor_mm = 0, max_tcp_speed_mm_s = 1000, max_joint_accel = 4, joint_speed_fraction = 0.9;
+  double floor_mm = 0, clearance_mm = 20;
+  double max_tcp_speed_mm_s = 1000, max_joint_accel = 4, joint_speed_fraction = 0.9;
   double servo_hz = 0;
 };
 
@@ -60,6 +62,18 @@ nlohmann::json figures_json(const Sweep& sw, const Script* script, const Program
         {"elbow_deg", f.min_margin.elbow_rad / kDeg},
         {"shoulder_mm", f.min_margin.shoulder_m * 1000}}},
       {"min_height_mm", f.min_height_m * 1000},
+      {"min_clearance_mm", std::isfinite(f.min_clearance.distance_m)
+                               ? nlohmann::json(f.min_clearance.distance_m * 1000)
+                               : nlohmann::json()},
+      {"clearance_pair", {f.min_clearance.a, f.min_clearance.b}},
+      {"clearance_at_mm", f.min_clearance_s_m * 1000},
+      {"clearance_required_mm", a.clearance_mm},
+      {"camera_checked", sw.camera_checked},
+      {"branch",
+       {{"index", f.branch},
+        {"name", f.branch_name},
+        {"reason", f.branch_reason},
+        {"continuous", f.branches_continuous}}},
       {"start_joints_deg", start},
       {"sample_hz", sw.sample_dt > 0 ? 1 / sw.sample_dt : 0},
   };
@@ -91,6 +105,10 @@ int run_program(const ProgramArgs& a) {
   if (!(a.max_joint_accel > 0)) throw InputError("--max-joint-accel must be positive");
   if (!(a.joint_speed_fraction > 0 && a.joint_speed_fraction <= 1))
     throw InputError("--joint-speed-fraction must be in (0, 1]");
+  if (!(a.clearance_mm >= 0 && a.clearance_mm <= 1000))
+    throw InputError("--clearance must be between 0 and 1000 mm (default 20)");
+  if (!std::isfinite(a.floor_mm) || std::abs(a.floor_mm) > 5000)
+    throw InputError("--floor must be a height within 5000 mm of the robot's base");
   if (a.servo_hz < 0 || a.servo_hz > arm.controller_hz)
     throw InputError("--servo-hz must be at most the controller's " +
                      std::to_string(static_cast<int>(arm.controller_hz)) + " Hz");
@@ -113,15 +131,21 @@ int run_program(const ProgramArgs& a) {
                          "--camera-pose, where the camera of the equivalent light painting "
                          "would be (T_base_camera, x,y,z mm, rx,ry,rz rad)");
       in.T_base_camera_virtual = parse_pose_mm(a.camera_pose, "--camera-pose");
+    } else {
+      in.T_base_camera = he.T_base_fixed;  // the fixed camera of the calibration: an obstacle
+      if (!a.camera_pose.empty()) in.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
     }
   } else {
     in.T_ee_tool = parse_pose_mm(a.mount, "--mount");
+    if (!a.camera_pose.empty()) in.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
   }
+  if (!a.obstacles.empty()) in.obstacles = read_obstacles(a.obstacles);
   SweepOptions so;
   so.exposure_s = a.exposure_s;
   so.slow_factor = a.slow;
   so.sample_hz = a.servo_hz;
   so.floor_m = a.floor_mm / 1000;
+  so.clearance_m = a.clearance_mm / 1000;
   so.max_tcp_speed_m_s = a.max_tcp_speed_mm_s / 1000;
   so.max_joint_accel_rad_s2 = a.max_joint_accel;
   so.max_joint_speed_fraction = a.joint_speed_fraction;
@@ -149,7 +173,14 @@ int run_program(const ProgramArgs& a) {
             << f.max_tcp_speed_m_s * 1000 << " mm/s\n"
             << "singularity margins: wrist " << f.min_margin.wrist_rad / kDeg << " deg, elbow "
             << f.min_margin.elbow_rad / kDeg << " deg, shoulder " << f.min_margin.shoulder_m * 1000
-            << " mm\n";
+            << " mm\n"
+            << "closest approach: the " << f.min_clearance.a << " and the " << f.min_clearance.b
+            << ", " << f.min_clearance.distance_m * 1000 << " mm (clearance " << a.clearance_mm
+            << " mm), " << f.min_clearance_s_m * 1000 << " mm along the path\n"
+            << "arm posture: " << f.branch_name << " (" << f.branch_reason << ")\n";
+  if (!sw.camera_checked)
+    std::cout << "note: the camera was not checked for collisions: give --camera-pose (or a "
+                 "handeye.json with the camera's pose)\n";
   return 0;
 }
 }  // namespace
@@ -164,9 +195,10 @@ void add_program(CLI::App& app, Action& run) {
   cmd->add_option("--handeye", a->handeye, "handeye.json from lightpaint calibrate hand-eye");
   cmd->add_option("--mount", a->mount,
                   "instead of --handeye: T_ee_display as x,y,z (mm),rx,ry,rz (rad)");
-  cmd->add_option(
-      "--camera-pose", a->camera_pose,
-      "kinetic mode: the equivalent light painting's T_base_camera, x,y,z mm,rx,ry,rz rad");
+  cmd->add_option("--camera-pose", a->camera_pose,
+                  "light painting: where the camera stands (T_base_camera, x,y,z mm,rx,ry,rz "
+                  "rad; it and its tripod are kept clear of); kinetic mode: the equivalent light "
+                  "painting's camera");
   cmd->add_option("--exposure", a->exposure_s,
                   "lit duration in seconds (default: the plan's speed)");
   cmd->add_option(
@@ -177,8 +209,15 @@ void add_program(CLI::App& app, Action& run) {
   cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]")
       ->capture_default_str();
   cmd->add_option("--servo-hz", a->servo_hz, "servoj rate (default: the controller's 125/500 Hz)");
-  cmd->add_option("--floor", a->floor_mm, "nothing goes below this height in the base frame, mm")
+  cmd->add_option("--floor", a->floor_mm,
+                  "the table the arm stands on, as a height in the base frame, mm")
       ->capture_default_str();
+  cmd->add_option("--clearance", a->clearance_mm,
+                  "no link, display or camera comes closer than this to the floor, the camera, "
+                  "an obstacle or another link, mm")
+      ->capture_default_str();
+  cmd->add_option("--obstacles", a->obstacles,
+                  "obstacles.json: boxes in the base frame to keep clear of (docs/robot.md)");
   cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s")
       ->capture_default_str();
   cmd->add_option("--max-joint-accel", a->max_joint_accel, "joint acceleration limit, rad/s²")

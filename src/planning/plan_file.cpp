@@ -44,6 +44,7 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
   j["model"] = {{"file", model_file},
                 {"scale_mm_per_unit", p.scale * kMm},
                 {"T_base_model", pose_mm(p.T_base_model)},
+                {"heading_deg", p.heading_rad * 180 / 3.14159265358979323846},
                 {"size_mm", 2 * p.obb.half_extent.x() * kMm},
                 {"obb",
                  {{"center_mm", vec_mm(p.obb.center)},

@@ -342,6 +342,9 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   if (o.degree < 1 || o.degree > 12) {
     throw InputError("curve degree " + std::to_string(o.degree) + " is out of range 1..12");
   }
+  if (!std::isnan(o.heading_rad) && !std::isfinite(o.heading_rad)) {
+    throw InputError("the model's heading must be a finite angle (or automatic)");
+  }
   if (!(o.model_up.allFinite() && o.model_up.norm() > 1e-9)) {
     throw InputError("the model's up axis must be a non-zero direction");
   }
@@ -834,6 +837,39 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     st.T_model_display = Pose::Identity();
     st.T_model_display.linear() = R;
     st.T_model_display.translation() = sw.origin[k] + center.x() * X + center.y() * Y;
+  }
+
+  // Placement about the vertical: turn the model so the display heads toward the robot's base
+  // along the lit part (the chord from the first lit station to the last, projected on the
+  // floor, points from the model to the base axis). The sweep in the model frame is unchanged.
+  {
+    const Mat3d R_up = plan.T_base_model.linear();
+    double heading = o.heading_rad;
+    if (std::isnan(heading)) {
+      Vec3d first = Vec3d::Zero(), last = Vec3d::Zero();
+      bool any = false;
+      for (const Station& st : plan.stations) {
+        if (!st.lit) continue;
+        if (!any) first = st.T_model_display.translation();
+        last = st.T_model_display.translation();
+        any = true;
+      }
+      const Vec3d chord = R_up * (last - first);
+      const Eigen::Vector2d toward_base = -o.model_position_m.head<2>();
+      heading = 0;
+      if (chord.head<2>().norm() > 0.2 * chord.norm() && toward_base.norm() > 1e-6) {
+        heading = std::atan2(toward_base.y(), toward_base.x()) - std::atan2(chord.y(), chord.x());
+        heading = std::remainder(heading, 2 * kPi);
+        plan.notes.push_back("turned by " + std::to_string(heading * 180 / kPi) +
+                             " degrees about the vertical so the display heads toward the "
+                             "robot's base (plan --heading to choose)");
+      }
+    }
+    plan.heading_rad = heading;
+    plan.T_base_model.linear() =
+        Eigen::AngleAxisd(heading, Vec3d::UnitZ()).toRotationMatrix() * R_up;
+    plan.T_base_model.translation() =
+        o.model_position_m - plan.T_base_model.linear() * plan.obb.center;
   }
 
   // Coverage inside the physical display, and the figures.

@@ -2,38 +2,72 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <random>
 
 namespace lightpaint {
 
 namespace {
-// Capsule pairs a joint keeps at a fixed distance at every joint state: the upper arm's housing
-// about the shoulder axis turns only about that axis over the shoulder, and so stays where it is
-// over the base (whose capsule is round about the base axis); wrist 3 turns about its own axis,
-// which wrist 2 carries round wrist 1's housing about the wrist 2 axis, so its capsule keeps its
-// distance from that housing. These capsules come closer than a clearance by construction (the
-// housings sit side by side); the links cannot meet there. The rest of each pair is checked
-// (the upper arm's tube can swing down beside the base). Each entry: link, capsule (its index in
-// link_capsules: the fit script gives each link's joint-axis housings first), link, capsule (-1:
-// all). Test: Collision.the_skipped_capsules_keep_their_distance_and_the_rest_can_meet.
-struct SkippedCapsules {
-  int link_a, capsule_a, link_b, capsule_b;
-};
-constexpr SkippedCapsules kFixedDistance[] = {
-    {kBase, -1, kUpperArm, 0},
-    {kWrist1, 1, kWrist3, -1},
+constexpr double kPi = std::numbers::pi;
+
+// Capsule pairs a joint keeps at a fixed distance at every joint state: a housing coaxial with
+// a joint beside a body that is round about that joint's axis (the base and the upper arm's
+// housing about the shoulder axis; wrist 1's housing about the wrist 2 axis and wrist 3; the
+// forearm's housing about the wrist 1 axis and wrist 2's housing, which turns about it). They sit
+// side by side closer than a clearance by construction, and no motion brings them nearer. They
+// are found by sampling joint states (a distance that does not change by a micrometre over 64
+// random states is fixed: a moving pair changes by centimetres), once per arm, and skipped; the
+// rest of each link pair is checked. Test: Collision.the_skipped_capsules_keep_their_distance.
+// The same holds for the floor: the base, the shoulder (turning about the vertical axis) and the
+// upper arm's housing about the (horizontal) shoulder axis never change height.
+struct FixedParts {
+  std::vector<std::array<int, 4>> pairs;        // link, capsule, link, capsule
+  std::vector<std::array<int, 2>> floor_fixed;  // link, capsule
 };
 
-bool skipped(int la, std::size_t ca, int lb, std::size_t cb) {
-  for (const SkippedCapsules& k : kFixedDistance) {
-    const auto match = [](int c, std::size_t i) {
-      return c < 0 || static_cast<std::size_t>(c) == i;
-    };
-    if (la == k.link_a && lb == k.link_b && match(k.capsule_a, ca) && match(k.capsule_b, cb))
-      return true;
-    if (lb == k.link_a && la == k.link_b && match(k.capsule_a, cb) && match(k.capsule_b, ca))
-      return true;
+const FixedParts& fixed_distance_pairs(const URArm& arm) {
+  static std::mutex mutex;
+  static std::map<std::string, FixedParts> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto it = cache.find(arm.name);
+  if (it != cache.end()) return it->second;
+  const auto& caps = link_capsules(arm);
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  std::vector<std::array<Pose, kArmLinks>> frames;
+  for (int n = 0; n < 64; ++n) {
+    Joints q;
+    for (double& x : q) x = u(rng);
+    frames.push_back(link_frames(arm, q));
   }
-  return false;
+  FixedParts fixed;
+  for (int i = 0; i < kArmLinks; ++i)
+    for (std::size_t a = 0; a < caps[static_cast<std::size_t>(i)].size(); ++a) {
+      double lo = 1e9, hi = -1e9;
+      for (const auto& L : frames) {
+        const double z = capsule_floor_clearance(
+            transformed(L[static_cast<std::size_t>(i)], caps[static_cast<std::size_t>(i)][a]), 0);
+        lo = std::min(lo, z), hi = std::max(hi, z);
+      }
+      if (hi - lo < 1e-6) fixed.floor_fixed.push_back({i, static_cast<int>(a)});
+    }
+  for (int i = 0; i < kArmLinks; ++i)
+    for (int j = i + 2; j < kArmLinks; ++j)
+      for (std::size_t a = 0; a < caps[static_cast<std::size_t>(i)].size(); ++a)
+        for (std::size_t b = 0; b < caps[static_cast<std::size_t>(j)].size(); ++b) {
+          double lo = 1e9, hi = -1e9;
+          for (const auto& L : frames) {
+            const double d = capsule_capsule_distance(
+                transformed(L[static_cast<std::size_t>(i)], caps[static_cast<std::size_t>(i)][a]),
+                transformed(L[static_cast<std::size_t>(j)], caps[static_cast<std::size_t>(j)][b]));
+            lo = std::min(lo, d), hi = std::max(hi, d);
+          }
+          if (hi - lo < 1e-6)
+            fixed.pairs.push_back({i, static_cast<int>(a), j, static_cast<int>(b)});
+        }
+  return cache.emplace(arm.name, std::move(fixed)).first->second;
 }
 
 void keep(Clearance& best, double d, std::string_view a, std::string_view b) {
@@ -85,6 +119,11 @@ CollisionChecker::CollisionChecker(const URArm& arm, CollisionScene scene)
   for (int i = 0; i < kArmLinks; ++i) {
     for (int j = i + 2; j < kArmLinks; ++j) link_pairs_.emplace_back(i, j);
   }
+  const FixedParts& fixed = fixed_distance_pairs(arm_);
+  for (const auto& [i, a, j, b] : fixed.pairs)
+    skip_[static_cast<std::size_t>(i * kArmLinks + j)][static_cast<std::size_t>(a * 4 + b)] = true;
+  for (const auto& [i, a] : fixed.floor_fixed)
+    floor_skip_[static_cast<std::size_t>(i)][static_cast<std::size_t>(a)] = true;
 }
 
 std::vector<std::string> CollisionChecker::pairs() const {
@@ -151,7 +190,7 @@ Clearance CollisionChecker::clearance(const Joints& q) const {
     double d = std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a < count[static_cast<std::size_t>(i)]; ++a)
       for (std::size_t b = 0; b < count[static_cast<std::size_t>(j)]; ++b)
-        if (!skipped(i, a, j, b))
+        if (!skip_[static_cast<std::size_t>(i * kArmLinks + j)][a * 4 + b])
           d = std::min(d, capsule_capsule_distance(world[static_cast<std::size_t>(i)][a],
                                                    world[static_cast<std::size_t>(j)][b]));
     keep(best, d, link_name(i), link_name(j));

@@ -43,6 +43,16 @@ struct Timing {
   }
 };
 
+/// Whether the elbow is above the line from the shoulder to wrist 1 (in the arm's plane).
+bool elbow_up(const URArm& arm, const Joints& q) {
+  const auto L = link_frames(arm, q);
+  const Vec3d s = L[kUpperArm].translation(), e = L[kForearm].translation(),
+              w = L[kWrist1].translation();
+  const Vec3d n = w - s, v = e - s;
+  const Vec3d perp = v - n * (v.dot(n) / std::max(n.squaredNorm(), 1e-30));
+  return perp.z() > 0;
+}
+
 double joint_step_limit(const URArm& arm, int i, double dt) {
   // Twice what the joint's rated speed allows in a period.
   return 2 * arm.max_speed[i] * dt;
@@ -136,12 +146,31 @@ bool lit_range(const std::vector<Station>& stations, double& start, double& end)
   return any;
 }
 
+CollisionScene sweep_scene(const SweepInput& in, const SweepOptions& o) {
+  CollisionScene scene;
+  scene.floor_z_m = o.floor_m;
+  scene.obstacles = in.obstacles;
+  if (in.mode == SweepMode::light_painting) {
+    scene.tool.push_back({"display", transformed(in.T_ee_tool, display_body(in.display))});
+    if (in.T_base_camera) {
+      for (NamedBox& b : camera_and_tripod(*in.T_base_camera, o.floor_m))
+        scene.obstacles.push_back(std::move(b));
+    }
+  } else {
+    scene.tool.push_back({"camera", transformed(in.T_ee_tool, camera_body())});
+    scene.obstacles.push_back(
+        {"display", transformed(in.T_base_display_fixed, display_body(in.display))});
+  }
+  return scene;
+}
+
 Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOptions& o) {
   if (in.stations.size() < 2) throw InputError("the plan has fewer than two stations");
   Sweep sw;
   sw.arm = arm;
   sw.mode = in.mode;
   sw.T_ee_tool = in.T_ee_tool;
+  sw.camera_checked = in.mode == SweepMode::kinetic || in.T_base_camera.has_value();
 
   // The tool's poses at the stations, in the base frame.
   if (in.mode == SweepMode::light_painting) {
@@ -202,11 +231,18 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     T_base_ee[k] = x.T_base_tool * T_tool_ee;
   }
 
-  // Follow each of the start's IK solutions along the path; keep the branch that stays
-  // continuous and furthest from singularities.
+  // Follow each of the start's IK solutions along the path; of those that stay continuous, keep
+  // the one that keeps the clearance, then the one furthest from singularities, then elbow up
+  // (elbow-up and elbow-down solutions often have the same margins: a tie).
+  const CollisionChecker checker(arm, sweep_scene(in, o));
   const auto starts = inverse_kinematics(arm, T_base_ee[0]);
-  std::vector<Joints> best;
-  double best_margin = -1;
+  struct Branch {
+    std::vector<Joints> q;
+    std::size_t index = 0;
+    double margin = 0, clearance = 0;
+    bool elbow_up = false;
+  };
+  std::vector<Branch> continuous;
   std::size_t furthest = 0;
   for (std::size_t b = 0; b < starts.size(); ++b) {
     std::vector<Joints> q(n);
@@ -230,11 +266,68 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
       if (!ok) furthest = std::max(furthest, k);
       if (k % 8 == 0) margin = std::min(margin, singularity_margin(arm, q[k]).normalized());
     }
-    if (ok && margin > best_margin) {
-      best_margin = margin;
-      best = std::move(q);
-      f.branch = static_cast<int>(b);
+    if (!ok) continue;
+    Branch br;
+    br.index = b;
+    br.margin = margin;
+    br.elbow_up = elbow_up(arm, q[0]);
+    // Ranked on every fourth servo step (the chosen branch is then checked at every step).
+    br.clearance = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < n; k += 4)
+      br.clearance = std::min(br.clearance, checker.clearance(q[k]).distance_m);
+    br.q = std::move(q);
+    continuous.push_back(std::move(br));
+  }
+  f.branches_continuous = static_cast<int>(continuous.size());
+  const Branch* chosen = nullptr;
+  for (const Branch& br : continuous) {
+    if (!chosen) {
+      chosen = &br;
+      continue;
     }
+    const bool clear = br.clearance >= o.clearance_m,
+               chosen_clear = chosen->clearance >= o.clearance_m;
+    if (clear != chosen_clear) {
+      if (clear) chosen = &br;
+      continue;
+    }
+    if (!clear) {  // neither keeps the clearance: the one that comes least close
+      if (br.clearance > chosen->clearance) chosen = &br;
+      continue;
+    }
+    // Margins equal to a part in a million are a tie (mirror solutions).
+    if (std::abs(br.margin - chosen->margin) > 1e-6 * std::max(1.0, chosen->margin)) {
+      if (br.margin > chosen->margin) chosen = &br;
+      continue;
+    }
+    if (br.elbow_up && !chosen->elbow_up) chosen = &br;
+  }
+  std::vector<Joints> best;
+  if (chosen) {
+    best = chosen->q;
+    f.branch = static_cast<int>(chosen->index);
+    const Joints& q0 = best.front();
+    f.branch_name = std::string(chosen->elbow_up ? "elbow up" : "elbow down") + ", wrist 2 " +
+                    (std::sin(q0[4]) >= 0 ? "positive" : "negative") + ", base at " +
+                    fmt("%.0f", q0[0] / kDeg) + " deg";
+    int clear = 0, tied = 0;
+    for (const Branch& br : continuous) {
+      if (br.clearance >= o.clearance_m) ++clear;
+      if (br.clearance >= o.clearance_m &&
+          std::abs(br.margin - chosen->margin) <= 1e-6 * std::max(1.0, chosen->margin))
+        ++tied;
+    }
+    if (chosen->clearance < o.clearance_m)
+      f.branch_reason = "no branch keeps the clearance: the one that comes least close";
+    else if (clear == 1)
+      f.branch_reason = "the only one of " + std::to_string(continuous.size()) +
+                        " continuous branches that keeps the clearance";
+    else if (tied > 1)
+      f.branch_reason = "elbow up among " + std::to_string(tied) +
+                        " branches that keep the clearance with the same singularity margin";
+    else
+      f.branch_reason = "the largest singularity margin of the " + std::to_string(clear) +
+                        " branches that keep the clearance";
   }
   if (best.empty()) {
     f.reachable = false;
@@ -281,11 +374,10 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
   f.min_margin.reach_m = arm.reach();
   f.min_singularity_margin = 1;
   f.min_height_m = std::numeric_limits<double>::infinity();
+  f.min_clearance = Clearance{};
   double worst_speed_fraction = 0;
   int worst_joint = 0;
-  double worst_speed_s = 0, worst_margin_s = 0, low_s = 0;
-  std::string worst_kind;
-  const double hw = in.display.width_m / 2, hh = in.display.height_m / 2;
+  double worst_speed_s = 0, worst_margin_s = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const SweepSample& x = sw.samples[k];
     if (k > 0 && k + 1 < n) {
@@ -311,15 +403,13 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
       f.min_singularity_margin = m.normalized();
       worst_margin_s = x.s;
     }
-    // Height of the flange and of the tool's centre and corners (a display's rectangle).
-    double low = T_base_ee[k].translation().z();
-    const Pose& P = x.T_base_tool;
-    for (double sx : {-1.0, 0.0, 1.0})
-      for (double sy : {-1.0, 0.0, 1.0}) {
-        if (in.mode == SweepMode::kinetic && (sx != 0 || sy != 0)) continue;
-        low = std::min(low, (P * Vec3d(sx * hw, sy * hh, 0)).z());
-      }
-    if (low < f.min_height_m) f.min_height_m = low, low_s = x.s;
+    // Every part against every other it could meet, and the lowest point, at every servo step.
+    const Clearance c = checker.clearance(x.q);
+    if (c.distance_m < f.min_clearance.distance_m) {
+      f.min_clearance = c;
+      f.min_clearance_s_m = x.s;
+    }
+    f.min_height_m = std::min(f.min_height_m, c.lowest_z_m);
   }
   f.max_joint_speed_fraction = worst_speed_fraction;
 
@@ -371,10 +461,33 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
                           " along the path: move the model (plan --position) or turn the "
                           "display on its mount so the wrist stays bent");
   }
-  if (f.min_height_m < o.floor_m)
-    sw.problems.push_back("the arm would go down to " + mm(f.min_height_m) +
-                          " (below the floor at " + mm(o.floor_m) + ") " + mm(low_s) +
-                          " along the path: raise the model (plan --position) or lower --floor");
+  if (f.min_clearance.distance_m < o.clearance_m) {
+    const Clearance& c = f.min_clearance;
+    const bool floor = c.b == "floor";
+    std::string what = c.distance_m <= 0 ? "the " + c.a + " would hit the " + c.b
+                                         : "the " + c.a + " would come within " + mm(c.distance_m) +
+                                               " of the " + c.b;
+    std::string advice;
+    if (floor)
+      advice =
+          "raise the model (plan --position, z), mount the display so the arm can stay "
+          "higher, or if the table really is lower, give --floor";
+    else if (c.b == "camera" || c.b == "tripod")
+      advice =
+          "move the camera further from the sweep (--camera-pose), or the model away from "
+          "it (plan --position)";
+    else if (c.a == "display" || c.a == "camera")
+      advice =
+          "mount the display further from the flange or turned (--mount), or move the "
+          "model (plan --position) so the arm stretches less";
+    else
+      advice =
+          "move the model (plan --position) so the arm takes another posture, or the "
+          "obstacle away";
+    sw.problems.push_back(what + " (clearance " + mm(o.clearance_m) + ") " +
+                          mm(f.min_clearance_s_m) + " along the path: " + advice +
+                          "; --clearance sets the distance kept");
+  }
   return sw;
 }
 

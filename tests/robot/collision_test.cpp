@@ -219,25 +219,53 @@ TEST(ArmGeometry, the_capsules_hold_every_vertex_of_urs_collision_meshes) {
 }
 
 TEST(Collision, the_skipped_capsules_keep_their_distance) {
-  // The checker skips two capsule pairs (collision.cpp): the base and the upper arm's housing
-  // about the shoulder axis; wrist 1's housing about the wrist 2 axis and wrist 3. Over random
-  // joint states their distance does not change: no motion can bring them together.
+  // The checker skips the capsule pairs a joint keeps at a fixed distance (collision.cpp): among
+  // them the base and the upper arm's housing about the shoulder axis, and wrist 1's housing
+  // about the wrist 2 axis with wrist 3. Over random joint states each skipped pair's distance
+  // does not change; every pair it checks moves by more than a centimetre.
   std::mt19937 rng(3);
   for (const URArm& arm : ur_arms()) {
     const auto& caps = link_capsules(arm);
+    const CollisionChecker checker(arm, {});
+    EXPECT_TRUE(checker.skipped(kBase, 0, kUpperArm, 0)) << arm.name;
+    EXPECT_TRUE(checker.skipped(kWrist1, 1, kWrist3, 0)) << arm.name;
+    EXPECT_TRUE(checker.floor_fixed(kUpperArm, 0)) << arm.name;
+    for (std::size_t a = 1; a < caps[kUpperArm].size(); ++a)
+      EXPECT_FALSE(checker.floor_fixed(kUpperArm, a)) << arm.name;
+    for (int i = kForearm; i < kArmLinks; ++i)
+      for (std::size_t a = 0; a < caps[static_cast<std::size_t>(i)].size(); ++a)
+        EXPECT_FALSE(checker.floor_fixed(i, a)) << arm.name;
     auto d = [&](const std::array<Pose, kArmLinks>& L, int i, std::size_t a, int j, std::size_t b) {
       return capsule_capsule_distance(
           transformed(L[static_cast<std::size_t>(i)], caps[static_cast<std::size_t>(i)][a]),
           transformed(L[static_cast<std::size_t>(j)], caps[static_cast<std::size_t>(j)][b]));
     };
-    const auto zero = link_frames(arm, Joints{});
-    for (int n = 0; n < 5000; ++n) {
+    double lo[kArmLinks][kArmLinks][4][4], hi[kArmLinks][kArmLinks][4][4];
+    for (int i = 0; i < kArmLinks; ++i)
+      for (int j = 0; j < kArmLinks; ++j)
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) lo[i][j][a][b] = 1e9, hi[i][j][a][b] = -1e9;
+    for (int n = 0; n < 3000; ++n) {
       const auto L = link_frames(arm, random_joints(rng));
-      EXPECT_NEAR(d(L, kBase, 0, kUpperArm, 0), d(zero, kBase, 0, kUpperArm, 0), 1e-9) << arm.name;
-      for (std::size_t w = 0; w < caps[kWrist3].size(); ++w)
-        EXPECT_NEAR(d(L, kWrist1, 1, kWrist3, w), d(zero, kWrist1, 1, kWrist3, w), 1e-9)
-            << arm.name;
+      for (int i = 0; i < kArmLinks; ++i)
+        for (int j = i + 2; j < kArmLinks; ++j)
+          for (std::size_t a = 0; a < caps[static_cast<std::size_t>(i)].size(); ++a)
+            for (std::size_t b = 0; b < caps[static_cast<std::size_t>(j)].size(); ++b) {
+              const double x = d(L, i, a, j, b);
+              lo[i][j][a][b] = std::min(lo[i][j][a][b], x);
+              hi[i][j][a][b] = std::max(hi[i][j][a][b], x);
+            }
     }
+    for (int i = 0; i < kArmLinks; ++i)
+      for (int j = i + 2; j < kArmLinks; ++j)
+        for (std::size_t a = 0; a < caps[static_cast<std::size_t>(i)].size(); ++a)
+          for (std::size_t b = 0; b < caps[static_cast<std::size_t>(j)].size(); ++b) {
+            const double range = hi[i][j][a][b] - lo[i][j][a][b];
+            if (checker.skipped(i, a, j, b))
+              EXPECT_LT(range, 1e-9) << arm.name << " " << link_name(i) << " / " << link_name(j);
+            else
+              EXPECT_GT(range, 0.01) << arm.name << " " << link_name(i) << " / " << link_name(j);
+          }
   }
 }
 

@@ -3,6 +3,7 @@
 // covering, checked sweep, with the paper's efficiency figure gamma (§3.2.5, Table 1).
 #include <Eigen/Geometry>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,11 @@ struct PlanOptions {
   /// The model's axis that points up in the robot's base frame (base +z): the model is turned
   /// by the smallest rotation that takes it there. Many files are y-up (the bundled dragon).
   Eigen::Vector3d model_up{0.0, 0.0, 1.0};
+  /// The model's turn about the base's vertical axis (after `model_up`), radians; NaN (the
+  /// default): turned so that the display, on its way through the lit part, heads toward the
+  /// robot's base (the flange leads the display, so the arm then draws back along the sweep
+  /// instead of reaching around the display: docs/planning.md).
+  double heading_rad = std::numeric_limits<double>::quiet_NaN();
   ProxyOptions proxy;
   SkeletonOptions skeleton;
   BackboneOptions backbone;
@@ -59,6 +65,7 @@ struct Plan {
   // Placement. The model frame is the model file's coordinates times `scale` (metres).
   double scale = 1;
   Pose T_base_model = Pose::Identity();
+  double heading_rad = 0;  ///< the model's turn about the base's vertical (PlanOptions)
   DisplaySpec display;
   double fps = 60, speed_m_s = 0;
   CovarianceKind covariance = CovarianceKind::surface;

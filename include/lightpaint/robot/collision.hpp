@@ -30,6 +30,8 @@ struct CollisionScene {
 struct Clearance {
   double distance_m = std::numeric_limits<double>::infinity();
   std::string a, b;
+  /// The lowest point of the moving links (from the upper arm on) and of the tool.
+  double lowest_z_m = std::numeric_limits<double>::infinity();
 };
 
 /// The display's body in its own frame (architecture.md: x right, y down, z into the screen):
@@ -45,22 +47,34 @@ std::vector<NamedBox> camera_and_tripod(const Pose& T_base_camera, double floor_
 
 class CollisionChecker {
  public:
-  /// Pairs checked: every link from the upper arm on (the base and the shoulder never change
-  /// height) and every tool part against the floor; every link
+  /// Pairs checked: every link from the upper arm on and every tool part against the floor (but
+  /// for the upper arm's housing about the shoulder axis, whose height never changes); every link
   /// and tool part against every obstacle; links that are not neighbours in the chain against
-  /// each other (but for two housings a joint keeps at a fixed distance: collision.cpp); the tool
+  /// each other (but for housings a joint keeps at a fixed distance: collision.cpp); the tool
   /// against every link but wrist 3, which carries it.
   CollisionChecker(const URArm& arm, CollisionScene scene);
   /// The smallest clearance at joint state q, and its pair.
   Clearance clearance(const Joints& q) const;
   /// The pairs checked, by name ("wrist 1 / floor", ...), for reports and tests.
   std::vector<std::string> pairs() const;
+  /// Whether capsule a of link i and capsule b of link j are skipped (kept at a fixed distance).
+  bool skipped(int i, std::size_t a, int j, std::size_t b) const {
+    return skip_[static_cast<std::size_t>(i * kArmLinks + j)][a * 4 + b];
+  }
+  /// Whether capsule a of link i is left out of the floor check (its height never changes).
+  bool floor_fixed(int i, std::size_t a) const {
+    return floor_skip_[static_cast<std::size_t>(i)][a];
+  }
   const CollisionScene& scene() const { return scene_; }
 
  private:
   URArm arm_;
   CollisionScene scene_;
   std::vector<std::pair<int, int>> link_pairs_;  // link-link pairs checked
+  /// Per link pair (i * 7 + j), the capsule pairs (a * 4 + b) a joint keeps at a fixed distance.
+  std::array<std::array<bool, 16>, kArmLinks * kArmLinks> skip_{};
+  /// Per link, the capsules whose height never changes (left out of the floor check).
+  std::array<std::array<bool, 4>, kArmLinks> floor_skip_{};
 };
 
 }  // namespace lightpaint

@@ -12,6 +12,7 @@
 #include "lightpaint/core/pose.hpp"
 #include "lightpaint/core/station.hpp"
 #include "lightpaint/core/types.hpp"
+#include "lightpaint/robot/collision.hpp"
 #include "lightpaint/robot/kinematics.hpp"
 
 namespace lightpaint {
@@ -55,6 +56,12 @@ struct SweepInput {
   /// that its pose relative to the display is the same as in that light painting.
   Pose T_base_display_fixed = Pose::Identity();
   Pose T_base_camera_virtual = Pose::Identity();
+  /// Light painting: where the (real, fixed) camera stands, when known: it and its tripod are
+  /// obstacles. Kinetic mode: the fixed display is the obstacle, the camera the tool.
+  std::optional<Pose> T_base_camera;
+  /// Anything else the arm must keep clear of (boxes in the base frame; lightpaint program
+  /// --obstacles).
+  std::vector<NamedBox> obstacles;
 };
 
 struct SweepOptions {
@@ -67,9 +74,12 @@ struct SweepOptions {
   double min_wrist_deg = 5;               ///< |q5| from 0 and 180 degrees
   double min_elbow_deg = 5;               ///< |q3| from 0 and 180 degrees
   double min_shoulder_m = 0.05;           ///< wrist centre from the base-shoulder plane
-  /// No part of the flange or of the display's (camera's) centre and corners goes below this
-  /// height in the base frame (the table the arm stands on is at 0).
+  /// The table the arm stands on, as a height in the base frame (0: the base's own plane).
   double floor_m = 0.0;
+  /// No link, display (camera) or obstacle comes closer than this to another at any servo step
+  /// (links and the tool against the floor, the camera and the obstacles; links against links
+  /// that are not neighbours; the display against the arm).
+  double clearance_m = 0.02;
 };
 
 /// One sample of the timed motion.
@@ -90,9 +100,16 @@ struct SweepFigures {
   double max_joint_speed_fraction = 0;          ///< of the rated speed, worst joint
   SingularityMargin min_margin;                 ///< each the smallest along the path
   double min_singularity_margin = 0;            ///< SingularityMargin::normalized, smallest
-  double min_height_m = 0;                      ///< lowest flange or tool point
+  double min_height_m = 0;  ///< lowest point of the moving links and the tool, base frame
+  /// The smallest distance between two parts that could meet (collision.hpp) over the sweep,
+  /// which two, and where (arc length).
+  Clearance min_clearance;
+  double min_clearance_s_m = 0;
   bool reachable = false;
   int branch = -1;  ///< which of the 8 IK solutions at the start the path follows
+  /// That branch in words ("shoulder left, elbow up, wrist down") and why it was chosen.
+  std::string branch_name, branch_reason;
+  int branches_continuous = 0;  ///< branches that follow the whole path without a flip
 };
 
 struct Sweep {
@@ -105,7 +122,13 @@ struct Sweep {
   /// What makes the sweep impossible or unsafe, each with what to change. Empty: the arm can do it.
   std::vector<std::string> problems;
   ToolPath path{{0, 1}, {Pose::Identity(), Pose::Identity()}};
+  /// Whether the camera's pose was known, so the camera and its tripod were checked.
+  bool camera_checked = false;
 };
+
+/// The scene of a sweep's collision check: the floor, the camera (light painting) or the fixed
+/// display (kinetic), the obstacles, and the tool on the flange.
+CollisionScene sweep_scene(const SweepInput& input, const SweepOptions& options);
 
 /// Times the plan's path and solves and checks the arm's motion along it. Never throws for a
 /// sweep the arm cannot do (see `problems`); throws InputError for malformed input (fewer than
