@@ -136,6 +136,7 @@ add_library(lightpaint_robot
   src/robot/collision.cpp
   src/robot/kinematics.cpp
   src/robot/obstacles.cpp
+  src/robot/placement.cpp
   src/robot/rtde_client.cpp
   src/robot/rtde_protocol.cpp
   src/robot/sim_robot.cpp

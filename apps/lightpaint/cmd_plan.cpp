@@ -10,6 +10,7 @@
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/robot/placement.hpp"
 #include "plan_image.hpp"
 
 namespace lightpaint::cli {
@@ -31,6 +32,7 @@ struct PlanArgs {
   std::string position = "600,0,300";
   std::string up = "z";
   std::string heading = "auto";
+  std::string robot, mount;  // place the model for this arm and mount (optional)
   double run_up_mm = 20;
   double clearance_mm = 2;
   double fold_safety_mm = 2;
@@ -52,6 +54,14 @@ nlohmann::json summary(const Plan& p, const std::string& model, const std::strin
           {"path_length_mm", p.path_length_m * 1e3},
           {"lit_length_mm", p.lit_length_m * 1e3},
           {"lit_duration_s", p.lit_length_m / p.speed_m_s},
+          {"lit_frames", p.lit_stations},
+          {"empty_lit_frames", p.empty_lit_stations},
+          {"empty_lit_fraction", p.lit_stations ? static_cast<double>(p.empty_lit_stations) /
+                                                      static_cast<double>(p.lit_stations)
+                                                : 0.0},
+          {"max_turn_accel_rad_s2", p.max_turn_accel_rad_s2},
+          {"transition_mm", {p.transition_start_m * 1000, p.transition_end_m * 1000}},
+          {"heading_deg", p.heading_rad * 180 / std::numbers::pi},
           {"speed_mm_s", p.speed_m_s * 1e3},
           {"stations", p.stations.size()},
           {"coverage", p.coverage},
@@ -122,8 +132,34 @@ int run_plan(const PlanArgs& a) {
   o.backbone.prune_angle_deg = a.prune_angle_deg;
   o.backbone.extend_angle_deg = a.extend_angle_deg;
   o.optimize_path = !a.no_optimize;
+  if (a.robot.empty() != a.mount.empty())
+    throw InputError(
+        "--robot and --mount go together: the arm and the display's mount on its "
+        "flange (x,y,z mm, rx,ry,rz rad) for which the model is placed");
+  if (!a.robot.empty() && a.heading != "auto")
+    throw InputError("--robot chooses the heading for the arm: leave --heading out");
+  const URArm* arm = a.robot.empty() ? nullptr : &ur_arm(a.robot);
+  const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
   const LoadedModel loaded = load_model(a.model);
-  const Plan plan = plan_with_progress(loaded.mesh, o);
+  Plan plan = plan_with_progress(loaded.mesh, o);
+  if (arm) {
+    // Turn the model about the vertical to the heading at which this arm does the sweep best
+    // (every check of lightpaint program, collisions included, at the plan's speed).
+    SweepInput in;
+    in.stations = plan.stations;
+    in.T_base_model = plan.T_base_model;
+    in.display = plan.display;
+    in.plan_speed_m_s = plan.speed_m_s;
+    in.T_ee_tool = mount;
+    const HeadingChoice h = choose_heading(*arm, in, o.model_position_m, SweepOptions{});
+    plan.T_base_model = h.T_base_model;
+    plan.heading_rad = std::remainder(plan.heading_rad + h.heading_rad, 2 * std::numbers::pi);
+    plan.notes.push_back(
+        "placed for the " + arm->name + ": heading " +
+        std::to_string(plan.heading_rad * 180 / std::numbers::pi) + " degrees, the best of " +
+        std::to_string(h.tried) + " (" + std::to_string(h.feasible_count) + " feasible" +
+        (h.feasible ? "" : ": none passes every check; lightpaint program says why") + ")");
+  }
   write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
   if (!a.image.empty()) {
     write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
@@ -139,7 +175,11 @@ int run_plan(const PlanArgs& a) {
             << " mm2 curved vs " << plan.display_area_linear_m2 * 1e6 << " mm2 straight)\n"
             << "coverage " << plan.coverage << ", sweep " << (plan.sweep_valid ? "valid" : "FOLDS")
             << ", display " << (plan.fits_display ? "fits" : "too small") << " ("
-            << static_cast<int>(std::ceil(plan.needed_display_fraction * 100)) << "% used)\n";
+            << static_cast<int>(std::ceil(plan.needed_display_fraction * 100)) << "% used)\n"
+            << plan.lit_stations << " lit frames, " << plan.empty_lit_stations
+            << " of them empty; the display's turn accelerates at most "
+            << plan.max_turn_accel_rad_s2 << " rad/s2 (curvature fades "
+            << plan.transition_start_m * 1e3 << " and " << plan.transition_end_m * 1e3 << " mm)\n";
   for (const std::string& n : plan.notes) std::cout << "note: " << n << "\n";
   std::cout << "wrote " << a.out << (a.image.empty() ? "" : " and " + a.image) << " in "
             << plan.seconds << " s\n";
@@ -187,6 +227,10 @@ void add_plan(CLI::App& app, Action& run) {
                   "the model's turn about the vertical, degrees, or auto: turned so the display "
                   "heads toward the robot's base")
       ->capture_default_str();
+  cmd->add_option("--robot", a->robot,
+                  "place the model for this arm (with --mount): the heading at which it does the "
+                  "sweep best, every check of lightpaint program included");
+  cmd->add_option("--mount", a->mount, "with --robot: T_ee_display as x,y,z (mm),rx,ry,rz (rad)");
   cmd->add_option("--up", a->up,
                   "the model's axis that points up in the robot's frame: x, y, z, -x, -y, -z or "
                   "X,Y,Z (y for y-up files)")

@@ -12,6 +12,7 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <CGAL/alpha_wrap_3.h>
+#include <CGAL/convex_hull_3.h>
 
 #include <CGAL/Random.h>
 
@@ -80,6 +81,23 @@ void collapse_to(SurfaceMesh& sm, std::size_t target) {
 }
 
 }  // namespace
+
+std::vector<Vec3d> convex_hull_vertices(const std::vector<Vec3d>& points) {
+  if (points.size() < 4) return points;
+  std::vector<Point> in;
+  in.reserve(points.size());
+  for (const Vec3d& p : points) in.emplace_back(p.x(), p.y(), p.z());
+  SurfaceMesh hull;
+  CGAL::convex_hull_3(in.begin(), in.end(), hull);
+  std::vector<Vec3d> out;
+  out.reserve(hull.number_of_vertices());
+  for (const auto v : hull.vertices()) {
+    const Point& p = hull.point(v);
+    out.emplace_back(p.x(), p.y(), p.z());
+  }
+  // Degenerate input (all points on a plane or a line) gives no polyhedron: keep every point.
+  return out.size() >= 3 ? out : points;
+}
 
 Mesh decimate(const Mesh& closed_mesh, std::size_t target) {
   SurfaceMesh sm = to_surface_mesh(closed_mesh);

@@ -61,8 +61,13 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
   j["timing"] = {{"fps", p.fps},
                  {"speed_mm_s", p.speed_m_s * kMm},
                  {"spacing_mm", spacing * kMm},
-                 {"lit_duration_s", p.lit_length_m / p.speed_m_s}};
+                 {"lit_duration_s", p.lit_length_m / p.speed_m_s},
+                 {"lit_frames", p.lit_stations},
+                 {"empty_lit_frames", p.empty_lit_stations}};
   j["path"] = {{"degree", p.degree_used},
+               {"transition_start_mm", p.transition_start_m * kMm},
+               {"transition_end_mm", p.transition_end_m * kMm},
+               {"max_turn_accel_rad_s2", p.max_turn_accel_rad_s2},
                {"length_mm", p.path_length_m * kMm},
                {"lit_length_mm", p.lit_length_m * kMm},
                {"run_up_mm", p.run_up_m * kMm},

@@ -218,8 +218,9 @@ class Fade {
   Vec3d end_ = Vec3d::Zero(), direction_ = Vec3d::UnitZ();
 };
 
-// The path: the lead-in (a curvature fade, then straight), the fitted polynomial by arc length,
-// the lead-out.
+// The path: the fitted polynomial by arc length, followed between two cut points c0 and c1 (its
+// own arc length), where curvature fades hand over to straight lines without end on both sides.
+// Arc length sigma on the path is measured from the cut point c0 (negative before it).
 class SweepPath {
  public:
   SweepPath(PolynomialCurve curve, int samples = 4096) : curve_(std::move(curve)) {
@@ -232,65 +233,89 @@ class SweepPath {
       s_[i] = i == 0 ? 0.0 : s_[i - 1] + (p - prev).norm();
       prev = p;
     }
-    p0_ = curve_.point(0);
-    p1_ = curve_.point(1);
-    curve_frame(0, t0_, k0_);
-    curve_frame(1, t1_, k1_);
+    set_transitions(0, 0, curve_length(), 0);
   }
-  /// The fades at both ends (their lengths along the parameter, m); 0 makes an end straight.
-  void set_fades(double start, double end) {
-    start_fade_ = Fade(p0_, -t0_, k0_, std::max(start, 1e-9));
-    end_fade_ = Fade(p1_, t1_, k1_, std::max(end, 1e-9));
+  /// The curve is followed on [c0, c1] of its arc length; before c0 a fade of length f0, after c1
+  /// one of length f1 take its curvature to zero (f = 0: straight at once).
+  void set_transitions(double c0, double f0, double c1, double f1) {
+    c0_ = std::clamp(c0, 0.0, curve_length());
+    c1_ = std::clamp(c1, c0_, curve_length());
+    Vec3d p, t, k;
+    curve_at(c0_, p, t, k);
+    start_fade_ = Fade(p, -t, k, std::max(f0, 1e-9));
+    curve_at(c1_, p, t, k);
+    end_fade_ = Fade(p, t, k, std::max(f1, 1e-9));
   }
   const Fade& start_fade() const { return start_fade_; }
   const Fade& end_fade() const { return end_fade_; }
-  void set_extensions(double before, double after) {
-    before_ = before;
-    after_ = after;
-  }
   double curve_length() const { return s_.back(); }
-  double length() const { return before_ + curve_length() + after_; }
-  const Vec3d& start_point() const { return p0_; }
-  const Vec3d& end_point() const { return p1_; }
-  const Vec3d& start_tangent() const { return t0_; }
-  const Vec3d& end_tangent() const { return t1_; }
+  /// The part of the curve followed, c1 - c0.
+  double followed_length() const { return c1_ - c0_; }
+  /// The curve's curvature (magnitude) at its arc length c.
+  double curvature_at(double c) const {
+    Vec3d p, t, k;
+    curve_at(c, p, t, k);
+    return k.norm();
+  }
 
-  /// Position, unit tangent and curvature vector (dT/ds) at arc length s.
-  void evaluate(double s, Vec3d& p, Vec3d& t, Vec3d& k) const {
-    const double c = s - before_;
-    if (c <= 0) {
-      start_fade_.evaluate(-c, p, t, k);
+  /// Position, unit tangent and curvature vector (dT/ds) at path arc length sigma.
+  void evaluate(double sigma, Vec3d& p, Vec3d& t, Vec3d& k) const {
+    if (sigma <= 0) {
+      start_fade_.evaluate(-sigma, p, t, k);
       t = -t;  // the fade runs outward, the path inward
       return;
     }
-    if (c >= curve_length()) {
-      end_fade_.evaluate(c - curve_length(), p, t, k);
+    if (sigma >= followed_length()) {
+      end_fade_.evaluate(sigma - followed_length(), p, t, k);
       return;
     }
-    const auto it = std::upper_bound(s_.begin(), s_.end(), c);
-    const std::size_t i = static_cast<std::size_t>(it - s_.begin()) - 1;
-    const double f = (c - s_[i]) / std::max(s_[i + 1] - s_[i], 1e-300);
-    const double u = u_[i] + f * (u_[i + 1] - u_[i]);
-    p = curve_.point(u);
-    curve_frame(u, t, k);
+    curve_at(c0_ + sigma, p, t, k);
   }
 
  private:
-  void curve_frame(double u, Vec3d& t, Vec3d& k) const {
+  void curve_at(double c, Vec3d& p, Vec3d& t, Vec3d& k) const {
+    const auto it = std::upper_bound(s_.begin(), s_.end(), c);
+    const std::size_t i =
+        std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - s_.begin(), 1)),
+                 s_.size() - 1) -
+        1;
+    const double f = std::clamp((c - s_[i]) / std::max(s_[i + 1] - s_[i], 1e-300), 0.0, 1.0);
+    const double u = u_[i] + f * (u_[i + 1] - u_[i]);
+    p = curve_.point(u);
     tangent_and_curvature(curve_.first_derivative(u), curve_.second_derivative(u), t, k);
   }
   PolynomialCurve curve_;
   std::vector<double> u_, s_;
-  Vec3d p0_, p1_, t0_, t1_, k0_, k1_;
+  double c0_ = 0, c1_ = 0;
   Fade start_fade_, end_fade_;
-  double before_ = 0, after_ = 0;
 };
+
+// How long a curvature fade must be for the display's turn to change no faster than
+// `max_turn_accel` at speed v: the turn rate is v kappa, so fading kappa over L at speed v turns
+// it at v² kappa / L per second. Scanning inward from the curve's end `from_end` (true: its end,
+// false: its start), the shortest L whose starting curvature satisfies L >= v² kappa / a; at
+// least `min_m`, at most `max_m`.
+double fade_length(const SweepPath& path, bool from_end, double v, double max_turn_accel,
+                   double min_m, double max_m) {
+  const double len = path.curve_length();
+  const int steps = 400;
+  for (int i = 0; i <= steps; ++i) {
+    const double L = max_m * i / steps;
+    if (L < min_m) continue;
+    const double c = from_end ? len - L : L;
+    if (L >= v * v * path.curvature_at(std::clamp(c, 0.0, len)) / max_turn_accel) return L;
+  }
+  return max_m;
+}
 
 // One attempt at a given degree: everything that depends on the curve.
 struct Sweep {
   int degree = 0;
   PolynomialCurve curve;
   double before = 0, after = 0, run_up = 0, length = 0, lit_length = 0;
+  double step = 0, fade_start = 0, fade_end = 0;
+  std::size_t lit_first = 0, lit_count = 0, empty_lit = 0;
+  double turn_accel = 0;  // the display's largest angular acceleration at the lit speed, rad/s²
   std::vector<double> s;
   std::vector<Vec3d> origin, tangent, x_axis, y_axis, curvature;  // the RMF per station
   std::vector<std::vector<Vec2>> hulls;  // per station, its cross-section's hull (RMF coords)
@@ -413,6 +438,8 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   plan.proxy.mesh = Mesh{};
   Contour contour;
   const std::size_t nv = mesh.positions.size();
+  // The model's convex hull: whether a plane cuts the model is decided by its vertices alone.
+  const std::vector<Vec3d> hull_points = convex_hull_vertices(mesh.positions);
   const double W = o.display.width_m, H = o.display.height_m;
 
   // Everything that depends on the curve; `coarse_stations` > 0 spaces the stations for that many
@@ -424,43 +451,123 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     sw.degree = curve.degree();
     sw.curve = curve;
     SweepPath path(sw.curve);
-    // Extend along the end tangents until the end planes clear every vertex; the curvature fades
-    // over the first part of each extension (at most fade_m), so the extension ends turned a
-    // little further and is measured again from there.
-    double before = 0, after = 0;
-    for (const Vec3d& v : mesh.positions) {
-      before = std::max(before, (path.start_point() - v).dot(path.start_tangent()));
-      after = std::max(after, (v - path.end_point()).dot(path.end_tangent()));
+    // Where the plane at path arc length sigma cuts the model: the hull's vertices lie on both
+    // of its sides.
+    auto cuts = [&](double sigma) {
+      Vec3d p, t, k;
+      path.evaluate(sigma, p, t, k);
+      double lo = 1e300, hi = -1e300;
+      for (const Vec3d& q : hull_points) {
+        const double d = t.dot(q - p);
+        lo = std::min(lo, d), hi = std::max(hi, d);
+      }
+      return lo < 0 && hi > 0;
+    };
+    // The lit part is where the display shows content: from the first plane that cuts the model
+    // to the last (a, b, on the path followed by the curve with its transitions). Its stations are
+    // laid half a spacing before a, so at most one lit station at each end shows nothing. The
+    // transitions' lengths depend on the speed, the speed (for a given exposure) on b - a: two
+    // rounds settle it.
+    const double curve_len = path.curve_length();
+    double speed = o.exposure_s > 0 ? 0.0 : o.speed_m_s;
+    double sa = 0, sb = 0, step = 0;
+    std::size_t lit_n = 0;
+    for (int round = 0; round < 3; ++round) {
+      if (speed > 0) {
+        const double max_fade = 0.45 * curve_len;
+        const double f0 =
+            fade_length(path, false, speed, o.max_turn_accel_rad_s2, o.fade_m, max_fade);
+        const double f1 =
+            fade_length(path, true, speed, o.max_turn_accel_rad_s2, o.fade_m, max_fade);
+        path.set_transitions(f0, f0, curve_len - f1, f1);
+      } else {
+        path.set_transitions(o.fade_m, o.fade_m, curve_len - o.fade_m, o.fade_m);
+      }
+      sw.fade_start = path.start_fade().length();
+      sw.fade_end = path.end_fade().length();
+      // Beyond these the planes clear every vertex.
+      const Fade &fs = path.start_fade(), &fe = path.end_fade();
+      double beyond_start = 0, beyond_end = 0;
+      for (const Vec3d& q : hull_points) {
+        beyond_start = std::max(beyond_start, (q - fs.end()).dot(fs.direction()));
+        beyond_end = std::max(beyond_end, (q - fe.end()).dot(fe.direction()));
+      }
+      const double lo = -(fs.length() + beyond_start + o.clearance_m);
+      const double hi = path.followed_length() + fe.length() + beyond_end + o.clearance_m;
+      const int grid = 400;  // then bisection: a plane that only grazes a corner may be missed
+      const double h = (hi - lo) / grid;
+      int first = -1, last = -1;
+      for (int g = 0; g <= grid; ++g) {
+        if (cuts(lo + g * h)) {
+          if (first < 0) first = g;
+          last = g;
+        }
+      }
+      if (first < 0) throw InputError("no display plane along the path cuts the model");
+      auto refine = [&](double out, double in) {  // cuts(in) holds, cuts(out) does not
+        for (int it = 0; it < 40; ++it) {
+          const double m = 0.5 * (out + in);
+          (cuts(m) ? in : out) = m;
+        }
+        return in;
+      };
+      sa = first > 0 ? refine(lo + (first - 1) * h, lo + first * h) : lo;
+      sb = last < grid ? refine(lo + (last + 1) * h, lo + last * h) : hi;
+      const double content = std::max(sb - sa, 1e-6);
+      if (coarse_stations > 0) {
+        // `coarse_stations` over the whole path, run-ups included, as the optimiser was tuned.
+        lit_n = static_cast<std::size_t>(
+            std::max(8.0, std::round(coarse_stations * content / (content + 2 * o.run_up_m))));
+        step = content / (static_cast<double>(lit_n) - 1.5);
+        const double lit = content;
+        speed = o.exposure_s > 0 ? lit / o.exposure_s : o.speed_m_s;
+      } else if (o.exposure_s > 0) {
+        // Exactly exposure x fps frames; the last lit station lies on b.
+        lit_n = static_cast<std::size_t>(std::max(3L, std::lround(o.exposure_s * o.fps)));
+        step = content / (static_cast<double>(lit_n) - 1.5);
+        speed = step * o.fps;
+      } else {
+        step = o.speed_m_s / o.fps;
+        lit_n = static_cast<std::size_t>(std::ceil(content / step + 1.5));
+        break;  // the speed is given: the transitions do not change
+      }
     }
-    before += o.clearance_m, after += o.clearance_m;
-    path.set_fades(std::min(before, o.fade_m), std::min(after, o.fade_m));
-    const Fade &fs = path.start_fade(), &fe = path.end_fade();
-    double beyond_start = -1e300, beyond_end = -1e300;
-    for (const Vec3d& v : mesh.positions) {
-      beyond_start = std::max(beyond_start, (v - fs.end()).dot(fs.direction()));
-      beyond_end = std::max(beyond_end, (v - fe.end()).dot(fe.direction()));
-    }
-    sw.before = fs.length() + std::max(0.0, beyond_start + o.clearance_m);
-    sw.after = fe.length() + std::max(0.0, beyond_end + o.clearance_m);
-    sw.run_up = o.run_up_m;
-    path.set_extensions(sw.run_up + sw.before, sw.after + sw.run_up);
-    sw.length = path.length();
-    sw.lit_length = sw.length - 2 * sw.run_up;
-    const double speed = o.exposure_s > 0 ? sw.lit_length / o.exposure_s : o.speed_m_s;
-    const double step = coarse_stations > 0 ? sw.length / coarse_stations : speed / o.fps;
-    if (!(step > 0) || sw.length / step > 400000) {
-      throw InputError("the sweep would have " + std::to_string(sw.length / step) +
-                       " stations (speed " + std::to_string(speed * 1000) + " mm/s at " +
-                       std::to_string(o.fps) + " fps): raise the speed or lower the exposure");
+    if (!(step > 0) || static_cast<double>(lit_n) > 400000) {
+      throw InputError("the sweep would have " + std::to_string(lit_n) + " stations (speed " +
+                       std::to_string(speed * 1000) + " mm/s at " + std::to_string(o.fps) +
+                       " fps): raise the speed or lower the exposure");
     }
     plan.speed_m_s = speed;
-    const std::size_t n = static_cast<std::size_t>(std::floor(sw.length / step)) + 1;
+    // Stations on one grid: the run-up (at least run_up_m, unlit, for the robot to reach the
+    // speed), the lit ones, one interval more (the last frame is shown while the display covers
+    // it) and the run-out. The path follows the curve with its transitions all the way: curvature
+    // continuous, its rate bounded.
+    const std::size_t k0 = static_cast<std::size_t>(std::ceil(o.run_up_m / step - 1e-9));
+    const std::size_t k1 = k0;
+    const std::size_t n = k0 + lit_n + 1 + k1;
+    const double s_first = sa - 0.5 * step - static_cast<double>(k0) * step;
+    sw.step = step;
+    sw.lit_first = k0;
+    sw.lit_count = lit_n;
+    sw.run_up = static_cast<double>(k0) * step;
+    sw.lit_length = static_cast<double>(lit_n) * step;
+    sw.length = static_cast<double>(n - 1) * step;
+    sw.before = std::max(0.0, -(sa - 0.5 * step));
+    sw.after = std::max(
+        0.0, (sa - 0.5 * step + static_cast<double>(lit_n) * step) - path.followed_length());
     sw.s.resize(n);
     sw.origin.resize(n), sw.tangent.resize(n), sw.x_axis.resize(n), sw.y_axis.resize(n);
     sw.curvature.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
-      sw.s[k] = std::min(sw.length, static_cast<double>(k) * step);
-      path.evaluate(sw.s[k], sw.origin[k], sw.tangent[k], sw.curvature[k]);
+      sw.s[k] = static_cast<double>(k) * step;
+      path.evaluate(s_first + sw.s[k], sw.origin[k], sw.tangent[k], sw.curvature[k]);
+    }
+    // How fast the display's turn changes at the lit speed: its angular velocity per unit
+    // speed is T x K, so its angular acceleration is v² |d(T x K)/ds|.
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const Vec3d w0 = sw.tangent[k].cross(sw.curvature[k]);
+      const Vec3d w1 = sw.tangent[k + 1].cross(sw.curvature[k + 1]);
+      sw.turn_accel = std::max(sw.turn_accel, speed * speed * (w1 - w0).norm() / step);
     }
     // Rotation-minimising frame by double reflection (Wang et al. 2008), started from the OBB
     // axis most across the path.
@@ -489,14 +596,18 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
         sw.y_axis[k + 1] = tn.cross(r);
       }
     }
-    // Cross-sections at every station.
-    sw.hulls.resize(n);
+    // Cross-sections at every lit station (the display is dark elsewhere).
+    sw.hulls.assign(n, {});
     std::vector<Vec2> pts;
-    for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t lit_end = k0 + lit_n;  // one past the last lit station
+    for (std::size_t k = k0; k < lit_end; ++k) {
       if (k % 64 == 0 && coarse_stations == 0) report("cross-sections", static_cast<double>(k) / n);
       (coarse_stations > 0 && !on_model ? proxy_slicer : slicer)
           .slice(Plane{sw.tangent[k], sw.tangent[k].dot(sw.origin[k])}, contour);
-      if (contour.points.empty()) continue;
+      if (contour.points.empty()) {
+        ++sw.empty_lit;
+        continue;
+      }
       pts.clear();
       for (const Vec3d& p : contour.points) {
         const Vec3d d = p - sw.origin[k];
@@ -510,13 +621,14 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     sw.vertex_t.assign(nv, 0.0);
     sw.crossings.assign(nv, 0);
     std::vector<double> prev(nv);
-    for (std::size_t k = 0; k < n && (coarse_stations == 0 || on_model); ++k) {
+    // Over the lit part: from the first lit station to one interval past the last.
+    for (std::size_t k = k0; k <= lit_end && (coarse_stations == 0 || on_model); ++k) {
       if (k % 64 == 0 && coarse_stations == 0) report("coverage", static_cast<double>(k) / n);
       const Vec3d& t = sw.tangent[k];
       const double off = t.dot(sw.origin[k]);
       for (std::size_t v = 0; v < nv; ++v) {
         const double d = t.dot(mesh.positions[v]) - off;
-        if (k > 0 && (prev[v] >= 0) != (d >= 0)) {
+        if (k > k0 && (prev[v] >= 0) != (d >= 0)) {
           if (sw.crossings[v]++ == 0) {
             const double lam = prev[v] / (prev[v] - d);
             const Vec3d q = mesh.positions[v];
@@ -576,6 +688,10 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     // path bends: a test that does not depend on the station spacing, so quick evaluations on
     // coarse stations judge folds as the frame spacing will.
     if (sw.margin < o.fold_safety_m) sw.valid = false;
+    // Too abrupt a turn for this speed (the transitions keep to the limit; a tight polynomial
+    // may not): the robot would see it as an acceleration spike. A fifth over the limit is
+    // allowed for the fades' approximation of a clothoid.
+    if (sw.turn_accel > 1.2 * o.max_turn_accel_rad_s2) sw.valid = false;
     return sw;
   };
   constexpr int kCoarse = 80;  // stations of a quick evaluation
@@ -774,6 +890,12 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   plan.min_radius_m = sw.min_radius;
   plan.lit_half_extent_m = sw.half_extent;
   plan.fold_margin_m = sw.margin;
+  plan.station_spacing_m = sw.step;
+  plan.empty_lit_stations = sw.empty_lit;
+  plan.lit_stations = sw.lit_count;
+  plan.max_turn_accel_rad_s2 = sw.turn_accel;
+  plan.transition_start_m = sw.fade_start;
+  plan.transition_end_m = sw.fade_end;
 
   // A slowly varying twist (beyond a constant one): the display turns about the path at a
   // constant rate, twist(t) = twist0 + rate (t - 1/2) with t = s / length, when that shrinks the
@@ -827,7 +949,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   for (std::size_t k = 0; k < sw.s.size(); ++k) {
     Station& st = plan.stations[k];
     st.s = sw.s[k];
-    st.lit = st.s >= sw.run_up - 1e-12 && st.s <= sw.length - sw.run_up + 1e-12;
+    st.lit = k >= sw.lit_first && k < sw.lit_first + sw.lit_count;
     const double th = twist_at(station_t[k]);
     const double c = std::cos(th), s = std::sin(th);
     const Vec3d X = c * sw.x_axis[k] + s * sw.y_axis[k];

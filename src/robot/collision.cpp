@@ -168,16 +168,24 @@ Clearance CollisionChecker::clearance(const Joints& q) const {
       d = std::min(d, distance(world[static_cast<std::size_t>(i)][k]));
     return d;
   };
-  // The base stands on the floor and the shoulder turns about the vertical base axis above it:
-  // their heights never change (on the CB3 arms the shoulder's capsule reaches below the
-  // flange of the base). Every link from the upper arm on can come down.
+  // The parts whose height never changes (the base, the shoulder turning about the vertical, the
+  // upper arm's housing about the shoulder axis) are left out: on the CB3 arms their capsules
+  // reach below the base's top. Every link from the upper arm on can come down.
   for (int i = kUpperArm; i < kArmLinks; ++i) {
-    keep(best,
-         link_vs(i, [&](const Capsule& c) { return capsule_floor_clearance(c, scene_.floor_z_m); }),
-         link_name(i), "floor");
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < count[static_cast<std::size_t>(i)]; ++k) {
+      if (floor_skip_[static_cast<std::size_t>(i)][k]) continue;
+      d = std::min(
+          d, capsule_floor_clearance(world[static_cast<std::size_t>(i)][k], scene_.floor_z_m));
+    }
+    keep(best, d, link_name(i), "floor");
+    best.lowest_z_m = std::min(best.lowest_z_m, scene_.floor_z_m + d);
   }
-  for (std::size_t t = 0; t < tool.size(); ++t)
-    keep(best, box_floor_clearance(tool[t], scene_.floor_z_m), scene_.tool[t].name, "floor");
+  for (std::size_t t = 0; t < tool.size(); ++t) {
+    const double d = box_floor_clearance(tool[t], scene_.floor_z_m);
+    keep(best, d, scene_.tool[t].name, "floor");
+    best.lowest_z_m = std::min(best.lowest_z_m, scene_.floor_z_m + d);
+  }
   for (const NamedBox& o : scene_.obstacles) {
     for (int i = 0; i < kArmLinks; ++i) {
       keep(best, link_vs(i, [&](const Capsule& c) { return capsule_box_distance(c, o.box); }),

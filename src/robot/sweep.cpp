@@ -137,13 +137,18 @@ ToolPath display_path(const std::vector<Station>& stations, const Pose& T_base_m
 
 bool lit_range(const std::vector<Station>& stations, double& start, double& end) {
   bool any = false;
-  for (const Station& st : stations) {
-    if (!st.lit) continue;
-    if (!any) start = st.s;
-    end = st.s;
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    if (!stations[i].lit) continue;
+    if (!any) start = stations[i].s;
+    last = i;
     any = true;
   }
-  return any;
+  if (!any) return false;
+  // The last frame is shown while the display covers one more station interval.
+  const double spacing = stations.size() >= 2 ? stations[1].s - stations[0].s : 0.0;
+  end = last + 1 < stations.size() ? stations[last + 1].s : stations[last].s + spacing;
+  return true;
 }
 
 CollisionScene sweep_scene(const SweepInput& in, const SweepOptions& o) {

@@ -87,6 +87,14 @@ TEST(CliProgram, each_kind_of_bad_input_is_a_clear_error) {
       << "{\"setup\": \"camera-on-robot\", \"T_ee_camera\": [1,0,0,0, 0,1,0,0, 0,0,1,0.05, "
          "0,0,0,1],"
          " \"T_base_display\": [1,0,0,0.5, 0,1,0,0, 0,0,1,0.3, 0,0,0,1]}";
+  std::ofstream(dir / "notjson.json") << "{boxes: ";
+  std::ofstream(dir / "noboxes.json") << "{\"box\": []}";
+  std::ofstream(dir / "nocenter.json") << "{\"boxes\": [{\"size_mm\": [1, 2, 3]}]}";
+  std::ofstream(dir / "flat.json")
+      << "{\"boxes\": [{\"center_mm\": [0, 0, 0], \"size_mm\": [100, 0, 100]}]}";
+  // A 2 m wall through the whole workspace in front of the robot.
+  std::ofstream(dir / "wall.json") << "{\"boxes\": [{\"name\": \"wall\", \"center_mm\": [500, 0, "
+                                      "500], \"size_mm\": [20, 4000, 2000]}]}";
   const std::vector<std::pair<std::string, std::string>> cases{
       {"program /no/such/plan.json " + kMount, "no/such"},
       {"program " + plan + " --robot ur11 " + kMount, "ur11"},
@@ -99,6 +107,19 @@ TEST(CliProgram, each_kind_of_bad_input_is_a_clear_error) {
       {"program " + plan + " --handeye " + (dir / "bad.json").string(), "T_ee_display"},
       {"program " + plan + " --handeye " + (dir / "kinetic.json").string(), "--camera-pose"},
       {"program " + plan + " --robot ur10 " + kMount + " --servo-hz 500", "--servo-hz"},
+      {"program " + plan + " " + kMount + " --clearance -5", "--clearance"},
+      {"program " + plan + " " + kMount + " --floor nan", "--floor"},
+      {"program " + plan + " " + kMount + " --obstacles /no/such/obstacles.json", "obstacles"},
+      {"program " + plan + " " + kMount + " --obstacles " + (dir / "notjson.json").string(),
+       "not valid JSON"},
+      {"program " + plan + " " + kMount + " --obstacles " + (dir / "noboxes.json").string(),
+       "\"boxes\""},
+      {"program " + plan + " " + kMount + " --obstacles " + (dir / "nocenter.json").string(),
+       "center_mm"},
+      {"program " + plan + " " + kMount + " --obstacles " + (dir / "flat.json").string(),
+       "positive"},
+      // An obstacle where the display passes: refused, saying which part meets it.
+      {"program " + plan + " " + kMount + " --obstacles " + (dir / "wall.json").string(), "wall"},
   };
   for (const auto& [args, word] : cases) {
     const Result r = run(args + out);

@@ -12,6 +12,7 @@
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/planner.hpp"
 #include "lightpaint/planning/skeleton.hpp"
+#include "lightpaint/slicing/slicer.hpp"
 
 namespace lightpaint {
 namespace {
@@ -80,6 +81,7 @@ TEST(Planner, the_model_is_turned_so_its_up_axis_points_up_in_the_base_frame) {
   const Mesh m = shapes::tube(axis, 0.8, 24);
   PlanOptions o = test_options();
   o.optimize_path = false;
+  o.heading_rad = 0;  // no turn about the vertical (the next test turns it)
   const Plan z_up = plan_sweep(m, o);
   EXPECT_TRUE(z_up.T_base_model.linear().isIdentity(1e-12));
   for (const Vec3d& up : {Vec3d(0, 1, 0), Vec3d(0, 0, -1), Vec3d(1, 1, 0)}) {
@@ -99,6 +101,33 @@ TEST(Planner, the_model_is_turned_so_its_up_axis_points_up_in_the_base_frame) {
   EXPECT_THROW(plan_sweep(m, o), InputError);
 }
 
+TEST(Planner, the_model_is_turned_so_the_display_heads_toward_the_robot) {
+  // By default the model turns about the vertical so that, across the lit part, the display
+  // moves toward the robot's base: the arm draws back along the sweep (docs/planning.md). The
+  // sweep in the model frame is the same as without the turn.
+  std::vector<Vec3d> axis;
+  for (int i = 0; i <= 30; ++i) axis.emplace_back(0.2 * i, 0.1 * i, 0.02 * i);
+  const Mesh m = shapes::tube(axis, 0.8, 24);
+  PlanOptions o = test_options();
+  o.optimize_path = false;
+  for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.6, 0, 0.3), Eigen::Vector3d(0, -0.5, 0.4)}) {
+    o.model_position_m = at;
+    const Plan p = plan_sweep(m, o);
+    Vec3d first = Vec3d::Zero(), last = Vec3d::Zero();
+    bool any = false;
+    for (const Station& st : p.stations) {
+      if (!st.lit) continue;
+      const Vec3d x = p.T_base_model * st.T_model_display.translation();
+      if (!any) first = x;
+      last = x, any = true;
+    }
+    const Eigen::Vector2d chord = (last - first).head<2>(), toward = -at.head<2>();
+    EXPECT_GT(chord.normalized().dot(toward.normalized()), 0.999) << at.transpose();
+    EXPECT_NEAR((p.T_base_model * p.obb.center - at).norm(), 0, 1e-12);
+    EXPECT_NEAR((p.T_base_model.linear() * Vec3d::UnitZ() - Vec3d::UnitZ()).norm(), 0, 1e-12);
+  }
+}
+
 TEST(Planner, a_bent_tube_is_swept_along_its_arc_with_a_small_display) {
   const double radius = 100, tube = 12;
   const Plan p = plan_sweep(shapes::tube(arc_points(radius, kPi, 60), tube, 24), test_options());
@@ -112,6 +141,58 @@ TEST(Planner, a_bent_tube_is_swept_along_its_arc_with_a_small_display) {
   }
   // The display needs about the tube's diameter, not the arc's.
   EXPECT_LT(p.content_extent_m.maxCoeff() / p.scale, 3.5 * tube);
+}
+
+TEST(Planner, every_lit_station_shows_content_but_at_most_one_at_each_end) {
+  // The lit part is trimmed to the planes that cut the model: exposure x fps frames, every one
+  // of them showing a contour but for the first and the last (half a spacing outside the model).
+  const Mesh tube = shapes::tube(arc_points(100, 0.8 * kPi, 60), 12, 24);
+  PlanOptions o = test_options();
+  o.exposure_s = 6;
+  const Plan p = plan_sweep(tube, o);
+  expect_sound(p);
+  EXPECT_EQ(p.lit_stations, static_cast<std::size_t>(std::lround(o.exposure_s * o.fps)));
+  EXPECT_NEAR(p.lit_length_m / p.speed_m_s, o.exposure_s, 1e-9);
+  const Mesh model = scaled_model(tube, p.scale);
+  Slicer slicer(model);
+  Contour c;
+  std::vector<std::size_t> lit;
+  for (std::size_t k = 0; k < p.stations.size(); ++k)
+    if (p.stations[k].lit) lit.push_back(k);
+  ASSERT_EQ(lit.size(), p.lit_stations);
+  EXPECT_EQ(lit.back() - lit.front() + 1, lit.size());  // one run
+  std::size_t empty = 0;
+  for (std::size_t i = 0; i < lit.size(); ++i) {
+    const Pose& T = p.stations[lit[i]].T_model_display;
+    const Vec3d n = T.linear().col(2);
+    slicer.slice(Plane{n, n.dot(T.translation())}, c);
+    if (c.points.empty()) {
+      ++empty;
+      EXPECT_TRUE(i == 0 || i + 1 == lit.size()) << "lit station " << i << " of " << lit.size();
+    }
+  }
+  EXPECT_EQ(empty, p.empty_lit_stations);
+  EXPECT_LE(empty, 2u);
+}
+
+TEST(Planner, the_displays_turn_accelerates_no_faster_than_the_limit) {
+  // Curvature fades at the ends of the fitted curve, sized from the speed: the display's
+  // angular acceleration stays near the limit (a fifth over for the fades' shape), where a
+  // millimetre's fade (the plan before) stepped it far beyond. A lower limit, longer fades.
+  const Mesh tube = shapes::tube(arc_points(100, 0.8 * kPi, 60), 12, 24);
+  PlanOptions o = test_options();
+  o.exposure_s = 3;
+  const Plan smooth = plan_sweep(tube, o);
+  expect_sound(smooth);
+  EXPECT_LE(smooth.max_turn_accel_rad_s2, 1.2 * o.max_turn_accel_rad_s2);
+  PlanOptions gentle = o;
+  gentle.max_turn_accel_rad_s2 = 0.25;
+  const Plan g = plan_sweep(tube, gentle);
+  if (g.degree_used > 1) {
+    EXPECT_LE(g.max_turn_accel_rad_s2, 1.2 * gentle.max_turn_accel_rad_s2);
+    EXPECT_GT(g.transition_start_m + g.transition_end_m,
+              smooth.transition_start_m + smooth.transition_end_m);
+  }
 }
 
 TEST(Planner, a_cross_of_cylinders_keeps_the_long_axis) {

@@ -269,5 +269,82 @@ TEST(Collision, the_skipped_capsules_keep_their_distance) {
   }
 }
 
+Joints degrees(std::array<double, 6> d) {
+  Joints q;
+  for (int i = 0; i < 6; ++i)
+    q[static_cast<std::size_t>(i)] = d[static_cast<std::size_t>(i)] * kPi / 180;
+  return q;
+}
+
+TEST(Collision, an_elbow_below_the_floor_is_caught) {
+  // The shoulder turned 35 degrees below horizontal: the UR10e's elbow, 613 mm out, is 170 mm
+  // below the base's plane while the flange may be well above it.
+  const URArm& arm = ur_arm("ur10e");
+  const Joints q = degrees({0, 35, -120, -90, 90, 0});
+  ASSERT_LT(link_frames(arm, q)[kForearm].translation().z(), -0.1);
+  const Clearance c = CollisionChecker(arm, {}).clearance(q);
+  EXPECT_LT(c.distance_m, 0);
+  EXPECT_EQ(c.b, "floor");
+  EXPECT_TRUE(c.a == "upper arm" || c.a == "forearm") << c.a;
+  EXPECT_LT(c.lowest_z_m, -0.1);
+  // The same arm with the shoulder raised is clear of the floor (and of itself).
+  const Clearance up = CollisionChecker(arm, {}).clearance(degrees({0, -60, 90, -120, -90, 0}));
+  EXPECT_GT(up.distance_m, 0.02) << up.a << " / " << up.b;
+}
+
+TEST(Collision, a_folded_wrist_hits_the_arm_itself) {
+  // The elbow folded right back brings the wrist onto the upper arm.
+  const URArm& arm = ur_arm("ur10e");
+  const Clearance c = CollisionChecker(arm, {}).clearance(degrees({0, -90, 175, 0, 90, 0}));
+  EXPECT_LT(c.distance_m, 0);
+  EXPECT_NE(c.b, "floor");
+  EXPECT_TRUE(c.a.find("wrist") != std::string::npos || c.b.find("wrist") != std::string::npos ||
+              c.a == "forearm" || c.b == "forearm")
+      << c.a << " / " << c.b;
+}
+
+TEST(Collision, the_display_against_the_forearm) {
+  // The posture lightpaint program found for the dragon with the iPad 60 mm off a UR10's flange
+  // (screen out): the flange faces up under the display and the forearm comes down past the
+  // display's edge. Without the display the arm is clear.
+  const URArm& arm = ur_arm("ur10");
+  const Joints q = degrees({11.66, -107.39, -128.68, -10.81, -91.27, 170.99});
+  CollisionScene scene;
+  EXPECT_GT(CollisionChecker(arm, scene).clearance(q).distance_m, 0.02);
+  const Pose mount = pose_from_ur({0, 0, 0.06, kPi, 0, 0});
+  scene.tool.push_back(
+      {"display", transformed(mount, display_body(display_preset("ipad-pro-12.9")))});
+  const Clearance c = CollisionChecker(arm, scene).clearance(q);
+  EXPECT_LT(c.distance_m, 0);
+  EXPECT_EQ(c.a, "display");
+  EXPECT_EQ(c.b, "forearm");
+}
+
+TEST(Collision, the_camera_and_its_tripod_are_obstacles) {
+  const URArm& arm = ur_arm("ur10e");
+  const Joints q = degrees({0, -90, 0, -90, 0, 0});  // standing up: the flange 1.3 m high
+  const Pose F = forward_kinematics(arm, q);
+  ASSERT_GT(F.translation().z(), 1.0);
+  // A camera 150 mm beyond the flange along its axis, looking back at it: the flange's wrist is
+  // within reach of the lens.
+  Pose T_base_camera = Pose::Identity();
+  T_base_camera.translation() = F * Vec3d(0, 0, 0.15);
+  T_base_camera.linear() = F.linear() * Eigen::AngleAxisd(kPi, Vec3d::UnitX()).toRotationMatrix();
+  CollisionScene scene;
+  scene.obstacles = camera_and_tripod(T_base_camera, 0);
+  ASSERT_EQ(scene.obstacles.size(), 2u);  // the camera and, under it, its tripod
+  EXPECT_EQ(scene.obstacles[1].name, "tripod");
+  EXPECT_NEAR(box_floor_clearance(scene.obstacles[1].box, 0), 0, 1e-12);  // it stands on the floor
+  const Clearance c = CollisionChecker(arm, scene).clearance(q);
+  EXPECT_LT(c.distance_m, 0.02);
+  EXPECT_TRUE(c.b == "camera" || c.b == "tripod") << c.a << " / " << c.b;
+  // Moved 2 m away it no longer matters.
+  T_base_camera.translation() += Vec3d(2, 0, 0);
+  scene.obstacles = camera_and_tripod(T_base_camera, 0);
+  const Clearance far = CollisionChecker(arm, scene).clearance(q);
+  EXPECT_NE(far.b, "camera");
+  EXPECT_NE(far.b, "tripod");
+}
+
 }  // namespace
 }  // namespace lightpaint

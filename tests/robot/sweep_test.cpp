@@ -281,6 +281,60 @@ TEST(Sweep, kinetic_mode_moves_the_camera_so_the_relative_pose_is_the_light_pain
   }
 }
 
+TEST(Sweep, the_programs_clock_matches_the_plans_at_the_end_of_the_sweep) {
+  // Lit station i is shown i / fps after the first: the sampled motion passes the last lit
+  // station (N - 1) / fps after the first, and the display is lit for N / fps, each to within
+  // one servo period.
+  const Plan& plan = arc();
+  const Sweep sw = test::sweep_for(plan, "ur10e");
+  ASSERT_TRUE(sw.problems.empty()) << all_problems(sw);
+  std::vector<double> lit_s;
+  for (const Station& st : plan.stations)
+    if (st.lit) lit_s.push_back(st.s);
+  ASSERT_GT(lit_s.size(), 10u);
+  const double N = static_cast<double>(lit_s.size());
+  auto time_at = [&](double s) {  // when the sampled motion reaches arc length s
+    for (std::size_t k = 1; k < sw.samples.size(); ++k)
+      if (sw.samples[k].s >= s) {
+        const auto& a = sw.samples[k - 1];
+        const auto& b = sw.samples[k];
+        return a.t + (s - a.s) / (b.s - a.s) * (b.t - a.t);
+      }
+    return -1.0;
+  };
+  const double dt = sw.sample_dt;
+  EXPECT_NEAR(time_at(lit_s.back()) - time_at(lit_s.front()), (N - 1) / plan.fps, dt);
+  std::size_t lit_samples = 0;
+  for (const SweepSample& x : sw.samples) lit_samples += x.lit;
+  EXPECT_NEAR(static_cast<double>(lit_samples) * dt, N / plan.fps, 1.01 * dt);
+  EXPECT_NEAR(sw.figures.lit_duration_s, N / plan.fps, 1e-9);
+}
+
+TEST(Sweep, the_branch_is_elbow_up_when_the_margins_tie) {
+  // Elbow-up and elbow-down solutions mirror each other about the shoulder-wrist line: the same
+  // singularity margins. The choice is elbow up, and the figures say why.
+  const Sweep sw = test::sweep_for(arc(), "ur10e");
+  ASSERT_TRUE(sw.problems.empty()) << all_problems(sw);
+  EXPECT_EQ(sw.figures.branch_name.rfind("elbow up", 0), 0u) << sw.figures.branch_name;
+  EXPECT_NE(sw.figures.branch_reason.find("elbow up"), std::string::npos)
+      << sw.figures.branch_reason;
+  EXPECT_GE(sw.figures.branches_continuous, 2);
+  EXPECT_GE(sw.figures.min_clearance.distance_m, 0.02);
+}
+
+TEST(Sweep, a_camera_in_the_way_is_refused) {
+  // The camera stood where the display passes mid-sweep.
+  const Plan& plan = arc();
+  SweepInput in = test::sweep_input(plan);
+  const Station& mid = plan.stations[plan.stations.size() / 2];
+  in.T_base_camera = plan.T_base_model * mid.T_model_display;
+  SweepOptions o;
+  o.exposure_s = 4;
+  const Sweep sw = plan_robot_sweep(ur_arm("ur10e"), in, o);
+  EXPECT_TRUE(mentions(sw, "camera") || mentions(sw, "tripod")) << all_problems(sw);
+  EXPECT_THROW(require_feasible(sw), InputError);
+}
+
 TEST(Sweep, malformed_input_is_an_input_error) {
   SweepInput in = test::sweep_input(arc());
   for (Station& st : in.stations) st.lit = false;

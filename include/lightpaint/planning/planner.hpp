@@ -31,9 +31,12 @@ struct PlanOptions {
   /// curvature; that line must stay this far beyond the lit content (else the light folds).
   double fold_safety_m = 0.002;
   double run_up_m = 0.02;  ///< straight, unlit, before and after the lit part (robot speed-up)
-  /// Over this much of each extension the path's curvature fades from the curve's end value to
-  /// zero (a smooth turn rate for the robot, docs/robot.md); the rest is straight.
+  /// At each end of the fitted curve its curvature fades to zero, then the path goes straight:
+  /// over at least this length, and as long as it takes for the display's turn to change no
+  /// faster than `max_turn_accel_rad_s2` at the lit speed (the robot's wrists follow the
+  /// display's turn: docs/planning.md). A path whose own turn changes faster is not a candidate.
   double fade_m = 0.001;
+  double max_turn_accel_rad_s2 = 1.0;
   bool optimize_twist = true;  ///< turn the display about the path so cross-sections fit best
   /// Let that turn vary at a constant rate along the path when it shrinks the display area.
   bool twist_rate = true;
@@ -91,6 +94,11 @@ struct Plan {
   double min_radius_m = 0;       ///< smallest radius of curvature along the lit part
   double lit_half_extent_m = 0;  ///< largest reach of the lit content from the path, same place
   double fold_margin_m = 0;  ///< smallest distance by which the planes' crossings clear the light
+  double station_spacing_m = 0;        ///< between consecutive stations (speed / fps)
+  std::size_t lit_stations = 0;        ///< display frames of the exposure (exposure x fps)
+  std::size_t empty_lit_stations = 0;  ///< of them, those whose plane misses the model
+  double max_turn_accel_rad_s2 = 0;    ///< the display's largest angular acceleration at speed
+  double transition_start_m = 0, transition_end_m = 0;  ///< the curvature fades' lengths
   bool fits_display = false;
   double needed_display_fraction =
       0;                      ///< largest of content width / display width, height / height

@@ -68,6 +68,11 @@ Skeleton mean_curvature_skeleton(const Proxy& proxy, const Mesh& original,
                                  const SkeletonOptions& options = {},
                                  const std::function<void(double)>& progress = {});
 
+/// The points of `points` that are vertices of their convex hull (CGAL's convex_hull_3): the
+/// extremes of any linear function over the points lie among them (the planner's test of
+/// whether a plane cuts the model).
+std::vector<Vec3d> convex_hull_vertices(const std::vector<Vec3d>& points);
+
 /// A mesh with `target` triangles at most, by CGAL's edge collapse (Lindstrom-Turk), for a
 /// closed 2-manifold input. Used by the proxy and by benchmarks.
 Mesh decimate(const Mesh& closed_mesh, std::size_t target);

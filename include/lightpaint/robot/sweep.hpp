@@ -38,7 +38,10 @@ class ToolPath {
 
 /// The display's poses of a plan in the base frame (T_base_model · T_model_display per station).
 ToolPath display_path(const std::vector<Station>& stations, const Pose& T_base_model);
-/// The arc lengths of the first and last lit stations; false when no station is lit.
+/// The arc lengths over which the display is lit: from the first lit station to one station
+/// interval past the last (its frame is shown while the display covers that interval), so that
+/// at the plan's speed lit station i is shown i / fps after the first and the exposure lasts
+/// (lit stations) / fps. False when no station is lit.
 bool lit_range(const std::vector<Station>& stations, double& start, double& end);
 
 enum class SweepMode { light_painting, kinetic };
