@@ -35,6 +35,7 @@ bench: build
 	$(BUILD)/bench/preview_bench --benchmark_out=out/preview_bench.json --benchmark_out_format=json
 	scripts/preview_table.py out/preview_bench.json
 	scripts/robot_table.py $(BUILD)/lightpaint --exposure 20
+	scripts/robot_feasibility.py $(BUILD)/lightpaint
 
 # The README's simulated photos: every preview mode and imperfection on the demo's plan.
 figures: demo

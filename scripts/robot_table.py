@@ -32,11 +32,14 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     model = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data",
                          "ChineseDragon-10kv.off")
-    plan = os.path.join(a.out, "plan.json")
-    run([a.lightpaint, "plan", model, "--exposure", str(a.exposure), "--out", plan])
     rows = []
     for arm, strategy, hz in (("ur10e", "servoj", 500), ("ur10", "servoj", 125),
                               ("ur10", "movep", 125), ("ur5e", "movep", 500)):
+        # Planned for the arm: the model turned to the heading at which it does the sweep best.
+        plan = os.path.join(a.out, f"plan_{arm}.json")
+        if not os.path.exists(plan):
+            run([a.lightpaint, "plan", model, "--up", "y", "--exposure", str(a.exposure),
+                 "--robot", arm, "--mount", MOUNT, "--out", plan])
         script = os.path.join(a.out, f"{arm}_{strategy}.script")
         prog = json.loads(run([a.lightpaint, "program", plan, "--robot", arm, "--mount", MOUNT,
                                "--strategy", strategy, "--out", script, "--json"]))
@@ -62,7 +65,7 @@ def main():
             f"{rec['samples']:,} at {rec['measured_hz']:.1f} Hz | {f['max_mm']:.4f} | {f['max_deg']:.4f} | "
             f"{v:.3f} | {(f['lit_speed_mm_s'] / v - 1) * 100:+.2f}% | "
             f"{(f['worst_window_speed_mm_s'] / v - 1) * 100:+.2f}% | {rec['stalls']} / {rec['reconnects']} |")
-    print(f"Dragon, `lightpaint plan` defaults with `--exposure {a.exposure:g}`, display 40 mm off the flange.\n")
+    print(f"Dragon, `lightpaint plan --up y --exposure {a.exposure:g} --robot ARM --mount ...`, display 40 mm off the flange.\n")
     print("| arm | strategy | commands | busiest joint (of rated speed) | max joint accel rad/s² | "
           "singularity margin | samples | max from plan mm | max from plan ° | lit speed mm/s | "
           "lit speed error | worst 0.25 s window | stalls / reconnects |")

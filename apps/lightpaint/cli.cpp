@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 
@@ -13,6 +14,14 @@ namespace lightpaint::cli {
 Pose parse_pose_mm(const std::string& text, const std::string& flag) {
   const auto v = parse_numbers(text, 6, flag, "x,y,z (mm),rx,ry,rz (rotation vector, rad)");
   return pose_from_ur({v[0] / 1000, v[1] / 1000, v[2] / 1000, v[3], v[4], v[5]});
+}
+
+std::string pose_mm_text(const Pose& T) {
+  const URPose u = ur_from_pose(T);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%.1f,%.1f,%.1f,%.5f,%.5f,%.5f", u[0] * 1000, u[1] * 1000,
+                u[2] * 1000, u[3], u[4], u[5]);
+  return buf;
 }
 
 Vec3d parse_vec3(const std::string& text, const std::string& flag) {

@@ -42,6 +42,8 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count,
 /// A pose as the pendant shows it, "x,y,z,rx,ry,rz" (millimetres, rotation vector in radians);
 /// throws InputError naming the flag otherwise.
 Pose parse_pose_mm(const std::string& text, const std::string& flag);
+/// The pose as parse_pose_mm reads it: "x,y,z,rx,ry,rz" in mm and radians.
+std::string pose_mm_text(const Pose& T);
 
 /// Prints a JSON document on stdout.
 void print_json(const nlohmann::json& j);

@@ -220,6 +220,7 @@ PreviewResult run_preview(const PreviewArgs& a) {
     });
 
   PreviewResult r;
+  r.T_base_camera = plan.T_base_model * camera.T_model_camera;
   r.figures = ex.figures;
   r.view = view_name;
   r.width = ex.width;
@@ -231,6 +232,7 @@ nlohmann::json preview_json(const PreviewArgs& a, const PreviewResult& r) {
   const ExposureFigures& f = r.figures;
   return {{"plan", a.plan},
           {"view", r.view},
+          {"camera_pose", pose_mm_text(r.T_base_camera)},
           {"image_size", {r.width, r.height}},
           {"mode", a.mode},
           {"occlusion", a.occlusion},

@@ -21,6 +21,7 @@ struct PreviewArgs {
 };
 
 struct PreviewResult {
+  Pose T_base_camera = Pose::Identity();  ///< where the camera stood (for program --camera-pose)
   ExposureFigures figures;
   std::string view;
   int width = 0, height = 0;

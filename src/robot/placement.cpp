@@ -12,7 +12,9 @@ namespace lightpaint {
 HeadingChoice choose_heading(const URArm& arm, const SweepInput& input, const Vec3d& pivot,
                              SweepOptions options, int headings, double search_hz) {
   if (headings < 1) throw InputError("choose_heading needs at least one heading to try");
-  using Key = std::array<double, 3>;  // feasible (or minus the problems), clearance, -accel
+  // Feasible (or minus the number of problems); joint accelerations within half the limit (room
+  // for the real arm's tracking); clearance; then the lower acceleration.
+  using Key = std::array<double, 4>;
   auto evaluate = [&](double psi, double hz, Sweep& sw, Pose& T) {
     SweepOptions op = options;
     op.sample_hz = hz;
@@ -27,8 +29,8 @@ HeadingChoice choose_heading(const URArm& arm, const SweepInput& input, const Ve
     for (double a : sw.figures.max_joint_accel) accel = std::max(accel, a);
     const double clearance =
         sw.figures.reachable ? std::min(sw.figures.min_clearance.distance_m, 1.0) : -1e9;
-    return Key{sw.problems.empty() ? 1.0 : -static_cast<double>(sw.problems.size()), clearance,
-               -accel};
+    return Key{sw.problems.empty() ? 1.0 : -static_cast<double>(sw.problems.size()),
+               accel <= 0.5 * options.max_joint_accel_rad_s2 ? 1.0 : 0.0, clearance, -accel};
   };
   // Every heading on a coarse time step, then the four best again at the full rate (an
   // acceleration peak the coarse step smooths over shows there).
@@ -43,7 +45,7 @@ HeadingChoice choose_heading(const URArm& arm, const SweepInput& input, const Ve
   }
   std::stable_sort(tried.begin(), tried.end(),
                    [](const auto& x, const auto& y) { return x.first > y.first; });
-  Key best_key{-1e9, -1e9, -1e9};
+  Key best_key{-1e9, -1e9, -1e9, -1e9};
   for (std::size_t i = 0; i < std::min<std::size_t>(4, tried.size()); ++i) {
     Sweep sw;
     Pose T;

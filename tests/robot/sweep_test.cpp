@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/robot/placement.hpp"
 #include "lightpaint/robot/urscript.hpp"
 #include "lightpaint/robot/urscript_program.hpp"
 #include "robot_test_util.hpp"
@@ -333,6 +334,34 @@ TEST(Sweep, a_camera_in_the_way_is_refused) {
   const Sweep sw = plan_robot_sweep(ur_arm("ur10e"), in, o);
   EXPECT_TRUE(mentions(sw, "camera") || mentions(sw, "tripod")) << all_problems(sw);
   EXPECT_THROW(require_feasible(sw), InputError);
+}
+
+TEST(Placement, the_chosen_heading_passes_every_check_where_others_do_not) {
+  // The arc turned about the vertical through its place: of 12 headings some put the arm into
+  // the display or out of reach; the one chosen passes every check at the controller's rate.
+  const Plan& plan = arc();
+  const SweepInput in = test::sweep_input(plan);
+  SweepOptions o;
+  o.exposure_s = 4;
+  const Vec3d pivot = plan.T_base_model * plan.obb.center;
+  const HeadingChoice h = choose_heading(ur_arm("ur5e"), in, pivot, o, 12);
+  EXPECT_EQ(h.tried, 12);
+  ASSERT_TRUE(h.feasible);
+  SweepInput placed = in;
+  placed.T_base_model = h.T_base_model;
+  const Sweep sw = plan_robot_sweep(ur_arm("ur5e"), placed, o);
+  EXPECT_TRUE(sw.problems.empty()) << all_problems(sw);
+  EXPECT_NEAR((h.T_base_model * plan.obb.center - pivot).norm(), 0, 1e-12);
+  int failing = 0;
+  for (int k = 0; k < 12; ++k) {
+    SweepInput turned = in;
+    Pose R = Pose::Identity();
+    R.linear() = Eigen::AngleAxisd(2 * kPi * k / 12, Vec3d::UnitZ()).toRotationMatrix();
+    R.translation() = pivot - R.linear() * pivot;
+    turned.T_base_model = R * in.T_base_model;
+    failing += !plan_robot_sweep(ur_arm("ur5e"), turned, o).problems.empty();
+  }
+  EXPECT_GT(failing, 0);
 }
 
 TEST(Sweep, malformed_input_is_an_input_error) {

@@ -18,8 +18,9 @@ struct HeadingChoice {
 
 /// Tries `headings` turns about the vertical through `pivot` (base frame; the model's place),
 /// each checked as `plan_robot_sweep` checks it (at `search_hz`), then the four best again at
-/// `options`' rate, and keeps the feasible one with the largest clearance (then the lowest joint
-/// acceleration); if none is feasible, the one with the fewest problems. `feasible_count` counts
+/// `options`' rate, and keeps the feasible one whose joints accelerate at most half the limit
+/// with the largest clearance (then the lowest joint acceleration); if none is feasible, the one
+/// with the fewest problems. `feasible_count` counts
 /// the feasible among those four.
 HeadingChoice choose_heading(const URArm& arm, const SweepInput& input, const Vec3d& pivot,
                              SweepOptions options, int headings = 24, double search_hz = 50);
