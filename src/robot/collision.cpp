@@ -7,6 +7,8 @@
 #include <numbers>
 #include <random>
 
+#include "lightpaint/core/error.hpp"
+
 namespace lightpaint {
 
 namespace {
@@ -116,6 +118,9 @@ std::vector<NamedBox> camera_and_tripod(const Pose& T_base_camera, double floor_
 CollisionChecker::CollisionChecker(const URArm& arm, CollisionScene scene)
     : arm_(arm), scene_(std::move(scene)) {
   link_capsules(arm_);  // throws for an arm without a collision model
+  if (scene_.tool.size() > kMaxToolParts)
+    throw InputError("the flange carries at most " + std::to_string(kMaxToolParts) +
+                     " parts in the collision check");
   for (int i = 0; i < kArmLinks; ++i) {
     for (int j = i + 2; j < kArmLinks; ++j) link_pairs_.emplace_back(i, j);
   }
@@ -157,9 +162,10 @@ Clearance CollisionChecker::clearance(const Joints& q) const {
       world[static_cast<std::size_t>(i)][k] = transformed(L[static_cast<std::size_t>(i)], c[k]);
   }
   const Pose T_base_flange = L[kWrist3] * T_wrist3_flange();
-  std::vector<Box> tool;
-  tool.reserve(scene_.tool.size());
-  for (const NamedBox& t : scene_.tool) tool.push_back(transformed(T_base_flange, t.box));
+  // No allocation per call: a sweep asks this at every servo step of every branch.
+  std::array<Box, kMaxToolParts> tool;
+  for (std::size_t t = 0; t < scene_.tool.size(); ++t)
+    tool[t] = transformed(T_base_flange, scene_.tool[t].box);
 
   Clearance best;
   auto link_vs = [&](int i, auto&& distance) {
@@ -181,7 +187,7 @@ Clearance CollisionChecker::clearance(const Joints& q) const {
     keep(best, d, link_name(i), "floor");
     best.lowest_z_m = std::min(best.lowest_z_m, scene_.floor_z_m + d);
   }
-  for (std::size_t t = 0; t < tool.size(); ++t) {
+  for (std::size_t t = 0; t < scene_.tool.size(); ++t) {
     const double d = box_floor_clearance(tool[t], scene_.floor_z_m);
     keep(best, d, scene_.tool[t].name, "floor");
     best.lowest_z_m = std::min(best.lowest_z_m, scene_.floor_z_m + d);
@@ -191,7 +197,7 @@ Clearance CollisionChecker::clearance(const Joints& q) const {
       keep(best, link_vs(i, [&](const Capsule& c) { return capsule_box_distance(c, o.box); }),
            link_name(i), o.name);
     }
-    for (std::size_t t = 0; t < tool.size(); ++t)
+    for (std::size_t t = 0; t < scene_.tool.size(); ++t)
       keep(best, box_box_distance(tool[t], o.box), scene_.tool[t].name, o.name);
   }
   for (const auto& [i, j] : link_pairs_) {
@@ -203,7 +209,7 @@ Clearance CollisionChecker::clearance(const Joints& q) const {
                                                    world[static_cast<std::size_t>(j)][b]));
     keep(best, d, link_name(i), link_name(j));
   }
-  for (std::size_t t = 0; t < tool.size(); ++t) {
+  for (std::size_t t = 0; t < scene_.tool.size(); ++t) {
     for (int i = 0; i < kWrist3; ++i) {
       keep(best, link_vs(i, [&](const Capsule& c) { return capsule_box_distance(c, tool[t]); }),
            scene_.tool[t].name, link_name(i));

@@ -284,6 +284,10 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     continuous.push_back(std::move(br));
   }
   f.branches_continuous = static_cast<int>(continuous.size());
+  // Margins equal to a part in a million are a tie (mirror solutions).
+  const auto same_margin = [](const Branch& x, const Branch& y) {
+    return std::abs(x.margin - y.margin) <= 1e-6 * std::max(1.0, y.margin);
+  };
   const Branch* chosen = nullptr;
   for (const Branch& br : continuous) {
     if (!chosen) {
@@ -300,8 +304,7 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
       if (br.clearance > chosen->clearance) chosen = &br;
       continue;
     }
-    // Margins equal to a part in a million are a tie (mirror solutions).
-    if (std::abs(br.margin - chosen->margin) > 1e-6 * std::max(1.0, chosen->margin)) {
+    if (!same_margin(br, *chosen)) {
       if (br.margin > chosen->margin) chosen = &br;
       continue;
     }
@@ -318,9 +321,7 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     int clear = 0, tied = 0;
     for (const Branch& br : continuous) {
       if (br.clearance >= o.clearance_m) ++clear;
-      if (br.clearance >= o.clearance_m &&
-          std::abs(br.margin - chosen->margin) <= 1e-6 * std::max(1.0, chosen->margin))
-        ++tied;
+      if (br.clearance >= o.clearance_m && same_margin(br, *chosen)) ++tied;
     }
     if (chosen->clearance < o.clearance_m)
       f.branch_reason = "no branch keeps the clearance: the one that comes least close";

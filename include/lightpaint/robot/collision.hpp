@@ -47,6 +47,7 @@ std::vector<NamedBox> camera_and_tripod(const Pose& T_base_camera, double floor_
 
 class CollisionChecker {
  public:
+  static constexpr std::size_t kMaxToolParts = 8;  ///< parts the flange may carry
   /// Pairs checked: every link from the upper arm on and every tool part against the floor (but
   /// for the upper arm's housing about the shoulder axis, whose height never changes); every link
   /// and tool part against every obstacle; links that are not neighbours in the chain against
