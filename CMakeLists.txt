@@ -37,6 +37,9 @@ if(LIGHTPAINT_SANITIZE)
   # 16-byte aligned, which it is on x86-64). Ceres, a prebuilt library, frees with plain free():
   # Eigen's inline functions from both would then mix. Keep Eigen's default allocation.
   target_compile_definitions(lightpaint_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # For the tests that compare two plans in one process, which the sanitizers' own allocator
+  # (no deterministic heap: deterministic_heap.hpp) lets differ; GCC and clang name it differently.
+  target_compile_definitions(lightpaint_flags INTERFACE LIGHTPAINT_SANITIZED=1)
 endif()
 if(LIGHTPAINT_FUZZ)
   target_compile_options(lightpaint_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined)

@@ -2,7 +2,7 @@
 """The README's table of sweeps a real arm can run (issue 14): every model in data/ and ten
 closed models of CGAL's data set (Debian's libcgal-demo, data.tar.gz), planned for a UR10e and a
 UR5e (lightpaint plan --exposure E --robot ARM --mount ..., display 40 mm off the flange, screen
-facing away) and written as a program (lightpaint program) with the default limits: whether the
+facing away; the plan searches the model's place and heading for the arm) and written as a program (lightpaint program) with the default limits: whether the
 10 s exposure is feasible, its peak joint acceleration, its closest approach and pair, the empty
 lit frames, gamma, and the shortest feasible exposure of those tried.
 
@@ -21,7 +21,7 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 CGAL_DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
 OTHERS = ["bull", "camel", "bear", "elk", "hand", "homer", "femur", "armadillo", "man", "knot1"]
 MOUNT = "0,0,40,3.14159265,0,0"
-SHORTER = [8, 6, 5, 4, 3]
+SHORTER = [3, 4, 5, 6, 8]
 LONGER = [12, 15, 20, 30, 45]
 
 
@@ -65,24 +65,26 @@ def attempt(lp, work, name, path, up, arm, exposure):
         "lit_frames": pj["lit_frames"],
         "empty_lit_frames": pj["empty_lit_frames"],
         "max_turn_accel_rad_s2": pj["max_turn_accel_rad_s2"],
+        "position_mm": pj["placement"]["position_mm"],
+        "heading_deg": pj["placement"]["heading_deg"],
     }
 
 
 def one(lp, work, model, arm):
     name, path, up = model
     at10 = attempt(lp, work, name, path, up, arm, 10)
-    shortest = None
-    if at10["feasible"]:
-        shortest = 10
-        for e in SHORTER:
-            if not attempt(lp, work, name, path, up, arm, e)["feasible"]:
-                break
-            shortest = e
-    else:
-        for e in LONGER:
-            if attempt(lp, work, name, path, up, arm, e)["feasible"]:
-                shortest = e
-                break
+    # The shortest feasible exposure of SHORTER (or LONGER when 10 s is not), by bisection:
+    # feasibility is taken to grow with the exposure (a slower sweep asks less of the joints).
+    tries = sorted(SHORTER if at10["feasible"] else LONGER)
+    shortest = 10 if at10["feasible"] else None
+    lo, hi = 0, len(tries) - 1
+    while lo <= hi:
+        mid = (lo + hi) // 2
+        if attempt(lp, work, name, path, up, arm, tries[mid])["feasible"]:
+            shortest = tries[mid] if shortest is None else min(shortest, tries[mid])
+            hi = mid - 1
+        else:
+            lo = mid + 1
     at10.update({"model": name, "arm": arm, "shortest_feasible_exposure_s": shortest})
     print("%-20s %-6s 10 s: %-5s accel %.2f clearance %s %s empty %s; shortest %s" % (
         name, arm, at10["feasible"], at10.get("peak_joint_accel_rad_s2") or 0,
@@ -104,14 +106,17 @@ def main():
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         json.dump(rows, f, indent=1)
-    print("| model | arm | 10 s feasible | peak joint accel rad/s² | closest approach mm (pair) "
-          "| empty lit frames | gamma | shortest feasible exposure s |")
-    print("|---|---|---|---:|---|---:|---:|---:|")
+    print("| model | arm | placed at mm, heading ° | 10 s feasible | peak joint accel rad/s² "
+          "| closest approach mm (pair) | empty lit frames | gamma | shortest feasible exposure s |")
+    print("|---|---|---|---|---:|---|---:|---:|---:|")
     for r in rows:
         clr = r.get("min_clearance_mm")
         pair = " / ".join(r.get("clearance_pair") or [])
-        print("| %s | %s | %s | %.2f | %s | %s | %.3f | %s |" % (
-            r["model"], r["arm"], "yes" if r["feasible"] else "**no**: " + "; ".join(
+        pos = r.get("position_mm")
+        print("| %s | %s | %s | %s | %.2f | %s | %s | %.3f | %s |" % (
+            r["model"], r["arm"],
+            ("%.0f, %.0f, %.0f; %.0f" % (pos[0], pos[1], pos[2], r["heading_deg"])) if pos else "-",
+            "yes" if r["feasible"] else "**no**: " + "; ".join(
                 p.split(":")[0] for p in r["problems"])[:80],
             r.get("peak_joint_accel_rad_s2") or 0,
             ("%.1f (%s)" % (clr, pair)) if clr is not None else "-",

@@ -30,6 +30,7 @@ struct PlanArgs {
   bool json = false;
   bool no_twist = false;
   std::string position = "600,0,300";
+  bool position_given = false;  // --robot searches the place when the user names none
   std::string up = "z";
   std::string heading = "auto";
   std::string robot, mount;  // place the model for this arm and mount (optional)
@@ -142,6 +143,7 @@ int run_plan(const PlanArgs& a) {
   const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
   const LoadedModel loaded = load_model(a.model);
   Plan plan = plan_with_progress(loaded.mesh, o);
+  nlohmann::json placement = nullptr;
   if (arm) {
     // Turn the model about the vertical to the heading at which this arm does the sweep best
     // (every check of lightpaint program, collisions included, at the plan's speed).
@@ -151,21 +153,43 @@ int run_plan(const PlanArgs& a) {
     in.display = plan.display;
     in.plan_speed_m_s = plan.speed_m_s;
     in.T_ee_tool = mount;
-    const HeadingChoice h = choose_heading(*arm, in, o.model_position_m, SweepOptions{});
+    const std::vector<Vec3d> places =
+        a.position_given
+            ? std::vector<Vec3d>{o.model_position_m}
+            : placement_candidates(*arm, o.model_position_m, plan.obb.half_extent.norm());
+    Progress bar("plan: placing for the " + arm->name, 1000);
+    const PlacementChoice h = choose_placement(
+        *arm, in, o.model_position_m, places, SweepOptions{}, 24, 50,
+        [&](int done, int total) { bar.update(static_cast<std::size_t>(1000.0 * done / total)); });
     plan.T_base_model = h.T_base_model;
     plan.heading_rad = std::remainder(plan.heading_rad + h.heading_rad, 2 * std::numbers::pi);
+    placement = {{"robot", arm->name},
+                 {"position_mm", to_json(Vec3d(h.position * 1e3))},
+                 {"position_searched", !a.position_given},
+                 {"heading_deg", plan.heading_rad * 180 / std::numbers::pi},
+                 {"tried", h.tried},
+                 {"coarse_feasible", h.coarse_feasible},
+                 {"feasible", h.feasible}};
+    char where[160];
+    std::snprintf(where, sizeof where, "at %.0f,%.0f,%.0f mm, heading %.0f degrees",
+                  h.position.x() * 1e3, h.position.y() * 1e3, h.position.z() * 1e3,
+                  plan.heading_rad * 180 / std::numbers::pi);
     plan.notes.push_back(
-        "placed for the " + arm->name + ": heading " +
-        std::to_string(plan.heading_rad * 180 / std::numbers::pi) + " degrees, the best of " +
-        std::to_string(h.tried) + " (" + std::to_string(h.feasible_count) + " feasible" +
-        (h.feasible ? "" : ": none passes every check; lightpaint program says why") + ")");
+        "placed for the " + arm->name + " " + where + ": the best of " + std::to_string(h.tried) +
+        " placements (" + std::to_string(h.coarse_feasible) + " feasible on a coarse step" +
+        (h.feasible ? ""
+                    : "; none passes every check at the controller's rate: lightpaint program "
+                      "says why") +
+        ")");
   }
   write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
   if (!a.image.empty()) {
     write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
   }
   if (a.json) {
-    print_json(summary(plan, a.model, a.out));
+    nlohmann::json j = summary(plan, a.model, a.out);
+    j["placement"] = placement;
+    print_json(j);
     return 0;
   }
   std::cout << "planned " << plan.stations.size() << " stations over " << plan.path_length_m * 1e3
@@ -220,9 +244,11 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_option("--covariance", a->covariance,
                   "OBB from the surface (area-weighted) or the vertices")
       ->capture_default_str();
-  cmd->add_option("--position", a->position,
-                  "where the model's OBB centre goes in the robot base frame, mm")
-      ->capture_default_str();
+  auto* position = cmd->add_option("--position", a->position,
+                                   "where the model's OBB centre goes in the robot base frame, mm "
+                                   "(with --robot and without --position: the best of a grid "
+                                   "in the arm's reach)")
+                       ->capture_default_str();
   cmd->add_option("--heading", a->heading,
                   "the model's turn about the vertical, degrees, or auto: turned so the display "
                   "heads toward the robot's base")
@@ -255,7 +281,10 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
   cmd->add_option("--image", a->image, "also draw the plan to this PNG");
   cmd->add_flag("--json", a->json, "print the plan's figures as JSON");
-  cmd->callback([a, &run] { run = [a] { return run_plan(*a); }; });
+  cmd->callback([a, position, &run] {
+    a->position_given = position->count() > 0;
+    run = [a] { return run_plan(*a); };
+  });
 }
 
 }  // namespace lightpaint::cli

@@ -7,6 +7,7 @@
 
 #include "lightpaint/calibration/chessboard.hpp"
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/random.hpp"
 
 namespace lightpaint {
 
@@ -16,14 +17,16 @@ constexpr double kDeg = M_PI / 180.0;
 Vec3d random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> g(0, 1);
   Vec3d v;
-  do v = Vec3d(g(rng), g(rng), g(rng));
+  do v = random_vec3(g, rng);
   while (v.norm() < 1e-6);
   return v.normalized();
 }
 
 Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
   std::normal_distribution<double> g(0, 1);
-  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+  const Vec3d xyz = random_vec3(g, rng);
+  const double w = g(rng);
+  return Eigen::Quaterniond(w, xyz.x(), xyz.y(), xyz.z()).normalized().toRotationMatrix();
 }
 
 // A rotation whose z axis is `forward`, x as near the camera's x as possible (a board facing
@@ -106,10 +109,9 @@ StudioScene make_studio_scene(const StudioOptions& o) {
   std::uniform_real_distribution<double> u01(0, 1);
   // Where the robot holds the mounted device, and where the fixed one stands.
   s.T_ee_board_or_camera.linear() = random_rotation(rng);
-  s.T_ee_board_or_camera.translation() =
-      Vec3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5) * 0.3;
+  s.T_ee_board_or_camera.translation() = (random_vec3(u01, rng) - Vec3d::Constant(0.5)) * 0.3;
   s.T_base_fixed.linear() = random_rotation(rng);
-  s.T_base_fixed.translation() = Vec3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng)) * 2.0;
+  s.T_base_fixed.translation() = (random_vec3(u01, rng) - Vec3d(0.5, 0.5, 0)) * 2.0;
 
   std::normal_distribution<double> g(0, 1);
   for (int i = 0; i < o.poses; ++i) {
@@ -117,8 +119,8 @@ StudioScene make_studio_scene(const StudioOptions& o) {
     bool ok = false;
     for (int attempt = 0; attempt < 10000 && !ok; ++attempt) {
       // A point of the central field of view (the middle 60% of the image) at a random distance.
-      const Vec2d px(o.camera.width * (0.2 + 0.6 * u01(rng)),
-                     o.camera.height * (0.2 + 0.6 * u01(rng)));
+      const Vec2d r = random_vec2(u01, rng);
+      const Vec2d px(o.camera.width * (0.2 + 0.6 * r.x()), o.camera.height * (0.2 + 0.6 * r.y()));
       const Vec3d ray = unproject(o.camera, px).normalized();
       const double d = o.min_distance_m + (o.max_distance_m - o.min_distance_m) * u01(rng);
       const double tilt = (o.min_tilt_deg + (o.max_tilt_deg - o.min_tilt_deg) * u01(rng)) * kDeg;
@@ -133,14 +135,14 @@ StudioScene make_studio_scene(const StudioOptions& o) {
     s.T_camera_board.push_back(B);
     const Pose A = robot_pose(o.setup, s.T_ee_board_or_camera, s.T_base_fixed, B);
     s.T_base_ee_true.push_back(A);
-    const Vec3d w = Vec3d(g(rng), g(rng), g(rng)) * (o.robot_rotation_noise_deg * kDeg);
-    const Vec3d v = Vec3d(g(rng), g(rng), g(rng)) * (o.robot_translation_noise_mm / 1000);
+    const Vec3d w = random_vec3(g, rng) * (o.robot_rotation_noise_deg * kDeg);
+    const Vec3d v = random_vec3(g, rng) * (o.robot_translation_noise_mm / 1000);
     s.T_base_ee.push_back(A * exp_pose(w, v));
     std::vector<Vec2d> exact, noisy;
     for (const Vec3d& p : s.board.corners()) {
       const Vec2d c = project(o.camera, B * p);
       exact.push_back(c);
-      noisy.push_back(c + Vec2d(g(rng), g(rng)) * o.corner_noise_px);
+      noisy.push_back(c + random_vec2(g, rng) * o.corner_noise_px);
     }
     s.corners_true.push_back(exact);
     s.corners.push_back(noisy);

@@ -6,6 +6,7 @@
 
 #include "lightpaint/core/aabb.hpp"
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/random.hpp"
 
 namespace lightpaint {
 namespace {
@@ -27,7 +28,7 @@ std::vector<Plane> random_planes(const Mesh& mesh, int count, std::uint64_t seed
   std::normal_distribution<double> gauss;
   std::vector<Plane> planes;
   while (static_cast<int>(planes.size()) < count) {
-    const Vec3d n(gauss(rng), gauss(rng), gauss(rng));
+    const Vec3d n = random_vec3(gauss, rng);
     if (n.norm() < 1e-9) continue;
     const Vec3d unit = n.normalized();
     const auto [lo, hi] = extent_along(mesh, unit);

@@ -190,8 +190,12 @@ TEST(Planner, the_displays_turn_accelerates_no_faster_than_the_limit) {
   const Plan g = plan_sweep(tube, gentle);
   if (g.degree_used > 1) {
     EXPECT_LE(g.max_turn_accel_rad_s2, 1.2 * gentle.max_turn_accel_rad_s2);
+#ifndef LIGHTPAINT_SANITIZED
+    // The two plans' fades compare only on the same path, so from the same skeleton: sanitizer
+    // builds keep their own allocator, and CGAL's flow then differs (deterministic_heap.hpp).
     EXPECT_GT(g.transition_start_m + g.transition_end_m,
               smooth.transition_start_m + smooth.transition_end_m);
+#endif
   }
 }
 
@@ -254,7 +258,7 @@ TEST(Planner, every_sample_model_plans_with_full_coverage_and_gamma_at_most_one)
 }
 
 TEST(Planner, refining_on_the_model_shrinks_the_dragons_display) {
-#if defined(__SANITIZE_ADDRESS__)
+#ifdef LIGHTPAINT_SANITIZED
   // Two plans in one process must start from the same skeleton to be compared.
   GTEST_SKIP() << "sanitizer builds keep their own allocator (deterministic_heap.hpp)";
 #endif
@@ -277,7 +281,7 @@ TEST(Planner, refining_on_the_model_shrinks_the_dragons_display) {
 }
 
 TEST(Planner, the_skeleton_does_not_depend_on_the_heaps_history) {
-#if defined(__SANITIZE_ADDRESS__)
+#ifdef LIGHTPAINT_SANITIZED
   GTEST_SKIP() << "sanitizer builds keep their own allocator (deterministic_heap.hpp)";
 #endif
   // CGAL's flow orders its meso-skeleton's edges by address; the dragon's skeleton used to change

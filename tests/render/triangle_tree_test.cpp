@@ -5,6 +5,7 @@
 #include <random>
 #include <set>
 
+#include "lightpaint/core/random.hpp"
 #include "lightpaint/core/shapes.hpp"
 
 namespace lightpaint {
@@ -17,7 +18,7 @@ TEST(TriangleTree, the_closest_point_of_a_sphere_is_along_the_radius) {
   std::mt19937 rng(3);
   std::normal_distribution<double> N(0, 1);
   for (int i = 0; i < 200; ++i) {
-    const Vec3d dir = Vec3d(N(rng), N(rng), N(rng)).normalized();
+    const Vec3d dir = random_vec3(N, rng).normalized();
     const double at = r * (0.5 + 0.01 * i);
     const auto c = tree.closest(at * dir);
     // The tessellation sits inside the sphere by at most r (1 - cos(pi / 64)) = 0.06 mm.
@@ -33,7 +34,7 @@ TEST(TriangleTree, the_closest_point_agrees_with_every_triangle_tried) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-0.06, 0.06);
   for (int i = 0; i < 50; ++i) {
-    const Vec3d p(U(rng), U(rng), U(rng));
+    const Vec3d p = random_vec3(U, rng);
     // Brute force: the nearest of the triangle's sampled points bounds the distance above.
     double best = 1e9;
     for (const Triangle& t : torus.triangles)

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "lightpaint/core/distance.hpp"
+#include "lightpaint/core/random.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/robot/arm_geometry.hpp"
 #include "lightpaint/robot/collision.hpp"
@@ -83,9 +84,8 @@ TEST(Distance, box_distance_matches_sampling) {
   for (int trial = 0; trial < 30; ++trial) {
     Box a = axis_box({0, 0, 0}, {0.3 + 0.2 * std::abs(u(rng)), 0.2, 0.1});
     Box b = axis_box({2 * u(rng), 2 * u(rng), 2 * u(rng)}, {0.1, 0.4, 0.2});
-    b.T_frame_box.linear() =
-        Eigen::AngleAxisd(kPi * u(rng), Vec3d(u(rng), u(rng), u(rng)).normalized())
-            .toRotationMatrix();
+    const Vec3d axis = random_vec3(u, rng).normalized();  // drawn before the angle, as GCC did
+    b.T_frame_box.linear() = Eigen::AngleAxisd(kPi * u(rng), axis).toRotationMatrix();
     const double exact = box_box_distance(a, b);
     double sampled = 1e9;
     const int n = 12;

@@ -344,7 +344,7 @@ TEST(Placement, the_chosen_heading_passes_every_check_where_others_do_not) {
   SweepOptions o;
   o.exposure_s = 4;
   const Vec3d pivot = plan.T_base_model * plan.obb.center;
-  const HeadingChoice h = choose_heading(ur_arm("ur5e"), in, pivot, o, 12);
+  const PlacementChoice h = choose_placement(ur_arm("ur5e"), in, pivot, {pivot}, o, 12);
   EXPECT_EQ(h.tried, 12);
   ASSERT_TRUE(h.feasible);
   SweepInput placed = in;
@@ -362,6 +362,38 @@ TEST(Placement, the_chosen_heading_passes_every_check_where_others_do_not) {
     failing += !plan_robot_sweep(ur_arm("ur5e"), turned, o).problems.empty();
   }
   EXPECT_GT(failing, 0);
+}
+
+TEST(Placement, a_place_out_of_reach_gives_way_to_one_in_reach) {
+  // The arc placed 3 m from a UR5e (reach 0.85 m) cannot be swept at any heading; among the
+  // candidates the placement search moves it to one where every check passes.
+  const Plan& plan = arc();
+  const SweepInput in = test::sweep_input(plan);
+  SweepOptions o;
+  o.exposure_s = 4;
+  const Vec3d pivot = plan.T_base_model * plan.obb.center;
+  const Vec3d far(3.0, 0, pivot.z());
+  const URArm& arm = ur_arm("ur5e");
+  const std::vector<Vec3d> places =
+      placement_candidates(arm, far, plan.obb.half_extent.norm(), o.floor_m);
+  ASSERT_GT(places.size(), 10u);
+  EXPECT_EQ(places.front(), far);
+  for (const Vec3d& p : places) {
+    if (p == far) continue;
+    EXPECT_LT(p.head<2>().norm(), arm.reach());
+    EXPECT_GT(p.z(), o.floor_m + plan.obb.half_extent.norm());
+  }
+  const PlacementChoice only_far = choose_placement(arm, in, pivot, {far}, o, 6);
+  EXPECT_FALSE(only_far.feasible);
+  EXPECT_EQ(only_far.coarse_feasible, 0);
+  const PlacementChoice h = choose_placement(arm, in, pivot, places, o, 6);
+  EXPECT_EQ(h.tried, static_cast<int>(places.size()) * 6);
+  ASSERT_TRUE(h.feasible);
+  EXPECT_NE(h.position, far);
+  EXPECT_NEAR((h.T_base_model * plan.obb.center - h.position).norm(), 0, 1e-12);
+  SweepInput placed = in;
+  placed.T_base_model = h.T_base_model;
+  EXPECT_TRUE(plan_robot_sweep(arm, placed, o).problems.empty());
 }
 
 TEST(Sweep, malformed_input_is_an_input_error) {

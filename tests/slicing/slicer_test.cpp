@@ -8,6 +8,7 @@
 #include <random>
 
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/random.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/slicing/octree.hpp"
 #include "lightpaint/slicing/slice_mesh.hpp"
@@ -154,7 +155,7 @@ TEST(Slicer, closed_manifold_meshes_always_give_closed_loops_on_the_plane) {
     Slicer slicer(mesh);
     Contour c;
     for (int i = 0; i < 300; ++i) {
-      const Vec3d n = Vec3d(g(rng), g(rng), g(rng)).normalized();
+      const Vec3d n = random_vec3(g, rng).normalized();
       // Offsets near vertices too: a quarter of the planes pass exactly through one.
       const Vec3d& v = mesh.positions[rng() % mesh.positions.size()];
       const double d = i % 4 == 0 ? n.dot(v) : n.dot(v) + 0.1 * g(rng);
