@@ -86,7 +86,10 @@ PlacementChoice choose_placement(const URArm& arm, const SweepInput& input, cons
   std::stable_sort(tried.begin(), tried.end(),
                    [](const Candidate& x, const Candidate& y) { return x.key > y.key; });
   Key best_key{};
-  for (std::size_t i = 0; i < std::min<std::size_t>(4, tried.size()); ++i) {
+  // The coarse step can miss the closest approach: should none of the four pass at the full
+  // rate, go on down the list (up to 16), while the coarse step found it feasible.
+  for (std::size_t i = 0; i < tried.size(); ++i) {
+    if (i >= 4 && (best.feasible || i >= 16 || tried[i].key[0] <= 0)) break;
     Sweep sw;
     const Key key = evaluate(tried[i].position, tried[i].psi, options.sample_hz, sw);
     if (key[0] > 0) ++best.feasible_count;

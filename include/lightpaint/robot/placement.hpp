@@ -23,10 +23,11 @@ struct PlacementChoice {
 /// Tries every heading (`headings` turns about the vertical, evenly spaced) at every one of
 /// `positions` (base frame; where `pivot`, the model's place in input.T_base_model, is moved to),
 /// each checked as `plan_robot_sweep` checks it at `search_hz`, then the four best again at
-/// `options`' rate, and keeps the feasible one whose joints accelerate at most half the limit with
-/// the largest clearance (then the lower joint acceleration, then the earlier position: put the
-/// preferred place first); if none is feasible, the one with the fewest problems.
-/// `progress(done, total)` is called after each coarse try when given.
+/// `options`' rate (and the next, up to 16, while none of them passes there), and keeps the
+/// feasible one whose joints accelerate at most half the limit with the largest clearance (then the
+/// lower joint acceleration, then the earlier position: put the preferred place first); if none is
+/// feasible, the one with the fewest problems. `progress(done, total)` is called after each coarse
+/// try when given.
 PlacementChoice choose_placement(const URArm& arm, const SweepInput& input, const Vec3d& pivot,
                                  const std::vector<Vec3d>& positions, SweepOptions options,
                                  int headings = 24, double search_hz = 50,
