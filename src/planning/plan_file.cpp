@@ -56,7 +56,10 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
                   {"height_px", p.display.height_px},
                   {"width_mm", p.display.width_m * kMm},
                   {"height_mm", p.display.height_m * kMm},
-                  {"refresh_hz", p.display.refresh_hz}};
+                  {"refresh_hz", p.display.refresh_hz},
+                  {"outer_width_mm", p.display.outer_width_m() * kMm},
+                  {"outer_height_mm", p.display.outer_height_m() * kMm},
+                  {"thickness_mm", p.display.thickness_m * kMm}};
   const double spacing = p.speed_m_s / p.fps;
   j["timing"] = {{"fps", p.fps},
                  {"speed_mm_s", p.speed_m_s * kMm},
@@ -181,6 +184,20 @@ PlanFile read_plan(const std::filesystem::path& path) {
   if (p.display.width_px <= 0 || p.display.height_px <= 0 || !(p.display.width_m > 0) ||
       !(p.display.height_m > 0)) {
     bad(path, "the display's size must be positive");
+  }
+  // The body around the active area, for the robot's collision check (older plan files do not
+  // have it: the active area with a 10 mm bezel, 10 mm thick, as DisplaySpec defaults).
+  if (d.contains("outer_width_mm") || d.contains("outer_height_mm") || d.contains("thickness_mm")) {
+    p.display.outer_w_m = number(d, "outer_width_mm", path, "display.") / kMm;
+    p.display.outer_h_m = number(d, "outer_height_mm", path, "display.") / kMm;
+    p.display.thickness_m = number(d, "thickness_mm", path, "display.") / kMm;
+    if (!(p.display.outer_w_m >= p.display.width_m) ||
+        !(p.display.outer_h_m >= p.display.height_m) || !(p.display.thickness_m > 0) ||
+        p.display.outer_w_m > 10 || p.display.outer_h_m > 10 || p.display.thickness_m > 1) {
+      bad(path,
+          "the display's outer size must hold its active area and its thickness be positive "
+          "(display.outer_width_mm, outer_height_mm, thickness_mm; at most 10 m and 1 m)");
+    }
   }
   const json& timing = field(j, "timing", path, "");
   p.fps = number(timing, "fps", path, "timing.");

@@ -377,6 +377,11 @@ TEST(PlanFile, round_trips_stations_display_and_placement) {
   EXPECT_NEAR(f.scale, p.scale, 1e-12);
   EXPECT_EQ(f.display.width_px, 2732);
   EXPECT_NEAR(f.display.width_m, 0.2629, 1e-12);
+  // The body the robot's collision check uses: the iPad's 280.6 x 214.9 x 6.4 mm, not the
+  // fallback bezel (a plan checked in memory and its program must see the same display).
+  EXPECT_NEAR(f.display.outer_width_m(), 0.2806, 1e-12);
+  EXPECT_NEAR(f.display.outer_height_m(), 0.2149, 1e-12);
+  EXPECT_NEAR(f.display.thickness_m, 0.0064, 1e-12);
   EXPECT_NEAR(f.speed_m_s, p.speed_m_s, 1e-12);
   ASSERT_EQ(f.stations.size(), p.stations.size());
   for (std::size_t k = 0; k < f.stations.size(); k += 7) {
@@ -420,6 +425,19 @@ TEST(PlanFile, bad_files_are_refused_with_the_field_named) {
   j = good;
   j["timing"]["fps"] = "sixty";
   expect_bad_plan("type.json", j.dump(), "timing.fps");
+  j = good;
+  j["display"]["outer_width_mm"] = 100.0;  // smaller than the active area
+  expect_bad_plan("outer.json", j.dump(), "outer size");
+  j = good;
+  j["display"].erase("thickness_mm");
+  expect_bad_plan("thickness.json", j.dump(), "display.thickness_mm");
+  // A plan file from before the outer size: the conservative default body.
+  j = good;
+  for (const char* k : {"outer_width_mm", "outer_height_mm", "thickness_mm"}) j["display"].erase(k);
+  const auto old = temp_file("old-display.json");
+  { std::ofstream(old) << j.dump(); }
+  EXPECT_NEAR(read_plan(old).display.outer_width_m(), 0.2629 + 0.02, 1e-12);
+  std::filesystem::remove(old);
 }
 
 }  // namespace
