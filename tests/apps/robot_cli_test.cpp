@@ -79,6 +79,46 @@ TEST(CliProgram, an_impossible_sweep_is_refused_and_nothing_is_written) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CliPlan, robot_places_the_model_where_the_arm_passes_every_check) {
+  // plan --robot searches the place and heading (position_searched), and the program written
+  // from that plan passes every check; with --position only the heading is searched.
+  const fs::path dir = temp_dir("plan-robot");
+  const std::string plan = (dir / "placed.json").string();
+  Result r = run("plan " + kTriceratops + " --size 120 --exposure 3 --robot ur5e " + kMount +
+                 " --out " + plan + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& pl = j["placement"];
+  EXPECT_EQ(pl["robot"], "ur5e");
+  EXPECT_TRUE(pl["position_searched"].get<bool>());
+  EXPECT_TRUE(pl["feasible"].get<bool>());
+  EXPECT_EQ(pl["tried"].get<int>(), 31 * 24);
+  EXPECT_GT(pl["coarse_feasible"].get<int>(), 0);
+  r = run("program " + plan + " --robot ur5e " + kMount + " --out " +
+          (dir / "placed.script").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["feasible"].get<bool>());
+
+  r = run("plan " + kTriceratops + " --size 120 --exposure 3 --robot ur5e " + kMount +
+          " --position 450,0,350 --out " + (dir / "fixed.json").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json fixed = nlohmann::json::parse(r.out)["placement"];
+  EXPECT_FALSE(fixed["position_searched"].get<bool>());
+  EXPECT_EQ(fixed["tried"].get<int>(), 24);
+  EXPECT_NEAR(fixed["position_mm"][0].get<double>(), 450, 1e-9);
+  EXPECT_NEAR(fixed["position_mm"][2].get<double>(), 350, 1e-9);
+
+  // Bad input: --robot without --mount, and --robot with --heading.
+  r = run("plan " + kTriceratops + " --robot ur5e --out " + (dir / "bad.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--robot and --mount go together"), std::string::npos) << r.err;
+  r = run("plan " + kTriceratops + " --robot ur5e " + kMount + " --heading 30 --out " +
+          (dir / "bad.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("leave --heading out"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "bad.json"));
+}
+
 TEST(CliProgram, each_kind_of_bad_input_is_a_clear_error) {
   const fs::path dir = temp_dir("program-bad");
   const std::string plan = plan_file().string(), out = " --out " + (dir / "s.script").string();
