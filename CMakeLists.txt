@@ -151,6 +151,12 @@ add_library(lightpaint_robot
 target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
   PRIVATE lightpaint_flags nlohmann_json::nlohmann_json)
 
+# The live loop (issue 15): the pose stream to the display's frames.
+add_library(lightpaint_live
+  src/live/predictor.cpp
+)
+target_link_libraries(lightpaint_live PUBLIC lightpaint_robot PRIVATE lightpaint_flags)
+
 # --- the command-line program -------------------------------------------------------------------
 add_executable(lightpaint
   apps/lightpaint/main.cpp
