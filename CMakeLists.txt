@@ -140,6 +140,7 @@ add_library(lightpaint_robot
   src/robot/kinematics.cpp
   src/robot/obstacles.cpp
   src/robot/placement.cpp
+  src/robot/pose_log.cpp
   src/robot/rtde_client.cpp
   src/robot/rtde_protocol.cpp
   src/robot/sim_robot.cpp
@@ -153,6 +154,7 @@ target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
 
 # The live loop (issue 15): the pose stream to the display's frames.
 add_library(lightpaint_live
+  src/live/pose_source.cpp
   src/live/predictor.cpp
 )
 target_link_libraries(lightpaint_live PUBLIC lightpaint_robot PRIVATE lightpaint_flags)

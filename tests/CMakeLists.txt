@@ -49,7 +49,8 @@ lightpaint_test(render_tests
   SOURCES render/frame_test.cpp render/exposure_test.cpp render/triangle_tree_test.cpp
   LIBS lightpaint_render)
 
-lightpaint_test(live_tests SOURCES live/predictor_test.cpp LIBS lightpaint_live)
+lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
+  LIBS lightpaint_live lightpaint_planning)
 
 lightpaint_test(robot_tests
   SOURCES robot/kinematics_test.cpp robot/sim_e2e_test.cpp robot/rtde_protocol_test.cpp

@@ -15,6 +15,7 @@
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/render/exposure.hpp"
+#include "lightpaint/robot/pose_log.hpp"
 #include "preview.hpp"
 
 namespace lightpaint::cli {
@@ -83,34 +84,16 @@ Image from_mat(const cv::Mat& rgba) {
   return img;
 }
 
-// docs/preview.md: "t_s,x_mm,y_mm,z_mm,rx,ry,rz", T_base_display per row.
-std::vector<TimedPose> read_pose_log(const std::string& path, const Pose& T_base_model) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot read the pose log " + path + ": no such file or no access");
-  auto trim = [](std::string t) {
-    while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
-    return t;
-  };
-  std::string line;
-  if (!std::getline(in, line) || trim(line) != "t_s,x_mm,y_mm,z_mm,rx,ry,rz")
-    throw InputError(path + ": the first line must be the header t_s,x_mm,y_mm,z_mm,rx,ry,rz");
+// docs/preview.md's pose log (robot/pose_log.hpp), in the model frame.
+std::vector<TimedPose> read_pose_log_in_model(const std::string& path, const Pose& T_base_model) {
   const Pose T_model_base = T_base_model.inverse();
   std::vector<TimedPose> log;
-  for (int number = 2; std::getline(in, line); ++number) {
-    line = trim(line);
-    if (line.empty()) continue;
-    const std::string where = path + " line " + std::to_string(number);
-    const std::vector<double> v = parse_numbers(line, 7, where, "t_s,x_mm,y_mm,z_mm,rx,ry,rz");
-    if (!log.empty() && !(v[0] > log.back().t_s))
-      throw InputError(where + ": the time " + std::to_string(v[0]) +
-                       " s does not increase; the log must be in time order");
+  for (const LoggedPose& x : read_pose_log(path)) {
     TimedPose p;
-    p.t_s = v[0];
-    p.T_model_display =
-        T_model_base * pose_from_ur({v[1] / 1000, v[2] / 1000, v[3] / 1000, v[4], v[5], v[6]});
+    p.t_s = x.t_s;
+    p.T_model_display = T_model_base * x.T_base_tool;
     log.push_back(p);
   }
-  if (log.size() < 2) throw InputError(path + ": the pose log needs at least two samples");
   return log;
 }
 
@@ -170,7 +153,7 @@ PreviewResult run_preview(const PreviewArgs& a) {
   }
 
   ExposureOptions o;
-  if (!a.pose_log.empty()) o.pose_log = read_pose_log(a.pose_log, plan.T_base_model);
+  if (!a.pose_log.empty()) o.pose_log = read_pose_log_in_model(a.pose_log, plan.T_base_model);
   o.frame.mode = parse_frame_mode(a.mode);
   o.frame.color = parse_color_mode(a.color);
   o.frame.line_width_m = a.line_width_mm / 1000;

@@ -1,0 +1,22 @@
+#pragma once
+// The pose log (docs/preview.md): what `lightpaint robot record` writes, `lightpaint preview
+// --pose-log` reads and the live loop replays. CSV with the header t_s,x_mm,y_mm,z_mm,rx,ry,rz and
+// one row per sample: the time in seconds (increasing), and T_base_tool (the display, or the
+// camera in kinetic mode) as UR writes it, a position in millimetres and a rotation vector.
+#include <filesystem>
+#include <vector>
+
+#include "lightpaint/core/pose.hpp"
+
+namespace lightpaint {
+
+struct LoggedPose {
+  double t_s = 0;
+  Pose T_base_tool = Pose::Identity();
+};
+
+/// Reads a pose log; throws InputError naming the file and the line (the header, a row that is
+/// not seven numbers, a time that does not increase, fewer than two samples).
+std::vector<LoggedPose> read_pose_log(const std::filesystem::path& path);
+
+}  // namespace lightpaint
