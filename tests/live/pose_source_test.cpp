@@ -30,7 +30,8 @@ TEST(ScheduledSource, gives_the_newest_sample_due_and_nothing_before_the_first) 
 }
 
 TEST(ScheduledSource, a_replayed_log_is_lit_where_its_poses_are_in_the_lit_part) {
-  // A straight path 0.5-0.8 m along x; a log at 10 mm steps from 0.50 to 0.80 m; lit from 95 to 205 mm along.
+  // A straight path 0.5-0.8 m along x; a log at 10 mm steps from 0.50 to 0.80 m; lit from 95 to
+  // 205 mm along.
   std::vector<double> s{0, 0.3};
   std::vector<Pose> T(2, Pose::Identity());
   T[0].translation() = Vec3d(0.5, 0, 0.4);
