@@ -57,6 +57,7 @@ add_library(lightpaint_core
   src/core/mesh_validation.cpp
   src/core/morton.cpp
   src/core/obb.cpp
+  src/core/parse.cpp
   src/core/plane.cpp
   src/core/pose.cpp
   src/core/shapes.cpp

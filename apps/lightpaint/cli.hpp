@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "lightpaint/core/parse.hpp"
 #include "lightpaint/core/pose.hpp"
 #include "lightpaint/core/types.hpp"
 #include "lightpaint/planning/planner.hpp"
@@ -33,11 +34,6 @@ void add_sim_robot(CLI::App& app, Action& run);
 Vec3d parse_vec3(const std::string& text, const std::string& flag);
 /// --up: "x", "y", "z", "-x", "-y", "-z" or a direction "X,Y,Z"; throws InputError otherwise.
 Vec3d parse_up(const std::string& text);
-
-/// Exactly `count` comma-separated finite numbers; throws InputError naming the flag, the count
-/// and `form` (what they are, e.g. "k1,k2,p1,p2,k3") otherwise.
-std::vector<double> parse_numbers(const std::string& text, std::size_t count,
-                                  const std::string& flag, const std::string& form);
 
 /// A pose as the pendant shows it, "x,y,z,rx,ry,rz" (millimetres, rotation vector in radians);
 /// throws InputError naming the flag otherwise.

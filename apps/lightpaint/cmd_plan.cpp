@@ -145,8 +145,9 @@ int run_plan(const PlanArgs& a) {
   Plan plan = plan_with_progress(loaded.mesh, o);
   nlohmann::json placement = nullptr;
   if (arm) {
-    // Turn the model about the vertical to the heading at which this arm does the sweep best
-    // (every check of lightpaint program, collisions included, at the plan's speed).
+    // Place the model where, and turn it about the vertical to the heading at which, this arm
+    // does the sweep best (every check of lightpaint program, collisions included, at the plan's
+    // speed); the place is searched unless --position names it.
     SweepInput in;
     in.stations = plan.stations;
     in.T_base_model = plan.T_base_model;

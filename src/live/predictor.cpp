@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <numbers>
 
 namespace lightpaint {
 
@@ -105,8 +107,8 @@ Prediction PlanPredictor::predict(double now_s, double latency_s) const {
     out.state = GateState::off_plan;
     std::snprintf(why, sizeof why,
                   "the display is %.2f mm and %.2f degrees off the plan (at most %.2f mm, %.2f)",
-                  off_m_ * 1e3, off_rad_ * 180 / 3.14159265358979323846, options_.on_plan_m * 1e3,
-                  options_.on_plan_rad * 180 / 3.14159265358979323846);
+                  off_m_ * 1e3, off_rad_ * 180 / std::numbers::pi, options_.on_plan_m * 1e3,
+                  options_.on_plan_rad * 180 / std::numbers::pi);
     out.reason = why;
   } else {
     out.state = GateState::lit;

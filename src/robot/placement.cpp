@@ -111,8 +111,8 @@ std::vector<Vec3d> placement_candidates(const URArm& arm, const Vec3d& preferred
   // Low enough for the wrist to stay well inside the reach, high enough for the display (which
   // reaches past the model) to pass above the floor.
   const double lowest = floor_m + std::max(model_radius_m + 0.1, 0.2);
-  // Near the base axis too: a long curled path (the knot on a UR5e) is swept only from above
-  // the base, at 20% of the reach and 0.4 m up.
+  // Near the base axis too: a long curled path (the knot on a UR5e) is swept only from there,
+  // at 20% of the reach and 0.4 m above the lowest height.
   for (double f : {0.2, 0.3, 0.4, 0.5, 0.6, 0.7}) {
     for (double dz : {0.0, 0.1, 0.2, 0.3, 0.4}) {
       const Vec3d p(f * arm.reach(), 0, lowest + dz);

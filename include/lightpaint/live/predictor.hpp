@@ -6,6 +6,7 @@
 // velocity (and the display is dark). Fixed-size state: nothing is allocated per sample.
 #include <array>
 #include <cstddef>
+#include <numbers>
 #include <string>
 
 #include "lightpaint/core/pose.hpp"
@@ -22,8 +23,8 @@ struct PoseSample {
 };
 
 struct PredictorOptions {
-  double on_plan_m = 0.002;  ///< the pose must be this near the plan's path...
-  double on_plan_rad = 1.0 * 3.14159265358979323846 / 180;  ///< ...and turned at most this
+  double on_plan_m = 0.002;                     ///< the pose must be this near the plan's path...
+  double on_plan_rad = std::numbers::pi / 180;  ///< ...and turned at most this
   double max_age_s = 0.012;       ///< the newest pose no older than this (6 periods at 500 Hz)
   double speed_window_s = 0.040;  ///< the speed is measured over the samples of this window
 };
