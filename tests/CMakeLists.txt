@@ -9,6 +9,9 @@ function(lightpaint_test name)
   target_link_libraries(${name} PRIVATE lightpaint_flags ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LIGHTPAINT_TEST_DATA="${LIGHTPAINT_TEST_DATA}"
     LIGHTPAINT_BINARY="$<TARGET_FILE:lightpaint>")
+  # Every test file includes GoogleTest and Eigen: parsed once per test program, not per file.
+  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
+    <vector> <string>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -47,6 +50,7 @@ lightpaint_test(calibration_tests
 
 lightpaint_test(render_tests
   SOURCES render/frame_test.cpp render/exposure_test.cpp render/triangle_tree_test.cpp
+          render/vector_frame_test.cpp
   LIBS lightpaint_render)
 
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp

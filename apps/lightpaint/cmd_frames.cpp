@@ -55,20 +55,8 @@ int run_frames(const FramesArgs& a) {
     if (i < 0 || i >= static_cast<std::ptrdiff_t>(plan.stations.size())) return nullptr;
     return &plan.stations[static_cast<std::size_t>(i)].T_model_display;
   };
-  if (a.uniform) {
-    // The reference: the largest local spacing over the lit contours (every few frames).
-    FrameOptions probe_options = fo;
-    probe_options.mode = FrameMode::contour;
-    FrameRenderer probe(model, display, probe_options);
-    double reference = 0;
-    for (std::size_t i = 0; i < stations.size();
-         i += std::max<std::size_t>(1, stations.size() / 256))
-      if (stations[i]->lit)
-        reference = std::max(reference, probe.max_contour_spacing(stations[i]->T_model_display,
-                                                                  neighbour(stations[i], -1),
-                                                                  neighbour(stations[i], 1)));
-    fo.uniform_spacing_m = reference;
-  }
+  // Uniform brightness: dimmed against the largest local spacing over the lit contours.
+  if (a.uniform) fo.uniform_spacing_m = uniform_reference(model, display, plan.stations, fo);
   FrameRenderer renderer(model, display, fo);
 
   const fs::path out = a.out;

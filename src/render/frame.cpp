@@ -162,7 +162,9 @@ void FrameRenderer::splat(std::size_t idx, float cov, const std::array<float, 3>
   }
 }
 
-void FrameRenderer::draw_slab(const Pose& T, const Pose& lower, const Pose& upper) {
+template <class Fn>
+void FrameRenderer::for_each_slab_polygon(const Pose& T, const Pose& lower, const Pose& upper,
+                                          Fn&& fn) {
   const DisplaySpec& spec = display_.spec;
   const int W = spec.width_px, H = spec.height_px;
   const double sx = W / spec.width_m, sy = H / spec.height_m;
@@ -223,7 +225,6 @@ void FrameRenderer::draw_slab(const Pose& T, const Pose& lower, const Pose& uppe
       area2 += a.x() * b.y() - a.y() * b.x();
     }
     if (std::abs(area2) < 1e-9) return;  // seen edge-on: the contour line draws it
-    const double orient = area2 > 0 ? 1 : -1;
 
     std::array<float, 3> colour = options_.solid_rgb;
     if (options_.color == ColorMode::normal) {
@@ -244,87 +245,257 @@ void FrameRenderer::draw_slab(const Pose& T, const Pose& lower, const Pose& uppe
       colour = {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
     }
 
-    double xmin = px[0].x(), xmax = xmin, ymin = px[0].y(), ymax = ymin;
-    for (int k = 1; k < count; ++k) {
-      xmin = std::min(xmin, px[static_cast<std::size_t>(k)].x());
-      xmax = std::max(xmax, px[static_cast<std::size_t>(k)].x());
-      ymin = std::min(ymin, px[static_cast<std::size_t>(k)].y());
-      ymax = std::max(ymax, px[static_cast<std::size_t>(k)].y());
-    }
-    const int x0 = std::max(0, static_cast<int>(std::floor(xmin)));
-    const int x1 = std::min(W - 1, static_cast<int>(std::floor(xmax)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(ymin)));
-    const int y1 = std::min(H - 1, static_cast<int>(std::floor(ymax)));
-    // Edge k as inside-positive distance: (ex, ey, c) with dist = ex x + ey y + c.
-    std::array<std::array<double, 3>, 8> edge;
-    int edges = 0;
-    for (int k = 0; k < count; ++k) {
-      const Vec2d& a = px[static_cast<std::size_t>(k)];
-      const Vec2d& b = px[static_cast<std::size_t>((k + 1) % count)];
-      const Vec2d e = b - a;
-      const double len = e.norm();
-      if (!(len > 1e-12)) continue;
-      const double ex = -orient * e.y() / len, ey = orient * e.x() / len;
-      edge[static_cast<std::size_t>(edges++)] = {ex, ey, -(ex * a.x() + ey * a.y())};
-    }
-    auto min_dist = [&](double x, double y) {
-      double m = std::numeric_limits<double>::infinity();
-      for (int k = 0; k < edges; ++k) {
-        const auto& e = edge[static_cast<std::size_t>(k)];
-        m = std::min(m, e[0] * x + e[1] * y + e[2]);
-      }
-      return m;
-    };
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const double m = min_dist(x + 0.5, y + 0.5);
-        float cov;
-        if (m >= 0.7072) {
-          cov = 1;  // the whole pixel is inside
-        } else if (m <= -0.7072) {
-          continue;  // the whole pixel is outside one edge
-        } else {
-          // Near an edge: the fraction of 4 x 4 samples inside (exact enough for slivers,
-          // which a distance ramp would paint at half intensity).
-          int inside = 0;
-          for (int j = 0; j < 4; ++j)
-            for (int i = 0; i < 4; ++i)
-              inside += min_dist(x + (i + 0.5) / 4, y + (j + 0.5) / 4) >= 0;
-          if (inside == 0) continue;
-          cov = inside / 16.f;
-        }
-        splat(static_cast<std::size_t>(y) * W + x, cov, colour);
-      }
+    fn(px, count, colour);
   });
+}
+
+void FrameRenderer::draw_slab(const Pose& T, const Pose& lower, const Pose& upper) {
+  const int W = display_.spec.width_px, H = display_.spec.height_px;
+  for_each_slab_polygon(
+      T, lower, upper,
+      [&](const std::array<Vec2d, 8>& px, int count, const std::array<float, 3>& colour) {
+        double area2 = 0;
+        for (int k = 0; k < count; ++k) {
+          const Vec2d& a = px[static_cast<std::size_t>(k)];
+          const Vec2d& b = px[static_cast<std::size_t>((k + 1) % count)];
+          area2 += a.x() * b.y() - a.y() * b.x();
+        }
+        const double orient = area2 > 0 ? 1 : -1;
+        double xmin = px[0].x(), xmax = xmin, ymin = px[0].y(), ymax = ymin;
+        for (int k = 1; k < count; ++k) {
+          xmin = std::min(xmin, px[static_cast<std::size_t>(k)].x());
+          xmax = std::max(xmax, px[static_cast<std::size_t>(k)].x());
+          ymin = std::min(ymin, px[static_cast<std::size_t>(k)].y());
+          ymax = std::max(ymax, px[static_cast<std::size_t>(k)].y());
+        }
+        const int x0 = std::max(0, static_cast<int>(std::floor(xmin)));
+        const int x1 = std::min(W - 1, static_cast<int>(std::floor(xmax)));
+        const int y0 = std::max(0, static_cast<int>(std::floor(ymin)));
+        const int y1 = std::min(H - 1, static_cast<int>(std::floor(ymax)));
+        // Edge k as inside-positive distance: (ex, ey, c) with dist = ex x + ey y + c.
+        std::array<std::array<double, 3>, 8> edge;
+        int edges = 0;
+        for (int k = 0; k < count; ++k) {
+          const Vec2d& a = px[static_cast<std::size_t>(k)];
+          const Vec2d& b = px[static_cast<std::size_t>((k + 1) % count)];
+          const Vec2d e = b - a;
+          const double len = e.norm();
+          if (!(len > 1e-12)) continue;
+          const double ex = -orient * e.y() / len, ey = orient * e.x() / len;
+          edge[static_cast<std::size_t>(edges++)] = {ex, ey, -(ex * a.x() + ey * a.y())};
+        }
+        auto min_dist = [&](double x, double y) {
+          double m = std::numeric_limits<double>::infinity();
+          for (int k = 0; k < edges; ++k) {
+            const auto& e = edge[static_cast<std::size_t>(k)];
+            m = std::min(m, e[0] * x + e[1] * y + e[2]);
+          }
+          return m;
+        };
+        for (int y = y0; y <= y1; ++y)
+          for (int x = x0; x <= x1; ++x) {
+            const double m = min_dist(x + 0.5, y + 0.5);
+            float cov;
+            if (m >= 0.7072) {
+              cov = 1;  // the whole pixel is inside
+            } else if (m <= -0.7072) {
+              continue;  // the whole pixel is outside one edge
+            } else {
+              // Near an edge: the fraction of 4 x 4 samples inside (exact enough for slivers,
+              // which a distance ramp would paint at half intensity).
+              int inside = 0;
+              for (int j = 0; j < 4; ++j)
+                for (int i = 0; i < 4; ++i)
+                  inside += min_dist(x + (i + 0.5) / 4, y + (j + 0.5) / 4) >= 0;
+              if (inside == 0) continue;
+              cov = inside / 16.f;
+            }
+            splat(static_cast<std::size_t>(y) * W + x, cov, colour);
+          }
+      });
+}
+
+void FrameRenderer::slice_to_pixels(const Pose& T_model_display) {
+  const DisplaySpec& spec = display_.spec;
+  const int W = spec.width_px, H = spec.height_px;
+  slicer_.slice(display_plane(T_model_display), contour_);
+  // Model frame -> display pixels (pixel-edge coordinates: pixel (i, j) covers [i, i+1)).
+  const Pose T_display_model = T_model_display.inverse();
+  const double sx = W / spec.width_m, sy = H / spec.height_m;
+  px_.resize(contour_.points.size());
+  for (std::size_t i = 0; i < contour_.points.size(); ++i) {
+    const Vec3d q = T_display_model * contour_.points[i];
+    px_[i] = Vec2d(q.x() * sx + W / 2.0, q.y() * sy + H / 2.0);
+  }
+  // Occlusion: a segment is drawn when both its ends are seen by the camera.
+  visible_.assign(contour_.points.size(), 1);
+  if (occlusion_)
+    for (std::size_t i = 0; i < contour_.points.size(); ++i)
+      visible_[i] = occlusion_->visible(contour_.points[i]) ? 1 : 0;
+}
+
+std::array<float, 3> FrameRenderer::point_colour(std::size_t i, float t) const {
+  const SegmentSource& src = contour_.sources[i];
+  if (options_.color == ColorMode::normal) {
+    const Vec3d& n = triangle_normals_[src.triangle];
+    return {static_cast<float>(0.5 * (n.x() + 1)), static_cast<float>(0.5 * (n.y() + 1)),
+            static_cast<float>(0.5 * (n.z() + 1))};
+  }
+  if (options_.color == ColorMode::texture) {
+    // Texture images hold sRGB values; the display's light is linear.
+    const auto rgba = segment_color(mesh_, src, t);
+    return {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
+  }
+  return options_.solid_rgb;
+}
+
+void VectorFrame::clear() {
+  points.clear();
+  rgb.clear();
+  lines.clear();
+  polygon_points.clear();
+  polygon_begin.clear();
+  polygon_rgb.clear();
+  contour_points = 0;
+  contour_length_m = 0;
+}
+
+void FrameRenderer::render_vector(const Pose& T_model_display, VectorFrame& out,
+                                  const Pose* previous, const Pose* next) {
+  const DisplaySpec& spec = display_.spec;
+  const int W = spec.width_px, H = spec.height_px;
+  const double sx = W / spec.width_m, sy = H / spec.height_m;
+  slice_to_pixels(T_model_display);
+  out.clear();
+  out.width = W;
+  out.height = H;
+  out.line_width_px = static_cast<float>(options_.line_width_m * sx);
+  out.contour_points = contour_.points.size();
+
+  Pose prev, nxt;
+  const bool around = neighbours(T_model_display, previous, next, prev, nxt);
+  // Uniform brightness, as render(): the spacing is affine over the display, in pixels here.
+  const bool uniform = around && options_.uniform_spacing_m > 0;
+  double s0 = 0, sxp = 0, syp = 0;
+  if (uniform) {
+    s0 = local_spacing(T_model_display, &prev, &nxt, Vec2d(0, 0));
+    sxp = local_spacing(T_model_display, &prev, &nxt, Vec2d(1 / sx, 0)) - s0;
+    syp = local_spacing(T_model_display, &prev, &nxt, Vec2d(0, 1 / sy)) - s0;
+  }
+  auto dim = [&](const Vec2d& p, std::array<float, 3> c) {
+    if (!uniform) return c;
+    const double spacing = s0 + sxp * (p.x() - W / 2.0) + syp * (p.y() - H / 2.0);
+    const auto f = static_cast<float>(std::clamp(spacing / options_.uniform_spacing_m, 0.0, 1.0));
+    return std::array<float, 3>{c[0] * f, c[1] * f, c[2] * f};
+  };
+  const bool merge = options_.merge_runs && options_.color == ColorMode::solid;
+  constexpr double kMergeTolerancePx = 0.05;
+  auto emit = [&](std::uint32_t i) {
+    out.points.emplace_back(static_cast<float>(px_[i].x()), static_cast<float>(px_[i].y()));
+    out.rgb.push_back(dim(px_[i], point_colour(i, 0.f)));
+  };
+  for (const Contour::Range& r : contour_.polylines) {
+    const std::uint32_t count = r.end - r.begin;
+    if (count < 2) continue;
+    const std::uint32_t segments = r.closed ? count : count - 1;
+    auto vertex = [&](std::uint32_t m) { return r.begin + (m < count ? m : 0); };
+    for (std::uint32_t k = 0; k < segments; ++k)
+      out.contour_length_m += (contour_.points[vertex(k + 1)] - contour_.points[vertex(k)]).norm();
+    bool all_visible = true;
+    for (std::uint32_t k = 0; k < count && all_visible; ++k) all_visible = visible_[r.begin + k];
+    // Visible runs: maximal chains of segments whose both ends are seen.
+    for (std::uint32_t k = 0; k < segments;) {
+      if (!visible_[vertex(k)] || !visible_[vertex(k + 1)]) {
+        ++k;
+        continue;
+      }
+      VectorFrame::Line line;
+      line.begin = static_cast<std::uint32_t>(out.points.size());
+      emit(vertex(k));
+      std::uint32_t last = k;  // the last vertex emitted
+      std::uint32_t e = k + 1;
+      while (true) {
+        // In solid colour, vertices within a twentieth of a pixel of the chord from the last
+        // emitted one are left out (as render() merges them).
+        const bool end_here = e >= segments || !visible_[vertex(e + 1)];
+        if (!end_here && merge) {
+          const Vec2d& a = px_[vertex(last)];
+          const Vec2d chord = px_[vertex(e + 1)] - a;
+          const double len = chord.norm();
+          bool ok = len > 0 && e - last < 64;
+          for (std::uint32_t m = last + 1; ok && m <= e; ++m) {
+            const Vec2d d = px_[vertex(m)] - a;
+            ok = std::abs(chord.x() * d.y() - chord.y() * d.x()) <= kMergeTolerancePx * len &&
+                 d.dot(chord) >= 0 && d.dot(chord) <= len * len;
+          }
+          if (ok) {
+            ++e;
+            continue;
+          }
+        }
+        if (!(r.closed && all_visible && e == segments)) emit(vertex(e));
+        last = e;
+        if (end_here) break;
+        ++e;
+      }
+      line.end = static_cast<std::uint32_t>(out.points.size());
+      line.closed = r.closed && all_visible && k == 0 && e >= segments;
+      out.lines.push_back(line);
+      k = e;
+    }
+  }
+  if (around && options_.mode == FrameMode::slab) {
+    out.polygon_begin.push_back(0);
+    for_each_slab_polygon(
+        T_model_display, interpolate(prev, T_model_display, 0.5),
+        interpolate(T_model_display, nxt, 0.5),
+        [&](const std::array<Vec2d, 8>& px, int count, const std::array<float, 3>& colour) {
+          Vec2d centroid = Vec2d::Zero();
+          for (int k = 0; k < count; ++k) {
+            const Vec2d& p = px[static_cast<std::size_t>(k)];
+            out.polygon_points.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+            centroid += p;
+          }
+          out.polygon_begin.push_back(static_cast<std::uint32_t>(out.polygon_points.size()));
+          out.polygon_rgb.push_back(dim(centroid / count, colour));
+        });
+  }
+}
+
+double uniform_reference(const Mesh& model, const DisplayModel& display,
+                         const std::vector<Station>& stations, const FrameOptions& options) {
+  FrameOptions probe_options = options;
+  probe_options.mode = FrameMode::contour;
+  probe_options.uniform_spacing_m = 0;
+  FrameRenderer probe(model, display, probe_options);
+  std::vector<std::size_t> lit;
+  for (std::size_t i = 0; i < stations.size(); ++i)
+    if (stations[i].lit) lit.push_back(i);
+  auto pose = [&](std::ptrdiff_t i) -> const Pose* {
+    if (i < 0 || i >= static_cast<std::ptrdiff_t>(stations.size())) return nullptr;
+    return &stations[static_cast<std::size_t>(i)].T_model_display;
+  };
+  double reference = 0;
+  for (std::size_t k = 0; k < lit.size(); k += std::max<std::size_t>(1, lit.size() / 256)) {
+    const auto i = static_cast<std::ptrdiff_t>(lit[k]);
+    reference = std::max(reference, probe.max_contour_spacing(stations[lit[k]].T_model_display,
+                                                              pose(i - 1), pose(i + 1)));
+  }
+  return reference;
 }
 
 void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* previous,
                            const Pose* next) {
   const DisplaySpec& spec = display_.spec;
   const int W = spec.width_px, H = spec.height_px;
-  slicer_.slice(display_plane(T_model_display), contour_);
-
-  // Model frame -> display pixels (pixel-edge coordinates: pixel (i, j) covers [i, i+1)).
-  const Pose T_display_model = T_model_display.inverse();
   const double sx = W / spec.width_m, sy = H / spec.height_m;
   const double half_width_px = 0.5 * options_.line_width_m * sx;
-  auto to_px = [&](const Vec3d& p) {
-    const Vec3d q = T_display_model * p;
-    return Vec2d(q.x() * sx + W / 2.0, q.y() * sy + H / 2.0);
-  };
+  slice_to_pixels(T_model_display);
   touched_.clear();
   coverage_.clear();
   colour_.clear();
   out.contour_points = contour_.points.size();
   out.contour_length_m = 0;
-
-  px_.resize(contour_.points.size());
-  for (std::size_t i = 0; i < contour_.points.size(); ++i) px_[i] = to_px(contour_.points[i]);
-  // Occlusion: a segment is drawn when both its ends are seen by the camera.
-  visible_.assign(contour_.points.size(), 1);
-  if (occlusion_)
-    for (std::size_t i = 0; i < contour_.points.size(); ++i)
-      visible_[i] = occlusion_->visible(contour_.points[i]) ? 1 : 0;
   // In solid colour, runs of segments that stay within a twentieth of a pixel of one chord are
   // drawn as that chord: a fine mesh's contour has segments shorter than a pixel, and each would
   // visit the same pixels again.
@@ -363,13 +534,7 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
       const std::uint32_t j = vertex(e);
       k = e;
       const Vec2d a = px_[i], b = px_[j];
-      const SegmentSource& src = contour_.sources[i];
-      std::array<float, 3> colour = options_.solid_rgb;
-      if (options_.color == ColorMode::normal) {
-        const Vec3d& n = triangle_normals_[src.triangle];
-        colour = {static_cast<float>(0.5 * (n.x() + 1)), static_cast<float>(0.5 * (n.y() + 1)),
-                  static_cast<float>(0.5 * (n.z() + 1))};
-      }
+      std::array<float, 3> colour = point_colour(i, 0.f);
       // Every pixel whose centre is within half the width (+ half a pixel of anti-aliasing) of
       // the segment: coverage falls linearly over the last pixel.
       const double reach = half_width_px + 0.5;
@@ -403,11 +568,8 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
           const std::uint32_t s = slot_of(idx, colour);
           if (cov > coverage_[s]) {
             coverage_[s] = cov;
-            if (options_.color == ColorMode::texture) {
-              // Texture images hold sRGB values; the display's light is linear.
-              const auto rgba = segment_color(mesh_, src, static_cast<float>(t));
-              colour = {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
-            }
+            if (options_.color == ColorMode::texture)
+              colour = point_colour(i, static_cast<float>(t));
             colour_[s] = colour;
           }
         }

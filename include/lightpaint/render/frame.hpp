@@ -10,6 +10,7 @@
 #include "lightpaint/core/image.hpp"
 #include "lightpaint/core/mesh.hpp"
 #include "lightpaint/core/pose.hpp"
+#include "lightpaint/core/station.hpp"
 #include "lightpaint/render/display_model.hpp"
 #include "lightpaint/render/triangle_tree.hpp"
 #include "lightpaint/slicing/slicer.hpp"
@@ -68,6 +69,31 @@ struct Frame {
   Image to_image() const;
 };
 
+/// A display frame as vector data: what the live display sends to a browser (issue 15,
+/// docs/live.md). The contour's visible polylines in display pixels (pixel-edge coordinates, as
+/// render() draws them) with the light at each point, and the slab's filled polygons. Stroked with
+/// round joins and caps `line_width_px` wide, and filled, it lights the pixels render() lights.
+struct VectorFrame {
+  struct Line {
+    std::uint32_t begin = 0, end = 0;  ///< into points
+    bool closed = false;
+  };
+  int width = 0, height = 0;
+  float line_width_px = 0;
+  std::vector<Vec2f> points;
+  std::vector<std::array<float, 3>> rgb;  ///< parallel to points: linear light, dimmed as drawn
+  std::vector<Line> lines;
+  /// Slab polygons: polygon k is polygon_points[polygon_begin[k] .. polygon_begin[k + 1]).
+  std::vector<Vec2f> polygon_points;
+  std::vector<std::uint32_t> polygon_begin;  ///< polygons + 1 entries (or empty)
+  std::vector<std::array<float, 3>> polygon_rgb;
+  std::size_t contour_points = 0;
+  double contour_length_m = 0;
+
+  std::size_t polygons() const { return polygon_begin.empty() ? 0 : polygon_begin.size() - 1; }
+  void clear();
+};
+
 /// Slices the model by the display plane at each pose and draws the contour. Built once per
 /// model; render() allocates nothing once its buffers have grown. Not thread-safe.
 class FrameRenderer {
@@ -84,6 +110,10 @@ class FrameRenderer {
               const Pose* next = nullptr);
   Frame render(const Pose& T_model_display, const Pose* previous = nullptr,
                const Pose* next = nullptr);
+
+  /// The same frame as vector data (allocates nothing once `out`'s buffers have grown).
+  void render_vector(const Pose& T_model_display, VectorFrame& out, const Pose* previous = nullptr,
+                     const Pose* next = nullptr);
 
   /// Occlusion (the paper's future work): draw only what `view`'s camera sees of the model as a
   /// solid. Null turns it off. The view must outlive its use here.
@@ -118,9 +148,21 @@ class FrameRenderer {
   std::unique_ptr<TriangleTree> tree_;  // slab mode
 
   void draw_slab(const Pose& T, const Pose& lower, const Pose& upper);
+  // Every visible polygon of the slab between `lower` and `upper`, in display pixels, with its
+  // colour: fn(const std::array<Vec2d, 8>& px, int count, const std::array<float, 3>& colour).
+  template <class Fn>
+  void for_each_slab_polygon(const Pose& T, const Pose& lower, const Pose& upper, Fn&& fn);
+  // Slices at T and maps the contour to display pixels (px_) with each point's visibility.
+  void slice_to_pixels(const Pose& T);
+  std::array<float, 3> point_colour(std::size_t i, float t) const;
   // The pixel's place in touched_, registering it (with `colour`) on its first touch.
   std::uint32_t slot_of(std::size_t idx, const std::array<float, 3>& colour);
   void splat(std::size_t idx, float cov, const std::array<float, 3>& colour);
 };
+
+/// The reference spacing for uniform brightness over a sweep (FrameOptions::uniform_spacing_m):
+/// the largest local spacing over the lit stations' contours, probed at up to 256 of them.
+double uniform_reference(const Mesh& model, const DisplayModel& display,
+                         const std::vector<Station>& stations, const FrameOptions& options);
 
 }  // namespace lightpaint
