@@ -25,6 +25,7 @@ void add_demo(CLI::App& app, Action& run);
 void add_plan(CLI::App& app, Action& run);
 void add_calibrate(CLI::App& app, Action& run);
 void add_frames(CLI::App& app, Action& run);
+void add_live(CLI::App& app, Action& run);
 void add_preview(CLI::App& app, Action& run);
 void add_program(CLI::App& app, Action& run);
 void add_robot(CLI::App& app, Action& run);

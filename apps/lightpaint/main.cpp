@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   lightpaint::cli::add_plan(app, run);
   lightpaint::cli::add_calibrate(app, run);
   lightpaint::cli::add_frames(app, run);
+  lightpaint::cli::add_live(app, run);
   lightpaint::cli::add_preview(app, run);
   lightpaint::cli::add_program(app, run);
   lightpaint::cli::add_robot(app, run);

@@ -1,5 +1,7 @@
 #include "lightpaint/live/pose_source.hpp"
 
+#include <cmath>
+
 #include <algorithm>
 
 #include "lightpaint/core/error.hpp"
@@ -33,6 +35,26 @@ ScheduledSource replay_source(const std::vector<LoggedPose>& log, const ToolPath
     p.T_base_tool = x.T_base_tool;
     hint = path.nearest_s(x.T_base_tool.translation(), hint);
     p.program_lit = hint >= lit_start_m && hint <= lit_end_m;
+    p.running = true;
+    out.push_back(p);
+  }
+  return ScheduledSource(std::move(out));
+}
+
+ScheduledSource plan_speed_source(const ToolPath& path, double speed_m_s, double lit_start_m,
+                                  double lit_end_m, double rate_hz) {
+  if (!(speed_m_s > 0)) throw InputError("the plan's speed must be positive");
+  if (!(rate_hz > 0 && rate_hz <= 10000)) throw InputError("the pose rate must be 0-10000 Hz");
+  const double duration = (path.end() - path.start()) / speed_m_s;
+  const auto n = static_cast<std::size_t>(std::floor(duration * rate_hz)) + 1;
+  std::vector<PoseSample> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    PoseSample p;
+    p.t_s = static_cast<double>(i) / rate_hz;
+    const double s = std::min(path.end(), path.start() + speed_m_s * p.t_s);
+    p.T_base_tool = path.at(s);
+    p.program_lit = s >= lit_start_m && s <= lit_end_m;
     p.running = true;
     out.push_back(p);
   }

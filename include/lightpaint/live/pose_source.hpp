@@ -26,6 +26,7 @@ class ScheduledSource final : public PoseSource {
   double start() const { return samples_.front().t_s; }
   double end() const { return samples_.back().t_s; }
   std::size_t size() const { return samples_.size(); }
+  const std::vector<PoseSample>& samples() const { return samples_; }
 
  private:
   std::vector<PoseSample> samples_;
@@ -36,6 +37,11 @@ class ScheduledSource final : public PoseSource {
 /// arc length on `path` lies in [lit_start_m, lit_end_m] (the log does not record the register).
 ScheduledSource replay_source(const std::vector<LoggedPose>& log, const ToolPath& path,
                               double lit_start_m, double lit_end_m);
+
+/// The plan's own clock without a robot: the display along `path` at `speed_m_s` from its start to
+/// its end, sampled at `rate_hz`, lit over [lit_start_m, lit_end_m] (rehearsing the display).
+ScheduledSource plan_speed_source(const ToolPath& path, double speed_m_s, double lit_start_m,
+                                  double lit_end_m, double rate_hz = 500);
 
 /// The plan's own clock: the timed sweep's samples (their lit flags are the program's).
 ScheduledSource plan_clock_source(const Sweep& sweep);

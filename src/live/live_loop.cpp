@@ -1,0 +1,422 @@
+#include "lightpaint/live/live_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/live/wire.hpp"
+#include "lightpaint/render/model_view.hpp"
+
+namespace lightpaint {
+
+// --- the simulated display ----------------------------------------------------------------------
+
+struct SimulatedDisplay::Impl {
+  double period_s, transport_s;
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool stop = false;
+  // The last frames published (sequence, time), newest last: a refresh shows the newest that
+  // had arrived by then.
+  std::array<std::pair<std::uint64_t, double>, 16> recent{};
+  std::size_t recent_head = 0;
+  std::uint64_t shown = 0;
+  std::vector<SinkReport> reports;
+  std::thread thread;
+
+  void run() {
+    double next = std::ceil(host_now_s() / period_s) * period_s;
+    std::unique_lock lock(mutex);
+    while (!stop) {
+      wake.wait_for(lock, std::chrono::duration<double>(std::max(0.0, next - host_now_s())));
+      if (stop) break;
+      const double now = host_now_s();
+      if (now < next) continue;
+      // The refresh at `next` shows the newest frame that arrived before it.
+      std::pair<std::uint64_t, double> best{0, 0};
+      for (const auto& r : recent)
+        if (r.first > best.first && r.second + transport_s <= next) best = r;
+      if (best.first > shown) {
+        reports.push_back({best.first, SinkReport::sent, best.second});
+        reports.push_back({best.first, SinkReport::presented, next});
+        shown = best.first;
+      }
+      next += period_s;
+      if (next < now) next = std::ceil(now / period_s) * period_s;  // this thread was held up
+    }
+  }
+};
+
+SimulatedDisplay::SimulatedDisplay(double refresh_hz, double transport_s)
+    : impl_(std::make_unique<Impl>()) {
+  if (!(refresh_hz >= 1 && refresh_hz <= 1000))
+    throw InputError("the simulated display's refresh rate must be 1-1000 Hz");
+  impl_->period_s = 1 / refresh_hz;
+  impl_->transport_s = transport_s;
+  impl_->reports.reserve(1 << 16);
+  impl_->thread = std::thread([this] { impl_->run(); });
+}
+
+SimulatedDisplay::~SimulatedDisplay() {
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->stop = true;
+  }
+  impl_->wake.notify_all();
+  impl_->thread.join();
+}
+
+void SimulatedDisplay::publish(std::uint64_t sequence, const std::vector<std::uint8_t>&) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->recent[impl_->recent_head] = {sequence, host_now_s()};
+  impl_->recent_head = (impl_->recent_head + 1) % impl_->recent.size();
+}
+
+void SimulatedDisplay::take_reports(std::vector<SinkReport>& out) {
+  std::lock_guard lock(impl_->mutex);
+  out.insert(out.end(), impl_->reports.begin(), impl_->reports.end());
+  impl_->reports.clear();
+}
+
+std::string SimulatedDisplay::describe() const {
+  char text[96];
+  std::snprintf(text, sizeof text, "simulated display at %.0f Hz, %.1f ms transport",
+                1 / impl_->period_s, impl_->transport_s * 1e3);
+  return text;
+}
+
+// --- figures ------------------------------------------------------------------------------------
+
+Percentiles percentiles(std::vector<double> v) {
+  Percentiles p;
+  p.count = v.size();
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+  };
+  p.p50 = at(0.5);
+  p.p90 = at(0.9);
+  p.p99 = at(0.99);
+  p.max = v.back();
+  return p;
+}
+
+// --- the loop -----------------------------------------------------------------------------------
+
+namespace {
+ToolPath scene_path(const LiveScene& scene) {
+  if (scene.model == nullptr) throw InputError("the live loop needs a model");
+  if (scene.stations.size() < 2) throw InputError("the plan has fewer than two stations");
+  return display_path(scene.stations, scene.T_base_model);
+}
+
+// A median of the last N values, in a fixed buffer (no allocation per frame).
+class RollingMedian {
+ public:
+  void add(double v) {
+    values_[next_] = v;
+    next_ = (next_ + 1) % values_.size();
+    count_ = std::min(count_ + 1, values_.size());
+  }
+  bool empty() const { return count_ == 0; }
+  double median() const {
+    std::array<double, 32> copy = values_;
+    const auto mid = copy.begin() + static_cast<std::ptrdiff_t>(count_ / 2);
+    std::nth_element(copy.begin(), mid, copy.begin() + static_cast<std::ptrdiff_t>(count_));
+    return *mid;
+  }
+
+ private:
+  std::array<double, 32> values_{};
+  std::size_t next_ = 0, count_ = 0;
+};
+}  // namespace
+
+LiveLoop::LiveLoop(const LiveScene& scene)
+    : scene_(scene), path_(scene_path(scene)), renderer_(*scene.model, scene.display, scene.frame) {
+  if (!lit_range(scene_.stations, lit_start_, lit_end_))
+    throw InputError("the plan has no lit stations: there is nothing to show");
+  spacing_ = (scene_.stations.back().s - scene_.stations.front().s) /
+             static_cast<double>(scene_.stations.size() - 1);
+  renderer_.set_occlusion(scene_.occlusion);
+}
+
+LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions& o) {
+  PlanPredictor predictor(path_, scene_.predictor);
+  const Pose T_model_base = scene_.T_base_model.inverse();
+  records_.clear();
+  records_.reserve(std::max<std::size_t>(o.expected_frames, 1024));
+  std::vector<std::uint8_t> message;
+  message.reserve(1 << 20);
+  std::vector<SinkReport> reports;
+  reports.reserve(4096);
+  VectorFrame frame;
+  RollingMedian display_latency;
+  LiveSummary sum;
+  double latency_s = o.display_latency_s;
+  double last_ready_s = 0.0005;  // the previous frame's arrival -> ready, expected for this one
+  GateState last_state = GateState::no_pose;
+  bool last_published_lit = true;  // so that the first frame (dark) is published
+  std::uint64_t seq_in = 0, seq_out = 0;
+  std::optional<StreamSample> newest;
+  const double start = host_now_s();
+  double next_progress = start + 1;
+
+  auto absorb_reports = [&] {
+    reports.clear();
+    sink.take_reports(reports);
+    for (const SinkReport& r : reports) {
+      if (r.sequence == 0 || r.sequence > records_.size()) continue;
+      FrameRecord& f = records_[r.sequence - 1];
+      if (r.kind == SinkReport::sent) {
+        f.sent_host_s = r.host_s;
+      } else {
+        f.presented_host_s = r.host_s;
+        display_latency.add(r.host_s - f.ready_host_s);
+        if (o.auto_latency) latency_s = display_latency.median();
+      }
+    }
+  };
+
+  while (!(o.stop && o.stop->load())) {
+    double now = host_now_s();
+    if (o.duration_s > 0 && now - start >= o.duration_s) break;
+    if (o.duration_s <= 0 && stream.finished(now)) break;
+    std::optional<StreamSample> got = stream.wait_newer(seq_in, now + o.idle_s);
+    if (got) {
+      seq_in = got->sequence;
+      if (!newest || got->sample.t_s > newest->sample.t_s) {
+        predictor.update(got->sample);
+        newest = got;
+        ++sum.samples;
+      }
+    }
+    now = host_now_s();
+    absorb_reports();
+    if (o.on_progress && now >= next_progress) {
+      next_progress = now + 1;
+      sum.seconds = now - start;
+      o.on_progress(sum);
+    }
+    // The gate judges a pose's age from its arrival: a constant transport delay is latency (the
+    // prediction covers it), a stream that stops is stale.
+    double horizon = 0;
+    Prediction p;
+    if (newest) {
+      horizon = (now + last_ready_s - newest->measured_host_s) + latency_s;
+      const double judged_at = newest->sample.t_s + (now - newest->arrival_host_s);
+      p = predictor.predict(judged_at, o.predict ? horizon : 0);
+    } else {
+      p.reason = gate_state_name(GateState::no_pose);
+    }
+    if (p.state != last_state) {
+      ++sum.state_changes;
+      if (o.on_state) o.on_state(now, p.state, p.reason);
+      last_state = p.state;
+    }
+    // Without a new pose, a dark display stays dark: nothing to send.
+    if (!got && !p.lit() && !last_published_lit) continue;
+    if (!got && p.lit()) continue;  // the same pose again: the frame already sent stands
+
+    FrameRecord rec;
+    rec.sequence = ++seq_out;
+    rec.state = p.state;
+    if (newest) {
+      rec.pose_t_s = newest->sample.t_s;
+      rec.measured_host_s = newest->measured_host_s;
+      rec.arrival_host_s = newest->arrival_host_s;
+      rec.T_measured = newest->sample.T_base_tool;
+    }
+    rec.s_measured_m = p.s_measured_m;
+    rec.s_predicted_m = p.s_predicted_m;
+    rec.speed_m_s = p.speed_m_s;
+    rec.horizon_s = o.predict ? horizon : 0;
+    rec.T_predicted = p.T_predicted;
+    WireHeader header;
+    header.sequence = rec.sequence;
+    header.lit = p.lit();
+    header.pose_host_ms = rec.measured_host_s * 1e3;
+    if (p.lit()) {
+      // The neighbouring frames' poses one station along the path (slab, uniform brightness).
+      const double s = p.s_predicted_m;
+      const Pose T = T_model_base * p.T_predicted;
+      const Pose prev = T_model_base * path_.at(std::max(path_.start(), s - spacing_));
+      const Pose next = T_model_base * path_.at(std::min(path_.end(), s + spacing_));
+      renderer_.render_vector(T, frame, s - spacing_ >= path_.start() ? &prev : nullptr,
+                              s + spacing_ <= path_.end() ? &next : nullptr);
+      rec.crossings = static_cast<std::uint32_t>(renderer_.last_contour().triangles_crossed);
+      if (newest && now - newest->arrival_host_s > scene_.predictor.max_age_s) ++sum.stale_lit;
+    }
+    rec.ready_host_s = host_now_s();
+    header.ready_host_ms = rec.ready_host_s * 1e3;
+    encode_frame(header, frame, message);
+    rec.bytes = static_cast<std::uint32_t>(message.size());
+    if (newest) last_ready_s = rec.ready_host_s - now;
+    sink.publish(rec.sequence, message);
+    last_published_lit = p.lit();
+    records_.push_back(rec);
+  }
+  // The last reports (a frame in flight is shown within a refresh or two).
+  const double end = host_now_s();
+  while (host_now_s() < end + 0.1) {
+    absorb_reports();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  absorb_reports();
+
+  // The figures.
+  sum.seconds = end - start;
+  sum.frames = records_.size();
+  std::vector<double> ready, photon, bytes;
+  double displacement = 0, uncompensated = 0, worst = 0;
+  std::size_t with_truth = 0;
+  const double half_refresh = 0.5 / 60;
+  for (std::size_t i = 0; i < records_.size(); ++i) {
+    FrameRecord& r = records_[i];
+    const bool lit = r.state == GateState::lit;
+    sum.lit += lit;
+    sum.dark += !lit;
+    const bool sent = !std::isnan(r.sent_host_s), shown = !std::isnan(r.presented_host_s);
+    sum.sent += sent;
+    sum.presented += shown;
+    if (!sent && !shown) ++sum.superseded;
+    if (!lit) continue;
+    ready.push_back((r.ready_host_s - r.arrival_host_s) * 1e3);
+    if (sent || shown) bytes.push_back(r.bytes);
+    if (!shown) continue;
+    photon.push_back((r.presented_host_s - r.measured_host_s) * 1e3);
+    if (o.predict && r.presented_host_s - (r.measured_host_s + r.horizon_s) > half_refresh)
+      ++sum.late;
+    if (const std::optional<PoseSample> truth = stream.truth(r.presented_host_s)) {
+      r.s_true_m = path_.nearest_s(truth->T_base_tool.translation(), r.s_predicted_m);
+      const double d = std::abs(r.s_predicted_m - r.s_true_m);
+      displacement += d;
+      uncompensated += std::abs(r.s_measured_m - r.s_true_m);
+      worst = std::max(worst, d);
+      ++with_truth;
+    }
+  }
+  sum.ready_ms = percentiles(ready);
+  sum.photon_ms = percentiles(photon);
+  sum.bytes = percentiles(bytes);
+  sum.display_latency_ms = latency_s * 1e3;
+  if (with_truth > 0) {
+    sum.mean_displacement_mm = displacement / static_cast<double>(with_truth) * 1e3;
+    sum.max_displacement_mm = worst * 1e3;
+    sum.mean_uncompensated_mm = uncompensated / static_cast<double>(with_truth) * 1e3;
+  }
+  return sum;
+}
+
+// --- the frame log ------------------------------------------------------------------------------
+
+namespace {
+const char* kFrameLogHeader =
+    "sequence,pose_t_s,measured_s,arrival_s,ready_s,sent_s,presented_s,state,s_measured_mm,"
+    "s_predicted_mm,speed_mm_s,horizon_ms,x_mm,y_mm,z_mm,rx,ry,rz,mx_mm,my_mm,mz_mm,mrx,mry,mrz,"
+    "crossings,bytes,s_true_mm";
+
+const char* state_key(GateState s) {
+  switch (s) {
+    case GateState::lit:
+      return "lit";
+    case GateState::no_pose:
+      return "no_pose";
+    case GateState::not_running:
+      return "not_running";
+    case GateState::program_dark:
+      return "program_dark";
+    case GateState::stale:
+      return "stale";
+    case GateState::off_plan:
+      return "off_plan";
+  }
+  return "?";
+}
+}  // namespace
+
+void write_frame_log(const std::string& path, const std::vector<FrameRecord>& records) {
+  std::string text = kFrameLogHeader;
+  text += '\n';
+  char line[640];
+  // Times relative to the first frame's arrival would lose the link to other logs: keep the
+  // host clock, in seconds, with microseconds.
+  for (const FrameRecord& r : records) {
+    const URPose p = ur_from_pose(r.T_predicted), m = ur_from_pose(r.T_measured);
+    std::snprintf(line, sizeof line,
+                  "%llu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.6f,"
+                  "%.6f,%.6f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%u,%u,%.4f\n",
+                  static_cast<unsigned long long>(r.sequence), r.pose_t_s, r.measured_host_s,
+                  r.arrival_host_s, r.ready_host_s, r.sent_host_s, r.presented_host_s,
+                  state_key(r.state), r.s_measured_m * 1e3, r.s_predicted_m * 1e3,
+                  r.speed_m_s * 1e3, r.horizon_s * 1e3, p[0] * 1e3, p[1] * 1e3, p[2] * 1e3, p[3],
+                  p[4], p[5], m[0] * 1e3, m[1] * 1e3, m[2] * 1e3, m[3], m[4], m[5], r.crossings,
+                  r.bytes, r.s_true_m * 1e3);
+    text += line;
+  }
+  write_text_file(path, text);
+}
+
+std::vector<FrameRecord> read_frame_log(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read the frame log " + path + ": check the path");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("sequence,pose_t_s", 0) != 0)
+    throw InputError(path + " is not a lightpaint frame log (its first line is not \"" +
+                     std::string(kFrameLogHeader).substr(0, 40) + "...\")");
+  std::vector<FrameRecord> out;
+  for (std::size_t n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (f.size() != 27)
+      throw InputError(path + ":" + std::to_string(n) + ": expected 27 columns, found " +
+                       std::to_string(f.size()));
+    auto num = [&](std::size_t i) {
+      char* end = nullptr;
+      const double v = std::strtod(f[i].c_str(), &end);
+      if (end == f[i].c_str() || *end != 0)
+        throw InputError(path + ":" + std::to_string(n) + ": column " + std::to_string(i + 1) +
+                         " is not a number (\"" + f[i] + "\")");
+      return v;
+    };
+    FrameRecord r;
+    r.sequence = static_cast<std::uint64_t>(num(0));
+    r.pose_t_s = num(1);
+    r.measured_host_s = num(2);
+    r.arrival_host_s = num(3);
+    r.ready_host_s = num(4);
+    r.sent_host_s = num(5);
+    r.presented_host_s = num(6);
+    const std::string& st = f[7];
+    bool known = false;
+    for (GateState s : {GateState::lit, GateState::no_pose, GateState::not_running,
+                        GateState::program_dark, GateState::stale, GateState::off_plan})
+      if (st == state_key(s)) r.state = s, known = true;
+    if (!known) throw InputError(path + ":" + std::to_string(n) + ": unknown state \"" + st + "\"");
+    r.s_measured_m = num(8) / 1e3;
+    r.s_predicted_m = num(9) / 1e3;
+    r.speed_m_s = num(10) / 1e3;
+    r.horizon_s = num(11) / 1e3;
+    r.T_predicted =
+        pose_from_ur({num(12) / 1e3, num(13) / 1e3, num(14) / 1e3, num(15), num(16), num(17)});
+    r.T_measured =
+        pose_from_ur({num(18) / 1e3, num(19) / 1e3, num(20) / 1e3, num(21), num(22), num(23)});
+    r.crossings = static_cast<std::uint32_t>(num(24));
+    r.bytes = static_cast<std::uint32_t>(num(25));
+    r.s_true_m = num(26) / 1e3;
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace lightpaint
