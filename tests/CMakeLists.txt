@@ -54,6 +54,7 @@ lightpaint_test(render_tests
   LIBS lightpaint_render)
 
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
+  live/live_loop_test.cpp
   LIBS lightpaint_live lightpaint_planning)
 
 lightpaint_test(robot_tests
@@ -61,3 +62,14 @@ lightpaint_test(robot_tests
           robot/rtde_client_test.cpp robot/sim_robot_test.cpp robot/sweep_test.cpp
           robot/collision_test.cpp
   LIBS lightpaint_robot lightpaint_planning lightpaint_io)
+
+# The display page in a real headless Chromium (Debian's python3-selenium and chromium-driver,
+# run by the system's Python, which has them): tests/live/browser_test.py.
+find_program(LIGHTPAINT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+foreach(case shoot access)
+  add_test(NAME LiveBrowser.${case}
+    COMMAND ${LIGHTPAINT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live/browser_test.py
+            $<TARGET_FILE:lightpaint> ${LIGHTPAINT_TEST_DATA}
+            ${CMAKE_CURRENT_BINARY_DIR}/live-browser-${case} ${case})
+  set_tests_properties(LiveBrowser.${case} PROPERTIES TIMEOUT 300)
+endforeach()

@@ -25,6 +25,7 @@ struct FramesArgs {
   double line_width_mm = 0.3;
   bool all = false;
   bool json = false;
+  std::string stations;
 };
 
 bool is_video(const fs::path& p) {
@@ -45,9 +46,23 @@ int run_frames(const FramesArgs& a) {
   for (Vec3d& p : model.positions) p *= plan.scale;  // the plan's model frame
   DisplayModel display = display_model(plan.display.name);
   display.spec = plan.display;
+  // --stations FIRST:LAST (the plan's station indices, from 0): only those.
+  std::size_t first = 0, last = plan.stations.size() - 1;
+  if (!a.stations.empty()) {
+    const std::size_t colon = a.stations.find(':');
+    const std::string lo = a.stations.substr(0, colon),
+                      hi = colon == std::string::npos ? lo : a.stations.substr(colon + 1);
+    const std::vector<double> v = parse_numbers(lo + "," + hi, 2, "--stations", "FIRST:LAST");
+    if (!(v[0] >= 0 && v[1] >= v[0] && v[1] < static_cast<double>(plan.stations.size()) &&
+          v[0] == std::floor(v[0]) && v[1] == std::floor(v[1])))
+      throw InputError("--stations must be FIRST:LAST with 0 <= FIRST <= LAST < " +
+                       std::to_string(plan.stations.size()) + " (the plan's stations)");
+    first = static_cast<std::size_t>(v[0]);
+    last = static_cast<std::size_t>(v[1]);
+  }
   std::vector<const Station*> stations;
-  for (const Station& s : plan.stations)
-    if (a.all || s.lit) stations.push_back(&s);
+  for (std::size_t i = first; i <= last; ++i)
+    if (a.all || !a.stations.empty() || plan.stations[i].lit) stations.push_back(&plan.stations[i]);
   if (stations.empty()) throw InputError(a.plan + " has no lit stations");
   // The neighbours of station i in the plan (slab mode, uniform brightness).
   auto neighbour = [&](const Station* s, int step) -> const Pose* {
@@ -149,6 +164,8 @@ void add_frames(CLI::App& app, Action& run) {
   cmd->add_option("--line-width-mm", a->line_width_mm, "contour line width on the display, mm")
       ->capture_default_str();
   cmd->add_flag("--all", a->all, "include the dark run-up and run-out frames");
+  cmd->add_option("--stations", a->stations,
+                  "FIRST:LAST: only the plan's stations FIRST to LAST (from 0, lit or not)");
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, &run] { run = [a] { return run_frames(*a); }; });
 }

@@ -150,10 +150,12 @@ int run_live(const LiveArgs& a) {
   }
   if (web) {
     if (a.json) {
-      print_json({{"display_url", web->display_url()},
-                  {"operator_url", web->operator_url()},
-                  {"web_host", a.web_host},
-                  {"web_port", web->port()}});
+      // One line each, so that a script reads the URLs first and the summary last.
+      const nlohmann::json urls{{"display_url", web->display_url()},
+                                {"operator_url", web->operator_url()},
+                                {"web_host", a.web_host},
+                                {"web_port", web->port()}};
+      std::puts(urls.dump().c_str());
       std::fflush(stdout);
     } else {
       std::printf("display page: %s\noperator page: %s\n", web->display_url().c_str(),
@@ -236,7 +238,7 @@ int run_live(const LiveArgs& a) {
   j["predict"] = !a.no_predict;
   if (!a.log.empty()) j["frame_log"] = a.log;
   if (a.json) {
-    print_json(j);
+    std::puts(j.dump().c_str());
   } else {
     std::printf(
         "live: %.1f s, %zu poses, %zu frames (%zu lit, %zu dark), %zu presented, %zu late\n"
@@ -252,7 +254,7 @@ int run_live(const LiveArgs& a) {
           "prediction)\n",
           sum.mean_displacement_mm, sum.max_displacement_mm, sum.mean_uncompensated_mm);
   }
-  return g_stop ? 130 : 0;
+  return 0;  // Ctrl-C is how a live run without --duration ends
 }
 
 }  // namespace

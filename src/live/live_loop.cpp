@@ -190,7 +190,12 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     double now = host_now_s();
     if (o.duration_s > 0 && now - start >= o.duration_s) break;
     if (o.duration_s <= 0 && stream.finished(now)) break;
-    std::optional<StreamSample> got = stream.wait_newer(seq_in, now + o.idle_s);
+    // Wait for the next pose, but not past the moment the newest one turns stale while lit: a
+    // stream that stops is dark max_age_s after its last pose (12 ms: within a display frame).
+    double deadline = now + o.idle_s;
+    if (newest && last_published_lit)
+      deadline = std::min(deadline, newest->arrival_host_s + scene_.predictor.max_age_s + 2e-4);
+    std::optional<StreamSample> got = stream.wait_newer(seq_in, std::max(now, deadline));
     if (got) {
       seq_in = got->sequence;
       if (!newest || got->sample.t_s > newest->sample.t_s) {

@@ -93,11 +93,14 @@ struct WebDisplay::Impl {
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
   WsSession(tcp::socket socket, std::shared_ptr<WebDisplay::Impl> impl)
-      : ws_(std::move(socket)), impl_(std::move(impl)) {}
+      : ws_(std::move(socket)), impl_(std::move(impl)), pace_(ws_.get_executor()) {}
 
   void run(http::request<http::string_body> req) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.write_buffer_bytes(1 << 16);
+    // Each frame goes out at once: no Nagle delay waiting for the page's acknowledgement.
+    beast::error_code nodelay_ec;
+    beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), nodelay_ec);
     std::string address;
     beast::error_code ec;
     const auto remote = beast::get_lowest_layer(ws_).socket().remote_endpoint(ec);
@@ -133,8 +136,23 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
                       });
       return;
     }
-    // At most two frames on the way to the page: a slow link gets the newest, not a queue.
+    // At most two frames on the way to the page (a slow link gets the newest, not a queue), and
+    // at most two per refresh of the page (it draws one: WiFi carries no frames it drops).
     if (in_flight_ >= 2) return;
+    const double now = host_now_s();
+    const double gap = 0.5 / std::max(30.0, refresh_hz_);
+    if (now < last_send_s_ + gap) {
+      if (!pace_armed_) {
+        pace_armed_ = true;
+        pace_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(last_send_s_ + gap - now)));
+        pace_.async_wait([self = shared_from_this()](beast::error_code) {
+          self->pace_armed_ = false;
+          self->write();
+        });
+      }
+      return;
+    }
     {
       std::lock_guard lock(impl_->mutex);
       if (!impl_->pending_new) return;
@@ -142,6 +160,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       sending_seq_ = impl_->pending_seq;
       impl_->pending_new = false;
     }
+    last_send_s_ = now;
     writing_ = true;
     ws_.binary(true);
     ws_.async_write(
@@ -192,6 +211,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       c.screen_height = m.value("screen_height", c.screen_height);
       c.device_pixel_ratio = m.value("dpr", c.device_pixel_ratio);
       c.refresh_hz = m.value("refresh_hz", c.refresh_hz);
+      if (c.refresh_hz >= 30 && c.refresh_hz <= 500) refresh_hz_ = c.refresh_hz;
       c.clock_rtt_ms = m.value("rtt_ms", c.clock_rtt_ms);
       c.armed = m.value("armed", c.armed);
       impl_->changed.notify_all();
@@ -209,6 +229,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     }
     impl_->changed.notify_all();
     beast::error_code ec;
+    pace_.cancel();
     beast::get_lowest_layer(ws_).socket().close(ec);
   }
 
@@ -218,7 +239,9 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   std::vector<std::uint8_t> sending_;
   std::uint64_t sending_seq_ = 0;
   std::deque<std::string> texts_;
-  bool writing_ = false, closed_ = false;
+  asio::steady_timer pace_;
+  double last_send_s_ = 0, refresh_hz_ = 60;
+  bool writing_ = false, closed_ = false, pace_armed_ = false;
   int in_flight_ = 0;
 };
 

@@ -1,0 +1,298 @@
+#!/usr/bin/python3
+"""The live display as a user sees it: lightpaint sim-robot runs the program of a plan, lightpaint
+live streams to the browser page, and a real headless Chromium (Selenium, chromedriver) shows it.
+
+  browser_test.py LIGHTPAINT DATA_DIR WORK_DIR CASE
+
+CASE is one of:
+  shoot    screenshots while lit match `lightpaint frames` for the station the frame log says was
+           shown (overlap of lit pixels >= 0.9); latency and bandwidth figures are printed
+  access   a missing or wrong token is refused (401/403), a second display is refused (409),
+           the page is not served beyond loopback
+Exit status 0 when every check passes; each failed check is printed.
+"""
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+
+import numpy as np
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def run(args, **kw):
+    r = subprocess.run(args, capture_output=True, text=True, **kw)
+    if r.returncode != 0:
+        print(" ".join(args), "\n", r.stdout[-2000:], r.stderr[-4000:], file=sys.stderr)
+    return r
+
+
+def start_json_process(args):
+    """Starts a process whose first stdout line is a JSON object; returns (process, object)."""
+    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    line = p.stdout.readline()
+    if not line:
+        print(p.stderr.read(), file=sys.stderr)
+        raise SystemExit("no first line from " + " ".join(args))
+    return p, json.loads(line)
+
+
+def browser(width, height):
+    from selenium import webdriver
+    from selenium.webdriver.chrome.options import Options
+    from selenium.webdriver.chrome.service import Service
+    o = Options()
+    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+              "--force-device-scale-factor=1", "--window-size=%d,%d" % (width, height),
+              "--disable-background-timer-throttling", "--disable-renderer-backgrounding"]:
+        o.add_argument(a)
+    d = webdriver.Chrome(service=Service(shutil.which("chromedriver") or "/usr/bin/chromedriver"),
+                         options=o)
+    # The display's own pixels, one CSS pixel each (an iPad is 2732 x 2048 at devicePixelRatio 2;
+    # here 1, so the page's canvas is the frame's size).
+    d.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                      {"width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
+    return d
+
+
+def png_gray(path):
+    import cv2
+    img = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
+    if img is None:
+        raise SystemExit("cannot read " + path)
+    return img
+
+
+def overlap(a, b, threshold=48):
+    """Lit pixels of a (> threshold of 255) that are within one pixel of a lit pixel of b, and the
+    other way round: the smaller of the two fractions (1: the same lines)."""
+    import cv2
+    la, lb = a > threshold, b > threshold
+    if la.sum() == 0 or lb.sum() == 0:
+        return 0.0, int(la.sum()), int(lb.sum())
+    k = np.ones((3, 3), np.uint8)
+    da = cv2.dilate(la.astype(np.uint8), k) > 0
+    db = cv2.dilate(lb.astype(np.uint8), k) > 0
+    return min((la & db).sum() / la.sum(), (lb & da).sum() / lb.sum()), int(la.sum()), int(lb.sum())
+
+
+def read_frame_log(path):
+    import csv
+    with open(path) as f:
+        return {int(r["sequence"]): r for r in csv.DictReader(f)}
+
+
+def make_plan(lp, data, work):
+    plan = os.path.join(work, "plan.json")
+    script = os.path.join(work, "sweep.script")
+    # 240 stations a second: the station nearest to any pose is within a few hundredths of a mm,
+    # so the frame of the station the robot was at is the frame the page should show.
+    r = run([lp, "plan", os.path.join(data, "triceratops.off"), "--size", "120", "--exposure", "6",
+             "--fps", "240", "--out", plan])
+    check(r.returncode == 0, "plan the triceratops")
+    r = run([lp, "program", plan, "--robot", "ur10e", "--mount", "0,0,40,3.14159265,0,0",
+             "--exposure", "6", "--max-joint-accel", "40", "--out", script])
+    check(r.returncode == 0, "program the sweep")
+    return plan, script
+
+
+def case_shoot(lp, data, work):
+    plan, script = make_plan(lp, data, work)
+    sim, ports = start_json_process([lp, "sim-robot", "--robot", "ur10e", "--rtde-port", "0",
+                                     "--script-port", "0", "--dashboard-port", "0", "--quiet",
+                                     "--duration", "300"])
+    log = os.path.join(work, "frames.csv")
+    live, urls = start_json_process([lp, "live", plan, "--robot", "127.0.0.1", "--rtde-port",
+                                     str(ports["rtde_port"]), "--web-port", "0", "--json",
+                                     "--log", log, "--wait-display", "60"])
+    check(urls["display_url"].startswith("http://127.0.0.1:"), "the page is served on loopback")
+    spec = json.load(open(plan))["display"]
+    width, height = spec["width_px"], spec["height_px"]
+    d = browser(width, height)
+    shots = []
+    try:
+        d.get(urls["display_url"])
+        time.sleep(0.5)
+        check(d.execute_script("return window.lp.armed") is False, "not armed before the tap")
+        d.find_element("tag name", "body").click()
+        deadline = time.time() + 20
+        while time.time() < deadline and not d.execute_script(
+                "return window.lp.connected && window.lp.armed"):
+            time.sleep(0.1)
+        check(d.execute_script("return window.lp.armed"), "armed by the tap")
+        size = d.execute_script("return [document.getElementById('c').width, "
+                                "document.getElementById('c').height]")
+        check(size == [width, height], "the canvas is the display's size: %s" % size)
+        robot = subprocess.Popen([lp, "robot", "run", script, "--robot", "127.0.0.1",
+                                  "--rtde-port", str(ports["rtde_port"]), "--script-port",
+                                  str(ports["script_port"]), "--dashboard-port",
+                                  str(ports["dashboard_port"]), "--frequency", "500", "--json",
+                                  "--out", os.path.join(work, "poses.csv")],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        # Screenshots through the sweep, each of one known frame (the page holds it).
+        while robot.poll() is None:
+            time.sleep(0.35)
+            d.execute_script("window.lp.hold = true")
+            time.sleep(0.06)  # the animation frame in progress finishes
+            seq = d.execute_script("return window.lp.shown")
+            path = os.path.join(work, "shot_%d.png" % len(shots))
+            d.save_screenshot(path)
+            if d.execute_script("return window.lp.shown") == seq:
+                shots.append((seq, path))
+            d.execute_script("window.lp.hold = false")
+        out, err = robot.communicate()
+        check(robot.returncode == 0, "the robot ran the program")
+        page = d.execute_script("return window.lp")
+    finally:
+        d.quit()
+    live.send_signal(signal.SIGINT)
+    out, err = live.communicate(timeout=60)
+    sim.send_signal(signal.SIGTERM)
+    sim.wait(timeout=30)
+    check(live.returncode == 0, "live ends cleanly on Ctrl-C")
+    summary = json.loads(out.strip().splitlines()[-1])
+    print(json.dumps({k: summary[k] for k in ("lit", "dark", "presented", "late", "stale_lit")}))
+    print("pose-to-photon ms:", json.dumps(summary["photon_ms"]))
+    print("pose-to-ready ms:", json.dumps(summary["ready_ms"]))
+    print("bytes per lit frame:", json.dumps(summary["bytes_per_lit_frame"]))
+    print("page:", json.dumps(page))
+    check(summary["lit"] > 1000, "lit frames: %d" % summary["lit"])
+    check(summary["stale_lit"] == 0, "no lit frame from a stale pose")
+    check(summary["presented"] > 200, "frames presented: %d" % summary["presented"])
+
+    frames = read_frame_log(log)
+    # Where the display truly was when each lit frame was lit (the robot's own pose log, on the
+    # controller's clock): the prediction's error, and what it would be without prediction.
+    poses = np.loadtxt(os.path.join(work, "poses.csv"), delimiter=",", skiprows=1)
+    # The pose log's clock starts at its first sample: find its offset to the controller's from
+    # the measured poses the frame log recorded (the same samples).
+    lit_rows = [r for r in frames.values() if r["state"] == "lit"]
+    offsets = []
+    for row in lit_rows[:: max(1, len(lit_rows) // 50)]:
+        m = np.array([float(row[c]) for c in ("mx_mm", "my_mm", "mz_mm")])
+        i = int(np.argmin(np.linalg.norm(poses[:, 1:4] - m, axis=1)))
+        offsets.append(float(row["pose_t_s"]) - poses[i, 0])
+    poses[:, 0] += np.median(offsets)
+    err_pred, err_meas = [], []
+    for row in frames.values():
+        if row["state"] != "lit" or row["presented_s"] == "nan":
+            continue
+        t = float(row["presented_s"]) - (float(row["measured_s"]) - float(row["pose_t_s"]))
+        if not poses[0, 0] <= t <= poses[-1, 0]:
+            continue
+        true = np.array([np.interp(t, poses[:, 0], poses[:, c]) for c in (1, 2, 3)])
+        pred = np.array([float(row[c]) for c in ("x_mm", "y_mm", "z_mm")])
+        meas = np.array([float(row[c]) for c in ("mx_mm", "my_mm", "mz_mm")])
+        err_pred.append(np.linalg.norm(pred - true))
+        err_meas.append(np.linalg.norm(meas - true))
+    check(len(err_pred) > 100, "lit presented frames with the true pose: %d" % len(err_pred))
+    print("display displaced from where it was when lit: %.3f mm mean with prediction, "
+          "%.3f mm without" % (np.mean(err_pred), np.mean(err_meas)))
+    check(np.mean(err_pred) < 0.5 * np.mean(err_meas), "prediction halves the displacement at least")
+    stations = json.load(open(plan))["stations"]
+    s_mm = np.array([s["s_mm"] for s in stations])
+    compared = 0
+    for seq, path in shots:
+        row = frames.get(seq)
+        if row is None or row["state"] != "lit":
+            continue
+        k = int(np.argmin(np.abs(s_mm - float(row["s_predicted_mm"]))))
+        ref_dir = os.path.join(work, "ref_%d" % seq)
+        r = run([lp, "frames", plan, "--stations", "%d:%d" % (k, k), "--out", ref_dir])
+        if r.returncode != 0:
+            check(False, "frames --stations %d" % k)
+            continue
+        shot = png_gray(path)[:height, :width]
+        ref = png_gray(os.path.join(ref_dir, "frame_00001.png"))
+        o, na, nb = overlap(shot, ref)
+        compared += 1
+        check(o >= 0.9, "frame %d (station %d, %.2f mm from it): overlap %.3f of %d / %d lit px"
+              % (seq, k, abs(s_mm[k] - float(row["s_predicted_mm"])), o, na, nb))
+    check(compared >= 5, "lit screenshots compared: %d" % compared)
+
+
+def http_status(url):
+    try:
+        with urllib.request.urlopen(url, timeout=5) as r:
+            return r.status
+    except urllib.error.HTTPError as e:
+        return e.code
+
+
+def case_access(lp, data, work):
+    plan, _ = make_plan(lp, data, work)
+    live, urls = start_json_process([lp, "live", plan, "--clock", "--web-port", "0", "--json",
+                                     "--wait-display", "0", "--duration", "30"])
+    try:
+        url = urls["display_url"]
+        base = url.split("?")[0]
+        check(http_status(url) == 200, "the page with its token: 200")
+        check(http_status(base) == 401, "no token: 401")
+        check(http_status(base + "?token=0123") == 403, "a wrong token: 403")
+        check(http_status(urls["operator_url"]) == 200, "the operator page with its token: 200")
+        op_base = urls["operator_url"].split("?")[0]
+        check(http_status(op_base + "?token=" + url.split("token=")[1]) == 403,
+              "the display's token does not open the operator page")
+        # Not reachable on this machine's other addresses (bound to 127.0.0.1).
+        others = set()
+        try:
+            out = subprocess.run(["hostname", "-I"], capture_output=True, text=True).stdout
+            others = {a for a in out.split() if "." in a and not a.startswith("127.")}
+        except OSError:
+            pass
+        print("this machine's other addresses:", sorted(others))
+        for ip in others:
+            s = socket.socket()
+            s.settimeout(2)
+            refused = s.connect_ex((ip, urls["web_port"])) != 0
+            s.close()
+            check(refused, "not reachable on %s" % ip)
+        d1 = browser(800, 600)
+        d2 = browser(800, 600)
+        try:
+            d1.get(url)
+            deadline = time.time() + 10
+            while time.time() < deadline and not d1.execute_script("return window.lp.connected"):
+                time.sleep(0.1)
+            check(d1.execute_script("return window.lp.connected"), "the first display connects")
+            d2.get(url)
+            time.sleep(2)
+            check(not d2.execute_script("return window.lp.connected"),
+                  "a second display is refused")
+            check(d1.execute_script("return window.lp.connected"), "the first one stays")
+        finally:
+            d1.quit()
+            d2.quit()
+    finally:
+        live.send_signal(signal.SIGINT)
+        live.communicate(timeout=60)
+
+
+def main():
+    if len(sys.argv) != 5:
+        raise SystemExit(__doc__)
+    lp, data, work, case = sys.argv[1:]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    {"shoot": case_shoot, "access": case_access}[case](lp, data, work)
+    if failures:
+        print("%d check(s) failed" % len(failures))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
