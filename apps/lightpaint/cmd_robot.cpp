@@ -2,6 +2,7 @@
 // stream, send a program, run a shoot while recording, dashboard commands.
 // lightpaint sim-robot: the simulated controller.
 #include <atomic>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -266,8 +267,9 @@ struct SimArgs {
   std::string robot = "ur10", host = "127.0.0.1", programs = ".";
   int rtde_port = 30004, script_port = 30002, dashboard_port = 29999;
   double jitter_ms = 0, drop_rate = 0, duration_s = 0, stop_at_s = -1, close_at_s = -1;
+  double stall_at_s = -1, stall_for_s = 0.5;
   unsigned seed = 1;
-  bool power_off = false, quiet = false;
+  bool power_off = false, quiet = false, faults_after_lit = false;
 };
 
 int run_sim(const SimArgs& a) {
@@ -290,13 +292,29 @@ int run_sim(const SimArgs& a) {
             << ", \"dashboard_port\": " << sim.dashboard_port() << "}" << std::endl;
   catch_interrupt();
   const auto t0 = clock::now();
-  bool stopped = false, closed = false;
+  if (!(a.stall_for_s > 0 && a.stall_for_s < 3600)) throw InputError("--stall-for must be 0-3600 s");
+  bool stopped = false, closed = false, stalled = false;
+  // The faults' clock: from the start, or from the moment a program first says lit.
+  std::optional<clock::time_point> lit_at;
   while (!g_interrupted) {
-    const double t = std::chrono::duration<double>(clock::now() - t0).count();
-    if (a.duration_s > 0 && t >= a.duration_s) break;
+    const auto now = clock::now();
+    const double since_start = std::chrono::duration<double>(now - t0).count();
+    if (a.duration_s > 0 && since_start >= a.duration_s) break;
+    if (a.faults_after_lit && !lit_at && sim.state().output_int_register[24] == 2) lit_at = now;
+    const double t = !a.faults_after_lit ? since_start
+                     : lit_at           ? std::chrono::duration<double>(now - *lit_at).count()
+                                        : -1;
+    if (t < 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      continue;
+    }
     if (!stopped && a.stop_at_s >= 0 && t >= a.stop_at_s) {
       sim.protective_stop("--protective-stop-at");
       stopped = true;
+    }
+    if (!stalled && a.stall_at_s >= 0 && t >= a.stall_at_s) {
+      sim.stall_rtde(a.stall_for_s);
+      stalled = true;
     }
     if (!closed && a.close_at_s >= 0 && t >= a.close_at_s) {
       sim.close_rtde_connections();
@@ -383,6 +401,11 @@ void add_sim_robot(CLI::App& app, Action& run) {
   cmd->add_option("--protective-stop-at", a->stop_at_s, "fault: a protective stop after S seconds");
   cmd->add_option("--close-rtde-at", a->close_at_s,
                   "fault: close every RTDE connection after S seconds");
+  cmd->add_option("--stall-rtde-at", a->stall_at_s,
+                  "fault: the RTDE stream silent (connection open) after S seconds...");
+  cmd->add_option("--stall-for", a->stall_for_s, "...for this long")->capture_default_str();
+  cmd->add_flag("--faults-after-lit", a->faults_after_lit,
+                "count the fault times from the moment the program first says lit");
   cmd->add_flag("--quiet", a->quiet, "no event log on stderr");
   cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
 }

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <pthread.h>
+#include <sched.h>
 #include <sstream>
 #include <thread>
 
@@ -149,7 +151,31 @@ LiveLoop::LiveLoop(const LiveScene& scene)
   renderer_.set_occlusion(scene_.occlusion);
 }
 
+namespace {
+// SCHED_FIFO for this thread while it lives, where permitted; the old policy back after.
+class RealtimeScope {
+ public:
+  explicit RealtimeScope(bool want) {
+    if (!want) return;
+    pthread_getschedparam(pthread_self(), &old_policy_, &old_param_);
+    sched_param p{};
+    p.sched_priority = 20;
+    granted_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
+  }
+  ~RealtimeScope() {
+    if (granted_) pthread_setschedparam(pthread_self(), old_policy_, &old_param_);
+  }
+  bool granted() const { return granted_; }
+
+ private:
+  int old_policy_ = SCHED_OTHER;
+  sched_param old_param_{};
+  bool granted_ = false;
+};
+}  // namespace
+
 LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions& o) {
+  const RealtimeScope realtime(o.realtime);
   PlanPredictor predictor(path_, scene_.predictor);
   const Pose T_model_base = scene_.T_base_model.inverse();
   records_.clear();
@@ -196,6 +222,12 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     if (newest && last_published_lit)
       deadline = std::min(deadline, newest->arrival_host_s + scene_.predictor.max_age_s + 2e-4);
     std::optional<StreamSample> got = stream.wait_newer(seq_in, std::max(now, deadline));
+    if (!got) {
+      // A timed-out wait that woke late: this computer held the loop up.
+      const double late = host_now_s() - std::max(now, deadline);
+      sum.max_late_wake_ms = std::max(sum.max_late_wake_ms, late * 1e3);
+      if (late > 0.004) ++sum.late_wakes;
+    }
     if (got) {
       seq_in = got->sequence;
       if (!newest || got->sample.t_s > newest->sample.t_s) {
@@ -280,6 +312,7 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
   // The figures.
   sum.seconds = end - start;
   sum.frames = records_.size();
+  sum.realtime = realtime.granted();
   std::vector<double> ready, photon, bytes;
   double displacement = 0, uncompensated = 0, worst = 0;
   std::size_t with_truth = 0;

@@ -108,6 +108,7 @@ RtdeStream::RtdeStream(const std::string& host, std::uint16_t port, double frequ
   o.frequency = frequency_hz;
   o.outputs = live_rtde_outputs();
   o.ring_capacity = 1024;
+  o.realtime = true;
   client_ = std::make_unique<RtdeClient>(o);
   client_->start();
 }
@@ -117,12 +118,14 @@ RtdeStream::~RtdeStream() {
 }
 
 std::optional<StreamSample> RtdeStream::wait_newer(std::uint64_t after, double deadline_host_s) {
-  const double wait_s = deadline_host_s - host_now_s();
   std::uint64_t seq = 0;
   rtde::RobotState state;
-  if (!client_->newest(state, &seq) || seq <= after) {
-    if (wait_s > 0) client_->wait_newer(after, static_cast<int>(std::ceil(wait_s * 1000)));
-    if (!client_->newest(state, &seq) || seq <= after) return std::nullopt;
+  // Polled every 0.25 ms rather than waited for on the client's condition variable: in
+  // measurements here (docs/live.md) that wait overslept its timeout by up to 25 ms under load,
+  // while a sleep overslept by at most 3 ms; the gate has to wake on time.
+  while (!client_->newest(state, &seq) || seq <= after) {
+    if (host_now_s() >= deadline_host_s) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::microseconds(250));
   }
   const double arrival = host_now_s();
   // Only the first reading of each package is an arrival time (a later one is a late look).

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <pthread.h>
+#include <sched.h>
 
 #include "lightpaint/core/error.hpp"
 
@@ -152,6 +154,14 @@ void RtdeClient::stop() {
 }
 
 void RtdeClient::run() {
+  if (o_.realtime) {
+    // Where the system allows it. A live display's real-time loop waits on this thread's
+    // samples: at normal priority, this thread preempted while holding the lock would hold
+    // that loop up too (priority inversion).
+    sched_param p{};
+    p.sched_priority = 20;
+    pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+  }
   std::vector<std::uint8_t> buf(kReadChunk);
   rtde::RobotState state{};
   double last_ts = -1;
@@ -176,6 +186,7 @@ void RtdeClient::run() {
         ++stats_.stalls;
         stats_.last_stall_detect_s = silence;
         connected_ = false;  // after the figures, so a reader of connected() sees them
+        arrived_.notify_all();  // a waiting reader can judge the silence now
       }
       if (silence * 1000 >= o_.reconnect_after_ms) dropped = true;
     }
@@ -220,6 +231,7 @@ void RtdeClient::run() {
     }
     if (!dropped) continue;
     connected_ = false;
+    arrived_.notify_all();
     stalled = false;
     {
       std::lock_guard lock(mutex_);

@@ -9,6 +9,8 @@ CASE is one of:
            shown (overlap of lit pixels >= 0.9); latency and bandwidth figures are printed
   access   a missing or wrong token is refused (401/403), a second display is refused (409),
            the page is not served beyond loopback
+  faults   the RTDE stream cut mid-sweep: black within a frame, lit again after the reconnect;
+           a protective stop: black
 Exit status 0 when every check passes; each failed check is printed.
 """
 import json
@@ -224,6 +226,86 @@ def case_shoot(lp, data, work):
     check(compared >= 5, "lit screenshots compared: %d" % compared)
 
 
+def case_faults(lp, data, work):
+    """The stream cut mid-sweep (black within a frame, lit again after the reconnect), and a
+    protective stop (black, and it stays black), on the simulated display."""
+    plan = os.path.join(work, "plan.json")
+    script = os.path.join(work, "sweep.script")
+    # The faults 3 s into the 8 s lit part (sim-robot --faults-after-lit).
+    check(run([lp, "plan", os.path.join(data, "triceratops.off"), "--size", "120", "--exposure",
+               "8", "--out", plan]).returncode == 0, "plan")
+    check(run([lp, "program", plan, "--robot", "ur10e", "--mount", "0,0,40,3.14159265,0,0",
+               "--exposure", "8", "--max-joint-accel", "40", "--out", script]).returncode == 0,
+          "program")
+    for fault in ("--close-rtde-at", "--stall-rtde-at", "--protective-stop-at"):
+        sim, ports = start_json_process([lp, "sim-robot", "--robot", "ur10e", "--rtde-port", "0",
+                                         "--script-port", "0", "--dashboard-port", "0",
+                                         "--quiet", "--duration", "120", "--faults-after-lit",
+                                         fault, "3"])
+        log = os.path.join(work, "frames%s.csv" % fault)
+        live = subprocess.Popen([lp, "live", plan, "--robot", "127.0.0.1", "--rtde-port",
+                                 str(ports["rtde_port"]), "--display", "none", "--log", log,
+                                 "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True)
+        robot = subprocess.run([lp, "robot", "run", script, "--robot", "127.0.0.1", "--rtde-port",
+                                str(ports["rtde_port"]), "--script-port", str(ports["script_port"]),
+                                "--dashboard-port", str(ports["dashboard_port"]), "--timeout",
+                                "30"], capture_output=True, text=True)
+        time.sleep(1)
+        live.send_signal(signal.SIGINT)
+        out, err = live.communicate(timeout=60)
+        sim.send_signal(signal.SIGTERM)
+        sim.wait(timeout=30)
+        check(live.returncode == 0, "live %s: ends cleanly" % fault)
+        summary = json.loads(out.strip().splitlines()[-1])
+        check(summary["stale_lit"] == 0, "live %s: no lit frame from a stale pose" % fault)
+        # This machine (a virtual one, in CI) stops every thread now and then for up to 20-30 ms
+        # whatever its priority; the loop counts the waits it woke late from. A silence or a
+        # late blank is the loop's fault only when it was not held up.
+        held_up = summary["late_wakes"] > 0
+        print("live %s: loop held up %d times, at most %.1f ms (real-time priority: %s)" %
+              (fault, summary["late_wakes"], summary["max_late_wake_ms"],
+               summary["realtime_priority"]))
+        limit_ms = 1000 / 60 + (summary["max_late_wake_ms"] if held_up else 0)
+        rows = list(read_frame_log(log).values())
+        states = [r["state"] for r in rows]
+        runs = [states[0]] + [b for a, b in zip(states, states[1:]) if a != b] if states else []
+        print("live %s: states in order: %s" % (fault, " ".join(runs[:12])))
+        # Every pose that arrived more than one display frame after the one before it: the
+        # display went dark within a frame of the last one (unless it already was).
+        lit_idx = [i for i, s in enumerate(states) if s == "lit"]
+        check(len(lit_idx) > 500, "live %s: lit frames %d" % (fault, len(lit_idx)))
+        if not lit_idx:
+            continue
+        gaps = 0
+        for i in range(1, len(rows)):
+            prev, cur = rows[i - 1], rows[i]
+            silence = float(cur["arrival_s"]) - float(prev["arrival_s"])
+            if prev["state"] == "lit" and cur["state"] == "lit" and silence > limit_ms / 1000:
+                check(False, "%s: lit across a %.1f ms silence at pose %s" %
+                      (fault, silence * 1e3, prev["pose_t_s"]))
+            if prev["state"] == "lit" and cur["state"] == "stale":
+                gaps += 1
+                dark_ms = (float(cur["ready_s"]) - float(prev["arrival_s"])) * 1e3
+                check(dark_ms < limit_ms, "%s: dark %.1f ms after the last pose (limit %.1f)" %
+                      (fault, dark_ms, limit_ms))
+        if fault == "--stall-rtde-at":
+            check(gaps >= 1, "stall: the display went dark")
+            stall_end = next(i for i in range(len(rows)) if states[i] == "stale")
+            check("lit" in states[stall_end:], "stall: lit again when the stream came back")
+        if fault == "--protective-stop-at":
+            stop = next((i for i in range(lit_idx[0], len(rows)) if states[i] == "not_running"), None)
+            check(stop is not None, "protective stop: dark because the arm stopped")
+            if stop is not None:
+                check("lit" not in states[stop:], "protective stop: never lit again")
+                dark_ms = (float(rows[stop]["ready_s"]) - float(rows[stop]["arrival_s"])) * 1e3
+                check(dark_ms < limit_ms, "protective stop: dark %.1f ms after its pose" % dark_ms)
+        if fault == "--close-rtde-at":
+            # On loopback the client is back within milliseconds: lit to the end of the sweep.
+            check(float(rows[lit_idx[-1]]["pose_t_s"]) - float(rows[lit_idx[0]]["pose_t_s"]) > 7.5,
+                  "cut: lit again after the reconnect, to the end of the 8 s lit part")
+
+
 def http_status(url):
     try:
         with urllib.request.urlopen(url, timeout=5) as r:
@@ -287,7 +369,7 @@ def main():
     lp, data, work, case = sys.argv[1:]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    {"shoot": case_shoot, "access": case_access}[case](lp, data, work)
+    {"shoot": case_shoot, "access": case_access, "faults": case_faults}[case](lp, data, work)
     if failures:
         print("%d check(s) failed" % len(failures))
         return 1

@@ -79,6 +79,9 @@ struct LiveOptions {
   /// blanks the display within this).
   double idle_s = 1.0 / 120;
   std::size_t expected_frames = 0;  ///< the frame log is reserved for this many
+  /// Run the loop's thread at a real-time priority (SCHED_FIFO) where the system allows it
+  /// (root, CAP_SYS_NICE or an rtprio limit): it then wakes on time under load.
+  bool realtime = true;
   const std::atomic<bool>* stop = nullptr;
   /// Each change of the gate's state, with its reason (host time, state, reason).
   std::function<void(double, GateState, const std::string&)> on_state;
@@ -127,6 +130,11 @@ struct LiveSummary {
   double max_displacement_mm = std::numeric_limits<double>::quiet_NaN();
   double mean_uncompensated_mm = std::numeric_limits<double>::quiet_NaN();
   std::size_t state_changes = 0;
+  bool realtime = false;  ///< the loop ran at a real-time priority
+  /// Waits that woke more than 4 ms after their deadline (the computer held the loop up: the
+  /// gate could not act on time), and the latest.
+  std::size_t late_wakes = 0;
+  double max_late_wake_ms = 0;
   std::size_t stale_lit = 0;  ///< lit frames made from a pose older than the gate allows (0)
 };
 

@@ -43,6 +43,8 @@ struct RtdeClientOptions {
   /// kernel pause threads for a few ms now and then: at 500 Hz, two periods are 4 ms.)
   int reconnect_after_ms = 100;
   std::size_t ring_capacity = 1 << 16;  ///< recent samples kept for drain()
+  /// Read at a real-time priority (SCHED_FIFO) where the system allows it (the live display).
+  bool realtime = false;
 };
 
 struct RtdeStats {
