@@ -15,3 +15,8 @@ add_executable(preview_bench preview_bench.cpp)
 target_link_libraries(preview_bench PRIVATE lightpaint_flags lightpaint_planning lightpaint_render
   lightpaint_io benchmark::benchmark)
 target_compile_definitions(preview_bench PRIVATE LIGHTPAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+add_executable(live_bench live_bench.cpp)
+target_link_libraries(live_bench PRIVATE lightpaint_flags lightpaint_live lightpaint_planning
+  lightpaint_io benchmark::benchmark)
+target_compile_definitions(live_bench PRIVATE LIGHTPAINT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
