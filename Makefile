@@ -36,6 +36,9 @@ bench: build
 	scripts/preview_table.py out/preview_bench.json
 	scripts/robot_table.py $(BUILD)/lightpaint --exposure 20
 	scripts/robot_feasibility.py $(BUILD)/lightpaint
+	$(BUILD)/bench/live_bench --benchmark_out=out/live_bench.json --benchmark_out_format=json
+	scripts/live_table.py out/live_bench.json
+	/usr/bin/python3 tests/live/browser_test.py $(BUILD)/lightpaint data out/live-browser shoot
 
 # The README's simulated photos: every preview mode and imperfection on the demo's plan.
 figures: demo

@@ -128,12 +128,24 @@ void prediction(benchmark::State& state, bool predict) {
   state.counters["photon_p99_ms"] = sum.photon_ms.p99;
 }
 
-BENCHMARK_CAPTURE(ready_latency, dragon, false)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(ready_latency, dragon_5M, true)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(ready_latency, dragon, false)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(ready_latency, dragon_5M, true)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(bandwidth, contour, FrameMode::contour)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(bandwidth, slab, FrameMode::slab)->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(prediction, predicted, true)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(prediction, not_predicted, false)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(prediction, predicted, true)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(prediction, not_predicted, false)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 

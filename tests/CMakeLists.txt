@@ -40,7 +40,7 @@ lightpaint_test(planning_tests
   LIBS lightpaint_planning lightpaint_io nlohmann_json::nlohmann_json)
 
 # Links the planning layer to read plans and write pose logs in the users' units.
-lightpaint_test(cli_tests SOURCES apps/cli_test.cpp apps/robot_cli_test.cpp LIBS lightpaint_planning nlohmann_json::nlohmann_json)
+lightpaint_test(cli_tests SOURCES apps/cli_test.cpp apps/robot_cli_test.cpp apps/live_cli_test.cpp LIBS lightpaint_planning nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests lightpaint)
 
 lightpaint_test(calibration_tests

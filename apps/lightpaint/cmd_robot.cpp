@@ -2,13 +2,13 @@
 // stream, send a program, run a shoot while recording, dashboard commands.
 // lightpaint sim-robot: the simulated controller.
 #include <atomic>
-#include <optional>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -292,7 +292,8 @@ int run_sim(const SimArgs& a) {
             << ", \"dashboard_port\": " << sim.dashboard_port() << "}" << std::endl;
   catch_interrupt();
   const auto t0 = clock::now();
-  if (!(a.stall_for_s > 0 && a.stall_for_s < 3600)) throw InputError("--stall-for must be 0-3600 s");
+  if (!(a.stall_for_s > 0 && a.stall_for_s < 3600))
+    throw InputError("--stall-for must be 0-3600 s");
   bool stopped = false, closed = false, stalled = false;
   // The faults' clock: from the start, or from the moment a program first says lit.
   std::optional<clock::time_point> lit_at;
@@ -302,8 +303,8 @@ int run_sim(const SimArgs& a) {
     if (a.duration_s > 0 && since_start >= a.duration_s) break;
     if (a.faults_after_lit && !lit_at && sim.state().output_int_register[24] == 2) lit_at = now;
     const double t = !a.faults_after_lit ? since_start
-                     : lit_at           ? std::chrono::duration<double>(now - *lit_at).count()
-                                        : -1;
+                     : lit_at            ? std::chrono::duration<double>(now - *lit_at).count()
+                                         : -1;
     if (t < 0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
       continue;

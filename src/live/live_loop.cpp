@@ -1,13 +1,13 @@
 #include "lightpaint/live/live_loop.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
-#include <pthread.h>
-#include <sched.h>
 #include <sstream>
 #include <thread>
 

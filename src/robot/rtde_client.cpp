@@ -1,10 +1,10 @@
 #include "lightpaint/robot/rtde_client.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <pthread.h>
-#include <sched.h>
 
 #include "lightpaint/core/error.hpp"
 
@@ -185,7 +185,7 @@ void RtdeClient::run() {
         std::lock_guard lock(mutex_);
         ++stats_.stalls;
         stats_.last_stall_detect_s = silence;
-        connected_ = false;  // after the figures, so a reader of connected() sees them
+        connected_ = false;     // after the figures, so a reader of connected() sees them
         arrived_.notify_all();  // a waiting reader can judge the silence now
       }
       if (silence * 1000 >= o_.reconnect_after_ms) dropped = true;
