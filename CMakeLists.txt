@@ -157,6 +157,7 @@ target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
 # The pages (src/live/pages) are compiled in, the drawing script inlined into each: nothing to
 # install, nothing fetched. Boost.Beast is header-only (docs/dependencies.md).
 find_package(Boost 1.74 REQUIRED)
+find_package(SDL2 REQUIRED)  # the native window
 set(LIGHTPAINT_PAGES ${CMAKE_CURRENT_SOURCE_DIR}/src/live/pages)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${LIGHTPAINT_PAGES}/draw.js ${LIGHTPAINT_PAGES}/display.html ${LIGHTPAINT_PAGES}/operator.html)
@@ -186,12 +187,13 @@ add_library(lightpaint_live
   src/live/predictor.cpp
   src/live/stream.cpp
   src/live/web_display.cpp
+  src/live/window_display.cpp
   src/live/wire.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/live_pages.cpp
 )
 target_include_directories(lightpaint_live PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render
-  PRIVATE lightpaint_flags lightpaint_io Boost::headers nlohmann_json::nlohmann_json)
+  PRIVATE lightpaint_flags lightpaint_io Boost::headers nlohmann_json::nlohmann_json SDL2::SDL2)
 
 # --- the command-line program -------------------------------------------------------------------
 add_executable(lightpaint

@@ -11,6 +11,7 @@
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/live/live_loop.hpp"
 #include "lightpaint/live/web_display.hpp"
+#include "lightpaint/live/window_display.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/robot/pose_log.hpp"
 
@@ -25,7 +26,8 @@ extern "C" void on_stop_signal(int) {
 struct LiveArgs {
   std::string plan, robot, replay, display = "web", web_host = "127.0.0.1", latency = "auto";
   bool clock = false, uniform = false, json = false, no_predict = false;
-  int rtde_port = 30004, web_port = 8765;
+  int rtde_port = 30004, web_port = 8765, screen = 0;
+  bool windowed = false;
   double frequency = 500, duration_s = 0, wait_display_s = 600, line_width_mm = 0.3;
   double delay_ms = 0, jitter_ms = 0, drop_rate = 0, refresh_hz = 60, rate_hz = 500;
   std::string color = "solid", mode = "contour", log;
@@ -67,10 +69,11 @@ int run_live(const LiveArgs& a) {
     throw InputError(
         "say where the poses come from: exactly one of --robot HOST, --replay "
         "poses.csv or --clock");
-  if (a.display != "web" && a.display != "none")
+  if (a.display != "web" && a.display != "window" && a.display != "none")
     throw InputError(
-        "--display must be web (a browser page) or none (a simulated display, for "
-        "rehearsals); the native window is not built yet");
+        "--display must be web (a browser page), window (a screen wired to this "
+        "computer) or none (a simulated display, for rehearsals)");
+  if (a.screen < 0 || a.screen > 64) throw InputError("--screen must be 0-64");
   bool auto_latency = a.latency == "auto";
   double latency_ms = 25;
   if (!auto_latency) {
@@ -141,6 +144,7 @@ int run_live(const LiveArgs& a) {
   // The display.
   std::unique_ptr<FrameSink> sink;
   WebDisplay* web = nullptr;
+  WindowDisplay* window = nullptr;
   if (a.display == "web") {
     WebDisplayOptions wo;
     wo.host = a.web_host;
@@ -148,6 +152,12 @@ int run_live(const LiveArgs& a) {
     auto w = std::make_unique<WebDisplay>(wo);
     web = w.get();
     sink = std::move(w);
+  } else if (a.display == "window") {
+    WindowDisplayOptions wo;
+    wo.screen = a.screen;
+    wo.fullscreen = !a.windowed;
+    window = new WindowDisplay(wo);
+    sink.reset(window);
   } else {
     sink = std::make_unique<SimulatedDisplay>(a.refresh_hz, 0.002);
   }
@@ -239,6 +249,13 @@ int run_live(const LiveArgs& a) {
   j["display"] = sink->describe();
   j["latency"] = auto_latency ? "auto" : a.latency;
   j["predict"] = !a.no_predict;
+  if (window) {
+    const WindowFigures wf = window->figures();
+    j["window"] = {{"presents", wf.presents},     {"missed_refreshes", wf.missed_refreshes},
+                   {"refresh_hz", wf.refresh_hz}, {"vsync", wf.vsync},
+                   {"width_px", wf.width},        {"height_px", wf.height},
+                   {"driver", wf.driver}};
+  }
   if (!a.log.empty()) j["frame_log"] = a.log;
   if (a.json) {
     std::puts(j.dump().c_str());
@@ -274,8 +291,12 @@ void add_live(CLI::App& app, Action& run) {
   cmd->add_option("--frequency", a->frequency, "RTDE rate, Hz (e-Series 500, CB3 125)")
       ->capture_default_str();
   cmd->add_option("--rate-hz", a->rate_hz, "--clock's pose rate, Hz")->capture_default_str();
-  cmd->add_option("--display", a->display, "web (a browser page) or none (simulated, rehearsal)")
+  cmd->add_option("--display", a->display,
+                  "web (a browser page), window (a screen on this computer) or none (simulated)")
       ->capture_default_str();
+  cmd->add_option("--screen", a->screen, "--display window: which screen (0, 1, ...)")
+      ->capture_default_str();
+  cmd->add_flag("--windowed", a->windowed, "--display window: a window, not full screen");
   cmd->add_option("--web-host", a->web_host,
                   "address to serve the pages on (0.0.0.0: every "
                   "network, for a tablet on the WiFi)")

@@ -9,6 +9,7 @@ CASE is one of:
            shown (overlap of lit pixels >= 0.9); latency and bandwidth figures are printed
   access   a missing or wrong token is refused (401/403), a second display is refused (409),
            the page is not served beyond loopback
+  window   the native window under Xvfb: no refresh missed, the screen matches `frames`
   faults   the RTDE stream cut mid-sweep: black within a frame, lit again after the reconnect;
            a protective stop: black
 Exit status 0 when every check passes; each failed check is printed.
@@ -36,7 +37,7 @@ def check(ok, what):
 
 
 def run(args, **kw):
-    r = subprocess.run(args, capture_output=True, text=True, **kw)
+    r = subprocess.run(args, capture_output=True, text=True, **kw)  # env= passes through
     if r.returncode != 0:
         print(" ".join(args), "\n", r.stdout[-2000:], r.stderr[-4000:], file=sys.stderr)
     return r
@@ -306,6 +307,92 @@ def case_faults(lp, data, work):
                   "cut: lit again after the reconnect, to the end of the 8 s lit part")
 
 
+def read_xwd_gray(path):
+    """The X screen dumped by xwd (ZPixmap, 32 bits per pixel) as 8-bit gray (the green channel:
+    the frames here are white)."""
+    import struct
+    d = open(path, "rb").read()
+    h = struct.unpack(">25I", d[:100])
+    header, fmt, width, height, order, bpp, stride, ncolors = h[0], h[2], h[4], h[5], h[7], h[11], h[12], h[19]
+    if fmt != 2 or bpp != 32:
+        raise SystemExit("unexpected xwd format %d, %d bits per pixel" % (fmt, bpp))
+    px = np.frombuffer(d, np.uint8, count=stride * height, offset=header + 12 * ncolors)
+    px = px.reshape(height, stride)[:, : 4 * width].reshape(height, width, 4)
+    return px[:, :, 1].copy()
+
+
+def case_window(lp, data, work):
+    """The native window under Xvfb: every refresh presented, and the screen (xwd) matches
+    `lightpaint frames` for the station the frame log says was on it."""
+    plan = os.path.join(work, "plan.json")
+    # Slow (0.5 mm/s) so that the frames shown while xwd reads the screen are the same to a
+    # hundredth of a millimetre; a short run-up so that it is lit soon.
+    check(run([lp, "plan", os.path.join(data, "triceratops.off"), "--size", "120", "--speed", "0.5",
+               "--run-up", "1", "--out", plan]).returncode == 0, "plan")
+    spec = json.load(open(plan))["display"]
+    width, height = spec["width_px"], spec["height_px"]
+    display = ":%d" % (90 + os.getpid() % 9)
+    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "%dx%dx24" % (width, height),
+                             "-nolisten", "tcp"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.5)
+    env = dict(os.environ, DISPLAY=display)
+    log = os.path.join(work, "frames.csv")
+    shots = []
+    try:
+        # First undisturbed (xwd stalls the X server while it reads the screen): the refreshes.
+        # This virtual machine stops every thread now and then for 10-30 ms (docs/live.md), which
+        # no program can present through: a run with a miss is run once more, and that one
+        # must miss none.
+        for attempt in range(2):
+            r = run([lp, "live", plan, "--clock", "--display", "window", "--duration", "10",
+                     "--json"], env=env)
+            check(r.returncode == 0, "live on the window ends cleanly")
+            summary = json.loads(r.stdout.strip().splitlines()[-1])
+            w = summary["window"]
+            print("window:", json.dumps(w))
+            print("pose-to-photon ms:", json.dumps(summary["photon_ms"]))
+            if w["missed_refreshes"] == 0:
+                break
+        check(w["width_px"] == width and w["height_px"] == height, "the window fills the screen")
+        check(w["presents"] > 0.95 * 10 * w["refresh_hz"], "presents: %d in 10 s" % w["presents"])
+        check(w["missed_refreshes"] == 0, "no refresh missed at %.0f Hz: %d missed" %
+              (w["refresh_hz"], w["missed_refreshes"]))
+        # Then the screen itself.
+        live = subprocess.Popen([lp, "live", plan, "--clock", "--display", "window", "--duration",
+                                 "12", "--log", log, "--json"], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, env=env)
+        time.sleep(4)  # past the 2 s run-up: lit
+        for k in range(3):
+            path = os.path.join(work, "screen_%d.xwd" % k)
+            t0 = time.monotonic()  # the clock lightpaint's logs use (steady_clock)
+            subprocess.run(["xwd", "-root", "-silent", "-out", path], env=env, check=True)
+            shots.append((t0, path))
+            time.sleep(2)
+        out, err = live.communicate(timeout=60)
+        check(live.returncode == 0, "live on the window ends cleanly: " + err[-300:])
+    finally:
+        xvfb.terminate()
+        xvfb.wait(timeout=10)
+    rows = sorted((r for r in read_frame_log(log).values() if r["presented_s"] != "nan"),
+                  key=lambda r: float(r["presented_s"]))
+    stations = json.load(open(plan))["stations"]
+    s_mm = np.array([s["s_mm"] for s in stations])
+    for t0, path in shots:
+        before = [r for r in rows if float(r["presented_s"]) <= t0]
+        if not before or before[-1]["state"] != "lit":
+            check(False, "a lit frame on the screen at %.3f" % t0)
+            continue
+        row = before[-1]
+        k = int(np.argmin(np.abs(s_mm - float(row["s_predicted_mm"]))))
+        ref_dir = os.path.join(work, "ref_%s" % row["sequence"])
+        if run([lp, "frames", plan, "--stations", "%d:%d" % (k, k), "--out", ref_dir]).returncode:
+            check(False, "frames --stations %d" % k)
+            continue
+        o, na, nb = overlap(read_xwd_gray(path), png_gray(os.path.join(ref_dir, "frame_00001.png")))
+        check(o >= 0.9, "screen with frame %s (station %d): overlap %.3f of %d / %d lit px"
+              % (row["sequence"], k, o, na, nb))
+
+
 def http_status(url):
     try:
         with urllib.request.urlopen(url, timeout=5) as r:
@@ -369,7 +456,8 @@ def main():
     lp, data, work, case = sys.argv[1:]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    {"shoot": case_shoot, "access": case_access, "faults": case_faults}[case](lp, data, work)
+    {"shoot": case_shoot, "access": case_access, "faults": case_faults,
+     "window": case_window}[case](lp, data, work)
     if failures:
         print("%d check(s) failed" % len(failures))
         return 1
