@@ -216,9 +216,12 @@ int run_live(const LiveArgs& a) {
   o.stop = &g_stop;
   o.expected_frames = static_cast<std::size_t>(
       std::min(1e7, (a.duration_s > 0 ? a.duration_s : 120) * std::max(a.rate_hz, a.frequency)));
-  o.on_state = [](double, GateState s, const std::string& reason) {
+  std::string state = "no_pose", reason;  // the gate's, for the operator page
+  o.on_state = [&](double, GateState s, const std::string& why) {
     std::fprintf(stderr, "live: %s%s%s\n", s == GateState::lit ? "LIT" : "dark",
-                 s == GateState::lit ? "" : ": ", s == GateState::lit ? "" : reason.c_str());
+                 s == GateState::lit ? "" : ": ", s == GateState::lit ? "" : why.c_str());
+    state = s == GateState::lit ? "lit" : "dark";
+    reason = s == GateState::lit ? "" : why;
   };
   const std::string source = stream->describe();
   const PoseStream* stream_ptr = stream.get();
@@ -237,6 +240,13 @@ int run_live(const LiveArgs& a) {
                       {"presented", s.presented},
                       {"superseded", s.superseded},
                       {"display_latency_ms", s.display_latency_ms},
+                      {"state", state},
+                      {"reason", reason},
+                      {"ready_p50_ms", s.ready_ms.p50},
+                      {"ready_p99_ms", s.ready_ms.p99},
+                      {"photon_p50_ms", s.photon_ms.p50},
+                      {"photon_p99_ms", s.photon_ms.p99},
+                      {"bytes_p50", s.bytes.p50},
                       {"seconds", s.seconds}};
     web->set_status(st.dump());
   };

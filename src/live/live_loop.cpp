@@ -239,8 +239,23 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     now = host_now_s();
     absorb_reports();
     if (o.on_progress && now >= next_progress) {
+      // The figures so far, the latencies over the last 600 frames (once a second).
       next_progress = now + 1;
       sum.seconds = now - start;
+      std::vector<double> ready, photon, bytes;
+      for (std::size_t i = records_.size() > 600 ? records_.size() - 600 : 0; i < records_.size();
+           ++i) {
+        const FrameRecord& r = records_[i];
+        if (r.state != GateState::lit) continue;
+        ready.push_back((r.ready_host_s - r.arrival_host_s) * 1e3);
+        bytes.push_back(r.bytes);
+        if (!std::isnan(r.presented_host_s))
+          photon.push_back((r.presented_host_s - r.measured_host_s) * 1e3);
+      }
+      sum.bytes = percentiles(bytes);
+      sum.ready_ms = percentiles(ready);
+      sum.photon_ms = percentiles(photon);
+      sum.display_latency_ms = latency_s * 1e3;
       o.on_progress(sum);
     }
     // The gate judges a pose's age from its arrival: a constant transport delay is latency (the
@@ -300,6 +315,8 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     sink.publish(rec.sequence, message);
     last_published_lit = p.lit();
     records_.push_back(rec);
+    ++sum.frames;  // running counts (the operator page); recounted at the end
+    ++(p.lit() ? sum.lit : sum.dark);
   }
   // The last reports (a frame in flight is shown within a refresh or two).
   const double end = host_now_s();
@@ -312,6 +329,7 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
   // The figures.
   sum.seconds = end - start;
   sum.frames = records_.size();
+  sum.lit = sum.dark = 0;
   sum.realtime = realtime.granted();
   std::vector<double> ready, photon, bytes;
   double displacement = 0, uncompensated = 0, worst = 0;

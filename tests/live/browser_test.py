@@ -442,6 +442,15 @@ def case_access(lp, data, work):
             check(not d2.execute_script("return window.lp.connected"),
                   "a second display is refused")
             check(d1.execute_script("return window.lp.connected"), "the first one stays")
+            # The operator page: the loop's figures and the current frame's thumbnail.
+            d2.get(urls["operator_url"])
+            time.sleep(2.5)
+            text = d2.find_element("id", "t").text
+            check("pose source" in text and "the plan's clock" in text and "frames" in text
+                  and ("state lit" in text or "state dark" in text),
+                  "the operator page shows the loop's figures: %r" % text[:200])
+            cap = d2.find_element("id", "cap").text
+            check(cap.startswith("frame "), "the operator page draws the current frame: %r" % cap)
         finally:
             d1.quit()
             d2.quit()
