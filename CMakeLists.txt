@@ -185,6 +185,7 @@ add_library(lightpaint_live
   src/live/live_loop.cpp
   src/live/pose_source.cpp
   src/live/predictor.cpp
+  src/live/qr.cpp
   src/live/stream.cpp
   src/live/web_display.cpp
   src/live/window_display.cpp
@@ -193,7 +194,8 @@ add_library(lightpaint_live
 )
 target_include_directories(lightpaint_live PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render
-  PRIVATE lightpaint_flags lightpaint_io Boost::headers nlohmann_json::nlohmann_json SDL2::SDL2)
+  PRIVATE lightpaint_flags lightpaint_io Boost::headers nlohmann_json::nlohmann_json SDL2::SDL2
+  qrencode)
 
 # --- the command-line program -------------------------------------------------------------------
 add_executable(lightpaint

@@ -54,8 +54,8 @@ lightpaint_test(render_tests
   LIBS lightpaint_render)
 
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
-  live/live_loop_test.cpp
-  LIBS lightpaint_live lightpaint_planning)
+  live/live_loop_test.cpp live/qr_test.cpp
+  LIBS lightpaint_live lightpaint_planning opencv_core zbar)
 
 lightpaint_test(robot_tests
   SOURCES robot/kinematics_test.cpp robot/sim_e2e_test.cpp robot/rtde_protocol_test.cpp

@@ -1,5 +1,6 @@
 // lightpaint live PLAN --robot HOST | --replay poses.csv | --clock: the display shows the
 // contour of the plane it is in, driven by the pose stream (issue 15, docs/live.md).
+#include <unistd.h>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -10,6 +11,7 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/live/live_loop.hpp"
+#include "lightpaint/live/qr.hpp"
 #include "lightpaint/live/web_display.hpp"
 #include "lightpaint/live/window_display.hpp"
 #include "lightpaint/planning/plan_file.hpp"
@@ -175,6 +177,8 @@ int run_live(const LiveArgs& a) {
                   web->operator_url().c_str());
       std::fflush(stdout);
     }
+    // On a terminal, the display page's URL as a QR code too: the tablet opens it by camera.
+    if (isatty(fileno(stderr))) std::fprintf(stderr, "%s", terminal_qr(web->display_url()).c_str());
   }
   g_stop = false;
   std::signal(SIGINT, on_stop_signal);

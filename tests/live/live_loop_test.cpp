@@ -134,9 +134,15 @@ TEST(LiveLoop, dark_while_the_program_says_dark_or_the_arm_stops) {
   SimulatedDisplay display(60, 0.002);
   loop.run(stream, display, LiveOptions{});
   for (const FrameRecord& r : loop.records()) {
-    if (r.pose_t_s < 0.2 - 1e-9) EXPECT_EQ(r.state, GateState::program_dark) << r.pose_t_s;
-    if (r.pose_t_s > 0.4 - 1e-9 && r.pose_t_s > 0) EXPECT_EQ(r.state, GateState::not_running);
-    if (r.pose_t_s > 0.21 && r.pose_t_s < 0.39) EXPECT_EQ(r.state, GateState::lit);
+    if (r.pose_t_s < 0.2 - 1e-9) {
+      EXPECT_EQ(r.state, GateState::program_dark) << r.pose_t_s;
+    }
+    if (r.pose_t_s > 0.4 - 1e-9) {
+      EXPECT_EQ(r.state, GateState::not_running) << r.pose_t_s;
+    }
+    if (r.pose_t_s > 0.21 && r.pose_t_s < 0.39) {
+      EXPECT_EQ(r.state, GateState::lit) << r.pose_t_s;
+    }
   }
 }
 
