@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/live/live_loop.hpp"
@@ -32,7 +33,7 @@ struct LiveArgs {
   bool windowed = false;
   double frequency = 500, duration_s = 0, wait_display_s = 600, line_width_mm = 0.3;
   double delay_ms = 0, jitter_ms = 0, drop_rate = 0, refresh_hz = 60, rate_hz = 500;
-  std::string color = "solid", mode = "contour", log;
+  std::string color = "solid", mode = "contour", log, handeye, camera_pose;
 };
 
 nlohmann::json percentiles_json(const Percentiles& p) {
@@ -115,6 +116,20 @@ int run_live(const LiveArgs& a) {
   if (a.uniform)
     scene.frame.uniform_spacing_m =
         uniform_reference(model, scene.display, plan.stations, scene.frame);
+  // Kinetic photography: a camera-on-robot calibration and the equivalent light painting's camera.
+  if (!a.handeye.empty()) {
+    const HandEyeFile he = read_hand_eye_file(a.handeye);
+    if (he.setup == Setup::camera_on_robot) {
+      if (a.camera_pose.empty())
+        throw InputError("kinetic photography (" + a.handeye +
+                         " is camera-on-robot): give --camera-pose, where the camera of the "
+                         "equivalent light painting would be, as for lightpaint program");
+      scene.kinetic =
+          LiveScene::Kinetic{he.T_base_fixed, parse_pose_mm(a.camera_pose, "--camera-pose")};
+    }
+  } else if (!a.camera_pose.empty()) {
+    throw InputError("--camera-pose is for kinetic photography, with a camera-on-robot --handeye");
+  }
   LiveLoop loop(scene);
 
   // The pose stream (made when the display is ready: a schedule starts when it is made).
@@ -263,6 +278,7 @@ int run_live(const LiveArgs& a) {
   j["display"] = sink->describe();
   j["latency"] = auto_latency ? "auto" : a.latency;
   j["predict"] = !a.no_predict;
+  j["mode"] = scene.kinetic ? "kinetic" : "light_painting";
   if (window) {
     const WindowFigures wf = window->figures();
     j["window"] = {{"presents", wf.presents},     {"missed_refreshes", wf.missed_refreshes},
@@ -301,6 +317,10 @@ void add_live(CLI::App& app, Action& run) {
   cmd->add_option("--robot", a->robot, "the controller's address (RTDE; or lightpaint sim-robot)");
   cmd->add_option("--replay", a->replay, "a pose log to replay in real time (robot record --out)");
   cmd->add_flag("--clock", a->clock, "no robot: the display along the plan at the plan's speed");
+  cmd->add_option("--handeye", a->handeye,
+                  "handeye.json: camera-on-robot means kinetic photography (the display fixed)");
+  cmd->add_option("--camera-pose", a->camera_pose,
+                  "kinetic: the equivalent light painting's camera, x,y,z mm, rx,ry,rz rad");
   cmd->add_option("--rtde-port", a->rtde_port)->capture_default_str();
   cmd->add_option("--frequency", a->frequency, "RTDE rate, Hz (e-Series 500, CB3 125)")
       ->capture_default_str();

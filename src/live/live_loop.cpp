@@ -117,6 +117,10 @@ namespace {
 ToolPath scene_path(const LiveScene& scene) {
   if (scene.model == nullptr) throw InputError("the live loop needs a model");
   if (scene.stations.size() < 2) throw InputError("the plan has fewer than two stations");
+  if (scene.kinetic)
+    return kinetic_camera_path(scene.stations, scene.T_base_model,
+                               scene.kinetic->T_base_display_fixed,
+                               scene.kinetic->T_base_camera_virtual);
   return display_path(scene.stations, scene.T_base_model);
 }
 
@@ -174,10 +178,17 @@ class RealtimeScope {
 };
 }  // namespace
 
+Pose LiveLoop::content(const Pose& T_base_tool) const {
+  if (scene_.kinetic)
+    return kinetic_content_pose(T_base_tool, scene_.T_base_model,
+                                scene_.kinetic->T_base_display_fixed,
+                                scene_.kinetic->T_base_camera_virtual);
+  return scene_.T_base_model.inverse() * T_base_tool;
+}
+
 LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions& o) {
   const RealtimeScope realtime(o.realtime);
   PlanPredictor predictor(path_, scene_.predictor);
-  const Pose T_model_base = scene_.T_base_model.inverse();
   records_.clear();
   records_.reserve(std::max<std::size_t>(o.expected_frames, 1024));
   std::vector<std::uint8_t> message;
@@ -222,8 +233,9 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     if (newest && last_published_lit)
       deadline = std::min(deadline, newest->arrival_host_s + scene_.predictor.max_age_s + 2e-4);
     std::optional<StreamSample> got = stream.wait_newer(seq_in, std::max(now, deadline));
-    if (!got) {
-      // A timed-out wait that woke late: this computer held the loop up.
+    {
+      // A wait that returned after its deadline (timed out, or with a pose that arrived while
+      // the loop was not running): this computer held the loop up.
       const double late = host_now_s() - std::max(now, deadline);
       sum.max_late_wake_ms = std::max(sum.max_late_wake_ms, late * 1e3);
       if (late > 0.004) ++sum.late_wakes;
@@ -299,9 +311,9 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     if (p.lit()) {
       // The neighbouring frames' poses one station along the path (slab, uniform brightness).
       const double s = p.s_predicted_m;
-      const Pose T = T_model_base * p.T_predicted;
-      const Pose prev = T_model_base * path_.at(std::max(path_.start(), s - spacing_));
-      const Pose next = T_model_base * path_.at(std::min(path_.end(), s + spacing_));
+      const Pose T = content(p.T_predicted);
+      const Pose prev = content(path_.at(std::max(path_.start(), s - spacing_)));
+      const Pose next = content(path_.at(std::min(path_.end(), s + spacing_)));
       renderer_.render_vector(T, frame, s - spacing_ >= path_.start() ? &prev : nullptr,
                               s + spacing_ <= path_.end() ? &next : nullptr);
       rec.crossings = static_cast<std::uint32_t>(renderer_.last_contour().triangles_crossed);
@@ -351,7 +363,7 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     photon.push_back((r.presented_host_s - r.measured_host_s) * 1e3);
     if (o.predict && r.presented_host_s - (r.measured_host_s + r.horizon_s) > half_refresh)
       ++sum.late;
-    if (const std::optional<PoseSample> truth = stream.truth(r.presented_host_s)) {
+    if (const std::optional<LivePose> truth = stream.truth(r.presented_host_s)) {
       r.s_true_m = path_.nearest_s(truth->T_base_tool.translation(), r.s_predicted_m);
       const double d = std::abs(r.s_predicted_m - r.s_true_m);
       displacement += d;

@@ -32,10 +32,10 @@ PlanPredictor::PlanPredictor(ToolPath path, PredictorOptions options)
 void PlanPredictor::reset() {
   count_ = 0;
   head_ = 0;
-  newest_ = PoseSample{};
+  newest_ = LivePose{};
 }
 
-void PlanPredictor::update(const PoseSample& sample) {
+void PlanPredictor::update(const LivePose& sample) {
   if (count_ > 0 && !(sample.t_s > history_[head_].t)) return;  // older or repeated
   const Vec3d p = sample.T_base_tool.translation();
   const double hint = count_ > 0 ? history_[head_].s : path_.start();

@@ -77,15 +77,15 @@ double ScheduledStream::controller_time(double host_s) const {
   return t0_ + (host_s - start_host_);
 }
 
-std::optional<PoseSample> ScheduledStream::truth(double host_s) const {
+std::optional<LivePose> ScheduledStream::truth(double host_s) const {
   const double t = controller_time(host_s);
   if (t < samples_.front().t_s || t > samples_.back().t_s) return std::nullopt;
   const auto it = std::lower_bound(samples_.begin(), samples_.end(), t,
-                                   [](const PoseSample& s, double v) { return s.t_s < v; });
+                                   [](const LivePose& s, double v) { return s.t_s < v; });
   if (it == samples_.begin()) return *it;
-  const PoseSample& b = *it;
-  const PoseSample& a = *(it - 1);
-  PoseSample out = a;
+  const LivePose& b = *it;
+  const LivePose& a = *(it - 1);
+  LivePose out = a;
   const double f = b.t_s > a.t_s ? (t - a.t_s) / (b.t_s - a.t_s) : 0;
   out.t_s = t;
   out.T_base_tool = interpolate(a.T_base_tool, b.T_base_tool, f);

@@ -135,6 +135,24 @@ ToolPath display_path(const std::vector<Station>& stations, const Pose& T_base_m
   return ToolPath(std::move(s), std::move(T));
 }
 
+ToolPath kinetic_camera_path(const std::vector<Station>& stations, const Pose& T_base_model,
+                             const Pose& T_base_display_fixed, const Pose& T_base_camera_virtual) {
+  const Pose T_model_camera = T_base_model.inverse() * T_base_camera_virtual;
+  std::vector<double> s;
+  std::vector<Pose> T;
+  for (const Station& st : stations) {
+    s.push_back(st.s);
+    T.push_back(T_base_display_fixed * st.T_model_display.inverse() * T_model_camera);
+  }
+  return ToolPath(std::move(s), std::move(T));
+}
+
+Pose kinetic_content_pose(const Pose& T_base_camera, const Pose& T_base_model,
+                          const Pose& T_base_display_fixed, const Pose& T_base_camera_virtual) {
+  return T_base_model.inverse() * T_base_camera_virtual * T_base_camera.inverse() *
+         T_base_display_fixed;
+}
+
 bool lit_range(const std::vector<Station>& stations, double& start, double& end) {
   bool any = false;
   std::size_t last = 0;
@@ -181,14 +199,8 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
   if (in.mode == SweepMode::light_painting) {
     sw.path = display_path(in.stations, in.T_base_model);
   } else {
-    const Pose T_model_camera = in.T_base_model.inverse() * in.T_base_camera_virtual;
-    std::vector<double> s;
-    std::vector<Pose> T;
-    for (const Station& st : in.stations) {
-      s.push_back(st.s);
-      T.push_back(in.T_base_display_fixed * st.T_model_display.inverse() * T_model_camera);
-    }
-    sw.path = ToolPath(s, T);
+    sw.path = kinetic_camera_path(in.stations, in.T_base_model, in.T_base_display_fixed,
+                                  in.T_base_camera_virtual);
   }
   double lit_start = 0, lit_end = 0;
   if (!lit_range(in.stations, lit_start, lit_end) || !(lit_end > lit_start))

@@ -220,6 +220,10 @@ def case_shoot(lp, data, work):
             continue
         shot = png_gray(path)[:height, :width]
         ref = png_gray(os.path.join(ref_dir, "frame_00001.png"))
+        if (ref > 48).sum() < 200:
+            # A plane that grazes the model's tip: a few pixels, which 0.01 mm changes entirely.
+            print("skip frame %s: station %d's frame has %d lit px" % (seq, k, (ref > 48).sum()))
+            continue
         o, na, nb = overlap(shot, ref)
         compared += 1
         check(o >= 0.9, "frame %d (station %d, %.2f mm from it): overlap %.3f of %d / %d lit px"

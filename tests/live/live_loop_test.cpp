@@ -73,11 +73,11 @@ TEST(LiveLoop, prediction_cancels_50_ms_of_delay_at_20_mm_per_s) {
 // A schedule along the straight path with the samples between t0 and t1 missing (a stream that
 // stops and comes back), the program lit throughout.
 ScheduledSource with_gap(const ToolPath& path, double t0, double t1) {
-  std::vector<PoseSample> samples;
+  std::vector<LivePose> samples;
   for (int i = 0; i < 1000; ++i) {
     const double t = i / 500.0;
     if (t > t0 && t < t1) continue;
-    PoseSample p;
+    LivePose p;
     p.t_s = t;
     p.T_base_tool = path.at(0.005 + 0.02 * t);
     p.program_lit = true;
@@ -121,9 +121,9 @@ TEST(LiveLoop, a_stream_that_stops_is_dark_within_a_frame_and_lit_again_when_it_
 TEST(LiveLoop, dark_while_the_program_says_dark_or_the_arm_stops) {
   Fixture f;
   LiveLoop loop(f.scene);
-  std::vector<PoseSample> samples;
+  std::vector<LivePose> samples;
   for (int i = 0; i < 300; ++i) {
-    PoseSample p;
+    LivePose p;
     p.t_s = i / 500.0;
     p.T_base_tool = loop.path().at(0.02 + 0.02 * p.t_s);
     p.program_lit = i >= 100;  // dark for the first 0.2 s
@@ -144,6 +144,46 @@ TEST(LiveLoop, dark_while_the_program_says_dark_or_the_arm_stops) {
       EXPECT_EQ(r.state, GateState::lit) << r.pose_t_s;
     }
   }
+}
+
+TEST(LiveLoop, kinetic_the_fixed_display_shows_the_plane_the_moving_camera_stands_for) {
+  // The display fixed 0.8 m in front of the base, the virtual camera 0.5 m from the model: the
+  // camera rides the kinetic path, and the frames cut the sphere where the light painting would.
+  Fixture f;
+  LiveScene::Kinetic k;
+  k.T_base_display_fixed.translation() = Vec3d(0.8, 0, 0.5);
+  k.T_base_camera_virtual.linear() =
+      Eigen::AngleAxisd(-std::numbers::pi / 2, Vec3d::UnitY()).toRotationMatrix();
+  k.T_base_camera_virtual.translation() = Vec3d(0.5, 0, 0);
+  f.scene.kinetic = k;
+  LiveLoop loop(f.scene);
+  // The camera's path stands for the stations' display poses, station by station.
+  for (std::size_t i = 0; i < f.scene.stations.size(); i += 30) {
+    const Pose c = kinetic_content_pose(loop.path().at(f.scene.stations[i].s), f.scene.T_base_model,
+                                        k.T_base_display_fixed, k.T_base_camera_virtual);
+    EXPECT_LT((c.translation() - f.scene.stations[i].T_model_display.translation()).norm(), 1e-9);
+    EXPECT_LT(rotation_angle_between(c.linear(), f.scene.stations[i].T_model_display.linear()),
+              1e-9);
+  }
+  ScheduledStream stream(
+      plan_speed_source(loop.path(), 0.06, loop.lit_start(), loop.lit_end(), 500));
+  SimulatedDisplay display(60, 0.002);
+  const LiveSummary sum = loop.run(stream, display, LiveOptions{});
+  ASSERT_GT(sum.lit, 300u);
+  std::size_t inside = 0, outside = 0;
+  for (const FrameRecord& r : loop.records()) {
+    if (r.state != GateState::lit) continue;
+    const double x = -0.03 + r.s_predicted_m;  // the display plane's place along the model's x
+    if (std::abs(x) < 0.019) {
+      EXPECT_GT(r.crossings, 0u) << x;
+      ++inside;
+    } else if (std::abs(x) > 0.021) {
+      EXPECT_EQ(r.crossings, 0u) << x;
+      ++outside;
+    }
+  }
+  EXPECT_GT(inside, 100u);
+  EXPECT_GT(outside, 10u);
 }
 
 TEST(Wire, a_frame_survives_the_round_trip_in_eighths_of_a_pixel) {

@@ -11,8 +11,8 @@
 namespace lightpaint {
 namespace {
 
-PoseSample at(double t) {
-  PoseSample p;
+LivePose at(double t) {
+  LivePose p;
   p.t_s = t;
   p.T_base_tool.translation() = Vec3d(t, 0, 0);
   return p;
@@ -50,7 +50,7 @@ TEST(ScheduledSource, a_replayed_log_is_lit_where_its_poses_are_in_the_lit_part)
   ScheduledSource src = replay_source(log, path, 0.095, 0.205);
   EXPECT_EQ(src.size(), 31u);
   for (int i = 0; i <= 30; ++i) {
-    const std::optional<PoseSample> p = src.newest(0.5 * i);
+    const std::optional<LivePose> p = src.newest(0.5 * i);
     ASSERT_TRUE(p.has_value());
     EXPECT_TRUE(p->running);
     EXPECT_EQ(p->program_lit, i >= 10 && i <= 20) << i;
@@ -68,7 +68,7 @@ TEST(ScheduledSource, the_plan_clock_keeps_the_sweeps_times_and_lit_flags) {
   }
   ScheduledSource src = plan_clock_source(sw);
   for (int i = 0; i < 10; ++i) {
-    const std::optional<PoseSample> p = src.newest(0.002 * i + 1e-9);
+    const std::optional<LivePose> p = src.newest(0.002 * i + 1e-9);
     ASSERT_TRUE(p.has_value());
     EXPECT_DOUBLE_EQ(p->t_s, 0.002 * i);
     EXPECT_EQ(p->program_lit, i >= 3 && i < 7) << i;

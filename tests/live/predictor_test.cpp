@@ -35,8 +35,8 @@ ToolPath make_path(bool arc, double r = 0.25, int n = 301) {
   return ToolPath(s, T);
 }
 
-PoseSample on_path(const ToolPath& path, double t, double s) {
-  PoseSample x;
+LivePose on_path(const ToolPath& path, double t, double s) {
+  LivePose x;
   x.t_s = t;
   x.T_base_tool = path.at(s);
   x.program_lit = true;
@@ -85,7 +85,7 @@ TEST(Predictor, the_display_is_dark_without_a_fresh_lit_running_pose_on_the_plan
   pr.update(on_path(path, 1.102, 0.10204));
   EXPECT_EQ(pr.predict(1.103, 0.01).state, GateState::lit);
   // The program says dark; the arm stops.
-  PoseSample s = on_path(path, 1.104, 0.10208);
+  LivePose s = on_path(path, 1.104, 0.10208);
   s.program_lit = false;
   pr.update(s);
   EXPECT_EQ(pr.predict(1.105, 0.01).state, GateState::program_dark);
@@ -103,7 +103,7 @@ TEST(Predictor, off_the_plan_it_is_dark_and_extrapolates_the_pose) {
   PlanPredictor pr(path);
   // 5 mm beside the line, moving at 20 mm/s along x: off the plan (2 mm), predicted by velocity.
   for (int i = 0; i < 20; ++i) {
-    PoseSample s = on_path(path, 2.0 + i * 0.002, 0.1 + 0.00004 * i);
+    LivePose s = on_path(path, 2.0 + i * 0.002, 0.1 + 0.00004 * i);
     s.T_base_tool.translation().y() += 0.005;
     pr.update(s);
   }
@@ -116,7 +116,7 @@ TEST(Predictor, off_the_plan_it_is_dark_and_extrapolates_the_pose) {
   EXPECT_NEAR((p.T_predicted.translation() - expected).norm(), 0, 1e-9);
   // Turned by 2 degrees on the path: off the plan too.
   PlanPredictor turned(path);
-  PoseSample s = on_path(path, 3.0, 0.2);
+  LivePose s = on_path(path, 3.0, 0.2);
   s.T_base_tool.linear() =
       Eigen::AngleAxisd(2 * kPi / 180, Vec3d::UnitX()).toRotationMatrix() * s.T_base_tool.linear();
   turned.update(s);

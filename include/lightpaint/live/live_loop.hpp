@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,14 @@ struct LiveScene {
   FrameOptions frame;
   PredictorOptions predictor;
   const ModelView* occlusion = nullptr;  ///< draw only what this camera sees (optional)
+  /// Kinetic photography (the camera on the robot, the display fixed): the stream's poses are
+  /// the camera's, the path is the camera's (kinetic_camera_path), and the frame shown is the
+  /// contour of the display pose the camera's pose stands for (kinetic_content_pose).
+  struct Kinetic {
+    Pose T_base_display_fixed = Pose::Identity();
+    Pose T_base_camera_virtual = Pose::Identity();
+  };
+  std::optional<Kinetic> kinetic;
 };
 
 struct LiveOptions {
@@ -131,8 +140,8 @@ struct LiveSummary {
   double mean_uncompensated_mm = std::numeric_limits<double>::quiet_NaN();
   std::size_t state_changes = 0;
   bool realtime = false;  ///< the loop ran at a real-time priority
-  /// Waits that woke more than 4 ms after their deadline (the computer held the loop up: the
-  /// gate could not act on time), and the latest.
+  /// Waits that returned more than 4 ms after their deadline (the computer held the loop up:
+  /// the gate could not act on time), and the latest.
   std::size_t late_wakes = 0;
   double max_late_wake_ms = 0;
   std::size_t stale_lit = 0;  ///< lit frames made from a pose older than the gate allows (0)
@@ -152,6 +161,8 @@ class LiveLoop {
  private:
   LiveScene scene_;
   ToolPath path_;
+  // The frame's content (a display pose in the model frame) for a tool pose of the path.
+  Pose content(const Pose& T_base_tool) const;
   double lit_start_ = 0, lit_end_ = 0, spacing_ = 0;
   FrameRenderer renderer_;
   std::vector<FrameRecord> records_;

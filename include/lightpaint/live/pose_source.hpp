@@ -15,21 +15,21 @@ class PoseSource {
  public:
   virtual ~PoseSource() = default;
   /// The newest sample available at `now_s` on the controller's clock, or nothing yet.
-  virtual std::optional<PoseSample> newest(double now_s) = 0;
+  virtual std::optional<LivePose> newest(double now_s) = 0;
 };
 
 /// Samples on a fixed schedule, in time order.
 class ScheduledSource final : public PoseSource {
  public:
-  explicit ScheduledSource(std::vector<PoseSample> samples);
-  std::optional<PoseSample> newest(double now_s) override;
+  explicit ScheduledSource(std::vector<LivePose> samples);
+  std::optional<LivePose> newest(double now_s) override;
   double start() const { return samples_.front().t_s; }
   double end() const { return samples_.back().t_s; }
   std::size_t size() const { return samples_.size(); }
-  const std::vector<PoseSample>& samples() const { return samples_; }
+  const std::vector<LivePose>& samples() const { return samples_; }
 
  private:
-  std::vector<PoseSample> samples_;
+  std::vector<LivePose> samples_;
   std::size_t next_ = 0;  // the first sample not yet due (now only moves forward)
 };
 

@@ -15,7 +15,7 @@
 namespace lightpaint {
 
 /// One pose of the stream, stamped by the controller.
-struct PoseSample {
+struct LivePose {
   double t_s = 0;            ///< the controller's timestamp, s
   Pose T_base_tool;          ///< the display pose (the camera's in kinetic mode), measured
   bool program_lit = false;  ///< the program says lit (output_int_register_24 == 2)
@@ -49,7 +49,7 @@ class PlanPredictor {
  public:
   PlanPredictor(ToolPath path, PredictorOptions options = {});
   /// Each new sample, in the controller's time order (an older or repeated one is ignored).
-  void update(const PoseSample& sample);
+  void update(const LivePose& sample);
   /// Forget the stream (a reconnect): the speed is measured afresh.
   void reset();
   /// The display's pose `latency_s` after the newest sample, and the gate at controller time
@@ -67,7 +67,7 @@ class PlanPredictor {
   PredictorOptions options_;
   std::array<Entry, kHistory> history_{};
   std::size_t count_ = 0, head_ = 0;  // head_: index of the newest entry
-  PoseSample newest_;
+  LivePose newest_;
   double off_m_ = 0, off_rad_ = 0;
 };
 

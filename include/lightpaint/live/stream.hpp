@@ -19,7 +19,7 @@ namespace lightpaint {
 double host_now_s();
 
 struct StreamSample {
-  PoseSample sample;           ///< stamped by the controller
+  LivePose sample;             ///< stamped by the controller
   double measured_host_s = 0;  ///< the controller's timestamp on this computer's clock
   double arrival_host_s = 0;   ///< when it was received here
   std::uint64_t sequence = 0;  ///< counts samples received (1 = the first)
@@ -37,7 +37,7 @@ class PoseStream {
   virtual bool connected() const = 0;
   /// The display's true pose at this computer's time `host_s`, where known (a scheduled stream
   /// knows it), for measuring how far the light lands from where it should.
-  virtual std::optional<PoseSample> truth(double /*host_s*/) const { return std::nullopt; }
+  virtual std::optional<LivePose> truth(double /*host_s*/) const { return std::nullopt; }
   /// Whether the whole stream has been played (a scheduled one); an RTDE stream never ends.
   virtual bool finished(double /*host_s*/) const { return false; }
   virtual std::string describe() const = 0;
@@ -61,13 +61,13 @@ class ScheduledStream final : public PoseStream {
   std::optional<StreamSample> wait_newer(std::uint64_t after, double deadline_host_s) override;
   double controller_time(double host_s) const override;
   bool connected() const override { return true; }
-  std::optional<PoseSample> truth(double host_s) const override;
+  std::optional<LivePose> truth(double host_s) const override;
   bool finished(double host_s) const override;
   std::string describe() const override { return options_.description; }
 
  private:
   ScheduledStreamOptions options_;
-  std::vector<PoseSample> samples_;
+  std::vector<LivePose> samples_;
   std::vector<double> arrival_;          // host s; infinity when dropped
   std::vector<std::size_t> by_arrival_;  // sample indices in arrival order
   double start_host_ = 0, t0_ = 0;

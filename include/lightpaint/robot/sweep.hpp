@@ -38,6 +38,15 @@ class ToolPath {
 
 /// The display's poses of a plan in the base frame (T_base_model · T_model_display per station).
 ToolPath display_path(const std::vector<Station>& stations, const Pose& T_base_model);
+/// Kinetic photography: the camera's poses in the base frame that see the fixed display as the
+/// virtual camera (T_base_camera_virtual, in the plan's base frame) sees the moving display of
+/// the light painting: T_base_display_fixed · T_model_display(s)⁻¹ · T_model_camera_virtual.
+ToolPath kinetic_camera_path(const std::vector<Station>& stations, const Pose& T_base_model,
+                             const Pose& T_base_display_fixed, const Pose& T_base_camera_virtual);
+/// Its inverse: the display pose in the model frame whose contour the fixed display shows when
+/// the camera is at T_base_camera (the content follows the camera).
+Pose kinetic_content_pose(const Pose& T_base_camera, const Pose& T_base_model,
+                          const Pose& T_base_display_fixed, const Pose& T_base_camera_virtual);
 /// The arc lengths over which the display is lit: from the first lit station to one station
 /// interval past the last (its frame is shown while the display covers that interval), so that
 /// at the plan's speed lit station i is shown i / fps after the first and the exposure lasts
