@@ -180,7 +180,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void read() {
     ws_.async_read(in_, [self = shared_from_this()](beast::error_code e, std::size_t) {
       if (e) return self->close();
-      self->on_message(beast::buffers_to_string(self->in_.data()));
+      try {
+        self->on_message(beast::buffers_to_string(self->in_.data()));
+      } catch (const nlohmann::json::exception&) {
+        // A message of the wrong shape (a field of the wrong type): ignored, like an unknown one.
+      }
       self->in_.consume(self->in_.size());
       self->read();
     });
