@@ -105,8 +105,10 @@ TEST(LiveLoop, a_stream_that_stops_is_dark_within_a_frame_and_lit_again_when_it_
   const FrameRecord& last_lit = r[k];
   const FrameRecord& dark = r[k + 1];
   EXPECT_EQ(dark.state, GateState::stale);
-  // Dark within one 60 Hz frame of the last pose's arrival.
-  EXPECT_LT(dark.ready_host_s - last_lit.arrival_host_s, 1.0 / 60);
+  // Dark within one 60 Hz frame of the last pose's arrival, unless this computer held the loop
+  // up (a virtual machine stops threads for 10-30 ms now and then): then by that much more.
+  const double allowance = sum.late_wakes > 0 ? sum.max_late_wake_ms / 1e3 : 0;
+  EXPECT_LT(dark.ready_host_s - last_lit.arrival_host_s, 1.0 / 60 + allowance);
   // And lit again with the first pose after the gap, without a restart.
   std::size_t j = k + 1;
   while (j < r.size() && r[j].state != GateState::lit) ++j;
