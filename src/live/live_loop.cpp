@@ -392,23 +392,6 @@ const char* kFrameLogHeader =
     "s_predicted_mm,speed_mm_s,horizon_ms,x_mm,y_mm,z_mm,rx,ry,rz,mx_mm,my_mm,mz_mm,mrx,mry,mrz,"
     "crossings,bytes,s_true_mm";
 
-const char* state_key(GateState s) {
-  switch (s) {
-    case GateState::lit:
-      return "lit";
-    case GateState::no_pose:
-      return "no_pose";
-    case GateState::not_running:
-      return "not_running";
-    case GateState::program_dark:
-      return "program_dark";
-    case GateState::stale:
-      return "stale";
-    case GateState::off_plan:
-      return "off_plan";
-  }
-  return "?";
-}
 }  // namespace
 
 void write_frame_log(const std::string& path, const std::vector<FrameRecord>& records) {
@@ -424,7 +407,7 @@ void write_frame_log(const std::string& path, const std::vector<FrameRecord>& re
                   "%.6f,%.6f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%u,%u,%.4f\n",
                   static_cast<unsigned long long>(r.sequence), r.pose_t_s, r.measured_host_s,
                   r.arrival_host_s, r.ready_host_s, r.sent_host_s, r.presented_host_s,
-                  state_key(r.state), r.s_measured_m * 1e3, r.s_predicted_m * 1e3,
+                  gate_state_key(r.state), r.s_measured_m * 1e3, r.s_predicted_m * 1e3,
                   r.speed_m_s * 1e3, r.horizon_s * 1e3, p[0] * 1e3, p[1] * 1e3, p[2] * 1e3, p[3],
                   p[4], p[5], m[0] * 1e3, m[1] * 1e3, m[2] * 1e3, m[3], m[4], m[5], r.crossings,
                   r.bytes, r.s_true_m * 1e3);
@@ -469,7 +452,7 @@ std::vector<FrameRecord> read_frame_log(const std::string& path) {
     bool known = false;
     for (GateState s : {GateState::lit, GateState::no_pose, GateState::not_running,
                         GateState::program_dark, GateState::stale, GateState::off_plan})
-      if (st == state_key(s)) r.state = s, known = true;
+      if (st == gate_state_key(s)) r.state = s, known = true;
     if (!known) throw InputError(path + ":" + std::to_string(n) + ": unknown state \"" + st + "\"");
     r.s_measured_m = num(8) / 1e3;
     r.s_predicted_m = num(9) / 1e3;

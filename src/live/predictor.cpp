@@ -26,6 +26,24 @@ const char* gate_state_name(GateState s) {
   return "?";
 }
 
+const char* gate_state_key(GateState s) {
+  switch (s) {
+    case GateState::lit:
+      return "lit";
+    case GateState::no_pose:
+      return "no_pose";
+    case GateState::not_running:
+      return "not_running";
+    case GateState::program_dark:
+      return "program_dark";
+    case GateState::stale:
+      return "stale";
+    case GateState::off_plan:
+      return "off_plan";
+  }
+  return "?";
+}
+
 PlanPredictor::PlanPredictor(ToolPath path, PredictorOptions options)
     : path_(std::move(path)), options_(options) {}
 

@@ -181,7 +181,6 @@ void WindowDisplay::Impl::run() {
   message.reserve(1 << 20);
   std::vector<SDL_Vertex> vertices;
   std::vector<int> indices;
-  std::uint64_t shown = 0;
   double last_present = 0, next_slot = std::ceil(host_now_s() / period) * period;
   // Whether the driver's vsync is real: presents that return at once are not waiting for one.
   bool paced = !figures.vsync;
@@ -227,10 +226,7 @@ void WindowDisplay::Impl::run() {
     SDL_RenderPresent(renderer);
     const double now = host_now_s();
     std::lock_guard lock(mutex);
-    if (seq != 0) {
-      reports.push_back({seq, SinkReport::presented, now});
-      shown = seq;
-    }
+    if (seq != 0) reports.push_back({seq, SinkReport::presented, now});
     if (last_present > 0) {
       const double gap = now - last_present;
       if (!paced && probes < 30) {
@@ -243,7 +239,6 @@ void WindowDisplay::Impl::run() {
     last_present = now;
     ++figures.presents;
   }
-  (void)shown;
   SDL_DestroyRenderer(renderer);
   SDL_DestroyWindow(window);
   SDL_Quit();

@@ -47,29 +47,19 @@ class Cursor {
 };
 }  // namespace
 
-std::uint8_t srgb_byte(float linear) {
-  const float c = std::clamp(linear, 0.f, 1.f);
-  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
-  return static_cast<std::uint8_t>(std::lround(s * 255));
-}
-
 void encode_frame(const WireHeader& h, const VectorFrame& f, std::vector<std::uint8_t>& out) {
   if (f.width > 4096 || f.height > 4096 || f.width < 0 || f.height < 0)
     throw InputError("a live frame is at most 4096 x 4096 pixels");
   out.clear();
   const bool lit = h.lit;
   const std::size_t points = lit ? f.points.size() : 0;
-  bool per_point = false;
   std::array<std::uint8_t, 3> one{255, 255, 255};
-  if (points > 0) {
+  if (points > 0)
     for (int c = 0; c < 3; ++c) one[static_cast<std::size_t>(c)] = srgb_byte(f.rgb[0][c]);
-    for (std::size_t i = 1; i < points && !per_point; ++i)
-      for (int c = 0; c < 3; ++c)
-        per_point |= srgb_byte(f.rgb[i][c]) != one[static_cast<std::size_t>(c)];
-  }
   put<std::uint32_t>(out, kWireMagic);
   put<std::uint32_t>(out, static_cast<std::uint32_t>(h.sequence));
-  put<std::uint8_t>(out, static_cast<std::uint8_t>((lit ? 1 : 0) | (per_point ? 2 : 0)));
+  const std::size_t flags_at = out.size();  // bit 2 set below, once the colours are known
+  put<std::uint8_t>(out, static_cast<std::uint8_t>(lit ? 1 : 0));
   for (std::uint8_t c : one) put<std::uint8_t>(out, c);
   put<double>(out, h.pose_host_ms);
   put<double>(out, h.ready_host_ms);
@@ -90,9 +80,19 @@ void encode_frame(const WireHeader& h, const VectorFrame& f, std::vector<std::ui
     put<std::int16_t>(out, eighths(f.points[i].x()));
     put<std::int16_t>(out, eighths(f.points[i].y()));
   }
+  // The colour per point, each encoded once; dropped again when every point has the first one's.
+  const std::size_t colours_at = out.size();
+  bool per_point = false;
+  for (std::size_t i = 0; i < points; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const std::uint8_t v = srgb_byte(f.rgb[i][c]);
+      per_point |= v != one[static_cast<std::size_t>(c)];
+      put<std::uint8_t>(out, v);
+    }
   if (per_point)
-    for (std::size_t i = 0; i < points; ++i)
-      for (int c = 0; c < 3; ++c) put<std::uint8_t>(out, srgb_byte(f.rgb[i][c]));
+    out[flags_at] |= 2;
+  else
+    out.resize(colours_at);
   for (std::size_t k = 0; k < polygons; ++k) {
     const std::uint32_t n = f.polygon_begin[k + 1] - f.polygon_begin[k];
     put<std::uint8_t>(out, static_cast<std::uint8_t>(std::min<std::uint32_t>(n, 255)));

@@ -45,12 +45,13 @@ float srgb_to_linear(float s) {
   return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
 }
 
-std::uint8_t srgb8(float linear) {
+}  // namespace
+
+std::uint8_t srgb_byte(float linear) {
   const float c = std::clamp(linear, 0.f, 1.f);
   const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
   return static_cast<std::uint8_t>(std::lround(s * 255));
 }
-}  // namespace
 
 Image Frame::to_image() const {
   Image img;
@@ -60,7 +61,7 @@ Image Frame::to_image() const {
   for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
   for (std::size_t k = 0; k < pixels.size(); ++k) {
     std::uint8_t* p = &img.rgba[static_cast<std::size_t>(pixels[k]) * 4];
-    for (int c = 0; c < 3; ++c) p[c] = srgb8(rgb[k][static_cast<std::size_t>(c)]);
+    for (int c = 0; c < 3; ++c) p[c] = srgb_byte(rgb[k][static_cast<std::size_t>(c)]);
   }
   return img;
 }

@@ -37,7 +37,7 @@ def check(ok, what):
 
 
 def run(args, **kw):
-    r = subprocess.run(args, capture_output=True, text=True, **kw)  # env= passes through
+    r = subprocess.run(args, capture_output=True, text=True, **kw)
     if r.returncode != 0:
         print(" ".join(args), "\n", r.stdout[-2000:], r.stderr[-4000:], file=sys.stderr)
     return r

@@ -32,6 +32,8 @@ struct PredictorOptions {
 /// Why the display is lit or dark (each a distinct state, logged when it changes).
 enum class GateState { lit, no_pose, not_running, program_dark, stale, off_plan };
 const char* gate_state_name(GateState s);
+/// The state as one word, as the frame log writes it ("lit", "no_pose", "stale", ...).
+const char* gate_state_key(GateState s);
 
 struct Prediction {
   GateState state = GateState::no_pose;

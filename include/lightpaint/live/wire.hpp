@@ -34,7 +34,4 @@ struct DecodedFrame {
 };
 DecodedFrame decode_frame(const std::uint8_t* data, std::size_t size);
 
-/// 8-bit sRGB of linear light in [0, 1].
-std::uint8_t srgb_byte(float linear);
-
 }  // namespace lightpaint
