@@ -61,6 +61,7 @@ nlohmann::json summary_json(const LiveSummary& s) {
           {"photon_ms", percentiles_json(s.photon_ms)},
           {"bytes_per_lit_frame", percentiles_json(s.bytes)},
           {"display_latency_ms", s.display_latency_ms},
+          {"hold_ms", s.hold_ms},
           {"mean_displacement_mm", num(s.mean_displacement_mm)},
           {"max_displacement_mm", num(s.max_displacement_mm)},
           {"mean_uncompensated_mm", num(s.mean_uncompensated_mm)}};

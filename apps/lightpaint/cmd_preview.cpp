@@ -111,6 +111,19 @@ PreviewResult run_preview(const PreviewArgs& a) {
   if (!(a.line_width_mm > 0 && a.line_width_mm <= 50))
     throw InputError("--line-width-mm must be between 0 and 50");
   if (!(std::abs(a.ev) <= 20)) throw InputError("--ev must be between -20 and 20 stops");
+  if (!a.frame_log.empty()) {
+    if (!a.pose_log.empty() || a.latency_ms != 0 || a.prerendered || a.speed_ripple != 0)
+      throw InputError(
+          "--frame-log is what happened: leave out --pose-log, --latency-ms, --prerendered and "
+          "--speed-ripple (the frame log has the poses and the timing)");
+    if (a.kinetic)
+      throw InputError(
+          "--frame-log with --kinetic: a kinetic shoot's frame log cannot be previewed yet (it "
+          "needs the fixed display's and the virtual camera's poses); preview the plan with "
+          "--kinetic instead");
+    if (!fs::is_regular_file(a.frame_log))
+      throw InputError("--frame-log " + a.frame_log + ": no such file");
+  }
 
   const PlanFile plan = read_plan(a.plan);
   LoadedModel loaded = load_model(plan.model_file);
@@ -157,6 +170,25 @@ PreviewResult run_preview(const PreviewArgs& a) {
   o.frame.mode = parse_frame_mode(a.mode);
   o.frame.color = parse_color_mode(a.color);
   o.frame.line_width_m = a.line_width_mm / 1000;
+  PreviewResult r;
+  if (!a.frame_log.empty()) {
+    // What the display showed: the frames as the live loop drew them, lit when the display
+    // reported them, where the measured poses say the display was.
+    LiveScene scene;
+    scene.model = &model;
+    scene.display = display;
+    scene.stations = plan.stations;
+    scene.T_base_model = plan.T_base_model;
+    scene.frame = o.frame;
+    const LiveLoop loop(scene);
+    r.shown = loop.shown_frames(read_frame_log(a.frame_log));
+    if (r.shown.frames.empty())
+      throw InputError(a.frame_log + ": no lit frame was shown (" +
+                       std::to_string(r.shown.lit_logged) +
+                       " lit frames logged): there is no photo to simulate");
+    o.shown = r.shown.frames;
+    o.pose_log = r.shown.poses;
+  }
   o.occlusion = a.occlusion;
   o.uniform_brightness = a.uniform;
   o.kinetic = a.kinetic;
@@ -202,7 +234,6 @@ PreviewResult run_preview(const PreviewArgs& a) {
       if (!cv::imwrite(tmp.string(), lin_mat)) throw Error("cannot write " + a.linear);
     });
 
-  PreviewResult r;
   r.T_base_camera = plan.T_base_model * camera.T_model_camera;
   r.figures = ex.figures;
   r.view = view_name;
@@ -225,6 +256,7 @@ nlohmann::json preview_json(const PreviewArgs& a, const PreviewResult& r) {
           {"prerendered", a.prerendered},
           {"speed_ripple", a.speed_ripple},
           {"pose_log", a.pose_log},
+          {"frame_log", a.frame_log},
           {"frames", f.frames},
           {"exposure_s", f.exposure_s},
           {"mean_error_mm", f.mean_error_mm},
@@ -238,7 +270,14 @@ nlohmann::json preview_json(const PreviewArgs& a, const PreviewResult& r) {
           {"mean_lit_pixels", f.mean_lit_pixels},
           {"reference_spacing_mm", f.reference_spacing_mm},
           {"haze_frames_skipped", f.haze_frames_skipped},
-          {"seconds", f.seconds}};
+          {"seconds", f.seconds},
+          {"shown", a.frame_log.empty()
+                        ? nlohmann::json()
+                        : nlohmann::json{{"lit_frames_logged", r.shown.lit_logged},
+                                         {"lit_frames_shown", r.shown.frames.size()},
+                                         {"never_shown", r.shown.never_shown},
+                                         {"presented_estimated", r.shown.presented_estimated},
+                                         {"poses", r.shown.poses.size()}}}};
 }
 
 void print_preview_summary(const PreviewArgs& a, const PreviewResult& r) {
@@ -253,6 +292,10 @@ void print_preview_summary(const PreviewArgs& a, const PreviewResult& r) {
       a.occlusion ? ", occlusion" : "", a.uniform ? ", uniform brightness" : "", f.mean_error_mm,
       f.p95_error_mm, f.mean_displacement_mm, f.coverage, f.silhouette_iou, f.brightness_cv, f.haze,
       f.seconds);
+  if (!a.frame_log.empty())
+    std::printf("  from %s: %zu lit frames shown of %zu logged (%zu never sent)\n",
+                a.frame_log.c_str(), r.shown.frames.size(), r.shown.lit_logged,
+                r.shown.never_shown);
   if (f.haze_frames_skipped > 0)
     std::printf(
         "  note: %zu frames had the display crossing the camera's plane; their black "
@@ -277,6 +320,9 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   cmd->add_flag("--kinetic", a.kinetic, "kinetic photography: the camera moves, the display stays");
   cmd->add_option("--pose-log", a.pose_log,
                   "recorded display poses, CSV t_s,x_mm,y_mm,z_mm,rx,ry,rz (docs/preview.md)");
+  cmd->add_option("--frame-log", a.frame_log,
+                  "a shoot's frame log (live --log): the photo of what the display showed; give "
+                  "live's --mode/--color/--uniform (the mode is then contour unless given)");
   cmd->add_option("--latency-ms", a.latency_ms, "frames shown this late for their pose")
       ->capture_default_str();
   cmd->add_flag("--prerendered", a.prerendered,
@@ -301,7 +347,9 @@ void add_preview(CLI::App& app, Action& run) {
   cmd->add_option("--out", a->out, "the photo, .png")->capture_default_str();
   add_preview_options(cmd, *a);
   cmd->add_flag("--json", a->json, "print the figures as JSON");
-  cmd->callback([a, &run] {
+  cmd->callback([a, cmd, &run] {
+    // live's default mode is contour: a frame log's photo is of what live drew.
+    if (!a->frame_log.empty() && cmd->count("--mode") == 0) a->mode = "contour";
     run = [a] {
       const PreviewResult r = run_preview(*a);
       if (a->json)

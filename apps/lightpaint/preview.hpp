@@ -3,6 +3,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "lightpaint/live/live_loop.hpp"
 #include "lightpaint/render/exposure.hpp"
 
 namespace lightpaint::cli {
@@ -16,6 +17,7 @@ struct PreviewArgs {
   bool occlusion = false, uniform = false, kinetic = false, prerendered = false;
   double latency_ms = 0, speed_ripple = 0, ripple_hz = 1.5;
   std::string calib_error, pose_log;
+  std::string frame_log;  ///< a shoot's frame log: the photo of what the display showed
   double contrast = 0, peak_nits = 0, ev = 0;
   bool json = false;
 };
@@ -25,6 +27,7 @@ struct PreviewResult {
   ExposureFigures figures;
   std::string view;
   int width = 0, height = 0;
+  ShownSweep shown;  ///< with a frame log: what it says was shown
 };
 
 /// Simulates the photo and writes the requested images (atomically). Throws InputError.

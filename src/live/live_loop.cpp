@@ -196,9 +196,12 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
   std::vector<SinkReport> reports;
   reports.reserve(4096);
   VectorFrame frame;
-  RollingMedian display_latency;
+  RollingMedian display_latency, hold;
   LiveSummary sum;
   double latency_s = o.display_latency_s;
+  // How long a frame stays on the display (the interval between presentations): a frame's light
+  // is centred half of it after its presentation, so that is where the prediction aims.
+  double hold_s = 1.0 / 60, last_presented_s = -1;
   double last_ready_s = 0.0005;  // the previous frame's arrival -> ready, expected for this one
   GateState last_state = GateState::no_pose;
   bool last_published_lit = true;  // so that the first frame (dark) is published
@@ -219,6 +222,12 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
         f.presented_host_s = r.host_s;
         display_latency.add(r.host_s - f.ready_host_s);
         if (o.auto_latency) latency_s = display_latency.median();
+        if (last_presented_s > 0 && r.host_s > last_presented_s &&
+            r.host_s - last_presented_s < 0.25) {
+          hold.add(r.host_s - last_presented_s);
+          hold_s = hold.median();
+        }
+        last_presented_s = std::max(last_presented_s, r.host_s);
       }
     }
   };
@@ -275,7 +284,7 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     double horizon = 0;
     Prediction p;
     if (newest) {
-      horizon = (now + last_ready_s - newest->measured_host_s) + latency_s;
+      horizon = (now + last_ready_s - newest->measured_host_s) + latency_s + hold_s / 2;
       const double judged_at = newest->sample.t_s + (now - newest->arrival_host_s);
       p = predictor.predict(judged_at, o.predict ? horizon : 0);
     } else {
@@ -361,9 +370,11 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     if (sent || shown) bytes.push_back(r.bytes);
     if (!shown) continue;
     photon.push_back((r.presented_host_s - r.measured_host_s) * 1e3);
-    if (o.predict && r.presented_host_s - (r.measured_host_s + r.horizon_s) > half_refresh)
+    // Aimed at the middle of its time on the display (hold_s / 2 after its presentation).
+    if (o.predict &&
+        r.presented_host_s + hold_s / 2 - (r.measured_host_s + r.horizon_s) > half_refresh)
       ++sum.late;
-    if (const std::optional<LivePose> truth = stream.truth(r.presented_host_s)) {
+    if (const std::optional<LivePose> truth = stream.truth(r.presented_host_s + hold_s / 2)) {
       r.s_true_m = path_.nearest_s(truth->T_base_tool.translation(), r.s_predicted_m);
       const double d = std::abs(r.s_predicted_m - r.s_true_m);
       displacement += d;
@@ -376,12 +387,83 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
   sum.photon_ms = percentiles(photon);
   sum.bytes = percentiles(bytes);
   sum.display_latency_ms = latency_s * 1e3;
+  sum.hold_ms = hold_s * 1e3;
   if (with_truth > 0) {
     sum.mean_displacement_mm = displacement / static_cast<double>(with_truth) * 1e3;
     sum.max_displacement_mm = worst * 1e3;
     sum.mean_uncompensated_mm = uncompensated / static_cast<double>(with_truth) * 1e3;
   }
   return sum;
+}
+
+// --- what was shown -----------------------------------------------------------------------------
+
+ShownSweep LiveLoop::shown_frames(const std::vector<FrameRecord>& log) const {
+  ShownSweep out;
+  // The display's measured poses: one per pose sample (a frame per new pose; dark ones too).
+  std::vector<std::pair<double, Pose>> measured;
+  for (const FrameRecord& r : log)
+    if (r.measured_host_s > 0) measured.emplace_back(r.measured_host_s, content(r.T_measured));
+  std::stable_sort(measured.begin(), measured.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [t, T] : measured)
+    if (out.poses.empty() || t > out.poses.back().t_s) out.poses.push_back({t, T});
+  if (out.poses.size() < 2)
+    throw InputError(
+        "the frame log has fewer than two measured poses: nothing to place the "
+        "display by");
+
+  // When each frame was lit: its presentation, or (no report) its sending plus the median delay
+  // between the two. A frame never sent was replaced before it could be shown.
+  std::vector<double> delays;
+  for (const FrameRecord& r : log)
+    if (!std::isnan(r.sent_host_s) && !std::isnan(r.presented_host_s))
+      delays.push_back(r.presented_host_s - r.sent_host_s);
+  const double delay = delays.empty() ? 0 : percentiles(delays).p50;
+  struct Lit {
+    double t;
+    const FrameRecord* r;
+  };
+  std::vector<Lit> shown;  // every frame shown, lit or dark (a dark one ends the lit before it)
+  for (const FrameRecord& r : log) {
+    const bool lit = r.state == GateState::lit;
+    out.lit_logged += lit;
+    double t = r.presented_host_s;
+    if (std::isnan(t) && !std::isnan(r.sent_host_s)) {
+      t = r.sent_host_s + delay;
+      out.presented_estimated += lit;
+    }
+    if (std::isnan(t)) {
+      out.never_shown += lit;
+      continue;
+    }
+    shown.push_back({t, &r});
+  }
+  std::stable_sort(shown.begin(), shown.end(),
+                   [](const Lit& a, const Lit& b) { return a.t < b.t; });
+  // The last frame stays up for a refresh (the median interval between presentations).
+  std::vector<double> intervals;
+  for (std::size_t i = 1; i < shown.size(); ++i)
+    if (shown[i].t > shown[i - 1].t) intervals.push_back(shown[i].t - shown[i - 1].t);
+  const double refresh = intervals.empty() ? 1.0 / 60 : percentiles(intervals).p50;
+  for (std::size_t i = 0; i < shown.size(); ++i) {
+    const FrameRecord& r = *shown[i].r;
+    if (r.state != GateState::lit) continue;
+    const double until = i + 1 < shown.size() ? shown[i + 1].t : shown[i].t + refresh;
+    if (!(until > shown[i].t)) continue;  // replaced within the same refresh: never on screen
+    ShownFrame f;
+    f.t_s = shown[i].t;
+    f.duration_s = until - shown[i].t;
+    f.T_model_content = content(r.T_predicted);
+    // The neighbours as run() drew them: one station along the path either way.
+    const double s = r.s_predicted_m;
+    f.has_prev = s - spacing_ >= path_.start();
+    f.has_next = s + spacing_ <= path_.end();
+    if (f.has_prev) f.prev = content(path_.at(s - spacing_));
+    if (f.has_next) f.next = content(path_.at(s + spacing_));
+    out.frames.push_back(f);
+  }
+  return out;
 }
 
 // --- the frame log ------------------------------------------------------------------------------

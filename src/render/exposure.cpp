@@ -381,6 +381,24 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
     if (stations[i].lit) lit.push_back(i);
   if (lit.empty() || stations.size() < 2)
     throw InputError("the sweep has no lit stations to expose");
+  const bool shown = !o.shown.empty();
+  if (shown) {
+    if (o.pose_log.empty())
+      throw InputError("the frames shown need the display's recorded poses (a pose log) too");
+    if (o.latency_s != 0 || o.prerendered || o.speed_ripple != 0)
+      throw InputError(
+          "latency, pre-rendering and speed ripple are for a planned sweep: the frames shown "
+          "are what happened");
+    for (std::size_t i = 0; i < o.shown.size(); ++i) {
+      const ShownFrame& f = o.shown[i];
+      if (!(f.duration_s > 0 && f.duration_s < 10) || !std::isfinite(f.t_s))
+        throw InputError("shown frame " + std::to_string(i + 1) +
+                         ": its time must be finite and its duration 0-10 s");
+      if (i > 0 && !(f.t_s >= o.shown[i - 1].t_s))
+        throw InputError("the shown frames must be in time order (frame " + std::to_string(i + 1) +
+                         ")");
+    }
+  }
   AABB box;
   const Pose T_camera_model_check = camera.T_model_camera.inverse();
   for (const Vec3d& p : model.positions) {
@@ -413,13 +431,18 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
       if (!(log[i].t_s > log[i - 1].t_s))
         throw InputError("the pose log's times must increase (sample " + std::to_string(i + 1) +
                          ")");
-    const double first = static_cast<double>(lit.front()) / fps - o.latency_s;
-    const double last = static_cast<double>(lit.back()) / fps;
+    // Shown frames: the display's pose at each one's middle, a little extrapolation allowed
+    // (the last frames are lit after the newest pose that made them was measured).
+    const double first = shown ? o.shown.front().t_s + o.shown.front().duration_s / 2 + 0.25
+                               : static_cast<double>(lit.front()) / fps - o.latency_s;
+    const double last = shown ? o.shown.back().t_s + o.shown.back().duration_s / 2 - 0.25
+                              : static_cast<double>(lit.back()) / fps;
     if (log.front().t_s > first || log.back().t_s < last)
       throw InputError("the pose log covers " + std::to_string(log.front().t_s) + " to " +
                        std::to_string(log.back().t_s) + " s, but the lit part needs " +
                        std::to_string(first) + " to " + std::to_string(last) +
-                       " s from the sweep's start: record the whole sweep");
+                       (shown ? " s: the poses must cover the frames shown"
+                              : " s from the sweep's start: record the whole sweep"));
   }
   auto actual_pose = [&](double t) {
     if (log.empty()) return motion.pose_at_s(motion.actual_s(t));
@@ -456,7 +479,10 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
       p.uniform_spacing_m = 0;
       return p;
     }());
-    if (o.uniform_brightness) {
+    if (o.uniform_brightness && shown) {
+      // As the live display computed it: from the plan's stations.
+      fo.uniform_spacing_m = reference_spacing = uniform_reference(model, display, stations, fo);
+    } else if (o.uniform_brightness) {
       // The largest local spacing over the contours of the sweep, every 4th frame.
       for (std::size_t k = 0; k < lit.size(); k += std::max<std::size_t>(1, lit.size() / 256)) {
         const auto j = static_cast<std::ptrdiff_t>(lit[k]);
@@ -473,11 +499,31 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   const DisplaySpec& spec = display.spec;
   const double pw = spec.width_m / spec.width_px, ph = spec.height_m / spec.height_px;
   const double A_pix = pw * ph;
-  const double dt = 1 / fps;
   const double white_nits = display.peak_nits - display.black_nits();
   const FalloffTable falloff(display);
   const Pose T_camera_model = camera.T_model_camera.inverse();
-  const Pose D = shown_pose(lit.front());  // kinetic: where the display stays
+  // The frames exposed: what each showed (C, with its neighbours), where the display truly was
+  // (S), and for how long.
+  struct Exposed {
+    Pose C, S, Cp, Cn;
+    bool has_prev = true, has_next = true;
+    double dt = 0;
+  };
+  std::vector<Exposed> frames;
+  if (shown) {
+    for (const ShownFrame& f : o.shown)
+      frames.push_back({f.T_model_content, Pose(actual_pose(f.t_s + f.duration_s / 2) * E), f.prev,
+                        f.next, f.has_prev, f.has_next, f.duration_s});
+  } else {
+    for (const std::size_t j : lit) {
+      const auto sj = static_cast<std::ptrdiff_t>(j);
+      frames.push_back({content_pose(sj), shown_pose(j), content_pose(sj - 1), content_pose(sj + 1),
+                        true, true, 1 / fps});
+    }
+  }
+  double exposure_s = 0;
+  for (const Exposed& f : frames) exposure_s += f.dt;
+  const Pose D = frames.front().S;  // kinetic: where the display stays
 
   BlackLevel black_level(camera, o.haze_downsample);
 
@@ -514,12 +560,11 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   };
 
   Frame frame;
-  for (std::size_t k = 0; k < lit.size(); ++k) {
-    const std::size_t j = lit[k];
-    const auto sj = static_cast<std::ptrdiff_t>(j);
-    const Pose C = content_pose(sj), S = shown_pose(j);
-    const Pose Cp = content_pose(sj - 1), Cn = content_pose(sj + 1);
-    renderer.render(C, frame, &Cp, &Cn);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const Exposed& ef = frames[k];
+    const Pose &C = ef.C, &S = ef.S;
+    const double dt = ef.dt;
+    renderer.render(C, frame, ef.has_prev ? &ef.Cp : nullptr, ef.has_next ? &ef.Cn : nullptr);
     lit_pixels += frame.pixels.size();
 
     Pose T_camera_display;
@@ -612,15 +657,15 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
     // The black level of the whole display, every pixel of it, during the whole frame.
     if (!black_level.add(R, t, spec, static_cast<float>(display.black_nits() * dt), falloff))
       ++ex.figures.haze_frames_skipped;
-    if (o.progress) o.progress(k + 1, lit.size());
+    if (o.progress) o.progress(k + 1, frames.size());
   }
 
   ex.haze = black_level.full_resolution();
 
   ExposureFigures& fig = ex.figures;
-  fig.frames = lit.size();
-  fig.exposure_s = static_cast<double>(lit.size()) / fps;
-  fig.mean_lit_pixels = static_cast<double>(lit_pixels) / static_cast<double>(lit.size());
+  fig.frames = frames.size();
+  fig.exposure_s = exposure_s;
+  fig.mean_lit_pixels = static_cast<double>(lit_pixels) / static_cast<double>(frames.size());
   fig.reference_spacing_mm = reference_spacing * 1000;
   fig.mean_displacement_mm = weight_sum > 0 ? 1000 * displacement_sum / weight_sum : 0;
 
@@ -671,7 +716,8 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
     std::vector<float> lum(npx);
     for (std::size_t i = 0; i < npx; ++i)
       lum[i] = std::max({ex.light[3 * i], ex.light[3 * i + 1], ex.light[3 * i + 2]});
-    const Pose mid = shown_pose(lit[lit.size() / 2]);
+    const Pose& mid = frames[frames.size() / 2].S;
+    const double dt = exposure_s / static_cast<double>(frames.size());
     const Vec3d pc = T_camera_model * mid.translation();
     const double line_px = fo.line_width_m * camera.fx / std::max(pc.z(), kNear);
     const double one_pass =

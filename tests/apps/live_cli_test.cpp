@@ -45,6 +45,64 @@ TEST(CliLive, a_rehearsal_on_the_plans_clock_reports_its_figures_and_writes_the_
   const std::string csv = slurp(log);
   EXPECT_EQ(csv.rfind("sequence,pose_t_s,measured_s,", 0), 0u);
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 1000);
+
+  // The photo of what was shown: every refresh of the 2 s lit, the light where it belongs.
+  const fs::path photo = dir / "shown.png";
+  const Result p = run("preview " + plan_file().string() + " --frame-log " + log.string() +
+                       " --image-size 480x270 --out " + photo.string() + " --json");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto f = nlohmann::json::parse(p.out);
+  EXPECT_EQ(f["mode"], "contour");  // live's default, not preview's slab
+  EXPECT_NEAR(f["frames"].get<double>(), 2.0 * 60, 4);
+  EXPECT_NEAR(f["exposure_s"].get<double>(), 2.0, 0.1);
+  EXPECT_LT(f["mean_displacement_mm"].get<double>(), 0.1);
+  EXPECT_GT(f["coverage"].get<double>(), 0.5);
+  EXPECT_EQ(f["shown"]["lit_frames_logged"], j["lit"]);
+  EXPECT_TRUE(fs::exists(photo));
+}
+
+TEST(CliLive, preview_of_a_frame_log_refuses_each_kind_of_bad_input) {
+  const fs::path dir = temp_dir("live-frame-log-bad");
+  const fs::path photo = dir / "shown.png";
+  const std::string plan = plan_file().string();
+  std::ofstream(dir / "not-a-log.csv") << "t_s,x_mm,y_mm,z_mm,rx,ry,rz\n0,1,2,3,0,0,0\n";
+  // A log of a run that stayed dark: the program never said lit.
+  const fs::path dark = dir / "dark.csv";
+  {
+    const Result r = run("live " + plan + " --clock --display none --duration 0.3 --log " +
+                         dark.string() + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const fs::path good = dir / "good.csv";
+  {
+    const Result r = run("live " + plan + " --clock --display none --log " + good.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  std::string truncated = slurp(good);
+  truncated.resize(truncated.size() / 2);
+  truncated = truncated.substr(0, truncated.rfind('\n') + 1) + "12,3,4\n";
+  std::ofstream(dir / "truncated.csv") << truncated;
+  struct Case {
+    std::string args, says;
+  };
+  const std::string out = " --out " + photo.string();
+  const std::vector<Case> cases = {
+      {"--frame-log " + (dir / "missing.csv").string(), "missing.csv"},
+      {"--frame-log " + (dir / "not-a-log.csv").string(), "not a lightpaint frame log"},
+      {"--frame-log " + (dir / "truncated.csv").string(), "truncated.csv:"},
+      {"--frame-log " + dark.string(), "no lit frame was shown"},
+      {"--frame-log " + good.string() + " --latency-ms 20", "--frame-log is what happened"},
+      {"--frame-log " + good.string() + " --pose-log " + good.string(),
+       "--frame-log is what happened"},
+      {"--frame-log " + good.string() + " --kinetic", "kinetic"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run("preview " + plan + " " + c.args + out);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.find("terminate"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(photo)) << c.args;
+  }
 }
 
 TEST(CliLive, each_kind_of_bad_input_is_a_clear_error_and_writes_nothing) {

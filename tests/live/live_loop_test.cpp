@@ -12,6 +12,7 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/live/wire.hpp"
+#include "lightpaint/render/camera.hpp"
 
 namespace lightpaint {
 namespace {
@@ -68,6 +69,46 @@ TEST(LiveLoop, prediction_cancels_50_ms_of_delay_at_20_mm_per_s) {
   EXPECT_NEAR(static_cast<double>(with.lit) / static_cast<double>(with.frames), 50.0 / 60, 0.03);
   EXPECT_LT(with.ready_ms.p50, 2.0);
   EXPECT_NEAR(with.photon_ms.p50, 50 + with.display_latency_ms, 17);
+}
+
+TEST(LiveLoop, the_photo_of_the_frame_log_shows_the_light_where_it_belongs_with_prediction) {
+  Fixture f;
+  LiveLoop loop(f.scene);
+  PinholeCamera camera = full_frame_camera(320, 240);
+  place_camera(camera, View::three_quarter, f.sphere.positions, f.scene.stations);
+  auto photo = [&](bool predict) {
+    ScheduledStreamOptions so;
+    so.delay_s = 0.050;
+    ScheduledStream stream(
+        plan_speed_source(loop.path(), 0.020, loop.lit_start(), loop.lit_end(), 500), so);
+    SimulatedDisplay display(60, 0.002);
+    LiveOptions o;
+    o.auto_latency = true;
+    o.predict = predict;
+    const LiveSummary sum = loop.run(stream, display, o);
+    const ShownSweep shown = loop.shown_frames(loop.records());
+    // Every refresh of the lit 2.5 s shows one frame, for one refresh.
+    EXPECT_NEAR(static_cast<double>(shown.frames.size()), 2.5 * 60, 3);
+    EXPECT_EQ(shown.lit_logged, sum.lit);
+    double lit_s = 0;
+    for (const ShownFrame& s : shown.frames) {
+      lit_s += s.duration_s;
+      EXPECT_NEAR(s.duration_s, 1.0 / 60, 0.004);
+    }
+    EXPECT_NEAR(lit_s, 2.5, 0.05);
+    ExposureOptions eo;
+    eo.error_samples = 20000;
+    eo.surface_samples = 50000;
+    eo.shown = shown.frames;
+    eo.pose_log = shown.poses;
+    return simulate_exposure(f.sphere, f.scene.display, f.scene.stations, 60, camera, eo).figures;
+  };
+  const ExposureFigures with = photo(true), without = photo(false);
+  // 50 ms at 20 mm/s is 1 mm, plus the display's own latency and half a refresh.
+  EXPECT_GT(without.mean_displacement_mm, 1.0);
+  EXPECT_LE(with.mean_displacement_mm, 0.1) << "without: " << without.mean_displacement_mm;
+  EXPECT_LT(with.mean_error_mm, 0.2);
+  EXPECT_GT(with.coverage, without.coverage);
 }
 
 // A schedule along the straight path with the samples between t0 and t1 missing (a stream that

@@ -146,6 +146,80 @@ TEST(Exposure, a_pose_log_drives_the_display_and_prerendered_frames_drift_from_i
   EXPECT_THROW(simulate_exposure(sphere, small_display(), s, kFps, cam, o), InputError);
 }
 
+TEST(Exposure, the_frames_shown_expose_the_photo_as_the_plan_would_and_their_lag_displaces_it) {
+  const Mesh sphere = shapes::uv_sphere(0.012, 32, 64);
+  const double speed = 0.012;
+  std::vector<Station> s = straight_sweep(-0.03, 0.03, speed / kFps);
+  for (Station& st : s) st.lit = std::abs(st.T_model_display.translation().z()) < 0.014;
+  const PinholeCamera cam = front_camera(sphere, s);
+  const ExposureOptions plain = quick(FrameMode::slab);
+  const Exposure planned = simulate_exposure(sphere, small_display(), s, kFps, cam, plain);
+
+  // What a display showed, to the frame, as planned: lit station i from i / fps for a frame,
+  // with the display where the plan put it (the pose log on the same clock, 1000 s later).
+  ExposureOptions o = plain;
+  const double t0 = 1000;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    o.pose_log.push_back({t0 + static_cast<double>(i) / kFps, s[i].T_model_display});
+    if (!s[i].lit) continue;
+    ShownFrame f;
+    f.t_s = t0 + (static_cast<double>(i) - 0.5) / kFps;  // its middle at the station's time
+    f.duration_s = 1 / kFps;
+    f.T_model_content = s[i].T_model_display;
+    f.has_prev = f.has_next = true;
+    f.prev = s[i - 1].T_model_display;
+    f.next = s[i + 1].T_model_display;
+    o.shown.push_back(f);
+  }
+  const Exposure same = simulate_exposure(sphere, small_display(), s, kFps, cam, o);
+  EXPECT_EQ(same.figures.frames, planned.figures.frames);
+  EXPECT_NEAR(same.figures.exposure_s, planned.figures.exposure_s, 1e-9);
+  EXPECT_LT(same.figures.mean_displacement_mm, 1e-6);
+  EXPECT_NEAR(same.figures.coverage, planned.figures.coverage, 1e-9);
+  EXPECT_NEAR(same.figures.mean_error_mm, planned.figures.mean_error_mm, 1e-9);
+  double diff = 0, total = 0;
+  for (std::size_t i = 0; i < planned.light.size(); ++i) {
+    diff += std::abs(same.light[i] - planned.light[i]);
+    total += planned.light[i];
+  }
+  EXPECT_LT(diff / total, 1e-6);
+
+  // Every frame shown 30 ms late: the light lands speed x 30 ms ahead of where it was meant,
+  // and a frame held twice as long puts twice its light in the photo.
+  ExposureOptions late = o;
+  for (ShownFrame& f : late.shown) f.t_s += 0.030;
+  EXPECT_NEAR(
+      simulate_exposure(sphere, small_display(), s, kFps, cam, late).figures.mean_displacement_mm,
+      speed * 0.030 * 1000, 0.003);
+  ExposureOptions once = o;
+  once.shown = {o.shown[o.shown.size() / 2]};  // through the sphere's middle
+  ExposureOptions held = once;
+  held.shown[0].duration_s = 2 / kFps;
+  const Exposure e2 = simulate_exposure(sphere, small_display(), s, kFps, cam, held);
+  const Exposure e1 = simulate_exposure(sphere, small_display(), s, kFps, cam, once);
+  double l1 = 0, l2 = 0;
+  for (std::size_t i = 0; i < e1.light.size(); ++i) l1 += e1.light[i], l2 += e2.light[i];
+  EXPECT_GT(l1, 0);
+  EXPECT_NEAR(l2 / l1, 2, 0.02);
+
+  // Refused: no poses, poses that do not reach the frames, imperfections on top, disorder.
+  ExposureOptions bad = o;
+  bad.pose_log.clear();
+  EXPECT_THROW(simulate_exposure(sphere, small_display(), s, kFps, cam, bad), InputError);
+  bad = o;
+  for (ShownFrame& f : bad.shown) f.t_s += 5;
+  EXPECT_THROW(simulate_exposure(sphere, small_display(), s, kFps, cam, bad), InputError);
+  bad = o;
+  bad.latency_s = 0.01;
+  EXPECT_THROW(simulate_exposure(sphere, small_display(), s, kFps, cam, bad), InputError);
+  bad = o;
+  std::swap(bad.shown[3], bad.shown[4]);
+  EXPECT_THROW(simulate_exposure(sphere, small_display(), s, kFps, cam, bad), InputError);
+  bad = o;
+  bad.shown[2].duration_s = 0;
+  EXPECT_THROW(simulate_exposure(sphere, small_display(), s, kFps, cam, bad), InputError);
+}
+
 TEST(Exposure, a_calibration_offset_moves_every_point_of_light_by_that_offset) {
   const Mesh sphere = shapes::uv_sphere(0.012, 32, 64);
   const auto s = straight_sweep(-0.013, 0.013, 0.0002);

@@ -14,6 +14,7 @@
 #include "lightpaint/core/station.hpp"
 #include "lightpaint/live/predictor.hpp"
 #include "lightpaint/live/stream.hpp"
+#include "lightpaint/render/exposure.hpp"
 #include "lightpaint/render/frame.hpp"
 
 namespace lightpaint {
@@ -133,6 +134,9 @@ struct LiveSummary {
   Percentiles photon_ms;          ///< pose measured -> frame presented (pose-to-photon), lit frames
   Percentiles bytes;              ///< per lit frame sent
   double display_latency_ms = 0;  ///< the last estimate used (ready -> presented)
+  /// How long a frame stays on the display (the median interval between presentations); the
+  /// prediction aims at the middle of it.
+  double hold_ms = 0;
   /// With a known truth: how far the light lands from where it should, along the path, for lit
   /// presented frames: |predicted - true| and, for comparison, |measured - true|.
   double mean_displacement_mm = std::numeric_limits<double>::quiet_NaN();
@@ -147,12 +151,27 @@ struct LiveSummary {
   std::size_t stale_lit = 0;  ///< lit frames made from a pose older than the gate allows (0)
 };
 
+/// What a frame log says the display showed, for the photo of it (ExposureOptions::shown and
+/// pose_log; preview --frame-log).
+struct ShownSweep {
+  std::vector<ShownFrame>
+      frames;                    ///< the lit frames shown, in time order, on this computer's clock
+  std::vector<TimedPose> poses;  ///< the measured display poses (model frame), the same clock
+  std::size_t lit_logged = 0;    ///< lit frames in the log
+  std::size_t never_shown = 0;   ///< of those, replaced before they were sent (not shown)
+  std::size_t presented_estimated = 0;  ///< sent, but no presentation report: sent + median delay
+};
+
 class LiveLoop {
  public:
   explicit LiveLoop(const LiveScene& scene);
   /// Runs until the stream ends, the duration passes or *options.stop is set.
   LiveSummary run(PoseStream& stream, FrameSink& sink, const LiveOptions& options);
   const std::vector<FrameRecord>& records() const { return records_; }
+  /// The frames a log (of this scene's loop) says were shown: each lit from its presentation to
+  /// the next frame's, drawn for its predicted pose with the neighbours the loop drew it with.
+  /// Throws InputError for a log without measured poses.
+  ShownSweep shown_frames(const std::vector<FrameRecord>& log) const;
   const ToolPath& path() const { return path_; }
   /// The lit part of the path (arc lengths).
   double lit_start() const { return lit_start_; }

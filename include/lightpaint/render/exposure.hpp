@@ -21,6 +21,16 @@ struct TimedPose {
   Pose T_model_display = Pose::Identity();
 };
 
+/// A frame the display showed (a shoot's frame log: live_loop.hpp's shown_frames): lit from t_s
+/// (the pose log's clock) for duration_s, drawn for the display pose T_model_content, with the
+/// neighbouring frames' poses it was drawn with (slab mode, uniform brightness) where it had them.
+struct ShownFrame {
+  double t_s = 0, duration_s = 0;
+  Pose T_model_content = Pose::Identity();
+  bool has_prev = false, has_next = false;
+  Pose prev = Pose::Identity(), next = Pose::Identity();
+};
+
 struct ExposureOptions {
   FrameOptions frame;               ///< line width, colour, contour or slab mode
   bool occlusion = false;           ///< draw only what the camera sees of the model as a solid
@@ -32,6 +42,11 @@ struct ExposureOptions {
   /// The display's poses as recorded (increasing times, covering the lit part), instead of the
   /// plan's timing; speed ripple does not apply then (the log is what happened).
   std::vector<TimedPose> pose_log;
+  /// What the display actually showed, in time order (a shoot checked after the fact): the photo
+  /// is exposed to these frames instead of the plan's lit stations, each lit for its own duration
+  /// where pose_log (required, on the same clock) says the display was at that moment. Latency,
+  /// pre-rendering and speed ripple do not apply (the log is what happened).
+  std::vector<ShownFrame> shown;
 
   // Imperfections, on demand.
   /// The frame shown at time t was computed for the pose at t - latency (real-time slicing).
@@ -55,8 +70,8 @@ struct ExposureOptions {
 };
 
 struct ExposureFigures {
-  std::size_t frames = 0;  ///< display frames exposed (the lit stations)
-  double exposure_s = 0;   ///< frames / fps
+  std::size_t frames = 0;  ///< display frames exposed (the lit stations, or the shown frames)
+  double exposure_s = 0;   ///< frames / fps (shown frames: the sum of their durations)
   /// Distance from each painted point of light, at its true position, to the model's surface,
   /// weighted by its light.
   double mean_error_mm = 0, p95_error_mm = 0, max_error_mm = 0;
