@@ -183,6 +183,7 @@ const char* const kOperatorPage = R\"LPPAGE(@LIGHTPAINT_OPERATOR_PAGE@)LPPAGE\";
 " @ONLY)
 add_library(lightpaint_live
   src/live/live_loop.cpp
+  src/live/shoot.cpp
   src/live/pose_source.cpp
   src/live/predictor.cpp
   src/live/qr.cpp

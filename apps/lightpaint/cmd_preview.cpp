@@ -275,7 +275,7 @@ nlohmann::json preview_json(const PreviewArgs& a, const PreviewResult& r) {
                         ? nlohmann::json()
                         : nlohmann::json{{"lit_frames_logged", r.shown.lit_logged},
                                          {"lit_frames_shown", r.shown.frames.size()},
-                                         {"never_shown", r.shown.never_shown},
+                                         {"superseded", r.shown.never_shown},
                                          {"presented_estimated", r.shown.presented_estimated},
                                          {"poses", r.shown.poses.size()}}}};
 }
@@ -293,9 +293,10 @@ void print_preview_summary(const PreviewArgs& a, const PreviewResult& r) {
       f.p95_error_mm, f.mean_displacement_mm, f.coverage, f.silhouette_iou, f.brightness_cv, f.haze,
       f.seconds);
   if (!a.frame_log.empty())
-    std::printf("  from %s: %zu lit frames shown of %zu logged (%zu never sent)\n",
-                a.frame_log.c_str(), r.shown.frames.size(), r.shown.lit_logged,
-                r.shown.never_shown);
+    std::printf(
+        "  from %s: %zu lit frames shown of %zu logged (%zu replaced by newer ones before they "
+        "were sent)\n",
+        a.frame_log.c_str(), r.shown.frames.size(), r.shown.lit_logged, r.shown.never_shown);
   if (f.haze_frames_skipped > 0)
     std::printf(
         "  note: %zu frames had the display crossing the camera's plane; their black "

@@ -16,6 +16,7 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/robot/pose_log.hpp"
 #include "lightpaint/robot/rtde_client.hpp"
 #include "lightpaint/robot/sim_robot.hpp"
 #include "lightpaint/robot/urscript.hpp"
@@ -39,32 +40,9 @@ std::uint16_t port_of(int p, const char* flag) {
   return static_cast<std::uint16_t>(p);
 }
 
-/// The pose log of docs/preview.md: t_s,x_mm,y_mm,z_mm,rx,ry,rz, t from the first row.
-std::string pose_csv(const std::vector<rtde::RobotState>& s) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "t_s,x_mm,y_mm,z_mm,rx,ry,rz\n";
-  for (const auto& x : s) {
-    const auto& p = x.actual_TCP_pose;
-    out << x.timestamp - s.front().timestamp << "," << p[0] * 1000 << "," << p[1] * 1000 << ","
-        << p[2] * 1000 << "," << p[3] << "," << p[4] << "," << p[5] << "\n";
-  }
-  return out.str();
-}
-
 double measured_rate(const std::vector<rtde::RobotState>& s) {
   if (s.size() < 2) return 0;
   return static_cast<double>(s.size() - 1) / (s.back().timestamp - s.front().timestamp);
-}
-
-/// Restores time order by the controller's timestamps and drops duplicates (a reconnect can
-/// repeat a sample).
-void order_by_timestamp(std::vector<rtde::RobotState>& s) {
-  std::stable_sort(s.begin(), s.end(),
-                   [](const auto& a, const auto& b) { return a.timestamp < b.timestamp; });
-  s.erase(std::unique(s.begin(), s.end(),
-                      [](const auto& a, const auto& b) { return a.timestamp == b.timestamp; }),
-          s.end());
 }
 
 struct RecordArgs {
@@ -128,7 +106,7 @@ int run_record(const RecordArgs& a) {
   if (samples.empty())
     throw Error("no pose samples were received" +
                 std::string(a.sweep_only ? " while a sweep ran (register 24 stayed 0)" : ""));
-  write_text_file(a.out, pose_csv(samples));
+  write_text_file(a.out, pose_log_csv(samples));
   nlohmann::json j = stream_json(client, samples);
   j["requested_hz"] = a.frequency;
   j["out"] = a.out;
@@ -185,7 +163,7 @@ int run_run(const RunArgs& a) {
     for (std::size_t i = before; i < samples.size(); ++i) {
       if (samples[i].runtime_state == 2) started = true;
       if (started && samples[i].runtime_state == 1) finished = true;
-      if (samples[i].safety_status == 3) {
+      if (samples[i].safety_mode != 1 && samples[i].safety_mode != 2) {
         client.stop();
         throw Error("the robot went into a protective stop during the sweep: nothing was written");
       }
@@ -197,7 +175,7 @@ int run_run(const RunArgs& a) {
   std::erase_if(samples,
                 [](const auto& s) { return s.output_int_register[kSweepRegister] == kIdle; });
   if (samples.empty()) throw Error("the program ran but never reported a sweep (register 24)");
-  if (!a.out.empty()) write_text_file(a.out, pose_csv(samples));
+  if (!a.out.empty()) write_text_file(a.out, pose_log_csv(samples));
   std::size_t lit = 0;
   for (const auto& s : samples) lit += s.output_int_register[kSweepRegister] == kLit;
   nlohmann::json j = stream_json(client, samples);

@@ -101,13 +101,14 @@ std::vector<std::string> live_rtde_outputs() {
           "runtime_state", "safety_mode",     "output_int_register_24"};
 }
 
-RtdeStream::RtdeStream(const std::string& host, std::uint16_t port, double frequency_hz) {
+RtdeStream::RtdeStream(const std::string& host, std::uint16_t port, double frequency_hz,
+                       std::size_t keep) {
   RtdeClientOptions o;
   o.host = host;
   o.port = port;
   o.frequency = frequency_hz;
   o.outputs = live_rtde_outputs();
-  o.ring_capacity = 1024;
+  o.ring_capacity = std::max<std::size_t>(keep, 16);
   o.realtime = true;
   client_ = std::make_unique<RtdeClient>(o);
   client_->start();

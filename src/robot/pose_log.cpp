@@ -1,6 +1,8 @@
 #include "lightpaint/robot/pose_log.hpp"
 
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/parse.hpp"
@@ -37,6 +39,26 @@ std::vector<LoggedPose> read_pose_log(const std::filesystem::path& path) {
   }
   if (log.size() < 2) throw InputError(name + ": the pose log needs at least two samples");
   return log;
+}
+
+std::string pose_log_csv(const std::vector<rtde::RobotState>& s) {
+  std::ostringstream out;
+  out.precision(10);
+  out << kHeader << "\n";
+  for (const auto& x : s) {
+    const auto& p = x.actual_TCP_pose;
+    out << x.timestamp - s.front().timestamp << "," << p[0] * 1000 << "," << p[1] * 1000 << ","
+        << p[2] * 1000 << "," << p[3] << "," << p[4] << "," << p[5] << "\n";
+  }
+  return out.str();
+}
+
+void order_by_timestamp(std::vector<rtde::RobotState>& s) {
+  std::stable_sort(s.begin(), s.end(),
+                   [](const auto& a, const auto& b) { return a.timestamp < b.timestamp; });
+  s.erase(std::unique(s.begin(), s.end(),
+                      [](const auto& a, const auto& b) { return a.timestamp == b.timestamp; }),
+          s.end());
 }
 
 }  // namespace lightpaint

@@ -324,8 +324,7 @@ void dashboard_expect(DashboardClient& d, const std::string& command, const std:
 
 // --- secondary interface --------------------------------------------------------------------
 
-void send_script(const std::string& host, std::uint16_t port, const std::string& script,
-                 int wait_ms) {
+void require_urscript_program(const std::string& script) {
   // UR's rules: the first line a def or sec in the first column, the last an end in the first
   // column, every other line indented.
   std::vector<std::string> lines;
@@ -342,6 +341,11 @@ void send_script(const std::string& host, std::uint16_t port, const std::string&
     throw InputError(
         "a URScript program must start with \"def name():\" (or sec) and end with "
         "\"end\", both in the first column");
+}
+
+void send_script(const std::string& host, std::uint16_t port, const std::string& script,
+                 int wait_ms) {
+  require_urscript_program(script);
   net::Socket s = net::connect_tcp(host, port, 2000);
   std::string text = script;
   if (text.back() != '\n') text += '\n';

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "cli_util.hpp"
 
@@ -187,16 +188,31 @@ TEST(CliRobot, bad_robot_and_simulator_flags_are_clear_errors) {
 /// lightpaint sim-robot in the background on free ports.
 class Simulator {
  public:
-  Simulator() {
+  explicit Simulator(std::vector<std::string> extra = {}) {
     int fds[2];
     EXPECT_EQ(pipe(fds), 0);
     pid_ = fork();
     if (pid_ == 0) {
       dup2(fds[1], 1);
       close(fds[0]);
-      execl(LIGHTPAINT_BINARY, LIGHTPAINT_BINARY, "sim-robot", "--robot", "ur10e", "--rtde-port",
-            "0", "--script-port", "0", "--dashboard-port", "0", "--quiet", "--duration", "120",
-            static_cast<char*>(nullptr));
+      std::vector<std::string> args = {LIGHTPAINT_BINARY,
+                                       "sim-robot",
+                                       "--robot",
+                                       "ur10e",
+                                       "--rtde-port",
+                                       "0",
+                                       "--script-port",
+                                       "0",
+                                       "--dashboard-port",
+                                       "0",
+                                       "--quiet",
+                                       "--duration",
+                                       "120"};
+      args.insert(args.end(), extra.begin(), extra.end());
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(LIGHTPAINT_BINARY, argv.data());
       _exit(127);
     }
     close(fds[1]);
@@ -212,6 +228,11 @@ class Simulator {
     waitpid(pid_, &status, 0);
   }
   std::string port(const char* name) const { return std::to_string(ports_[name].get<int>()); }
+  /// The flags that point a lightpaint command at it.
+  std::string where() const {
+    return " --robot 127.0.0.1 --rtde-port " + port("rtde_port") + " --script-port " +
+           port("script_port") + " --dashboard-port " + port("dashboard_port");
+  }
 
  private:
   pid_t pid_ = -1;
@@ -255,6 +276,170 @@ TEST(CliRobot, a_shoot_on_loopback_records_a_pose_log_the_preview_reads) {
   r = run("preview " + plan_file().string() + " --pose-log " + poses.string() + " --out " +
           (dir / "photo.png").string() + " --image-size 320x240 --json");
   EXPECT_EQ(r.code, 0) << r.err;
+}
+
+const fs::path& shoot_script() {
+  static const fs::path p = [] {
+    const fs::path script = temp_dir("shoot-program") / "sweep.script";
+    const Result r = run("program " + plan_file().string() + " --robot ur10e " + kMount +
+                         " --exposure 3 --max-joint-accel 40 --out " + script.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    return script;
+  }();
+  return p;
+}
+
+// The last line of a command's stdout as JSON (the shoot's summary).
+nlohmann::json last_json(const std::string& out) {
+  std::string t = out;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  return nlohmann::json::parse(
+      t.substr(t.rfind('\n') == std::string::npos ? 0 : t.rfind('\n') + 1));
+}
+
+TEST(CliShoot, runs_the_program_with_the_display_and_the_shutter_and_keeps_the_record) {
+  const fs::path dir = temp_dir("shoot-ok");
+  const fs::path shutter = dir / "shutter.txt", out = dir / "shot";
+  Simulator sim;
+  const std::string hook = "echo $LIGHTPAINT_EVENT >> " + shutter.string();
+  const Result r =
+      run("shoot " + plan_file().string() + " " + shoot_script().string() + sim.where() +
+          " --display none --out " + out.string() + " --image-size 480x270 --on-lit-start '" +
+          hook + "' --on-lit-end '" + hook + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = last_json(r.out);
+  EXPECT_EQ(j["end"], "finished");
+  // The shutter opened before the light (at the run-up) and closed after it, once each.
+  EXPECT_EQ(slurp(shutter), "lit-start\nlit-end\n");
+  ASSERT_EQ(j["hooks"].size(), 2u);
+  EXPECT_EQ(j["hooks"][0]["exit_status"], 0);
+  EXPECT_GT(j["hooks"][0]["lead_s"].get<double>(), 0.2);
+  EXPECT_GT(j["hooks"][1]["started_s"].get<double>(), j["lit_end_s"].get<double>() - 0.05);
+  EXPECT_NEAR(j["lit_duration_s"].get<double>(), 3, 0.1);
+  EXPECT_LT(j["follow"]["max_mm"].get<double>(), 0.1);
+  EXPECT_EQ(j["live"]["stale_lit"], 0);
+  EXPECT_GT(j["samples"].get<int>(), 3 * 400);  // 500 Hz
+  // The photo of what was shown: a frame a refresh through the 3 s, the light where it belongs.
+  EXPECT_NEAR(j["preview"]["frames"].get<double>(), 3 * 60, 6);
+  EXPECT_LT(j["preview"]["mean_displacement_mm"].get<double>(), 0.1);
+  for (const char* f : {"frames.csv", "poses.csv", "shoot.json", "shown.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "shoot.json"))["end"], "finished");
+  EXPECT_EQ(slurp(out / "poses.csv").rfind("t_s,x_mm,y_mm,z_mm,rx,ry,rz\n", 0), 0u);
+  // A second shoot into the same folder would lose the first: refused.
+  const Result again = run("shoot " + plan_file().string() + " " + shoot_script().string() +
+                           sim.where() + " --display none --out " + out.string());
+  EXPECT_EQ(again.code, 2) << again.err;
+  EXPECT_NE(again.err.find("has a shoot in it already"), std::string::npos) << again.err;
+}
+
+TEST(CliShoot, a_protective_stop_or_an_interrupt_stops_it_dark_with_the_shutter_closed) {
+  const fs::path dir = temp_dir("shoot-stop");
+  {
+    // The arm stops 1 s into the light.
+    Simulator sim({"--faults-after-lit", "--protective-stop-at", "1"});
+    const fs::path shutter = dir / "a.txt";
+    const Result r =
+        run("shoot " + plan_file().string() + " " + shoot_script().string() + sim.where() +
+            " --display none --no-preview --out " + (dir / "a").string() +
+            " --on-lit-end 'echo closed > " + shutter.string() + "' --json");
+    EXPECT_EQ(r.code, 1) << r.err;
+    const auto j = last_json(r.out);
+    EXPECT_EQ(j["end"], "protective_stop");
+    EXPECT_NE(j["reason"].get<std::string>().find("protective stop"), std::string::npos);
+    EXPECT_EQ(slurp(shutter), "closed\n");
+    EXPECT_TRUE(fs::exists(dir / "a" / "frames.csv"));
+    // About a second of light, not three.
+    EXPECT_NEAR(j["live"]["lit"].get<double>() / 500, 1, 0.3);
+  }
+  {
+    // The operator's Ctrl-C, 1.5 s after the run-up began (sent by the shutter command itself).
+    Simulator sim;
+    const fs::path shutter = dir / "b.txt";
+    const Result r = run("shoot " + plan_file().string() + " " + shoot_script().string() +
+                         sim.where() + " --display none --no-preview --out " +
+                         (dir / "b").string() + " --on-lit-start 'sleep 1.5; kill -INT $PPID' " +
+                         "--on-lit-end 'echo closed > " + shutter.string() + "' --json");
+    EXPECT_EQ(r.code, 130) << r.err;
+    const auto j = last_json(r.out);
+    EXPECT_EQ(j["end"], "interrupted");
+    EXPECT_EQ(slurp(shutter), "closed\n");
+    const Result state =
+        run("robot dashboard programState --robot 127.0.0.1 --port " + sim.port("dashboard_port"));
+    EXPECT_EQ(state.out.rfind("STOPPED", 0), 0u) << state.out;
+  }
+  {
+    // A shutter command that fails: the shot would be lost, so the program is stopped.
+    Simulator sim;
+    const Result r = run("shoot " + plan_file().string() + " " + shoot_script().string() +
+                         sim.where() + " --display none --no-preview --out " +
+                         (dir / "c").string() + " --on-lit-start 'exit 3' --json");
+    EXPECT_EQ(r.code, 1) << r.err;
+    const auto j = last_json(r.out);
+    EXPECT_EQ(j["end"], "hook_failed");
+    EXPECT_NE(j["reason"].get<std::string>().find("exit status 3"), std::string::npos);
+    EXPECT_EQ(j["live"]["lit"], 0);  // stopped in the run-up, before any light
+  }
+}
+
+TEST(CliRobot, run_notices_a_protective_stop_at_once) {
+  Simulator sim({"--faults-after-lit", "--protective-stop-at", "0.5"});
+  const auto t0 = std::chrono::steady_clock::now();
+  const Result r = run("robot run " + shoot_script().string() + sim.where() + " --timeout 60");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("protective stop"), std::string::npos) << r.err;
+  EXPECT_LT(s, 30);  // not the --timeout
+}
+
+TEST(CliShoot, each_kind_of_bad_input_is_a_clear_error_and_the_robot_does_not_move) {
+  const fs::path dir = temp_dir("shoot-bad");
+  const std::string plan = plan_file().string(), script = shoot_script().string();
+  std::ofstream(dir / "not.script") << "movej([0,0,0,0,0,0])\n";
+  fs::create_directories(dir / "used");
+  std::ofstream(dir / "used" / "frames.csv") << "x\n";
+  std::ofstream(dir / "file") << "x\n";
+  Simulator sim;
+  const std::string tail = " --display none --out " + (dir / "out").string();
+  struct Case {
+    std::string args, says;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {"shoot " + plan + " " + script + " --display none", "--robot", 2},
+      {"shoot " + plan + " " + script + sim.where() + " --clock" + tail, "", 2},
+      {"shoot " + plan + " " + script + sim.where() + " --duration 5" + tail, "--duration", 2},
+      {"shoot " + plan + " " + (dir / "missing.script").string() + sim.where() + tail,
+       "missing.script", 2},
+      {"shoot " + plan + " " + (dir / "not.script").string() + sim.where() + tail, "def", 2},
+      {"shoot " + plan + " " + script + sim.where() + " --display none --out " +
+           (dir / "used").string(),
+       "has a shoot in it already", 2},
+      {"shoot " + plan + " " + script + sim.where() + " --display none --out " +
+           (dir / "file" / "x").string(),
+       "cannot create", 2},
+      {"shoot " + plan + " " + script + sim.where() + " --view sideways" + tail, "sideways", 2},
+      {"shoot " + (dir / "missing.json").string() + " " + script + sim.where() + tail,
+       "missing.json", 2},
+      // Not the input's fault: status 1.
+      {"shoot " + plan + " " + script + " --robot 127.0.0.1 --rtde-port 1" + tail, "", 1},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.find("terminate"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out" / "frames.csv")) << c.args;
+  }
+  // The robot never moved.
+  const Result state =
+      run("robot dashboard programState --robot 127.0.0.1 --port " + sim.port("dashboard_port"));
+  EXPECT_EQ(state.out.rfind("STOPPED", 0), 0u) << state.out;
+  // An arm that is not powered: what to do, status 1, nothing sent.
+  Simulator off({"--power-off"});
+  const Result r = run("shoot " + plan + " " + script + off.where() + tail);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("power it on"), std::string::npos) << r.err;
 }
 
 }  // namespace

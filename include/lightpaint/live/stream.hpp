@@ -82,14 +82,17 @@ class ScheduledStream final : public PoseStream {
 /// computer's by the smallest (arrival - timestamp) seen: exact up to the fastest transit.
 class RtdeStream final : public PoseStream {
  public:
-  /// Connects (RtdeClient::start: throws as it does).
-  RtdeStream(const std::string& host, std::uint16_t port, double frequency_hz);
+  /// Connects (RtdeClient::start: throws as it does). `keep` samples are kept for drain().
+  RtdeStream(const std::string& host, std::uint16_t port, double frequency_hz,
+             std::size_t keep = 1024);
   ~RtdeStream() override;
   std::optional<StreamSample> wait_newer(std::uint64_t after, double deadline_host_s) override;
   double controller_time(double host_s) const override { return host_s - offset_s_; }
   bool connected() const override { return client_->connected(); }
   std::string describe() const override;
   const RtdeClient& client() const { return *client_; }
+  /// Every sample received since the last call (the pose log of a shoot), appended to `out`.
+  std::size_t drain(std::vector<rtde::RobotState>& out) { return client_->drain(out); }
 
  private:
   std::unique_ptr<RtdeClient> client_;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lightpaint/core/pose.hpp"
+#include "lightpaint/robot/rtde_protocol.hpp"
 
 namespace lightpaint {
 
@@ -18,5 +19,12 @@ struct LoggedPose {
 /// Reads a pose log; throws InputError naming the file and the line (the header, a row that is
 /// not seven numbers, a time that does not increase, fewer than two samples).
 std::vector<LoggedPose> read_pose_log(const std::filesystem::path& path);
+
+/// The pose log of controller samples (their actual_TCP_pose), times from the first sample's.
+std::string pose_log_csv(const std::vector<rtde::RobotState>& samples);
+
+/// Restores time order by the controller's timestamps and drops duplicates (a reconnect can
+/// repeat a sample).
+void order_by_timestamp(std::vector<rtde::RobotState>& samples);
 
 }  // namespace lightpaint

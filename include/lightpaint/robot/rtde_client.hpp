@@ -29,9 +29,9 @@ struct RtdeClientOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 30004;
   double frequency = 125;  ///< requested output rate, Hz (at most 125 on CB3, 500 on e-Series)
-  std::vector<std::string> outputs{
-      "timestamp",  "actual_TCP_pose", "target_TCP_pose", "actual_q",
-      "robot_mode", "runtime_state",   "speed_scaling",   "output_int_register_24"};
+  std::vector<std::string> outputs{"timestamp",   "actual_TCP_pose", "target_TCP_pose",
+                                   "actual_q",    "robot_mode",      "runtime_state",
+                                   "safety_mode", "speed_scaling",   "output_int_register_24"};
   int connect_timeout_ms = 2000;
   int reply_timeout_ms = 2000;  ///< for each handshake reply
   bool reconnect = true;        ///< after a drop, handshake again until stop()
@@ -140,6 +140,9 @@ void dashboard_expect(DashboardClient& d, const std::string& command,
 /// Sends a URScript program to the secondary interface (port 30002) and listens for wait_ms for
 /// the controller's answer: a runtime exception (a syntax error, a rejected command) throws Error
 /// with its text. Throws InputError when the script is not a def/sec ... end program.
+/// Throws InputError when `script` is not a URScript program (def/sec name(): ... end).
+void require_urscript_program(const std::string& script);
+
 void send_script(const std::string& host, std::uint16_t port, const std::string& script,
                  int wait_ms = 500);
 
