@@ -66,7 +66,7 @@ lightpaint_test(robot_tests
 # The display page in a real headless Chromium (Debian's python3-selenium and chromium-driver,
 # run by the system's Python, which has them): tests/live/browser_test.py.
 find_program(LIGHTPAINT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-foreach(case shoot access faults window)
+foreach(case shoot photo access faults window)
   add_test(NAME LiveBrowser.${case}
     COMMAND ${LIGHTPAINT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live/browser_test.py
             $<TARGET_FILE:lightpaint> ${LIGHTPAINT_TEST_DATA}

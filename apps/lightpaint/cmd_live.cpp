@@ -561,6 +561,21 @@ int run_shoot_command(const ShootArgs& s) {
         "  wrote %s, %s, %s%s\n", frames.c_str(), poses.c_str(), (dir / "shoot.json").c_str(),
         j["preview"].contains("skipped") ? "" : (", " + (dir / "shown.png").string()).c_str());
     if (!preview_note.empty()) std::printf("  no preview: %s\n", preview_note.c_str());
+    if (j["preview"].contains("shown")) {
+      const auto& sh = j["preview"]["shown"];
+      std::printf(
+          "  the photo of what was shown: %zu frames, light %.3f mm from its place, "
+          "coverage %.3f\n",
+          j["preview"]["frames"].get<std::size_t>(),
+          j["preview"]["mean_displacement_mm"].get<double>(),
+          j["preview"]["coverage"].get<double>());
+      if (sh["long_holds"].get<std::size_t>() > 0)
+        std::printf(
+            "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f "
+            "ms): the display stalled; look at %s for bright lines and gaps\n",
+            sh["long_holds"].get<std::size_t>(), sh["longest_hold_ms"].get<double>(),
+            (dir / "shown.png").c_str());
+    }
   }
   if (r.end == ShootEnd::interrupted) return 130;
   return r.end == ShootEnd::finished ? 0 : 1;

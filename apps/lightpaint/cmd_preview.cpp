@@ -275,8 +275,11 @@ nlohmann::json preview_json(const PreviewArgs& a, const PreviewResult& r) {
                         ? nlohmann::json()
                         : nlohmann::json{{"lit_frames_logged", r.shown.lit_logged},
                                          {"lit_frames_shown", r.shown.frames.size()},
-                                         {"superseded", r.shown.never_shown},
+                                         {"not_shown", r.shown.never_shown},
                                          {"presented_estimated", r.shown.presented_estimated},
+                                         {"refresh_ms", r.shown.refresh_s * 1e3},
+                                         {"long_holds", r.shown.long_holds},
+                                         {"longest_hold_ms", r.shown.longest_hold_s * 1e3},
                                          {"poses", r.shown.poses.size()}}}};
 }
 
@@ -294,9 +297,14 @@ void print_preview_summary(const PreviewArgs& a, const PreviewResult& r) {
       f.seconds);
   if (!a.frame_log.empty())
     std::printf(
-        "  from %s: %zu lit frames shown of %zu logged (%zu replaced by newer ones before they "
-        "were sent)\n",
+        "  from %s: %zu lit frames shown of %zu logged (%zu replaced by newer ones before the "
+        "display showed them)\n",
         a.frame_log.c_str(), r.shown.frames.size(), r.shown.lit_logged, r.shown.never_shown);
+  if (!a.frame_log.empty() && r.shown.long_holds > 0)
+    std::printf(
+        "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f ms): the "
+        "display stalled, which shows as bright lines and gaps\n",
+        r.shown.long_holds, r.shown.longest_hold_s * 1e3);
   if (f.haze_frames_skipped > 0)
     std::printf(
         "  note: %zu frames had the display crossing the camera's plane; their black "

@@ -413,13 +413,16 @@ ShownSweep LiveLoop::shown_frames(const std::vector<FrameRecord>& log) const {
         "the frame log has fewer than two measured poses: nothing to place the "
         "display by");
 
-  // When each frame was lit: its presentation, or (no report) its sending plus the median delay
-  // between the two. A frame never sent was replaced before it could be shown.
+  // When each frame was lit: its presentation. A sink that reports presentations reports every
+  // frame it showed (a frame it received but replaced before the next refresh was not shown);
+  // from one that reports none (or lost them), a frame sent was shown at its sending plus the
+  // median delay between the two where known. A frame never sent was replaced before it could be.
   std::vector<double> delays;
   for (const FrameRecord& r : log)
     if (!std::isnan(r.sent_host_s) && !std::isnan(r.presented_host_s))
       delays.push_back(r.presented_host_s - r.sent_host_s);
   const double delay = delays.empty() ? 0 : percentiles(delays).p50;
+  const bool reports_presentation = !delays.empty();
   struct Lit {
     double t;
     const FrameRecord* r;
@@ -429,7 +432,7 @@ ShownSweep LiveLoop::shown_frames(const std::vector<FrameRecord>& log) const {
     const bool lit = r.state == GateState::lit;
     out.lit_logged += lit;
     double t = r.presented_host_s;
-    if (std::isnan(t) && !std::isnan(r.sent_host_s)) {
+    if (std::isnan(t) && !std::isnan(r.sent_host_s) && !reports_presentation) {
       t = r.sent_host_s + delay;
       out.presented_estimated += lit;
     }
@@ -446,6 +449,7 @@ ShownSweep LiveLoop::shown_frames(const std::vector<FrameRecord>& log) const {
   for (std::size_t i = 1; i < shown.size(); ++i)
     if (shown[i].t > shown[i - 1].t) intervals.push_back(shown[i].t - shown[i - 1].t);
   const double refresh = intervals.empty() ? 1.0 / 60 : percentiles(intervals).p50;
+  out.refresh_s = refresh;
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const FrameRecord& r = *shown[i].r;
     if (r.state != GateState::lit) continue;
@@ -454,6 +458,8 @@ ShownSweep LiveLoop::shown_frames(const std::vector<FrameRecord>& log) const {
     ShownFrame f;
     f.t_s = shown[i].t;
     f.duration_s = until - shown[i].t;
+    out.long_holds += f.duration_s > 1.5 * refresh;
+    out.longest_hold_s = std::max(out.longest_hold_s, f.duration_s);
     f.T_model_content = content(r.T_predicted);
     // The neighbours as run() drew them: one station along the path either way.
     const double s = r.s_predicted_m;

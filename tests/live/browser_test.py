@@ -113,14 +113,19 @@ def make_plan(lp, data, work):
 
 
 def case_shoot(lp, data, work):
+    """lightpaint shoot as a user runs it: the page in Chromium, the program on sim-robot."""
     plan, script = make_plan(lp, data, work)
     sim, ports = start_json_process([lp, "sim-robot", "--robot", "ur10e", "--rtde-port", "0",
                                      "--script-port", "0", "--dashboard-port", "0", "--quiet",
                                      "--duration", "300"])
-    log = os.path.join(work, "frames.csv")
-    live, urls = start_json_process([lp, "live", plan, "--robot", "127.0.0.1", "--rtde-port",
-                                     str(ports["rtde_port"]), "--web-port", "0", "--json",
-                                     "--log", log, "--wait-display", "60"])
+    shot_dir = os.path.join(work, "shot")
+    shoot, urls = start_json_process([lp, "shoot", plan, script, "--robot", "127.0.0.1",
+                                      "--rtde-port", str(ports["rtde_port"]), "--script-port",
+                                      str(ports["script_port"]), "--dashboard-port",
+                                      str(ports["dashboard_port"]), "--web-port", "0", "--json",
+                                      "--out", shot_dir, "--wait-display", "60",
+                                      "--image-size", "960x540"])
+    log = os.path.join(shot_dir, "frames.csv")
     check(urls["display_url"].startswith("http://127.0.0.1:"), "the page is served on loopback")
     spec = json.load(open(plan))["display"]
     width, height = spec["width_px"], spec["height_px"]
@@ -139,14 +144,9 @@ def case_shoot(lp, data, work):
         size = d.execute_script("return [document.getElementById('c').width, "
                                 "document.getElementById('c').height]")
         check(size == [width, height], "the canvas is the display's size: %s" % size)
-        robot = subprocess.Popen([lp, "robot", "run", script, "--robot", "127.0.0.1",
-                                  "--rtde-port", str(ports["rtde_port"]), "--script-port",
-                                  str(ports["script_port"]), "--dashboard-port",
-                                  str(ports["dashboard_port"]), "--frequency", "500", "--json",
-                                  "--out", os.path.join(work, "poses.csv")],
-                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        # Screenshots through the sweep, each of one known frame (the page holds it).
-        while robot.poll() is None:
+        # The shoot sends the program once the page is armed. Screenshots through the sweep,
+        # each of one known frame (the page holds it).
+        while shoot.poll() is None:
             time.sleep(0.2)
             d.execute_script("window.lp.hold = true")
             time.sleep(0.06)  # the animation frame in progress finishes
@@ -156,30 +156,44 @@ def case_shoot(lp, data, work):
             if d.execute_script("return window.lp.shown") == seq:
                 shots.append((seq, path))
             d.execute_script("window.lp.hold = false")
-        out, err = robot.communicate()
-        check(robot.returncode == 0, "the robot ran the program")
         page = d.execute_script("return window.lp")
     finally:
         d.quit()
-    live.send_signal(signal.SIGINT)
-    out, err = live.communicate(timeout=60)
+    out, err = shoot.communicate(timeout=120)
     sim.send_signal(signal.SIGTERM)
     sim.wait(timeout=30)
-    check(live.returncode == 0, "live ends cleanly on Ctrl-C")
-    summary = json.loads(out.strip().splitlines()[-1])
+    if shoot.returncode != 0:
+        print(err, file=sys.stderr)
+    check(shoot.returncode == 0, "the shoot finished (status %d)" % shoot.returncode)
+    result = json.loads(out.strip().splitlines()[-1])
+    summary = result["live"]
     print(json.dumps({k: summary[k] for k in ("lit", "dark", "presented", "late", "stale_lit")}))
     print("pose-to-photon ms:", json.dumps(summary["photon_ms"]))
     print("pose-to-ready ms:", json.dumps(summary["ready_ms"]))
     print("bytes per lit frame:", json.dumps(summary["bytes_per_lit_frame"]))
     print("page:", json.dumps(page))
+    check(result["end"] == "finished", "the shoot ended with the program: %s" % result["end"])
     check(summary["lit"] > 1000, "lit frames: %d" % summary["lit"])
     check(summary["stale_lit"] == 0, "no lit frame from a stale pose")
     check(summary["presented"] > 200, "frames presented: %d" % summary["presented"])
+    # The photo of what the page showed (preview --frame-log, written by the shoot): the lit
+    # frames the page reported presenting. Screenshots stall the page's drawing (each takes a few
+    # hundred ms), so this one is sparse; case_photo is the shoot without them.
+    pv = result["preview"]
+    print("photo of what was shown: %d frames, %.3f mm displacement, coverage %.3f, IoU %.3f"
+          % (pv["frames"], pv["mean_displacement_mm"], pv["coverage"], pv["silhouette_iou"]))
+    lit_presented = sum(1 for r in read_frame_log(log).values()
+                        if r["state"] == "lit" and r["presented_s"] != "nan")
+    check(pv["shown"]["lit_frames_shown"] == pv["frames"] and
+          0.9 * lit_presented <= pv["frames"] <= lit_presented,
+          "the photo is of the lit frames the page presented: %d of %d"
+          % (pv["frames"], lit_presented))
+    check(os.path.exists(os.path.join(shot_dir, "shown.png")), "the photo written")
 
     frames = read_frame_log(log)
     # Where the display truly was when each lit frame was lit (the robot's own pose log, on the
     # controller's clock): the prediction's error, and what it would be without prediction.
-    poses = np.loadtxt(os.path.join(work, "poses.csv"), delimiter=",", skiprows=1)
+    poses = np.loadtxt(os.path.join(shot_dir, "poses.csv"), delimiter=",", skiprows=1)
     # The pose log's clock starts at its first sample: find its offset to the controller's from
     # the measured poses the frame log recorded (the same samples).
     lit_rows = [r for r in frames.values() if r["state"] == "lit"]
@@ -231,6 +245,55 @@ def case_shoot(lp, data, work):
     # A screenshot at 2732 x 2048 takes a few hundred ms on a loaded machine: at least three
     # land in the 6 s lit part.
     check(compared >= 3, "lit screenshots compared: %d" % compared)
+
+
+def case_photo(lp, data, work):
+    """A shoot with the page in Chromium left alone (no screenshots): the photo of what it
+    showed is the plan's photo, a frame a refresh, the light where it belongs."""
+    plan, script = make_plan(lp, data, work)
+    sim, ports = start_json_process([lp, "sim-robot", "--robot", "ur10e", "--rtde-port", "0",
+                                     "--script-port", "0", "--dashboard-port", "0", "--quiet",
+                                     "--duration", "300"])
+    shot_dir = os.path.join(work, "shot")
+    shoot, urls = start_json_process([lp, "shoot", plan, script, "--robot", "127.0.0.1",
+                                      "--rtde-port", str(ports["rtde_port"]), "--script-port",
+                                      str(ports["script_port"]), "--dashboard-port",
+                                      str(ports["dashboard_port"]), "--web-port", "0", "--json",
+                                      "--out", shot_dir, "--wait-display", "60",
+                                      "--image-size", "960x540"])
+    spec = json.load(open(plan))["display"]
+    d = browser(spec["width_px"], spec["height_px"])
+    try:
+        d.get(urls["display_url"])
+        d.find_element("tag name", "body").click()
+        out, err = shoot.communicate(timeout=120)
+    finally:
+        d.quit()
+    sim.send_signal(signal.SIGTERM)
+    sim.wait(timeout=30)
+    if shoot.returncode != 0:
+        print(err, file=sys.stderr)
+    check(shoot.returncode == 0, "the shoot finished (status %d)" % shoot.returncode)
+    result = json.loads(out.strip().splitlines()[-1])
+    pv = result["preview"]
+    print("photo of what was shown: %d frames, %.3f mm displacement, coverage %.3f, IoU %.3f"
+          % (pv["frames"], pv["mean_displacement_mm"], pv["coverage"], pv["silhouette_iou"]))
+    r = run([lp, "preview", plan, "--mode", "contour", "--image-size", "960x540", "--json",
+             "--out", os.path.join(work, "planned.png")])
+    check(r.returncode == 0, "the plan's own photo")
+    planned = json.loads(r.stdout)
+    print("the plan's photo: %d frames, coverage %.3f, IoU %.3f"
+          % (planned["frames"], planned["coverage"], planned["silhouette_iou"]))
+    # A frame a refresh at 60 Hz (the plan has 240 stations a second); a loaded machine's
+    # headless Chromium misses a few.
+    check(0.9 * 6 * 60 <= pv["frames"] <= 6 * 60 + 6, "a frame a refresh through the 6 s: %d"
+          % pv["frames"])
+    check(abs(pv["exposure_s"] - planned["exposure_s"]) < 0.2, "lit for the plan's 6 s: %.2f s"
+          % pv["exposure_s"])
+    check(pv["mean_displacement_mm"] < 0.1, "the light where it belongs: %.3f mm"
+          % pv["mean_displacement_mm"])
+    check(pv["coverage"] > planned["coverage"] - 0.02 and
+          pv["silhouette_iou"] > planned["silhouette_iou"] - 0.02, "the plan's photo, as shown")
 
 
 def case_faults(lp, data, work):
@@ -478,7 +541,7 @@ def main():
     lp, data, work, case = sys.argv[1:]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    {"shoot": case_shoot, "access": case_access, "faults": case_faults,
+    {"shoot": case_shoot, "photo": case_photo, "access": case_access, "faults": case_faults,
      "window": case_window}[case](lp, data, work)
     if failures:
         print("%d check(s) failed" % len(failures))

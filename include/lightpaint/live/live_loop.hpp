@@ -158,8 +158,13 @@ struct ShownSweep {
       frames;                    ///< the lit frames shown, in time order, on this computer's clock
   std::vector<TimedPose> poses;  ///< the measured display poses (model frame), the same clock
   std::size_t lit_logged = 0;    ///< lit frames in the log
-  std::size_t never_shown = 0;   ///< of those, replaced before they were sent (not shown)
-  std::size_t presented_estimated = 0;  ///< sent, but no presentation report: sent + median delay
+  std::size_t never_shown = 0;   ///< of those, replaced by a newer one before they were shown
+  /// Timed by their sending (plus the median delay): from a sink that reports no presentations.
+  std::size_t presented_estimated = 0;
+  /// Lit frames the display kept for more than 1.5 refreshes (a page or a window that stalled:
+  /// a bright line in the photo and a gap after it), and the longest time one was kept.
+  std::size_t long_holds = 0;
+  double refresh_s = 0, longest_hold_s = 0;
 };
 
 class LiveLoop {
