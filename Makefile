@@ -38,7 +38,9 @@ bench: build
 	scripts/robot_feasibility.py $(BUILD)/lightpaint
 	$(BUILD)/bench/live_bench --benchmark_out=out/live_bench.json --benchmark_out_format=json
 	scripts/live_table.py out/live_bench.json
+	scripts/frame_log_delay.py $(BUILD)/lightpaint
 	/usr/bin/python3 tests/live/browser_test.py $(BUILD)/lightpaint data out/live-browser shoot
+	/usr/bin/python3 tests/live/browser_test.py $(BUILD)/lightpaint data out/live-photo photo
 
 # The README's simulated photos: every preview mode and imperfection on the demo's plan.
 figures: demo
