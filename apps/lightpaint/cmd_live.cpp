@@ -372,7 +372,7 @@ struct ShootArgs {
   LiveArgs live;
   std::string script, out = "shoot", on_lit_start, on_lit_end, view, camera, image_size;
   int script_port = 30002, dashboard_port = 29999;
-  double timeout_s = 600, hook_timeout_s = 120;
+  double timeout_s = 600, hook_timeout_s = 120, shutter_lead_s = 1.0;
   bool no_preview = false;
 };
 
@@ -388,6 +388,8 @@ int run_shoot_command(const ShootArgs& s) {
       s.dashboard_port > 65535)
     throw InputError("--script-port and --dashboard-port must be 1-65535");
   if (!(s.timeout_s > 0 && s.timeout_s < 1e6)) throw InputError("--timeout must be > 0 s");
+  if (!(s.shutter_lead_s >= 0 && s.shutter_lead_s < 3600))
+    throw InputError("--shutter-lead must be 0-3600 s");
   if (!(s.hook_timeout_s >= 0 && s.hook_timeout_s < 1e6))
     throw InputError("--hook-timeout must be >= 0 s");
   if (!s.view.empty()) parse_view(s.view);
@@ -432,6 +434,7 @@ int run_shoot_command(const ShootArgs& s) {
   so.script = script;
   so.on_lit_start = s.on_lit_start;
   so.on_lit_end = s.on_lit_end;
+  so.shutter_lead_s = s.shutter_lead_s;
   so.timeout_s = s.timeout_s;
   so.hook_timeout_s = s.hook_timeout_s;
   so.live = live_options(a, *su, status, "shoot");
@@ -660,7 +663,11 @@ void add_live(CLI::App& app, Action& run) {
   sh->add_option("--out", s->out, "folder for frames.csv, poses.csv, shoot.json, shown.png")
       ->capture_default_str();
   sh->add_option("--on-lit-start", s->on_lit_start,
-                 "shell command when the run-up starts, before the light (open the shutter)");
+                 "shell command --shutter-lead before the light begins (open the shutter)");
+  sh->add_option("--shutter-lead", s->shutter_lead_s,
+                 "seconds before the light to run --on-lit-start (the shutter's lag; the "
+                 "display is dark then, its black glow in the photo)")
+      ->capture_default_str();
   sh->add_option("--on-lit-end", s->on_lit_end,
                  "shell command when the light ends or the shoot stops (close the shutter)");
   sh->add_option("--timeout", s->timeout_s, "stop the program if it runs longer, s")

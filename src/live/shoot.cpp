@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -152,10 +153,37 @@ std::unique_ptr<RtdeStream> connect(const ShootOptions& o,
 
 }  // namespace
 
+std::optional<double> run_up_seconds(const std::string& script) {
+  const std::string run_up = "write_output_integer_register(" + std::to_string(kSweepRegister) +
+                             ", " + std::to_string(kRunUp) + ")";
+  const std::string lit = "write_output_integer_register(" + std::to_string(kSweepRegister) + ", " +
+                          std::to_string(kLit) + ")";
+  const std::size_t a = script.find(run_up);
+  if (a == std::string::npos) return std::nullopt;
+  const std::size_t b = script.find(lit, a);
+  if (b == std::string::npos) return std::nullopt;
+  double seconds = 0;
+  for (std::size_t at = script.find("servoj(", a); at != std::string::npos && at < b;
+       at = script.find("servoj(", at + 1)) {
+    const std::size_t t = script.find("t=", at);
+    const std::size_t end = script.find('\n', at);
+    if (t == std::string::npos || t > end) return std::nullopt;
+    try {
+      seconds += std::stod(script.substr(t + 2, 16));
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  return seconds;
+}
+
 ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
   require_urscript_program(o.script);
   if (!(o.timeout_s > 0 && o.start_timeout_s > 0 && o.hook_timeout_s >= 0 && o.lost_after_s > 0))
     throw InputError("the shoot's timeouts must be positive");
+  if (!(o.shutter_lead_s >= 0 && o.shutter_lead_s < 3600))
+    throw InputError("the shutter's lead must be 0-3600 s");
+  const std::optional<double> run_up = run_up_seconds(o.script);
   const auto say = [&](const std::string& line) {
     if (o.say) o.say(line);
   };
@@ -217,6 +245,7 @@ ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
   };
 
   bool started = false, done = false, lit_seen = false, runup_seen = false;
+  double start_hook_at = std::numeric_limits<double>::infinity();
   Hook start_hook("lit-start", o.on_lit_start), end_hook("lit-end", o.on_lit_end);
   auto fire_end_hook = [&] {
     if (!o.on_lit_end.empty() && !end_hook.started() && (lit_seen || start_hook.started())) {
@@ -266,12 +295,13 @@ ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
         if (reg == kDryRun) event("the program is a dry run: the display stays dark");
         if (reg == kRunUp && !runup_seen) {
           runup_seen = true;
-          event("run-up begins");
+          // The shutter's command, its lead before the light (at once without a known run-up).
+          start_hook_at = now + (run_up ? std::max(0.0, *run_up - o.shutter_lead_s) : 0.0);
+          char t[96];
+          std::snprintf(t, sizeof t, "run-up begins%s", run_up ? "" : " (its length unknown)");
+          event(t);
         }
-        if (!start_hook.started() && !o.on_lit_start.empty() && (reg == kRunUp || reg == kLit)) {
-          event("running --on-lit-start");
-          start_hook.start();
-        }
+        if (reg == kLit) start_hook_at = std::min(start_hook_at, now);
         if (reg == kLit && !lit_seen) {
           lit_seen = true;
           r.lit_start_host_s = now;
@@ -298,6 +328,11 @@ ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
       if (started && s.runtime_state == 1) done = true;
     }
     if (end) break;
+    if (!start_hook.started() && !o.on_lit_start.empty() && now >= start_hook_at &&
+        r.lit_end_host_s == 0) {
+      event("running --on-lit-start");
+      start_hook.start();
+    }
     end_hook.poll();
     if (start_hook.started() && start_hook.poll() && start_hook.run().exit_status != 0 &&
         r.lit_end_host_s == 0) {

@@ -309,11 +309,11 @@ TEST(CliShoot, runs_the_program_with_the_display_and_the_shutter_and_keeps_the_r
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = last_json(r.out);
   EXPECT_EQ(j["end"], "finished");
-  // The shutter opened before the light (at the run-up) and closed after it, once each.
+  // The shutter opened before the light (1 s, in the run-up) and closed after it, once each.
   EXPECT_EQ(slurp(shutter), "lit-start\nlit-end\n");
   ASSERT_EQ(j["hooks"].size(), 2u);
   EXPECT_EQ(j["hooks"][0]["exit_status"], 0);
-  EXPECT_GT(j["hooks"][0]["lead_s"].get<double>(), 0.2);
+  EXPECT_NEAR(j["hooks"][0]["lead_s"].get<double>(), 1.0, 0.1);  // --shutter-lead's default
   EXPECT_GT(j["hooks"][1]["started_s"].get<double>(), j["lit_end_s"].get<double>() - 0.05);
   EXPECT_NEAR(j["lit_duration_s"].get<double>(), 3, 0.1);
   EXPECT_LT(j["follow"]["max_mm"].get<double>(), 0.1);

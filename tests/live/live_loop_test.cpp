@@ -11,6 +11,7 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/shapes.hpp"
+#include "lightpaint/live/shoot.hpp"
 #include "lightpaint/live/wire.hpp"
 #include "lightpaint/render/camera.hpp"
 
@@ -316,6 +317,21 @@ TEST(FrameLog, written_and_read_back_and_bad_lines_named) {
     EXPECT_NE(std::string(e.what()).find("bad.csv:2"), std::string::npos) << e.what();
   }
   EXPECT_THROW(read_frame_log((dir / "missing.csv").string()), InputError);
+}
+
+TEST(Shoot, the_run_up_lasts_as_long_as_the_programs_servo_steps_before_the_light) {
+  const std::string step = "  servoj([0,0,0,0,0,0], t=0.0020, lookahead_time=0.1, gain=300)\n";
+  std::string script =
+      "def s():\n  write_output_integer_register(24, 0)\n  movej([0,0,0,0,0,0])\n"
+      "  write_output_integer_register(24, 1)\n";
+  for (int i = 0; i < 250; ++i) script += step;
+  script += "  write_output_integer_register(24, 2)\n" + step + step + "end\n";
+  ASSERT_TRUE(run_up_seconds(script));
+  EXPECT_NEAR(*run_up_seconds(script), 0.5, 1e-9);
+  // No markers (movep, a dry run): unknown.
+  EXPECT_FALSE(run_up_seconds("def s():\n  movep(p[0,0,0,0,0,0])\nend\n"));
+  EXPECT_FALSE(
+      run_up_seconds("def s():\n  write_output_integer_register(24, 3)\n" + step + "end\n"));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // lost robot, with the shutter closed.
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,13 @@ struct ShootOptions {
   std::uint16_t rtde_port = 30004, script_port = 30002, dashboard_port = 29999;
   double frequency_hz = 500;  ///< RTDE rate (125 on a CB3: asked again at 125 when refused)
   std::string script;         ///< the URScript program (lightpaint program's)
-  /// Shell commands (/bin/sh -c) for the camera: the first when the program starts its run-up
-  /// (the display still dark, so that a shutter's lag does not cut the light's start), the second
-  /// when the lit part ends, or when the shoot is stopped after the first ran.
+  /// Shell commands (/bin/sh -c) for the camera: the first `shutter_lead_s` before the light
+  /// begins (the display still dark, so that a shutter's lag does not cut the light's start; the
+  /// time comes from the program's servo steps between its run-up and lit markers, or at the
+  /// run-up's start when the program has none), the second when the lit part ends, or when the
+  /// shoot is stopped after the first ran.
   std::string on_lit_start, on_lit_end;
+  double shutter_lead_s = 1.0;
   double start_timeout_s = 15;  ///< the program must be running by then
   double timeout_s = 600;       ///< the whole program
   double hook_timeout_s = 120;  ///< after the sweep, how long the shutter commands may still run
@@ -60,5 +64,9 @@ struct ShootResult {
 /// program, and returns when the program has ended and the shutter commands are done, or when
 /// the shoot was stopped (the program stopped through the dashboard, the end command run).
 ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& options);
+
+/// The time from a lightpaint program's run-up marker (register 24 = 1) to its lit marker (= 2),
+/// from the servoj steps between them; nothing for a program without them (movep, a dry run).
+std::optional<double> run_up_seconds(const std::string& script);
 
 }  // namespace lightpaint
