@@ -104,6 +104,14 @@ add_library(lightpaint_planning
 target_include_directories(lightpaint_planning PUBLIC include)
 target_link_libraries(lightpaint_planning PUBLIC lightpaint_core lightpaint_slicing
   PRIVATE lightpaint_flags CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json)
+if(LIGHTPAINT_SANITIZE)
+  # Under the sanitizers, CGAL's templates (third-party code, checked by CGAL's own tests) are
+  # compiled uninstrumented at -O2: instrumenting them took 400 s of the sanitizer build's
+  # compile time and most of planning's run time in the tests, for no check of our code. What
+  # our code hands to CGAL and takes back stays instrumented on our side.
+  set_source_files_properties(src/planning/cgal_skeleton.cpp PROPERTIES
+    COMPILE_OPTIONS "-fno-sanitize=all;-O2")
+endif()
 
 # --- calibration: chessboards, camera intrinsics, hand-eye and robot-world, the synthetic studio --
 # Ceres' templates are kept to one translation unit (hand_eye_ceres.cpp).
