@@ -9,6 +9,10 @@ option(LIGHTPAINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSan
 option(LIGHTPAINT_TESTS "Build the tests" ON)
 option(LIGHTPAINT_BENCH "Build the benchmarks (Google Benchmark, CGAL anchor)" ON)
 option(LIGHTPAINT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# Off in the sanitizer build (make asan): the program only parses flags and prints, over the
+# library the other tests run under the sanitizers; its tests mostly re-run that library through
+# the program (half of the sanitizer run's time). The Release run (make test) has them all.
+option(LIGHTPAINT_APP "Build the lightpaint program and its command-line tests" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -207,6 +211,7 @@ target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render
   qrencode)
 
 # --- the command-line program -------------------------------------------------------------------
+if(LIGHTPAINT_APP)
 add_executable(lightpaint
   apps/lightpaint/main.cpp
   apps/lightpaint/cli.cpp
@@ -235,6 +240,7 @@ target_compile_definitions(lightpaint PRIVATE
 # (a quarter of each file's compile time).
 target_precompile_headers(lightpaint PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>
   <Eigen/Geometry>)
+endif()
 
 if(LIGHTPAINT_TESTS)
   enable_testing()

@@ -46,20 +46,18 @@ bench: build
 figures: demo
 	scripts/preview_figures.py $(BUILD)/lightpaint out/demo/plan.json docs/images
 
-# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer. Built with clang at
-# -O1 -g1 (line tables): the build takes half the time of GCC's -O2 -g and the reports still name
-# file and line. Left out of this run: four tests that repeat, on every sample model or place,
-# code that lighter tests run under the sanitizers too (planning, placement, the demo; together 10
-# of the run's 34 CPU minutes), and the live display's browser and window tests, which time
-# real-time behaviour the sanitizers slow down, on C++ that live_tests and CliLive run under them.
-# The Release run (make test) runs them all.
-ASAN_SKIP := CliDemo.writes_the_contour_stack_and_report|CliPlan.robot_places_the_model_where
-ASAN_SKIP := $(ASAN_SKIP)|Planner.every_sample_model_plans|Placement.the_chosen_heading_passes
-ASAN_SKIP := $(ASAN_SKIP)|LiveBrowser
+# The library's test suite under AddressSanitizer and UndefinedBehaviorSanitizer. Built with clang
+# at -O1 -g1 (line tables): the build takes half the time of GCC's -O2 -g and the reports still
+# name file and line; CGAL's templates uninstrumented (CMakeLists.txt says why). Left out: the
+# command-line program and its tests (LIGHTPAINT_APP=OFF: the program parses and prints over the
+# library the other tests run here; its tests were half of this run's time), and two tests that
+# repeat, on every sample model or place, planning and placement that lighter tests run under the
+# sanitizers too. The Release run (make test) runs them all.
+ASAN_SKIP := Planner.every_sample_model_plans|Placement.the_chosen_heading_passes
 asan: setup
 	CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DLIGHTPAINT_SANITIZE=ON \
-	  -DLIGHTPAINT_BENCH=OFF
+	  -DLIGHTPAINT_BENCH=OFF -DLIGHTPAINT_APP=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS) \
 	  -E '$(ASAN_SKIP)'

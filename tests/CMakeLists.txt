@@ -7,8 +7,10 @@ function(lightpaint_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE lightpaint_flags ${T_LIBS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE LIGHTPAINT_TEST_DATA="${LIGHTPAINT_TEST_DATA}"
-    LIGHTPAINT_BINARY="$<TARGET_FILE:lightpaint>")
+  target_compile_definitions(${name} PRIVATE LIGHTPAINT_TEST_DATA="${LIGHTPAINT_TEST_DATA}")
+  if(LIGHTPAINT_APP)
+    target_compile_definitions(${name} PRIVATE LIGHTPAINT_BINARY="$<TARGET_FILE:lightpaint>")
+  endif()
   # Every test file includes GoogleTest and Eigen: parsed once per test program, not per file.
   target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
     <vector> <string>)
@@ -40,8 +42,10 @@ lightpaint_test(planning_tests
   LIBS lightpaint_planning lightpaint_io nlohmann_json::nlohmann_json)
 
 # Links the planning layer to read plans and write pose logs in the users' units.
+if(LIGHTPAINT_APP)
 lightpaint_test(cli_tests SOURCES apps/cli_test.cpp apps/robot_cli_test.cpp apps/live_cli_test.cpp LIBS lightpaint_planning nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests lightpaint)
+endif()
 
 lightpaint_test(calibration_tests
   SOURCES calibration/hand_eye_test.cpp calibration/camera_calibration_test.cpp
@@ -65,6 +69,7 @@ lightpaint_test(robot_tests
 
 # The display page in a real headless Chromium (Debian's python3-selenium and chromium-driver,
 # run by the system's Python, which has them): tests/live/browser_test.py.
+if(LIGHTPAINT_APP)
 find_program(LIGHTPAINT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 foreach(case shoot photo access faults window)
   add_test(NAME LiveBrowser.${case}
@@ -73,3 +78,4 @@ foreach(case shoot photo access faults window)
             ${CMAKE_CURRENT_BINARY_DIR}/live-browser-${case} ${case})
   set_tests_properties(LiveBrowser.${case} PROPERTIES TIMEOUT 300)
 endforeach()
+endif()

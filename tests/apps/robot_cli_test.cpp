@@ -383,9 +383,10 @@ TEST(CliShoot, a_protective_stop_or_an_interrupt_stops_it_dark_with_the_shutter_
 }
 
 TEST(CliRobot, run_notices_a_protective_stop_at_once) {
+  const std::string script = shoot_script().string();  // made first: not part of the time
   Simulator sim({"--faults-after-lit", "--protective-stop-at", "0.5"});
   const auto t0 = std::chrono::steady_clock::now();
-  const Result r = run("robot run " + shoot_script().string() + sim.where() + " --timeout 60");
+  const Result r = run("robot run " + script + sim.where() + " --timeout 60");
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("protective stop"), std::string::npos) << r.err;
