@@ -376,7 +376,7 @@ struct ShootArgs {
   bool no_preview = false;
 };
 
-int run_shoot_command(const ShootArgs& s) {
+void check_shoot_args(const ShootArgs& s) {
   const LiveArgs& a = s.live;
   if (a.robot.empty()) throw InputError("give --robot HOST: the arm (or lightpaint sim-robot)");
   if (!a.replay.empty() || a.clock)
@@ -393,29 +393,144 @@ int run_shoot_command(const ShootArgs& s) {
   if (!(s.hook_timeout_s >= 0 && s.hook_timeout_s < 1e6))
     throw InputError("--hook-timeout must be >= 0 s");
   if (!s.view.empty()) parse_view(s.view);
-  std::string script;
-  {
-    std::ifstream in(s.script);
-    if (!in) throw InputError("cannot open the program " + s.script + ": check the path");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    script = ss.str();
-  }
+}
+
+std::string read_program(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open the program " + path + ": check the path");
+  std::stringstream ss;
+  ss << in.rdbuf();
   try {
-    require_urscript_program(script);
+    require_urscript_program(ss.str());
   } catch (const InputError& e) {
-    throw InputError(s.script + ": " + e.what() + " (lightpaint program writes one)");
+    throw InputError(path + ": " + e.what() + " (lightpaint program writes one)");
   }
-  // The shoot's folder: made now (before the robot moves), a previous shoot's files kept.
-  const fs::path dir = s.out;
+  return ss.str();
+}
+
+// The shoot's folder: made before the robot moves; a previous shoot's files are kept.
+fs::path make_shoot_folder(const std::string& out) {
+  const fs::path dir = out;
   for (const char* f : {"frames.csv", "poses.csv", "shoot.json", "shown.png"})
     if (fs::exists(dir / f))
-      throw InputError(s.out + " has a shoot in it already (" + f +
+      throw InputError(out + " has a shoot in it already (" + f +
                        "): give another --out, or move that one away");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
-    throw InputError("--out " + s.out + ": cannot create the folder (" + ec.message() + ")");
+    throw InputError("--out " + out + ": cannot create the folder (" + ec.message() + ")");
+  return dir;
+}
+
+nlohmann::json shoot_json(const ShootArgs& s, const LiveSetup& su, const ShootResult& r) {
+  nlohmann::json j;
+  j["end"] = shoot_end_name(r.end);
+  j["reason"] = r.reason;
+  j["plan"] = s.live.plan;
+  j["program"] = s.script;
+  j["controller"] = r.controller;
+  j["display"] = su.sink->describe();
+  j["mode"] = su.scene.kinetic ? "kinetic" : "light_painting";
+  j["live"] = summary_json(r.live);
+  if (su.window) j["window"] = window_json(su);
+  auto since = [&](double t) {
+    return t > 0 && r.program_started_host_s > 0 ? nlohmann::json(t - r.program_started_host_s)
+                                                 : nlohmann::json();
+  };
+  j["lit_start_s"] = since(r.lit_start_host_s);
+  j["lit_end_s"] = since(r.lit_end_host_s);
+  j["lit_duration_s"] = r.lit_end_host_s > r.lit_start_host_s
+                            ? nlohmann::json(r.lit_end_host_s - r.lit_start_host_s)
+                            : nlohmann::json();
+  nlohmann::json hooks = nlohmann::json::array();
+  for (const HookRun& h : r.hooks)
+    hooks.push_back({{"event", h.event},
+                     {"command", h.command},
+                     {"started_s", since(h.started_host_s)},
+                     {"seconds", h.ended_host_s > 0 ? h.ended_host_s - h.started_host_s : -1.0},
+                     {"exit_status", h.exit_status},
+                     // How long the shutter had between the command's start and the light.
+                     {"lead_s", r.lit_start_host_s > 0 && h.event == "lit-start"
+                                    ? nlohmann::json(r.lit_start_host_s - h.started_host_s)
+                                    : nlohmann::json()}});
+  j["hooks"] = hooks;
+  j["events"] = r.events;
+  j["samples"] = r.states.size();
+  if (!su.scene.kinetic) {
+    // How the arm followed the plan (the recorded TCP is the display), over the lit part.
+    if (const std::optional<FollowFigures> f = follow_figures(
+            r.states, su.loop->path(), su.loop->lit_start(), su.loop->lit_end(), su.plan.speed_m_s))
+      j["follow"] = {{"max_mm", f->max_mm},
+                     {"mean_mm", f->mean_mm},
+                     {"max_deg", f->max_deg},
+                     {"lit_speed_mm_s", f->lit_speed_m_s * 1000},
+                     {"worst_window_speed_mm_s", f->worst_window_speed_m_s * 1000}};
+  }
+  return j;
+}
+
+// The photo of what was shown (preview --frame-log), or why there is none.
+nlohmann::json preview_shown(const ShootArgs& s, const LiveSetup& su, const ShootResult& r,
+                             const fs::path& dir) {
+  if (s.no_preview) return {{"skipped", "--no-preview"}};
+  if (su.scene.kinetic) return {{"skipped", "a kinetic shoot's frame log cannot be previewed yet"}};
+  if (r.live.lit == 0) return {{"skipped", "no lit frame was shown"}};
+  const LiveArgs& a = s.live;
+  PreviewArgs pa;
+  pa.plan = a.plan;
+  pa.out = (dir / "shown.png").string();
+  pa.frame_log = (dir / "frames.csv").string();
+  pa.mode = a.mode;
+  pa.color = a.color;
+  pa.uniform = a.uniform;
+  pa.line_width_mm = a.line_width_mm;
+  pa.camera = s.camera;
+  pa.image_size = s.image_size;
+  if (su.T_base_camera && s.view.empty())
+    pa.camera_pose = pose_mm_text(*su.T_base_camera);  // the calibrated camera
+  else
+    pa.view = s.view;
+  try {
+    return preview_json(pa, run_preview(pa));
+  } catch (const InputError& e) {
+    return {{"skipped", e.what()}};
+  }
+}
+
+void print_shoot(const nlohmann::json& j, const ShootResult& r, bool auto_latency,
+                 const fs::path& dir) {
+  std::printf("shoot %s%s%s\n", shoot_end_name(r.end), r.reason.empty() ? "" : ": ",
+              r.reason.c_str());
+  print_live_summary(r.live, auto_latency);
+  if (j.contains("follow"))
+    std::printf("  the arm followed the plan within %.3f mm (mean %.3f mm)\n",
+                j["follow"]["max_mm"].get<double>(), j["follow"]["mean_mm"].get<double>());
+  for (const HookRun& h : r.hooks)
+    std::printf("  --on-%s: exit status %d after %.2f s\n", h.event.c_str(), h.exit_status,
+                h.ended_host_s - h.started_host_s);
+  const nlohmann::json& pv = j["preview"];
+  std::printf("  wrote %s/frames.csv, poses.csv, shoot.json%s\n", dir.c_str(),
+              pv.contains("skipped") ? "" : ", shown.png");
+  if (pv.contains("skipped"))
+    std::printf("  no photo of what was shown: %s\n", pv["skipped"].get<std::string>().c_str());
+  if (!pv.contains("shown")) return;
+  std::printf(
+      "  the photo of what was shown: %zu frames, light %.3f mm from its place, coverage %.3f\n",
+      pv["frames"].get<std::size_t>(), pv["mean_displacement_mm"].get<double>(),
+      pv["coverage"].get<double>());
+  if (pv["shown"]["long_holds"].get<std::size_t>() > 0)
+    std::printf(
+        "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f ms): the "
+        "display stalled; look at %s for bright lines and gaps\n",
+        pv["shown"]["long_holds"].get<std::size_t>(), pv["shown"]["longest_hold_ms"].get<double>(),
+        (dir / "shown.png").c_str());
+}
+
+int run_shoot_command(const ShootArgs& s) {
+  const LiveArgs& a = s.live;
+  check_shoot_args(s);
+  const std::string script = read_program(s.script);
+  const fs::path dir = make_shoot_folder(s.out);
 
   g_stop = false;
   std::unique_ptr<LiveSetup> su = set_up_live(a);
@@ -443,143 +558,25 @@ int run_shoot_command(const ShootArgs& s) {
   std::size_t lit_stations = 0;
   for (const Station& st : su->plan.stations) lit_stations += st.lit;
   Progress bar("lit frames shown", lit_stations);
-  const auto page = so.live.on_progress;
-  so.on_progress = [&bar, page](const LiveSummary& sum) {
+  so.on_progress = [&bar, page = so.live.on_progress](const LiveSummary& sum) {
     if (page) page(sum);
     bar.update(sum.presented);
   };
   const ShootResult r = run_shoot(*su->loop, *su->sink, so);
 
   // Everything recorded, whatever ended the shoot.
-  const fs::path frames = dir / "frames.csv", poses = dir / "poses.csv";
-  write_frame_log(frames.string(), r.frames);
-  if (!r.states.empty()) write_text_file(poses.string(), pose_log_csv(r.states));
-
-  nlohmann::json j;
-  j["end"] = shoot_end_name(r.end);
-  j["reason"] = r.reason;
-  j["plan"] = a.plan;
-  j["program"] = s.script;
-  j["controller"] = r.controller;
-  j["display"] = su->sink->describe();
-  j["mode"] = su->scene.kinetic ? "kinetic" : "light_painting";
-  j["live"] = summary_json(r.live);
-  if (su->window) j["window"] = window_json(*su);
-  auto since = [&](double t) {
-    return t > 0 && r.program_started_host_s > 0 ? nlohmann::json(t - r.program_started_host_s)
-                                                 : nlohmann::json();
-  };
-  j["lit_start_s"] = since(r.lit_start_host_s);
-  j["lit_end_s"] = since(r.lit_end_host_s);
-  j["lit_duration_s"] = r.lit_end_host_s > r.lit_start_host_s
-                            ? nlohmann::json(r.lit_end_host_s - r.lit_start_host_s)
-                            : nlohmann::json();
-  nlohmann::json hooks = nlohmann::json::array();
-  for (const HookRun& h : r.hooks)
-    hooks.push_back({{"event", h.event},
-                     {"command", h.command},
-                     {"started_s", since(h.started_host_s)},
-                     {"seconds", h.ended_host_s > 0 ? h.ended_host_s - h.started_host_s : -1.0},
-                     {"exit_status", h.exit_status},
-                     // Before the light: how long the shutter had between the command's start
-                     // and the first lit frame.
-                     {"lead_s", r.lit_start_host_s > 0 && h.event == "lit-start"
-                                    ? nlohmann::json(r.lit_start_host_s - h.started_host_s)
-                                    : nlohmann::json()}});
-  j["hooks"] = hooks;
-  j["events"] = r.events;
-  j["samples"] = r.states.size();
-  if (!su->scene.kinetic && r.states.size() > 1) {
-    // How the arm followed the plan (the recorded TCP is the display), over the lit part.
-    std::vector<double> t;
-    std::vector<Pose> T;
-    std::vector<bool> lit_flags;
-    bool any = false;
-    for (const auto& x : r.states) {
-      if (x.output_int_register[kSweepRegister] == kIdle) continue;  // approach and return
-      t.push_back(x.timestamp);
-      T.push_back(pose_from_ur(x.actual_TCP_pose));
-      lit_flags.push_back(x.output_int_register[kSweepRegister] == kLit);
-      any = any || lit_flags.back();
-    }
-    if (any) {
-      const FollowFigures f = compare_to_path(su->loop->path(), t, T, su->loop->lit_start(),
-                                              su->loop->lit_end(), su->plan.speed_m_s, &lit_flags);
-      j["follow"] = {{"max_mm", f.max_mm},
-                     {"mean_mm", f.mean_mm},
-                     {"max_deg", f.max_deg},
-                     {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
-                     {"worst_window_speed_mm_s", f.worst_window_speed_m_s * 1000}};
-    }
-  }
-  j["frame_log"] = frames.string();
-  j["pose_log"] = r.states.empty() ? nlohmann::json() : nlohmann::json(poses.string());
-
-  // The photo of what was shown.
-  std::string preview_note;
-  if (s.no_preview) {
-    preview_note = "--no-preview";
-  } else if (su->scene.kinetic) {
-    preview_note = "a kinetic shoot's frame log cannot be previewed yet";
-  } else if (r.live.lit == 0) {
-    preview_note = "no lit frame was shown";
-  } else {
-    PreviewArgs pa;
-    pa.plan = a.plan;
-    pa.out = (dir / "shown.png").string();
-    pa.frame_log = frames.string();
-    pa.mode = a.mode;
-    pa.color = a.color;
-    pa.uniform = a.uniform;
-    pa.line_width_mm = a.line_width_mm;
-    pa.camera = s.camera;
-    pa.image_size = s.image_size;
-    if (su->T_base_camera && s.view.empty())
-      pa.camera_pose = pose_mm_text(*su->T_base_camera);  // the calibrated camera
-    else
-      pa.view = s.view;
-    try {
-      const PreviewResult pr = run_preview(pa);
-      j["preview"] = preview_json(pa, pr);
-    } catch (const InputError& e) {
-      preview_note = e.what();
-    }
-  }
-  if (!preview_note.empty()) j["preview"] = {{"skipped", preview_note}};
+  write_frame_log((dir / "frames.csv").string(), r.frames);
+  if (!r.states.empty()) write_text_file((dir / "poses.csv").string(), pose_log_csv(r.states));
+  nlohmann::json j = shoot_json(s, *su, r);
+  j["frame_log"] = (dir / "frames.csv").string();
+  j["pose_log"] =
+      r.states.empty() ? nlohmann::json() : nlohmann::json((dir / "poses.csv").string());
+  j["preview"] = preview_shown(s, *su, r, dir);
   write_text_file((dir / "shoot.json").string(), j.dump(2) + "\n");
-
-  if (a.json) {
+  if (a.json)
     std::puts(j.dump().c_str());
-  } else {
-    std::printf("shoot %s%s%s\n", shoot_end_name(r.end), r.reason.empty() ? "" : ": ",
-                r.reason.c_str());
-    print_live_summary(r.live, so.live.auto_latency);
-    if (j.contains("follow"))
-      std::printf("  the arm followed the plan within %.3f mm (mean %.3f mm)\n",
-                  j["follow"]["max_mm"].get<double>(), j["follow"]["mean_mm"].get<double>());
-    for (const HookRun& h : r.hooks)
-      std::printf("  --on-%s: exit status %d after %.2f s\n", h.event.c_str(), h.exit_status,
-                  h.ended_host_s - h.started_host_s);
-    std::printf(
-        "  wrote %s, %s, %s%s\n", frames.c_str(), poses.c_str(), (dir / "shoot.json").c_str(),
-        j["preview"].contains("skipped") ? "" : (", " + (dir / "shown.png").string()).c_str());
-    if (!preview_note.empty()) std::printf("  no preview: %s\n", preview_note.c_str());
-    if (j["preview"].contains("shown")) {
-      const auto& sh = j["preview"]["shown"];
-      std::printf(
-          "  the photo of what was shown: %zu frames, light %.3f mm from its place, "
-          "coverage %.3f\n",
-          j["preview"]["frames"].get<std::size_t>(),
-          j["preview"]["mean_displacement_mm"].get<double>(),
-          j["preview"]["coverage"].get<double>());
-      if (sh["long_holds"].get<std::size_t>() > 0)
-        std::printf(
-            "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f "
-            "ms): the display stalled; look at %s for bright lines and gaps\n",
-            sh["long_holds"].get<std::size_t>(), sh["longest_hold_ms"].get<double>(),
-            (dir / "shown.png").c_str());
-    }
-  }
+  else
+    print_shoot(j, r, so.live.auto_latency, dir);
   if (r.end == ShootEnd::interrupted) return 130;
   return r.end == ShootEnd::finished ? 0 : 1;
 }

@@ -184,26 +184,15 @@ int run_run(const RunArgs& a) {
     const PlanFile plan = read_plan(a.plan);
     double lit_start = 0, lit_end = 0;
     lit_range(plan.stations, lit_start, lit_end);
-    std::vector<double> t;
-    std::vector<Pose> T;
-    std::vector<bool> lit_flags;
-    bool any_lit_register = false;
-    for (const auto& x : samples) {
-      t.push_back(x.timestamp);
-      T.push_back(pose_from_ur(x.actual_TCP_pose));
-      lit_flags.push_back(x.output_int_register[kSweepRegister] == kLit);
-      any_lit_register = any_lit_register || lit_flags.back();
-    }
-    const FollowFigures f =
-        compare_to_path(display_path(plan.stations, plan.T_base_model), t, T, lit_start, lit_end, 0,
-                        any_lit_register ? &lit_flags : nullptr);
-    j["follow"] = {{"max_mm", f.max_mm},
-                   {"mean_mm", f.mean_mm},
-                   {"max_deg", f.max_deg},
-                   {"mean_deg", f.mean_deg},
-                   {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
-                   {"worst_window_speed_mm_s", f.worst_window_speed_m_s * 1000},
-                   {"lit_duration_s", f.lit_duration_s}};
+    if (const auto f = follow_figures(samples, display_path(plan.stations, plan.T_base_model),
+                                      lit_start, lit_end, plan.speed_m_s))
+      j["follow"] = {{"max_mm", f->max_mm},
+                     {"mean_mm", f->mean_mm},
+                     {"max_deg", f->max_deg},
+                     {"mean_deg", f->mean_deg},
+                     {"lit_speed_mm_s", f->lit_speed_m_s * 1000},
+                     {"worst_window_speed_mm_s", f->worst_window_speed_m_s * 1000},
+                     {"lit_duration_s", f->lit_duration_s}};
   }
   j["lit_samples"] = lit;
   j["lit_duration_s"] = static_cast<double>(lit) / std::max(1.0, client.actual_frequency());

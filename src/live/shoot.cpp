@@ -177,229 +177,287 @@ std::optional<double> run_up_seconds(const std::string& script) {
   return seconds;
 }
 
-ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
-  require_urscript_program(o.script);
-  if (!(o.timeout_s > 0 && o.start_timeout_s > 0 && o.hook_timeout_s >= 0 && o.lost_after_s > 0))
-    throw InputError("the shoot's timeouts must be positive");
-  if (!(o.shutter_lead_s >= 0 && o.shutter_lead_s < 3600))
-    throw InputError("the shutter's lead must be 0-3600 s");
-  const std::optional<double> run_up = run_up_seconds(o.script);
-  const auto say = [&](const std::string& line) {
-    if (o.say) o.say(line);
-  };
-  ShootResult r;
-  std::mutex events_mutex;
-  const double t0 = host_now_s();
-  auto event = [&](const std::string& what) {
+namespace {
+
+// One shoot: the connection, the live loop's thread, the shutter commands and the record, with
+// each stage a method (run_shoot below reads as the shoot's steps).
+class ShootRun {
+ public:
+  ShootRun(LiveLoop& loop, FrameSink& sink, const ShootOptions& o)
+      : loop_(loop),
+        sink_(sink),
+        o_(o),
+        run_up_(run_up_seconds(o.script)),
+        t0_(host_now_s()),
+        start_hook_("lit-start", o.on_lit_start),
+        end_hook_("lit-end", o.on_lit_end) {}
+  ~ShootRun() { stop_loop(); }
+  ShootRun(const ShootRun&) = delete;
+  ShootRun& operator=(const ShootRun&) = delete;
+
+  // Connects and checks that the arm is ready: powered, out of any safety stop, no program.
+  void connect_and_check() {
+    stream_ = connect(o_, [this](const std::string& l) { say(l); });
+    r_.controller = stream_->client().version().text();
+    rtde::RobotState state;
+    for (int i = 0; i < 200 && !stream_->client().newest(state); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!stream_->client().newest(state))
+      throw Error("the robot at " + o_.host + " sends no state over RTDE: check the controller");
+    if (!safety_normal(state.safety_mode))
+      throw Error("the arm is in a " + safety_text(state.safety_mode) +
+                  ": clear it on the teach pendant, then shoot again");
+    if (state.robot_mode != 7)
+      throw Error("the arm is not running (robot mode " + std::to_string(state.robot_mode) +
+                  "): power it on and release the brakes (lightpaint robot dashboard " + o_.host +
+                  " power on, then brake release)");
+    if (state.runtime_state == 2)
+      throw Error(
+          "a program is already running on the robot: stop it first (lightpaint robot "
+          "dashboard " +
+          o_.host + " stop)");
+  }
+
+  // The live loop on its own thread, stopped by stop_loop().
+  void start_loop() {
+    LiveOptions lo = o_.live;
+    lo.stop = &stop_loop_;
+    lo.on_state = [this, user = o_.live.on_state](double host_s, GateState s,
+                                                  const std::string& why) {
+      event(s == GateState::lit ? "display LIT" : "display dark: " + why);
+      if (user) user(host_s, s, why);
+    };
+    lo.on_progress = o_.on_progress;
+    loop_thread_ = std::thread([this, lo] {
+      try {
+        r_.live = loop_.run(*stream_, sink_, lo);
+      } catch (...) {
+        loop_error_ = std::current_exception();
+      }
+    });
+  }
+
+  void send_program() {
+    send_script(o_.host, o_.script_port, o_.script);
+    sent_at_ = last_sample_host_ = host_now_s();
+    event("program sent");
+  }
+
+  // Follows the program until it ends or something stops the shoot.
+  void follow() {
+    std::vector<rtde::RobotState> fresh;
+    while (!done_ && !end_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      const double now = host_now_s();
+      fresh.clear();
+      stream_->drain(fresh);
+      if (!fresh.empty()) last_sample_host_ = now;
+      for (const rtde::RobotState& s : fresh) {
+        on_sample(s, now);
+        if (end_) break;
+      }
+      if (end_) break;
+      if (!start_hook_.started() && !o_.on_lit_start.empty() && now >= start_hook_at_ &&
+          r_.lit_end_host_s == 0) {
+        event("running --on-lit-start");
+        start_hook_.start();
+      }
+      end_hook_.poll();
+      check_stops(now);
+    }
+    if (end_) {
+      event(r_.reason);
+      // A safety stop has stopped the program already; otherwise stop it (a robot that went
+      // silent may still answer on the dashboard).
+      if (*end_ != ShootEnd::protective_stop) stop_program();
+    } else {
+      event("program ended");
+    }
+    fire_end_hook();  // the shoot stopped, or a program that ended while lit
+  }
+
+  // The loop stopped (after the last dark frame had a moment to be shown and reported), the
+  // shutter commands waited for, the record completed.
+  ShootResult finish() {
+    for (int i = 0; i < 30; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      start_hook_.poll();
+      end_hook_.poll();
+    }
+    stop_loop();
+    if (loop_error_) std::rethrow_exception(loop_error_);
+    r_.frames = loop_.records();
+    r_.end = end_.value_or(ShootEnd::finished);
+    wait_for_hooks();
+    stream_->drain(r_.states);
+    order_by_timestamp(r_.states);
+    return std::move(r_);
+  }
+
+ private:
+  void say(const std::string& line) const {
+    if (o_.say) o_.say(line);
+  }
+  void event(const std::string& what) {
     char stamp[32];
-    std::snprintf(stamp, sizeof stamp, "%8.3f s  ", host_now_s() - t0);
+    std::snprintf(stamp, sizeof stamp, "%8.3f s  ", host_now_s() - t0_);
     {
-      const std::lock_guard lock(events_mutex);
-      r.events.push_back(stamp + what);
+      const std::lock_guard lock(events_mutex_);
+      r_.events.push_back(stamp + what);
     }
     say(what);
-  };
+  }
 
-  std::unique_ptr<RtdeStream> stream = connect(o, say);
-  r.controller = stream->client().version().text();
-  // The arm must be ready: powered, out of any safety stop, not running a program.
-  rtde::RobotState state;
-  for (int i = 0; i < 200 && !stream->client().newest(state); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  if (!stream->client().newest(state))
-    throw Error("the robot at " + o.host + " sends no state over RTDE: check the controller");
-  if (!safety_normal(state.safety_mode))
-    throw Error("the arm is in a " + safety_text(state.safety_mode) +
-                ": clear it on the teach pendant, then shoot again");
-  if (state.robot_mode != 7)
-    throw Error("the arm is not running (robot mode " + std::to_string(state.robot_mode) +
-                "): power it on and release the brakes (lightpaint robot dashboard " + o.host +
-                " power on, then brake release)");
-  if (state.runtime_state == 2)
-    throw Error(
-        "a program is already running on the robot: stop it first (lightpaint robot "
-        "dashboard " +
-        o.host + " stop)");
-
-  // The live loop on its own thread, stopped by the shoot.
-  std::atomic<bool> stop_loop{false};
-  LiveOptions lo = o.live;
-  lo.stop = &stop_loop;
-  const auto user_state = o.live.on_state;
-  lo.on_state = [&](double host_s, GateState s, const std::string& why) {
-    event(s == GateState::lit ? "display LIT" : "display dark: " + why);
-    if (user_state) user_state(host_s, s, why);
-  };
-  lo.on_progress = o.on_progress;
-  std::exception_ptr loop_error;
-  std::thread loop_thread([&] {
-    try {
-      r.live = loop.run(*stream, sink, lo);
-    } catch (...) {
-      loop_error = std::current_exception();
+  // One controller sample: the program's progress through its register, and its safety.
+  void on_sample(const rtde::RobotState& s, double now) {
+    r_.states.push_back(s);
+    if (!started_ && s.runtime_state == 2) {
+      started_ = true;
+      r_.program_started_host_s = now;
+      event("program running");
     }
-  });
-  auto finish_loop = [&] {
-    stop_loop = true;
-    if (loop_thread.joinable()) loop_thread.join();
-  };
+    const int reg = s.output_int_register[kSweepRegister];
+    if (reg != last_register_) {
+      if (reg == kDryRun) event("the program is a dry run: the display stays dark");
+      if (reg == kRunUp && !runup_seen_) {
+        runup_seen_ = true;
+        // The shutter's command, its lead before the light (at once without a known run-up).
+        start_hook_at_ = now + (run_up_ ? std::max(0.0, *run_up_ - o_.shutter_lead_s) : 0.0);
+        event(run_up_ ? "run-up begins" : "run-up begins (its length unknown)");
+      }
+      if (reg == kLit) start_hook_at_ = std::min(start_hook_at_, now);
+      if (reg == kLit && !lit_seen_) {
+        lit_seen_ = true;
+        r_.lit_start_host_s = now;
+        event("lit part begins");
+        if (start_hook_.started() && !start_hook_.poll())
+          event(
+              "note: --on-lit-start is still running as the light begins (right for a command "
+              "that exposes the whole shot, late for one that only opens the shutter)");
+      }
+      if (last_register_ == kLit && reg != kLit) {
+        r_.lit_end_host_s = now;
+        event("lit part ends");
+        fire_end_hook();
+      }
+      last_register_ = reg;
+    }
+    if (!safety_normal(s.safety_mode))
+      stop_because(ShootEnd::protective_stop,
+                   "the arm went into a " + safety_text(s.safety_mode) +
+                       " during the shoot: the display was dark from that moment; clear it on "
+                       "the teach pendant, find what it hit or which limit it reached, and shoot "
+                       "again");
+    if (started_ && s.runtime_state == 1) done_ = true;
+  }
 
-  bool started = false, done = false, lit_seen = false, runup_seen = false;
-  double start_hook_at = std::numeric_limits<double>::infinity();
-  Hook start_hook("lit-start", o.on_lit_start), end_hook("lit-end", o.on_lit_end);
-  auto fire_end_hook = [&] {
-    if (!o.on_lit_end.empty() && !end_hook.started() && (lit_seen || start_hook.started())) {
+  // What stops a shoot besides the arm itself.
+  void check_stops(double now) {
+    if (start_hook_.started() && start_hook_.poll() && start_hook_.run().exit_status != 0 &&
+        r_.lit_end_host_s == 0)
+      stop_because(ShootEnd::hook_failed,
+                   "--on-lit-start failed (exit status " +
+                       std::to_string(start_hook_.run().exit_status) +
+                       "): the camera did not open its shutter, so the program was stopped; run "
+                       "the command by hand to see why");
+    else if (o_.stop != nullptr && o_.stop->load())
+      stop_because(ShootEnd::interrupted,
+                   "the operator interrupted the shoot (Ctrl-C): the program was stopped");
+    else if (now - last_sample_host_ > o_.lost_after_s)
+      stop_because(ShootEnd::robot_lost,
+                   "the robot sent nothing for " + seconds_text(o_.lost_after_s) +
+                       ": the shoot was stopped; check the network and the controller");
+    else if (!started_ && now - sent_at_ > o_.start_timeout_s)
+      stop_because(ShootEnd::timeout,
+                   "the program did not start within " + seconds_text(o_.start_timeout_s) +
+                       " of sending it: is the arm in remote control, and is the program "
+                       "valid? (lightpaint robot send prints the controller's answer)");
+    else if (now - sent_at_ > o_.timeout_s)
+      stop_because(ShootEnd::timeout, "the program did not end within " +
+                                          seconds_text(o_.timeout_s) + " (--timeout): stopped it");
+  }
+
+  void stop_because(ShootEnd end, std::string reason) {
+    if (end_) return;
+    end_ = end;
+    r_.reason = std::move(reason);
+  }
+
+  void fire_end_hook() {
+    if (!o_.on_lit_end.empty() && !end_hook_.started() && (lit_seen_ || start_hook_.started())) {
       event("running --on-lit-end");
-      end_hook.start();
+      end_hook_.start();
     }
-  };
-  auto stop_program = [&] {
+  }
+
+  void stop_program() {
     try {
-      DashboardClient d(o.host, o.dashboard_port);
+      DashboardClient d(o_.host, o_.dashboard_port);
       d.command("stop");
       event("program stopped (dashboard stop)");
     } catch (const std::exception& e) {
       event(std::string("could not stop the program through the dashboard: ") + e.what() +
             ": stop it on the teach pendant");
     }
-  };
+  }
 
-  try {
-    send_script(o.host, o.script_port, o.script);
-  } catch (...) {
-    finish_loop();
-    throw;
+  void stop_loop() {
+    stop_loop_ = true;
+    if (loop_thread_.joinable()) loop_thread_.join();
   }
-  event("program sent");
 
-  int last_register = -1;
-  std::optional<ShootEnd> end;
-  double last_sample_host = host_now_s();
-  const double sent_at = last_sample_host;
-  std::vector<rtde::RobotState> fresh;
-  while (!done && !end) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    const double now = host_now_s();
-    fresh.clear();
-    stream->drain(fresh);
-    if (!fresh.empty()) last_sample_host = now;
-    for (const rtde::RobotState& s : fresh) {
-      r.states.push_back(s);
-      if (!started && s.runtime_state == 2) {
-        started = true;
-        r.program_started_host_s = now;
-        event("program running");
+  // The shutter commands may still be busy after the sweep (a camera downloading its picture).
+  void wait_for_hooks() {
+    const double until = host_now_s() + o_.hook_timeout_s;
+    while (!(start_hook_.poll() && end_hook_.poll()) && host_now_s() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (Hook* h : {&start_hook_, &end_hook_}) {
+      if (!h->started()) continue;
+      if (!h->poll()) {
+        h->kill_now();
+        event("--on-" + h->run().event + " still ran " + seconds_text(o_.hook_timeout_s) +
+              " after the sweep (--hook-timeout): stopped it");
+      } else if (h->run().exit_status != 0) {
+        event("--on-" + h->run().event + " ended with exit status " +
+              std::to_string(h->run().exit_status));
       }
-      const int reg = s.output_int_register[kSweepRegister];
-      if (reg != last_register) {
-        if (reg == kDryRun) event("the program is a dry run: the display stays dark");
-        if (reg == kRunUp && !runup_seen) {
-          runup_seen = true;
-          // The shutter's command, its lead before the light (at once without a known run-up).
-          start_hook_at = now + (run_up ? std::max(0.0, *run_up - o.shutter_lead_s) : 0.0);
-          char t[96];
-          std::snprintf(t, sizeof t, "run-up begins%s", run_up ? "" : " (its length unknown)");
-          event(t);
-        }
-        if (reg == kLit) start_hook_at = std::min(start_hook_at, now);
-        if (reg == kLit && !lit_seen) {
-          lit_seen = true;
-          r.lit_start_host_s = now;
-          event("lit part begins");
-          if (start_hook.started() && !start_hook.poll())
-            event(
-                "note: --on-lit-start is still running as the light begins (right for a "
-                "command that exposes the whole shot, late for one that only opens the shutter)");
-        }
-        if (last_register == kLit && reg != kLit) {
-          r.lit_end_host_s = now;
-          event("lit part ends");
-          fire_end_hook();
-        }
-        last_register = reg;
-      }
-      if (!safety_normal(s.safety_mode)) {
-        end = ShootEnd::protective_stop;
-        r.reason = "the arm went into a " + safety_text(s.safety_mode) +
-                   " during the shoot: the display was dark from that moment; clear it on the "
-                   "teach pendant, find what it hit or which limit it reached, and shoot again";
-        break;
-      }
-      if (started && s.runtime_state == 1) done = true;
-    }
-    if (end) break;
-    if (!start_hook.started() && !o.on_lit_start.empty() && now >= start_hook_at &&
-        r.lit_end_host_s == 0) {
-      event("running --on-lit-start");
-      start_hook.start();
-    }
-    end_hook.poll();
-    if (start_hook.started() && start_hook.poll() && start_hook.run().exit_status != 0 &&
-        r.lit_end_host_s == 0) {
-      end = ShootEnd::hook_failed;
-      r.reason = "--on-lit-start failed (exit status " +
-                 std::to_string(start_hook.run().exit_status) +
-                 "): the camera did not open its shutter, so the program was stopped; run the "
-                 "command by hand to see why";
-    } else if (o.stop != nullptr && o.stop->load()) {
-      end = ShootEnd::interrupted;
-      r.reason = "the operator interrupted the shoot (Ctrl-C): the program was stopped";
-    } else if (now - last_sample_host > o.lost_after_s) {
-      end = ShootEnd::robot_lost;
-      r.reason = "the robot sent nothing for " + seconds_text(o.lost_after_s) +
-                 ": the shoot was stopped; check the network and the controller";
-    } else if (!started && now - sent_at > o.start_timeout_s) {
-      end = ShootEnd::timeout;
-      r.reason = "the program did not start within " + seconds_text(o.start_timeout_s) +
-                 " of sending it: is the arm in remote control, and is the program valid? "
-                 "(lightpaint robot send prints the controller's answer)";
-    } else if (now - sent_at > o.timeout_s) {
-      end = ShootEnd::timeout;
-      r.reason = "the program did not end within " + seconds_text(o.timeout_s) +
-                 " (--timeout): stopped it";
+      r_.hooks.push_back(h->run());
     }
   }
-  if (end) {
-    event(r.reason);
-    // A protective stop has stopped the program already; otherwise stop it (a lost robot may
-    // still answer on the dashboard).
-    if (*end != ShootEnd::protective_stop) stop_program();
-    fire_end_hook();
-  } else {
-    event("program ended");
-    fire_end_hook();  // a program that ended while lit
-  }
-  // A moment for the last dark frame to reach the display and be reported.
-  for (int i = 0; i < 30; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    start_hook.poll();
-    end_hook.poll();
-  }
-  finish_loop();
-  if (loop_error) std::rethrow_exception(loop_error);
-  r.frames = loop.records();
-  r.end = end.value_or(ShootEnd::finished);
 
-  // The shutter commands may still be busy (a camera downloading its picture).
-  const double wait_until = host_now_s() + o.hook_timeout_s;
-  while (!(start_hook.poll() && end_hook.poll()) && host_now_s() < wait_until &&
-         !(o.stop != nullptr && o.stop->load() && r.end != ShootEnd::interrupted))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  for (Hook* h : {&start_hook, &end_hook}) {
-    if (!h->started()) continue;
-    if (!h->poll()) {
-      h->kill_now();
-      event("--on-" + h->run().event + " still ran " + seconds_text(o.hook_timeout_s) +
-            " after the sweep (--hook-timeout): stopped it");
-    } else if (h->run().exit_status != 0) {
-      event("--on-" + h->run().event + " ended with exit status " +
-            std::to_string(h->run().exit_status));
-    }
-    r.hooks.push_back(h->run());
-  }
-  stream->drain(r.states);
-  order_by_timestamp(r.states);
-  return r;
+  LiveLoop& loop_;
+  FrameSink& sink_;
+  const ShootOptions& o_;
+  const std::optional<double> run_up_;
+  const double t0_;
+  ShootResult r_;
+  std::mutex events_mutex_;
+  std::unique_ptr<RtdeStream> stream_;
+  std::atomic<bool> stop_loop_{false};
+  std::thread loop_thread_;
+  std::exception_ptr loop_error_;
+  Hook start_hook_, end_hook_;
+  bool started_ = false, done_ = false, lit_seen_ = false, runup_seen_ = false;
+  int last_register_ = -1;
+  double start_hook_at_ = std::numeric_limits<double>::infinity();
+  double sent_at_ = 0, last_sample_host_ = 0;
+  std::optional<ShootEnd> end_;
+};
+
+}  // namespace
+
+ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
+  require_urscript_program(o.script);
+  if (!(o.timeout_s > 0 && o.start_timeout_s > 0 && o.hook_timeout_s >= 0 && o.lost_after_s > 0))
+    throw InputError("the shoot's timeouts must be positive");
+  if (!(o.shutter_lead_s >= 0 && o.shutter_lead_s < 3600))
+    throw InputError("the shutter's lead must be 0-3600 s");
+  ShootRun shoot(loop, sink, o);
+  shoot.connect_and_check();
+  shoot.start_loop();
+  shoot.send_program();
+  shoot.follow();
+  return shoot.finish();
 }
 
 }  // namespace lightpaint

@@ -6,6 +6,7 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/parse.hpp"
+#include "lightpaint/robot/urscript.hpp"
 
 namespace lightpaint {
 namespace {
@@ -59,6 +60,26 @@ void order_by_timestamp(std::vector<rtde::RobotState>& s) {
   s.erase(std::unique(s.begin(), s.end(),
                       [](const auto& a, const auto& b) { return a.timestamp == b.timestamp; }),
           s.end());
+}
+
+std::optional<FollowFigures> follow_figures(const std::vector<rtde::RobotState>& samples,
+                                            const ToolPath& path, double lit_start_m,
+                                            double lit_end_m, double requested_speed_m_s) {
+  std::vector<double> t;
+  std::vector<Pose> T;
+  std::vector<bool> lit;
+  bool any = false;
+  for (const auto& x : samples) {
+    if (x.output_int_register[kSweepRegister] == kIdle) continue;  // approach and return
+    t.push_back(x.timestamp);
+    T.push_back(pose_from_ur(x.actual_TCP_pose));
+    lit.push_back(x.output_int_register[kSweepRegister] == kLit);
+    any = any || lit.back();
+  }
+  if (t.size() < 2) return std::nullopt;
+  // A dry run says nothing lit: its lit part is then the path's, by arc length.
+  return compare_to_path(path, t, T, lit_start_m, lit_end_m, requested_speed_m_s,
+                         any ? &lit : nullptr);
 }
 
 }  // namespace lightpaint

@@ -4,10 +4,12 @@
 // one row per sample: the time in seconds (increasing), and T_base_tool (the display, or the
 // camera in kinetic mode) as UR writes it, a position in millimetres and a rotation vector.
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "lightpaint/core/pose.hpp"
 #include "lightpaint/robot/rtde_protocol.hpp"
+#include "lightpaint/robot/sweep.hpp"
 
 namespace lightpaint {
 
@@ -26,5 +28,12 @@ std::string pose_log_csv(const std::vector<rtde::RobotState>& samples);
 /// Restores time order by the controller's timestamps and drops duplicates (a reconnect can
 /// repeat a sample).
 void order_by_timestamp(std::vector<rtde::RobotState>& samples);
+
+/// How a program's recorded samples followed `path` (compare_to_path over the samples the program
+/// marked as moving, lit where it said lit, or by arc length in a dry run; the recorded TCP is
+/// the path's tool). Nothing with fewer than two such samples.
+std::optional<FollowFigures> follow_figures(const std::vector<rtde::RobotState>& samples,
+                                            const ToolPath& path, double lit_start_m,
+                                            double lit_end_m, double requested_speed_m_s);
 
 }  // namespace lightpaint
