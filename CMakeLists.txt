@@ -235,7 +235,8 @@ target_link_libraries(lightpaint PRIVATE lightpaint_flags lightpaint_slicing lig
   opencv_imgcodecs opencv_calib3d
   nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(lightpaint PRIVATE
-  LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LIGHTPAINT_VERSION="${PROJECT_VERSION}")
 # Every subcommand includes CLI11, nlohmann/json and Eigen (cli.hpp): parsed once for all of them
 # (a quarter of each file's compile time).
 target_precompile_headers(lightpaint PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>

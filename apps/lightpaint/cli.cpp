@@ -54,7 +54,11 @@ Vec3d parse_up(const std::string& text) {
 }
 
 void print_json(const nlohmann::json& j) {
-  std::cout << j.dump(2) << "\n";
+  std::cout << json_text(j, 2) << "\n";
+}
+
+std::string json_text(const nlohmann::json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 nlohmann::json to_json(const Vec3d& v) {

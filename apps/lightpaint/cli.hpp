@@ -44,6 +44,9 @@ std::string pose_mm_text(const Pose& T);
 
 /// Prints a JSON document on stdout.
 void print_json(const nlohmann::json& j);
+/// A JSON document's text; text from outside (file names, model metadata) that is not UTF-8 is
+/// replaced (U+FFFD), not thrown on.
+std::string json_text(const nlohmann::json& j, int indent = -1);
 
 nlohmann::json to_json(const Vec3d& v);
 

@@ -75,7 +75,7 @@ int run_pattern(const PatternArgs& a) {
               p.first_corner_px.x(), p.first_corner_px.y(), p.board.origin_display_m->x() * 1000,
               p.board.origin_display_m->y() * 1000);
   std::printf("show it full screen, without scaling; put this in samples.json:\n  \"board\": %s\n",
-              j["board"].dump().c_str());
+              json_text(j["board"]).c_str());
   return 0;
 }
 
@@ -302,7 +302,7 @@ int run_poses(const PosesArgs& a) {
     list.push_back(std::vector<double>(p.begin(), p.end()));
   }
   const json j = {{"setup", std::string(to_string(setup))}, {"robot_poses", list}};
-  write_text_file(a.out, j.dump(1) + "\n");
+  write_text_file(a.out, json_text(j, 1) + "\n");
   if (a.json) {
     print_json({{"poses_file", a.out}, {"count", poses.size()}, {"robot_poses", list}});
     return 0;

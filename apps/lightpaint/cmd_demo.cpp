@@ -167,7 +167,7 @@ int run_demo(const DemoArgs& args) {
       {"compare", pa.compare},
       {"seconds", ms_since(start) / 1000.0},
   };
-  write_text_file(std::filesystem::path(args.out) / "report.json", j.dump(2) + "\n");
+  write_text_file(std::filesystem::path(args.out) / "report.json", json_text(j, 2) + "\n");
   if (args.json) {
     print_json(j);
     return 0;

@@ -76,7 +76,14 @@ int run_frames(const FramesArgs& a) {
 
   const fs::path out = a.out;
   const bool video = is_video(out);
-  if (!video) fs::create_directories(out);
+  if (!video) {
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec || !fs::is_directory(out))
+      throw InputError("--out " + a.out + ": cannot create the folder (" +
+                       (ec ? ec.message() : std::string("a file is in the way")) +
+                       "): give a folder that can be written");
+  }
   Progress bar("frames", stations.size());
   Frame frame;
   double render_ms = 0, worst_ms = 0;

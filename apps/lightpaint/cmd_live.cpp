@@ -183,7 +183,7 @@ std::unique_ptr<LiveSetup> set_up_live(const LiveArgs& a) {
                                 {"operator_url", web->operator_url()},
                                 {"web_host", a.web_host},
                                 {"web_port", web->port()}};
-      std::puts(urls.dump().c_str());
+      std::puts(json_text(urls).c_str());
       std::fflush(stdout);
     } else {
       std::printf("display page: %s\noperator page: %s\n", web->display_url().c_str(),
@@ -264,7 +264,7 @@ LiveOptions live_options(const LiveArgs& a, LiveSetup& su, LiveStatus& status, c
                       {"photon_p99_ms", s.photon_ms.p99},
                       {"bytes_p50", s.bytes.p50},
                       {"seconds", s.seconds}};
-    web->set_status(st.dump());
+    web->set_status(json_text(st));
   };
   return o;
 }
@@ -359,7 +359,7 @@ int run_live(const LiveArgs& a) {
   if (su->window) j["window"] = window_json(*su);
   if (!a.log.empty()) j["frame_log"] = a.log;
   if (a.json)
-    std::puts(j.dump().c_str());
+    std::puts(json_text(j).c_str());
   else
     print_live_summary(sum, o.auto_latency);
   return 0;  // Ctrl-C is how a live run without --duration ends
@@ -572,9 +572,9 @@ int run_shoot_command(const ShootArgs& s) {
   j["pose_log"] =
       r.states.empty() ? nlohmann::json() : nlohmann::json((dir / "poses.csv").string());
   j["preview"] = preview_shown(s, *su, r, dir);
-  write_text_file((dir / "shoot.json").string(), j.dump(2) + "\n");
+  write_text_file((dir / "shoot.json").string(), json_text(j, 2) + "\n");
   if (a.json)
-    std::puts(j.dump().c_str());
+    std::puts(json_text(j).c_str());
   else
     print_shoot(j, r, so.live.auto_latency, dir);
   if (r.end == ShootEnd::interrupted) return 130;

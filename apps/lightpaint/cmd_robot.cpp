@@ -82,7 +82,8 @@ std::unique_ptr<RtdeClient> start_client(const std::string& host, int port, cons
 
 int run_record(const RecordArgs& a) {
   if (a.out.empty()) throw InputError("give --out poses.csv");
-  if (a.duration_s < 0) throw InputError("--duration must be positive (0: until Ctrl-C)");
+  if (!(a.duration_s >= 0 && a.duration_s < 1e9))
+    throw InputError("--duration must be a number of seconds >= 0 (0: until Ctrl-C)");
   const auto client_ptr = start_client(a.host, a.port, "--port", a.frequency);
   RtdeClient& client = *client_ptr;
   catch_interrupt();
@@ -252,7 +253,8 @@ int run_sim(const SimArgs& a) {
   o.powered = !a.power_off;
   o.programs_dir = a.programs;
   if (!a.quiet) o.log = [](const std::string& l) { std::cerr << l << "\n"; };
-  if (a.duration_s < 0) throw InputError("--duration must be positive (0: until Ctrl-C)");
+  if (!(a.duration_s >= 0 && a.duration_s < 1e9))
+    throw InputError("--duration must be a number of seconds >= 0 (0: until Ctrl-C)");
   SimRobot sim(o);
   sim.start();
   std::cout << "{\"rtde_port\": " << sim.rtde_port() << ", \"script_port\": " << sim.script_port()

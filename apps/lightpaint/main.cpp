@@ -1,4 +1,5 @@
 // lightpaint: computational light painting and kinetic photography.
+#include <filesystem>
 #include <iostream>
 
 #include "cli.hpp"
@@ -7,6 +8,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"lightpaint: computational light painting and kinetic photography"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("lightpaint ") + LIGHTPAINT_VERSION);
   lightpaint::cli::Action run;
   lightpaint::cli::add_info(app, run);
   lightpaint::cli::add_slice(app, run);
@@ -34,6 +36,17 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::bad_alloc&) {
     std::cerr << "lightpaint: error: out of memory\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the command could not read or write: the input's.
+    std::cerr << "lightpaint: error: " << e.what() << ": check the path and its permissions\n";
+    return 2;
+  } catch (const std::exception& e) {
+    // Not expected: said as it is, with the documented status for failures.
+    std::cerr << "lightpaint: error: " << e.what() << " (please report this)\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "lightpaint: error: an unknown failure (please report this)\n";
     return 1;
   }
 }

@@ -110,7 +110,13 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
                    {"proxy_decimated", p.proxy.decimated}};
   j["notes"] = p.notes;
   j["seconds"] = p.seconds;
-  return j.dump(1) + "\n";
+  try {
+    return j.dump(1) + "\n";
+  } catch (const nlohmann::json::type_error&) {
+    // JSON is UTF-8: a model path that is not cannot be written, nor found again if replaced.
+    throw InputError("the model's path " + model_file +
+                     " is not valid UTF-8, which a plan file cannot hold: rename the file");
+  }
 }
 
 namespace {

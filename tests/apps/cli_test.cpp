@@ -39,6 +39,29 @@ TEST(CliInfo, missing_model_exits_2_with_a_message) {
   EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
 }
 
+TEST(CliInfo, a_file_name_that_is_not_utf8_is_reported_not_crashed_on) {
+  const fs::path dir = temp_dir("info-latin1");
+  const fs::path model = dir / "dino\xe9.off";  // Latin-1, not UTF-8
+  fs::copy_file(kTriceratops, model);
+  const Result r = run("info '" + model.string() + "' --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // valid JSON: the byte replaced
+  EXPECT_GT(j["triangles"].get<int>(), 0);
+  // A plan cannot record such a path (JSON is UTF-8): refused, with what to do.
+  const Result p = run("plan '" + model.string() + "' --out " + (dir / "plan.json").string());
+  EXPECT_EQ(p.code, 2) << p.err;
+  EXPECT_NE(p.err.find("rename the file"), std::string::npos) << p.err;
+  EXPECT_FALSE(fs::exists(dir / "plan.json"));
+}
+
+TEST(Cli, version_and_no_subcommand) {
+  Result r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind("lightpaint 0.", 0), 0u) << r.out;
+  r = run("");
+  EXPECT_EQ(r.code, 2);
+}
+
 TEST(CliSlice, json_contour_of_the_dragon) {
   const Result r = run("slice " + kDragon + " --normal 0,0,1 --offset -980 --json");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -492,6 +515,8 @@ TEST(CliFrames, bad_input_exits_with_status_2) {
       {"frames " + plan + " --color texture --out " + (dir / "f").string(), "texture"},
       {"frames " + plan + " --line-width-mm 0 --out " + (dir / "f").string(), "line-width"},
       {"frames " + plan + " --mode thick --out " + (dir / "f").string(), "frame mode"},
+      // A folder that cannot be made (a file is in the way): an error, not a crash.
+      {"frames " + plan + " --out " + (dir / "plan.json" / "f").string(), "cannot create"},
   };
   for (const Case& c : cases) {
     r = run(c.args);

@@ -181,6 +181,9 @@ TEST(CliRobot, bad_robot_and_simulator_flags_are_clear_errors) {
   EXPECT_NE(r.err.find("--drop-rate"), std::string::npos) << r.err;
   r = run("sim-robot --robot ur11 --duration 1");
   EXPECT_EQ(r.code, 2);
+  r = run("sim-robot --duration nan");  // used to run forever
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--duration"), std::string::npos) << r.err;
   r = run("robot send /no/such.script --robot 127.0.0.1");
   EXPECT_EQ(r.code, 2);
 }
