@@ -186,6 +186,128 @@ Pose LiveLoop::content(const Pose& T_base_tool) const {
   return scene_.T_base_model.inverse() * T_base_tool;
 }
 
+namespace {
+// What the sink's presentation reports say: the display latency (ready -> presented, the
+// running median of 32) and how long a frame stays on the display (the interval between
+// presentations): a frame's light is centred half of it after its presentation, so that is
+// where the prediction aims.
+struct DisplayTiming {
+  explicit DisplayTiming(double given_latency_s) : latency_s(given_latency_s) {}
+  void presented(double ready_host_s, double host_s, bool measure_latency) {
+    latency.add(host_s - ready_host_s);
+    if (measure_latency) latency_s = latency.median();
+    if (last_presented_s > 0 && host_s > last_presented_s && host_s - last_presented_s < 0.25) {
+      hold.add(host_s - last_presented_s);
+      hold_s = hold.median();
+    }
+    last_presented_s = std::max(last_presented_s, host_s);
+  }
+  RollingMedian latency, hold;
+  double latency_s, hold_s = 1.0 / 60, last_presented_s = -1;
+};
+
+// The latencies and sizes over the last 600 lit frames (the running figures, once a second).
+void recent_figures(const std::vector<FrameRecord>& records, LiveSummary& sum) {
+  std::vector<double> ready, photon, bytes;
+  for (std::size_t i = records.size() > 600 ? records.size() - 600 : 0; i < records.size(); ++i) {
+    const FrameRecord& r = records[i];
+    if (r.state != GateState::lit) continue;
+    ready.push_back((r.ready_host_s - r.arrival_host_s) * 1e3);
+    bytes.push_back(r.bytes);
+    if (!std::isnan(r.presented_host_s))
+      photon.push_back((r.presented_host_s - r.measured_host_s) * 1e3);
+  }
+  sum.bytes = percentiles(bytes);
+  sum.ready_ms = percentiles(ready);
+  sum.photon_ms = percentiles(photon);
+}
+}  // namespace
+
+FrameRecord LiveLoop::make_frame(std::uint64_t sequence, const Prediction& p,
+                                 const std::optional<StreamSample>& newest, double now,
+                                 double horizon_s, VectorFrame& frame,
+                                 std::vector<std::uint8_t>& message, LiveSummary& sum) {
+  FrameRecord rec;
+  rec.sequence = sequence;
+  rec.state = p.state;
+  if (newest) {
+    rec.pose_t_s = newest->sample.t_s;
+    rec.measured_host_s = newest->measured_host_s;
+    rec.arrival_host_s = newest->arrival_host_s;
+    rec.T_measured = newest->sample.T_base_tool;
+  }
+  rec.s_measured_m = p.s_measured_m;
+  rec.s_predicted_m = p.s_predicted_m;
+  rec.speed_m_s = p.speed_m_s;
+  rec.horizon_s = horizon_s;
+  rec.T_predicted = p.T_predicted;
+  WireHeader header;
+  header.sequence = rec.sequence;
+  header.lit = p.lit();
+  header.pose_host_ms = rec.measured_host_s * 1e3;
+  if (p.lit()) {
+    // The neighbouring frames' poses one station along the path (slab, uniform brightness).
+    const double s = p.s_predicted_m;
+    const Pose T = content(p.T_predicted);
+    const Pose prev = content(path_.at(std::max(path_.start(), s - spacing_)));
+    const Pose next = content(path_.at(std::min(path_.end(), s + spacing_)));
+    renderer_.render_vector(T, frame, s - spacing_ >= path_.start() ? &prev : nullptr,
+                            s + spacing_ <= path_.end() ? &next : nullptr);
+    rec.crossings = static_cast<std::uint32_t>(renderer_.last_contour().triangles_crossed);
+    if (newest && now - newest->arrival_host_s > scene_.predictor.max_age_s) ++sum.stale_lit;
+  }
+  rec.ready_host_s = host_now_s();
+  header.ready_host_ms = rec.ready_host_s * 1e3;
+  encode_frame(header, frame, message);
+  rec.bytes = static_cast<std::uint32_t>(message.size());
+  return rec;
+}
+
+// The run's figures from its frame log (and, where the stream knows it, the truth).
+void LiveLoop::final_figures(const PoseStream& stream, bool predict, double hold_s,
+                             LiveSummary& sum) {
+  sum.frames = records_.size();
+  sum.lit = sum.dark = 0;
+  std::vector<double> ready, photon, bytes;
+  double displacement = 0, uncompensated = 0, worst = 0;
+  std::size_t with_truth = 0;
+  const double half_refresh = 0.5 / 60;
+  for (FrameRecord& r : records_) {
+    const bool lit = r.state == GateState::lit;
+    sum.lit += lit;
+    sum.dark += !lit;
+    const bool sent = !std::isnan(r.sent_host_s), shown = !std::isnan(r.presented_host_s);
+    sum.sent += sent;
+    sum.presented += shown;
+    if (!sent && !shown) ++sum.superseded;
+    if (!lit) continue;
+    ready.push_back((r.ready_host_s - r.arrival_host_s) * 1e3);
+    if (sent || shown) bytes.push_back(r.bytes);
+    if (!shown) continue;
+    photon.push_back((r.presented_host_s - r.measured_host_s) * 1e3);
+    // Aimed at the middle of its time on the display (hold_s / 2 after its presentation).
+    if (predict &&
+        r.presented_host_s + hold_s / 2 - (r.measured_host_s + r.horizon_s) > half_refresh)
+      ++sum.late;
+    if (const std::optional<LivePose> truth = stream.truth(r.presented_host_s + hold_s / 2)) {
+      r.s_true_m = path_.nearest_s(truth->T_base_tool.translation(), r.s_predicted_m);
+      const double d = std::abs(r.s_predicted_m - r.s_true_m);
+      displacement += d;
+      uncompensated += std::abs(r.s_measured_m - r.s_true_m);
+      worst = std::max(worst, d);
+      ++with_truth;
+    }
+  }
+  sum.ready_ms = percentiles(ready);
+  sum.photon_ms = percentiles(photon);
+  sum.bytes = percentiles(bytes);
+  if (with_truth > 0) {
+    sum.mean_displacement_mm = displacement / static_cast<double>(with_truth) * 1e3;
+    sum.max_displacement_mm = worst * 1e3;
+    sum.mean_uncompensated_mm = uncompensated / static_cast<double>(with_truth) * 1e3;
+  }
+}
+
 LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions& o) {
   const RealtimeScope realtime(o.realtime);
   PlanPredictor predictor(path_, scene_.predictor);
@@ -196,12 +318,10 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
   std::vector<SinkReport> reports;
   reports.reserve(4096);
   VectorFrame frame;
-  RollingMedian display_latency, hold;
   LiveSummary sum;
-  double latency_s = o.display_latency_s;
-  // How long a frame stays on the display (the interval between presentations): a frame's light
-  // is centred half of it after its presentation, so that is where the prediction aims.
-  double hold_s = 1.0 / 60, last_presented_s = -1;
+  DisplayTiming timing(o.display_latency_s);
+  const double& latency_s = timing.latency_s;
+  const double& hold_s = timing.hold_s;
   double last_ready_s = 0.0005;  // the previous frame's arrival -> ready, expected for this one
   GateState last_state = GateState::no_pose;
   bool last_published_lit = true;  // so that the first frame (dark) is published
@@ -220,14 +340,7 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
         f.sent_host_s = r.host_s;
       } else {
         f.presented_host_s = r.host_s;
-        display_latency.add(r.host_s - f.ready_host_s);
-        if (o.auto_latency) latency_s = display_latency.median();
-        if (last_presented_s > 0 && r.host_s > last_presented_s &&
-            r.host_s - last_presented_s < 0.25) {
-          hold.add(r.host_s - last_presented_s);
-          hold_s = hold.median();
-        }
-        last_presented_s = std::max(last_presented_s, r.host_s);
+        timing.presented(f.ready_host_s, r.host_s, o.auto_latency);
       }
     }
   };
@@ -263,19 +376,7 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
       // The figures so far, the latencies over the last 600 frames (once a second).
       next_progress = now + 1;
       sum.seconds = now - start;
-      std::vector<double> ready, photon, bytes;
-      for (std::size_t i = records_.size() > 600 ? records_.size() - 600 : 0; i < records_.size();
-           ++i) {
-        const FrameRecord& r = records_[i];
-        if (r.state != GateState::lit) continue;
-        ready.push_back((r.ready_host_s - r.arrival_host_s) * 1e3);
-        bytes.push_back(r.bytes);
-        if (!std::isnan(r.presented_host_s))
-          photon.push_back((r.presented_host_s - r.measured_host_s) * 1e3);
-      }
-      sum.bytes = percentiles(bytes);
-      sum.ready_ms = percentiles(ready);
-      sum.photon_ms = percentiles(photon);
+      recent_figures(records_, sum);
       sum.display_latency_ms = latency_s * 1e3;
       o.on_progress(sum);
     }
@@ -299,39 +400,8 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
     if (!got && !p.lit() && !last_published_lit) continue;
     if (!got && p.lit()) continue;  // the same pose again: the frame already sent stands
 
-    FrameRecord rec;
-    rec.sequence = ++seq_out;
-    rec.state = p.state;
-    if (newest) {
-      rec.pose_t_s = newest->sample.t_s;
-      rec.measured_host_s = newest->measured_host_s;
-      rec.arrival_host_s = newest->arrival_host_s;
-      rec.T_measured = newest->sample.T_base_tool;
-    }
-    rec.s_measured_m = p.s_measured_m;
-    rec.s_predicted_m = p.s_predicted_m;
-    rec.speed_m_s = p.speed_m_s;
-    rec.horizon_s = o.predict ? horizon : 0;
-    rec.T_predicted = p.T_predicted;
-    WireHeader header;
-    header.sequence = rec.sequence;
-    header.lit = p.lit();
-    header.pose_host_ms = rec.measured_host_s * 1e3;
-    if (p.lit()) {
-      // The neighbouring frames' poses one station along the path (slab, uniform brightness).
-      const double s = p.s_predicted_m;
-      const Pose T = content(p.T_predicted);
-      const Pose prev = content(path_.at(std::max(path_.start(), s - spacing_)));
-      const Pose next = content(path_.at(std::min(path_.end(), s + spacing_)));
-      renderer_.render_vector(T, frame, s - spacing_ >= path_.start() ? &prev : nullptr,
-                              s + spacing_ <= path_.end() ? &next : nullptr);
-      rec.crossings = static_cast<std::uint32_t>(renderer_.last_contour().triangles_crossed);
-      if (newest && now - newest->arrival_host_s > scene_.predictor.max_age_s) ++sum.stale_lit;
-    }
-    rec.ready_host_s = host_now_s();
-    header.ready_host_ms = rec.ready_host_s * 1e3;
-    encode_frame(header, frame, message);
-    rec.bytes = static_cast<std::uint32_t>(message.size());
+    const FrameRecord rec =
+        make_frame(++seq_out, p, newest, now, o.predict ? horizon : 0, frame, message, sum);
     if (newest) last_ready_s = rec.ready_host_s - now;
     sink.publish(rec.sequence, message);
     last_published_lit = p.lit();
@@ -349,50 +419,10 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
 
   // The figures.
   sum.seconds = end - start;
-  sum.frames = records_.size();
-  sum.lit = sum.dark = 0;
   sum.realtime = realtime.granted();
-  std::vector<double> ready, photon, bytes;
-  double displacement = 0, uncompensated = 0, worst = 0;
-  std::size_t with_truth = 0;
-  const double half_refresh = 0.5 / 60;
-  for (std::size_t i = 0; i < records_.size(); ++i) {
-    FrameRecord& r = records_[i];
-    const bool lit = r.state == GateState::lit;
-    sum.lit += lit;
-    sum.dark += !lit;
-    const bool sent = !std::isnan(r.sent_host_s), shown = !std::isnan(r.presented_host_s);
-    sum.sent += sent;
-    sum.presented += shown;
-    if (!sent && !shown) ++sum.superseded;
-    if (!lit) continue;
-    ready.push_back((r.ready_host_s - r.arrival_host_s) * 1e3);
-    if (sent || shown) bytes.push_back(r.bytes);
-    if (!shown) continue;
-    photon.push_back((r.presented_host_s - r.measured_host_s) * 1e3);
-    // Aimed at the middle of its time on the display (hold_s / 2 after its presentation).
-    if (o.predict &&
-        r.presented_host_s + hold_s / 2 - (r.measured_host_s + r.horizon_s) > half_refresh)
-      ++sum.late;
-    if (const std::optional<LivePose> truth = stream.truth(r.presented_host_s + hold_s / 2)) {
-      r.s_true_m = path_.nearest_s(truth->T_base_tool.translation(), r.s_predicted_m);
-      const double d = std::abs(r.s_predicted_m - r.s_true_m);
-      displacement += d;
-      uncompensated += std::abs(r.s_measured_m - r.s_true_m);
-      worst = std::max(worst, d);
-      ++with_truth;
-    }
-  }
-  sum.ready_ms = percentiles(ready);
-  sum.photon_ms = percentiles(photon);
-  sum.bytes = percentiles(bytes);
   sum.display_latency_ms = latency_s * 1e3;
   sum.hold_ms = hold_s * 1e3;
-  if (with_truth > 0) {
-    sum.mean_displacement_mm = displacement / static_cast<double>(with_truth) * 1e3;
-    sum.max_displacement_mm = worst * 1e3;
-    sum.mean_uncompensated_mm = uncompensated / static_cast<double>(with_truth) * 1e3;
-  }
+  final_figures(stream, o.predict, hold_s, sum);
   return sum;
 }
 

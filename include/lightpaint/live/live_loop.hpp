@@ -187,6 +187,11 @@ class LiveLoop {
   ToolPath path_;
   // The frame's content (a display pose in the model frame) for a tool pose of the path.
   Pose content(const Pose& T_base_tool) const;
+  // One frame: drawn for the prediction (dark when the gate is closed), encoded into `message`.
+  FrameRecord make_frame(std::uint64_t sequence, const Prediction& p,
+                         const std::optional<StreamSample>& newest, double now, double horizon_s,
+                         VectorFrame& frame, std::vector<std::uint8_t>& message, LiveSummary& sum);
+  void final_figures(const PoseStream& stream, bool predict, double hold_s, LiveSummary& sum);
   double lit_start_ = 0, lit_end_ = 0, spacing_ = 0;
   FrameRenderer renderer_;
   std::vector<FrameRecord> records_;
