@@ -68,6 +68,8 @@ add_library(lightpaint_core
   src/core/subdivide.cpp
 )
 target_include_directories(lightpaint_core PUBLIC include)
+# Headers that are not the library's interface live beside their sources (src/<layer>/).
+target_include_directories(lightpaint_core PRIVATE src)
 target_link_libraries(lightpaint_core PUBLIC Eigen3::Eigen PRIVATE lightpaint_flags)
 
 # --- slicing: plane cuts, the paper's octree, the default BVH, stitching, texture colours -------
@@ -83,6 +85,7 @@ add_library(lightpaint_slicing
   src/slicing/traversal.cpp
 )
 target_link_libraries(lightpaint_slicing PUBLIC lightpaint_core PRIVATE lightpaint_flags)
+target_include_directories(lightpaint_slicing PRIVATE src)
 
 # --- io: model files (Assimp), images (OpenCV), atomic writes ----------------------------------
 add_library(lightpaint_io

@@ -4,7 +4,7 @@
 #include <numeric>
 
 #include "lightpaint/core/aabb.hpp"
-#include "lightpaint/core/huge_pages.hpp"
+#include "core/huge_pages.hpp"
 #include "lightpaint/core/morton.hpp"
 
 namespace lightpaint {

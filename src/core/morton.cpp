@@ -1,6 +1,6 @@
 #include "lightpaint/core/morton.hpp"
 
-#include "lightpaint/core/huge_pages.hpp"
+#include "core/huge_pages.hpp"
 
 #include <algorithm>
 #include <array>

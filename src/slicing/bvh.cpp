@@ -1,4 +1,4 @@
-#include "lightpaint/slicing/bvh.hpp"
+#include "slicing/bvh.hpp"
 
 #include <immintrin.h>
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "lightpaint/core/error.hpp"
-#include "lightpaint/core/huge_pages.hpp"
+#include "core/huge_pages.hpp"
 
 namespace lightpaint {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "lightpaint/core/error.hpp"
-#include "lightpaint/core/huge_pages.hpp"
+#include "core/huge_pages.hpp"
 #include "lightpaint/core/mesh_topology.hpp"  // weld_by_position
 #include "lightpaint/core/morton.hpp"
 

@@ -1,7 +1,7 @@
 #include "lightpaint/slicing/slicer.hpp"
 
 #include "lightpaint/core/error.hpp"
-#include "lightpaint/slicing/bvh.hpp"
+#include "slicing/bvh.hpp"
 #include "lightpaint/slicing/octree.hpp"
 #include "lightpaint/slicing/slice_mesh.hpp"
 #include "lightpaint/slicing/stitcher.hpp"

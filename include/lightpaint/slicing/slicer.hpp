@@ -15,7 +15,7 @@ class Stitcher;
 
 enum class SliceMethod {
   automatic,  ///< the fastest: bvh
-  bvh,        ///< lightpaint's default structure (slicing/bvh.hpp)
+  bvh,        ///< lightpaint's default structure (src/slicing/bvh.hpp)
   octree,     ///< the paper's AABB octree (§3.3.1)
   traversal,  ///< every triangle tested (the paper's baseline)
 };
