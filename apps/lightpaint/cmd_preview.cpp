@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -49,26 +48,6 @@ std::pair<int, int> parse_size(const std::string& text) {
   if (w < 16 || h < 16 || w > 16384 || h > 16384)
     throw InputError("--image-size " + text + ": each side must be 16 to 16384 pixels");
   return {w, h};
-}
-
-// Applies a calibrated camera's lens distortion to an image rendered through the ideal pinhole
-// with the same K: each output (distorted) pixel takes the ideal image at its undistorted place.
-cv::Mat distort(const cv::Mat& ideal, const CameraModel& cam) {
-  std::vector<cv::Point2f> pixels;
-  pixels.reserve(static_cast<std::size_t>(ideal.cols) * ideal.rows);
-  for (int y = 0; y < ideal.rows; ++y)
-    for (int x = 0; x < ideal.cols; ++x)
-      pixels.emplace_back(static_cast<float>(x), static_cast<float>(y));
-  cv::Mat K(3, 3, CV_64F), D(1, 5, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) K.at<double>(r, c) = cam.K(r, c);
-  for (int i = 0; i < 5; ++i) D.at<double>(0, i) = cam.dist[static_cast<std::size_t>(i)];
-  std::vector<cv::Point2f> ideal_at;
-  cv::undistortPoints(pixels, ideal_at, K, D, cv::noArray(), K);
-  cv::Mat map(ideal.rows, ideal.cols, CV_32FC2, ideal_at.data());
-  cv::Mat out;
-  cv::remap(ideal, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  return out;
 }
 
 cv::Mat to_mat(const Image& img) {
@@ -211,15 +190,15 @@ PreviewResult run_preview(const PreviewArgs& a) {
   Image reference = ex.reference;
   std::vector<std::uint16_t> lin =
       a.linear.empty() ? std::vector<std::uint16_t>{} : linear16(ex, a.ev);
+  if (has_distortion) {
+    photo = distort_image(photo, calibrated);
+    reference = distort_image(reference, calibrated);
+    if (!lin.empty()) lin = distort_rgb16(lin, ex.width, ex.height, calibrated);
+  }
   cv::Mat lin_mat;
   if (!lin.empty()) {
     cv::Mat rgb(ex.height, ex.width, CV_16UC3, lin.data());
     cv::cvtColor(rgb, lin_mat, cv::COLOR_RGB2BGR);
-  }
-  if (has_distortion) {
-    photo = from_mat(distort(to_mat(photo), calibrated));
-    reference = from_mat(distort(to_mat(reference), calibrated));
-    if (!lin_mat.empty()) lin_mat = distort(lin_mat, calibrated);
   }
   if (!a.out.empty()) write_image(a.out, photo);
   if (!a.reference.empty()) write_image(a.reference, reference);

@@ -2,6 +2,8 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace lightpaint {
 
@@ -58,6 +60,47 @@ Vec3d unproject(const CameraModel& camera, const Vec2d& pixel) {
     p -= J.lu().solve(r);
   }
   return {p.x(), p.y(), 1.0};
+}
+
+namespace {
+// Each distorted pixel's place in the ideal image, as a remap table.
+cv::Mat ideal_places(int width, int height, const CameraModel& cam) {
+  std::vector<cv::Point2f> pixels;
+  pixels.reserve(static_cast<std::size_t>(width) * height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      pixels.emplace_back(static_cast<float>(x), static_cast<float>(y));
+  cv::Mat K(3, 3, CV_64F), D(1, 5, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K.at<double>(r, c) = cam.K(r, c);
+  for (int i = 0; i < 5; ++i) D.at<double>(0, i) = cam.dist[static_cast<std::size_t>(i)];
+  std::vector<cv::Point2f> ideal;
+  cv::undistortPoints(pixels, ideal, K, D, cv::noArray(), K);
+  return cv::Mat(height, width, CV_32FC2, ideal.data()).clone();
+}
+}  // namespace
+
+Image distort_image(const Image& ideal, const CameraModel& camera) {
+  const cv::Mat map = ideal_places(ideal.width, ideal.height, camera);
+  const cv::Mat in(ideal.height, ideal.width, CV_8UC4,
+                   const_cast<std::uint8_t*>(ideal.rgba.data()));
+  cv::Mat out;
+  cv::remap(in, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  Image img;
+  img.width = out.cols;
+  img.height = out.rows;
+  img.rgba.assign(out.datastart, out.dataend);
+  return img;
+}
+
+std::vector<std::uint16_t> distort_rgb16(const std::vector<std::uint16_t>& rgb, int width,
+                                         int height, const CameraModel& camera) {
+  const cv::Mat map = ideal_places(width, height, camera);
+  const cv::Mat in(height, width, CV_16UC3, const_cast<std::uint16_t*>(rgb.data()));
+  cv::Mat out;
+  cv::remap(in, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  return std::vector<std::uint16_t>(reinterpret_cast<const std::uint16_t*>(out.datastart),
+                                    reinterpret_cast<const std::uint16_t*>(out.dataend));
 }
 
 }  // namespace lightpaint

@@ -141,5 +141,48 @@ TEST(BoardPose, recovers_the_pose_of_exact_corners) {
   }
 }
 
+TEST(CameraModel, distorting_an_image_moves_each_point_where_the_lens_projects_it) {
+  CameraModel cam = ideal_camera(320, 240, 300);
+  // A white dot at the ideal (pinhole) image of a ray off-axis.
+  const Vec3d ray(0.4, -0.3, 1.0);
+  const Vec2d ideal(cam.K(0, 0) * ray.x() / ray.z() + cam.K(0, 2),
+                    cam.K(1, 1) * ray.y() / ray.z() + cam.K(1, 2));
+  Image img;
+  img.width = 320;
+  img.height = 240;
+  img.rgba.assign(320 * 240 * 4, 0);
+  for (int y = -1; y <= 1; ++y)
+    for (int x = -1; x <= 1; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(std::lround(ideal.y()) + y) * 320 +
+                             static_cast<std::size_t>(std::lround(ideal.x()) + x)) *
+                            4;
+      img.rgba[i] = img.rgba[i + 1] = img.rgba[i + 2] = img.rgba[i + 3] = 255;
+    }
+  // No distortion: the same image.
+  EXPECT_EQ(distort_image(img, cam).rgba, img.rgba);
+  // Barrel distortion: the dot lands where the lens model projects the ray.
+  cam.dist = {-0.25, 0.05, 0.001, -0.0005, 0};
+  const Image out = distort_image(img, cam);
+  double sx = 0, sy = 0, sw = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const double w = out.rgba[(static_cast<std::size_t>(y) * 320 + x) * 4];
+      sx += w * x, sy += w * y, sw += w;
+    }
+  ASSERT_GT(sw, 0);
+  const Vec2d expected = project(cam, ray);
+  const Vec2d rounded(std::lround(ideal.x()), std::lround(ideal.y()));
+  // The dot was drawn at the rounded ideal pixel: allow that rounding, scaled by the lens.
+  EXPECT_NEAR(sx / sw, expected.x() + (rounded.x() - ideal.x()), 0.6);
+  EXPECT_NEAR(sy / sw, expected.y() + (rounded.y() - ideal.y()), 0.6);
+  EXPECT_GT((expected - ideal).norm(), 5);  // the lens moved it visibly
+  // 16-bit RGB the same way.
+  std::vector<std::uint16_t> rgb(320 * 240 * 3, 0);
+  for (std::size_t i = 0; i < 320 * 240; ++i) rgb[3 * i] = img.rgba[4 * i] * 257;
+  const std::vector<std::uint16_t> d16 = distort_rgb16(rgb, 320, 240, cam);
+  for (std::size_t i = 0; i < 320 * 240; ++i)
+    EXPECT_NEAR(d16[3 * i], out.rgba[4 * i] * 257, 257 * 1.5) << i;
+}
+
 }  // namespace
 }  // namespace lightpaint

@@ -3,8 +3,11 @@
 // `camera.json` (docs/calibration-files.md).
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <string_view>
+#include <vector>
 
+#include "lightpaint/core/image.hpp"
 #include "lightpaint/core/types.hpp"
 
 namespace lightpaint {
@@ -19,6 +22,13 @@ struct CameraModel {
 /// A camera without distortion: `width` x `height` pixels, focal length `focal_px`, principal
 /// point at the image centre.
 CameraModel ideal_camera(int width, int height, double focal_px);
+
+/// The camera's lens distortion applied to an image made through its ideal pinhole (the same K):
+/// each output pixel takes the ideal image at its undistorted place (bilinear, black outside).
+Image distort_image(const Image& ideal, const CameraModel& camera);
+/// The same for 16-bit RGB (`rgb` holds width x height x 3 values).
+std::vector<std::uint16_t> distort_rgb16(const std::vector<std::uint16_t>& rgb, int width,
+                                         int height, const CameraModel& camera);
 
 /// Where a point in the camera frame (OpenCV: x right, y down, z forward) lands in the image, in
 /// pixels (pixel (0, 0)'s centre at (0, 0), as OpenCV). Templated for automatic differentiation.
