@@ -6,7 +6,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: setup build demo test bench figures asan fuzz format clean
+.PHONY: setup build demo test bench figures asan fuzz format format-check clean
 
 setup:
 	@scripts/setup
@@ -78,6 +78,10 @@ fuzz: setup
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+# CI: every C++ file as .clang-format writes it (make format fixes it).
+format-check:
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
 	rm -rf $(BUILD) build-asan build-fuzz out

@@ -282,20 +282,39 @@ struct PosesArgs {
   std::string camera, fixed, mount, setup = "display-on-robot", display = "ipad-pro-12.9";
   std::string out = "poses.json";
   int cols = 9, rows = 6, count = 20;
-  double near_m = 0.6, far_m = 1.2;
+  double near_mm = 600, far_mm = 1200;
+  double near_m = 0, far_m = 0;  // the old spellings, in metres
   bool json = false;
 };
+
+// A pose typed in metres where millimetres are asked for (the old unit of calibrate poses): a
+// translation of a few millimetres at most, but not zero, is refused with the conversion.
+Pose parse_pose_mm_checked(const std::string& text, const std::string& flag) {
+  const Pose T = parse_pose_mm(text, flag);
+  const double t_mm = T.translation().cwiseAbs().maxCoeff() * 1000;
+  if (t_mm > 0 && t_mm < 5)
+    throw InputError(flag + " " + text +
+                     ": the position is in millimetres (it was metres before): multiply x, y and z "
+                     "by 1000");
+  return T;
+}
 
 int run_poses(const PosesArgs& a) {
   check_board_dims(a.cols, a.rows);
   const CameraModel camera = read_camera_file(a.camera);
   const Setup setup = parse_setup(a.setup);
   const Board board = make_pattern(display_preset(a.display), a.cols, a.rows).board;
-  const Pose fixed = pose_from_ur(parse_ur_pose(a.fixed, "--fixed"));
-  const Pose mount = pose_from_ur(parse_ur_pose(a.mount, "--mount"));
+  const Pose fixed = parse_pose_mm_checked(a.fixed, "--fixed");
+  const Pose mount = parse_pose_mm_checked(a.mount, "--mount");
   if (a.count > 500) throw InputError("--count must be at most 500");
+  const double near_m = a.near_m > 0 ? a.near_m : a.near_mm / 1000;
+  const double far_m = a.far_m > 0 ? a.far_m : a.far_mm / 1000;
+  if (!(near_m > 0.05 && far_m > near_m && far_m < 20))
+    throw InputError(
+        "--near-mm and --far-mm: the board's distances from the camera, nearest "
+        "first, 50 mm to 20 m");
   const auto poses =
-      suggest_calibration_poses(setup, camera, board, fixed, mount, a.count, a.near_m, a.far_m);
+      suggest_calibration_poses(setup, camera, board, fixed, mount, a.count, near_m, far_m);
   json list = json::array();
   for (const Pose& T : poses) {
     const auto p = ur_from_pose(T);
@@ -384,19 +403,28 @@ void add_calibrate(CLI::App& app, Action& run) {
   CLI::App* po = cal->add_subcommand("poses", "Suggest robot poses for a calibration run");
   po->add_option("--camera", q->camera, "camera.json")->required();
   po->add_option("--fixed", q->fixed,
-                 "rough pose of the fixed camera (or display) in the base: x,y,z,rx,ry,rz")
+                 "rough pose of the fixed camera (or display) in the base: x,y,z (mm),rx,ry,rz "
+                 "(rad)")
       ->required();
   po->add_option("--mount", q->mount,
-                 "rough pose of the mounted display (or camera) on the flange: x,y,z,rx,ry,rz")
+                 "rough pose of the mounted display (or camera) on the flange: x,y,z (mm),rx,ry,rz "
+                 "(rad)")
       ->required();
   po->add_option("--setup", q->setup, "display-on-robot or camera-on-robot")->capture_default_str();
   po->add_option("--display", q->display, "the display showing the board")->capture_default_str();
   po->add_option("--cols", q->cols, "inner corners along a row")->capture_default_str();
   po->add_option("--rows", q->rows, "inner corners across rows")->capture_default_str();
   po->add_option("--count", q->count, "how many poses")->capture_default_str();
-  po->add_option("--near", q->near_m, "nearest board distance from the camera, m")
+  po->add_option("--near-mm", q->near_mm, "nearest board distance from the camera, mm")
       ->capture_default_str();
-  po->add_option("--far", q->far_m, "farthest board distance, m")->capture_default_str();
+  po->add_option("--far-mm", q->far_mm, "farthest board distance, mm")->capture_default_str();
+  // The old spellings, in metres, kept for scripts written before.
+  po->add_option("--near", q->near_m, "(old) nearest board distance, m")
+      ->excludes("--near-mm")
+      ->group("");
+  po->add_option("--far", q->far_m, "(old) farthest board distance, m")
+      ->excludes("--far-mm")
+      ->group("");
   po->add_option("--out", q->out, "poses file to write")->capture_default_str();
   po->add_flag("--json", q->json, "print the poses as JSON");
   po->callback([q, &run] { run = [q] { return run_poses(*q); }; });

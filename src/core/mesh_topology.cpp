@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
-#include "lightpaint/core/aabb.hpp"
 #include "core/huge_pages.hpp"
+#include "lightpaint/core/aabb.hpp"
 #include "lightpaint/core/morton.hpp"
 
 namespace lightpaint {

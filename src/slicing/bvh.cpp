@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "lightpaint/core/error.hpp"
 #include "core/huge_pages.hpp"
+#include "lightpaint/core/error.hpp"
 
 namespace lightpaint {
 namespace {

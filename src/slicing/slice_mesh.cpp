@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "lightpaint/core/error.hpp"
 #include "core/huge_pages.hpp"
+#include "lightpaint/core/error.hpp"
 #include "lightpaint/core/mesh_topology.hpp"  // weld_by_position
 #include "lightpaint/core/morton.hpp"
 

@@ -1,11 +1,11 @@
 #include "lightpaint/slicing/slicer.hpp"
 
 #include "lightpaint/core/error.hpp"
-#include "slicing/bvh.hpp"
 #include "lightpaint/slicing/octree.hpp"
 #include "lightpaint/slicing/slice_mesh.hpp"
 #include "lightpaint/slicing/stitcher.hpp"
 #include "lightpaint/slicing/traversal.hpp"
+#include "slicing/bvh.hpp"
 
 namespace lightpaint {
 

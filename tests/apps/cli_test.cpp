@@ -410,13 +410,29 @@ TEST(CliCalibrate, poses_suggests_the_count_asked_for) {
   Result r = run("calibrate studio --no-images --poses 3 --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   r = run("calibrate poses --camera " + (dir / "camera.json").string() +
-          " --fixed 1.2,0,0.5,1.2092,-1.2092,1.2092 --mount 0,0,0.05,0,0,0 --count 12 --out " +
+          " --fixed 1200,0,500,1.2092,-1.2092,1.2092 --mount 0,0,50,0,0,0 --count 12 --out " +
           (dir / "poses.json").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["count"], 12);
   EXPECT_EQ(j["robot_poses"].size(), 12u);
   EXPECT_EQ(j["robot_poses"][0].size(), 6u);
+  // Positions in millimetres, as everywhere: a pose typed in metres (the old unit) is refused
+  // with the conversion, and the old distance flags (metres) give the same poses as the new.
+  r = run("calibrate poses --camera " + (dir / "camera.json").string() +
+          " --fixed 1.2,0,0.5,1.2092,-1.2092,1.2092 --mount 0,0,50,0,0,0 --out " +
+          (dir / "p2.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("multiply x, y and z by 1000"), std::string::npos) << r.err;
+  const std::string base = "calibrate poses --camera " + (dir / "camera.json").string() +
+                           " --fixed 1200,0,500,1.2092,-1.2092,1.2092 --mount 0,0,50,0,0,0 ";
+  r = run(base + "--near 0.7 --far 1.1 --out " + (dir / "old.json").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Result mm =
+      run(base + "--near-mm 700 --far-mm 1100 --out " + (dir / "new.json").string() + " --json");
+  ASSERT_EQ(mm.code, 0) << mm.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["robot_poses"],
+            nlohmann::json::parse(mm.out)["robot_poses"]);
   fs::remove_all(dir);
 }
 
