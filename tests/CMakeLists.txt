@@ -76,6 +76,8 @@ foreach(case shoot photo access faults window)
     COMMAND ${LIGHTPAINT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live/browser_test.py
             $<TARGET_FILE:lightpaint> ${LIGHTPAINT_TEST_DATA}
             ${CMAKE_CURRENT_BINARY_DIR}/live-browser-${case} ${case})
-  set_tests_properties(LiveBrowser.${case} PROPERTIES TIMEOUT 300)
+  # One browser or window at a time: two headless Chromiums on this machine's two cores draw
+  # too few frames to judge either (measured: 194 presented where one alone presents 318).
+  set_tests_properties(LiveBrowser.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK live_display)
 endforeach()
 endif()

@@ -17,13 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-URPose parse_ur_pose(const std::string& text, const std::string& flag) {
-  const auto v =
-      parse_numbers(text, 6, flag, "x,y,z,rx,ry,rz (metres, rotation vector in radians)");
-  URPose p{};
-  std::copy(v.begin(), v.end(), p.begin());
-  return p;
-}
 
 void check_board_dims(int cols, int rows) {
   if (cols < 2 || rows < 2 || cols > 100 || rows > 100)

@@ -292,8 +292,12 @@ def case_photo(lp, data, work):
           % pv["exposure_s"])
     check(pv["mean_displacement_mm"] < 0.1, "the light where it belongs: %.3f mm"
           % pv["mean_displacement_mm"])
-    check(pv["coverage"] > planned["coverage"] - 0.02 and
-          pv["silhouette_iou"] > planned["silhouette_iou"] - 0.02, "the plan's photo, as shown")
+    # The plan's own photo has 240 frames a second, the page 60: its 0.3 mm line every 0.33 mm
+    # leaves slivers the plan's 0.08 mm spacing does not (0.984 against 1.000 here, alone).
+    check(pv["coverage"] > planned["coverage"] - 0.05 and
+          pv["silhouette_iou"] > planned["silhouette_iou"] - 0.02,
+          "the plan's photo, as shown: coverage %.3f (plan %.3f), IoU %.3f (plan %.3f)"
+          % (pv["coverage"], planned["coverage"], pv["silhouette_iou"], planned["silhouette_iou"]))
 
 
 def case_faults(lp, data, work):
