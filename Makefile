@@ -6,7 +6,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: setup build demo test bench figures asan fuzz format format-check clean
+.PHONY: setup build demo test bench figures asan fuzz format format-check tidy clean
 
 setup:
 	@scripts/setup
@@ -78,6 +78,11 @@ fuzz: setup
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+# The library's sources through .clang-tidy's few bug-finding checks (the program's and the tests'
+# files use GCC's precompiled headers, which clang-tidy cannot read). A few minutes; not in CI.
+tidy: build
+	clang-tidy -p $(BUILD) --quiet $$(git ls-files 'src/*.cpp')
 
 # CI: every C++ file as .clang-format writes it (make format fixes it).
 format-check:

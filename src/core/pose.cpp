@@ -44,7 +44,7 @@ double rotation_angle_between(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d&
 
 std::array<double, 16> row_major(const Pose& T) {
   std::array<double, 16> m{};
-  const Eigen::Matrix4d M = T.matrix();
+  const Eigen::Matrix4d& M = T.matrix();
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m[static_cast<std::size_t>(r * 4 + c)] = M(r, c);
   return m;

@@ -15,7 +15,7 @@ constexpr double kMm = 1000.0;
 
 json pose_mm(const Pose& T) {
   json a = json::array();
-  const Mat4d m = T.matrix();
+  const Mat4d& m = T.matrix();
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) a.push_back(c == 3 && r < 3 ? m(r, c) * kMm : m(r, c));
   }
