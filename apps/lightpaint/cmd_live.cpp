@@ -324,14 +324,9 @@ int run_live(const LiveArgs& a) {
   std::unique_ptr<PoseStream> stream;
   if (!a.robot.empty()) {
     // A replay or the clock starts when the display is ready; the robot streams now.
-    try {
-      stream = std::make_unique<RtdeStream>(a.robot, static_cast<std::uint16_t>(a.rtde_port),
-                                            a.frequency);
-    } catch (const InputError& e) {
-      if (a.frequency <= 125) throw;
-      std::fprintf(stderr, "live: %s; asking for 125 Hz (a CB3)\n", e.what());
-      stream = std::make_unique<RtdeStream>(a.robot, static_cast<std::uint16_t>(a.rtde_port), 125);
-    }
+    stream = connect_rtde_stream(
+        a.robot, static_cast<std::uint16_t>(a.rtde_port), a.frequency, 1024,
+        [](const std::string& line) { std::fprintf(stderr, "live: %s\n", line.c_str()); });
   } else {
     stream = std::make_unique<ScheduledStream>(
         !a.replay.empty() ? replay_source(replay, loop.path(), loop.lit_start(), loop.lit_end())

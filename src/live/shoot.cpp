@@ -140,17 +140,6 @@ std::string safety_text(std::int32_t mode) {
   }
 }
 
-std::unique_ptr<RtdeStream> connect(const ShootOptions& o,
-                                    const std::function<void(const std::string&)>& say) {
-  try {
-    return std::make_unique<RtdeStream>(o.host, o.rtde_port, o.frequency_hz, 1 << 14);
-  } catch (const InputError& e) {
-    if (o.frequency_hz <= 125) throw;
-    say(std::string(e.what()) + "; asking for 125 Hz (a CB3)");
-    return std::make_unique<RtdeStream>(o.host, o.rtde_port, 125, 1 << 14);
-  }
-}
-
 }  // namespace
 
 std::optional<double> run_up_seconds(const std::string& script) {
@@ -197,7 +186,9 @@ class ShootRun {
 
   // Connects and checks that the arm is ready: powered, out of any safety stop, no program.
   void connect_and_check() {
-    stream_ = connect(o_, [this](const std::string& l) { say(l); });
+    // Every sample kept for the pose log between drains (16k: half a minute at 500 Hz).
+    stream_ = connect_rtde_stream(o_.host, o_.rtde_port, o_.frequency_hz, 1 << 14,
+                                  [this](const std::string& l) { say(l); });
     r_.controller = stream_->client().version().text();
     rtde::RobotState state;
     for (int i = 0; i < 200 && !stream_->client().newest(state); ++i)

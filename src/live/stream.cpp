@@ -96,6 +96,18 @@ bool ScheduledStream::finished(double host_s) const {
   return controller_time(host_s) > samples_.back().t_s + options_.delay_s + options_.jitter_s;
 }
 
+std::unique_ptr<RtdeStream> connect_rtde_stream(
+    const std::string& host, std::uint16_t port, double frequency_hz, std::size_t keep,
+    const std::function<void(const std::string&)>& note) {
+  try {
+    return std::make_unique<RtdeStream>(host, port, frequency_hz, keep);
+  } catch (const InputError& e) {
+    if (frequency_hz <= 125) throw;
+    if (note) note(std::string(e.what()) + "; asking for 125 Hz (a CB3)");
+    return std::make_unique<RtdeStream>(host, port, 125, keep);
+  }
+}
+
 std::vector<std::string> live_rtde_outputs() {
   return {"timestamp",     "actual_TCP_pose", "robot_mode",
           "runtime_state", "safety_mode",     "output_int_register_24"};

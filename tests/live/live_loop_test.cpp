@@ -45,22 +45,24 @@ struct Fixture {
   }
 };
 
+// The sweep at 20 mm/s, poses at 500 Hz arriving 50 ms late, on a simulated 60 Hz display.
+LiveSummary run_delayed(LiveLoop& loop, bool predict) {
+  ScheduledStreamOptions so;
+  so.delay_s = 0.050;
+  ScheduledStream stream(
+      plan_speed_source(loop.path(), 0.020, loop.lit_start(), loop.lit_end(), 500), so);
+  SimulatedDisplay display(60, 0.002);
+  LiveOptions o;
+  o.auto_latency = true;
+  o.predict = predict;
+  return loop.run(stream, display, o);
+}
+
 TEST(LiveLoop, prediction_cancels_50_ms_of_delay_at_20_mm_per_s) {
   Fixture f;
   LiveLoop loop(f.scene);
-  auto run = [&](bool predict) {
-    ScheduledStreamOptions so;
-    so.delay_s = 0.050;
-    ScheduledStream stream(
-        plan_speed_source(loop.path(), 0.020, loop.lit_start(), loop.lit_end(), 500), so);
-    SimulatedDisplay display(60, 0.002);
-    LiveOptions o;
-    o.auto_latency = true;
-    o.predict = predict;
-    return loop.run(stream, display, o);
-  };
-  const LiveSummary with = run(true);
-  const LiveSummary without = run(false);
+  const LiveSummary with = run_delayed(loop, true);
+  const LiveSummary without = run_delayed(loop, false);
   ASSERT_GT(with.presented, 100u);
   // Uncompensated, the light lands 50 ms (1 mm) + the display's own latency behind.
   EXPECT_GT(without.mean_displacement_mm, 1.0);
@@ -78,15 +80,7 @@ TEST(LiveLoop, the_photo_of_the_frame_log_shows_the_light_where_it_belongs_with_
   PinholeCamera camera = full_frame_camera(320, 240);
   place_camera(camera, View::three_quarter, f.sphere.positions, f.scene.stations);
   auto photo = [&](bool predict) {
-    ScheduledStreamOptions so;
-    so.delay_s = 0.050;
-    ScheduledStream stream(
-        plan_speed_source(loop.path(), 0.020, loop.lit_start(), loop.lit_end(), 500), so);
-    SimulatedDisplay display(60, 0.002);
-    LiveOptions o;
-    o.auto_latency = true;
-    o.predict = predict;
-    const LiveSummary sum = loop.run(stream, display, o);
+    const LiveSummary sum = run_delayed(loop, predict);
     const ShownSweep shown = loop.shown_frames(loop.records());
     // Every refresh of the lit 2.5 s shows one frame, for one refresh.
     EXPECT_NEAR(static_cast<double>(shown.frames.size()), 2.5 * 60, 3);

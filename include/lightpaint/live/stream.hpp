@@ -4,6 +4,7 @@
 // RTDE stream (a real arm or lightpaint sim-robot) and a scheduled stream (a replayed pose log or
 // the plan's clock, played in real time, with injected delay, jitter and drops for tests).
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -99,6 +100,12 @@ class RtdeStream final : public PoseStream {
   double offset_s_ = std::numeric_limits<double>::infinity();  // host - controller
   std::uint64_t last_seen_ = 0;
 };
+
+/// An RtdeStream at `frequency_hz`, or at 125 Hz when the controller refuses that rate (a CB3),
+/// saying so through `note`. Throws as RtdeStream's constructor does otherwise.
+std::unique_ptr<RtdeStream> connect_rtde_stream(
+    const std::string& host, std::uint16_t port, double frequency_hz, std::size_t keep,
+    const std::function<void(const std::string&)>& note);
 
 /// The RTDE outputs the live loop reads.
 std::vector<std::string> live_rtde_outputs();
