@@ -1,6 +1,12 @@
 // Everything of planning that instantiates CGAL's templates lives in this one translation unit
 // (they take long to compile): alpha wrapping, decimation, the mean-curvature-flow skeleton and
 // the inside test.
+
+// CGAL's containers allocate through the deterministic arena (deterministic_heap.hpp says why):
+// CGAL_ALLOCATOR is CGAL's own hook for its default allocator, read by the first CGAL header.
+#include "deterministic_heap.hpp"
+#define CGAL_ALLOCATOR(T) ::lightpaint::detail::DeterministicAllocator<T>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mean_curvature_flow_skeletonization.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
@@ -20,7 +26,6 @@
 #include <cstdlib>
 #include <map>
 
-#include "deterministic_heap.hpp"
 #include "lightpaint/core/aabb.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/mesh_topology.hpp"
@@ -214,12 +219,7 @@ Proxy make_skeleton_proxy(const Mesh& model, const ProxyOptions& options) {
     CGAL::Polygon_mesh_processing::reverse_face_orientations(sm);
   }
   proxy.mesh = from_surface_mesh(sm);
-  Proxy result;  // from the ordinary heap: it outlives the scope
-  {
-    const detail::DeterministicHeapPause pause;
-    result = proxy;
-  }
-  return result;
+  return proxy;
 }
 
 Skeleton mean_curvature_skeleton(const Proxy& proxy, const Mesh& original,
@@ -292,12 +292,7 @@ Skeleton mean_curvature_skeleton(const Proxy& proxy, const Mesh& original,
       out.points.empty() ? 0.0
                          : static_cast<double>(n_inside) / static_cast<double>(out.points.size());
   if (progress) progress(1.0);
-  Skeleton result;  // from the ordinary heap: it outlives the scope
-  {
-    const detail::DeterministicHeapPause pause;
-    result = out;
-  }
-  return result;
+  return out;
 }
 
 }  // namespace lightpaint

@@ -5,32 +5,10 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <mutex>
 #include <new>
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define LIGHTPAINT_NO_HEAP_REPLACEMENT 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || \
-    __has_feature(thread_sanitizer)
-#define LIGHTPAINT_NO_HEAP_REPLACEMENT 1
-#endif
-#endif
-
 namespace lightpaint::detail {
-
-#ifdef LIGHTPAINT_NO_HEAP_REPLACEMENT
-
-DeterministicHeapScope::DeterministicHeapScope() = default;
-DeterministicHeapScope::~DeterministicHeapScope() = default;
-DeterministicHeapPause::DeterministicHeapPause() = default;
-DeterministicHeapPause::~DeterministicHeapPause() = default;
-bool DeterministicHeapScope::active_in_this_build() {
-  return false;
-}
-
-#else
 
 namespace {
 
@@ -169,40 +147,20 @@ DeterministicHeapScope::~DeterministicHeapScope() {
   --t_depth;
   close_scope();
 }
-DeterministicHeapPause::DeterministicHeapPause() : saved_(t_depth) {
-  t_depth = 0;
-}
-DeterministicHeapPause::~DeterministicHeapPause() {
-  t_depth = saved_;
-}
-bool DeterministicHeapScope::active_in_this_build() {
-  return true;
-}
 
-}  // namespace lightpaint::detail
-
-// The replaceable global allocation functions: libstdc++'s array, nothrow and sized forms call
-// these two, so replacing them covers every `new` and `delete` that is not over-aligned.
-void* operator new(std::size_t n) {
-  void* p = lightpaint::detail::t_depth > 0 ? lightpaint::detail::arena_allocate(n)
-                                            : std::malloc(n == 0 ? 1 : n);
+void* deterministic_allocate(std::size_t bytes) {
+  if (t_depth == 0) return ::operator new(bytes);
+  void* p = arena_allocate(bytes);
   if (p == nullptr) throw std::bad_alloc();
   return p;
 }
 
-void operator delete(void* p) noexcept {
+void deterministic_free(void* p) noexcept {
   if (p == nullptr) return;
-  if (lightpaint::detail::in_arena(p))
-    lightpaint::detail::arena_free(p);
+  if (in_arena(p))
+    arena_free(p);
   else
-    std::free(p);
+    ::operator delete(p);
 }
-
-void operator delete(void* p, std::size_t) noexcept {
-  operator delete(p);
-}
-
-namespace lightpaint::detail {
-#endif
 
 }  // namespace lightpaint::detail

@@ -247,13 +247,9 @@ TEST(CliDemo, writes_the_contour_stack_and_report) {
   EXPECT_LE(j["preview"]["p95_error_mm"].get<double>(), 0.2);
   EXPECT_EQ(j["preview"]["coverage"].get<double>(), 1.0);
   EXPECT_LT(j["preview_contour"]["coverage"].get<double>(), 1.0);
-#ifndef LIGHTPAINT_SANITIZED
   // The outline from three-quarter depends on how far the planned path turns the display from
-  // the camera (issue 17), so it is checked on the demo's plan itself: sanitizer builds keep
-  // their own allocator, their skeleton follows heap addresses (deterministic_heap.hpp) and
-  // their plan is another one (0.90 under ASan in the last run, 0.99 here).
+  // the camera (issue 17), so it is checked on the demo's plan itself.
   EXPECT_GT(j["preview"]["silhouette_iou"].get<double>(), 0.95);
-#endif
 }
 
 }  // namespace

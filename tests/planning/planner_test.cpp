@@ -178,24 +178,26 @@ TEST(Planner, every_lit_station_shows_content_but_at_most_one_at_each_end) {
 TEST(Planner, the_displays_turn_accelerates_no_faster_than_the_limit) {
   // Curvature fades at the ends of the fitted curve, sized from the speed: the display's
   // angular acceleration stays near the limit (a fifth over for the fades' shape), where a
-  // millimetre's fade (the plan before) stepped it far beyond. A lower limit, longer fades.
+  // millimetre's fade (the plan before) stepped it far beyond. A lower limit, a gentler turn.
   const Mesh tube = shapes::tube(arc_points(100, 0.8 * kPi, 60), 12, 24);
   PlanOptions o = test_options();
   o.exposure_s = 3;
   const Plan smooth = plan_sweep(tube, o);
   expect_sound(smooth);
   EXPECT_LE(smooth.max_turn_accel_rad_s2, 1.2 * o.max_turn_accel_rad_s2);
+  EXPECT_GT(smooth.transition_start_m, 0.01);
+  EXPECT_GT(smooth.transition_end_m, 0.01);
   PlanOptions gentle = o;
   gentle.max_turn_accel_rad_s2 = 0.25;
   const Plan g = plan_sweep(tube, gentle);
   if (g.degree_used > 1) {
     EXPECT_LE(g.max_turn_accel_rad_s2, 1.2 * gentle.max_turn_accel_rad_s2);
-#ifndef LIGHTPAINT_SANITIZED
-    // The two plans' fades compare only on the same path, so from the same skeleton: sanitizer
-    // builds keep their own allocator, and CGAL's flow then differs (deterministic_heap.hpp).
-    EXPECT_GT(g.transition_start_m + g.transition_end_m,
-              smooth.transition_start_m + smooth.transition_end_m);
-#endif
+    // The gentler limit is what the plan reaches, and both plans fade over centimetres, not the
+    // millimetre of before. (Their fades do not compare: the optimiser may pick another curve
+    // for the lower limit, with less curvature at one end.)
+    EXPECT_LT(g.max_turn_accel_rad_s2, 0.5 * smooth.max_turn_accel_rad_s2);
+    EXPECT_GT(g.transition_start_m, 0.01);
+    EXPECT_GT(g.transition_end_m, 0.01);
   }
 }
 
@@ -258,10 +260,6 @@ TEST(Planner, every_sample_model_plans_with_full_coverage_and_gamma_at_most_one)
 }
 
 TEST(Planner, refining_on_the_model_shrinks_the_dragons_display) {
-#ifdef LIGHTPAINT_SANITIZED
-  // Two plans in one process must start from the same skeleton to be compared.
-  GTEST_SKIP() << "sanitizer builds keep their own allocator (deterministic_heap.hpp)";
-#endif
   // The coarse search judges paths on the skeleton's proxy at 80 stations, and on the dragon
   // its optimum needs 2% more display on the model than it measured; the refinement on the model
   // itself finds a smaller one.
@@ -281,9 +279,6 @@ TEST(Planner, refining_on_the_model_shrinks_the_dragons_display) {
 }
 
 TEST(Planner, the_skeleton_does_not_depend_on_the_heaps_history) {
-#ifdef LIGHTPAINT_SANITIZED
-  GTEST_SKIP() << "sanitizer builds keep their own allocator (deterministic_heap.hpp)";
-#endif
   // CGAL's flow orders its meso-skeleton's edges by address; the dragon's skeleton used to change
   // with the length of a command-line argument. Compute it twice with a different heap between.
   const Mesh dragon =
