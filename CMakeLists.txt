@@ -18,6 +18,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
@@ -41,9 +42,6 @@ if(LIGHTPAINT_SANITIZE)
   # 16-byte aligned, which it is on x86-64). Ceres, a prebuilt library, frees with plain free():
   # Eigen's inline functions from both would then mix. Keep Eigen's default allocation.
   target_compile_definitions(lightpaint_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
-  # For the tests that compare two plans in one process, which the sanitizers' own allocator
-  # (no deterministic heap: deterministic_heap.hpp) lets differ; GCC and clang name it differently.
-  target_compile_definitions(lightpaint_flags INTERFACE LIGHTPAINT_SANITIZED=1)
 endif()
 if(LIGHTPAINT_FUZZ)
   target_compile_options(lightpaint_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined)
@@ -67,10 +65,11 @@ add_library(lightpaint_core
   src/core/shapes.cpp
   src/core/subdivide.cpp
 )
-target_include_directories(lightpaint_core PUBLIC include)
+target_include_directories(lightpaint_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # Headers that are not the library's interface live beside their sources (src/<layer>/).
 target_include_directories(lightpaint_core PRIVATE src)
-target_link_libraries(lightpaint_core PUBLIC Eigen3::Eigen PRIVATE lightpaint_flags)
+target_link_libraries(lightpaint_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:lightpaint_flags>)
 
 # --- slicing: plane cuts, the paper's octree, the default BVH, stitching, texture colours -------
 add_library(lightpaint_slicing
@@ -84,7 +83,7 @@ add_library(lightpaint_slicing
   src/slicing/texture.cpp
   src/slicing/traversal.cpp
 )
-target_link_libraries(lightpaint_slicing PUBLIC lightpaint_core PRIVATE lightpaint_flags)
+target_link_libraries(lightpaint_slicing PUBLIC lightpaint_core PRIVATE $<BUILD_INTERFACE:lightpaint_flags>)
 target_include_directories(lightpaint_slicing PRIVATE src)
 
 # --- io: model files (Assimp), images (OpenCV), atomic writes ----------------------------------
@@ -95,7 +94,7 @@ add_library(lightpaint_io
   src/io/simple_readers.cpp
 )
 target_link_libraries(lightpaint_io PUBLIC lightpaint_core
-  PRIVATE lightpaint_flags assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
 
 # CGAL's skeletonization and alpha wrapping: heavy templates, kept to one translation unit
 # (cgal_skeleton.cpp).
@@ -108,9 +107,8 @@ add_library(lightpaint_planning
   src/planning/plan_file.cpp
   src/planning/planner.cpp
 )
-target_include_directories(lightpaint_planning PUBLIC include)
 target_link_libraries(lightpaint_planning PUBLIC lightpaint_core lightpaint_slicing
-  PRIVATE lightpaint_flags CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json)
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json)
 if(LIGHTPAINT_SANITIZE)
   # Under the sanitizers, CGAL's templates (third-party code, checked by CGAL's own tests) are
   # compiled uninstrumented at -O2: instrumenting them took 400 s of the sanitizer build's
@@ -132,7 +130,7 @@ add_library(lightpaint_calibration
   src/calibration/studio.cpp
 )
 target_link_libraries(lightpaint_calibration PUBLIC lightpaint_core
-  PRIVATE lightpaint_flags lightpaint_io Ceres::ceres opencv_core opencv_imgproc opencv_calib3d
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Ceres::ceres opencv_core opencv_imgproc opencv_calib3d
   nlohmann_json::nlohmann_json)
 
 # --- render: the display model, display frames (later: the long-exposure simulation) ----------
@@ -145,7 +143,7 @@ add_library(lightpaint_render
   src/render/triangle_tree.cpp
 )
 target_link_libraries(lightpaint_render PUBLIC lightpaint_core lightpaint_slicing
-  PRIVATE lightpaint_flags)
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags>)
 
 # --- robot: UR kinematics, the sweep's timing and checks, URScript, RTDE/dashboard/secondary
 # clients and the simulated controller. Plain POSIX sockets (docs/robot.md says why not Asio).
@@ -166,7 +164,7 @@ add_library(lightpaint_robot
   src/robot/urscript_program.cpp
 )
 target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
-  PRIVATE lightpaint_flags nlohmann_json::nlohmann_json)
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> nlohmann_json::nlohmann_json)
 
 # The live loop (issue 15): the pose stream to the display's frames, and the browser display.
 # The pages (src/live/pages) are compiled in, the drawing script inlined into each: nothing to
@@ -210,7 +208,7 @@ add_library(lightpaint_live
 )
 target_include_directories(lightpaint_live PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render
-  PRIVATE lightpaint_flags lightpaint_io Boost::headers nlohmann_json::nlohmann_json SDL2::SDL2
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Boost::headers nlohmann_json::nlohmann_json SDL2::SDL2
   qrencode)
 
 # --- the command-line program -------------------------------------------------------------------
@@ -233,17 +231,47 @@ add_executable(lightpaint
   apps/lightpaint/plan_image.cpp
   apps/lightpaint/render_stack.cpp
 )
-target_link_libraries(lightpaint PRIVATE lightpaint_flags lightpaint_slicing lightpaint_io
+target_link_libraries(lightpaint PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_slicing lightpaint_io
   lightpaint_planning lightpaint_calibration lightpaint_render lightpaint_robot lightpaint_live opencv_core opencv_imgproc opencv_videoio
   opencv_imgcodecs opencv_calib3d
   nlohmann_json::nlohmann_json CLI11::CLI11)
+# The bundled models: share/lightpaint/data beside the installed program, else the source tree's.
 target_compile_definitions(lightpaint PRIVATE
   LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LIGHTPAINT_INSTALLED_DATA="${CMAKE_INSTALL_DATADIR}/lightpaint/data"
   LIGHTPAINT_VERSION="${PROJECT_VERSION}")
 # Every subcommand includes CLI11, nlohmann/json and Eigen (cli.hpp): parsed once for all of them
 # (a quarter of each file's compile time).
 target_precompile_headers(lightpaint PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>
   <Eigen/Geometry>)
+endif()
+
+# --- the package: find_package(lightpaint) gives lightpaint::core ... lightpaint::live ------------
+# The layers are static libraries: their private dependencies (Assimp, OpenCV, Ceres, CGAL...)
+# are linked by the program that uses them, found again by lightpaintConfig.cmake.
+include(CMakePackageConfigHelpers)
+set(LIGHTPAINT_LAYERS core slicing io planning calibration render robot live)
+foreach(layer IN LISTS LIGHTPAINT_LAYERS)
+  set_target_properties(lightpaint_${layer} PROPERTIES EXPORT_NAME ${layer})
+  add_library(lightpaint::${layer} ALIAS lightpaint_${layer})
+endforeach()
+list(TRANSFORM LIGHTPAINT_LAYERS PREPEND lightpaint_ OUTPUT_VARIABLE LIGHTPAINT_LAYER_TARGETS)
+install(TARGETS ${LIGHTPAINT_LAYER_TARGETS} EXPORT lightpaintTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/lightpaint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT lightpaintTargets NAMESPACE lightpaint::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lightpaint)
+configure_package_config_file(cmake/lightpaintConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/lightpaintConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lightpaint)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/lightpaintConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lightpaintConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/lightpaintConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lightpaint)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lightpaint/data)
+if(LIGHTPAINT_APP)
+  install(TARGETS lightpaint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 if(LIGHTPAINT_TESTS)

@@ -6,7 +6,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: setup build demo test bench figures asan fuzz format format-check tidy clean
+.PHONY: setup build demo test bench figures asan fuzz examples format format-check tidy clean
 
 setup:
 	@scripts/setup
@@ -20,6 +20,22 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The library as a package: installed from the Release build into build/install, then
+# examples/ configured against it with find_package(lightpaint) alone and each program run.
+EXAMPLES_PREFIX := $(CURDIR)/$(BUILD)/install
+examples: build
+	rm -rf $(EXAMPLES_PREFIX) $(BUILD)-examples
+	cmake --install $(BUILD) --prefix $(EXAMPLES_PREFIX)
+	cmake -S examples -B $(BUILD)-examples -G Ninja -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_PREFIX_PATH=$(EXAMPLES_PREFIX)
+	cmake --build $(BUILD)-examples -j $(JOBS)
+	$(BUILD)-examples/slice_model $(EXAMPLES_PREFIX)/share/lightpaint/data/dino.off
+	$(BUILD)-examples/plan_and_read $(EXAMPLES_PREFIX)/share/lightpaint/data/dino.off \
+	  $(BUILD)-examples/plan.json
+	$(BUILD)-examples/live_replay $(BUILD)-examples/plan.json 3
+	$(BUILD)-examples/own_operator_new
+	$(EXAMPLES_PREFIX)/bin/lightpaint info $(EXAMPLES_PREFIX)/share/lightpaint/data/dino.off
 
 # Release benchmarks (README, "Performance"): slicing with CGAL's slicer as the anchor in the
 # same run, then path planning, then calibration accuracy (every hand-eye method side by side).

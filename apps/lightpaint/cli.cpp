@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -65,8 +66,21 @@ nlohmann::json to_json(const Vec3d& v) {
   return nlohmann::json::array({v.x(), v.y(), v.z()});
 }
 
+std::string data_dir() {
+  // Installed: <prefix>/bin/lightpaint finds <prefix>/share/lightpaint/data. Otherwise the
+  // program runs from its build tree and the source tree's data/ is the one.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed =
+        exe.parent_path().parent_path() / LIGHTPAINT_INSTALLED_DATA;
+    if (std::filesystem::is_directory(installed, ec)) return installed.string();
+  }
+  return LIGHTPAINT_DATA_DIR;
+}
+
 std::string default_model_path() {
-  return std::string(LIGHTPAINT_DATA_DIR) + "/ChineseDragon-10kv.off";
+  return data_dir() + "/ChineseDragon-10kv.off";
 }
 
 Progress::Progress(std::string label, std::size_t total)

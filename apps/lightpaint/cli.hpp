@@ -51,6 +51,8 @@ std::string json_text(const nlohmann::json& j, int indent = -1);
 nlohmann::json to_json(const Vec3d& v);
 
 /// The bundled default model.
+/// The bundled models' folder: the installed one beside the program, else the source tree's.
+std::string data_dir();
 std::string default_model_path();
 
 /// A progress bar on stderr, drawn only when stderr is a terminal.
