@@ -38,8 +38,10 @@ lightpaint_test(cgal_oracle_tests
   LIBS lightpaint_slicing lightpaint_io CGAL::CGAL)
 
 lightpaint_test(planning_tests
-  SOURCES planning/geometry_test.cpp planning/planner_test.cpp
+  SOURCES planning/geometry_test.cpp planning/planner_test.cpp planning/plan_stages_test.cpp
   LIBS lightpaint_planning lightpaint_io nlohmann_json::nlohmann_json)
+# The planner's stages are tested one by one through their private header.
+target_include_directories(planning_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # Links the planning layer to read plans and write pose logs in the users' units.
 if(LIGHTPAINT_APP)

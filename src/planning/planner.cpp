@@ -8,13 +8,14 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/slicing/slicer.hpp"
+#include "plan_stages.hpp"
 
 namespace lightpaint {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 using Clock = std::chrono::steady_clock;
-using Vec2 = Eigen::Vector2d;
+using Vec2 = plan_stages::Vec2;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -308,30 +309,283 @@ double fade_length(const SweepPath& path, bool from_end, double v, double max_tu
   return max_m;
 }
 
-// One attempt at a given degree: everything that depends on the curve.
-struct Sweep {
-  int degree = 0;
-  PolynomialCurve curve;
-  double before = 0, after = 0, run_up = 0, length = 0, lit_length = 0;
-  double step = 0, fade_start = 0, fade_end = 0;
-  std::size_t lit_first = 0, lit_count = 0, empty_lit = 0;
-  double turn_accel = 0;  // the display's largest angular acceleration at the lit speed, rad/s²
-  std::vector<double> s;
-  std::vector<Vec3d> origin, tangent, x_axis, y_axis, curvature;  // the RMF per station
-  std::vector<std::vector<Vec2>> hulls;  // per station, its cross-section's hull (RMF coords)
-  std::vector<Vec2> vertex_at;           // per vertex, RMF coords where the plane first passes
-  std::vector<int> crossings;            // per vertex
-  std::vector<double> vertex_t;          // per vertex, s / length where the plane first passes
-  bool valid = false;
-  double min_radius = std::numeric_limits<double>::infinity();
-  double half_extent = 0, margin = std::numeric_limits<double>::infinity();
-  double area = 0;  // A_c: the smallest rectangle holding every cross-section
-  std::string label;
-};
-
 Vec2 rotate(const Vec2& p, double th) {
   const double c = std::cos(th), s = std::sin(th);
   return {c * p.x() + s * p.y(), -s * p.x() + c * p.y()};
+}
+
+using plan_stages::Sweep;
+using plan_stages::SweepInputs;
+
+// Where the plane at path arc length sigma cuts the model: the hull's vertices lie on both of
+// its sides.
+bool plane_cuts(const SweepPath& path, const std::vector<Vec3d>& hull_points, double sigma) {
+  Vec3d p, t, k;
+  path.evaluate(sigma, p, t, k);
+  double lo = 1e300, hi = -1e300;
+  for (const Vec3d& q : hull_points) {
+    const double d = t.dot(q - p);
+    lo = std::min(lo, d), hi = std::max(hi, d);
+  }
+  return lo < 0 && hi > 0;
+}
+
+// The lit part of a path and its station spacing.
+struct LitSpan {
+  double sa = 0, sb = 0;  // the first and last planes that cut the model (path arc length)
+  double step = 0, speed = 0;
+  std::size_t count = 0;  // lit stations
+};
+
+// The lit part is where the display shows content: from the first plane that cuts the model to
+// the last (a, b, on the path followed by the curve with its transitions). Its stations are laid
+// half a spacing before a, so at most one lit station at each end shows nothing. The transitions'
+// lengths depend on the speed, the speed (for a given exposure) on b - a: two rounds settle it.
+// Sets the path's transitions and the sweep's fade lengths.
+LitSpan lit_span(const SweepInputs& in, SweepPath& path, int coarse_stations, Sweep& sw) {
+  const PlanOptions& o = *in.options;
+  const double curve_len = path.curve_length();
+  LitSpan span;
+  span.speed = o.exposure_s > 0 ? 0.0 : o.speed_m_s;
+  auto cuts = [&](double sigma) { return plane_cuts(path, in.hull_points, sigma); };
+  for (int round = 0; round < 3; ++round) {
+    if (span.speed > 0) {
+      const double max_fade = 0.45 * curve_len;
+      const double f0 =
+          fade_length(path, false, span.speed, o.max_turn_accel_rad_s2, o.fade_m, max_fade);
+      const double f1 =
+          fade_length(path, true, span.speed, o.max_turn_accel_rad_s2, o.fade_m, max_fade);
+      path.set_transitions(f0, f0, curve_len - f1, f1);
+    } else {
+      path.set_transitions(o.fade_m, o.fade_m, curve_len - o.fade_m, o.fade_m);
+    }
+    sw.fade_start = path.start_fade().length();
+    sw.fade_end = path.end_fade().length();
+    // Beyond these the planes clear every vertex.
+    const Fade &fs = path.start_fade(), &fe = path.end_fade();
+    double beyond_start = 0, beyond_end = 0;
+    for (const Vec3d& q : in.hull_points) {
+      beyond_start = std::max(beyond_start, (q - fs.end()).dot(fs.direction()));
+      beyond_end = std::max(beyond_end, (q - fe.end()).dot(fe.direction()));
+    }
+    const double lo = -(fs.length() + beyond_start + o.clearance_m);
+    const double hi = path.followed_length() + fe.length() + beyond_end + o.clearance_m;
+    const int grid = 400;  // then bisection: a plane that only grazes a corner may be missed
+    const double h = (hi - lo) / grid;
+    int first = -1, last = -1;
+    for (int g = 0; g <= grid; ++g) {
+      if (cuts(lo + g * h)) {
+        if (first < 0) first = g;
+        last = g;
+      }
+    }
+    if (first < 0) throw InputError("no display plane along the path cuts the model");
+    auto refine = [&](double out, double inside) {  // cuts(inside) holds, cuts(out) does not
+      for (int it = 0; it < 40; ++it) {
+        const double m = 0.5 * (out + inside);
+        (cuts(m) ? inside : out) = m;
+      }
+      return inside;
+    };
+    span.sa = first > 0 ? refine(lo + (first - 1) * h, lo + first * h) : lo;
+    span.sb = last < grid ? refine(lo + (last + 1) * h, lo + last * h) : hi;
+    const double content = std::max(span.sb - span.sa, 1e-6);
+    if (coarse_stations > 0) {
+      // `coarse_stations` over the whole path, run-ups included, as the optimiser was tuned.
+      span.count = static_cast<std::size_t>(
+          std::max(8.0, std::round(coarse_stations * content / (content + 2 * o.run_up_m))));
+      span.step = content / (static_cast<double>(span.count) - 1.5);
+      span.speed = o.exposure_s > 0 ? content / o.exposure_s : o.speed_m_s;
+    } else if (o.exposure_s > 0) {
+      // Exactly exposure x fps frames; the last lit station lies on b.
+      span.count = static_cast<std::size_t>(std::max(3L, std::lround(o.exposure_s * o.fps)));
+      span.step = content / (static_cast<double>(span.count) - 1.5);
+      span.speed = span.step * o.fps;
+    } else {
+      span.step = o.speed_m_s / o.fps;
+      span.count = static_cast<std::size_t>(std::ceil(content / span.step + 1.5));
+      break;  // the speed is given: the transitions do not change
+    }
+  }
+  if (!(span.step > 0) || static_cast<double>(span.count) > 400000) {
+    throw InputError("the sweep would have " + std::to_string(span.count) + " stations (speed " +
+                     std::to_string(span.speed * 1000) + " mm/s at " + std::to_string(o.fps) +
+                     " fps): raise the speed or lower the exposure");
+  }
+  return span;
+}
+
+// Stations on one grid: the run-up (at least run_up_m, unlit, for the robot to reach the speed),
+// the lit ones, one interval more (the last frame is shown while the display covers it) and the
+// run-out. The path follows the curve with its transitions all the way: curvature continuous, its
+// rate bounded. Also how fast the display's turn changes at the lit speed: its angular velocity
+// per unit speed is T x K, so its angular acceleration is v² |d(T x K)/ds|.
+void lay_stations(const SweepPath& path, const LitSpan& span, double run_up_m, Sweep& sw) {
+  const double step = span.step;
+  const std::size_t k0 = static_cast<std::size_t>(std::ceil(run_up_m / step - 1e-9));
+  const std::size_t n = k0 + span.count + 1 + k0;
+  const double s_first = span.sa - 0.5 * step - static_cast<double>(k0) * step;
+  sw.step = step;
+  sw.speed = span.speed;
+  sw.lit_first = k0;
+  sw.lit_count = span.count;
+  sw.run_up = static_cast<double>(k0) * step;
+  sw.lit_length = static_cast<double>(span.count) * step;
+  sw.length = static_cast<double>(n - 1) * step;
+  sw.before = std::max(0.0, -(span.sa - 0.5 * step));
+  sw.after = std::max(0.0, (span.sa - 0.5 * step + static_cast<double>(span.count) * step) -
+                               path.followed_length());
+  sw.s.resize(n);
+  sw.origin.resize(n), sw.tangent.resize(n), sw.x_axis.resize(n), sw.y_axis.resize(n);
+  sw.curvature.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    sw.s[k] = static_cast<double>(k) * step;
+    path.evaluate(s_first + sw.s[k], sw.origin[k], sw.tangent[k], sw.curvature[k]);
+  }
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const Vec3d w0 = sw.tangent[k].cross(sw.curvature[k]);
+    const Vec3d w1 = sw.tangent[k + 1].cross(sw.curvature[k + 1]);
+    sw.turn_accel = std::max(sw.turn_accel, span.speed * span.speed * (w1 - w0).norm() / step);
+  }
+}
+
+// Rotation-minimising frame by double reflection (Wang et al. 2008), started from the OBB axis
+// most across the path.
+void rotation_minimising_frame(const Mat3d& obb_axes, Sweep& sw) {
+  const std::size_t n = sw.s.size();
+  const Vec3d& t0 = sw.tangent[0];
+  Vec3d a = obb_axes.col(0);
+  for (int c = 1; c < 3; ++c) {
+    if (std::abs(obb_axes.col(c).dot(t0)) < std::abs(a.dot(t0))) a = obb_axes.col(c);
+  }
+  sw.x_axis[0] = (a - t0 * a.dot(t0)).normalized();
+  sw.y_axis[0] = t0.cross(sw.x_axis[0]);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const Vec3d v1 = sw.origin[k + 1] - sw.origin[k];
+    const double c1 = v1.squaredNorm();
+    Vec3d r = sw.x_axis[k], t = sw.tangent[k];
+    if (c1 > 0) {
+      r -= (2 / c1) * v1.dot(r) * v1;
+      t -= (2 / c1) * v1.dot(t) * v1;
+    }
+    const Vec3d v2 = sw.tangent[k + 1] - t;
+    const double c2 = v2.squaredNorm();
+    if (c2 > 1e-30) r -= (2 / c2) * v2.dot(r) * v2;
+    const Vec3d& tn = sw.tangent[k + 1];
+    r = (r - tn * tn.dot(r)).normalized();
+    sw.x_axis[k + 1] = r;
+    sw.y_axis[k + 1] = tn.cross(r);
+  }
+}
+
+// Cross-sections at every lit station (the display is dark elsewhere), as hulls in the
+// stations' frames.
+void cross_sections(const SweepInputs& in, Slicer& slicer, bool report, Sweep& sw) {
+  const std::size_t n = sw.s.size();
+  Contour& contour = *in.scratch;
+  sw.hulls.assign(n, {});
+  std::vector<Vec2> pts;
+  for (std::size_t k = sw.lit_first; k < sw.lit_first + sw.lit_count; ++k) {
+    if (k % 64 == 0 && report) in.report("cross-sections", static_cast<double>(k) / n);
+    slicer.slice(Plane{sw.tangent[k], sw.tangent[k].dot(sw.origin[k])}, contour);
+    if (contour.points.empty()) {
+      ++sw.empty_lit;
+      continue;
+    }
+    pts.clear();
+    for (const Vec3d& p : contour.points) {
+      const Vec3d d = p - sw.origin[k];
+      pts.emplace_back(d.dot(sw.x_axis[k]), d.dot(sw.y_axis[k]));
+    }
+    sw.hulls[k] = convex_hull(pts);
+  }
+}
+
+// Where the display plane passes each vertex (and how often), over the lit part: from the first
+// lit station to one interval past the last.
+void vertex_passes(const SweepInputs& in, bool report, Sweep& sw) {
+  const std::vector<Vec3d>& positions = in.mesh->positions;
+  const std::size_t nv = positions.size(), n = sw.s.size(), k0 = sw.lit_first;
+  std::vector<double> prev(nv);
+  for (std::size_t k = k0; k <= k0 + sw.lit_count; ++k) {
+    if (k % 64 == 0 && report) in.report("coverage", static_cast<double>(k) / n);
+    const Vec3d& t = sw.tangent[k];
+    const double off = t.dot(sw.origin[k]);
+    for (std::size_t v = 0; v < nv; ++v) {
+      const double d = t.dot(positions[v]) - off;
+      if (k > k0 && (prev[v] >= 0) != (d >= 0)) {
+        if (sw.crossings[v]++ == 0) {
+          const double lam = prev[v] / (prev[v] - d);
+          const Vec3d q = positions[v];
+          const Vec2 a((q - sw.origin[k - 1]).dot(sw.x_axis[k - 1]),
+                       (q - sw.origin[k - 1]).dot(sw.y_axis[k - 1]));
+          const Vec2 b((q - sw.origin[k]).dot(sw.x_axis[k]), (q - sw.origin[k]).dot(sw.y_axis[k]));
+          sw.vertex_at[v] = (1 - lam) * a + lam * b;
+          sw.vertex_t[v] = ((1 - lam) * sw.s[k - 1] + lam * sw.s[k]) / sw.length;
+        }
+      }
+      prev[v] = d;
+    }
+  }
+}
+
+// Fold check: the lit content of each station must lie behind the next plane, and the next
+// station's ahead of this one; the planes' crossing line must clear the light by the safety
+// distance wherever the path bends (a test that does not depend on the station spacing, so quick
+// evaluations on coarse stations judge folds as the frame spacing will); and the turn may not
+// change faster than the limit (the transitions keep to it; a tight polynomial may not), a fifth
+// over allowed for the fades' approximation of a clothoid.
+void check_folds(const PlanOptions& o, Sweep& sw) {
+  const std::size_t n = sw.s.size();
+  sw.valid = true;
+  // The lit content of a station: its cross-section's hull, in 3D (a half-space holds the whole
+  // cross-section exactly when it holds the hull).
+  auto content = [&](std::size_t k, std::vector<Vec3d>& q) {
+    q.clear();
+    for (const Vec2& h : sw.hulls[k])
+      q.push_back(sw.origin[k] + h.x() * sw.x_axis[k] + h.y() * sw.y_axis[k]);
+  };
+  std::vector<Vec3d> q;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    if (sw.hulls[k].size() >= 1) {
+      content(k, q);
+      for (const Vec3d& c : q) {
+        if (sw.tangent[k + 1].dot(c - sw.origin[k + 1]) >= 0) sw.valid = false;
+      }
+      const double kappa = sw.curvature[k].norm();
+      if (kappa > 0) {
+        const Vec3d normal = sw.curvature[k] / kappa;
+        double reach = 0;
+        for (const Vec3d& c : q) reach = std::max(reach, (c - sw.origin[k]).dot(normal));
+        const double margin = 1 / kappa - reach;
+        if (1 / kappa < sw.min_radius) sw.min_radius = 1 / kappa;
+        if (margin < sw.margin) sw.margin = margin, sw.half_extent = reach;
+      }
+    }
+    if (sw.hulls[k + 1].size() >= 1) {
+      content(k + 1, q);
+      for (const Vec3d& c : q) {
+        if (sw.tangent[k].dot(c - sw.origin[k]) <= 0) sw.valid = false;
+      }
+    }
+  }
+  if (sw.margin < o.fold_safety_m) sw.valid = false;
+  if (sw.turn_accel > 1.2 * o.max_turn_accel_rad_s2) sw.valid = false;
+}
+
+// A_c: the smallest rectangle holding the cross-sections and the swept vertices, turned by
+// `angle(t)` at path fraction t.
+template <typename Angle>
+std::vector<Vec2> swept_hull(const Sweep& sw, Angle&& angle) {
+  std::vector<Vec2> pts;
+  for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
+    const double th = angle(sw.s[k] / sw.length);
+    for (const Vec2& p : sw.hulls[k]) pts.push_back(rotate(p, th));
+  }
+  for (std::size_t v = 0; v < sw.crossings.size(); ++v) {
+    if (sw.crossings[v] > 0) pts.push_back(rotate(sw.vertex_at[v], angle(sw.vertex_t[v])));
+  }
+  return convex_hull(std::move(pts));
 }
 
 }  // namespace
@@ -342,11 +596,9 @@ Mesh scaled_model(const Mesh& model, double scale) {
   return m;
 }
 
-Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& progress) {
-  const auto t_start = Clock::now();
-  auto report = [&](const std::string& stage, double f) {
-    if (progress) progress(stage, f);
-  };
+namespace plan_stages {
+
+void check_plan_options(const PlanOptions& o) {
   if (!(o.size_m > 0.001 && o.size_m <= 10)) {
     throw InputError("model size " + std::to_string(o.size_m * 1000) +
                      " mm is out of range: give --size between 1 and 10000 mm");
@@ -376,33 +628,28 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   if (o.refine_evaluations < 0 || (o.refine_evaluations > 0 && o.refine_stations < 8)) {
     throw InputError("the path's refinement needs at least 8 stations and a non-negative budget");
   }
-  check_mesh(model, "the model");
+}
 
-  Plan plan;
-  plan.display = o.display;
-  plan.fps = o.fps;
-  plan.covariance = o.covariance;
-  plan.run_up_m = o.run_up_m;
-
-  // Placement: scale so the longest OBB extent is the requested size.
-  report("placing", 0);
+Mesh place_model(const Mesh& model, const PlanOptions& o, Plan& plan) {
   const OBB raw_box = obb_of_mesh(model, o.covariance);
   const double longest = 2 * raw_box.half_extent.x();
   if (!(longest > 0)) throw InputError("the model has no extent: all its vertices coincide");
   plan.scale = o.size_m / longest;
-  const Mesh mesh = scaled_model(model, plan.scale);
+  Mesh mesh = scaled_model(model, plan.scale);
   plan.obb = obb_of_mesh(mesh, o.covariance);
-  // Placement: the model's up axis to the base's +z (the smallest turn), its OBB centre to the
-  // requested position.
+  // The model's up axis to the base's +z (the smallest turn), its OBB centre to the requested
+  // position; the heading about the vertical comes once the path is known (head_toward_robot).
   plan.T_base_model = Pose::Identity();
   plan.T_base_model.linear() =
       Eigen::Quaterniond::FromTwoVectors(o.model_up.normalized(), Vec3d::UnitZ())
           .toRotationMatrix();
   plan.T_base_model.translation() =
       o.model_position_m - plan.T_base_model.linear() * plan.obb.center;
-  const Vec3d axis = plan.obb.major_axis();
+  return mesh;
+}
 
-  // Skeleton and backbone.
+std::vector<Vec3d> skeleton_and_backbone(const Mesh& mesh, const PlanOptions& o, Plan& plan,
+                                         const Report& report) {
   const auto t_skel = Clock::now();
   report("skeleton proxy", 0);
   plan.proxy = make_skeleton_proxy(mesh, o.proxy);
@@ -411,546 +658,269 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
                                           [&](double f) { report("skeleton", f); });
   plan.skeleton_seconds = seconds_since(t_skel);
   report("backbone", 0);
+  const Vec3d axis = plan.obb.major_axis();
   plan.branches = make_branch_graph(plan.skeleton);
   plan.backbone = extract_backbone(plan.branches, plan.skeleton, axis, o.backbone);
   if (!plan.branches.cycle_breaks.empty()) {
     plan.notes.push_back("the skeleton has " + std::to_string(plan.branches.cycle_breaks.size()) +
                          " cycle(s): broken at their lightest branch (maximum spanning tree)");
   }
-  std::vector<Vec3d> backbone_pts = plan.backbone.points;
-  double backbone_len = 0;
-  for (std::size_t i = 1; i < backbone_pts.size(); ++i) {
-    backbone_len += (backbone_pts[i] - backbone_pts[i - 1]).norm();
-  }
-  if (backbone_pts.size() < 2 || backbone_len < 0.05 * longest * plan.scale) {
+  std::vector<Vec3d> points = plan.backbone.points;
+  double length = 0;
+  for (std::size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
+  if (points.size() < 2 || length < 0.05 * o.size_m) {
     plan.notes.push_back(
         "the backbone is too short to follow: a straight sweep along the OBB's "
         "major axis is planned");
-    backbone_pts = {plan.obb.center - plan.obb.half_extent.x() * axis,
-                    plan.obb.center + plan.obb.half_extent.x() * axis};
+    points = {plan.obb.center - plan.obb.half_extent.x() * axis,
+              plan.obb.center + plan.obb.half_extent.x() * axis};
   }
+  return points;
+}
 
-  Slicer slicer(mesh);
-  // Quick evaluations (the candidates and the optimiser) slice the skeleton's proxy: the same
-  // shape within the decimation's error, in a few thousand triangles. The chosen path is then
-  // evaluated and checked on the model itself.
-  Slicer proxy_slicer(plan.proxy.mesh);
-  plan.proxy.mesh = Mesh{};
-  Contour contour;
-  const std::size_t nv = mesh.positions.size();
-  // The model's convex hull: whether a plane cuts the model is decided by its vertices alone.
-  const std::vector<Vec3d> hull_points = convex_hull_vertices(mesh.positions);
-  const double W = o.display.width_m, H = o.display.height_m;
+Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int coarse_stations,
+                     bool on_model) {
+  Sweep sw;
+  sw.degree = curve.degree();
+  sw.curve = curve;
+  SweepPath path(sw.curve);
+  const LitSpan span = lit_span(in, path, coarse_stations, sw);
+  lay_stations(path, span, in.options->run_up_m, sw);
+  rotation_minimising_frame(in.obb_axes, sw);
+  const bool full = coarse_stations == 0;
+  cross_sections(in, coarse_stations > 0 && !on_model ? *in.proxy_slicer : *in.model_slicer, full,
+                 sw);
+  // Where the plane passes the vertices: not for quick evaluations, which judge a path by its
+  // cross-sections alone.
+  const std::size_t nv = in.mesh->positions.size();
+  sw.vertex_at.assign(nv, Vec2::Zero());
+  sw.vertex_t.assign(nv, 0.0);
+  sw.crossings.assign(nv, 0);
+  if (full || on_model) vertex_passes(in, full, sw);
+  // A_c of this path (the twist and the display's centre are chosen for the winner only).
+  sw.area = min_rect_area(swept_hull(sw, [](double) { return 0.0; }));
+  check_folds(*in.options, sw);
+  return sw;
+}
 
-  // Everything that depends on the curve; `coarse_stations` > 0 spaces the stations for that many
-  // over the path instead of the frame spacing (for the optimiser), and then the skeleton's proxy
-  // is sliced and where the vertices are swept is not worked out, unless `on_model`.
-  auto attempt_curve = [&](const PolynomialCurve& curve, int coarse_stations,
-                           bool on_model = false) {
-    Sweep sw;
-    sw.degree = curve.degree();
-    sw.curve = curve;
-    SweepPath path(sw.curve);
-    // Where the plane at path arc length sigma cuts the model: the hull's vertices lie on both
-    // of its sides.
-    auto cuts = [&](double sigma) {
-      Vec3d p, t, k;
-      path.evaluate(sigma, p, t, k);
-      double lo = 1e300, hi = -1e300;
-      for (const Vec3d& q : hull_points) {
-        const double d = t.dot(q - p);
-        lo = std::min(lo, d), hi = std::max(hi, d);
-      }
-      return lo < 0 && hi > 0;
-    };
-    // The lit part is where the display shows content: from the first plane that cuts the model
-    // to the last (a, b, on the path followed by the curve with its transitions). Its stations are
-    // laid half a spacing before a, so at most one lit station at each end shows nothing. The
-    // transitions' lengths depend on the speed, the speed (for a given exposure) on b - a: two
-    // rounds settle it.
-    const double curve_len = path.curve_length();
-    double speed = o.exposure_s > 0 ? 0.0 : o.speed_m_s;
-    double sa = 0, sb = 0, step = 0;
-    std::size_t lit_n = 0;
-    for (int round = 0; round < 3; ++round) {
-      if (speed > 0) {
-        const double max_fade = 0.45 * curve_len;
-        const double f0 =
-            fade_length(path, false, speed, o.max_turn_accel_rad_s2, o.fade_m, max_fade);
-        const double f1 =
-            fade_length(path, true, speed, o.max_turn_accel_rad_s2, o.fade_m, max_fade);
-        path.set_transitions(f0, f0, curve_len - f1, f1);
-      } else {
-        path.set_transitions(o.fade_m, o.fade_m, curve_len - o.fade_m, o.fade_m);
-      }
-      sw.fade_start = path.start_fade().length();
-      sw.fade_end = path.end_fade().length();
-      // Beyond these the planes clear every vertex.
-      const Fade &fs = path.start_fade(), &fe = path.end_fade();
-      double beyond_start = 0, beyond_end = 0;
-      for (const Vec3d& q : hull_points) {
-        beyond_start = std::max(beyond_start, (q - fs.end()).dot(fs.direction()));
-        beyond_end = std::max(beyond_end, (q - fe.end()).dot(fe.direction()));
-      }
-      const double lo = -(fs.length() + beyond_start + o.clearance_m);
-      const double hi = path.followed_length() + fe.length() + beyond_end + o.clearance_m;
-      const int grid = 400;  // then bisection: a plane that only grazes a corner may be missed
-      const double h = (hi - lo) / grid;
-      int first = -1, last = -1;
-      for (int g = 0; g <= grid; ++g) {
-        if (cuts(lo + g * h)) {
-          if (first < 0) first = g;
-          last = g;
-        }
-      }
-      if (first < 0) throw InputError("no display plane along the path cuts the model");
-      auto refine = [&](double out, double in) {  // cuts(in) holds, cuts(out) does not
-        for (int it = 0; it < 40; ++it) {
-          const double m = 0.5 * (out + in);
-          (cuts(m) ? in : out) = m;
-        }
-        return in;
-      };
-      sa = first > 0 ? refine(lo + (first - 1) * h, lo + first * h) : lo;
-      sb = last < grid ? refine(lo + (last + 1) * h, lo + last * h) : hi;
-      const double content = std::max(sb - sa, 1e-6);
-      if (coarse_stations > 0) {
-        // `coarse_stations` over the whole path, run-ups included, as the optimiser was tuned.
-        lit_n = static_cast<std::size_t>(
-            std::max(8.0, std::round(coarse_stations * content / (content + 2 * o.run_up_m))));
-        step = content / (static_cast<double>(lit_n) - 1.5);
-        const double lit = content;
-        speed = o.exposure_s > 0 ? lit / o.exposure_s : o.speed_m_s;
-      } else if (o.exposure_s > 0) {
-        // Exactly exposure x fps frames; the last lit station lies on b.
-        lit_n = static_cast<std::size_t>(std::max(3L, std::lround(o.exposure_s * o.fps)));
-        step = content / (static_cast<double>(lit_n) - 1.5);
-        speed = step * o.fps;
-      } else {
-        step = o.speed_m_s / o.fps;
-        lit_n = static_cast<std::size_t>(std::ceil(content / step + 1.5));
-        break;  // the speed is given: the transitions do not change
-      }
-    }
-    if (!(step > 0) || static_cast<double>(lit_n) > 400000) {
-      throw InputError("the sweep would have " + std::to_string(lit_n) + " stations (speed " +
-                       std::to_string(speed * 1000) + " mm/s at " + std::to_string(o.fps) +
-                       " fps): raise the speed or lower the exposure");
-    }
-    plan.speed_m_s = speed;
-    // Stations on one grid: the run-up (at least run_up_m, unlit, for the robot to reach the
-    // speed), the lit ones, one interval more (the last frame is shown while the display covers
-    // it) and the run-out. The path follows the curve with its transitions all the way: curvature
-    // continuous, its rate bounded.
-    const std::size_t k0 = static_cast<std::size_t>(std::ceil(o.run_up_m / step - 1e-9));
-    const std::size_t k1 = k0;
-    const std::size_t n = k0 + lit_n + 1 + k1;
-    const double s_first = sa - 0.5 * step - static_cast<double>(k0) * step;
-    sw.step = step;
-    sw.lit_first = k0;
-    sw.lit_count = lit_n;
-    sw.run_up = static_cast<double>(k0) * step;
-    sw.lit_length = static_cast<double>(lit_n) * step;
-    sw.length = static_cast<double>(n - 1) * step;
-    sw.before = std::max(0.0, -(sa - 0.5 * step));
-    sw.after = std::max(
-        0.0, (sa - 0.5 * step + static_cast<double>(lit_n) * step) - path.followed_length());
-    sw.s.resize(n);
-    sw.origin.resize(n), sw.tangent.resize(n), sw.x_axis.resize(n), sw.y_axis.resize(n);
-    sw.curvature.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      sw.s[k] = static_cast<double>(k) * step;
-      path.evaluate(s_first + sw.s[k], sw.origin[k], sw.tangent[k], sw.curvature[k]);
-    }
-    // How fast the display's turn changes at the lit speed: its angular velocity per unit
-    // speed is T x K, so its angular acceleration is v² |d(T x K)/ds|.
-    for (std::size_t k = 0; k + 1 < n; ++k) {
-      const Vec3d w0 = sw.tangent[k].cross(sw.curvature[k]);
-      const Vec3d w1 = sw.tangent[k + 1].cross(sw.curvature[k + 1]);
-      sw.turn_accel = std::max(sw.turn_accel, speed * speed * (w1 - w0).norm() / step);
-    }
-    // Rotation-minimising frame by double reflection (Wang et al. 2008), started from the OBB
-    // axis most across the path.
-    {
-      const Vec3d& t0 = sw.tangent[0];
-      Vec3d a = plan.obb.axes.col(0);
-      for (int c = 1; c < 3; ++c) {
-        if (std::abs(plan.obb.axes.col(c).dot(t0)) < std::abs(a.dot(t0))) a = plan.obb.axes.col(c);
-      }
-      sw.x_axis[0] = (a - t0 * a.dot(t0)).normalized();
-      sw.y_axis[0] = t0.cross(sw.x_axis[0]);
-      for (std::size_t k = 0; k + 1 < n; ++k) {
-        const Vec3d v1 = sw.origin[k + 1] - sw.origin[k];
-        const double c1 = v1.squaredNorm();
-        Vec3d r = sw.x_axis[k], t = sw.tangent[k];
-        if (c1 > 0) {
-          r -= (2 / c1) * v1.dot(r) * v1;
-          t -= (2 / c1) * v1.dot(t) * v1;
-        }
-        const Vec3d v2 = sw.tangent[k + 1] - t;
-        const double c2 = v2.squaredNorm();
-        if (c2 > 1e-30) r -= (2 / c2) * v2.dot(r) * v2;
-        const Vec3d& tn = sw.tangent[k + 1];
-        r = (r - tn * tn.dot(r)).normalized();
-        sw.x_axis[k + 1] = r;
-        sw.y_axis[k + 1] = tn.cross(r);
-      }
-    }
-    // Cross-sections at every lit station (the display is dark elsewhere).
-    sw.hulls.assign(n, {});
-    std::vector<Vec2> pts;
-    const std::size_t lit_end = k0 + lit_n;  // one past the last lit station
-    for (std::size_t k = k0; k < lit_end; ++k) {
-      if (k % 64 == 0 && coarse_stations == 0) report("cross-sections", static_cast<double>(k) / n);
-      (coarse_stations > 0 && !on_model ? proxy_slicer : slicer)
-          .slice(Plane{sw.tangent[k], sw.tangent[k].dot(sw.origin[k])}, contour);
-      if (contour.points.empty()) {
-        ++sw.empty_lit;
-        continue;
-      }
-      pts.clear();
-      for (const Vec3d& p : contour.points) {
-        const Vec3d d = p - sw.origin[k];
-        pts.emplace_back(d.dot(sw.x_axis[k]), d.dot(sw.y_axis[k]));
-      }
-      sw.hulls[k] = convex_hull(pts);
-    }
-    // Where the display plane passes each vertex (and how often); not for quick evaluations,
-    // which judge a path by its cross-sections alone.
-    sw.vertex_at.assign(nv, Vec2::Zero());
-    sw.vertex_t.assign(nv, 0.0);
-    sw.crossings.assign(nv, 0);
-    std::vector<double> prev(nv);
-    // Over the lit part: from the first lit station to one interval past the last.
-    for (std::size_t k = k0; k <= lit_end && (coarse_stations == 0 || on_model); ++k) {
-      if (k % 64 == 0 && coarse_stations == 0) report("coverage", static_cast<double>(k) / n);
-      const Vec3d& t = sw.tangent[k];
-      const double off = t.dot(sw.origin[k]);
-      for (std::size_t v = 0; v < nv; ++v) {
-        const double d = t.dot(mesh.positions[v]) - off;
-        if (k > k0 && (prev[v] >= 0) != (d >= 0)) {
-          if (sw.crossings[v]++ == 0) {
-            const double lam = prev[v] / (prev[v] - d);
-            const Vec3d q = mesh.positions[v];
-            const Vec2 a((q - sw.origin[k - 1]).dot(sw.x_axis[k - 1]),
-                         (q - sw.origin[k - 1]).dot(sw.y_axis[k - 1]));
-            const Vec2 b((q - sw.origin[k]).dot(sw.x_axis[k]),
-                         (q - sw.origin[k]).dot(sw.y_axis[k]));
-            sw.vertex_at[v] = (1 - lam) * a + lam * b;
-            sw.vertex_t[v] = ((1 - lam) * sw.s[k - 1] + lam * sw.s[k]) / sw.length;
-          }
-        }
-        prev[v] = d;
-      }
-    }
-    // A_c of this path (the twist and the display's centre are chosen for the winner only).
-    std::vector<Vec2> all;
-    for (const auto& h : sw.hulls) all.insert(all.end(), h.begin(), h.end());
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (sw.crossings[v] > 0) all.push_back(sw.vertex_at[v]);
-    }
-    sw.area = min_rect_area(convex_hull(std::move(all)));
-    // Fold check: the lit content of each station must lie behind the next plane, and the next
-    // station's ahead of this one.
-    sw.valid = true;
-    // The lit content of a station: its cross-section's hull, in 3D (a half-space holds the
-    // whole cross-section exactly when it holds the hull).
-    auto content = [&](std::size_t k, std::vector<Vec3d>& q) {
-      q.clear();
-      for (const Vec2& h : sw.hulls[k])
-        q.push_back(sw.origin[k] + h.x() * sw.x_axis[k] + h.y() * sw.y_axis[k]);
-    };
-    std::vector<Vec3d> q;
-    for (std::size_t k = 0; k + 1 < n; ++k) {
-      if (sw.hulls[k].size() >= 1) {
-        content(k, q);
-        for (const Vec3d& c : q) {
-          if (sw.tangent[k + 1].dot(c - sw.origin[k + 1]) >= 0) sw.valid = false;
-        }
-        const double kappa = sw.curvature[k].norm();
-        if (kappa > 0) {
-          const Vec3d normal = sw.curvature[k] / kappa;
-          double reach = 0;
-          for (const Vec3d& c : q) reach = std::max(reach, (c - sw.origin[k]).dot(normal));
-          const double margin = 1 / kappa - reach;
-          if (1 / kappa < sw.min_radius) sw.min_radius = 1 / kappa;
-          if (margin < sw.margin) sw.margin = margin, sw.half_extent = reach;
-        }
-      }
-      if (sw.hulls[k + 1].size() >= 1) {
-        content(k + 1, q);
-        for (const Vec3d& c : q) {
-          if (sw.tangent[k].dot(c - sw.origin[k]) <= 0) sw.valid = false;
-        }
-      }
-    }
-    // The planes' crossing line must also clear the light by the safety distance wherever the
-    // path bends: a test that does not depend on the station spacing, so quick evaluations on
-    // coarse stations judge folds as the frame spacing will.
-    if (sw.margin < o.fold_safety_m) sw.valid = false;
-    // Too abrupt a turn for this speed (the transitions keep to the limit; a tight polynomial
-    // may not): the robot would see it as an acceleration spike. A fifth over the limit is
-    // allowed for the fades' approximation of a clothoid.
-    if (sw.turn_accel > 1.2 * o.max_turn_accel_rad_s2) sw.valid = false;
-    return sw;
-  };
-  constexpr int kCoarse = 80;  // stations of a quick evaluation
-  auto attempt = [&](const std::vector<Vec3d>& points, int degree) {
-    return attempt_curve(PolynomialCurve::fit(points, degree), kCoarse);
-  };
-
-  // Candidates: the backbone and the unpruned longest path, each fitted with every degree up to
-  // the requested one, and the straight sweep along the OBB's major axis. The valid one that
-  // needs the smallest display wins (the straight sweep's cross-sections lie inside the model's
-  // projection along the axis, so gamma never exceeds 1).
+Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
+                           const std::vector<Vec3d>& backbone_points) {
+  // The valid one that needs the smallest display wins (the straight sweep's cross-sections lie
+  // inside the model's projection along the axis, so gamma never exceeds 1).
   std::vector<std::pair<std::string, std::vector<Vec3d>>> sources;
-  sources.emplace_back("backbone", backbone_pts);
+  sources.emplace_back("backbone", backbone_points);
   const std::vector<Vec3d> longest_pts =
       path_points(plan.backbone.longest, plan.branches, plan.skeleton);
   if (longest_pts.size() >= 2 && longest_pts != plan.backbone.points) {
     sources.emplace_back("longest path", longest_pts);
   }
+  const Vec3d axis = plan.obb.major_axis();
   const std::vector<Vec3d> straight = {plan.obb.center - plan.obb.half_extent.x() * axis,
                                        plan.obb.center + plan.obb.half_extent.x() * axis};
-  Sweep sw;
+  Candidates c;
   bool have = false;
-  int tried = 0, folded = 0;
-  std::vector<std::pair<std::string, PolynomialCurve>> ranked;  // (label, curve), all candidates
-  std::vector<double> ranked_area;
   auto consider = [&](Sweep cand) {
-    ++tried;
-    if (!cand.valid) ++folded;
+    ++c.tried;
+    if (!cand.valid) ++c.folded;
     if (cand.valid) {
-      ranked.emplace_back(cand.label, cand.curve);
-      ranked_area.push_back(cand.area);
+      c.ranked.emplace_back(cand.label, cand.curve);
+      c.area.push_back(cand.area);
     }
-    const bool better = !have || (cand.valid && !sw.valid) ||
-                        (cand.valid == sw.valid && cand.area < sw.area * (1 - 1e-9));
+    const bool better = !have || (cand.valid && !c.best.valid) ||
+                        (cand.valid == c.best.valid && cand.area < c.best.area * (1 - 1e-9));
     if (better) {
-      sw = std::move(cand);
+      c.best = std::move(cand);
       have = true;
     }
   };
-  for (auto& [name, pts] : sources) {
-    for (int d = 1; d <= o.degree; ++d) {
-      Sweep cand = attempt(pts, d);
-      cand.label = name + ", degree " + std::to_string(d);
-      consider(std::move(cand));
-    }
-  }
-  {
-    Sweep cand = attempt(straight, 1);
-    cand.label = "straight, along the OBB's major axis";
+  auto attempt = [&](const std::vector<Vec3d>& points, int degree, std::string label) {
+    Sweep cand = evaluate_curve(in, PolynomialCurve::fit(points, degree), kCoarseStations);
+    cand.label = std::move(label);
     consider(std::move(cand));
-  }
-  plan.notes.push_back("path: " + sw.label + " (the smallest display of " + std::to_string(tried) +
-                       " candidate paths" +
-                       (folded ? ", " + std::to_string(folded) + " of which fold" : std::string()) +
-                       ")");
-
-  // Beyond the paper: refine the path. A cubic through four control points (taken on a
-  // candidate curve) is moved across the major axis, coordinate by coordinate with a shrinking
-  // step, to reduce the display area A_c on coarsely spaced stations (pattern search). It starts
-  // from the three best valid candidates and the straight sweep, since the area has local minima
-  // and the skeleton differs a little from call to call (CGAL's flow orders some steps by memory
-  // address); the best result joins the candidates.
-  if (o.optimize_path && o.degree >= 2) {
-    report("optimising", 0);
-    const Vec3d across[2] = {plan.obb.axes.col(1), plan.obb.axes.col(2)};
-    auto cost = [&](const std::vector<Vec3d>& c) {
-      const Sweep s2 =
-          attempt_curve(PolynomialCurve::fit(c, static_cast<int>(c.size()) - 1), kCoarse);
-      return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
-    };
-    // Starts: the three best valid candidates, and the straight sweep.
-    std::vector<std::size_t> starts(ranked.size());
-    for (std::size_t i = 0; i < starts.size(); ++i) starts[i] = i;
-    std::stable_sort(starts.begin(), starts.end(),
-                     [&](std::size_t x, std::size_t y) { return ranked_area[x] < ranked_area[y]; });
-    std::vector<std::size_t> straight_start;
-    for (std::size_t i : starts) {
-      if (ranked[i].first.rfind("straight", 0) == 0) straight_start.push_back(i);
-    }
-    starts.erase(
-        std::remove_if(starts.begin(), starts.end(),
-                       [&](std::size_t i) { return ranked[i].first.rfind("straight", 0) == 0; }),
-        starts.end());
-    if (starts.size() > 3) starts.resize(3);
-    starts.insert(starts.end(), straight_start.begin(), straight_start.end());
-    const int budget = o.optimize_evaluations;
-    int evaluations = 0, done_starts = 0;
-    double best_area = std::numeric_limits<double>::infinity();
-    std::vector<Vec3d> best_ctrl;
-    for (std::size_t start : starts) {
-      const int nc = o.optimize_control_points;
-      std::vector<Vec3d> ctrl(static_cast<std::size_t>(nc));
-      for (int i = 0; i < nc; ++i)
-        ctrl[static_cast<std::size_t>(i)] = ranked[start].second.point(i / (nc - 1.0));
-      double best = cost(ctrl);
-      const int used = pattern_search(
-          ctrl, best, across, 0.1 * o.size_m, 0.004 * o.size_m, budget, cost, [&](int u) {
-            report("optimising",
-                   std::min(1.0, (done_starts + static_cast<double>(u) / budget) / starts.size()));
-          });
-      evaluations += used;
-      ++done_starts;
-      if (best < best_area) best_area = best, best_ctrl = ctrl;
-    }
-    // The coarse search judges paths by the proxy's cross-sections at 80 stations, which miss a
-    // little of the model (on the dragon, 2% of A_c). Refine its result on the model itself, by
-    // its cross-sections and where the display passes each vertex (which does not depend on the
-    // station spacing, so A_c comes out as at the frame spacing), with small steps.
-    std::vector<Vec3d> refined;
-    std::string refine_note;
-    double refined_gain = 1;  // A_c after the refinement over before, on the model
-    if (!best_ctrl.empty() && o.refine_evaluations > 0) {
-      refined = best_ctrl;
-      auto fine_cost = [&](const std::vector<Vec3d>& c) {
-        const Sweep s2 = attempt_curve(PolynomialCurve::fit(c, static_cast<int>(c.size()) - 1),
-                                       o.refine_stations, true);
-        return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
-      };
-      double fine = fine_cost(refined);
-      const double first = fine;
-      const Vec3d dirs[3] = {across[0], across[1], plan.obb.axes.col(0)};
-      const int used = pattern_search(
-          refined, fine, dirs, 0.02 * o.size_m, 0.001 * o.size_m, o.refine_evaluations, fine_cost,
-          [&](int u) {
-            report("refining", std::min(1.0, static_cast<double>(u) / o.refine_evaluations));
-          });
-      if (std::isfinite(first) && fine < first) {
-        refined_gain = fine / first;
-        refine_note = "refined on the model (" + std::to_string(used) +
-                      " evaluations): display area " + std::to_string(first * 1e6) + " -> " +
-                      std::to_string(fine * 1e6) + " mm2";
-      } else {
-        refined.clear();
-      }
-    }
-    if (!best_ctrl.empty() && best_area < sw.area) {
-      plan.notes.push_back(
-          "optimised the path across the major axis from " + std::to_string(starts.size()) +
-          " starts (" + std::to_string(evaluations) + " evaluations): display area " +
-          std::to_string(sw.area * 1e6) + " -> " + std::to_string(best_area * 1e6) + " mm2");
-      ranked.emplace_back("optimised curve",
-                          PolynomialCurve::fit(best_ctrl, static_cast<int>(best_ctrl.size()) - 1));
-      ranked_area.push_back(best_area);
-      // Tried first; should it fold at the frame spacing, the coarse optimum is next.
-      if (!refined.empty()) {
-        plan.notes.push_back(refine_note);
-        ranked.emplace_back("refined curve",
-                            PolynomialCurve::fit(refined, static_cast<int>(refined.size()) - 1));
-        ranked_area.push_back(best_area * refined_gain);
-      }
-    }
-  }
-  // The candidates were compared on coarse stations: evaluate the best at the frame spacing, and
-  // fall back to the next one should it fold there, or need more display than the straight
-  // sweep along the OBB axis (A_OBB: the model's projection along it), so gamma never exceeds 1.
-  std::vector<Vec2> projected;
-  projected.reserve(nv);
-  for (const Vec3d& p : mesh.positions) {
-    projected.emplace_back(p.dot(plan.obb.axes.col(1)), p.dot(plan.obb.axes.col(2)));
-  }
-  plan.display_area_linear_m2 = min_rect_area(convex_hull(projected));
-  {
-    std::vector<std::size_t> order(ranked.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return ranked_area[a] < ranked_area[b]; });
-    bool chosen = false;
-    for (std::size_t i : order) {
-      Sweep full = attempt_curve(ranked[i].second, 0);
-      if (!full.valid) {
-        plan.notes.push_back(ranked[i].first + " folds at the frame spacing: next candidate");
-        continue;
-      }
-      if (full.area > plan.display_area_linear_m2 * (1 + 1e-9) &&
-          ranked[i].first.rfind("straight", 0) != 0) {
-        plan.notes.push_back(ranked[i].first +
-                             " needs more display than the straight sweep at the frame spacing: "
-                             "next candidate");
-        continue;
-      }
-      full.label = ranked[i].first;
-      sw = std::move(full);
-      chosen = true;
-      break;
-    }
-    if (!chosen) sw = attempt_curve(sw.curve, 0);
-  }
-  report("evaluating", 0);
-  plan.curve = sw.curve;
-  plan.degree_used = sw.degree;
-  plan.extend_start_m = sw.before;
-  plan.extend_end_m = sw.after;
-  plan.path_length_m = sw.length;
-  plan.lit_length_m = sw.lit_length;
-  plan.sweep_valid = sw.valid;
-  plan.min_radius_m = sw.min_radius;
-  plan.lit_half_extent_m = sw.half_extent;
-  plan.fold_margin_m = sw.margin;
-  plan.station_spacing_m = sw.step;
-  plan.empty_lit_stations = sw.empty_lit;
-  plan.lit_stations = sw.lit_count;
-  plan.max_turn_accel_rad_s2 = sw.turn_accel;
-  plan.transition_start_m = sw.fade_start;
-  plan.transition_end_m = sw.fade_end;
-
-  // A slowly varying twist (beyond a constant one): the display turns about the path at a
-  // constant rate, twist(t) = twist0 + rate (t - 1/2) with t = s / length, when that shrinks the
-  // display area by more than 1% (the cross-sections of a model that turns along its length stay
-  // aligned). The planes, and so folds, do not change.
-  std::vector<double> station_t(sw.s.size());
-  for (std::size_t k = 0; k < sw.s.size(); ++k) station_t[k] = sw.s[k] / sw.length;
-  auto turned = [&](double rate) {
-    std::vector<Vec2> pts;
-    for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
-      for (const Vec2& p : sw.hulls[k]) pts.push_back(rotate(p, rate * (station_t[k] - 0.5)));
-    }
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (sw.crossings[v] > 0)
-        pts.push_back(rotate(sw.vertex_at[v], rate * (sw.vertex_t[v] - 0.5)));
-    }
-    return convex_hull(std::move(pts));
   };
-  double rate = 0;
+  for (auto& [name, pts] : sources) {
+    for (int d = 1; d <= in.options->degree; ++d)
+      attempt(pts, d, name + ", degree " + std::to_string(d));
+  }
+  attempt(straight, 1, "straight, along the OBB's major axis");
+  return c;
+}
+
+namespace {
+
+// The optimiser's starts: the three best valid candidates, and the straight sweep.
+std::vector<std::size_t> optimiser_starts(const Candidates& c) {
+  auto straight = [&](std::size_t i) { return c.ranked[i].first.rfind("straight", 0) == 0; };
+  std::vector<std::size_t> starts(c.ranked.size());
+  for (std::size_t i = 0; i < starts.size(); ++i) starts[i] = i;
+  std::stable_sort(starts.begin(), starts.end(),
+                   [&](std::size_t x, std::size_t y) { return c.area[x] < c.area[y]; });
+  std::vector<std::size_t> straight_start;
+  for (std::size_t i : starts) {
+    if (straight(i)) straight_start.push_back(i);
+  }
+  starts.erase(std::remove_if(starts.begin(), starts.end(), straight), starts.end());
+  if (starts.size() > 3) starts.resize(3);
+  starts.insert(starts.end(), straight_start.begin(), straight_start.end());
+  return starts;
+}
+
+PolynomialCurve through(const std::vector<Vec3d>& ctrl) {
+  return PolynomialCurve::fit(ctrl, static_cast<int>(ctrl.size()) - 1);
+}
+
+// The coarse search judges paths by the proxy's cross-sections at 80 stations, which miss a
+// little of the model (on the dragon, 2% of A_c). Refine its result on the model itself, by its
+// cross-sections and where the display passes each vertex (which does not depend on the station
+// spacing, so A_c comes out as at the frame spacing), with small steps. Returns the refined
+// control points (empty when it did not help) and A_c after over before.
+std::vector<Vec3d> refine_on_model(const SweepInputs& in, const OBB& obb,
+                                   const std::vector<Vec3d>& start, double& gain,
+                                   std::string& note) {
+  const PlanOptions& o = *in.options;
+  std::vector<Vec3d> refined = start;
+  auto fine_cost = [&](const std::vector<Vec3d>& c) {
+    const Sweep s2 = evaluate_curve(in, through(c), o.refine_stations, true);
+    return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
+  };
+  double fine = fine_cost(refined);
+  const double first = fine;
+  const Vec3d dirs[3] = {obb.axes.col(1), obb.axes.col(2), obb.axes.col(0)};
+  const int used = pattern_search(
+      refined, fine, dirs, 0.02 * o.size_m, 0.001 * o.size_m, o.refine_evaluations, fine_cost,
+      [&](int u) {
+        in.report("refining", std::min(1.0, static_cast<double>(u) / o.refine_evaluations));
+      });
+  gain = 1;
+  if (!(std::isfinite(first) && fine < first)) return {};
+  gain = fine / first;
+  note = "refined on the model (" + std::to_string(used) + " evaluations): display area " +
+         std::to_string(first * 1e6) + " -> " + std::to_string(fine * 1e6) + " mm2";
+  return refined;
+}
+
+}  // namespace
+
+void optimise_path(const SweepInputs& in, const OBB& obb, Candidates& c,
+                   std::vector<std::string>& notes) {
+  // A cubic through four control points (taken on a candidate curve) is moved across the major
+  // axis, coordinate by coordinate with a shrinking step, to reduce the display area A_c on
+  // coarsely spaced stations (pattern search). It starts from the three best valid candidates and
+  // the straight sweep, since the area has local minima.
+  const PlanOptions& o = *in.options;
+  in.report("optimising", 0);
+  const Vec3d across[2] = {obb.axes.col(1), obb.axes.col(2)};
+  auto cost = [&](const std::vector<Vec3d>& ctrl) {
+    const Sweep s2 = evaluate_curve(in, through(ctrl), kCoarseStations);
+    return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
+  };
+  const std::vector<std::size_t> starts = optimiser_starts(c);
+  const int budget = o.optimize_evaluations;
+  int evaluations = 0, done_starts = 0;
+  double best_area = std::numeric_limits<double>::infinity();
+  std::vector<Vec3d> best_ctrl;
+  for (std::size_t start : starts) {
+    const int nc = o.optimize_control_points;
+    std::vector<Vec3d> ctrl(static_cast<std::size_t>(nc));
+    for (int i = 0; i < nc; ++i)
+      ctrl[static_cast<std::size_t>(i)] = c.ranked[start].second.point(i / (nc - 1.0));
+    double best = cost(ctrl);
+    const int used = pattern_search(
+        ctrl, best, across, 0.1 * o.size_m, 0.004 * o.size_m, budget, cost, [&](int u) {
+          in.report("optimising",
+                    std::min(1.0, (done_starts + static_cast<double>(u) / budget) / starts.size()));
+        });
+    evaluations += used;
+    ++done_starts;
+    if (best < best_area) best_area = best, best_ctrl = ctrl;
+  }
+  std::vector<Vec3d> refined;
+  std::string refine_note;
+  double refined_gain = 1;
+  if (!best_ctrl.empty() && o.refine_evaluations > 0)
+    refined = refine_on_model(in, obb, best_ctrl, refined_gain, refine_note);
+  if (best_ctrl.empty() || !(best_area < c.best.area)) return;
+  notes.push_back("optimised the path across the major axis from " + std::to_string(starts.size()) +
+                  " starts (" + std::to_string(evaluations) + " evaluations): display area " +
+                  std::to_string(c.best.area * 1e6) + " -> " + std::to_string(best_area * 1e6) +
+                  " mm2");
+  c.ranked.emplace_back("optimised curve", through(best_ctrl));
+  c.area.push_back(best_area);
+  // Tried first; should it fold at the frame spacing, the coarse optimum is next.
+  if (!refined.empty()) {
+    notes.push_back(refine_note);
+    c.ranked.emplace_back("refined curve", through(refined));
+    c.area.push_back(best_area * refined_gain);
+  }
+}
+
+Sweep choose_at_frame_spacing(const SweepInputs& in, const Candidates& c, double linear_area_m2,
+                              std::vector<std::string>& notes) {
+  std::vector<std::size_t> order(c.ranked.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return c.area[a] < c.area[b]; });
+  for (std::size_t i : order) {
+    Sweep full = evaluate_curve(in, c.ranked[i].second, 0);
+    if (!full.valid) {
+      notes.push_back(c.ranked[i].first + " folds at the frame spacing: next candidate");
+      continue;
+    }
+    if (full.area > linear_area_m2 * (1 + 1e-9) && c.ranked[i].first.rfind("straight", 0) != 0) {
+      notes.push_back(c.ranked[i].first +
+                      " needs more display than the straight sweep at the frame spacing: "
+                      "next candidate");
+      continue;
+    }
+    full.label = c.ranked[i].first;
+    return full;
+  }
+  return evaluate_curve(in, c.best.curve, 0);
+}
+
+Twist fit_twist(const Sweep& sw, const PlanOptions& o, std::vector<std::string>& notes) {
+  // A slowly varying twist (beyond a constant one): the display turns about the path at a
+  // constant rate when that shrinks the display area by more than 1% (the cross-sections of a
+  // model that turns along its length stay aligned). The planes, and so folds, do not change.
+  auto turned = [&](double rate) {
+    return swept_hull(sw, [rate](double t) { return rate * (t - 0.5); });
+  };
+  Twist twist;
   std::vector<Vec2> hull_all = turned(0.0);
-  double area = min_rect_area(hull_all);
+  twist.area = min_rect_area(hull_all);
   if (o.optimize_twist && o.twist_rate) {
     auto area_at = [&](double r) { return min_rect_area(turned(r)); };
     // Rates up to 90 degrees over the path: a grid of 5 degrees, then refined.
     const double best_rate = minimise_on(-kPi / 2, kPi / 2, 36, area_at);
     const double best_area = area_at(best_rate);
-    if (best_area < 0.99 * area) {
-      plan.notes.push_back("the display turns by " + std::to_string(best_rate * 180 / kPi) +
-                           " degrees along the path (display area " + std::to_string(area * 1e6) +
-                           " -> " + std::to_string(best_area * 1e6) + " mm2)");
-      rate = best_rate;
-      area = best_area;
-      hull_all = turned(rate);
+    if (best_area < 0.99 * twist.area) {
+      notes.push_back("the display turns by " + std::to_string(best_rate * 180 / kPi) +
+                      " degrees along the path (display area " + std::to_string(twist.area * 1e6) +
+                      " -> " + std::to_string(best_area * 1e6) + " mm2)");
+      twist.rate = best_rate;
+      twist.area = best_area;
+      hull_all = turned(twist.rate);
     }
   }
   // The constant part: the display's best fit, and the content centred on it.
-  const double twist0 = o.optimize_twist
-                            ? minimise_angle(kPi,
-                                             [&](double th) {
-                                               const Rect r = rect_at(hull_all, th);
-                                               return std::max(r.width / W, r.height / H);
-                                             })
-                            : 0.0;
-  const Vec2 center = rect_at(hull_all, twist0).center;
-  auto twist_at = [&](double t) { return twist0 + rate * (t - 0.5); };
-  plan.twist_rad = twist_at(0.5);
-  plan.twist_rate_rad = rate;
+  const double W = o.display.width_m, H = o.display.height_m;
+  if (o.optimize_twist) {
+    twist.twist0 = minimise_angle(kPi, [&](double th) {
+      const Rect r = rect_at(hull_all, th);
+      return std::max(r.width / W, r.height / H);
+    });
+  }
+  twist.center = rect_at(hull_all, twist.twist0).center;
+  return twist;
+}
 
-  // Stations with the twist and the content centred on the display.
-  plan.stations.resize(sw.s.size());
+std::vector<Station> twisted_stations(const Sweep& sw, const Twist& twist) {
+  std::vector<Station> stations(sw.s.size());
   for (std::size_t k = 0; k < sw.s.size(); ++k) {
-    Station& st = plan.stations[k];
+    Station& st = stations[k];
     st.s = sw.s[k];
     st.lit = k >= sw.lit_first && k < sw.lit_first + sw.lit_count;
-    const double th = twist_at(station_t[k]);
+    const double th = twist.at(sw.s[k] / sw.length);
     const double c = std::cos(th), s = std::sin(th);
     const Vec3d X = c * sw.x_axis[k] + s * sw.y_axis[k];
     const Vec3d Y = -s * sw.x_axis[k] + c * sw.y_axis[k];
@@ -958,52 +928,55 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
     R.col(0) = X, R.col(1) = Y, R.col(2) = sw.tangent[k];
     st.T_model_display = Pose::Identity();
     st.T_model_display.linear() = R;
-    st.T_model_display.translation() = sw.origin[k] + center.x() * X + center.y() * Y;
+    st.T_model_display.translation() = sw.origin[k] + twist.center.x() * X + twist.center.y() * Y;
   }
+  return stations;
+}
 
-  // Placement about the vertical: turn the model so the display heads toward the robot's base
-  // along the lit part (the chord from the first lit station to the last, projected on the
-  // floor, points from the model to the base axis). The sweep in the model frame is unchanged.
-  {
-    const Mat3d R_up = plan.T_base_model.linear();
-    double heading = o.heading_rad;
-    if (std::isnan(heading)) {
-      Vec3d first = Vec3d::Zero(), last = Vec3d::Zero();
-      bool any = false;
-      for (const Station& st : plan.stations) {
-        if (!st.lit) continue;
-        if (!any) first = st.T_model_display.translation();
-        last = st.T_model_display.translation();
-        any = true;
-      }
-      const Vec3d chord = R_up * (last - first);
-      const Eigen::Vector2d toward_base = -o.model_position_m.head<2>();
-      heading = 0;
-      if (chord.head<2>().norm() > 0.2 * chord.norm() && toward_base.norm() > 1e-6) {
-        heading = std::atan2(toward_base.y(), toward_base.x()) - std::atan2(chord.y(), chord.x());
-        heading = std::remainder(heading, 2 * kPi);
-        plan.notes.push_back("turned by " + std::to_string(heading * 180 / kPi) +
-                             " degrees about the vertical so the display heads toward the "
-                             "robot's base (plan --heading to choose)");
-      }
+void head_toward_robot(const PlanOptions& o, Plan& plan) {
+  // The chord from the first lit station to the last, projected on the floor, points from the
+  // model to the base axis. The sweep in the model frame is unchanged.
+  const Mat3d R_up = plan.T_base_model.linear();
+  double heading = o.heading_rad;
+  if (std::isnan(heading)) {
+    Vec3d first = Vec3d::Zero(), last = Vec3d::Zero();
+    bool any = false;
+    for (const Station& st : plan.stations) {
+      if (!st.lit) continue;
+      if (!any) first = st.T_model_display.translation();
+      last = st.T_model_display.translation();
+      any = true;
     }
-    plan.heading_rad = heading;
-    plan.T_base_model.linear() =
-        Eigen::AngleAxisd(heading, Vec3d::UnitZ()).toRotationMatrix() * R_up;
-    plan.T_base_model.translation() =
-        o.model_position_m - plan.T_base_model.linear() * plan.obb.center;
+    const Vec3d chord = R_up * (last - first);
+    const Eigen::Vector2d toward_base = -o.model_position_m.head<2>();
+    heading = 0;
+    if (chord.head<2>().norm() > 0.2 * chord.norm() && toward_base.norm() > 1e-6) {
+      heading = std::atan2(toward_base.y(), toward_base.x()) - std::atan2(chord.y(), chord.x());
+      heading = std::remainder(heading, 2 * kPi);
+      plan.notes.push_back("turned by " + std::to_string(heading * 180 / kPi) +
+                           " degrees about the vertical so the display heads toward the "
+                           "robot's base (plan --heading to choose)");
+    }
   }
+  plan.heading_rad = heading;
+  plan.T_base_model.linear() = Eigen::AngleAxisd(heading, Vec3d::UnitZ()).toRotationMatrix() * R_up;
+  plan.T_base_model.translation() =
+      o.model_position_m - plan.T_base_model.linear() * plan.obb.center;
+}
 
-  // Coverage inside the physical display, and the figures.
+void coverage_figures(const Sweep& sw, const Twist& twist, const PlanOptions& o, Plan& plan) {
+  const double W = o.display.width_m, H = o.display.height_m;
+  const std::size_t nv = sw.crossings.size();
   std::size_t covered = 0, multiple = 0;
   std::vector<Vec2> all;
   for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
-    for (const Vec2& p : sw.hulls[k]) all.push_back(rotate(p, twist_at(station_t[k])) - center);
+    for (const Vec2& p : sw.hulls[k])
+      all.push_back(rotate(p, twist.at(sw.s[k] / sw.length)) - twist.center);
   }
   for (std::size_t v = 0; v < nv; ++v) {
     if (sw.crossings[v] > 1) ++multiple;
     if (sw.crossings[v] == 0) continue;
-    const Vec2 p = rotate(sw.vertex_at[v], twist_at(sw.vertex_t[v])) - center;
+    const Vec2 p = rotate(sw.vertex_at[v], twist.at(sw.vertex_t[v])) - twist.center;
     all.push_back(p);
     if (std::abs(p.x()) <= 0.5 * W * (1 + 1e-9) && std::abs(p.y()) <= 0.5 * H * (1 + 1e-9)) {
       ++covered;
@@ -1024,9 +997,94 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
         "% of the display's width or height: the largest model size that fits this path is " +
         std::to_string(plan.largest_size_m * 1000) + " mm");
   }
-  plan.display_area_curved_m2 = std::min(area, used.width * used.height);
+  plan.display_area_curved_m2 = std::min(twist.area, used.width * used.height);
   plan.obb_face_area_m2 = plan.obb.face_area();
   plan.gamma = plan.display_area_curved_m2 / plan.display_area_linear_m2;
+}
+
+}  // namespace plan_stages
+
+// The paper's pipeline (§3.2), stage by stage (plan_stages.hpp).
+Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& progress) {
+  using namespace plan_stages;
+  const auto t_start = Clock::now();
+  const Report report = [&](const std::string& stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  check_plan_options(o);
+  check_mesh(model, "the model");
+  Plan plan;
+  plan.display = o.display;
+  plan.fps = o.fps;
+  plan.covariance = o.covariance;
+  plan.run_up_m = o.run_up_m;
+
+  report("placing", 0);
+  const Mesh mesh = place_model(model, o, plan);
+  const std::vector<Vec3d> backbone_points = skeleton_and_backbone(mesh, o, plan, report);
+
+  // Quick evaluations (the candidates and the optimiser) slice the skeleton's proxy: the same
+  // shape within the decimation's error, in a few thousand triangles. The chosen path is then
+  // evaluated and checked on the model itself.
+  Slicer slicer(mesh);
+  Slicer proxy_slicer(plan.proxy.mesh);
+  plan.proxy.mesh = Mesh{};
+  Contour scratch;
+  SweepInputs in;
+  in.options = &o;
+  in.mesh = &mesh;
+  in.model_slicer = &slicer;
+  in.proxy_slicer = &proxy_slicer;
+  // The model's convex hull: whether a plane cuts the model is decided by its vertices alone.
+  in.hull_points = convex_hull_vertices(mesh.positions);
+  in.obb_axes = plan.obb.axes;
+  in.report = report;
+  in.scratch = &scratch;
+
+  Candidates candidates = candidate_paths(in, plan, backbone_points);
+  plan.notes.push_back("path: " + candidates.best.label + " (the smallest display of " +
+                       std::to_string(candidates.tried) + " candidate paths" +
+                       (candidates.folded
+                            ? ", " + std::to_string(candidates.folded) + " of which fold"
+                            : std::string()) +
+                       ")");
+  if (o.optimize_path && o.degree >= 2) optimise_path(in, plan.obb, candidates, plan.notes);
+
+  // The candidates were compared on coarse stations: the best at the frame spacing, unless it
+  // folds there or needs more display than the straight sweep along the OBB axis (A_OBB: the
+  // model's projection along it), so gamma never exceeds 1.
+  std::vector<Vec2> projected;
+  projected.reserve(mesh.positions.size());
+  for (const Vec3d& p : mesh.positions)
+    projected.emplace_back(p.dot(plan.obb.axes.col(1)), p.dot(plan.obb.axes.col(2)));
+  plan.display_area_linear_m2 = min_rect_area(convex_hull(projected));
+  const Sweep sw = choose_at_frame_spacing(in, candidates, plan.display_area_linear_m2, plan.notes);
+
+  report("evaluating", 0);
+  plan.speed_m_s = sw.speed;
+  plan.curve = sw.curve;
+  plan.degree_used = sw.degree;
+  plan.extend_start_m = sw.before;
+  plan.extend_end_m = sw.after;
+  plan.path_length_m = sw.length;
+  plan.lit_length_m = sw.lit_length;
+  plan.sweep_valid = sw.valid;
+  plan.min_radius_m = sw.min_radius;
+  plan.lit_half_extent_m = sw.half_extent;
+  plan.fold_margin_m = sw.margin;
+  plan.station_spacing_m = sw.step;
+  plan.empty_lit_stations = sw.empty_lit;
+  plan.lit_stations = sw.lit_count;
+  plan.max_turn_accel_rad_s2 = sw.turn_accel;
+  plan.transition_start_m = sw.fade_start;
+  plan.transition_end_m = sw.fade_end;
+
+  const Twist twist = fit_twist(sw, o, plan.notes);
+  plan.twist_rad = twist.at(0.5);
+  plan.twist_rate_rad = twist.rate;
+  plan.stations = twisted_stations(sw, twist);
+  head_toward_robot(o, plan);
+  coverage_figures(sw, twist, o, plan);
   plan.seconds = seconds_since(t_start);
   report("done", 1);
   return plan;
