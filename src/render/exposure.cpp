@@ -297,6 +297,390 @@ void error_figures(const Mesh& model, const std::vector<Vec3d>& points,
   fig.p95_error_mm = weighted_quantile(d, 0.95);
 }
 
+// What simulate_exposure is given, checked; the indices of the lit stations.
+std::vector<std::size_t> check_exposure_inputs(const Mesh& model,
+                                               const std::vector<Station>& stations, double fps,
+                                               const PinholeCamera& camera,
+                                               const ExposureOptions& o) {
+  if (!(fps > 0)) throw InputError("the frame rate must be positive");
+  if (o.haze_downsample < 1 || o.haze_downsample > 64)
+    throw InputError("the haze downsampling must be between 1 and 64");
+  if (!(o.latency_s >= 0 && o.latency_s < 10)) throw InputError("the latency must be in [0, 10) s");
+  if (!(o.speed_ripple >= 0 && o.speed_ripple < 1))
+    throw InputError("the speed ripple must be a fraction in [0, 1)");
+  if (!(o.ripple_hz > 0)) throw InputError("the ripple frequency must be positive");
+  if (!(std::abs(o.calib_error_deg) < 90 && std::abs(o.calib_error_mm) < 1000))
+    throw InputError("the calibration error must be under 90 degrees and 1000 mm");
+  std::vector<std::size_t> lit;
+  for (std::size_t i = 0; i < stations.size(); ++i)
+    if (stations[i].lit) lit.push_back(i);
+  if (lit.empty() || stations.size() < 2)
+    throw InputError("the sweep has no lit stations to expose");
+  if (!o.shown.empty()) {
+    if (o.pose_log.empty())
+      throw InputError("the frames shown need the display's recorded poses (a pose log) too");
+    if (o.latency_s != 0 || o.prerendered || o.speed_ripple != 0)
+      throw InputError(
+          "latency, pre-rendering and speed ripple are for a planned sweep: the frames shown "
+          "are what happened");
+    for (std::size_t i = 0; i < o.shown.size(); ++i) {
+      const ShownFrame& f = o.shown[i];
+      if (!(f.duration_s > 0 && f.duration_s < 10) || !std::isfinite(f.t_s))
+        throw InputError("shown frame " + std::to_string(i + 1) +
+                         ": its time must be finite and its duration 0-10 s");
+      if (i > 0 && !(f.t_s >= o.shown[i - 1].t_s))
+        throw InputError("the shown frames must be in time order (frame " + std::to_string(i + 1) +
+                         ")");
+    }
+  }
+  const Pose T_camera_model = camera.T_model_camera.inverse();
+  for (const Vec3d& p : model.positions) {
+    if (!((T_camera_model * p).z() > 0.01))
+      throw InputError(
+          "part of the model is behind the camera or within 10 mm of it: move the camera back "
+          "or turn it towards the model");
+  }
+  const std::vector<TimedPose>& log = o.pose_log;
+  if (log.empty()) return lit;
+  for (std::size_t i = 1; i < log.size(); ++i)
+    if (!(log[i].t_s > log[i - 1].t_s))
+      throw InputError("the pose log's times must increase (sample " + std::to_string(i + 1) + ")");
+  // Shown frames: the display's pose at each one's middle, a little extrapolation allowed (the
+  // last frames are lit after the newest pose that made them was measured).
+  const bool shown = !o.shown.empty();
+  const double first = shown ? o.shown.front().t_s + o.shown.front().duration_s / 2 + 0.25
+                             : static_cast<double>(lit.front()) / fps - o.latency_s;
+  const double last = shown ? o.shown.back().t_s + o.shown.back().duration_s / 2 - 0.25
+                            : static_cast<double>(lit.back()) / fps;
+  if (log.front().t_s > first || log.back().t_s < last)
+    throw InputError("the pose log covers " + std::to_string(log.front().t_s) + " to " +
+                     std::to_string(log.back().t_s) + " s, but the lit part needs " +
+                     std::to_string(first) + " to " + std::to_string(last) +
+                     (shown ? " s: the poses must cover the frames shown"
+                            : " s from the sweep's start: record the whole sweep"));
+  return lit;
+}
+
+// The display's poses in time: where it truly is (the log's, or the plan's timing with ripple),
+// what a frame shows (the plan's station when pre-rendered, else the pose `latency` before it is
+// lit) and where it is shown (the true pose with the calibration error).
+class SweepClock {
+ public:
+  SweepClock(const std::vector<Station>& stations, double fps, const ExposureOptions& o)
+      : stations_(stations), fps_(fps), o_(o), motion_(stations, fps, o) {
+    E_.linear() =
+        Eigen::AngleAxisd(o.calib_error_deg * std::numbers::pi / 180, Vec3d(1, 2, 3).normalized())
+            .toRotationMatrix();
+    E_.translation() = o.calib_error_mm / 1000 * Vec3d(2, -1, 1).normalized();
+  }
+  Pose actual(double t) const {
+    const std::vector<TimedPose>& log = o_.pose_log;
+    if (log.empty()) return motion_.pose_at_s(motion_.actual_s(t));
+    const auto it = std::lower_bound(log.begin(), log.end(), t,
+                                     [](const TimedPose& p, double v) { return p.t_s < v; });
+    const std::size_t j =
+        std::clamp<std::size_t>(static_cast<std::size_t>(it - log.begin()), 1, log.size() - 1);
+    const TimedPose& a = log[j - 1];
+    const TimedPose& b = log[j];
+    return interpolate(a.T_model_display, b.T_model_display, (t - a.t_s) / (b.t_s - a.t_s));
+  }
+  Pose content(std::ptrdiff_t j) const {
+    if (o_.prerendered)
+      return stations_[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(
+                           j, 0, static_cast<std::ptrdiff_t>(stations_.size()) - 1))]
+          .T_model_display;
+    return actual(static_cast<double>(j) / fps_ - o_.latency_s);
+  }
+  Pose shown(std::size_t j) const { return Pose(actual(static_cast<double>(j) / fps_) * E_); }
+  /// The true display frame in the calibrated one.
+  const Pose& calibration_error() const { return E_; }
+
+ private:
+  const std::vector<Station>& stations_;
+  double fps_;
+  const ExposureOptions& o_;
+  Motion motion_;
+  Pose E_ = Pose::Identity();
+};
+
+// The frames exposed: what each showed (C, with its neighbours), where the display truly was
+// (S), and for how long.
+struct Exposed {
+  Pose C, S, Cp, Cn;
+  bool has_prev = true, has_next = true;
+  double dt = 0;
+};
+
+std::vector<Exposed> exposed_frames(const ExposureOptions& o, const std::vector<std::size_t>& lit,
+                                    const SweepClock& clock, double fps) {
+  std::vector<Exposed> frames;
+  if (!o.shown.empty()) {
+    for (const ShownFrame& f : o.shown)
+      frames.push_back({f.T_model_content,
+                        Pose(clock.actual(f.t_s + f.duration_s / 2) * clock.calibration_error()),
+                        f.prev, f.next, f.has_prev, f.has_next, f.duration_s});
+    return frames;
+  }
+  for (const std::size_t j : lit) {
+    const auto sj = static_cast<std::ptrdiff_t>(j);
+    frames.push_back({clock.content(sj), clock.shown(j), clock.content(sj - 1),
+                      clock.content(sj + 1), true, true, 1 / fps});
+  }
+  return frames;
+}
+
+// --uniform: the spacing every frame's brightness is scaled to. As the live display computed it
+// (from the plan's stations) for shown frames; else the largest local spacing over the contours
+// of the sweep, on up to 256 of its frames.
+double uniform_spacing(const Mesh& model, const DisplayModel& display,
+                       const std::vector<Station>& stations, const std::vector<std::size_t>& lit,
+                       const SweepClock& clock, const ExposureOptions& o, const FrameOptions& fo) {
+  if (!o.shown.empty()) return uniform_reference(model, display, stations, fo);
+  FrameOptions p = fo;
+  p.mode = FrameMode::contour;
+  p.uniform_spacing_m = 0;
+  FrameRenderer probe(model, display, p);
+  double spacing = 0;
+  for (std::size_t k = 0; k < lit.size(); k += std::max<std::size_t>(1, lit.size() / 256)) {
+    const auto j = static_cast<std::ptrdiff_t>(lit[k]);
+    const Pose prev = clock.content(j - 1), at = clock.content(j), next = clock.content(j + 1);
+    spacing = std::max(spacing, probe.max_contour_spacing(at, &prev, &next));
+  }
+  return spacing;
+}
+
+// Where the light was painted, for the fidelity figures: a bit per fine cell that received light
+// (coverage), the energy per coarse cell (brightness uniformity), the light-weighted distance
+// from where it was meant, and a uniform sample of the painted points of a size fixed in advance
+// (reservoir sampling, Li's Algorithm L: each point costs a counter comparison), their light kept
+// as weights (the error to the surface).
+class PaintedLight {
+ public:
+  PaintedLight(const AABB& box, std::size_t reservoir)
+      : size_(box.extent().maxCoeff()),
+        lit_cell_(std::max(0.0004, size_ / 600)),
+        lit_cells_(box, lit_cell_),
+        coarse_(size_ / 32),
+        coarse_origin_(box.min - Vec3d::Constant(1.37 * coarse_)),  // as BitGrid's
+        cn_{static_cast<int>(box.extent().x() / coarse_) + 3,
+            static_cast<int>(box.extent().y() / coarse_) + 3,
+            static_cast<int>(box.extent().z() / coarse_) + 3},
+        cell_energy_(static_cast<std::size_t>(cn_[0]) * cn_[1] * cn_[2], 0.0),
+        reservoir_(std::max<std::size_t>(1, reservoir)),
+        U_(std::numeric_limits<double>::min(), 1.0) {
+    Wr_ = std::exp(std::log(U_(rng_)) / static_cast<double>(reservoir_));
+  }
+
+  std::int64_t coarse_cell(const Vec3d& p) const {
+    const Vec3d f = (p - coarse_origin_) / coarse_;
+    const int x = static_cast<int>(std::floor(f.x())), y = static_cast<int>(std::floor(f.y())),
+              z = static_cast<int>(std::floor(f.z()));
+    if (x < 0 || y < 0 || z < 0 || x >= cn_[0] || y >= cn_[1] || z >= cn_[2]) return -1;
+    return (static_cast<std::int64_t>(z) * cn_[1] + y) * cn_[0] + x;
+  }
+
+  /// A lit display pixel at p_true (model frame) meant for p_meant, of this intensity, which
+  /// put this much energy into the scene.
+  void add(const Vec3d& p_true, const Vec3d& p_meant, double intensity, double energy) {
+    lit_cells_.set(p_true);
+    const std::int64_t cell = coarse_cell(p_true);
+    if (cell >= 0) cell_energy_[static_cast<std::size_t>(cell)] += energy;
+    displacement_sum_ += intensity * (p_true - p_meant).norm();
+    weight_sum_ += intensity;
+    if (counter_ < reservoir_) {
+      error_points_.push_back(p_true);
+      error_weights_.push_back(intensity);
+      if (++counter_ == reservoir_) {
+        next_pick_ = counter_;
+        advance();
+      }
+    } else if (++counter_ == next_pick_) {
+      const auto slot =
+          static_cast<std::size_t>(U_(rng_) * static_cast<double>(reservoir_)) % reservoir_;
+      error_points_[slot] = p_true;
+      error_weights_[slot] = intensity;
+      Wr_ *= std::exp(std::log(U_(rng_)) / static_cast<double>(reservoir_));
+      advance();
+    }
+  }
+
+  /// Whether light fell in p's fine cell or within a quarter cell of it along an axis (a sample
+  /// near a cell's face whose light fell just across it).
+  bool lit_near(const Vec3d& p) const {
+    bool lit_here = lit_cells_.get(p);
+    for (int axis = 0; axis < 3 && !lit_here; ++axis)
+      for (int sign = -1; sign <= 1 && !lit_here; sign += 2)
+        lit_here = lit_cells_.get(p + sign * 0.25 * lit_cell_ * Vec3d::Unit(axis));
+    return lit_here;
+  }
+  const std::vector<double>& cell_energy() const { return cell_energy_; }
+  double mean_displacement_mm() const {
+    return weight_sum_ > 0 ? 1000 * displacement_sum_ / weight_sum_ : 0;
+  }
+  const std::vector<Vec3d>& error_points() const { return error_points_; }
+  const std::vector<double>& error_weights() const { return error_weights_; }
+
+ private:
+  void advance() {
+    next_pick_ += static_cast<std::size_t>(std::floor(std::log(U_(rng_)) / std::log(1 - Wr_))) + 1;
+  }
+  double size_, lit_cell_;
+  BitGrid lit_cells_;
+  double coarse_;
+  Vec3d coarse_origin_;
+  std::array<int, 3> cn_;
+  std::vector<double> cell_energy_;
+  std::vector<Vec3d> error_points_;
+  std::vector<double> error_weights_;
+  double displacement_sum_ = 0, weight_sum_ = 0;
+  std::size_t reservoir_;
+  std::mt19937_64 rng_{7};
+  std::uniform_real_distribution<double> U_;
+  double Wr_ = 0;
+  std::size_t counter_ = 0, next_pick_ = 0;
+};
+
+// The display's light in the camera: what stays the same over one exposure.
+struct LightModel {
+  const DisplaySpec& spec;
+  double pw, ph, A_pix, white_nits;
+  const FalloffTable& falloff;
+};
+
+// One display pixel's light splatted into the image: its image is a square of the area
+// fx fy A |n·p| / z³ (the Jacobian of the plane's projection), with exact overlaps.
+void splat(const PinholeCamera& camera, const LightModel& lm, const Vec3d& pc, const Vec3d& r3,
+           const std::array<float, 3>& rgb, double dt, std::vector<float>& light) {
+  const int W = camera.width, H = camera.height;
+  if (!(pc.z() > kNear)) return;
+  const double dist = pc.norm();
+  const float f = lm.falloff(r3.dot(pc) / dist);
+  if (f <= 0) return;
+  const double iz = 1 / pc.z();
+  const double u = camera.fx * pc.x() * iz + camera.cx + 0.5;  // pixel-edge coordinates
+  const double v = camera.fy * pc.y() * iz + camera.cy + 0.5;
+  const double area = camera.fx * camera.fy * lm.A_pix * std::abs(r3.dot(pc)) * iz * iz * iz;
+  const double half = 0.5 * std::sqrt(area);
+  const double ua = u - half, ub = u + half, va = v - half, vb = v + half;
+  if (ub <= 0 || vb <= 0 || ua >= W || va >= H) return;
+  const int xa = std::max(0, static_cast<int>(std::floor(ua)));
+  const int xb = std::min(W - 1, static_cast<int>(std::floor(ub)));
+  const int ya = std::max(0, static_cast<int>(std::floor(va)));
+  const int yb = std::min(H - 1, static_cast<int>(std::floor(vb)));
+  const double scale = lm.white_nits * f * dt;  // radiance x time per unit image area covered
+  const float lr = static_cast<float>(rgb[0] * scale), lg = static_cast<float>(rgb[1] * scale),
+              lb = static_cast<float>(rgb[2] * scale);
+  for (int py = ya; py <= yb; ++py) {
+    const double oy = std::min<double>(py + 1, vb) - std::max<double>(py, va);
+    for (int px = xa; px <= xb; ++px) {
+      const double ox = std::min<double>(px + 1, ub) - std::max<double>(px, ua);
+      const float w = static_cast<float>(ox * oy);
+      float* dst = &light[3 * (static_cast<std::size_t>(py) * W + px)];
+      dst[0] += w * lr;
+      dst[1] += w * lg;
+      dst[2] += w * lb;
+    }
+  }
+}
+
+// Pixel (x, y)'s centre of a display at `pose`: base + x d0 + y d1.
+struct PixelGrid {
+  Vec3d base, d0, d1;
+  PixelGrid(const Mat3d& R, const Vec3d& t, const LightModel& lm)
+      : base(t + R.col(0) * (0.5 * lm.pw - lm.spec.width_m / 2) +
+             R.col(1) * (0.5 * lm.ph - lm.spec.height_m / 2)),
+        d0(R.col(0) * lm.pw),
+        d1(R.col(1) * lm.ph) {}
+  Vec3d at(double x, double y) const { return base + x * d0 + y * d1; }
+};
+
+// One frame's lit pixels: where they truly were (S) against where they were meant (C), and their
+// light in the image. T_camera_display: the display at S in the camera frame.
+void expose_frame(const Frame& frame, const Exposed& ef, const Pose& T_camera_display,
+                  const PinholeCamera& camera, const LightModel& lm, PaintedLight& painted,
+                  std::vector<float>& light) {
+  const Mat3d R = T_camera_display.linear();
+  const PixelGrid in_camera(R, T_camera_display.translation(), lm);
+  const PixelGrid truly(ef.S.linear(), ef.S.translation(), lm);
+  const PixelGrid meant(ef.C.linear(), ef.C.translation(), lm);
+  const Vec3d r3 = R.col(2);
+  const auto width_px = static_cast<std::uint32_t>(lm.spec.width_px);
+  for (std::size_t m = 0; m < frame.pixels.size(); ++m) {
+    const std::uint32_t idx = frame.pixels[m];
+    const double x = idx % width_px;
+    const double y = idx / width_px;
+    const auto& rgb = frame.rgb[m];
+    const double intensity = (rgb[0] + rgb[1] + rgb[2]) / 3.0;
+    if (!(intensity > 0)) continue;
+    painted.add(truly.at(x, y), meant.at(x, y), intensity,
+                intensity * lm.white_nits * lm.A_pix * ef.dt);
+    splat(camera, lm, in_camera.at(x, y), r3, rgb, ef.dt, light);
+  }
+}
+
+// Coverage of the visible surface, and light per unit area over the painted surface (its
+// coefficient of variation over cells with at least 40 samples, whose area is known to ~15%).
+void surface_figures(const Mesh& model, const ModelView& view, const PaintedLight& painted,
+                     std::size_t surface_samples, ExposureFigures& fig) {
+  double total_area = 0;
+  const std::vector<Vec3d> samples = sample_surface(model, surface_samples, total_area);
+  std::size_t visible = 0, covered = 0;
+  const std::vector<double>& cell_energy = painted.cell_energy();
+  std::vector<std::uint32_t> cell_samples(cell_energy.size(), 0);
+  for (const Vec3d& p : samples) {
+    const std::int64_t c = painted.coarse_cell(p);
+    if (c >= 0) ++cell_samples[static_cast<std::size_t>(c)];
+    if (!view.visible(p)) continue;
+    ++visible;
+    covered += painted.lit_near(p);
+  }
+  fig.coverage = visible > 0 ? static_cast<double>(covered) / static_cast<double>(visible) : 0;
+  const double sample_area = samples.empty() ? 0 : total_area / static_cast<double>(samples.size());
+  double a_sum = 0, r_sum = 0, r2_sum = 0;
+  for (std::size_t c = 0; c < cell_energy.size(); ++c) {
+    if (cell_samples[c] < 40 || !(cell_energy[c] > 0)) continue;
+    const double a = cell_samples[c] * sample_area;
+    const double r = cell_energy[c] / a;
+    a_sum += a;
+    r_sum += a * r;
+    r2_sum += a * r * r;
+  }
+  if (a_sum > 0) {
+    const double mean = r_sum / a_sum;
+    fig.brightness_cv = std::sqrt(std::max(0.0, r2_sum / a_sum - mean * mean)) / mean;
+  }
+}
+
+// Silhouette, and haze against the model's light over it. A pixel is lit when it received at
+// least a quarter of what one pass of the line at full white deposits (the line's image width at
+// the middle frame's distance, at most a pixel, times one frame's radiance).
+void silhouette_figures(const Exposure& ex, const Pose& mid, double frame_s,
+                        const PinholeCamera& camera, const LightModel& lm, double line_width_m,
+                        ExposureFigures& fig) {
+  const std::size_t npx = ex.silhouette.size();
+  const Pose T_camera_model = camera.T_model_camera.inverse();
+  const Vec3d pc = T_camera_model * mid.translation();
+  const double line_px = line_width_m * camera.fx / std::max(pc.z(), kNear);
+  const double one_pass =
+      lm.white_nits * frame_s * std::min(1.0, line_px) *
+      lm.falloff((T_camera_model.linear() * mid.linear().col(2)).dot(pc.normalized()));
+  const auto threshold = static_cast<float>(0.25 * one_pass);
+  std::size_t inter = 0, uni = 0;
+  double haze_sum = 0, light_sum = 0;
+  for (std::size_t i = 0; i < npx; ++i) {
+    const float lum = std::max({ex.light[3 * i], ex.light[3 * i + 1], ex.light[3 * i + 2]});
+    const bool a = ex.silhouette[i] != 0, b = lum > threshold;
+    inter += a && b;
+    uni += a || b;
+    if (a) {
+      haze_sum += ex.haze[i];
+      light_sum += (ex.light[3 * i] + ex.light[3 * i + 1] + ex.light[3 * i + 2]) / 3;
+    }
+  }
+  fig.silhouette_iou = uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0;
+  fig.haze = light_sum > 0 ? haze_sum / light_sum : 0;
+}
+
 }  // namespace
 
 double Exposure::white(double ev) const {
@@ -367,299 +751,63 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
                            const std::vector<Station>& stations, double fps,
                            const PinholeCamera& camera, const ExposureOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  if (!(fps > 0)) throw InputError("the frame rate must be positive");
-  if (o.haze_downsample < 1 || o.haze_downsample > 64)
-    throw InputError("the haze downsampling must be between 1 and 64");
-  if (!(o.latency_s >= 0 && o.latency_s < 10)) throw InputError("the latency must be in [0, 10) s");
-  if (!(o.speed_ripple >= 0 && o.speed_ripple < 1))
-    throw InputError("the speed ripple must be a fraction in [0, 1)");
-  if (!(o.ripple_hz > 0)) throw InputError("the ripple frequency must be positive");
-  if (!(std::abs(o.calib_error_deg) < 90 && std::abs(o.calib_error_mm) < 1000))
-    throw InputError("the calibration error must be under 90 degrees and 1000 mm");
-  std::vector<std::size_t> lit;
-  for (std::size_t i = 0; i < stations.size(); ++i)
-    if (stations[i].lit) lit.push_back(i);
-  if (lit.empty() || stations.size() < 2)
-    throw InputError("the sweep has no lit stations to expose");
-  const bool shown = !o.shown.empty();
-  if (shown) {
-    if (o.pose_log.empty())
-      throw InputError("the frames shown need the display's recorded poses (a pose log) too");
-    if (o.latency_s != 0 || o.prerendered || o.speed_ripple != 0)
-      throw InputError(
-          "latency, pre-rendering and speed ripple are for a planned sweep: the frames shown "
-          "are what happened");
-    for (std::size_t i = 0; i < o.shown.size(); ++i) {
-      const ShownFrame& f = o.shown[i];
-      if (!(f.duration_s > 0 && f.duration_s < 10) || !std::isfinite(f.t_s))
-        throw InputError("shown frame " + std::to_string(i + 1) +
-                         ": its time must be finite and its duration 0-10 s");
-      if (i > 0 && !(f.t_s >= o.shown[i - 1].t_s))
-        throw InputError("the shown frames must be in time order (frame " + std::to_string(i + 1) +
-                         ")");
-    }
-  }
+  const std::vector<std::size_t> lit = check_exposure_inputs(model, stations, fps, camera, o);
   AABB box;
-  const Pose T_camera_model_check = camera.T_model_camera.inverse();
-  for (const Vec3d& p : model.positions) {
-    box.add(p);
-    if (!((T_camera_model_check * p).z() > 0.01))
-      throw InputError(
-          "part of the model is behind the camera or within 10 mm of it: move the camera back "
-          "or turn it towards the model");
-  }
+  for (const Vec3d& p : model.positions) box.add(p);
 
   Exposure ex;
   ex.width = camera.width;
   ex.height = camera.height;
-  const int W = camera.width, H = camera.height;
-  const std::size_t npx = static_cast<std::size_t>(W) * H;
+  const std::size_t npx = static_cast<std::size_t>(camera.width) * camera.height;
   ex.light.assign(3 * npx, 0.f);
-
   const ModelView view(model, camera);
   ex.reference = view.shaded();
   ex.silhouette.resize(npx);
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x)
-      ex.silhouette[static_cast<std::size_t>(y) * W + x] = view.covered(x, y);
+  for (int y = 0; y < camera.height; ++y)
+    for (int x = 0; x < camera.width; ++x)
+      ex.silhouette[static_cast<std::size_t>(y) * camera.width + x] = view.covered(x, y);
 
-  const Motion motion(stations, fps, o);
-  // The display's actual pose at time t: the log's, or the plan's timing with ripple.
-  const std::vector<TimedPose>& log = o.pose_log;
-  if (!log.empty()) {
-    for (std::size_t i = 1; i < log.size(); ++i)
-      if (!(log[i].t_s > log[i - 1].t_s))
-        throw InputError("the pose log's times must increase (sample " + std::to_string(i + 1) +
-                         ")");
-    // Shown frames: the display's pose at each one's middle, a little extrapolation allowed
-    // (the last frames are lit after the newest pose that made them was measured).
-    const double first = shown ? o.shown.front().t_s + o.shown.front().duration_s / 2 + 0.25
-                               : static_cast<double>(lit.front()) / fps - o.latency_s;
-    const double last = shown ? o.shown.back().t_s + o.shown.back().duration_s / 2 - 0.25
-                              : static_cast<double>(lit.back()) / fps;
-    if (log.front().t_s > first || log.back().t_s < last)
-      throw InputError("the pose log covers " + std::to_string(log.front().t_s) + " to " +
-                       std::to_string(log.back().t_s) + " s, but the lit part needs " +
-                       std::to_string(first) + " to " + std::to_string(last) +
-                       (shown ? " s: the poses must cover the frames shown"
-                              : " s from the sweep's start: record the whole sweep"));
-  }
-  auto actual_pose = [&](double t) {
-    if (log.empty()) return motion.pose_at_s(motion.actual_s(t));
-    const auto it = std::lower_bound(log.begin(), log.end(), t,
-                                     [](const TimedPose& p, double v) { return p.t_s < v; });
-    const std::size_t j =
-        std::clamp<std::size_t>(static_cast<std::size_t>(it - log.begin()), 1, log.size() - 1);
-    const TimedPose& a = log[j - 1];
-    const TimedPose& b = log[j];
-    return interpolate(a.T_model_display, b.T_model_display, (t - a.t_s) / (b.t_s - a.t_s));
-  };
-  auto content_pose = [&](std::ptrdiff_t j) {
-    if (o.prerendered)
-      return stations[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(
-                          j, 0, static_cast<std::ptrdiff_t>(stations.size()) - 1))]
-          .T_model_display;
-    return actual_pose(static_cast<double>(j) / fps - o.latency_s);
-  };
-  Pose E = Pose::Identity();  // the true display frame in the calibrated one
-  E.linear() =
-      Eigen::AngleAxisd(o.calib_error_deg * std::numbers::pi / 180, Vec3d(1, 2, 3).normalized())
-          .toRotationMatrix();
-  E.translation() = o.calib_error_mm / 1000 * Vec3d(2, -1, 1).normalized();
-  auto shown_pose = [&](std::size_t j) {
-    return Pose(actual_pose(static_cast<double>(j) / fps) * E);
-  };
-
+  const SweepClock clock(stations, fps, o);
   FrameOptions fo = o.frame;
   double reference_spacing = 0;
-  {
-    FrameRenderer probe(model, display, [&] {
-      FrameOptions p = fo;
-      p.mode = FrameMode::contour;
-      p.uniform_spacing_m = 0;
-      return p;
-    }());
-    if (o.uniform_brightness && shown) {
-      // As the live display computed it: from the plan's stations.
-      fo.uniform_spacing_m = reference_spacing = uniform_reference(model, display, stations, fo);
-    } else if (o.uniform_brightness) {
-      // The largest local spacing over the contours of the sweep, every 4th frame.
-      for (std::size_t k = 0; k < lit.size(); k += std::max<std::size_t>(1, lit.size() / 256)) {
-        const auto j = static_cast<std::ptrdiff_t>(lit[k]);
-        const Pose prev = content_pose(j - 1), at = content_pose(j), next = content_pose(j + 1);
-        reference_spacing =
-            std::max(reference_spacing, probe.max_contour_spacing(at, &prev, &next));
-      }
-      fo.uniform_spacing_m = reference_spacing;
-    }
-  }
+  if (o.uniform_brightness)
+    fo.uniform_spacing_m = reference_spacing =
+        uniform_spacing(model, display, stations, lit, clock, o, fo);
   FrameRenderer renderer(model, display, fo);
   if (o.occlusion) renderer.set_occlusion(&view);
 
   const DisplaySpec& spec = display.spec;
-  const double pw = spec.width_m / spec.width_px, ph = spec.height_m / spec.height_px;
-  const double A_pix = pw * ph;
-  const double white_nits = display.peak_nits - display.black_nits();
   const FalloffTable falloff(display);
+  const double pw = spec.width_m / spec.width_px, ph = spec.height_m / spec.height_px;
+  const LightModel lm{spec, pw, ph, pw * ph, display.peak_nits - display.black_nits(), falloff};
   const Pose T_camera_model = camera.T_model_camera.inverse();
-  // The frames exposed: what each showed (C, with its neighbours), where the display truly was
-  // (S), and for how long.
-  struct Exposed {
-    Pose C, S, Cp, Cn;
-    bool has_prev = true, has_next = true;
-    double dt = 0;
-  };
-  std::vector<Exposed> frames;
-  if (shown) {
-    for (const ShownFrame& f : o.shown)
-      frames.push_back({f.T_model_content, Pose(actual_pose(f.t_s + f.duration_s / 2) * E), f.prev,
-                        f.next, f.has_prev, f.has_next, f.duration_s});
-  } else {
-    for (const std::size_t j : lit) {
-      const auto sj = static_cast<std::ptrdiff_t>(j);
-      frames.push_back({content_pose(sj), shown_pose(j), content_pose(sj - 1), content_pose(sj + 1),
-                        true, true, 1 / fps});
-    }
-  }
+  const std::vector<Exposed> frames = exposed_frames(o, lit, clock, fps);
   double exposure_s = 0;
   for (const Exposed& f : frames) exposure_s += f.dt;
   const Pose D = frames.front().S;  // kinetic: where the display stays
 
   BlackLevel black_level(camera, o.haze_downsample);
-
-  // Fidelity accumulators.
-  const double size = box.extent().maxCoeff();
-  const double lit_cell = std::max(0.0004, size / 600);
-  BitGrid lit_cells(box, lit_cell);
-  const double coarse = size / 32;
-  const Vec3d coarse_origin = box.min - Vec3d::Constant(1.37 * coarse);  // as BitGrid's
-  const std::array<int, 3> cn{static_cast<int>(box.extent().x() / coarse) + 3,
-                              static_cast<int>(box.extent().y() / coarse) + 3,
-                              static_cast<int>(box.extent().z() / coarse) + 3};
-  std::vector<double> cell_energy(static_cast<std::size_t>(cn[0]) * cn[1] * cn[2], 0.0);
-  auto coarse_cell = [&](const Vec3d& p) -> std::int64_t {
-    const Vec3d f = (p - coarse_origin) / coarse;
-    const int x = static_cast<int>(std::floor(f.x())), y = static_cast<int>(std::floor(f.y())),
-              z = static_cast<int>(std::floor(f.z()));
-    if (x < 0 || y < 0 || z < 0 || x >= cn[0] || y >= cn[1] || z >= cn[2]) return -1;
-    return (static_cast<std::int64_t>(z) * cn[1] + y) * cn[0] + x;
-  };
-  std::vector<Vec3d> error_points;
-  std::vector<double> error_weights;
-  double displacement_sum = 0, weight_sum = 0;
+  PaintedLight painted(box, o.error_samples);
   std::size_t lit_pixels = 0;
-  // A uniform sample of the painted points, of a size fixed in advance (reservoir sampling,
-  // Li's Algorithm L: each point costs a counter comparison), their light kept as weights.
-  const std::size_t reservoir = std::max<std::size_t>(1, o.error_samples);
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> U(std::numeric_limits<double>::min(), 1.0);
-  double Wr = std::exp(std::log(U(rng)) / static_cast<double>(reservoir));
-  std::size_t counter = 0, next_pick = 0;
-  auto advance = [&] {
-    next_pick += static_cast<std::size_t>(std::floor(std::log(U(rng)) / std::log(1 - Wr))) + 1;
-  };
-
   Frame frame;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const Exposed& ef = frames[k];
-    const Pose &C = ef.C, &S = ef.S;
-    const double dt = ef.dt;
-    renderer.render(C, frame, ef.has_prev ? &ef.Cp : nullptr, ef.has_next ? &ef.Cn : nullptr);
+    renderer.render(ef.C, frame, ef.has_prev ? &ef.Cp : nullptr, ef.has_next ? &ef.Cn : nullptr);
     lit_pixels += frame.pixels.size();
-
     Pose T_camera_display;
     if (o.kinetic) {
-      const Pose T_world_camera = D * S.inverse() * camera.T_model_camera;
+      const Pose T_world_camera = D * ef.S.inverse() * camera.T_model_camera;
       T_camera_display = T_world_camera.inverse() * D;
     } else {
-      T_camera_display = T_camera_model * S;
+      T_camera_display = T_camera_model * ef.S;
     }
-    const Mat3d R = T_camera_display.linear();
-    const Vec3d t = T_camera_display.translation();
-    const Vec3d r0 = R.col(0) * pw, r1 = R.col(1) * ph, r3 = R.col(2);
-    // Pixel (x, y)'s centre in the camera frame: base + x r0 + y r1.
-    const Vec3d base =
-        t + R.col(0) * (0.5 * pw - spec.width_m / 2) + R.col(1) * (0.5 * ph - spec.height_m / 2);
-    const Mat3d RS = S.linear();
-    const Vec3d sbase = S.translation() + RS.col(0) * (0.5 * pw - spec.width_m / 2) +
-                        RS.col(1) * (0.5 * ph - spec.height_m / 2);
-    const Vec3d s0 = RS.col(0) * pw, s1 = RS.col(1) * ph;
-    const Mat3d RC = C.linear();
-    const Vec3d cbase = C.translation() + RC.col(0) * (0.5 * pw - spec.width_m / 2) +
-                        RC.col(1) * (0.5 * ph - spec.height_m / 2);
-    const Vec3d c0 = RC.col(0) * pw, c1 = RC.col(1) * ph;
-
-    for (std::size_t m = 0; m < frame.pixels.size(); ++m) {
-      const std::uint32_t idx = frame.pixels[m];
-      const double x = idx % static_cast<std::uint32_t>(spec.width_px);
-      const double y = idx / static_cast<std::uint32_t>(spec.width_px);
-      const auto& rgb = frame.rgb[m];
-      const double intensity = (rgb[0] + rgb[1] + rgb[2]) / 3.0;
-      if (!(intensity > 0)) continue;
-      const Vec3d p_true = sbase + x * s0 + y * s1;  // model frame
-      lit_cells.set(p_true);
-      const std::int64_t cell = coarse_cell(p_true);
-      if (cell >= 0)
-        cell_energy[static_cast<std::size_t>(cell)] += intensity * white_nits * A_pix * dt;
-      const Vec3d p_meant = cbase + x * c0 + y * c1;
-      displacement_sum += intensity * (p_true - p_meant).norm();
-      weight_sum += intensity;
-      if (counter < reservoir) {
-        error_points.push_back(p_true);
-        error_weights.push_back(intensity);
-        if (++counter == reservoir) {
-          next_pick = counter;
-          advance();
-        }
-      } else if (++counter == next_pick) {
-        const auto slot =
-            static_cast<std::size_t>(U(rng) * static_cast<double>(reservoir)) % reservoir;
-        error_points[slot] = p_true;
-        error_weights[slot] = intensity;
-        Wr *= std::exp(std::log(U(rng)) / static_cast<double>(reservoir));
-        advance();
-      }
-
-      const Vec3d pc = base + x * r0 + y * r1;
-      if (!(pc.z() > kNear)) continue;
-      const double dist = pc.norm();
-      const float f = falloff(r3.dot(pc) / dist);
-      if (f <= 0) continue;
-      const double iz = 1 / pc.z();
-      const double u = camera.fx * pc.x() * iz + camera.cx + 0.5;  // pixel-edge coordinates
-      const double v = camera.fy * pc.y() * iz + camera.cy + 0.5;
-      // The display pixel's image: area fx fy A |n·p| / z³ (the Jacobian of the plane's
-      // projection), splatted as a square of that area with exact overlaps.
-      const double area = camera.fx * camera.fy * A_pix * std::abs(r3.dot(pc)) * iz * iz * iz;
-      const double half = 0.5 * std::sqrt(area);
-      const double ua = u - half, ub = u + half, va = v - half, vb = v + half;
-      if (ub <= 0 || vb <= 0 || ua >= W || va >= H) continue;
-      const int xa = std::max(0, static_cast<int>(std::floor(ua)));
-      const int xb = std::min(W - 1, static_cast<int>(std::floor(ub)));
-      const int ya = std::max(0, static_cast<int>(std::floor(va)));
-      const int yb = std::min(H - 1, static_cast<int>(std::floor(vb)));
-      const double scale = white_nits * f * dt;  // radiance x time per unit image area covered
-      const float lr = static_cast<float>(rgb[0] * scale), lg = static_cast<float>(rgb[1] * scale),
-                  lb = static_cast<float>(rgb[2] * scale);
-      for (int py = ya; py <= yb; ++py) {
-        const double oy = std::min<double>(py + 1, vb) - std::max<double>(py, va);
-        for (int px = xa; px <= xb; ++px) {
-          const double ox = std::min<double>(px + 1, ub) - std::max<double>(px, ua);
-          const float w = static_cast<float>(ox * oy);
-          float* dst = &ex.light[3 * (static_cast<std::size_t>(py) * W + px)];
-          dst[0] += w * lr;
-          dst[1] += w * lg;
-          dst[2] += w * lb;
-        }
-      }
-    }
-
+    expose_frame(frame, ef, T_camera_display, camera, lm, painted, ex.light);
     // The black level of the whole display, every pixel of it, during the whole frame.
-    if (!black_level.add(R, t, spec, static_cast<float>(display.black_nits() * dt), falloff))
+    if (!black_level.add(T_camera_display.linear(), T_camera_display.translation(), spec,
+                         static_cast<float>(display.black_nits() * ef.dt), falloff))
       ++ex.figures.haze_frames_skipped;
     if (o.progress) o.progress(k + 1, frames.size());
   }
-
   ex.haze = black_level.full_resolution();
 
   ExposureFigures& fig = ex.figures;
@@ -667,77 +815,12 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   fig.exposure_s = exposure_s;
   fig.mean_lit_pixels = static_cast<double>(lit_pixels) / static_cast<double>(frames.size());
   fig.reference_spacing_mm = reference_spacing * 1000;
-  fig.mean_displacement_mm = weight_sum > 0 ? 1000 * displacement_sum / weight_sum : 0;
-
-  error_figures(model, error_points, error_weights, fig);
-
-  // Coverage of the visible surface, and light per unit area over the painted surface.
-  {
-    double total_area = 0;
-    const std::vector<Vec3d> samples = sample_surface(model, o.surface_samples, total_area);
-    std::size_t visible = 0, covered = 0;
-    std::vector<std::uint32_t> cell_samples(cell_energy.size(), 0);
-    for (const Vec3d& p : samples) {
-      const std::int64_t c = coarse_cell(p);
-      if (c >= 0) ++cell_samples[static_cast<std::size_t>(c)];
-      if (!view.visible(p)) continue;
-      ++visible;
-      // Lit if light fell in its cell or within a quarter cell of it along an axis (a sample
-      // near a cell's face whose light fell just across it).
-      bool lit_here = lit_cells.get(p);
-      for (int axis = 0; axis < 3 && !lit_here; ++axis)
-        for (int sign = -1; sign <= 1 && !lit_here; sign += 2)
-          lit_here = lit_cells.get(p + sign * 0.25 * lit_cell * Vec3d::Unit(axis));
-      covered += lit_here;
-    }
-    fig.coverage = visible > 0 ? static_cast<double>(covered) / static_cast<double>(visible) : 0;
-    // Cells with at least 40 samples (so their area is known to ~15%) that received light.
-    const double sample_area =
-        samples.empty() ? 0 : total_area / static_cast<double>(samples.size());
-    double a_sum = 0, r_sum = 0, r2_sum = 0;
-    for (std::size_t c = 0; c < cell_energy.size(); ++c) {
-      if (cell_samples[c] < 40 || !(cell_energy[c] > 0)) continue;
-      const double a = cell_samples[c] * sample_area;
-      const double r = cell_energy[c] / a;
-      a_sum += a;
-      r_sum += a * r;
-      r2_sum += a * r * r;
-    }
-    if (a_sum > 0) {
-      const double mean = r_sum / a_sum;
-      fig.brightness_cv = std::sqrt(std::max(0.0, r2_sum / a_sum - mean * mean)) / mean;
-    }
-  }
-
-  // Silhouette, and haze against the model's light over it. A pixel is lit when it received at
-  // least a quarter of what one pass of the line at full white deposits (the line's image
-  // width at the middle frame's distance, at most a pixel, times one frame's radiance).
-  {
-    std::vector<float> lum(npx);
-    for (std::size_t i = 0; i < npx; ++i)
-      lum[i] = std::max({ex.light[3 * i], ex.light[3 * i + 1], ex.light[3 * i + 2]});
-    const Pose& mid = frames[frames.size() / 2].S;
-    const double dt = exposure_s / static_cast<double>(frames.size());
-    const Vec3d pc = T_camera_model * mid.translation();
-    const double line_px = fo.line_width_m * camera.fx / std::max(pc.z(), kNear);
-    const double one_pass =
-        white_nits * dt * std::min(1.0, line_px) *
-        falloff((T_camera_model.linear() * mid.linear().col(2)).dot(pc.normalized()));
-    const auto threshold = static_cast<float>(0.25 * one_pass);
-    std::size_t inter = 0, uni = 0;
-    double haze_sum = 0, light_sum = 0;
-    for (std::size_t i = 0; i < npx; ++i) {
-      const bool a = ex.silhouette[i] != 0, b = lum[i] > threshold;
-      inter += a && b;
-      uni += a || b;
-      if (a) {
-        haze_sum += ex.haze[i];
-        light_sum += (ex.light[3 * i] + ex.light[3 * i + 1] + ex.light[3 * i + 2]) / 3;
-      }
-    }
-    fig.silhouette_iou = uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0;
-    fig.haze = light_sum > 0 ? haze_sum / light_sum : 0;
-  }
+  fig.mean_displacement_mm = painted.mean_displacement_mm();
+  error_figures(model, painted.error_points(), painted.error_weights(), fig);
+  surface_figures(model, view, painted, o.surface_samples, fig);
+  silhouette_figures(ex, frames[frames.size() / 2].S,
+                     exposure_s / static_cast<double>(frames.size()), camera, lm, fo.line_width_m,
+                     fig);
   fig.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return ex;
 }
