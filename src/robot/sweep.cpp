@@ -187,21 +187,13 @@ CollisionScene sweep_scene(const SweepInput& in, const SweepOptions& o) {
   return scene;
 }
 
-Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOptions& o) {
-  if (in.stations.size() < 2) throw InputError("the plan has fewer than two stations");
-  Sweep sw;
-  sw.arm = arm;
-  sw.mode = in.mode;
-  sw.T_ee_tool = in.T_ee_tool;
-  sw.camera_checked = in.mode == SweepMode::kinetic || in.T_base_camera.has_value();
+namespace {
 
-  // The tool's poses at the stations, in the base frame.
-  if (in.mode == SweepMode::light_painting) {
-    sw.path = display_path(in.stations, in.T_base_model);
-  } else {
-    sw.path = kinetic_camera_path(in.stations, in.T_base_model, in.T_base_display_fixed,
-                                  in.T_base_camera_virtual);
-  }
+// The sweep's timing along the tool's path (run-up, the lit part at constant speed, run-out) and
+// its servo samples: time, arc length, lit, the tool's and the flange's poses. Throws InputError
+// for a plan without a lit part or run-ups, or a speed that is not positive.
+std::vector<Pose> time_the_sweep(const URArm& arm, const SweepInput& in, const SweepOptions& o,
+                                 Sweep& sw) {
   double lit_start = 0, lit_end = 0;
   if (!lit_range(in.stations, lit_start, lit_end) || !(lit_end > lit_start))
     throw InputError("the plan has no lit part: re-plan it (lightpaint plan)");
@@ -247,20 +239,26 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     x.T_base_tool = sw.path.at(x.s);
     T_base_ee[k] = x.T_base_tool * T_tool_ee;
   }
+  return T_base_ee;
+}
 
-  // Follow each of the start's IK solutions along the path; of those that stay continuous, keep
-  // the one that keeps the clearance, then the one furthest from singularities, then elbow up
-  // (elbow-up and elbow-down solutions often have the same margins: a tie).
-  const CollisionChecker checker(arm, sweep_scene(in, o));
-  const auto starts = inverse_kinematics(arm, T_base_ee[0]);
-  struct Branch {
-    std::vector<Joints> q;
-    std::size_t index = 0;
-    double margin = 0, clearance = 0;
-    bool elbow_up = false;
-  };
+// One of the start's IK solutions followed along the path.
+struct Branch {
+  std::vector<Joints> q;
+  std::size_t index = 0;
+  double margin = 0, clearance = 0;
+  bool elbow_up = false;
+};
+
+// Follows each of the start's IK solutions along the path; returns those that stay continuous,
+// with their singularity margins and (on every fourth servo step) clearances. `furthest`: the
+// furthest sample a failed branch reached.
+std::vector<Branch> continuous_branches(const URArm& arm, const std::vector<Joints>& starts,
+                                        const std::vector<Pose>& T_base_ee, double dt,
+                                        const CollisionChecker& checker, std::size_t& furthest) {
+  const std::size_t n = T_base_ee.size();
   std::vector<Branch> continuous;
-  std::size_t furthest = 0;
+  furthest = 0;
   for (std::size_t b = 0; b < starts.size(); ++b) {
     std::vector<Joints> q(n);
     q[0] = starts[b];
@@ -288,26 +286,32 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     br.index = b;
     br.margin = margin;
     br.elbow_up = elbow_up(arm, q[0]);
-    // Ranked on every fourth servo step (the chosen branch is then checked at every step).
     br.clearance = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < n; k += 4)
       br.clearance = std::min(br.clearance, checker.clearance(q[k]).distance_m);
     br.q = std::move(q);
     continuous.push_back(std::move(br));
   }
-  f.branches_continuous = static_cast<int>(continuous.size());
-  // Margins equal to a part in a million are a tie (mirror solutions).
-  const auto same_margin = [](const Branch& x, const Branch& y) {
-    return std::abs(x.margin - y.margin) <= 1e-6 * std::max(1.0, y.margin);
-  };
+  return continuous;
+}
+
+// Margins equal to a part in a million are a tie (mirror solutions).
+bool same_margin(const Branch& x, const Branch& y) {
+  return std::abs(x.margin - y.margin) <= 1e-6 * std::max(1.0, y.margin);
+}
+
+// Of the continuous branches: the one that keeps the clearance, then the one furthest from
+// singularities, then elbow up (elbow-up and elbow-down solutions often have the same margins: a
+// tie). Names it and says why in the figures; null when there is none.
+const Branch* choose_branch(const std::vector<Branch>& continuous, double clearance_m,
+                            SweepFigures& f) {
   const Branch* chosen = nullptr;
   for (const Branch& br : continuous) {
     if (!chosen) {
       chosen = &br;
       continue;
     }
-    const bool clear = br.clearance >= o.clearance_m,
-               chosen_clear = chosen->clearance >= o.clearance_m;
+    const bool clear = br.clearance >= clearance_m, chosen_clear = chosen->clearance >= clearance_m;
     if (clear != chosen_clear) {
       if (clear) chosen = &br;
       continue;
@@ -322,91 +326,100 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     }
     if (br.elbow_up && !chosen->elbow_up) chosen = &br;
   }
-  std::vector<Joints> best;
-  if (chosen) {
-    best = chosen->q;
-    f.branch = static_cast<int>(chosen->index);
-    const Joints& q0 = best.front();
-    f.branch_name = std::string(chosen->elbow_up ? "elbow up" : "elbow down") + ", wrist 2 " +
-                    (std::sin(q0[4]) >= 0 ? "positive" : "negative") + ", base at " +
-                    fmt("%.0f", q0[0] / kDeg) + " deg";
-    int clear = 0, tied = 0;
-    for (const Branch& br : continuous) {
-      if (br.clearance >= o.clearance_m) ++clear;
-      if (br.clearance >= o.clearance_m && same_margin(br, *chosen)) ++tied;
-    }
-    if (chosen->clearance < o.clearance_m)
-      f.branch_reason = "no branch keeps the clearance: the one that comes least close";
-    else if (clear == 1)
-      f.branch_reason = "the only one of " + std::to_string(continuous.size()) +
-                        " continuous branches that keeps the clearance";
-    else if (tied > 1)
-      f.branch_reason = "elbow up among " + std::to_string(tied) +
-                        " branches that keep the clearance with the same singularity margin";
-    else
-      f.branch_reason = "the largest singularity margin of the " + std::to_string(clear) +
-                        " branches that keep the clearance";
+  if (!chosen) return nullptr;
+  f.branch = static_cast<int>(chosen->index);
+  const Joints& q0 = chosen->q.front();
+  f.branch_name = std::string(chosen->elbow_up ? "elbow up" : "elbow down") + ", wrist 2 " +
+                  (std::sin(q0[4]) >= 0 ? "positive" : "negative") + ", base at " +
+                  fmt("%.0f", q0[0] / kDeg) + " deg";
+  int clear = 0, tied = 0;
+  for (const Branch& br : continuous) {
+    if (br.clearance >= clearance_m) ++clear;
+    if (br.clearance >= clearance_m && same_margin(br, *chosen)) ++tied;
   }
-  if (best.empty()) {
-    f.reachable = false;
-    const SweepSample& x = sw.samples[std::min(furthest, n - 1)];
-    const Vec3d p = T_base_ee[std::min(furthest, n - 1)].translation();
-    if (starts.empty() || !inverse_kinematics(arm, T_base_ee[std::min(furthest, n - 1)]).size()) {
-      sw.problems.push_back(
-          "out of reach: the " + arm.name + " cannot put the flange at (" + mm(p.x()) + ", " +
-          mm(p.y()) + ", " + mm(p.z()) + ") in its base frame, " + mm(x.s) +
-          " along the path (its reach is " + mm(arm.reach() + arm.d6) +
-          "): move the model closer to the robot (plan --position), plan a smaller --size, or "
-          "mount the display closer to the flange");
-    } else {
-      sw.problems.push_back(
-          "no continuous arm motion: every branch of the arm's inverse kinematics flips or passes "
-          "through a singularity " +
-          mm(x.s) + " along the path (flange at (" + mm(p.x()) + ", " + mm(p.y()) + ", " +
-          mm(p.z()) +
-          ")): move or turn the model (plan --position) so the path stays clear of the base "
-          "axis and of the stretched-out arm");
-    }
-    return sw;
-  }
-  f.reachable = true;
+  if (chosen->clearance < clearance_m)
+    f.branch_reason = "no branch keeps the clearance: the one that comes least close";
+  else if (clear == 1)
+    f.branch_reason = "the only one of " + std::to_string(continuous.size()) +
+                      " continuous branches that keeps the clearance";
+  else if (tied > 1)
+    f.branch_reason = "elbow up among " + std::to_string(tied) +
+                      " branches that keep the clearance with the same singularity margin";
+  else
+    f.branch_reason = "the largest singularity margin of the " + std::to_string(clear) +
+                      " branches that keep the clearance";
+  return chosen;
+}
 
-  // Joint limits: shift a joint's whole motion by whole turns when that centres it.
+// Why no branch follows the path, where, and what to change.
+std::string no_branch_problem(const URArm& arm, const Sweep& sw, bool any_start,
+                              const std::vector<Pose>& T_base_ee, std::size_t furthest) {
+  const std::size_t k = std::min(furthest, T_base_ee.size() - 1);
+  const SweepSample& x = sw.samples[k];
+  const Vec3d p = T_base_ee[k].translation();
+  if (!any_start || !inverse_kinematics(arm, T_base_ee[k]).size()) {
+    return "out of reach: the " + arm.name + " cannot put the flange at (" + mm(p.x()) + ", " +
+           mm(p.y()) + ", " + mm(p.z()) + ") in its base frame, " + mm(x.s) +
+           " along the path (its reach is " + mm(arm.reach() + arm.d6) +
+           "): move the model closer to the robot (plan --position), plan a smaller --size, or "
+           "mount the display closer to the flange";
+  }
+  return "no continuous arm motion: every branch of the arm's inverse kinematics flips or passes "
+         "through a singularity " +
+         mm(x.s) + " along the path (flange at (" + mm(p.x()) + ", " + mm(p.y()) + ", " +
+         mm(p.z()) +
+         ")): move or turn the model (plan --position) so the path stays clear of the base "
+         "axis and of the stretched-out arm";
+}
+
+// Joint limits: shifts a joint's whole motion by whole turns when that centres it; a problem for
+// each joint that still leaves its range.
+void centre_joint_turns(const URArm& arm, std::vector<Joints>& q,
+                        std::vector<std::string>& problems) {
   for (int i = 0; i < 6; ++i) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const Joints& q : best) lo = std::min(lo, q[i]), hi = std::max(hi, q[i]);
+    for (const Joints& x : q) lo = std::min(lo, x[i]), hi = std::max(hi, x[i]);
     const double shift = -2 * kPi * std::round((lo + hi) / 2 / (2 * kPi));
-    for (Joints& q : best) q[i] += shift;
+    for (Joints& x : q) x[i] += shift;
     lo += shift, hi += shift;
     if (hi > arm.position_limit[i] || lo < -arm.position_limit[i])
-      sw.problems.push_back("joint " + std::to_string(i + 1) + " would turn from " +
-                            fmt("%.0f", lo / kDeg) + " to " + fmt("%.0f", hi / kDeg) +
-                            " degrees, beyond its ±" + fmt("%.0f", arm.position_limit[i] / kDeg) +
-                            " degree limit: turn the model about the path or mount the display "
-                            "turned on the flange");
+      problems.push_back("joint " + std::to_string(i + 1) + " would turn from " +
+                         fmt("%.0f", lo / kDeg) + " to " + fmt("%.0f", hi / kDeg) +
+                         " degrees, beyond its ±" + fmt("%.0f", arm.position_limit[i] / kDeg) +
+                         " degree limit: turn the model about the path or mount the display "
+                         "turned on the flange");
   }
-  for (std::size_t k = 0; k < n; ++k) sw.samples[k].q = best[k];
+}
 
-  // Speeds, accelerations, margins, height.
+// Where the motion comes nearest its limits.
+struct Worst {
+  double speed_fraction = 0;
+  int joint = 0;
+  double speed_s = 0, margin_s = 0;  // arc lengths
+};
+
+// Speeds, accelerations, singularity margins, clearance and height at every servo step.
+Worst measure_motion(const URArm& arm, const CollisionChecker& checker, Sweep& sw) {
+  SweepFigures& f = sw.figures;
+  const std::size_t n = sw.samples.size();
+  const double dt = sw.sample_dt;
   f.min_margin.wrist_rad = f.min_margin.elbow_rad = f.min_margin.shoulder_m = 1e9;
   f.min_margin.reach_m = arm.reach();
   f.min_singularity_margin = 1;
   f.min_height_m = std::numeric_limits<double>::infinity();
   f.min_clearance = Clearance{};
-  double worst_speed_fraction = 0;
-  int worst_joint = 0;
-  double worst_speed_s = 0, worst_margin_s = 0;
+  Worst w;
   for (std::size_t k = 0; k < n; ++k) {
     const SweepSample& x = sw.samples[k];
     if (k > 0 && k + 1 < n) {
+      const Joints &q0 = sw.samples[k - 1].q, &q1 = x.q, &q2 = sw.samples[k + 1].q;
       for (int i = 0; i < 6; ++i) {
-        const double qd = (best[k + 1][i] - best[k - 1][i]) / (2 * dt);
-        const double qdd = (best[k + 1][i] - 2 * best[k][i] + best[k - 1][i]) / (dt * dt);
+        const double qd = (q2[i] - q0[i]) / (2 * dt);
+        const double qdd = (q2[i] - 2 * q1[i] + q0[i]) / (dt * dt);
         f.max_joint_speed[i] = std::max(f.max_joint_speed[i], std::abs(qd));
         f.max_joint_accel[i] = std::max(f.max_joint_accel[i], std::abs(qdd));
         const double frac = std::abs(qd) / arm.max_speed[i];
-        if (frac > worst_speed_fraction)
-          worst_speed_fraction = frac, worst_joint = i, worst_speed_s = x.s;
+        if (frac > w.speed_fraction) w.speed_fraction = frac, w.joint = i, w.speed_s = x.s;
       }
       const Vec3d a = sw.samples[k - 1].T_base_tool.translation(),
                   c = sw.samples[k + 1].T_base_tool.translation(), b = x.T_base_tool.translation();
@@ -419,7 +432,7 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     f.min_margin.shoulder_m = std::min(f.min_margin.shoulder_m, m.shoulder_m);
     if (m.normalized() < f.min_singularity_margin) {
       f.min_singularity_margin = m.normalized();
-      worst_margin_s = x.s;
+      w.margin_s = x.s;
     }
     // Every part against every other it could meet, and the lowest point, at every servo step.
     const Clearance c = checker.clearance(x.q);
@@ -429,38 +442,49 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     }
     f.min_height_m = std::min(f.min_height_m, c.lowest_z_m);
   }
-  f.max_joint_speed_fraction = worst_speed_fraction;
+  f.max_joint_speed_fraction = w.speed_fraction;
+  return w;
+}
 
+// The speed limits: joint speed, joint acceleration, the tool's speed; each with the exposure that
+// would keep to it.
+void speed_problems(const URArm& arm, const SweepOptions& o, const SweepFigures& f, const Worst& w,
+                    std::vector<std::string>& problems) {
   const double exposure_now = f.lit_duration_s;
   const double allowed = o.max_joint_speed_fraction;
-  if (worst_speed_fraction > allowed) {
-    const double factor = worst_speed_fraction / allowed;
-    sw.problems.push_back(
-        "too fast: joint " + std::to_string(worst_joint + 1) + " would turn at " +
-        fmt("%.0f", f.max_joint_speed[worst_joint] / kDeg) + " deg/s " + mm(worst_speed_s) +
-        " along the path, over " + fmt("%.0f", allowed * 100) + "% of its " +
-        fmt("%.0f", arm.max_speed[worst_joint] / kDeg) + " deg/s: slow down, e.g. --exposure " +
-        fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) + " (now " +
-        fmt("%.1f", exposure_now) + " s)");
+  if (w.speed_fraction > allowed) {
+    const double factor = w.speed_fraction / allowed;
+    problems.push_back("too fast: joint " + std::to_string(w.joint + 1) + " would turn at " +
+                       fmt("%.0f", f.max_joint_speed[w.joint] / kDeg) + " deg/s " + mm(w.speed_s) +
+                       " along the path, over " + fmt("%.0f", allowed * 100) + "% of its " +
+                       fmt("%.0f", arm.max_speed[w.joint] / kDeg) +
+                       " deg/s: slow down, e.g. --exposure " +
+                       fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) + " (now " +
+                       fmt("%.1f", exposure_now) + " s)");
   }
   for (int i = 0; i < 6; ++i) {
     if (f.max_joint_accel[i] > o.max_joint_accel_rad_s2) {
       // Where the path bends sharply the spike grows with the speed (over one station interval)
       // or its square (over a fixed length): slowing by the ratio itself always suffices.
       const double factor = f.max_joint_accel[i] / o.max_joint_accel_rad_s2;
-      sw.problems.push_back("joint " + std::to_string(i + 1) + " would accelerate at " +
-                            fmt("%.1f", f.max_joint_accel[i]) + " rad/s², over the " +
-                            fmt("%.1f", o.max_joint_accel_rad_s2) +
-                            " rad/s² limit: slow down (--exposure " +
-                            fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) +
-                            ") or re-plan with a longer run-up (plan --run-up)");
+      problems.push_back("joint " + std::to_string(i + 1) + " would accelerate at " +
+                         fmt("%.1f", f.max_joint_accel[i]) + " rad/s², over the " +
+                         fmt("%.1f", o.max_joint_accel_rad_s2) +
+                         " rad/s² limit: slow down (--exposure " +
+                         fmt("%.1f", std::ceil(exposure_now * factor * 10.5) / 10) +
+                         ") or re-plan with a longer run-up (plan --run-up)");
       break;
     }
   }
   if (f.max_tcp_speed_m_s > o.max_tcp_speed_m_s)
-    sw.problems.push_back("the tool would move at " + fmt("%.0f", f.max_tcp_speed_m_s * 1000) +
-                          " mm/s, over the " + fmt("%.0f", o.max_tcp_speed_m_s * 1000) +
-                          " mm/s limit: lengthen --exposure");
+    problems.push_back("the tool would move at " + fmt("%.0f", f.max_tcp_speed_m_s * 1000) +
+                       " mm/s, over the " + fmt("%.0f", o.max_tcp_speed_m_s * 1000) +
+                       " mm/s limit: lengthen --exposure");
+}
+
+// The places the arm must keep away from: its singularities, and every part it could meet.
+void clearance_problems(const SweepOptions& o, const SweepFigures& f, const Worst& w,
+                        std::vector<std::string>& problems) {
   if (f.min_margin.wrist_rad < o.min_wrist_deg * kDeg ||
       f.min_margin.elbow_rad < o.min_elbow_deg * kDeg ||
       f.min_margin.shoulder_m < o.min_shoulder_m) {
@@ -475,37 +499,75 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
     else
       which = "the shoulder singularity (wrist " + mm(f.min_margin.shoulder_m) +
               " from the base axis plane, limit " + mm(o.min_shoulder_m) + ")";
-    sw.problems.push_back("the path passes too near " + which + " around " + mm(worst_margin_s) +
-                          " along the path: move the model (plan --position) or turn the "
-                          "display on its mount so the wrist stays bent");
+    problems.push_back("the path passes too near " + which + " around " + mm(w.margin_s) +
+                       " along the path: move the model (plan --position) or turn the "
+                       "display on its mount so the wrist stays bent");
   }
-  if (f.min_clearance.distance_m < o.clearance_m) {
-    const Clearance& c = f.min_clearance;
-    const bool floor = c.b == "floor";
-    std::string what = c.distance_m <= 0 ? "the " + c.a + " would hit the " + c.b
-                                         : "the " + c.a + " would come within " + mm(c.distance_m) +
-                                               " of the " + c.b;
-    std::string advice;
-    if (floor)
-      advice =
-          "raise the model (plan --position, z), mount the display so the arm can stay "
-          "higher, or if the table really is lower, give --floor";
-    else if (c.b == "camera" || c.b == "tripod")
-      advice =
-          "move the camera further from the sweep (--camera-pose), or the model away from "
-          "it (plan --position)";
-    else if (c.a == "display" || c.a == "camera")
-      advice =
-          "mount the display further from the flange or turned (--mount), or move the "
-          "model (plan --position) so the arm stretches less";
-    else
-      advice =
-          "move the model (plan --position) so the arm takes another posture, or the "
-          "obstacle away";
-    sw.problems.push_back(what + " (clearance " + mm(o.clearance_m) + ") " +
-                          mm(f.min_clearance_s_m) + " along the path: " + advice +
-                          "; --clearance sets the distance kept");
+  if (!(f.min_clearance.distance_m < o.clearance_m)) return;
+  const Clearance& c = f.min_clearance;
+  const std::string what = c.distance_m <= 0 ? "the " + c.a + " would hit the " + c.b
+                                             : "the " + c.a + " would come within " +
+                                                   mm(c.distance_m) + " of the " + c.b;
+  std::string advice;
+  if (c.b == "floor")
+    advice =
+        "raise the model (plan --position, z), mount the display so the arm can stay "
+        "higher, or if the table really is lower, give --floor";
+  else if (c.b == "camera" || c.b == "tripod")
+    advice =
+        "move the camera further from the sweep (--camera-pose), or the model away from "
+        "it (plan --position)";
+  else if (c.a == "display" || c.a == "camera")
+    advice =
+        "mount the display further from the flange or turned (--mount), or move the "
+        "model (plan --position) so the arm stretches less";
+  else
+    advice =
+        "move the model (plan --position) so the arm takes another posture, or the "
+        "obstacle away";
+  problems.push_back(what + " (clearance " + mm(o.clearance_m) + ") " + mm(f.min_clearance_s_m) +
+                     " along the path: " + advice + "; --clearance sets the distance kept");
+}
+
+}  // namespace
+
+Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOptions& o) {
+  if (in.stations.size() < 2) throw InputError("the plan has fewer than two stations");
+  Sweep sw;
+  sw.arm = arm;
+  sw.mode = in.mode;
+  sw.T_ee_tool = in.T_ee_tool;
+  sw.camera_checked = in.mode == SweepMode::kinetic || in.T_base_camera.has_value();
+  // The tool's poses at the stations, in the base frame.
+  if (in.mode == SweepMode::light_painting) {
+    sw.path = display_path(in.stations, in.T_base_model);
+  } else {
+    sw.path = kinetic_camera_path(in.stations, in.T_base_model, in.T_base_display_fixed,
+                                  in.T_base_camera_virtual);
   }
+  const std::vector<Pose> T_base_ee = time_the_sweep(arm, in, o, sw);
+
+  const CollisionChecker checker(arm, sweep_scene(in, o));
+  const auto starts = inverse_kinematics(arm, T_base_ee[0]);
+  std::size_t furthest = 0;
+  const std::vector<Branch> continuous =
+      continuous_branches(arm, starts, T_base_ee, sw.sample_dt, checker, furthest);
+  SweepFigures& f = sw.figures;
+  f.branches_continuous = static_cast<int>(continuous.size());
+  const Branch* chosen = choose_branch(continuous, o.clearance_m, f);
+  if (!chosen) {
+    f.reachable = false;
+    sw.problems.push_back(no_branch_problem(arm, sw, !starts.empty(), T_base_ee, furthest));
+    return sw;
+  }
+  f.reachable = true;
+  std::vector<Joints> best = chosen->q;
+  centre_joint_turns(arm, best, sw.problems);
+  for (std::size_t k = 0; k < best.size(); ++k) sw.samples[k].q = best[k];
+
+  const Worst worst = measure_motion(arm, checker, sw);
+  speed_problems(arm, o, f, worst, sw.problems);
+  clearance_problems(o, f, worst, sw.problems);
   return sw;
 }
 
