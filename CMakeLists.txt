@@ -104,11 +104,13 @@ add_library(lightpaint_planning
   src/planning/backbone.cpp
   src/planning/cgal_skeleton.cpp
   src/planning/deterministic_heap.cpp
+  src/planning/plan_image.cpp
   src/planning/plan_file.cpp
   src/planning/planner.cpp
 )
 target_link_libraries(lightpaint_planning PUBLIC lightpaint_core lightpaint_slicing
-  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json)
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json
+  opencv_core opencv_imgproc)  # OpenCV: the plan's picture (plan_image.hpp)
 if(LIGHTPAINT_SANITIZE)
   # Under the sanitizers, CGAL's templates (third-party code, checked by CGAL's own tests) are
   # compiled uninstrumented at -O2: instrumenting them took 400 s of the sanitizer build's
@@ -136,6 +138,7 @@ target_link_libraries(lightpaint_calibration PUBLIC lightpaint_core
 # --- render: the display model, display frames (later: the long-exposure simulation) ----------
 add_library(lightpaint_render
   src/render/camera.cpp
+  src/render/contour_stack.cpp
   src/render/display_model.cpp
   src/render/exposure.cpp
   src/render/frame.cpp
@@ -196,6 +199,7 @@ const char* const kOperatorPage = R\"LPPAGE(@LIGHTPAINT_OPERATOR_PAGE@)LPPAGE\";
 " @ONLY)
 add_library(lightpaint_live
   src/live/live_loop.cpp
+  src/live/photo.cpp
   src/live/shoot.cpp
   src/live/pose_source.cpp
   src/live/predictor.cpp
@@ -207,7 +211,8 @@ add_library(lightpaint_live
   ${CMAKE_CURRENT_BINARY_DIR}/generated/live_pages.cpp
 )
 target_include_directories(lightpaint_live PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render
+target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render lightpaint_planning
+  lightpaint_calibration
   PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Boost::headers nlohmann_json::nlohmann_json SDL2::SDL2
   qrencode)
 
@@ -228,8 +233,6 @@ add_executable(lightpaint
   apps/lightpaint/cmd_robot.cpp
   apps/lightpaint/cmd_slice.cpp
   apps/lightpaint/cmd_slice_bench.cpp
-  apps/lightpaint/plan_image.cpp
-  apps/lightpaint/render_stack.cpp
 )
 target_link_libraries(lightpaint PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_slicing lightpaint_io
   lightpaint_planning lightpaint_calibration lightpaint_render lightpaint_robot lightpaint_live opencv_core opencv_imgproc opencv_videoio

@@ -39,6 +39,7 @@ lightpaint_test(cgal_oracle_tests
 
 lightpaint_test(planning_tests
   SOURCES planning/geometry_test.cpp planning/planner_test.cpp planning/plan_stages_test.cpp
+          planning/plan_image_test.cpp
   LIBS lightpaint_planning lightpaint_io nlohmann_json::nlohmann_json)
 # The planner's stages are tested one by one through their private header.
 target_include_directories(planning_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -56,11 +57,11 @@ lightpaint_test(calibration_tests
 
 lightpaint_test(render_tests
   SOURCES render/frame_test.cpp render/exposure_test.cpp render/triangle_tree_test.cpp
-          render/vector_frame_test.cpp
+          render/vector_frame_test.cpp render/contour_stack_test.cpp
   LIBS lightpaint_render)
 
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
-  live/live_loop_test.cpp live/qr_test.cpp
+  live/live_loop_test.cpp live/qr_test.cpp live/photo_test.cpp
   LIBS lightpaint_live lightpaint_planning opencv_core zbar)
 
 lightpaint_test(robot_tests
@@ -82,4 +83,12 @@ foreach(case shoot photo access faults window)
   # too few frames to judge either (measured: 194 presented where one alone presents 318).
   set_tests_properties(LiveBrowser.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK live_display)
 endforeach()
+# Every command's flags and arguments with generated bad values (issue 16): no signal, no status
+# but 0, 1 and 2, no failure without a message, no hang. Two programs at a time.
+add_test(NAME CliBadArgs.generated_bad_values_end_with_a_status_and_a_message
+  COMMAND ${LIGHTPAINT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_args.py
+          $<TARGET_FILE:lightpaint> ${LIGHTPAINT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/bad-args
+          --jobs 2)
+set_tests_properties(CliBadArgs.generated_bad_values_end_with_a_status_and_a_message PROPERTIES
+  TIMEOUT 1200 PROCESSORS 2)
 endif()

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -64,6 +65,48 @@ std::string json_text(const nlohmann::json& j, int indent) {
 
 nlohmann::json to_json(const Vec3d& v) {
   return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
+
+std::pair<int, int> parse_image_size(const std::string& text) {
+  const auto x = text.find('x');
+  int w = 0, h = 0;
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    std::size_t a = 0, b = 0;
+    w = std::stoi(text.substr(0, x), &a);
+    h = std::stoi(text.substr(x + 1), &b);
+    if (a != x || b != text.size() - x - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw InputError("--image-size " + text + ": write it as WIDTHxHEIGHT, e.g. 1920x1080");
+  }
+  if (w < 16 || h < 16 || w > 16384 || h > 16384)
+    throw InputError("--image-size " + text + ": each side must be 16 to 16384 pixels");
+  return {w, h};
+}
+
+void refuse_empty_and_non_finite(const CLI::App& app) {
+  for (const CLI::Option* opt : app.get_options()) {
+    if (opt->count() == 0 || opt->get_type_size() == 0) continue;  // not given, or a flag
+    const std::string type = opt->get_type_name();
+    const bool number = type == "FLOAT" || type == "INT" || type == "UINT";
+    for (const std::string& r : opt->results()) {
+      if (number && r.find_first_not_of(" \t") != std::string::npos) {
+        // NaN and the infinities parse as numbers: no flag means them (0 is "none" or "without
+        // end" where a flag has that).
+        char* end = nullptr;
+        const double v = std::strtod(r.c_str(), &end);
+        if (end != r.c_str() && !std::isfinite(v))
+          throw InputError(opt->get_name(false, true) + " " + r + ": give a finite number");
+        continue;
+      }
+      if (r.find_first_not_of(" \t") != std::string::npos) continue;
+      const std::string name = opt->get_name(false, true);
+      throw InputError(name +
+                       " was given an empty value: " + (number ? "give a number" : "give one") +
+                       (opt->get_positional() ? "" : " or leave the flag out"));
+    }
+  }
+  for (const CLI::App* sub : app.get_subcommands()) refuse_empty_and_non_finite(*sub);
 }
 
 std::string data_dir() {

@@ -7,6 +7,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lightpaint/core/parse.hpp"
@@ -51,6 +52,15 @@ std::string json_text(const nlohmann::json& j, int indent = -1);
 nlohmann::json to_json(const Vec3d& v);
 
 /// The bundled default model.
+/// CLI11 reads an empty value ("--duration ''") of a number flag as 0, which for some flags means
+/// "without end", and several text flags mean "not given" when empty ("--robot ''" would plan
+/// without the arm): a value given empty is refused (InputError), for every flag and argument, and
+/// so is NaN or an infinity for a number flag (NaN compares false, so a check "x > 0" lets it by).
+void refuse_empty_and_non_finite(const CLI::App& app);
+
+/// --image-size WIDTHxHEIGHT, 16 to 16384 pixels a side.
+std::pair<int, int> parse_image_size(const std::string& text);
+
 /// The bundled models' folder: the installed one beside the program, else the source tree's.
 std::string data_dir();
 std::string default_model_path();

@@ -12,11 +12,11 @@
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/planning/plan_image.hpp"
+#include "lightpaint/render/contour_stack.hpp"
 #include "lightpaint/render/frame.hpp"
 #include "lightpaint/slicing/slicer.hpp"
-#include "plan_image.hpp"
 #include "preview.hpp"
-#include "render_stack.hpp"
 
 namespace lightpaint::cli {
 namespace {
@@ -30,115 +30,98 @@ struct DemoArgs {
   bool json = false;
 };
 
-int run_demo(const DemoArgs& args) {
-  if (args.planes < 2 || args.planes > 100000) throw InputError("--planes takes 2 to 100000");
-  const std::string model = args.model.empty() ? default_model_path() : args.model;
-  const auto start = std::chrono::steady_clock::now();
-  const LoadedModel loaded = load_model(model);
-  const MeshReport report = validate(loaded.mesh);
+// The contours at evenly chosen lit stations (what the display shows there), timed.
+struct StackFigures {
+  std::vector<Contour> stack;
+  double build_ms = 0, slice_ms = 0, length = 0;
+  std::size_t loops = 0, open = 0;
+  std::string method;
+};
 
-  // Plan the sweep (default options: iPad Pro, 200 mm), the model upright.
-  PlanOptions plan_options;
-  plan_options.model_up = parse_up(!args.up.empty() ? args.up : args.model.empty() ? "y" : "z");
-  const Plan plan = plan_with_progress(loaded.mesh, plan_options);
-  const Mesh scaled = scaled_model(loaded.mesh, plan.scale);
-
+StackFigures slice_stack(const Mesh& scaled, const Plan& plan, const std::vector<std::size_t>& lit,
+                         int planes) {
+  StackFigures r;
   auto t0 = std::chrono::steady_clock::now();
   Slicer slicer(scaled);
-  const double build_ms = ms_since(t0);
-
-  // Contours at evenly chosen lit stations: what the display shows there.
-  std::vector<std::size_t> lit;
-  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
-    if (plan.stations[k].lit) lit.push_back(k);
-  }
-  if (lit.empty()) throw Error("the plan has no lit station");
-  std::vector<Contour> stack(args.planes);
-  Progress progress("slicing", stack.size());
-  double slice_ms = 0, length = 0;
-  std::size_t loops = 0, open = 0;
-  for (int i = 0; i < args.planes; ++i) {
+  r.build_ms = ms_since(t0);
+  r.method = std::string(to_string(slicer.method()));
+  r.stack.resize(static_cast<std::size_t>(planes));
+  Progress progress("slicing", r.stack.size());
+  for (int i = 0; i < planes; ++i) {
     const Station& st = plan.stations[lit[(lit.size() - 1) * static_cast<std::size_t>(i) /
-                                          static_cast<std::size_t>(args.planes - 1)]];
+                                          static_cast<std::size_t>(planes - 1)]];
     const Vec3d n = st.T_model_display.linear().col(2);
     t0 = std::chrono::steady_clock::now();
-    slicer.slice(Plane{n, n.dot(st.T_model_display.translation())}, stack[i]);
-    slice_ms += ms_since(t0);
-    length += stack[i].length();
-    loops += stack[i].closed_count();
-    open += stack[i].size() - stack[i].closed_count();
+    slicer.slice(Plane{n, n.dot(st.T_model_display.translation())}, r.stack[i]);
+    r.slice_ms += ms_since(t0);
+    r.length += r.stack[i].length();
+    r.loops += r.stack[i].closed_count();
+    r.open += r.stack[i].size() - r.stack[i].closed_count();
     progress.update(i + 1);
   }
+  return r;
+}
 
-  std::filesystem::create_directories(args.out);
-  const std::string image_path = (std::filesystem::path(args.out) / "contour_stack.png").string();
-  // Three-quarter view from the side of the sweep, slightly above.
-  const Vec3d view =
-      -plan.obb.axes.col(2) - 0.6 * plan.obb.axes.col(0) - 0.5 * plan.obb.axes.col(1);
-  write_image(image_path, render_contour_stack(stack, 1200, 900, view));
-  const std::string plan_path = (std::filesystem::path(args.out) / "plan.json").string();
-  const std::string plan_image = (std::filesystem::path(args.out) / "plan.png").string();
-  write_text_file(plan_path, plan_to_json(plan, std::filesystem::absolute(model).string()));
-  write_image(plan_image, render_plan(plan, scaled, 1200, 900));
+// Every lit display frame (slice + draw), timed, three of them written out.
+struct FrameFigures {
+  double mean_ms = 0, max_ms = 0;
+  std::vector<std::string> images;
+  int width_px = 0, height_px = 0;
+};
 
-  // Every lit display frame (slice + draw), three of them written out.
+FrameFigures time_frames(const Mesh& scaled, const Plan& plan, const std::vector<std::size_t>& lit,
+                         const std::string& out) {
   DisplayModel display = display_model(plan.display.name);
   display.spec = plan.display;
   FrameRenderer renderer(scaled, display);
   Frame frame;
-  double frame_ms = 0, frame_max_ms = 0;
-  std::vector<std::string> frame_images;
-  {
-    Progress bar("frames", lit.size());
-    for (std::size_t k = 0; k < lit.size(); ++k) {
-      t0 = std::chrono::steady_clock::now();
-      renderer.render(plan.stations[lit[k]].T_model_display, frame);
-      const double ms = ms_since(t0);
-      frame_ms += ms;
-      frame_max_ms = std::max(frame_max_ms, ms);
-      for (int q = 1; q <= 3; ++q)
-        if (k == lit.size() * static_cast<std::size_t>(q) / 4) {
-          const std::string name =
-              (std::filesystem::path(args.out) / ("frame_" + std::to_string(25 * q) + ".png"))
-                  .string();
-          write_image(name, frame.to_image());
-          frame_images.push_back(name);
-        }
-      bar.update(k + 1);
-    }
+  FrameFigures r;
+  r.width_px = display.spec.width_px;
+  r.height_px = display.spec.height_px;
+  double total_ms = 0;
+  Progress bar("frames", lit.size());
+  for (std::size_t k = 0; k < lit.size(); ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer.render(plan.stations[lit[k]].T_model_display, frame);
+    const double ms = ms_since(t0);
+    total_ms += ms;
+    r.max_ms = std::max(r.max_ms, ms);
+    for (int q = 1; q <= 3; ++q)
+      if (k == lit.size() * static_cast<std::size_t>(q) / 4) {
+        const std::string name =
+            (std::filesystem::path(out) / ("frame_" + std::to_string(25 * q) + ".png")).string();
+        write_image(name, frame.to_image());
+        r.images.push_back(name);
+      }
+    bar.update(k + 1);
   }
+  r.mean_ms = total_ms / static_cast<double>(lit.size());
+  return r;
+}
 
-  // The photo before the shoot, in both modes, from three-quarter.
-  auto out_file = [&](const char* name) {
-    return (std::filesystem::path(args.out) / name).string();
-  };
-  PreviewArgs pa;
-  pa.plan = plan_path;
-  pa.image_size = args.image_size;
-  pa.view = "three-quarter";
-  pa.mode = "slab";
-  pa.out = out_file("photo.png");
-  pa.reference = out_file("reference.png");
-  pa.compare = out_file("compare.png");
-  const PreviewResult slab = run_preview(pa);
-  PreviewArgs pc = pa;
-  pc.mode = "contour";
-  pc.out = out_file("photo_contour.png");
-  pc.reference.clear();
-  pc.compare.clear();
-  const PreviewResult contour = run_preview(pc);
+struct DemoResult {
+  std::string model, plan_path, plan_image, stack_image;
+  MeshReport report;
+  StackFigures stack;
+  FrameFigures frames;
+  std::size_t lit = 0;
+  PreviewArgs slab_args, contour_args;
+  PreviewResult slab, contour;
+  double seconds = 0;
+};
 
-  nlohmann::json j = {
-      {"model", model},
-      {"triangles", report.triangles},
-      {"vertices", report.vertices},
-      {"closed", report.closed()},
-      {"components", report.components},
-      {"bbox_min", to_json(report.bbox.min)},
-      {"bbox_max", to_json(report.bbox.max)},
+nlohmann::json demo_json(const DemoArgs& args, const Plan& plan, const DemoResult& d) {
+  return {
+      {"model", d.model},
+      {"triangles", d.report.triangles},
+      {"vertices", d.report.vertices},
+      {"closed", d.report.closed()},
+      {"components", d.report.components},
+      {"bbox_min", to_json(d.report.bbox.min)},
+      {"bbox_max", to_json(d.report.bbox.max)},
       {"plan",
-       {{"file", plan_path},
-        {"image", plan_image},
+       {{"file", d.plan_path},
+        {"image", d.plan_image},
         {"gamma", plan.gamma},
         {"coverage", plan.coverage},
         {"sweep_valid", plan.sweep_valid},
@@ -148,45 +131,44 @@ int run_demo(const DemoArgs& args) {
         {"seconds", plan.seconds},
         {"notes", plan.notes}}},
       {"planes", args.planes},
-      {"method", to_string(slicer.method())},
-      {"build_ms", build_ms},
-      {"mean_slice_ms", slice_ms / args.planes},
-      {"closed_loops", loops},
-      {"open_chains", open},
-      {"total_contour_length", length},
-      {"image", image_path},
+      {"method", d.stack.method},
+      {"build_ms", d.stack.build_ms},
+      {"mean_slice_ms", d.stack.slice_ms / args.planes},
+      {"closed_loops", d.stack.loops},
+      {"open_chains", d.stack.open},
+      {"total_contour_length", d.stack.length},
+      {"image", d.stack_image},
       {"frames",
-       {{"count", lit.size()},
-        {"mean_ms", frame_ms / static_cast<double>(lit.size())},
-        {"max_ms", frame_max_ms},
-        {"images", frame_images}}},
-      {"preview", preview_json(pa, slab)},
-      {"preview_contour", preview_json(pc, contour)},
-      {"photo", pa.out},
-      {"reference", pa.reference},
-      {"compare", pa.compare},
-      {"seconds", ms_since(start) / 1000.0},
+       {{"count", d.lit},
+        {"mean_ms", d.frames.mean_ms},
+        {"max_ms", d.frames.max_ms},
+        {"images", d.frames.images}}},
+      {"preview", preview_json(d.slab_args, d.slab)},
+      {"preview_contour", preview_json(d.contour_args, d.contour)},
+      {"photo", d.slab_args.out},
+      {"reference", d.slab_args.reference},
+      {"compare", d.slab_args.compare},
+      {"seconds", d.seconds},
   };
-  write_text_file(std::filesystem::path(args.out) / "report.json", json_text(j, 2) + "\n");
-  if (args.json) {
-    print_json(j);
-    return 0;
-  }
-  std::cout << "model     " << model << ": " << report.triangles << " triangles, "
-            << (report.closed() ? "closed" : "not closed") << ", " << report.components
+}
+
+void print_demo(const DemoArgs& args, const Plan& plan, const DemoResult& d) {
+  std::cout << "model     " << d.model << ": " << d.report.triangles << " triangles, "
+            << (d.report.closed() ? "closed" : "not closed") << ", " << d.report.components
             << " component(s)\n"
             << "plan      " << plan.stations.size() << " stations over " << plan.path_length_m * 1e3
             << " mm, gamma " << plan.gamma << ", coverage " << plan.coverage << ", sweep "
             << (plan.sweep_valid ? "valid" : "FOLDS") << " (" << plan.seconds << " s)\n"
-            << "slicing   " << args.planes << " display stations with "
-            << to_string(slicer.method()) << ": build " << build_ms << " ms, "
-            << slice_ms / args.planes << " ms per plane\n"
-            << "contours  " << loops << " closed loops, " << open << " open chains\n"
-            << "frames    " << lit.size() << " display frames, " << frame_ms / lit.size()
-            << " ms each on average (slice + draw at " << display.spec.width_px << " x "
-            << display.spec.height_px << ")\n";
-  const ExposureFigures& fs = slab.figures;
-  const ExposureFigures& fc = contour.figures;
+            << "slicing   " << args.planes << " display stations with " << d.stack.method
+            << ": build " << d.stack.build_ms << " ms, " << d.stack.slice_ms / args.planes
+            << " ms per plane\n"
+            << "contours  " << d.stack.loops << " closed loops, " << d.stack.open
+            << " open chains\n"
+            << "frames    " << d.lit << " display frames, " << d.frames.mean_ms
+            << " ms each on average (slice + draw at " << d.frames.width_px << " x "
+            << d.frames.height_px << ")\n";
+  const ExposureFigures& fs = d.slab.figures;
+  const ExposureFigures& fc = d.contour.figures;
   std::printf(
       "photo     %zu frames, %.1f s exposure, three-quarter view (%s)\n"
       "          slab mode:    p95 error %.3f mm, coverage %.4f, silhouette IoU %.4f, "
@@ -195,9 +177,74 @@ int run_demo(const DemoArgs& args) {
       fs.frames, fs.exposure_s, args.image_size.c_str(), fs.p95_error_mm, fs.coverage,
       fs.silhouette_iou, fs.brightness_cv, fs.haze, fc.p95_error_mm, fc.coverage,
       fc.silhouette_iou);
-  std::cout << "wrote     " << image_path << ", " << plan_image << ", " << plan_path << ", "
-            << pa.out << ", " << pa.reference << ", " << pa.compare << ", " << pc.out
-            << ", three frames and " << args.out << "/report.json\n";
+  std::cout << "wrote     " << d.stack_image << ", " << d.plan_image << ", " << d.plan_path << ", "
+            << d.slab_args.out << ", " << d.slab_args.reference << ", " << d.slab_args.compare
+            << ", " << d.contour_args.out << ", three frames and " << args.out << "/report.json\n";
+}
+
+int run_demo(const DemoArgs& args) {
+  // What can be checked before the long part, so a typo costs no time.
+  if (args.planes < 2 || args.planes > 100000) throw InputError("--planes takes 2 to 100000");
+  parse_image_size(args.image_size);
+  std::filesystem::create_directories(args.out);
+  DemoResult d;
+  d.model = args.model.empty() ? default_model_path() : args.model;
+  const auto start = std::chrono::steady_clock::now();
+  const LoadedModel loaded = load_model(d.model);
+  d.report = validate(loaded.mesh);
+
+  // Plan the sweep (default options: iPad Pro, 200 mm), the model upright.
+  PlanOptions plan_options;
+  plan_options.model_up = parse_up(!args.up.empty() ? args.up : args.model.empty() ? "y" : "z");
+  const Plan plan = plan_with_progress(loaded.mesh, plan_options);
+  const Mesh scaled = scaled_model(loaded.mesh, plan.scale);
+  std::vector<std::size_t> lit;
+  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+    if (plan.stations[k].lit) lit.push_back(k);
+  }
+  if (lit.empty()) throw Error("the plan has no lit station");
+  d.lit = lit.size();
+  d.stack = slice_stack(scaled, plan, lit, args.planes);
+
+  auto out_file = [&](const char* name) {
+    return (std::filesystem::path(args.out) / name).string();
+  };
+  d.stack_image = out_file("contour_stack.png");
+  // Three-quarter view from the side of the sweep, slightly above.
+  const Vec3d view =
+      -plan.obb.axes.col(2) - 0.6 * plan.obb.axes.col(0) - 0.5 * plan.obb.axes.col(1);
+  write_image(d.stack_image, render_contour_stack(d.stack.stack, 1200, 900, view));
+  d.plan_path = out_file("plan.json");
+  d.plan_image = out_file("plan.png");
+  write_text_file(d.plan_path, plan_to_json(plan, std::filesystem::absolute(d.model).string()));
+  write_image(d.plan_image, render_plan(plan, scaled, 1200, 900));
+  d.frames = time_frames(scaled, plan, lit, args.out);
+
+  // The photo before the shoot, in both modes, from three-quarter.
+  PreviewArgs& pa = d.slab_args;
+  pa.plan = d.plan_path;
+  pa.image_size = args.image_size;
+  pa.view = "three-quarter";
+  pa.mode = "slab";
+  pa.out = out_file("photo.png");
+  pa.reference = out_file("reference.png");
+  pa.compare = out_file("compare.png");
+  d.slab = run_preview(pa);
+  PreviewArgs& pc = d.contour_args;
+  pc = pa;
+  pc.mode = "contour";
+  pc.out = out_file("photo_contour.png");
+  pc.reference.clear();
+  pc.compare.clear();
+  d.contour = run_preview(pc);
+  d.seconds = ms_since(start) / 1000.0;
+
+  const nlohmann::json j = demo_json(args, plan, d);
+  write_text_file(std::filesystem::path(args.out) / "report.json", json_text(j, 2) + "\n");
+  if (args.json)
+    print_json(j);
+  else
+    print_demo(args, plan, d);
   return 0;
 }
 

@@ -33,6 +33,42 @@ bool is_video(const fs::path& p) {
   return e == ".mp4" || e == ".avi" || e == ".mkv";
 }
 
+// --stations FIRST:LAST (the plan's station indices, from 0); the whole plan without it.
+std::pair<std::size_t, std::size_t> station_range(const std::string& text, std::size_t count) {
+  if (text.empty()) return {0, count - 1};
+  const std::size_t colon = text.find(':');
+  const std::string lo = text.substr(0, colon),
+                    hi = colon == std::string::npos ? lo : text.substr(colon + 1);
+  const std::vector<double> v = parse_numbers(lo + "," + hi, 2, "--stations", "FIRST:LAST");
+  if (!(v[0] >= 0 && v[1] >= v[0] && v[1] < static_cast<double>(count) &&
+        v[0] == std::floor(v[0]) && v[1] == std::floor(v[1])))
+    throw InputError("--stations must be FIRST:LAST with 0 <= FIRST <= LAST < " +
+                     std::to_string(count) + " (the plan's stations)");
+  return {static_cast<std::size_t>(v[0]), static_cast<std::size_t>(v[1])};
+}
+
+// The frames as a video (written atomically): `frame(i)` draws the i-th of `count`.
+template <typename DrawFrame>
+void write_video(const fs::path& out, double fps, const DisplaySpec& spec, std::size_t count,
+                 DrawFrame&& frame, Progress& bar) {
+  write_atomically(out, [&](const fs::path& tmp) {
+    const int fourcc = out.extension() == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                                                 : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+    cv::VideoWriter writer(tmp.string(), fourcc, fps, cv::Size(spec.width_px, spec.height_px));
+    if (!writer.isOpened())
+      throw Error("OpenCV cannot write the video " + out.string() +
+                  " on this machine; write PNG frames into a folder instead (--out DIR)");
+    for (std::size_t i = 0; i < count; ++i) {
+      const Image img = frame(i).to_image();
+      cv::Mat rgba(img.height, img.width, CV_8UC4, const_cast<std::uint8_t*>(img.rgba.data()));
+      cv::Mat bgr;
+      cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+      writer.write(bgr);
+      bar.update(i + 1);
+    }
+  });
+}
+
 int run_frames(const FramesArgs& a) {
   const PlanFile plan = read_plan(a.plan);
   FrameOptions fo;
@@ -46,20 +82,7 @@ int run_frames(const FramesArgs& a) {
   for (Vec3d& p : model.positions) p *= plan.scale;  // the plan's model frame
   DisplayModel display = display_model(plan.display.name);
   display.spec = plan.display;
-  // --stations FIRST:LAST (the plan's station indices, from 0): only those.
-  std::size_t first = 0, last = plan.stations.size() - 1;
-  if (!a.stations.empty()) {
-    const std::size_t colon = a.stations.find(':');
-    const std::string lo = a.stations.substr(0, colon),
-                      hi = colon == std::string::npos ? lo : a.stations.substr(colon + 1);
-    const std::vector<double> v = parse_numbers(lo + "," + hi, 2, "--stations", "FIRST:LAST");
-    if (!(v[0] >= 0 && v[1] >= v[0] && v[1] < static_cast<double>(plan.stations.size()) &&
-          v[0] == std::floor(v[0]) && v[1] == std::floor(v[1])))
-      throw InputError("--stations must be FIRST:LAST with 0 <= FIRST <= LAST < " +
-                       std::to_string(plan.stations.size()) + " (the plan's stations)");
-    first = static_cast<std::size_t>(v[0]);
-    last = static_cast<std::size_t>(v[1]);
-  }
+  const auto [first, last] = station_range(a.stations, plan.stations.size());
   std::vector<const Station*> stations;
   for (std::size_t i = first; i <= last; ++i)
     if (a.all || !a.stations.empty() || plan.stations[i].lit) stations.push_back(&plan.stations[i]);
@@ -89,7 +112,7 @@ int run_frames(const FramesArgs& a) {
   double render_ms = 0, worst_ms = 0;
   std::size_t lit_pixels = 0;
   const auto start = std::chrono::steady_clock::now();
-  auto render_one = [&](std::size_t i) {
+  auto render_one = [&](std::size_t i) -> const Frame& {
     const auto t0 = std::chrono::steady_clock::now();
     if (stations[i]->lit)
       renderer.render(stations[i]->T_model_display, frame, neighbour(stations[i], -1),
@@ -100,32 +123,15 @@ int run_frames(const FramesArgs& a) {
     render_ms += ms;
     worst_ms = std::max(worst_ms, ms);
     lit_pixels += frame.pixels.size();
+    return frame;
   };
   if (video) {
-    write_atomically(out, [&](const fs::path& tmp) {
-      const int fourcc = out.extension() == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                                                   : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-      cv::VideoWriter writer(tmp.string(), fourcc, plan.fps,
-                             cv::Size(display.spec.width_px, display.spec.height_px));
-      if (!writer.isOpened())
-        throw Error("OpenCV cannot write the video " + out.string() +
-                    " on this machine; write PNG frames into a folder instead (--out DIR)");
-      for (std::size_t i = 0; i < stations.size(); ++i) {
-        render_one(i);
-        const Image img = frame.to_image();
-        cv::Mat rgba(img.height, img.width, CV_8UC4, const_cast<std::uint8_t*>(img.rgba.data()));
-        cv::Mat bgr;
-        cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-        writer.write(bgr);
-        bar.update(i + 1);
-      }
-    });
+    write_video(out, plan.fps, display.spec, stations.size(), render_one, bar);
   } else {
     for (std::size_t i = 0; i < stations.size(); ++i) {
-      render_one(i);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05zu.png", i + 1);
-      write_image(out / name, frame.to_image());
+      write_image(out / name, render_one(i).to_image());
       bar.update(i + 1);
     }
   }

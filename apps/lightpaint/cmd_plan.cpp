@@ -10,8 +10,8 @@
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/planning/plan_image.hpp"
 #include "lightpaint/robot/placement.hpp"
-#include "plan_image.hpp"
 
 namespace lightpaint::cli {
 namespace {
@@ -88,7 +88,8 @@ nlohmann::json summary(const Plan& p, const std::string& model, const std::strin
           {"seconds", p.seconds}};
 }
 
-int run_plan(const PlanArgs& a) {
+// The flags as the planner's options, each checked.
+PlanOptions plan_options(const PlanArgs& a) {
   PlanOptions o;
   o.display = display_preset(a.display);
   o.size_m = a.size_mm / 1000;
@@ -133,66 +134,50 @@ int run_plan(const PlanArgs& a) {
   o.backbone.prune_angle_deg = a.prune_angle_deg;
   o.backbone.extend_angle_deg = a.extend_angle_deg;
   o.optimize_path = !a.no_optimize;
-  if (a.robot.empty() != a.mount.empty())
-    throw InputError(
-        "--robot and --mount go together: the arm and the display's mount on its "
-        "flange (x,y,z mm, rx,ry,rz rad) for which the model is placed");
-  if (!a.robot.empty() && a.heading != "auto")
-    throw InputError("--robot chooses the heading for the arm: leave --heading out");
-  const URArm* arm = a.robot.empty() ? nullptr : &ur_arm(a.robot);
-  const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
-  const LoadedModel loaded = load_model(a.model);
-  Plan plan = plan_with_progress(loaded.mesh, o);
-  nlohmann::json placement = nullptr;
-  if (arm) {
-    // Place the model where, and turn it about the vertical to the heading at which, this arm
-    // does the sweep best (every check of lightpaint program, collisions included, at the plan's
-    // speed); the place is searched unless --position names it.
-    SweepInput in;
-    in.stations = plan.stations;
-    in.T_base_model = plan.T_base_model;
-    in.display = plan.display;
-    in.plan_speed_m_s = plan.speed_m_s;
-    in.T_ee_tool = mount;
-    const std::vector<Vec3d> places =
-        a.position_given
-            ? std::vector<Vec3d>{o.model_position_m}
-            : placement_candidates(*arm, o.model_position_m, plan.obb.half_extent.norm());
-    Progress bar("plan: placing for the " + arm->name, 1000);
-    const PlacementChoice h = choose_placement(
-        *arm, in, o.model_position_m, places, SweepOptions{}, 24, 50,
-        [&](int done, int total) { bar.update(static_cast<std::size_t>(1000.0 * done / total)); });
-    plan.T_base_model = h.T_base_model;
-    plan.heading_rad = std::remainder(plan.heading_rad + h.heading_rad, 2 * std::numbers::pi);
-    placement = {{"robot", arm->name},
-                 {"position_mm", to_json(Vec3d(h.position * 1e3))},
-                 {"position_searched", !a.position_given},
-                 {"heading_deg", plan.heading_rad * 180 / std::numbers::pi},
-                 {"tried", h.tried},
-                 {"coarse_feasible", h.coarse_feasible},
-                 {"feasible", h.feasible}};
-    char where[160];
-    std::snprintf(where, sizeof where, "at %.0f,%.0f,%.0f mm, heading %.0f degrees",
-                  h.position.x() * 1e3, h.position.y() * 1e3, h.position.z() * 1e3,
-                  plan.heading_rad * 180 / std::numbers::pi);
-    plan.notes.push_back(
-        "placed for the " + arm->name + " " + where + ": the best of " + std::to_string(h.tried) +
-        " placements (" + std::to_string(h.coarse_feasible) + " feasible on a coarse step" +
-        (h.feasible ? ""
-                    : "; none passes every check at the controller's rate: lightpaint program "
-                      "says why") +
-        ")");
-  }
-  write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
-  if (!a.image.empty()) {
-    write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
-  }
-  if (a.json) {
-    nlohmann::json j = summary(plan, a.model, a.out);
-    j["placement"] = placement;
-    print_json(j);
-    return 0;
-  }
+  return o;
+}
+
+// Places the model where, and turns it about the vertical to the heading at which, the arm does
+// the sweep best (every check of lightpaint program, collisions included, at the plan's speed);
+// the place is searched unless --position names it. Returns the placement's figures.
+nlohmann::json place_for_arm(const URArm& arm, const Pose& mount, const PlanArgs& a,
+                             const PlanOptions& o, Plan& plan) {
+  SweepInput in;
+  in.stations = plan.stations;
+  in.T_base_model = plan.T_base_model;
+  in.display = plan.display;
+  in.plan_speed_m_s = plan.speed_m_s;
+  in.T_ee_tool = mount;
+  const std::vector<Vec3d> places =
+      a.position_given ? std::vector<Vec3d>{o.model_position_m}
+                       : placement_candidates(arm, o.model_position_m, plan.obb.half_extent.norm());
+  Progress bar("plan: placing for the " + arm.name, 1000);
+  const PlacementChoice h = choose_placement(
+      arm, in, o.model_position_m, places, SweepOptions{}, 24, 50,
+      [&](int done, int total) { bar.update(static_cast<std::size_t>(1000.0 * done / total)); });
+  plan.T_base_model = h.T_base_model;
+  plan.heading_rad = std::remainder(plan.heading_rad + h.heading_rad, 2 * std::numbers::pi);
+  char where[160];
+  std::snprintf(where, sizeof where, "at %.0f,%.0f,%.0f mm, heading %.0f degrees",
+                h.position.x() * 1e3, h.position.y() * 1e3, h.position.z() * 1e3,
+                plan.heading_rad * 180 / std::numbers::pi);
+  plan.notes.push_back(
+      "placed for the " + arm.name + " " + where + ": the best of " + std::to_string(h.tried) +
+      " placements (" + std::to_string(h.coarse_feasible) + " feasible on a coarse step" +
+      (h.feasible ? ""
+                  : "; none passes every check at the controller's rate: lightpaint program "
+                    "says why") +
+      ")");
+  return {{"robot", arm.name},
+          {"position_mm", to_json(Vec3d(h.position * 1e3))},
+          {"position_searched", !a.position_given},
+          {"heading_deg", plan.heading_rad * 180 / std::numbers::pi},
+          {"tried", h.tried},
+          {"coarse_feasible", h.coarse_feasible},
+          {"feasible", h.feasible}};
+}
+
+void print_plan(const Plan& plan, const PlanArgs& a) {
   std::cout << "planned " << plan.stations.size() << " stations over " << plan.path_length_m * 1e3
             << " mm (lit " << plan.lit_length_m * 1e3 << " mm, "
             << plan.lit_length_m / plan.speed_m_s << " s at " << plan.speed_m_s * 1e3 << " mm/s)\n"
@@ -208,6 +193,32 @@ int run_plan(const PlanArgs& a) {
   for (const std::string& n : plan.notes) std::cout << "note: " << n << "\n";
   std::cout << "wrote " << a.out << (a.image.empty() ? "" : " and " + a.image) << " in "
             << plan.seconds << " s\n";
+}
+
+int run_plan(const PlanArgs& a) {
+  const PlanOptions o = plan_options(a);
+  if (a.robot.empty() != a.mount.empty())
+    throw InputError(
+        "--robot and --mount go together: the arm and the display's mount on its "
+        "flange (x,y,z mm, rx,ry,rz rad) for which the model is placed");
+  if (!a.robot.empty() && a.heading != "auto")
+    throw InputError("--robot chooses the heading for the arm: leave --heading out");
+  const URArm* arm = a.robot.empty() ? nullptr : &ur_arm(a.robot);
+  const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
+  const LoadedModel loaded = load_model(a.model);
+  Plan plan = plan_with_progress(loaded.mesh, o);
+  const nlohmann::json placement = arm ? place_for_arm(*arm, mount, a, o, plan) : nullptr;
+  write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
+  if (!a.image.empty()) {
+    write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
+  }
+  if (a.json) {
+    nlohmann::json j = summary(plan, a.model, a.out);
+    j["placement"] = placement;
+    print_json(j);
+    return 0;
+  }
+  print_plan(plan, a);
   return 0;
 }
 

@@ -12,7 +12,9 @@
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/live/photo.hpp"
 #include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/planning/planner.hpp"
 #include "lightpaint/render/exposure.hpp"
 #include "lightpaint/robot/pose_log.hpp"
 #include "preview.hpp"
@@ -33,23 +35,6 @@ void require_png(const std::string& path, const std::string& flag) {
                      " does not exist; create it first");
 }
 
-std::pair<int, int> parse_size(const std::string& text) {
-  const auto x = text.find('x');
-  int w = 0, h = 0;
-  try {
-    if (x == std::string::npos) throw std::invalid_argument("no x");
-    std::size_t a = 0, b = 0;
-    w = std::stoi(text.substr(0, x), &a);
-    h = std::stoi(text.substr(x + 1), &b);
-    if (a != x || b != text.size() - x - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw InputError("--image-size " + text + ": write it as WIDTHxHEIGHT, e.g. 1920x1080");
-  }
-  if (w < 16 || h < 16 || w > 16384 || h > 16384)
-    throw InputError("--image-size " + text + ": each side must be 16 to 16384 pixels");
-  return {w, h};
-}
-
 cv::Mat to_mat(const Image& img) {
   cv::Mat rgba(img.height, img.width, CV_8UC4, const_cast<std::uint8_t*>(img.rgba.data()));
   return rgba.clone();
@@ -61,19 +46,6 @@ Image from_mat(const cv::Mat& rgba) {
   img.height = rgba.rows;
   img.rgba.assign(rgba.datastart, rgba.dataend);
   return img;
-}
-
-// docs/preview.md's pose log (robot/pose_log.hpp), in the model frame.
-std::vector<TimedPose> read_pose_log_in_model(const std::string& path, const Pose& T_base_model) {
-  const Pose T_model_base = T_base_model.inverse();
-  std::vector<TimedPose> log;
-  for (const LoggedPose& x : read_pose_log(path)) {
-    TimedPose p;
-    p.t_s = x.t_s;
-    p.T_model_display = T_model_base * x.T_base_tool;
-    log.push_back(p);
-  }
-  return log;
 }
 
 }  // namespace
@@ -90,84 +62,24 @@ PreviewResult run_preview(const PreviewArgs& a) {
   if (!(a.line_width_mm > 0 && a.line_width_mm <= 50))
     throw InputError("--line-width-mm must be between 0 and 50");
   if (!(std::abs(a.ev) <= 20)) throw InputError("--ev must be between -20 and 20 stops");
-  if (!a.frame_log.empty()) {
-    if (!a.pose_log.empty() || a.latency_ms != 0 || a.prerendered || a.speed_ripple != 0)
-      throw InputError(
-          "--frame-log is what happened: leave out --pose-log, --latency-ms, --prerendered and "
-          "--speed-ripple (the frame log has the poses and the timing)");
-    if (a.kinetic)
-      throw InputError(
-          "--frame-log with --kinetic: a kinetic shoot's frame log cannot be previewed yet (it "
-          "needs the fixed display's and the virtual camera's poses); preview the plan with "
-          "--kinetic instead");
-    if (!fs::is_regular_file(a.frame_log))
-      throw InputError("--frame-log " + a.frame_log + ": no such file");
-  }
+  if (!a.frame_log.empty() && !fs::is_regular_file(a.frame_log))
+    throw InputError("--frame-log " + a.frame_log + ": no such file");
 
-  const PlanFile plan = read_plan(a.plan);
-  LoadedModel loaded = load_model(plan.model_file);
-  Mesh& model = loaded.mesh;
-  for (Vec3d& p : model.positions) p *= plan.scale;
-  DisplayModel display = display_model(plan.display.name);
-  display.spec = plan.display;
-  if (a.contrast > 0) display.contrast = a.contrast;
-  if (a.peak_nits > 0) display.peak_nits = a.peak_nits;
-
-  // The camera: intrinsics from camera.json or a full-frame preset, then its pose.
-  PinholeCamera camera;
-  CameraModel calibrated;
-  bool has_distortion = false;
+  PhotoOptions o;
   if (!a.camera.empty()) {
-    calibrated = read_camera_file(a.camera);
-    camera.width = calibrated.width;
-    camera.height = calibrated.height;
-    camera.fx = calibrated.K(0, 0);
-    camera.fy = calibrated.K(1, 1);
-    camera.cx = calibrated.K(0, 2);
-    camera.cy = calibrated.K(1, 2);
-    for (double d : calibrated.dist) has_distortion = has_distortion || d != 0;
+    o.camera = read_camera_file(a.camera);
     if (!a.image_size.empty())
       throw InputError("--image-size: the image size comes from " + a.camera +
                        " (its intrinsics are for that size); leave --image-size out");
-  } else {
-    const auto [w, h] = a.image_size.empty() ? std::pair{1920, 1080} : parse_size(a.image_size);
-    camera = full_frame_camera(w, h, a.focal_mm);
+  } else if (!a.image_size.empty()) {
+    std::tie(o.width, o.height) = parse_image_size(a.image_size);
   }
-  std::string view_name = "camera-pose";
-  if (!a.camera_pose.empty()) {
-    const Pose T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
-    camera.T_model_camera = plan.T_base_model.inverse() * T_base_camera;
-  } else {
-    view_name = a.view.empty() ? "three-quarter" : a.view;
-    // Upright in the world: the base's z, in the model frame.
-    place_camera(camera, parse_view(view_name), model.positions, plan.stations,
-                 plan.T_base_model.linear().transpose() * Vec3d::UnitZ());
-  }
-
-  ExposureOptions o;
-  if (!a.pose_log.empty()) o.pose_log = read_pose_log_in_model(a.pose_log, plan.T_base_model);
+  o.focal_mm = a.focal_mm;
+  if (!a.camera_pose.empty()) o.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
+  if (!a.view.empty()) o.view = parse_view(a.view);
   o.frame.mode = parse_frame_mode(a.mode);
   o.frame.color = parse_color_mode(a.color);
   o.frame.line_width_m = a.line_width_mm / 1000;
-  PreviewResult r;
-  if (!a.frame_log.empty()) {
-    // What the display showed: the frames as the live loop drew them, lit when the display
-    // reported them, where the measured poses say the display was.
-    LiveScene scene;
-    scene.model = &model;
-    scene.display = display;
-    scene.stations = plan.stations;
-    scene.T_base_model = plan.T_base_model;
-    scene.frame = o.frame;
-    const LiveLoop loop(scene);
-    r.shown = loop.shown_frames(read_frame_log(a.frame_log));
-    if (r.shown.frames.empty())
-      throw InputError(a.frame_log + ": no lit frame was shown (" +
-                       std::to_string(r.shown.lit_logged) +
-                       " lit frames logged): there is no photo to simulate");
-    o.shown = r.shown.frames;
-    o.pose_log = r.shown.poses;
-  }
   o.occlusion = a.occlusion;
   o.uniform_brightness = a.uniform;
   o.kinetic = a.kinetic;
@@ -180,44 +92,47 @@ PreviewResult run_preview(const PreviewArgs& a) {
     o.calib_error_deg = e[0];
     o.calib_error_mm = e[1];
   }
+  o.contrast = a.contrast;
+  o.peak_nits = a.peak_nits;
+  o.ev = a.ev;
+  o.linear = !a.linear.empty();
+
+  check_photo_options(o, !a.pose_log.empty(), !a.frame_log.empty());
+  const PlanFile plan = read_plan(a.plan);
+  const Mesh model = scaled_model(load_model(plan.model_file).mesh, plan.scale);
+  if (!a.pose_log.empty()) o.pose_log = read_pose_log(a.pose_log);
+  if (!a.frame_log.empty())
+    o.frame_log = read_frame_log(a.frame_log), o.frame_log_name = a.frame_log;
   std::size_t lit = 0;
   for (const Station& s : plan.stations) lit += s.lit;
   Progress bar("exposing", lit);
   o.progress = [&](std::size_t done, std::size_t) { bar.update(done); };
-  Exposure ex = simulate_exposure(model, display, plan.stations, plan.fps, camera, o);
+  const Photo photo = simulate_photo(plan, model, o);
 
-  Image photo = tone_map(ex, a.ev);
-  Image reference = ex.reference;
-  std::vector<std::uint16_t> lin =
-      a.linear.empty() ? std::vector<std::uint16_t>{} : linear16(ex, a.ev);
-  if (has_distortion) {
-    photo = distort_image(photo, calibrated);
-    reference = distort_image(reference, calibrated);
-    if (!lin.empty()) lin = distort_rgb16(lin, ex.width, ex.height, calibrated);
-  }
-  cv::Mat lin_mat;
-  if (!lin.empty()) {
-    cv::Mat rgb(ex.height, ex.width, CV_16UC3, lin.data());
-    cv::cvtColor(rgb, lin_mat, cv::COLOR_RGB2BGR);
-  }
-  if (!a.out.empty()) write_image(a.out, photo);
-  if (!a.reference.empty()) write_image(a.reference, reference);
+  if (!a.out.empty()) write_image(a.out, photo.photo);
+  if (!a.reference.empty()) write_image(a.reference, photo.reference);
   if (!a.compare.empty()) {
     // Reference left, simulated photo right, as the paper's figures.
     cv::Mat side;
-    cv::hconcat(to_mat(reference), to_mat(photo), side);
+    cv::hconcat(to_mat(photo.reference), to_mat(photo.photo), side);
     write_image(a.compare, from_mat(side));
   }
-  if (!lin_mat.empty())
+  if (!photo.linear.empty()) {
+    cv::Mat rgb(photo.height, photo.width, CV_16UC3,
+                const_cast<std::uint16_t*>(photo.linear.data()));
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
     write_atomically(a.linear, [&](const fs::path& tmp) {
-      if (!cv::imwrite(tmp.string(), lin_mat)) throw Error("cannot write " + a.linear);
+      if (!cv::imwrite(tmp.string(), bgr)) throw Error("cannot write " + a.linear);
     });
-
-  r.T_base_camera = plan.T_base_model * camera.T_model_camera;
-  r.figures = ex.figures;
-  r.view = view_name;
-  r.width = ex.width;
-  r.height = ex.height;
+  }
+  PreviewResult r;
+  r.T_base_camera = photo.T_base_camera;
+  r.figures = photo.figures;
+  r.view = !a.camera_pose.empty() ? "camera-pose" : a.view.empty() ? "three-quarter" : a.view;
+  r.width = photo.width;
+  r.height = photo.height;
+  r.shown = photo.shown;
   return r;
 }
 

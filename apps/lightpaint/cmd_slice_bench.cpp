@@ -105,7 +105,7 @@ Stats measure(const Mesh& mesh, const SlicerOptions& options, const std::vector<
   return s;
 }
 
-int run_bench(const BenchArgs& args) {
+void check_bench_args(const BenchArgs& args) {
   if (args.planes < 1) throw InputError("--planes must be at least 1");
   if (args.repeat < 1) throw InputError("--repeat must be at least 1");
   if (!(args.fps > 0) || args.fps > 10000) throw InputError("--fps takes a rate in (0, 10000]");
@@ -116,9 +116,12 @@ int run_bench(const BenchArgs& args) {
   if (args.sweep && !args.planes_file.empty()) {
     throw InputError("--sweep and --planes-file choose the planes differently: give one");
   }
+}
+
+std::vector<SliceMethod> bench_methods(const std::string& list) {
   std::vector<SliceMethod> methods;
   {
-    std::stringstream s(args.methods);
+    std::stringstream s(list);
     std::string name;
     while (std::getline(s, name, ',')) {
       const SliceMethod m = parse_slice_method(name);
@@ -126,6 +129,40 @@ int run_bench(const BenchArgs& args) {
     }
     if (methods.empty()) throw InputError("--methods names no method");
   }
+  return methods;
+}
+
+struct BenchLine {
+  std::string name;
+  Stats stats;
+};
+
+void print_bench(const BenchArgs& args, const Mesh& mesh, std::size_t planes,
+                 const nlohmann::json& out, const std::vector<BenchLine>& lines, double budget_ms,
+                 double max_rel_diff) {
+  std::printf("%s: %zu triangles, %zu %s planes, best of %d runs per plane\n", args.model.c_str(),
+              mesh.triangles.size(), planes, out["plane_source"].get<std::string>().c_str(),
+              args.repeat);
+  std::printf("%-12s %10s %10s %10s %10s %10s  %s\n", "method", "build ms", "mean ms", "median ms",
+              "p95 ms", "crossed", "real-time");
+  for (const BenchLine& l : lines) {
+    std::printf("%-12s %10.2f %10.4f %10.4f %10.4f %10.0f  %s\n", l.name.c_str(), l.stats.build_ms,
+                l.stats.mean_ms, l.stats.median_ms, l.stats.p95_ms, l.stats.mean_crossed,
+                l.stats.p95_ms < budget_ms ? "yes" : "NO");
+  }
+  std::printf("real-time: 95%% of planes sliced within one frame at %g fps (%.2f ms)\n", args.fps,
+              budget_ms);
+  if (args.octree_study) {
+    std::printf("octree: best level %d, the rule picks %d for this size\n",
+                out["methods"]["octree"]["level"].get<int>(),
+                octree_level_for(mesh.triangles.size()));
+  }
+  std::printf("methods agree on contour length within %.1e (relative)\n", max_rel_diff);
+}
+
+int run_bench(const BenchArgs& args) {
+  check_bench_args(args);
+  const std::vector<SliceMethod> methods = bench_methods(args.methods);
   Mesh mesh = load_model(args.model).mesh;
   for (int i = 0; i < args.subdivide; ++i) mesh = loop_subdivide(mesh);
   const std::vector<Plane> planes = !args.planes_file.empty() ? read_planes(args.planes_file)
@@ -178,11 +215,7 @@ int run_bench(const BenchArgs& args) {
                           {"memory_mb", s.memory_mb},
                           {"realtime", s.p95_ms < budget_ms}};
   };
-  struct Line {
-    std::string name;
-    Stats stats;
-  };
-  std::vector<Line> lines;
+  std::vector<BenchLine> lines;
   for (SliceMethod m : methods) {
     if (m != SliceMethod::octree) {
       int level = -1;
@@ -218,24 +251,7 @@ int run_bench(const BenchArgs& args) {
     print_json(out);
     return 0;
   }
-  std::printf("%s: %zu triangles, %zu %s planes, best of %d runs per plane\n", args.model.c_str(),
-              mesh.triangles.size(), planes.size(), out["plane_source"].get<std::string>().c_str(),
-              args.repeat);
-  std::printf("%-12s %10s %10s %10s %10s %10s  %s\n", "method", "build ms", "mean ms", "median ms",
-              "p95 ms", "crossed", "real-time");
-  for (const Line& l : lines) {
-    std::printf("%-12s %10.2f %10.4f %10.4f %10.4f %10.0f  %s\n", l.name.c_str(), l.stats.build_ms,
-                l.stats.mean_ms, l.stats.median_ms, l.stats.p95_ms, l.stats.mean_crossed,
-                l.stats.p95_ms < budget_ms ? "yes" : "NO");
-  }
-  std::printf("real-time: 95%% of planes sliced within one frame at %g fps (%.2f ms)\n", args.fps,
-              budget_ms);
-  if (args.octree_study) {
-    std::printf("octree: best level %d, the rule picks %d for this size\n",
-                json_methods["octree"]["level"].get<int>(),
-                octree_level_for(mesh.triangles.size()));
-  }
-  std::printf("methods agree on contour length within %.1e (relative)\n", max_rel_diff);
+  print_bench(args, mesh, planes.size(), out, lines, budget_ms, max_rel_diff);
   return 0;
 }
 

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   lightpaint::cli::add_demo(app, run);
   try {
     app.parse(argc, argv);
+    lightpaint::cli::refuse_empty_and_non_finite(app);
     return run ? run() : 2;
   } catch (const CLI::ParseError& e) {
     // --help is a "successful" parse error (exit 0); anything else is a bad flag: bad input.

@@ -397,20 +397,14 @@ HandEyeResult solve_hand_eye_poses(Setup setup, const std::vector<PoseSample>& s
   return r;
 }
 
-HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraModel& camera,
-                                 const std::vector<HandEyeSample>& samples,
-                                 const HandEyeOptions& options) {
-  if ((board.cols + board.rows) % 2 == 0)
-    throw InputError("a board of " + std::to_string(board.cols) + " x " +
-                     std::to_string(board.rows) +
-                     " inner corners looks the same turned by 180 degrees, so its pose is "
-                     "ambiguous: use one odd and one even count (9 x 6)");
-  HandEyeResult r;
-  r.setup = setup;
-  r.method = options.method;
-  r.samples.resize(samples.size());
+namespace {
+
+// The samples whose corners are the whole board inside the image (the others get a reason), and
+// their robot and board poses.
+std::vector<std::size_t> usable_samples(const Board& board, const CameraModel& camera,
+                                        const std::vector<HandEyeSample>& samples, HandEyeResult& r,
+                                        std::vector<PoseSample>& poses) {
   std::vector<std::size_t> usable;
-  std::vector<PoseSample> poses;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const HandEyeSample& s = samples[i];
     r.samples[i].name = s.name;
@@ -433,6 +427,78 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
     usable.push_back(i);
     poses.push_back({s.T_base_ee, board_pose(camera, board, s.corners)});
   }
+  return usable;
+}
+
+// The bundle adjustment from the closed-form start: pass 1 with pixels as they are and robot
+// poses exact, leaving out samples that do not fit (up to a fifth); the corners' noise from the
+// residuals; pass 2 with whitened corners and, when asked, the robot's own pose errors, and the
+// covariance at the minimum. `used` (indices into the samples) loses the outliers.
+XY bundle_refine(detail::BundleProblem& bp, XY xy, const HandEyeOptions& options,
+                 const Board& board, Setup setup, std::vector<std::size_t>& used,
+                 HandEyeResult& r) {
+  bp.corner_sigma_px = 1;
+  bp.huber_sigmas = options.huber_sigmas;
+  detail::BundleSolution sol = detail::bundle_adjust(bp, xy, false);
+  const std::size_t max_rejected = used.size() / 5;
+  std::size_t rejected = 0;
+  while (true) {
+    const double med = median(sol.sample_rms_px);
+    const auto worst = std::max_element(sol.sample_rms_px.begin(), sol.sample_rms_px.end());
+    const double limit = std::max(options.outlier_factor * med, options.outlier_min_px);
+    if (*worst <= limit || rejected >= max_rejected || used.size() <= 3) break;
+    const auto k = static_cast<std::size_t>(worst - sol.sample_rms_px.begin());
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "outlier: %.2f px RMS, over %.1f x the median sample's (%.2f px)", *worst,
+                  options.outlier_factor, med);
+    r.samples[used[k]].reason = buf;
+    used.erase(used.begin() + static_cast<long>(k));
+    bp.T_base_ee.erase(bp.T_base_ee.begin() + static_cast<long>(k));
+    bp.corners.erase(bp.corners.begin() + static_cast<long>(k));
+    ++rejected;
+    sol = detail::bundle_adjust(bp, sol.xy, false);
+  }
+  // 12 unknowns.
+  const double dof = std::max(1, sol.residual_count - 12);
+  r.corner_sigma_px = std::max(1e-6, std::sqrt(sol.sum_squared_px / dof));
+  bp.corner_sigma_px = r.corner_sigma_px;
+  bp.robot_rotation_sigma_rad = options.robot_rotation_sigma_deg * kDeg;
+  bp.robot_translation_sigma_m = options.robot_translation_sigma_mm / 1000;
+  sol = detail::bundle_adjust(bp, sol.xy, true);
+  if (sol.covariance_ok) {
+    set_std(r, 0, sol.cov_X);
+    set_std(r, 1, sol.cov_Y);
+  } else {
+    r.warnings.push_back("the covariance at the minimum could not be computed");
+  }
+  // The covariances in the display frame.
+  if (board.origin_display_m && sol.covariance_ok) {
+    const Pose F = board.T_display_board().inverse();
+    if (setup == Setup::display_on_robot)
+      set_std(r, 0, right_multiplied(sol.cov_X, sol.xy.X, F));
+    else
+      set_std(r, 1, right_multiplied(sol.cov_Y, sol.xy.Y, F));
+  }
+  return sol.xy;
+}
+
+}  // namespace
+
+HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraModel& camera,
+                                 const std::vector<HandEyeSample>& samples,
+                                 const HandEyeOptions& options) {
+  if ((board.cols + board.rows) % 2 == 0)
+    throw InputError("a board of " + std::to_string(board.cols) + " x " +
+                     std::to_string(board.rows) +
+                     " inner corners looks the same turned by 180 degrees, so its pose is "
+                     "ambiguous: use one odd and one even count (9 x 6)");
+  HandEyeResult r;
+  r.setup = setup;
+  r.method = options.method;
+  r.samples.resize(samples.size());
+  std::vector<PoseSample> poses;
+  const std::vector<std::size_t> usable = usable_samples(board, camera, samples, r, poses);
   if (usable.size() < 3) {
     std::string why;
     for (const auto& s : r.samples)
@@ -459,62 +525,16 @@ HandEyeResult calibrate_hand_eye(Setup setup, const Board& board, const CameraMo
   if (!finite(xy))
     throw Error(std::string(to_string(options.method)) +
                 " returned no finite solution on these samples; try --method bundle");
-  std::vector<double> rms;
   std::vector<std::size_t> used = usable;  // indices into samples
   if (options.method == HandEyeMethod::bundle) {
-    // Pass 1: pixels as they are, robot poses exact; leave out samples that do not fit.
-    bp.corner_sigma_px = 1;
-    bp.huber_sigmas = options.huber_sigmas;
-    detail::BundleSolution sol = detail::bundle_adjust(bp, xy, false);
-    const std::size_t max_rejected = usable.size() / 5;
-    std::size_t rejected = 0;
-    while (true) {
-      const double med = median(sol.sample_rms_px);
-      const auto worst = std::max_element(sol.sample_rms_px.begin(), sol.sample_rms_px.end());
-      const double limit = std::max(options.outlier_factor * med, options.outlier_min_px);
-      if (*worst <= limit || rejected >= max_rejected || used.size() <= 3) break;
-      const auto k = static_cast<std::size_t>(worst - sol.sample_rms_px.begin());
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "outlier: %.2f px RMS, over %.1f x the median sample's (%.2f px)", *worst,
-                    options.outlier_factor, med);
-      r.samples[used[k]].reason = buf;
-      used.erase(used.begin() + static_cast<long>(k));
-      bp.T_base_ee.erase(bp.T_base_ee.begin() + static_cast<long>(k));
-      bp.corners.erase(bp.corners.begin() + static_cast<long>(k));
-      ++rejected;
-      sol = detail::bundle_adjust(bp, sol.xy, false);
-    }
-    // The corners' noise from the residuals (12 unknowns), then pass 2: whitened corners and,
-    // when asked, the robot's own pose errors; covariance at the minimum.
-    const double dof = std::max(1, sol.residual_count - 12);
-    r.corner_sigma_px = std::max(1e-6, std::sqrt(sol.sum_squared_px / dof));
-    bp.corner_sigma_px = r.corner_sigma_px;
-    bp.robot_rotation_sigma_rad = options.robot_rotation_sigma_deg * kDeg;
-    bp.robot_translation_sigma_m = options.robot_translation_sigma_mm / 1000;
-    sol = detail::bundle_adjust(bp, sol.xy, true);
-    xy = sol.xy;
-    if (sol.covariance_ok) {
-      set_std(r, 0, sol.cov_X);
-      set_std(r, 1, sol.cov_Y);
-    } else {
-      r.warnings.push_back("the covariance at the minimum could not be computed");
-    }
-    // Map the covariances to the display frame below.
-    if (board.origin_display_m && sol.covariance_ok) {
-      const Pose F = board.T_display_board().inverse();
-      if (setup == Setup::display_on_robot)
-        set_std(r, 0, right_multiplied(sol.cov_X, xy.X, F));
-      else
-        set_std(r, 1, right_multiplied(sol.cov_Y, xy.Y, F));
-    }
+    xy = bundle_refine(bp, xy, options, board, setup, used, r);
   } else if (options.method == HandEyeMethod::paper && paper_cov.allFinite()) {
     set_std(r, 0,
             board.origin_display_m && setup == Setup::display_on_robot
                 ? right_multiplied(paper_cov, xy.X, board.T_display_board().inverse())
                 : paper_cov);
   }
-  rms = detail::reprojection_rms(bp, xy);
+  const std::vector<double> rms = detail::reprojection_rms(bp, xy);
   double sum = 0;
   for (std::size_t k = 0; k < used.size(); ++k) {
     r.samples[used[k]].used = true;

@@ -265,21 +265,30 @@ class PlyBody {
 
 }  // namespace
 
-Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_triangles) {
-  auto fail = [&](const std::string& why) -> void {
-    throw InputError(what + ": " + why + "; the PLY file is corrupt or truncated");
-  };
-  // Header: lines up to "end_header".
+namespace {
+
+[[noreturn]] void ply_fail(const std::string& what, const std::string& why) {
+  throw InputError(what + ": " + why + "; the PLY file is corrupt or truncated");
+}
+
+struct PlyHeader {
+  int format = -1;  // 0 ascii, 1 binary little endian, 2 binary big endian
+  std::vector<PlyElement> elements;
+  std::size_t body = 0;  // where the data begins
+};
+
+// The header: lines up to "end_header".
+PlyHeader parse_ply_header(std::string_view data, const std::string& what) {
+  auto fail = [&](const std::string& why) { ply_fail(what, why); };
   const std::size_t header_end = data.find("end_header");
   if (data.substr(0, 3) != "ply" || header_end == std::string_view::npos) {
     fail("it does not start with a PLY header ('ply' ... 'end_header')");
   }
-  std::size_t body = data.find('\n', header_end);
-  body = body == std::string_view::npos ? data.size() : body + 1;
+  PlyHeader h;
+  h.body = data.find('\n', header_end);
+  h.body = h.body == std::string_view::npos ? data.size() : h.body + 1;
   std::istringstream header(std::string(data.substr(0, header_end)));
   std::string line;
-  int format = -1;
-  std::vector<PlyElement> elements;
   for (int number = 1; std::getline(header, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
@@ -294,11 +303,11 @@ Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_t
     if (key == "format") {
       std::string f, version;
       words >> f >> version;
-      format = f == "ascii"                  ? 0
-               : f == "binary_little_endian" ? 1
-               : f == "binary_big_endian"    ? 2
-                                             : -1;
-      if (format < 0) fail(where + ": unknown format '" + f + "'");
+      h.format = f == "ascii"                  ? 0
+                 : f == "binary_little_endian" ? 1
+                 : f == "binary_big_endian"    ? 2
+                                               : -1;
+      if (h.format < 0) fail(where + ": unknown format '" + f + "'");
     } else if (key == "element") {
       PlyElement e;
       std::string count;
@@ -307,9 +316,9 @@ Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_t
       if (e.name.empty() || r.ec != std::errc() || r.ptr != count.data() + count.size()) {
         fail(where + ": expected 'element NAME COUNT'");
       }
-      elements.push_back(e);
+      h.elements.push_back(e);
     } else if (key == "property") {
-      if (elements.empty()) fail(where + ": a property before any element");
+      if (h.elements.empty()) fail(where + ": a property before any element");
       PlyProperty p;
       std::string type;
       words >> type;
@@ -326,94 +335,113 @@ Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_t
           fail(where + ": expected 'property TYPE NAME' with a PLY type, got '" + line + "'");
         }
       }
-      elements.back().properties.push_back(p);
+      h.elements.back().properties.push_back(p);
     } else {
       fail(where + ": unknown keyword '" + key + "'");
     }
   }
-  if (format < 0) fail("the header has no 'format' line");
+  if (h.format < 0) fail("the header has no 'format' line");
+  return h;
+}
 
-  PlyBody in(data, body, format, what);
+// Which of an element's properties are the position, the texture coordinates and the face list.
+struct PlyColumns {
+  int x = -1, y = -1, z = -1, u = -1, v = -1, list = -1;
+  explicit PlyColumns(const PlyElement& e) {
+    for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+      const std::string& n = e.properties[k].name;
+      if (n == "x") x = k;
+      if (n == "y") y = k;
+      if (n == "z") z = k;
+      if (n == "s" || n == "u" || n == "texture_u") u = k;
+      if (n == "t" || n == "v" || n == "texture_v") v = k;
+      if (n == "vertex_indices" || n == "vertex_index") list = k;
+    }
+  }
+};
+
+// One element's entries: vertices into mesh.positions (and vertex_uv), faces fanned into
+// triangles; any other element read past.
+void read_ply_element(PlyBody& in, const PlyElement& e, const std::string& what,
+                      std::size_t max_triangles, Mesh& mesh, std::vector<Vec2f>& vertex_uv) {
+  auto fail = [&](const std::string& why) { ply_fail(what, why); };
+  // Every element takes at least one byte of the file: a count beyond that is a corrupt header.
+  if (e.count > in.remaining() + 1) {
+    fail("element '" + e.name + "' declares " + std::to_string(e.count) +
+         " entries, more than the file can hold");
+  }
+  const bool is_vertex = e.name == "vertex";
+  const bool is_face = e.name == "face";
+  const PlyColumns col(e);
+  if (is_vertex) {
+    if (col.x < 0 || col.y < 0 || col.z < 0) fail("the vertex element has no x, y and z");
+    mesh.positions.reserve(e.count);
+  }
+  if (is_face && col.list < 0) fail("the face element has no vertex_indices list");
+  std::vector<std::uint32_t> corners;
+  for (std::uint64_t i = 0; i < e.count; ++i) {
+    Vec3d p = Vec3d::Zero();
+    Vec2f uv = Vec2f::Zero();
+    for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+      const PlyProperty& prop = e.properties[k];
+      if (!prop.list) {
+        const double v = in.value(prop.type);
+        if (k == col.x) p.x() = v;
+        if (k == col.y) p.y() = v;
+        if (k == col.z) p.z() = v;
+        if (k == col.u) uv.x() = static_cast<float>(v);
+        if (k == col.v) uv.y() = static_cast<float>(v);
+        continue;
+      }
+      const double count = in.value(prop.count_type);
+      if (!(count >= 0) || count > 1'000'000 || count > static_cast<double>(in.remaining())) {
+        fail("a list of " + std::to_string(count) + " entries in element '" + e.name + "'");
+      }
+      const bool faces = k == col.list && is_face;
+      corners.clear();
+      for (int c = 0; c < static_cast<int>(count); ++c) {
+        const double v = in.value(prop.type);
+        if (!faces) continue;
+        if (!(v >= 0) || v >= static_cast<double>(mesh.positions.size()) || v != std::floor(v)) {
+          fail("face " + std::to_string(i) + " refers to vertex " + std::to_string(v) +
+               " but there are " + std::to_string(mesh.positions.size()) + " vertices");
+        }
+        corners.push_back(static_cast<std::uint32_t>(v));
+      }
+      if (!faces) continue;
+      if (corners.size() < 3) fail("face " + std::to_string(i) + " has fewer than 3 corners");
+      for (std::size_t c = 2; c < corners.size(); ++c) {
+        mesh.triangles.push_back({corners[0], corners[c - 1], corners[c]});
+      }
+      if (mesh.triangles.size() > max_triangles) {
+        fail("more than the limit of " + std::to_string(max_triangles) +
+             " triangles (decimate the model first)");
+      }
+    }
+    if (is_vertex) {
+      if (!p.allFinite()) {
+        throw InputError(what + ": vertex " + std::to_string(i) +
+                         " has a non-finite coordinate (NaN or infinity); repair the model");
+      }
+      mesh.positions.push_back(p);
+      if (col.u >= 0 && col.v >= 0) vertex_uv.push_back(uv);
+    }
+  }
+}
+
+}  // namespace
+
+Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_triangles) {
+  const PlyHeader header = parse_ply_header(data, what);
+  PlyBody in(data, header.body, header.format, what);
   Mesh mesh;
   std::vector<Vec2f> vertex_uv;
   bool have_vertices = false;
-  for (const PlyElement& e : elements) {
-    // Every element takes at least one byte of the file: a count beyond that is a corrupt header.
-    if (e.count > in.remaining() + 1) {
-      fail("element '" + e.name + "' declares " + std::to_string(e.count) +
-           " entries, more than the file can hold");
-    }
-    const bool is_vertex = e.name == "vertex";
-    const bool is_face = e.name == "face";
-    int ix = -1, iy = -1, iz = -1, iu = -1, iv = -1, ilist = -1;
-    for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
-      const std::string& n = e.properties[k].name;
-      if (n == "x") ix = k;
-      if (n == "y") iy = k;
-      if (n == "z") iz = k;
-      if (n == "s" || n == "u" || n == "texture_u") iu = k;
-      if (n == "t" || n == "v" || n == "texture_v") iv = k;
-      if (n == "vertex_indices" || n == "vertex_index") ilist = k;
-    }
-    if (is_vertex) {
-      if (ix < 0 || iy < 0 || iz < 0) fail("the vertex element has no x, y and z");
-      have_vertices = true;
-      mesh.positions.reserve(e.count);
-    }
-    if (is_face && ilist < 0) fail("the face element has no vertex_indices list");
-    std::vector<std::uint32_t> corners;
-    for (std::uint64_t i = 0; i < e.count; ++i) {
-      Vec3d p = Vec3d::Zero();
-      Vec2f uv = Vec2f::Zero();
-      for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
-        const PlyProperty& prop = e.properties[k];
-        if (!prop.list) {
-          const double v = in.value(prop.type);
-          if (k == ix) p.x() = v;
-          if (k == iy) p.y() = v;
-          if (k == iz) p.z() = v;
-          if (k == iu) uv.x() = static_cast<float>(v);
-          if (k == iv) uv.y() = static_cast<float>(v);
-          continue;
-        }
-        const double count = in.value(prop.count_type);
-        if (!(count >= 0) || count > 1'000'000 || count > static_cast<double>(in.remaining())) {
-          fail("a list of " + std::to_string(count) + " entries in element '" + e.name + "'");
-        }
-        corners.clear();
-        for (int c = 0; c < static_cast<int>(count); ++c) {
-          const double v = in.value(prop.type);
-          if (k == ilist && is_face) {
-            if (!(v >= 0) || v >= static_cast<double>(mesh.positions.size()) ||
-                v != std::floor(v)) {
-              fail("face " + std::to_string(i) + " refers to vertex " + std::to_string(v) +
-                   " but there are " + std::to_string(mesh.positions.size()) + " vertices");
-            }
-            corners.push_back(static_cast<std::uint32_t>(v));
-          }
-        }
-        if (k == ilist && is_face) {
-          if (corners.size() < 3) fail("face " + std::to_string(i) + " has fewer than 3 corners");
-          for (std::size_t c = 2; c < corners.size(); ++c) {
-            mesh.triangles.push_back({corners[0], corners[c - 1], corners[c]});
-          }
-          if (mesh.triangles.size() > max_triangles) {
-            fail("more than the limit of " + std::to_string(max_triangles) +
-                 " triangles (decimate the model first)");
-          }
-        }
-      }
-      if (is_vertex) {
-        if (!p.allFinite()) {
-          throw InputError(what + ": vertex " + std::to_string(i) +
-                           " has a non-finite coordinate (NaN or infinity); repair the model");
-        }
-        mesh.positions.push_back(p);
-        if (iu >= 0 && iv >= 0) vertex_uv.push_back(uv);
-      }
-    }
+  for (const PlyElement& e : header.elements) {
+    read_ply_element(in, e, what, max_triangles, mesh, vertex_uv);
+    have_vertices = have_vertices || e.name == "vertex";
   }
-  if (!have_vertices) fail("there is no vertex element");
+  if (!have_vertices) ply_fail(what, "there is no vertex element");
   if (!vertex_uv.empty()) {
     for (const Triangle& t : mesh.triangles) {
       for (std::uint32_t v : t) mesh.corner_uvs.push_back(vertex_uv[v]);

@@ -29,6 +29,11 @@ struct WindowDisplay::Impl {
   WindowFigures figures;
 
   void run();
+  // The window on the chosen screen, its renderer and their figures; false (after fail())
+  // when there is none.
+  bool open(SDL_Window*& window, SDL_Renderer*& renderer, double& hz, int& w, int& h);
+  // Each refresh: the newest frame published, drawn and presented, until stop.
+  void present_loop(SDL_Renderer* renderer, double hz, int w, int h);
   void fail(const std::string& why) {
     std::lock_guard lock(mutex);
     error = why;
@@ -115,44 +120,46 @@ void build_geometry(const DecodedFrame& d, int w, int h, std::vector<SDL_Vertex>
 }
 }  // namespace
 
-void WindowDisplay::Impl::run() {
-  if (SDL_Init(SDL_INIT_VIDEO) != 0)
-    return fail(std::string("cannot open a window: ") + SDL_GetError() +
-                " (is there a display? $DISPLAY, or run under Xvfb; or use --display web)");
+bool WindowDisplay::Impl::open(SDL_Window*& window, SDL_Renderer*& renderer, double& hz, int& w,
+                               int& h) {
+  if (SDL_Init(SDL_INIT_VIDEO) != 0) {
+    fail(std::string("cannot open a window: ") + SDL_GetError() +
+         " (is there a display? $DISPLAY, or run under Xvfb; or use --display web)");
+    return false;
+  }
   const int screens = SDL_GetNumVideoDisplays();
   if (o.screen < 0 || o.screen >= screens) {
     SDL_Quit();
-    return fail("--screen " + std::to_string(o.screen) + " does not exist: this computer has " +
-                std::to_string(screens) + " screen(s), 0 to " + std::to_string(screens - 1));
+    fail("--screen " + std::to_string(o.screen) + " does not exist: this computer has " +
+         std::to_string(screens) + " screen(s), 0 to " + std::to_string(screens - 1));
+    return false;
   }
   SDL_DisplayMode mode{};
   SDL_GetDesktopDisplayMode(o.screen, &mode);
   SDL_Rect bounds{};
   SDL_GetDisplayBounds(o.screen, &bounds);
-  const double hz =
-      o.refresh_hz > 0 ? o.refresh_hz : (mode.refresh_rate > 0 ? mode.refresh_rate : 60);
+  hz = o.refresh_hz > 0 ? o.refresh_hz : (mode.refresh_rate > 0 ? mode.refresh_rate : 60);
   const Uint32 flags =
       SDL_WINDOW_BORDERLESS | SDL_WINDOW_SHOWN | (o.fullscreen ? SDL_WINDOW_FULLSCREEN_DESKTOP : 0);
-  SDL_Window* window =
-      SDL_CreateWindow("lightpaint", bounds.x, bounds.y, bounds.w, bounds.h, flags);
+  window = SDL_CreateWindow("lightpaint", bounds.x, bounds.y, bounds.w, bounds.h, flags);
   if (!window) {
     const std::string why = SDL_GetError();
     SDL_Quit();
-    return fail("cannot open a window: " + why);
+    fail("cannot open a window: " + why);
+    return false;
   }
   SDL_ShowCursor(SDL_DISABLE);
-  SDL_Renderer* renderer =
-      SDL_CreateRenderer(window, -1, SDL_RENDERER_ACCELERATED | SDL_RENDERER_PRESENTVSYNC);
+  renderer = SDL_CreateRenderer(window, -1, SDL_RENDERER_ACCELERATED | SDL_RENDERER_PRESENTVSYNC);
   if (!renderer) renderer = SDL_CreateRenderer(window, -1, SDL_RENDERER_SOFTWARE);
   if (!renderer) {
     const std::string why = SDL_GetError();
     SDL_DestroyWindow(window);
     SDL_Quit();
-    return fail("cannot draw in the window: " + why);
+    fail("cannot draw in the window: " + why);
+    return false;
   }
   SDL_RendererInfo info{};
   SDL_GetRendererInfo(renderer, &info);
-  int w = 0, h = 0;
   SDL_GetRendererOutputSize(renderer, &w, &h);
   // Warm up: the first geometry drawn makes the driver build its pipeline (30 ms with Mesa's
   // software OpenGL), which would cost the first lit frame a refresh. A black triangle, twice.
@@ -175,7 +182,10 @@ void WindowDisplay::Impl::run() {
     ready = true;
   }
   ready_cv.notify_all();
+  return true;
+}
 
+void WindowDisplay::Impl::present_loop(SDL_Renderer* renderer, double hz, int w, int h) {
   const double period = 1 / hz;
   std::vector<std::uint8_t> message;
   message.reserve(1 << 20);
@@ -239,6 +249,15 @@ void WindowDisplay::Impl::run() {
     last_present = now;
     ++figures.presents;
   }
+}
+
+void WindowDisplay::Impl::run() {
+  SDL_Window* window = nullptr;
+  SDL_Renderer* renderer = nullptr;
+  double hz = 60;
+  int w = 0, h = 0;
+  if (!open(window, renderer, hz, w, h)) return;
+  present_loop(renderer, hz, w, h);
   SDL_DestroyRenderer(renderer);
   SDL_DestroyWindow(window);
   SDL_Quit();

@@ -485,6 +485,76 @@ double uniform_reference(const Mesh& model, const DisplayModel& display,
   return reference;
 }
 
+std::uint32_t FrameRenderer::run_end(const Contour::Range& r, std::uint32_t k,
+                                     std::uint32_t segments) const {
+  // A fine mesh's contour has segments shorter than a pixel, and each would visit the same
+  // pixels again.
+  constexpr double kMergeTolerancePx = 0.05;
+  constexpr std::uint32_t kMaxRun = 64;
+  const std::uint32_t count = r.end - r.begin;
+  auto vertex = [&](std::uint32_t m) { return r.begin + (m < count ? m : 0); };
+  std::uint32_t e = k + 1;
+  if (!(options_.merge_runs && options_.color == ColorMode::solid)) return e;
+  const Vec2d& a = px_[vertex(k)];
+  while (e < segments && e - k < kMaxRun && visible_[vertex(e + 1)]) {
+    const Vec2d chord = px_[vertex(e + 1)] - a;
+    const double len = chord.norm();
+    bool ok = len > 0;
+    for (std::uint32_t m = k + 1; ok && m <= e; ++m) {
+      const Vec2d d = px_[vertex(m)] - a;
+      ok = std::abs(chord.x() * d.y() - chord.y() * d.x()) <= kMergeTolerancePx * len &&
+           d.dot(chord) >= 0 && d.dot(chord) <= len * len;
+    }
+    if (!ok) break;
+    ++e;
+  }
+  return e;
+}
+
+void FrameRenderer::draw_segment(std::uint32_t i, std::uint32_t j, double half_width_px) {
+  const int W = display_.spec.width_px, H = display_.spec.height_px;
+  const Vec2d a = px_[i], b = px_[j];
+  std::array<float, 3> colour = point_colour(i, 0.f);
+  // Every pixel whose centre is within half the width (+ half a pixel of anti-aliasing) of the
+  // segment: coverage falls linearly over the last pixel.
+  const double reach = half_width_px + 0.5;
+  const int x0 = std::max(0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - reach)));
+  const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + reach)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - reach)));
+  const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + reach)));
+  const Vec2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double reach2 = reach * reach;
+  for (int y = y0; y <= y1; ++y) {
+    // The row's pixels that can be within reach: the segment clipped to the band
+    // |y' - yc| < reach, widened by reach (tighter than the box for slanted segments).
+    const double yc = y + 0.5;
+    double xa = a.x(), xb = b.x();
+    if (std::abs(ab.y()) > 1e-12) {
+      const double t0 = std::clamp((yc - reach - a.y()) / ab.y(), 0.0, 1.0);
+      const double t1 = std::clamp((yc + reach - a.y()) / ab.y(), 0.0, 1.0);
+      xa = a.x() + std::min(t0, t1) * ab.x();
+      xb = a.x() + std::max(t0, t1) * ab.x();
+    }
+    const int rx0 = std::max(x0, static_cast<int>(std::floor(std::min(xa, xb) - reach)));
+    const int rx1 = std::min(x1, static_cast<int>(std::ceil(std::max(xa, xb) + reach)));
+    for (int x = rx0; x <= rx1; ++x) {
+      const Vec2d c(x + 0.5, yc);
+      const double t = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      const double d2 = (c - (a + t * ab)).squaredNorm();
+      if (d2 >= reach2) continue;
+      const float cov = static_cast<float>(std::min(1.0, reach - std::sqrt(d2)));
+      const std::size_t idx = static_cast<std::size_t>(y) * W + x;
+      const std::uint32_t s = slot_of(idx, colour);
+      if (cov > coverage_[s]) {
+        coverage_[s] = cov;
+        if (options_.color == ColorMode::texture) colour = point_colour(i, static_cast<float>(t));
+        colour_[s] = colour;
+      }
+    }
+  }
+}
+
 void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* previous,
                            const Pose* next) {
   const DisplaySpec& spec = display_.spec;
@@ -497,13 +567,6 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
   colour_.clear();
   out.contour_points = contour_.points.size();
   out.contour_length_m = 0;
-  // In solid colour, runs of segments that stay within a twentieth of a pixel of one chord are
-  // drawn as that chord: a fine mesh's contour has segments shorter than a pixel, and each would
-  // visit the same pixels again.
-  const bool merge = options_.merge_runs && options_.color == ColorMode::solid;
-  constexpr double kMergeTolerancePx = 0.05;
-  constexpr std::uint32_t kMaxRun = 64;
-
   for (const Contour::Range& r : contour_.polylines) {
     const std::uint32_t count = r.end - r.begin;
     const std::uint32_t segments = r.closed ? count : (count > 0 ? count - 1 : 0);
@@ -516,65 +579,9 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
         ++k;
         continue;
       }
-      std::uint32_t e = k + 1;  // the run's last vertex
-      if (merge) {
-        while (e < segments && e - k < kMaxRun && visible_[vertex(e + 1)]) {
-          const Vec2d& a = px_[i];
-          const Vec2d chord = px_[vertex(e + 1)] - a;
-          const double len = chord.norm();
-          bool ok = len > 0;
-          for (std::uint32_t m = k + 1; ok && m <= e; ++m) {
-            const Vec2d d = px_[vertex(m)] - a;
-            ok = std::abs(chord.x() * d.y() - chord.y() * d.x()) <= kMergeTolerancePx * len &&
-                 d.dot(chord) >= 0 && d.dot(chord) <= len * len;
-          }
-          if (!ok) break;
-          ++e;
-        }
-      }
-      const std::uint32_t j = vertex(e);
+      const std::uint32_t e = run_end(r, k, segments);
+      draw_segment(i, vertex(e), half_width_px);
       k = e;
-      const Vec2d a = px_[i], b = px_[j];
-      std::array<float, 3> colour = point_colour(i, 0.f);
-      // Every pixel whose centre is within half the width (+ half a pixel of anti-aliasing) of
-      // the segment: coverage falls linearly over the last pixel.
-      const double reach = half_width_px + 0.5;
-      const int x0 = std::max(0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - reach)));
-      const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + reach)));
-      const int y0 = std::max(0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - reach)));
-      const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + reach)));
-      const Vec2d ab = b - a;
-      const double len2 = ab.squaredNorm();
-      const double reach2 = reach * reach;
-      for (int y = y0; y <= y1; ++y) {
-        // The row's pixels that can be within reach: the segment clipped to the band
-        // |y' - yc| < reach, widened by reach (tighter than the box for slanted segments).
-        const double yc = y + 0.5;
-        double xa = a.x(), xb = b.x();
-        if (std::abs(ab.y()) > 1e-12) {
-          const double t0 = std::clamp((yc - reach - a.y()) / ab.y(), 0.0, 1.0);
-          const double t1 = std::clamp((yc + reach - a.y()) / ab.y(), 0.0, 1.0);
-          xa = a.x() + std::min(t0, t1) * ab.x();
-          xb = a.x() + std::max(t0, t1) * ab.x();
-        }
-        const int rx0 = std::max(x0, static_cast<int>(std::floor(std::min(xa, xb) - reach)));
-        const int rx1 = std::min(x1, static_cast<int>(std::ceil(std::max(xa, xb) + reach)));
-        for (int x = rx0; x <= rx1; ++x) {
-          const Vec2d c(x + 0.5, yc);
-          const double t = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-          const double d2 = (c - (a + t * ab)).squaredNorm();
-          if (d2 >= reach2) continue;
-          const float cov = static_cast<float>(std::min(1.0, reach - std::sqrt(d2)));
-          const std::size_t idx = static_cast<std::size_t>(y) * W + x;
-          const std::uint32_t s = slot_of(idx, colour);
-          if (cov > coverage_[s]) {
-            coverage_[s] = cov;
-            if (options_.color == ColorMode::texture)
-              colour = point_colour(i, static_cast<float>(t));
-            colour_[s] = colour;
-          }
-        }
-      }
     }
   }
   Pose prev, nxt;

@@ -87,6 +87,105 @@ struct PosePath {
     return interpolate(T[i], T[i + 1], len > 0 ? (x - s[i]) / len : 1);
   }
 };
+// A movej's joint targets per period: a trapezoid in the largest joint's travel, stretched to
+// the given time when there is one.
+std::vector<Joints> movej_targets(const Joints& from, const urscript::MoveJ& mj, double dt) {
+  double L = 0;
+  for (int i = 0; i < 6; ++i) L = std::max(L, std::abs(mj.q[i] - from[i]));
+  double T = 0;
+  Trapezoid tr(L, mj.v, mj.a);
+  T = mj.t > 0 ? std::max(mj.t, tr.T) : tr.T;
+  const double stretch = T > 0 && tr.T > 0 ? tr.T / T : 1;
+  const auto n = static_cast<std::size_t>(std::ceil(T / dt - 1e-9));
+  std::vector<Joints> out;
+  for (std::size_t k = 1; k <= n; ++k) {
+    const double u = L > 0 ? tr.s(static_cast<double>(k) * dt * stretch) / L : 1;
+    Joints q;
+    for (int i = 0; i < 6; ++i) q[i] = from[i] + (mj.q[i] - from[i]) * u;
+    out.push_back(q);
+  }
+  return out;
+}
+
+// A chain of movel/movep from statement `pc` (with the register writes between them), blended
+// where r > 0: the TCP's targets per period, when each write and each move's line is reached,
+// and the statement after the chain.
+struct MoveChain {
+  std::vector<Pose> poses;
+  std::vector<std::pair<std::size_t, urscript::WriteRegister>> writes;
+  std::vector<std::pair<std::size_t, int>> lines;
+  std::size_t end_pc = 0;
+};
+
+MoveChain movel_chain(const urscript::Program& program, std::size_t pc, const Pose& start,
+                      double dt) {
+  std::vector<const urscript::MoveL*> moves;
+  MoveChain out;
+  std::vector<std::pair<std::size_t, urscript::WriteRegister>> writes;  // (after move k)
+  std::size_t j = pc;
+  for (; j < program.statements.size(); ++j) {
+    const auto& c = program.statements[j].command;
+    if (auto* mv = std::get_if<urscript::MoveL>(&c)) {
+      moves.push_back(mv);
+      if (mv->r <= 0) {
+        ++j;
+        break;  // a stop point ends the chain
+      }
+    } else if (auto* wr = std::get_if<urscript::WriteRegister>(&c)) {
+      writes.emplace_back(moves.size(), *wr);
+    } else {
+      break;
+    }
+  }
+  std::vector<Pose> W{start};
+  for (const auto* mv : moves) W.push_back(pose_from_ur(mv->pose));
+  PosePath path;
+  path.add(W[0]);
+  std::vector<double> at_waypoint(W.size(), 0);
+  for (std::size_t k = 1; k < W.size(); ++k) {
+    const double r = moves[k - 1]->r;
+    const bool blend = k + 1 < W.size() && r > 0;
+    if (!blend) {
+      path.add(W[k]);
+      at_waypoint[k] = path.length();
+      continue;
+    }
+    const Vec3d a = W[k - 1].translation(), b = W[k].translation(), c = W[k + 1].translation();
+    const double la = (b - a).norm(), lb = (c - b).norm();
+    const double rr = std::min({r, 0.5 * la, 0.5 * lb});
+    if (rr <= 1e-9) {
+      path.add(W[k]);
+      at_waypoint[k] = path.length();
+      continue;
+    }
+    const Pose E = interpolate(W[k - 1], W[k], 1 - rr / la);
+    const Pose X = interpolate(W[k], W[k + 1], rr / lb);
+    path.add(E);
+    at_waypoint[k] = path.length();
+    for (int q = 1; q <= 8; ++q) {  // quadratic Bezier E -> (b) -> X, rotation slerped
+      const double u = q / 8.0;
+      Pose P = interpolate(E, X, u);
+      P.translation() =
+          (1 - u) * (1 - u) * E.translation() + 2 * (1 - u) * u * b + u * u * X.translation();
+      path.add(P);
+    }
+  }
+  const Trapezoid tr(path.length(), moves.front()->v, moves.front()->a);
+  const auto n = static_cast<std::size_t>(std::ceil(tr.T / dt - 1e-9));
+  for (std::size_t k = 1; k <= n; ++k)
+    out.poses.push_back(path.at(tr.s(static_cast<double>(k) * dt)));
+  auto tick_at = [&](double s_at) {
+    std::size_t tick = 0;
+    while (tick < n && tr.s(static_cast<double>(tick) * dt) < s_at) ++tick;
+    return tick;
+  };
+  for (const auto& [after, wr] : writes)
+    out.writes.emplace_back(tick_at(after == 0 ? 0 : at_waypoint[after]), wr);
+  for (std::size_t k = 0; k < moves.size(); ++k) out.lines.emplace_back(tick_at(at_waypoint[k]), 0);
+  out.end_pc = j;
+  return out;
+}
+
 }  // namespace
 
 /// What the arm does for a while: a precomputed target for every controller period (joints, or
@@ -214,89 +313,13 @@ bool SimRobot::begin_statement_locked() {
         m->joints.push_back(q);
       }
     } else if (auto* mj = std::get_if<urscript::MoveJ>(&st.command)) {
-      double L = 0;
-      for (int i = 0; i < 6; ++i) L = std::max(L, std::abs(mj->q[i] - q_[i]));
-      double T = 0;
-      Trapezoid tr(L, mj->v, mj->a);
-      T = mj->t > 0 ? std::max(mj->t, tr.T) : tr.T;
-      const double stretch = T > 0 && tr.T > 0 ? tr.T / T : 1;
-      const auto n = static_cast<std::size_t>(std::ceil(T / dt_ - 1e-9));
-      for (std::size_t k = 1; k <= n; ++k) {
-        const double u = L > 0 ? tr.s(static_cast<double>(k) * dt_ * stretch) / L : 1;
-        Joints q;
-        for (int i = 0; i < 6; ++i) q[i] = q_[i] + (mj->q[i] - q_[i]) * u;
-        m->joints.push_back(q);
-      }
+      m->joints = movej_targets(q_, *mj, dt_);
     } else if (std::get_if<urscript::MoveL>(&st.command)) {
-      // A chain of movel/movep (with the register writes between them), blended where r > 0.
-      const Pose start = forward_kinematics(arm_, q_) * tcp_;
-      std::vector<const urscript::MoveL*> moves;
-      std::vector<std::pair<std::size_t, urscript::WriteRegister>> writes;  // (after move k)
-      std::size_t j = pc_;
-      for (; j < program_.statements.size(); ++j) {
-        const auto& c = program_.statements[j].command;
-        if (auto* mv = std::get_if<urscript::MoveL>(&c)) {
-          moves.push_back(mv);
-          if (mv->r <= 0) {
-            ++j;
-            break;  // a stop point ends the chain
-          }
-        } else if (auto* wr = std::get_if<urscript::WriteRegister>(&c)) {
-          writes.emplace_back(moves.size(), *wr);
-        } else {
-          break;
-        }
-      }
-      std::vector<Pose> W{start};
-      for (const auto* mv : moves) W.push_back(pose_from_ur(mv->pose));
-      PosePath path;
-      path.add(W[0]);
-      std::vector<double> at_waypoint(W.size(), 0);
-      for (std::size_t k = 1; k < W.size(); ++k) {
-        const double r = moves[k - 1]->r;
-        const bool blend = k + 1 < W.size() && r > 0;
-        if (!blend) {
-          path.add(W[k]);
-          at_waypoint[k] = path.length();
-          continue;
-        }
-        const Vec3d a = W[k - 1].translation(), b = W[k].translation(), c = W[k + 1].translation();
-        const double la = (b - a).norm(), lb = (c - b).norm();
-        const double rr = std::min({r, 0.5 * la, 0.5 * lb});
-        if (rr <= 1e-9) {
-          path.add(W[k]);
-          at_waypoint[k] = path.length();
-          continue;
-        }
-        const Pose E = interpolate(W[k - 1], W[k], 1 - rr / la);
-        const Pose X = interpolate(W[k], W[k + 1], rr / lb);
-        path.add(E);
-        at_waypoint[k] = path.length();
-        for (int q = 1; q <= 8; ++q) {  // quadratic Bezier E -> (b) -> X, rotation slerped
-          const double u = q / 8.0;
-          Pose P = interpolate(E, X, u);
-          P.translation() =
-              (1 - u) * (1 - u) * E.translation() + 2 * (1 - u) * u * b + u * u * X.translation();
-          path.add(P);
-        }
-      }
-      const Trapezoid tr(path.length(), moves.front()->v, moves.front()->a);
-      const auto n = static_cast<std::size_t>(std::ceil(tr.T / dt_ - 1e-9));
-      for (std::size_t k = 1; k <= n; ++k)
-        m->poses.push_back(path.at(tr.s(static_cast<double>(k) * dt_)));
-      for (const auto& [after, wr] : writes) {
-        const double s_at = after == 0 ? 0 : at_waypoint[after];
-        std::size_t tick = 0;
-        while (tick < n && tr.s(static_cast<double>(tick) * dt_) < s_at) ++tick;
-        m->writes.emplace_back(tick, wr);
-      }
-      for (std::size_t k = 0; k < moves.size(); ++k) {
-        const double s_at = at_waypoint[k];
-        std::size_t tick = 0;
-        while (tick < n && tr.s(static_cast<double>(tick) * dt_) < s_at) ++tick;
-        m->lines.emplace_back(tick, 0);
-      }
-      m->end_pc = j;
+      MoveChain chain = movel_chain(program_, pc_, forward_kinematics(arm_, q_) * tcp_, dt_);
+      m->poses = std::move(chain.poses);
+      m->writes = std::move(chain.writes);
+      m->lines = std::move(chain.lines);
+      m->end_pc = chain.end_pc;
       motion_ = m;
       return true;
     }
@@ -469,157 +492,158 @@ void SimRobot::accept_loop(net::Listener& listener, int kind) {
 
 // --- RTDE ---------------------------------------------------------------------------------------
 
-void SimRobot::rtde_session(net::Socket socket_in) {
-  auto socket = std::make_shared<net::Socket>(std::move(socket_in));
-  {
-    std::lock_guard lock(mutex_);
-    rtde_sockets_.push_back(socket);
-  }
-  const std::uint64_t generation = close_generation_;
-  rtde::PackageSplitter splitter;
-  std::vector<std::uint8_t> buf(1 << 16), out;
-  out.reserve(4096);
+struct SimRobot::RtdeSession {
+  std::shared_ptr<net::Socket> socket;
   std::optional<rtde::Recipe> recipe;
   std::uint64_t period = 1, sent_tick = 0;
   bool streaming = false, negotiated = false;
-  const double max_hz = arm_.controller_hz;
   std::vector<rtde::RobotState> due;
-  auto send = [&](const std::vector<std::uint8_t>& p) { return socket->send_all(p); };
+  std::vector<std::uint8_t> out;
+  bool send(const std::vector<std::uint8_t>& p) const { return socket->send_all(p); }
+};
+
+bool SimRobot::rtde_package(RtdeSession& ss, std::uint8_t type, std::span<const std::uint8_t> p) {
+  rtde::Reader r(p);
+  const double max_hz = arm_.controller_hz;
+  switch (type) {
+    case rtde::kRequestProtocolVersion: {
+      const std::uint16_t v = r.u16();
+      ss.negotiated = v == 2;
+      return ss.send(rtde::accepted_reply(rtde::kRequestProtocolVersion, ss.negotiated));
+    }
+    case rtde::kGetUrcontrolVersion:
+      if (o_.text_in_handshake)
+        ss.send(rtde::text_message("SafetySetup has not been confirmed yet", "sim-robot", 2));
+      return arm_.e_series ? ss.send(rtde::version_reply(5, 11, 1, 108318))
+                           : ss.send(rtde::version_reply(3, 15, 7, 106331));
+    case rtde::kSetupOutputs: {
+      const double f = r.f64();
+      const std::vector<std::string> names = rtde::split_list(r.rest());
+      std::vector<std::string> types;
+      bool ok = ss.negotiated;
+      for (const std::string& nm : names) {
+        auto fld = rtde::output_field(nm);
+        if (std::find(o_.missing_outputs.begin(), o_.missing_outputs.end(), nm) !=
+            o_.missing_outputs.end())
+          fld.reset();
+        types.emplace_back(fld ? rtde::type_name(fld->type) : "NOT_FOUND");
+        ok = ok && fld.has_value();
+      }
+      if (!(f >= 1 && f <= max_hz)) {
+        ss.send(rtde::text_message("output frequency " + std::to_string(f) +
+                                       " Hz out of range 1.." + std::to_string(max_hz),
+                                   "RTDE", 1));
+        ok = false;
+      }
+      std::uint8_t id = 0;
+      if (ok) {
+        std::lock_guard lock(mutex_);
+        id = static_cast<std::uint8_t>(1 + (recipes_++ % 255));
+      }
+      if (ok) {
+        ss.recipe = rtde::Recipe(id, names);
+        // The output rate is the controller's divided by a whole number of periods.
+        ss.period = static_cast<std::uint64_t>(std::floor(max_hz / f));
+      } else {
+        ss.recipe.reset();
+      }
+      return ss.send(rtde::setup_outputs_reply(id, types));
+    }
+    case rtde::kSetupInputs: {
+      // The simulator takes no inputs.
+      const std::vector<std::string> types(rtde::split_list(r.rest()).size(), "NOT_FOUND");
+      auto reply = rtde::setup_outputs_reply(0, types);
+      reply[2] = rtde::kSetupInputs;  // the same layout: recipe id, then the types
+      return ss.send(reply);
+    }
+    case rtde::kStart: {
+      ss.streaming = ss.recipe.has_value();
+      {
+        std::lock_guard lock(mutex_);
+        ss.sent_tick = tick_;
+      }
+      return ss.send(rtde::accepted_reply(rtde::kStart, ss.streaming));
+    }
+    case rtde::kPause:
+      ss.streaming = false;
+      return ss.send(rtde::accepted_reply(rtde::kPause, true));
+    case rtde::kTextMessage: {
+      const auto m = rtde::parse_text_message(p);
+      std::lock_guard lock(mutex_);
+      events_.push_back("RTDE client says: " + m.message);
+      return true;
+    }
+    case rtde::kDataPackage:
+      return true;  // inputs: the simulator has none
+    default:
+      return ss.send(rtde::text_message("unknown package type " + std::to_string(type), "RTDE", 1));
+  }
+}
+
+bool SimRobot::rtde_stream(RtdeSession& ss) {
+  ss.due.clear();
+  double jitter = 0, drop = 0;
+  bool stalled = false;
+  {
+    std::unique_lock lock(mutex_);
+    ticked_.wait_for(lock, std::chrono::duration<double>(2 * dt_),
+                     [&] { return tick_ > ss.sent_tick || stop_; });
+    if (tick_ > ss.sent_tick + kHistory - 8)
+      ss.sent_tick = tick_ - (kHistory - 8);  // fell behind: skip
+    for (std::uint64_t t = ss.sent_tick + 1; t <= tick_; ++t)
+      if (t % ss.period == 0) ss.due.push_back(history_[t % kHistory]);
+    ss.sent_tick = tick_;
+    jitter = jitter_ms_, drop = drop_rate_;
+    stalled = state_.timestamp < stall_until_;
+    std::uniform_real_distribution<double> U(0, 1);
+    for (auto it = ss.due.begin(); it != ss.due.end();) {
+      if (drop > 0 && U(rng_) < drop)
+        it = ss.due.erase(it);
+      else
+        ++it;
+    }
+    if (jitter > 0) jitter *= U(rng_);
+  }
+  if (stalled) return true;
+  for (const rtde::RobotState& s : ss.due) {
+    if (jitter > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(jitter));
+    ss.recipe->encode(s, ss.out);
+    if (!ss.send(ss.out)) return false;
+  }
+  return true;
+}
+
+void SimRobot::rtde_session(net::Socket socket_in) {
+  RtdeSession ss;
+  ss.socket = std::make_shared<net::Socket>(std::move(socket_in));
+  {
+    std::lock_guard lock(mutex_);
+    rtde_sockets_.push_back(ss.socket);
+  }
+  const std::uint64_t generation = close_generation_;
+  rtde::PackageSplitter splitter;
+  std::vector<std::uint8_t> buf(1 << 16);
+  ss.out.reserve(4096);
   bool alive = true;
   while (alive && !stop_ && generation == close_generation_) {
-    const long n = socket->receive(buf.data(), buf.size(), streaming ? 0 : 20);
+    const long n = ss.socket->receive(buf.data(), buf.size(), ss.streaming ? 0 : 20);
     if (n == 0 || n == -2) break;
     if (n > 0) {
       splitter.feed(buf.data(), static_cast<std::size_t>(n));
       std::uint8_t type = 0;
       std::span<const std::uint8_t> p;
       try {
-        while (alive && splitter.next(type, p)) {
-          rtde::Reader r(p);
-          switch (type) {
-            case rtde::kRequestProtocolVersion: {
-              const std::uint16_t v = r.u16();
-              negotiated = v == 2;
-              alive = send(rtde::accepted_reply(rtde::kRequestProtocolVersion, negotiated));
-              break;
-            }
-            case rtde::kGetUrcontrolVersion:
-              if (o_.text_in_handshake)
-                send(rtde::text_message("SafetySetup has not been confirmed yet", "sim-robot", 2));
-              alive = arm_.e_series ? send(rtde::version_reply(5, 11, 1, 108318))
-                                    : send(rtde::version_reply(3, 15, 7, 106331));
-              break;
-            case rtde::kSetupOutputs: {
-              const double f = r.f64();
-              const std::vector<std::string> names = rtde::split_list(r.rest());
-              std::vector<std::string> types;
-              bool ok = negotiated;
-              for (const std::string& nm : names) {
-                auto fld = rtde::output_field(nm);
-                if (std::find(o_.missing_outputs.begin(), o_.missing_outputs.end(), nm) !=
-                    o_.missing_outputs.end())
-                  fld.reset();
-                types.emplace_back(fld ? rtde::type_name(fld->type) : "NOT_FOUND");
-                ok = ok && fld.has_value();
-              }
-              if (!(f >= 1 && f <= max_hz)) {
-                send(rtde::text_message("output frequency " + std::to_string(f) +
-                                            " Hz out of range 1.." + std::to_string(max_hz),
-                                        "RTDE", 1));
-                ok = false;
-              }
-              std::uint8_t id = 0;
-              if (ok) {
-                std::lock_guard lock(mutex_);
-                id = static_cast<std::uint8_t>(1 + (recipes_++ % 255));
-              }
-              if (ok) {
-                recipe = rtde::Recipe(id, names);
-                // The output rate is the controller's divided by a whole number of periods.
-                period = static_cast<std::uint64_t>(std::floor(max_hz / f));
-              } else {
-                recipe.reset();
-              }
-              alive = send(rtde::setup_outputs_reply(id, types));
-              break;
-            }
-            case rtde::kSetupInputs: {
-              // The simulator takes no inputs.
-              const std::vector<std::string> types(rtde::split_list(r.rest()).size(), "NOT_FOUND");
-              auto reply = rtde::setup_outputs_reply(0, types);
-              reply[2] = rtde::kSetupInputs;  // the same layout: recipe id, then the types
-              alive = send(reply);
-              break;
-            }
-            case rtde::kStart: {
-              streaming = recipe.has_value();
-              {
-                std::lock_guard lock(mutex_);
-                sent_tick = tick_;
-              }
-              alive = send(rtde::accepted_reply(rtde::kStart, streaming));
-              break;
-            }
-            case rtde::kPause:
-              streaming = false;
-              alive = send(rtde::accepted_reply(rtde::kPause, true));
-              break;
-            case rtde::kTextMessage: {
-              const auto m = rtde::parse_text_message(p);
-              std::lock_guard lock(mutex_);
-              events_.push_back("RTDE client says: " + m.message);
-              break;
-            }
-            case rtde::kDataPackage:
-              break;  // inputs: the simulator has none
-            default:
-              alive = send(
-                  rtde::text_message("unknown package type " + std::to_string(type), "RTDE", 1));
-          }
-        }
+        while (alive && splitter.next(type, p)) alive = rtde_package(ss, type, p);
       } catch (const Error&) {
-        send(rtde::text_message("malformed package", "RTDE", 1));
+        ss.send(rtde::text_message("malformed package", "RTDE", 1));
         break;
       }
     }
-    if (!streaming) continue;
-    due.clear();
-    double jitter = 0, drop = 0;
-    bool stalled = false;
-    {
-      std::unique_lock lock(mutex_);
-      ticked_.wait_for(lock, std::chrono::duration<double>(2 * dt_),
-                       [&] { return tick_ > sent_tick || stop_; });
-      if (tick_ > sent_tick + kHistory - 8)
-        sent_tick = tick_ - (kHistory - 8);  // fell behind: skip
-      for (std::uint64_t t = sent_tick + 1; t <= tick_; ++t)
-        if (t % period == 0) due.push_back(history_[t % kHistory]);
-      sent_tick = tick_;
-      jitter = jitter_ms_, drop = drop_rate_;
-      stalled = state_.timestamp < stall_until_;
-      std::uniform_real_distribution<double> U(0, 1);
-      for (auto it = due.begin(); it != due.end();) {
-        if (drop > 0 && U(rng_) < drop)
-          it = due.erase(it);
-        else
-          ++it;
-      }
-      if (jitter > 0) jitter *= U(rng_);
-    }
-    if (stalled) continue;
-    for (const rtde::RobotState& s : due) {
-      if (jitter > 0)
-        std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(jitter));
-      recipe->encode(s, out);
-      if (!send(out)) {
-        alive = false;
-        break;
-      }
-    }
+    if (ss.streaming) alive = alive && rtde_stream(ss);
   }
-  socket->close();
+  ss.socket->close();
   std::lock_guard lock(mutex_);
-  std::erase(rtde_sockets_, socket);
+  std::erase(rtde_sockets_, ss.socket);
 }
 
 // --- secondary interface (script) ----------------------------------------------------------

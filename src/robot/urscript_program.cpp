@@ -184,6 +184,78 @@ bool known_arguments(const Call& c, std::initializer_list<const char*> names, Co
   return true;
 }
 
+// One call of the program as its statement: the commands the simulator runs, their arguments
+// checked. `first`: the call's column (for the message on an unknown command).
+bool compile_call(const Call& c, int ln, std::size_t first, Statement& st, CompileError& e) {
+  if (c.name == "set_tcp") {
+    SetTcp x;
+    if (!known_arguments(c, {}, e, ln) || !vec(c, Value::pose, x.pose, e, ln)) return false;
+    st.command = x;
+  } else if (c.name == "movej") {
+    MoveJ x;
+    if (!known_arguments(c, {"a", "v", "t", "r"}, e, ln) || !vec(c, Value::list, x.q, e, ln) ||
+        !arg(c, 1, "a", x.a, e, ln) || !arg(c, 2, "v", x.v, e, ln) || !arg(c, 3, "t", x.t, e, ln))
+      return false;
+    st.command = x;
+  } else if (c.name == "movel" || c.name == "movep") {
+    MoveL x;
+    x.process = c.name == "movep";
+    if (!known_arguments(c, {"a", "v", "r"}, e, ln) || !vec(c, Value::pose, x.pose, e, ln) ||
+        !arg(c, 1, "a", x.a, e, ln) || !arg(c, 2, "v", x.v, e, ln) || !arg(c, 3, "r", x.r, e, ln))
+      return false;
+    if (!(x.a > 0 && x.v > 0 && x.r >= 0)) {
+      e = {ln, 1, c.name + ": a and v must be positive and r not negative"};
+      return false;
+    }
+    st.command = x;
+  } else if (c.name == "servoj") {
+    ServoJ x;
+    double unused = 0;
+    if (!known_arguments(c, {"a", "v", "t", "lookahead_time", "gain"}, e, ln) ||
+        !vec(c, Value::list, x.q, e, ln) || !arg(c, 1, "a", unused, e, ln) ||
+        !arg(c, 2, "v", unused, e, ln) || !arg(c, 3, "t", x.t, e, ln) ||
+        !arg(c, 4, "lookahead_time", x.lookahead, e, ln) || !arg(c, 5, "gain", x.gain, e, ln))
+      return false;
+    if (!(x.t > 0) || x.lookahead < 0.03 || x.lookahead > 0.2 || x.gain < 100 || x.gain > 2000) {
+      e = {ln, 1, "servoj: t must be positive, lookahead_time in 0.03..0.2 and gain in 100..2000"};
+      return false;
+    }
+    st.command = x;
+  } else if (c.name == "sleep") {
+    Sleep x;
+    if (c.positional.size() != 1 || !arg(c, 0, "t", x.t, e, ln)) {
+      if (e.message.empty()) e = {ln, 1, "sleep takes one number of seconds"};
+      return false;
+    }
+    st.command = x;
+  } else if (c.name == "write_output_integer_register") {
+    double n = -1, v = 0;
+    if (c.positional.size() != 2 || !arg(c, 0, "", n, e, ln) || !arg(c, 1, "", v, e, ln) || n < 0 ||
+        n > 47 || n != std::floor(n) || v != std::floor(v)) {
+      e = {ln, 1, "write_output_integer_register takes a register 0..47 and a whole number"};
+      return false;
+    }
+    st.command = WriteRegister{static_cast<int>(n), static_cast<int>(v)};
+  } else if (c.name == "stopj") {
+    StopJ x;
+    if (!arg(c, 0, "a", x.a, e, ln)) return false;
+    st.command = x;
+  } else if (c.name == "textmsg") {
+    if (c.positional.size() != 1 || c.positional[0].kind != Value::string) {
+      e = {ln, 1, "textmsg takes one string"};
+      return false;
+    }
+    st.command = TextMsg{c.positional[0].s};
+  } else {
+    e = {ln, static_cast<int>(first) + 1,
+         "the simulator does not understand \"" + c.name +
+             "\" (it runs set_tcp, movej, movel, movep, servoj, sleep, stopj, textmsg and "
+             "write_output_integer_register)"};
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool parse_program(const std::string& text, Program& out, CompileError& e) {
@@ -233,73 +305,7 @@ bool parse_program(const std::string& text, Program& out, CompileError& e) {
     if (!p.call(c, e)) return false;
     Statement st;
     st.line = ln;
-    if (c.name == "set_tcp") {
-      SetTcp x;
-      if (!known_arguments(c, {}, e, ln) || !vec(c, Value::pose, x.pose, e, ln)) return false;
-      st.command = x;
-    } else if (c.name == "movej") {
-      MoveJ x;
-      if (!known_arguments(c, {"a", "v", "t", "r"}, e, ln) || !vec(c, Value::list, x.q, e, ln) ||
-          !arg(c, 1, "a", x.a, e, ln) || !arg(c, 2, "v", x.v, e, ln) || !arg(c, 3, "t", x.t, e, ln))
-        return false;
-      st.command = x;
-    } else if (c.name == "movel" || c.name == "movep") {
-      MoveL x;
-      x.process = c.name == "movep";
-      if (!known_arguments(c, {"a", "v", "r"}, e, ln) || !vec(c, Value::pose, x.pose, e, ln) ||
-          !arg(c, 1, "a", x.a, e, ln) || !arg(c, 2, "v", x.v, e, ln) || !arg(c, 3, "r", x.r, e, ln))
-        return false;
-      if (!(x.a > 0 && x.v > 0 && x.r >= 0)) {
-        e = {ln, 1, c.name + ": a and v must be positive and r not negative"};
-        return false;
-      }
-      st.command = x;
-    } else if (c.name == "servoj") {
-      ServoJ x;
-      double unused = 0;
-      if (!known_arguments(c, {"a", "v", "t", "lookahead_time", "gain"}, e, ln) ||
-          !vec(c, Value::list, x.q, e, ln) || !arg(c, 1, "a", unused, e, ln) ||
-          !arg(c, 2, "v", unused, e, ln) || !arg(c, 3, "t", x.t, e, ln) ||
-          !arg(c, 4, "lookahead_time", x.lookahead, e, ln) || !arg(c, 5, "gain", x.gain, e, ln))
-        return false;
-      if (!(x.t > 0) || x.lookahead < 0.03 || x.lookahead > 0.2 || x.gain < 100 || x.gain > 2000) {
-        e = {ln, 1,
-             "servoj: t must be positive, lookahead_time in 0.03..0.2 and gain in 100..2000"};
-        return false;
-      }
-      st.command = x;
-    } else if (c.name == "sleep") {
-      Sleep x;
-      if (c.positional.size() != 1 || !arg(c, 0, "t", x.t, e, ln)) {
-        if (e.message.empty()) e = {ln, 1, "sleep takes one number of seconds"};
-        return false;
-      }
-      st.command = x;
-    } else if (c.name == "write_output_integer_register") {
-      double n = -1, v = 0;
-      if (c.positional.size() != 2 || !arg(c, 0, "", n, e, ln) || !arg(c, 1, "", v, e, ln) ||
-          n < 0 || n > 47 || n != std::floor(n) || v != std::floor(v)) {
-        e = {ln, 1, "write_output_integer_register takes a register 0..47 and a whole number"};
-        return false;
-      }
-      st.command = WriteRegister{static_cast<int>(n), static_cast<int>(v)};
-    } else if (c.name == "stopj") {
-      StopJ x;
-      if (!arg(c, 0, "a", x.a, e, ln)) return false;
-      st.command = x;
-    } else if (c.name == "textmsg") {
-      if (c.positional.size() != 1 || c.positional[0].kind != Value::string) {
-        e = {ln, 1, "textmsg takes one string"};
-        return false;
-      }
-      st.command = TextMsg{c.positional[0].s};
-    } else {
-      e = {ln, static_cast<int>(first) + 1,
-           "the simulator does not understand \"" + c.name +
-               "\" (it runs set_tcp, movej, movel, movep, servoj, sleep, stopj, textmsg and "
-               "write_output_integer_register)"};
-      return false;
-    }
+    if (!compile_call(c, ln, first, st, e)) return false;
     out.statements.push_back(std::move(st));
   }
   if (!in_def) {

@@ -151,6 +151,11 @@ class FrameRenderer {
   std::unique_ptr<TriangleTree> tree_;  // slab mode
 
   void draw_slab(const Pose& T, const Pose& lower, const Pose& upper);
+  // The contour's segment from point i to point j (pixel coordinates in px_), anti-aliased.
+  void draw_segment(std::uint32_t i, std::uint32_t j, double half_width_px);
+  // The last vertex of the run of segments from k that stays on one chord (within a twentieth of
+  // a pixel), in solid colour; k + 1 otherwise.
+  std::uint32_t run_end(const Contour::Range& r, std::uint32_t k, std::uint32_t segments) const;
   // Every visible polygon of the slab between `lower` and `upper`, in display pixels, with its
   // colour: fn(const std::array<Vec2d, 8>& px, int count, const std::array<float, 3>& colour).
   template <class Fn>

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <optional>
 #include <random>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -80,6 +81,11 @@ class SimRobot {
   void step();  // one controller period, mutex held
   void accept_loop(net::Listener& listener, int kind);
   void rtde_session(net::Socket socket);
+  struct RtdeSession;  // one RTDE connection's state
+  // Answers one package of the client's; false when the connection is lost.
+  bool rtde_package(RtdeSession& session, std::uint8_t type, std::span<const std::uint8_t> p);
+  // Sends the data packages due since the last (waiting up to two periods); false when lost.
+  bool rtde_stream(RtdeSession& session);
   void script_session(net::Socket socket);
   void dashboard_session(net::Socket socket);
   std::string dashboard_reply(const std::string& command, bool& quit);

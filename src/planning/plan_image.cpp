@@ -1,11 +1,11 @@
-#include "plan_image.hpp"
+#include "lightpaint/planning/plan_image.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
-namespace lightpaint::cli {
+namespace lightpaint {
 
 Image render_plan(const Plan& plan, const Mesh& mesh, int width, int height) {
   // View along the thinnest OBB axis: the major and middle axes span the picture.
@@ -114,4 +114,4 @@ Image render_plan(const Plan& plan, const Mesh& mesh, int width, int height) {
   return out;
 }
 
-}  // namespace lightpaint::cli
+}  // namespace lightpaint

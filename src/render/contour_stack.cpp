@@ -1,9 +1,9 @@
-#include "render_stack.hpp"
+#include "lightpaint/render/contour_stack.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace lightpaint::cli {
+namespace lightpaint {
 namespace {
 
 struct Canvas {
@@ -89,4 +89,4 @@ Image render_contour_stack(const std::vector<Contour>& stack, int width, int hei
   return img;
 }
 
-}  // namespace lightpaint::cli
+}  // namespace lightpaint

@@ -6,8 +6,8 @@
 #include "lightpaint/core/mesh.hpp"
 #include "lightpaint/planning/planner.hpp"
 
-namespace lightpaint::cli {
+namespace lightpaint {
 
 Image render_plan(const Plan& plan, const Mesh& scaled_model, int width, int height);
 
-}  // namespace lightpaint::cli
+}  // namespace lightpaint

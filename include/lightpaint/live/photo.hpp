@@ -1,0 +1,62 @@
+#pragma once
+// The photograph of a plan before the shoot, or of a shoot after it: the long exposure simulated
+// (render/exposure.hpp) from a plan file, a camera (calibrated or a preset, placed by a named view
+// or a pose) and what the robot and the display did (a pose log, a frame log). What
+// `lightpaint preview` and `lightpaint shoot` run; the caller reads and writes the files.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lightpaint/calibration/camera_model.hpp"
+#include "lightpaint/live/live_loop.hpp"
+#include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/render/camera.hpp"
+#include "lightpaint/render/exposure.hpp"
+#include "lightpaint/robot/pose_log.hpp"
+
+namespace lightpaint {
+
+struct PhotoOptions {
+  /// The camera's intrinsics and lens distortion; without one, a full-frame camera of
+  /// width x height pixels with a focal_mm lens.
+  std::optional<CameraModel> camera;
+  int width = 1920, height = 1080;
+  double focal_mm = 50;
+  /// Where the camera stands: T_base_camera (z forward), or else a named view of the model.
+  std::optional<Pose> T_base_camera;
+  View view = View::three_quarter;
+  FrameOptions frame;  ///< the display's frames (mode, colour, line width)
+  bool occlusion = false, uniform_brightness = false, kinetic = false, prerendered = false;
+  double latency_s = 0, speed_ripple = 0, ripple_hz = 1.5;
+  double calib_error_deg = 0, calib_error_mm = 0;  ///< the display's mount off by this
+  double contrast = 0, peak_nits = 0;              ///< 0: the display preset's
+  double ev = 0;                                   ///< exposure compensation, stops
+  bool linear = false;                             ///< also the 16-bit linear photo
+  /// What happened: the display's recorded poses (base frame), or a shoot's frame log (the
+  /// frames as the live loop drew them, lit when the display reported them; it has the poses).
+  std::vector<LoggedPose> pose_log;
+  std::vector<FrameRecord> frame_log;
+  std::string frame_log_name = "the frame log";  ///< for messages: its file
+  std::function<void(std::size_t done, std::size_t total)> progress;
+};
+
+struct Photo {
+  Image photo, reference;             ///< tone-mapped, through the lens (distorted when calibrated)
+  std::vector<std::uint16_t> linear;  ///< RGB, 16 bits, when asked for
+  int width = 0, height = 0;
+  Pose T_base_camera = Pose::Identity();  ///< where the camera stood
+  ExposureFigures figures;
+  ShownSweep shown;  ///< with a frame log: what it says was shown
+};
+
+/// Throws InputError for options that contradict each other, before anything is loaded: a frame
+/// log (what happened) with a pose log, latency, pre-rendering or speed ripple; a kinetic frame log.
+void check_photo_options(const PhotoOptions& options, bool has_pose_log, bool has_frame_log);
+
+/// The photo of `plan`, whose model (`model`, in metres: the model file's coordinates times
+/// plan.scale) is exposed as the options say. Throws InputError for options that contradict each
+/// other (a frame log with a pose log, latency or ripple; a kinetic frame log), a frame log that
+/// shows nothing, or a camera that does not see the model.
+Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions& options);
+
+}  // namespace lightpaint

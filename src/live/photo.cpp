@@ -1,0 +1,109 @@
+#include "lightpaint/live/photo.hpp"
+
+#include "lightpaint/core/error.hpp"
+
+namespace lightpaint {
+
+namespace {
+
+// The camera's intrinsics (calibrated, or the full-frame preset) and its pose in the model frame.
+PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoOptions& o) {
+  PinholeCamera camera;
+  if (o.camera) {
+    camera.width = o.camera->width;
+    camera.height = o.camera->height;
+    camera.fx = o.camera->K(0, 0);
+    camera.fy = o.camera->K(1, 1);
+    camera.cx = o.camera->K(0, 2);
+    camera.cy = o.camera->K(1, 2);
+  } else {
+    camera = full_frame_camera(o.width, o.height, o.focal_mm);
+  }
+  if (o.T_base_camera) {
+    camera.T_model_camera = plan.T_base_model.inverse() * *o.T_base_camera;
+  } else {
+    // Upright in the world: the base's z, in the model frame.
+    place_camera(camera, o.view, model.positions, plan.stations,
+                 plan.T_base_model.linear().transpose() * Vec3d::UnitZ());
+  }
+  return camera;
+}
+
+}  // namespace
+
+void check_photo_options(const PhotoOptions& o, bool has_pose_log, bool has_frame_log) {
+  if (!has_frame_log) return;
+  if (has_pose_log || o.latency_s != 0 || o.prerendered || o.speed_ripple != 0)
+    throw InputError(
+        "--frame-log is what happened: leave out --pose-log, --latency-ms, --prerendered and "
+        "--speed-ripple (the frame log has the poses and the timing)");
+  if (o.kinetic)
+    throw InputError(
+        "--frame-log with --kinetic: a kinetic shoot's frame log cannot be previewed yet (it "
+        "needs the fixed display's and the virtual camera's poses); preview the plan with "
+        "--kinetic instead");
+}
+
+Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions& o) {
+  check_photo_options(o, !o.pose_log.empty(), !o.frame_log.empty());
+  DisplayModel display = display_model(plan.display.name);
+  display.spec = plan.display;
+  if (o.contrast > 0) display.contrast = o.contrast;
+  if (o.peak_nits > 0) display.peak_nits = o.peak_nits;
+  const PinholeCamera camera = photo_camera(plan, model, o);
+
+  ExposureOptions e;
+  const Pose T_model_base = plan.T_base_model.inverse();
+  for (const LoggedPose& x : o.pose_log)
+    e.pose_log.push_back({x.t_s, T_model_base * x.T_base_tool});
+  e.frame = o.frame;
+  Photo r;
+  if (!o.frame_log.empty()) {
+    // What the display showed: the frames as the live loop drew them, lit when the display
+    // reported them, where the measured poses say the display was.
+    LiveScene scene;
+    scene.model = &model;
+    scene.display = display;
+    scene.stations = plan.stations;
+    scene.T_base_model = plan.T_base_model;
+    scene.frame = o.frame;
+    const LiveLoop loop(scene);
+    r.shown = loop.shown_frames(o.frame_log);
+    if (r.shown.frames.empty())
+      throw InputError(o.frame_log_name + ": no lit frame was shown (" +
+                       std::to_string(r.shown.lit_logged) +
+                       " lit frames logged): there is no photo to simulate");
+    e.shown = r.shown.frames;
+    e.pose_log = r.shown.poses;
+  }
+  e.occlusion = o.occlusion;
+  e.uniform_brightness = o.uniform_brightness;
+  e.kinetic = o.kinetic;
+  e.latency_s = o.latency_s;
+  e.prerendered = o.prerendered;
+  e.speed_ripple = o.speed_ripple;
+  e.ripple_hz = o.ripple_hz;
+  e.calib_error_deg = o.calib_error_deg;
+  e.calib_error_mm = o.calib_error_mm;
+  e.progress = o.progress;
+  const Exposure ex = simulate_exposure(model, display, plan.stations, plan.fps, camera, e);
+
+  r.photo = tone_map(ex, o.ev);
+  r.reference = ex.reference;
+  if (o.linear) r.linear = linear16(ex, o.ev);
+  bool distorted = false;
+  if (o.camera)
+    for (double d : o.camera->dist) distorted = distorted || d != 0;
+  if (distorted) {
+    r.photo = distort_image(r.photo, *o.camera);
+    r.reference = distort_image(r.reference, *o.camera);
+    if (!r.linear.empty()) r.linear = distort_rgb16(r.linear, ex.width, ex.height, *o.camera);
+  }
+  r.width = ex.width;
+  r.height = ex.height;
+  r.T_base_camera = plan.T_base_model * camera.T_model_camera;
+  r.figures = ex.figures;
+  return r;
+}
+
+}  // namespace lightpaint

@@ -1,0 +1,96 @@
+// The photo of a plan through the library's entry point (live/photo.hpp), on a sweep whose
+// answer is known: a ball swept straight through by the display.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/core/shapes.hpp"
+#include "lightpaint/live/photo.hpp"
+
+namespace lightpaint {
+namespace {
+
+// A 40 mm ball at the base frame's (0.6, 0, 0.3), swept along x at 20 mm/s and 60 fps: stations
+// every 1/3 mm from -30 to +30 mm, lit from -25 to +25 mm.
+struct Sweep {
+  Mesh ball = shapes::uv_sphere(0.02, 48, 24);
+  PlanFile plan;
+  Sweep() {
+    plan.display = display_preset("ipad-pro-12.9");
+    plan.fps = 60;
+    plan.speed_m_s = 0.02;
+    plan.T_base_model.translation() = Vec3d(0.6, 0, 0.3);
+    for (int i = 0; i <= 180; ++i) {
+      Station st;
+      st.s = i * 0.06 / 180;
+      st.T_model_display.linear() =
+          Eigen::AngleAxisd(std::numbers::pi / 2, Vec3d::UnitY()).toRotationMatrix();
+      st.T_model_display.translation() = Vec3d(-0.03 + st.s, 0, 0);
+      st.lit = std::abs(st.T_model_display.translation().x()) <= 0.025 + 1e-12;
+      plan.stations.push_back(st);
+    }
+  }
+};
+
+TEST(Photo, a_planned_sweep_paints_the_whole_ball_where_it_is) {
+  Sweep s;
+  PhotoOptions o;
+  o.width = 240;
+  o.height = 160;
+  o.frame.mode = FrameMode::slab;
+  o.linear = true;
+  const Photo p = simulate_photo(s.plan, s.ball, o);
+  EXPECT_EQ(p.width, 240);
+  EXPECT_EQ(p.photo.rgba.size(), 240u * 160u * 4u);
+  EXPECT_EQ(p.linear.size(), 240u * 160u * 3u);
+  std::size_t lit = 0;
+  for (const Station& st : s.plan.stations) lit += st.lit;
+  EXPECT_EQ(p.figures.frames, lit);
+  EXPECT_GT(p.figures.coverage, 0.95);
+  EXPECT_GT(p.figures.silhouette_iou, 0.9);
+  EXPECT_LT(p.figures.mean_error_mm, 0.5);
+  // The three-quarter view looks at the ball from a distance, in the base frame.
+  const Vec3d to_ball = Vec3d(0.6, 0, 0.3) - p.T_base_camera.translation();
+  EXPECT_GT(to_ball.normalized().dot(p.T_base_camera.linear().col(2)), 0.95);
+}
+
+TEST(Photo, a_camera_pose_given_is_where_the_camera_stands) {
+  Sweep s;
+  PhotoOptions o;
+  o.width = 160;
+  o.height = 120;
+  Pose T = Pose::Identity();
+  T.translation() = Vec3d(0.6, -0.5, 0.3);  // 0.5 m before the ball, looking along +y
+  T.linear() = Eigen::AngleAxisd(-std::numbers::pi / 2, Vec3d::UnitX()).toRotationMatrix();
+  o.T_base_camera = T;
+  const Photo p = simulate_photo(s.plan, s.ball, o);
+  EXPECT_TRUE(p.T_base_camera.isApprox(T, 1e-12));
+  // The ball is at the picture's centre: the reference render is lit there and dark at the
+  // corners. (Seen edge-on, the display's light falls off: the photo itself is dim from here.)
+  auto value = [&](int x, int y) {
+    const std::size_t i = 4 * (static_cast<std::size_t>(y) * 160 + x);
+    return p.reference.rgba[i] + p.reference.rgba[i + 1] + p.reference.rgba[i + 2];
+  };
+  EXPECT_GT(value(80, 60), 0);
+  EXPECT_EQ(value(2, 2), value(157, 117));
+}
+
+TEST(Photo, options_that_contradict_each_other_are_refused) {
+  Sweep s;
+  PhotoOptions o;
+  FrameRecord r;
+  o.frame_log.push_back(r);
+  o.latency_s = 0.03;
+  EXPECT_THROW(simulate_photo(s.plan, s.ball, o), InputError);
+  o.latency_s = 0;
+  o.kinetic = true;
+  EXPECT_THROW(check_photo_options(o, false, true), InputError);
+  o.kinetic = false;
+  EXPECT_THROW(check_photo_options(o, true, true), InputError);
+  EXPECT_NO_THROW(check_photo_options(o, true, false));
+}
+
+}  // namespace
+}  // namespace lightpaint
