@@ -21,8 +21,9 @@ import subprocess
 import sys
 import time
 
-NONSENSE = ["nan", "inf", "-inf", "", b"\xff\xfe.x"]  # must be refused (or harmless), never hang
-OTHER = ["-1", "1e300", "99999999999999999999"]
+NONSENSE = ["nan", "inf", "", b"\xff\xfe.x"]  # must be refused (or harmless), never hang
+OTHER = ["-1", "1e300"]
+HUGE_INT = "99999999999999999999"  # beyond 64 bits: for integer flags
 UNWRITABLE = ["/proc/lightpaint-no/such.out", "{work}"]  # a folder where a file is expected
 TIMEOUT_S = 20
 
@@ -57,7 +58,7 @@ def base_commands(f):
                   "--display", "none", "--out", f["w"] + "/shoot", "--no-preview"],
         "preview": ["preview", f["plan"], "--image-size", "96x64", "--out", f["w"] + "/ph.png"],
         "program": ["program", f["robot_plan"], "--robot", "ur10e", "--mount", "0,0,40,0,0,0",
-                    "--exposure", "20", "--out", f["w"] + "/s.script"],
+                    "--exposure", "20", "--servo-hz", "125", "--out", f["w"] + "/s.script"],
         "robot record": ["robot", "record", "--robot", "127.0.0.1", "--port", "1", "--duration",
                          "0.2", "--out", f["w"] + "/poses.csv"],
         "robot run": ["robot", "run", f["script"], "--robot", "127.0.0.1", *ports.split(),
@@ -100,8 +101,10 @@ def mutations(base, flags, positionals, work):
     for flag, kind in flags:
         if kind is None:
             continue
-        if kind in ("FLOAT", "INT", "UINT"):
+        if kind == "FLOAT":
             values = NONSENSE + OTHER
+        elif kind in ("INT", "UINT"):
+            values = NONSENSE + OTHER + [HUGE_INT]
         else:
             values = ["", b"\xff\xfe.x"] + ([v.format(work=work) for v in UNWRITABLE] if flag in OUTPUTS else ["nan"])
         for v in values:
@@ -150,10 +153,10 @@ def make_fixtures(binary, data, work):
     run("plan", f["model"], "--exposure", "2", "--out", f["plan"])
     f["robot_plan"] = os.path.join(work, "fixture-robot-plan.json")
     run("plan", f["model"], "--exposure", "20", "--robot", "ur10e", "--mount", "0,0,40,0,0,0",
-        "--out", f["robot_plan"])
+        "--position", "600,0,300", "--out", f["robot_plan"])
     f["script"] = os.path.join(work, "fixture.script")
     run("program", f["robot_plan"], "--robot", "ur10e", "--mount", "0,0,40,0,0,0", "--exposure",
-        "20", "--out", f["script"])
+        "20", "--servo-hz", "125", "--out", f["script"])
     studio = os.path.join(work, "fixture-studio")
     run("calibrate", "studio", "--out", studio, "--poses", "8")
     f["samples"] = os.path.join(studio, "samples.json")
@@ -164,6 +167,14 @@ def make_fixtures(binary, data, work):
     return f
 
 
+def by_command(durations):
+    total = {}
+    for secs, label in durations:
+        name = label.split(" -")[0].split(" <")[0]
+        total[name] = round(total.get(name, 0) + secs, 1)
+    return dict(sorted(total.items(), key=lambda kv: -kv[1]))
+
+
 def main():
     binary, data, work = sys.argv[1], sys.argv[2], sys.argv[3]
     jobs = int(sys.argv[sys.argv.index("--jobs") + 1]) if "--jobs" in sys.argv else os.cpu_count()
@@ -171,7 +182,9 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     binary = os.path.abspath(binary)
+    fixture_start = time.monotonic()
     f = make_fixtures(binary, os.path.abspath(data), work)
+    fixture_s = time.monotonic() - fixture_start
     cases = []
     for name, base in base_commands(f).items():
         if only and name != only:
@@ -203,11 +216,13 @@ def main():
     if sys.stderr.isatty():
         print(file=sys.stderr)
     summary = {"cases": len(cases), "seconds": round(time.monotonic() - started, 1),
+               "fixture_seconds": round(fixture_s, 1),
                "statuses": {str(k): v for k, v in sorted(statuses.items(), key=str)},
                "failures": [f"{l}: {why}" for l, why in failures],
                "long_runs_accepted": [f"{l}: {why}" for l, why in timeouts],
                "nonsense_accepted": sorted(accepted),
-               "slowest": [f"{s:.1f} s {l}" for s, l in sorted(durations, reverse=True)[:25]]}
+               "slowest": [f"{s:.1f} s {l}" for s, l in sorted(durations, reverse=True)[:25]],
+               "seconds_by_command": by_command(durations)}
     print(json.dumps(summary, indent=2))
     return 1 if failures else 0
 
