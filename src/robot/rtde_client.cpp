@@ -44,7 +44,7 @@ void RtdeClient::note(const rtde::TextMessage& m) {
 }
 
 bool RtdeClient::await_reply(std::uint8_t type, std::vector<std::uint8_t>& payload) {
-  const auto deadline = clock::now() + std::chrono::milliseconds(o_.reply_timeout_ms);
+  const auto deadline = clock::now() + o_.reply_timeout;
   std::uint8_t buf[4096];
   for (;;) {
     std::uint8_t t = 0;
@@ -76,7 +76,7 @@ void RtdeClient::handshake() {
     if (!rtde::output_field(n))
       throw InputError("RTDE output \"" + n + "\" is not one lightpaint reads: check the spelling");
   const std::string where = o_.host + ":" + std::to_string(o_.port);
-  socket_ = net::connect_tcp(o_.host, o_.port, o_.connect_timeout_ms);
+  socket_ = net::connect_tcp(o_.host, o_.port, static_cast<int>(o_.connect_timeout.count()));
   splitter_.clear();
   std::vector<std::uint8_t> reply;
 
@@ -174,7 +174,8 @@ void RtdeClient::run() {
     const int since_ms =
         static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(since).count());
     // Wait for data until the stall mark, then in steps until the reconnect mark.
-    const int wait_ms = stalled ? std::max(1, std::min(10, o_.reconnect_after_ms - since_ms))
+    const int reconnect_ms = static_cast<int>(o_.reconnect_after.count());
+    const int wait_ms = stalled ? std::max(1, std::min(10, reconnect_ms - since_ms))
                                 : std::max(1, stall_ms - since_ms);
     const long n = socket_.receive(buf.data(), buf.size(), wait_ms);
     bool dropped = n == 0 || n == -2;
@@ -188,7 +189,7 @@ void RtdeClient::run() {
         connected_ = false;     // after the figures, so a reader of connected() sees them
         arrived_.notify_all();  // a waiting reader can judge the silence now
       }
-      if (silence * 1000 >= o_.reconnect_after_ms) dropped = true;
+      if (silence >= std::chrono::duration<double>(o_.reconnect_after).count()) dropped = true;
     }
     if (n > 0) {
       splitter_.feed(buf.data(), static_cast<std::size_t>(n));
@@ -266,9 +267,9 @@ bool RtdeClient::newest(rtde::RobotState& out, std::uint64_t* sequence) const {
   return true;
 }
 
-std::uint64_t RtdeClient::wait_newer(std::uint64_t after, int timeout_ms) const {
+std::uint64_t RtdeClient::wait_newer(std::uint64_t after, std::chrono::milliseconds timeout) const {
   std::unique_lock lock(mutex_);
-  arrived_.wait_for(lock, std::chrono::milliseconds(timeout_ms), [&] { return sequence_ > after; });
+  arrived_.wait_for(lock, timeout, [&] { return sequence_ > after; });
   return sequence_ > after ? sequence_ : 0;
 }
 
@@ -298,9 +299,12 @@ std::vector<rtde::TextMessage> RtdeClient::messages() const {
 
 // --- dashboard --------------------------------------------------------------------------------
 
-DashboardClient::DashboardClient(const std::string& host, std::uint16_t port, int timeout_ms)
-    : socket_(net::connect_tcp(host, port, timeout_ms)), lines_(socket_), timeout_ms_(timeout_ms) {
-  if (!lines_.read_line(banner_, timeout_ms))
+DashboardClient::DashboardClient(const std::string& host, std::uint16_t port,
+                                 std::chrono::milliseconds timeout)
+    : socket_(net::connect_tcp(host, port, static_cast<int>(timeout.count()))),
+      lines_(socket_),
+      timeout_(timeout) {
+  if (!lines_.read_line(banner_, static_cast<int>(timeout.count())))
     throw Error("dashboard server at " + host + ":" + std::to_string(port) +
                 " sent no greeting: is it port 29999 of a UR controller?");
 }
@@ -308,7 +312,7 @@ DashboardClient::DashboardClient(const std::string& host, std::uint16_t port, in
 std::string DashboardClient::command(const std::string& command) {
   if (!socket_.send_all(command + "\n")) throw Error("dashboard server: connection lost");
   std::string reply;
-  if (!lines_.read_line(reply, timeout_ms_))
+  if (!lines_.read_line(reply, static_cast<int>(timeout_.count())))
     throw Error("dashboard server: no reply to \"" + command + "\"");
   return reply;
 }
@@ -344,7 +348,7 @@ void require_urscript_program(const std::string& script) {
 }
 
 void send_script(const std::string& host, std::uint16_t port, const std::string& script,
-                 int wait_ms) {
+                 std::chrono::milliseconds wait) {
   require_urscript_program(script);
   net::Socket s = net::connect_tcp(host, port, 2000);
   std::string text = script;
@@ -353,7 +357,7 @@ void send_script(const std::string& host, std::uint16_t port, const std::string&
   // Keep the connection open and listen: the controller reports a rejected program as a
   // runtime-exception robot message (int32 size, uint8 type 20, uint64 time, int8 source,
   // uint8 10, int32 line, int32 column, text).
-  const auto deadline = clock::now() + std::chrono::milliseconds(wait_ms);
+  const auto deadline = clock::now() + wait;
   std::vector<std::uint8_t> buf;
   std::uint8_t chunk[4096];
   while (ms_left(deadline) > 0) {

@@ -146,7 +146,7 @@ TEST(RtdeClient, a_silent_connection_is_noticed_within_two_periods_then_re_estab
   // Two periods (16 ms) plus this machine's scheduling slack.
   EXPECT_LT(stalled.last_stall_detect_s, 0.016 + 0.005);
   EXPECT_GE(stalled.last_stall_detect_s, 0.016 - 1e-3);
-  // Past reconnect_after_ms the connection is dropped and handshaken again; after the stall,
+  // Past reconnect_after the connection is dropped and handshaken again; after the stall,
   // data flows on the new connection.
   const auto s = collect(c, 1.0);
   const RtdeStats after = c.stats();
@@ -181,7 +181,7 @@ TEST(RtdeClient,
 TEST(RtdeClient, an_unreachable_robot_is_a_clear_error) {
   RtdeClientOptions o;
   o.port = 1;  // nothing listens there
-  o.connect_timeout_ms = 300;
+  o.connect_timeout = std::chrono::milliseconds(300);
   RtdeClient c(o);
   try {
     c.start();

@@ -193,7 +193,7 @@ TEST(SimRobot, garbage_on_every_port_does_not_break_it) {
   o.port = sim.rtde_port();
   RtdeClient c(o);
   c.start();
-  EXPECT_GT(c.wait_newer(0, 500), 0u);
+  EXPECT_GT(c.wait_newer(0, std::chrono::milliseconds(500)), 0u);
   DashboardClient d("127.0.0.1", sim.dashboard_port());
   EXPECT_EQ(d.command("robotmode"), "Robotmode: RUNNING");
 }

@@ -50,7 +50,8 @@ struct Photo {
 };
 
 /// Throws InputError for options that contradict each other, before anything is loaded: a frame
-/// log (what happened) with a pose log, latency, pre-rendering or speed ripple; a kinetic frame log.
+/// log (what happened) with a pose log, latency, pre-rendering or speed ripple; a kinetic frame
+/// log.
 void check_photo_options(const PhotoOptions& options, bool has_pose_log, bool has_frame_log);
 
 /// The photo of `plan`, whose model (`model`, in metres: the model file's coordinates times

@@ -5,6 +5,7 @@
 // by the controller's `timestamp`, never by arrival. Text messages are handled at any time. A
 // dropped connection (closed, or silent for two periods) is re-established with a full handshake.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -32,16 +33,16 @@ struct RtdeClientOptions {
   std::vector<std::string> outputs{"timestamp",   "actual_TCP_pose", "target_TCP_pose",
                                    "actual_q",    "robot_mode",      "runtime_state",
                                    "safety_mode", "speed_scaling",   "output_int_register_24"};
-  int connect_timeout_ms = 2000;
-  int reply_timeout_ms = 2000;  ///< for each handshake reply
-  bool reconnect = true;        ///< after a drop, handshake again until stop()
+  std::chrono::milliseconds connect_timeout{2000};
+  std::chrono::milliseconds reply_timeout{2000};  ///< for each handshake reply
+  bool reconnect = true;                          ///< after a drop, handshake again until stop()
   /// Silence for this many periods marks the connection as stalled (connected() turns false at
   /// once, so a live display can stop trusting the pose)...
   double stall_periods = 2;
   /// ...and when it lasts this long the connection is dropped and re-established with a full
   /// handshake. A closed connection is re-established at once. (Machines without a real-time
   /// kernel pause threads for a few ms now and then: at 500 Hz, two periods are 4 ms.)
-  int reconnect_after_ms = 100;
+  std::chrono::milliseconds reconnect_after{100};
   std::size_t ring_capacity = 1 << 16;  ///< recent samples kept for drain()
   /// Read at a real-time priority (SCHED_FIFO) where the system allows it (the live display).
   bool realtime = false;
@@ -52,7 +53,7 @@ struct RtdeStats {
   std::uint64_t skipped = 0;      ///< controller periods with no package (from the timestamps)
   std::uint64_t overwritten = 0;  ///< samples lost from the ring because drain() was late
   std::uint64_t reconnects = 0;
-  std::uint64_t drops = 0;         ///< connections lost (closed, or silent past reconnect_after_ms)
+  std::uint64_t drops = 0;         ///< connections lost (closed, or silent past reconnect_after)
   std::uint64_t stalls = 0;        ///< silences of stall_periods or more
   double longest_silence_s = 0;    ///< between two packages, on the same connection
   double last_stall_detect_s = 0;  ///< how long after its last package the last stall was noticed
@@ -76,7 +77,7 @@ class RtdeClient {
   bool newest(rtde::RobotState& out, std::uint64_t* sequence = nullptr) const;
   /// Waits until a package newer than `after` arrives (or timeout); returns its sequence, 0 when
   /// none came.
-  std::uint64_t wait_newer(std::uint64_t after, int timeout_ms) const;
+  std::uint64_t wait_newer(std::uint64_t after, std::chrono::milliseconds timeout) const;
   /// Moves every sample received since the last drain into out (appended).
   std::size_t drain(std::vector<rtde::RobotState>& out);
 
@@ -120,7 +121,8 @@ class RtdeClient {
 class DashboardClient {
  public:
   /// Connects and reads the banner. Throws Error when the robot cannot be reached.
-  DashboardClient(const std::string& host, std::uint16_t port = 29999, int timeout_ms = 2000);
+  DashboardClient(const std::string& host, std::uint16_t port = 29999,
+                  std::chrono::milliseconds timeout = std::chrono::seconds(2));
   /// Sends a command and returns the reply line. Throws Error when there is no reply.
   std::string command(const std::string& command);
   const std::string& banner() const { return banner_; }
@@ -129,7 +131,7 @@ class DashboardClient {
   net::Socket socket_;
   net::LineReader lines_;
   std::string banner_;
-  int timeout_ms_;
+  std::chrono::milliseconds timeout_;
 };
 
 /// The dashboard commands lightpaint uses, each checked against its success reply; throws Error
@@ -137,13 +139,13 @@ class DashboardClient {
 void dashboard_expect(DashboardClient& d, const std::string& command,
                       const std::string& reply_prefix);
 
-/// Sends a URScript program to the secondary interface (port 30002) and listens for wait_ms for
+/// Sends a URScript program to the secondary interface (port 30002) and listens for `wait` for
 /// the controller's answer: a runtime exception (a syntax error, a rejected command) throws Error
 /// with its text. Throws InputError when the script is not a def/sec ... end program.
 /// Throws InputError when `script` is not a URScript program (def/sec name(): ... end).
 void require_urscript_program(const std::string& script);
 
 void send_script(const std::string& host, std::uint16_t port, const std::string& script,
-                 int wait_ms = 500);
+                 std::chrono::milliseconds wait = std::chrono::milliseconds(500));
 
 }  // namespace lightpaint
