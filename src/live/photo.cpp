@@ -17,6 +17,11 @@ PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoO
     camera.cx = o.camera->K(0, 2);
     camera.cy = o.camera->K(1, 2);
   } else {
+    if (o.width < 16 || o.height < 16 || o.width > 16384 || o.height > 16384)
+      throw InputError("the photo (--image-size) must be 16 to 16384 pixels a side, not " +
+                       std::to_string(o.width) + " x " + std::to_string(o.height));
+    if (!(o.focal_mm > 1 && o.focal_mm < 10000))
+      throw InputError("the lens's focal length (--focal-mm) must be between 1 and 10000 mm");
     camera = full_frame_camera(o.width, o.height, o.focal_mm);
   }
   if (o.T_base_camera) {

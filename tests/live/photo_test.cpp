@@ -90,6 +90,13 @@ TEST(Photo, options_that_contradict_each_other_are_refused) {
   o.kinetic = false;
   EXPECT_THROW(check_photo_options(o, true, true), InputError);
   EXPECT_NO_THROW(check_photo_options(o, true, false));
+  // A picture size or a lens no camera has.
+  PhotoOptions tiny;
+  tiny.width = 0;
+  EXPECT_THROW(simulate_photo(s.plan, s.ball, tiny), InputError);
+  PhotoOptions lens;
+  lens.focal_mm = 0;
+  EXPECT_THROW(simulate_photo(s.plan, s.ball, lens), InputError);
 }
 
 }  // namespace
