@@ -573,17 +573,24 @@ void check_folds(const PlanOptions& o, Sweep& sw) {
   if (sw.turn_accel > 1.2 * o.max_turn_accel_rad_s2) sw.valid = false;
 }
 
-// A_c: the smallest rectangle holding the cross-sections and the swept vertices, turned by
-// `angle(t)` at path fraction t.
-template <typename Angle>
-std::vector<Vec2> swept_hull(const Sweep& sw, Angle&& angle) {
+// A_c: the smallest rectangle holding the cross-sections and the swept vertices, the display
+// turned at `rate` over the path (by rate (t - 1/2) at path fraction t; 0: not turned).
+std::vector<Vec2> swept_hull(const Sweep& sw, double rate) {
   std::vector<Vec2> pts;
   for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
-    const double th = angle(sw.s[k] / sw.length);
-    for (const Vec2& p : sw.hulls[k]) pts.push_back(rotate(p, th));
+    if (rate == 0) {
+      pts.insert(pts.end(), sw.hulls[k].begin(), sw.hulls[k].end());
+      continue;
+    }
+    const double th = rate * (sw.s[k] / sw.length - 0.5);
+    const double c = std::cos(th), sn = std::sin(th);  // once per station, not per point
+    for (const Vec2& p : sw.hulls[k])
+      pts.emplace_back(c * p.x() + sn * p.y(), -sn * p.x() + c * p.y());
   }
   for (std::size_t v = 0; v < sw.crossings.size(); ++v) {
-    if (sw.crossings[v] > 0) pts.push_back(rotate(sw.vertex_at[v], angle(sw.vertex_t[v])));
+    if (sw.crossings[v] == 0) continue;
+    pts.push_back(rate == 0 ? sw.vertex_at[v]
+                            : rotate(sw.vertex_at[v], rate * (sw.vertex_t[v] - 0.5)));
   }
   return convex_hull(std::move(pts));
 }
@@ -698,7 +705,7 @@ Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int co
   sw.crossings.assign(nv, 0);
   if (full || on_model) vertex_passes(in, full, sw);
   // A_c of this path (the twist and the display's centre are chosen for the winner only).
-  sw.area = min_rect_area(swept_hull(sw, [](double) { return 0.0; }));
+  sw.area = min_rect_area(swept_hull(sw, 0.0));
   check_folds(*in.options, sw);
   return sw;
 }
@@ -882,14 +889,11 @@ Twist fit_twist(const Sweep& sw, const PlanOptions& o, std::vector<std::string>&
   // A slowly varying twist (beyond a constant one): the display turns about the path at a
   // constant rate when that shrinks the display area by more than 1% (the cross-sections of a
   // model that turns along its length stay aligned). The planes, and so folds, do not change.
-  auto turned = [&](double rate) {
-    return swept_hull(sw, [rate](double t) { return rate * (t - 0.5); });
-  };
   Twist twist;
-  std::vector<Vec2> hull_all = turned(0.0);
+  std::vector<Vec2> hull_all = swept_hull(sw, 0.0);
   twist.area = min_rect_area(hull_all);
   if (o.optimize_twist && o.twist_rate) {
-    auto area_at = [&](double r) { return min_rect_area(turned(r)); };
+    auto area_at = [&](double r) { return min_rect_area(swept_hull(sw, r)); };
     // Rates up to 90 degrees over the path: a grid of 5 degrees, then refined.
     const double best_rate = minimise_on(-kPi / 2, kPi / 2, 36, area_at);
     const double best_area = area_at(best_rate);
@@ -899,7 +903,7 @@ Twist fit_twist(const Sweep& sw, const PlanOptions& o, std::vector<std::string>&
                       " -> " + std::to_string(best_area * 1e6) + " mm2)");
       twist.rate = best_rate;
       twist.area = best_area;
-      hull_all = turned(twist.rate);
+      hull_all = swept_hull(sw, twist.rate);
     }
   }
   // The constant part: the display's best fit, and the content centred on it.
