@@ -22,7 +22,8 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+find_package(PNG REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -77,6 +78,7 @@ add_library(lightpaint_slicing
   src/slicing/contour.cpp
   src/slicing/octree.cpp
   src/slicing/plane_sets.cpp
+  src/slicing/slice_benchmark.cpp
   src/slicing/slice_mesh.cpp
   src/slicing/slicer.cpp
   src/slicing/stitcher.cpp
@@ -86,7 +88,7 @@ add_library(lightpaint_slicing
 target_link_libraries(lightpaint_slicing PUBLIC lightpaint_core PRIVATE $<BUILD_INTERFACE:lightpaint_flags>)
 target_include_directories(lightpaint_slicing PRIVATE src)
 
-# --- io: model files (Assimp), images (OpenCV), atomic writes ----------------------------------
+# --- io: model files (Assimp), images (stb's decoders, libpng), atomic writes ------------------
 add_library(lightpaint_io
   src/io/atomic_file.cpp
   src/io/image_io.cpp
@@ -94,7 +96,13 @@ add_library(lightpaint_io
   src/io/simple_readers.cpp
 )
 target_link_libraries(lightpaint_io PUBLIC lightpaint_core
-  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> assimp::assimp PNG::PNG)
+# Videos (H.264 and Motion JPEG through FFmpeg's libraries), a target of their own: FFmpeg's
+# hundred shared libraries cost every program that links them 0.08 s at start-up (measured), and
+# only the programs that write videos need them.
+add_library(lightpaint_video src/io/video.cpp)
+target_link_libraries(lightpaint_video PUBLIC lightpaint_core
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io avformat avcodec swscale avutil)
 
 # CGAL's skeletonization and alpha wrapping: heavy templates, kept to one translation unit
 # (cgal_skeleton.cpp).
@@ -200,6 +208,7 @@ const char* const kOperatorPage = R\"LPPAGE(@LIGHTPAINT_OPERATOR_PAGE@)LPPAGE\";
 add_library(lightpaint_live
   src/live/live_loop.cpp
   src/live/photo.cpp
+  src/live/plan_frames.cpp
   src/live/shoot.cpp
   src/live/pose_source.cpp
   src/live/predictor.cpp
@@ -235,8 +244,7 @@ add_executable(lightpaint
   apps/lightpaint/cmd_slice_bench.cpp
 )
 target_link_libraries(lightpaint PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_slicing lightpaint_io
-  lightpaint_planning lightpaint_calibration lightpaint_render lightpaint_robot lightpaint_live opencv_core opencv_imgproc opencv_videoio
-  opencv_imgcodecs opencv_calib3d
+  lightpaint_planning lightpaint_calibration lightpaint_render lightpaint_robot lightpaint_live lightpaint_video opencv_core opencv_imgproc
   nlohmann_json::nlohmann_json CLI11::CLI11)
 # The bundled models: share/lightpaint/data beside the installed program, else the source tree's.
 target_compile_definitions(lightpaint PRIVATE
@@ -253,7 +261,7 @@ endif()
 # The layers are static libraries: their private dependencies (Assimp, OpenCV, Ceres, CGAL...)
 # are linked by the program that uses them, found again by lightpaintConfig.cmake.
 include(CMakePackageConfigHelpers)
-set(LIGHTPAINT_LAYERS core slicing io planning calibration render robot live)
+set(LIGHTPAINT_LAYERS core slicing io video planning calibration render robot live)
 foreach(layer IN LISTS LIGHTPAINT_LAYERS)
   set_target_properties(lightpaint_${layer} PROPERTIES EXPORT_NAME ${layer})
   add_library(lightpaint::${layer} ALIAS lightpaint_${layer})

@@ -24,12 +24,13 @@ lightpaint_test(core_tests
 
 lightpaint_test(slicing_tests
   SOURCES slicing/slicer_test.cpp slicing/methods_agree_test.cpp slicing/texture_test.cpp
-          slicing/plane_sets_test.cpp
+          slicing/plane_sets_test.cpp slicing/slice_benchmark_test.cpp
   LIBS lightpaint_slicing lightpaint_io)
 
 lightpaint_test(io_tests
   SOURCES io/model_test.cpp io/bad_input_test.cpp io/atomic_file_test.cpp
-  LIBS lightpaint_io lightpaint_slicing assimp::assimp opencv_core opencv_imgcodecs)
+  LIBS lightpaint_io lightpaint_slicing assimp::assimp)
+lightpaint_test(video_tests SOURCES io/video_test.cpp LIBS lightpaint_video avformat avcodec swscale avutil)
 
 # CGAL's Polygon_mesh_slicer as the oracle: heavy templates, kept to this one translation unit.
 find_package(CGAL REQUIRED)
@@ -61,7 +62,7 @@ lightpaint_test(render_tests
   LIBS lightpaint_render)
 
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
-  live/live_loop_test.cpp live/qr_test.cpp live/photo_test.cpp
+  live/live_loop_test.cpp live/qr_test.cpp live/photo_test.cpp live/plan_frames_test.cpp
   LIBS lightpaint_live lightpaint_planning opencv_core zbar)
 
 lightpaint_test(robot_tests

@@ -3,8 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "cli.hpp"
 #include "lightpaint/calibration/calibration_files.hpp"
@@ -33,19 +31,6 @@ void require_png(const std::string& path, const std::string& flag) {
   if (!fs::is_directory(dir))
     throw InputError(flag + " " + path + ": the folder " + dir.string() +
                      " does not exist; create it first");
-}
-
-cv::Mat to_mat(const Image& img) {
-  cv::Mat rgba(img.height, img.width, CV_8UC4, const_cast<std::uint8_t*>(img.rgba.data()));
-  return rgba.clone();
-}
-
-Image from_mat(const cv::Mat& rgba) {
-  Image img;
-  img.width = rgba.cols;
-  img.height = rgba.rows;
-  img.rgba.assign(rgba.datastart, rgba.dataend);
-  return img;
 }
 
 }  // namespace
@@ -111,21 +96,8 @@ PreviewResult run_preview(const PreviewArgs& a) {
 
   if (!a.out.empty()) write_image(a.out, photo.photo);
   if (!a.reference.empty()) write_image(a.reference, photo.reference);
-  if (!a.compare.empty()) {
-    // Reference left, simulated photo right, as the paper's figures.
-    cv::Mat side;
-    cv::hconcat(to_mat(photo.reference), to_mat(photo.photo), side);
-    write_image(a.compare, from_mat(side));
-  }
-  if (!photo.linear.empty()) {
-    cv::Mat rgb(photo.height, photo.width, CV_16UC3,
-                const_cast<std::uint16_t*>(photo.linear.data()));
-    cv::Mat bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    write_atomically(a.linear, [&](const fs::path& tmp) {
-      if (!cv::imwrite(tmp.string(), bgr)) throw Error("cannot write " + a.linear);
-    });
-  }
+  if (!a.compare.empty()) write_image(a.compare, side_by_side(photo.reference, photo.photo));
+  if (!photo.linear.empty()) write_png16(a.linear, photo.width, photo.height, photo.linear.data());
   PreviewResult r;
   r.T_base_camera = photo.T_base_camera;
   r.figures = photo.figures;

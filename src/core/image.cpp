@@ -1,6 +1,8 @@
 #include "lightpaint/core/image.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace lightpaint {
 
@@ -29,6 +31,23 @@ std::array<float, 4> Image::sample(float u, float v) const {
     const float bottom = at(x0, y1) * (1.f - ax) + at(x1, y1) * ax;
     out[c] = top * (1.f - ay) + bottom * ay;
   }
+  return out;
+}
+
+Image side_by_side(const Image& left, const Image& right) {
+  Image out;
+  out.width = left.width + right.width;
+  out.height = std::max(left.height, right.height);
+  out.rgba.assign(static_cast<std::size_t>(out.width) * out.height * 4, 0);
+  for (std::size_t i = 3; i < out.rgba.size(); i += 4) out.rgba[i] = 255;
+  auto copy = [&](const Image& from, int x0) {
+    for (int y = 0; y < from.height; ++y)
+      std::memcpy(&out.rgba[(static_cast<std::size_t>(y) * out.width + x0) * 4],
+                  &from.rgba[static_cast<std::size_t>(y) * from.width * 4],
+                  static_cast<std::size_t>(from.width) * 4);
+  };
+  copy(left, 0);
+  copy(right, left.width);
   return out;
 }
 

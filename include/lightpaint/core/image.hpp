@@ -19,4 +19,8 @@ struct Image {
   std::array<float, 4> sample(float u, float v) const;
 };
 
+/// `left` and `right` side by side (the taller one's height; the shorter padded with black), as
+/// the paper's comparison figures: reference left, photo right.
+Image side_by_side(const Image& left, const Image& right);
+
 }  // namespace lightpaint

@@ -1,0 +1,29 @@
+#pragma once
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+
+#include "lightpaint/core/image.hpp"
+
+namespace lightpaint {
+
+/// How a video is encoded; the container and codec follow the file's extension: .mp4, .mov and
+/// .mkv hold H.264 (High profile, 4:2:0, BT.709, what tablets and phones play), .avi Motion JPEG.
+struct VideoOptions {
+  int width = 0, height = 0;  ///< pixels; an odd size is padded with one black column or row
+  double fps = 60;
+  int crf = 18;  ///< H.264's constant rate factor: 0 lossless ... 51; 18 looks lossless
+};
+
+/// True if `path` names a video lightpaint writes (.mp4, .mov, .mkv, .avi, any case).
+bool is_video_file(const std::filesystem::path& path);
+
+/// Encodes `count` frames, the i-th drawn by `frame(i)` (RGBA, `width x height`), into `path`,
+/// atomically: a temporary file beside it, renamed into place once the video is complete.
+/// `progress(done)` is called after each frame. Throws InputError for a name that is not a video
+/// or a frame of the wrong size, Error if the encoder fails (leaving no partial file).
+void write_video(const std::filesystem::path& path, const VideoOptions& options, std::size_t count,
+                 const std::function<Image(std::size_t)>& frame,
+                 const std::function<void(std::size_t done)>& progress = {});
+
+}  // namespace lightpaint
