@@ -136,6 +136,7 @@ add_library(lightpaint_calibration
   src/calibration/camera_model.cpp
   src/calibration/chessboard.cpp
   src/calibration/hand_eye.cpp
+  src/calibration/hand_eye_benchmark.cpp
   src/calibration/hand_eye_ceres.cpp
   src/calibration/studio.cpp
 )
