@@ -172,11 +172,12 @@ add_library(lightpaint_robot
   src/robot/sim_robot.cpp
   src/robot/socket.cpp
   src/robot/sweep.cpp
+  src/robot/sweep_json.cpp
   src/robot/urscript.cpp
   src/robot/urscript_program.cpp
 )
 target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json PRIVATE $<BUILD_INTERFACE:lightpaint_flags>)
 
 # The live loop (issue 15): the pose stream to the display's frames, and the browser display.
 # The pages (src/live/pages) are compiled in, the drawing script inlined into each: nothing to
@@ -207,6 +208,7 @@ const char* const kOperatorPage = R\"LPPAGE(@LIGHTPAINT_OPERATOR_PAGE@)LPPAGE\";
 }  // namespace lightpaint
 " @ONLY)
 add_library(lightpaint_live
+  src/live/live_json.cpp
   src/live/live_loop.cpp
   src/live/photo.cpp
   src/live/plan_frames.cpp
@@ -222,8 +224,8 @@ add_library(lightpaint_live
 )
 target_include_directories(lightpaint_live PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render lightpaint_planning
-  lightpaint_calibration
-  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Boost::headers nlohmann_json::nlohmann_json SDL2::SDL2
+  lightpaint_calibration nlohmann_json::nlohmann_json
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Boost::headers SDL2::SDL2
   qrencode)
 
 # --- the command-line program -------------------------------------------------------------------

@@ -61,7 +61,7 @@ void ready_latency(benchmark::State& state, bool big) {
     const double speed = (loop.path().end() - loop.path().start()) / 60.0;
     ScheduledStream stream(
         plan_speed_source(loop.path(), speed, loop.lit_start(), loop.lit_end(), 500));
-    SimulatedDisplay display(60, 0.002);
+    SimulatedDisplay display(60, std::chrono::milliseconds(2));
     LiveOptions o;
     o.expected_frames = 31000;
     sum = loop.run(stream, display, o);
@@ -112,10 +112,10 @@ void prediction(benchmark::State& state, bool predict) {
   LiveSummary sum;
   for (auto _ : state) {
     ScheduledStreamOptions so;
-    so.delay_s = 0.050;
+    so.delay = std::chrono::milliseconds(50);
     ScheduledStream stream(
         plan_speed_source(loop.path(), 0.020, loop.lit_start(), loop.lit_end(), 500), so);
-    SimulatedDisplay display(60, 0.002);
+    SimulatedDisplay display(60, std::chrono::milliseconds(2));
     LiveOptions o;
     o.auto_latency = true;
     o.predict = predict;

@@ -12,7 +12,6 @@
 #include "lightpaint/live/pose_source.hpp"
 #include "lightpaint/live/stream.hpp"
 #include "lightpaint/planning/plan_file.hpp"
-#include "lightpaint/render/display_model.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2 && argc != 3) {
@@ -24,13 +23,7 @@ int main(int argc, char** argv) {
     lightpaint::Mesh model = lightpaint::load_model(plan.model_file).mesh;
     for (lightpaint::Vec3d& p : model.positions) p *= plan.scale;  // model units to metres
 
-    lightpaint::LiveScene scene;
-    scene.model = &model;
-    scene.display = lightpaint::display_model(plan.display.name);
-    scene.display.spec = plan.display;
-    scene.stations = plan.stations;
-    scene.T_base_model = plan.T_base_model;
-    lightpaint::LiveLoop loop(scene);
+    lightpaint::LiveLoop loop(lightpaint::plan_scene(plan, model));
 
     // The pose log: 125 Hz along the path at the plan's speed.
     std::vector<lightpaint::LoggedPose> log;
@@ -39,13 +32,14 @@ int main(int argc, char** argv) {
       log.push_back({t, path.at(path.start() + t * plan.speed_m_s)});
 
     lightpaint::ScheduledStreamOptions so;
-    so.delay_s = 0.010;  // a LAN's worth of delay, for the loop to predict across
+    so.delay =
+        std::chrono::milliseconds(10);  // a LAN's worth of delay, for the loop to predict across
     lightpaint::ScheduledStream stream(
         lightpaint::replay_source(log, path, loop.lit_start(), loop.lit_end()), so);
-    lightpaint::SimulatedDisplay display(60, 0.002);
+    lightpaint::SimulatedDisplay display(60, std::chrono::milliseconds(2));
     lightpaint::LiveOptions options;
     options.auto_latency = true;
-    options.duration_s = argc == 3 ? std::atof(argv[2]) : 0;
+    options.duration = lightpaint::Seconds(argc == 3 ? std::atof(argv[2]) : 0);
     const lightpaint::LiveSummary sum = loop.run(stream, display, options);
     std::printf(
         "%.1f s: %zu poses, %zu frames (%zu lit), %zu presented; pose to frame ready "

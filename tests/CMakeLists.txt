@@ -64,6 +64,7 @@ lightpaint_test(render_tests
 
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
   live/live_loop_test.cpp live/qr_test.cpp live/photo_test.cpp live/plan_frames_test.cpp
+  live/live_json_test.cpp
   LIBS lightpaint_live lightpaint_planning opencv_core zbar)
 
 lightpaint_test(robot_tests
@@ -83,7 +84,10 @@ foreach(case shoot photo access faults window)
             ${CMAKE_CURRENT_BINARY_DIR}/live-browser-${case} ${case})
   # One browser or window at a time: two headless Chromiums on this machine's two cores draw
   # too few frames to judge either (measured: 194 presented where one alone presents 318).
-  set_tests_properties(LiveBrowser.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK live_display)
+  # COST: started first (a clean build has no timings of its own), so that the short tests fill
+  # the other core while the browser tests run one after another.
+  set_tests_properties(LiveBrowser.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK live_display
+    COST 100)
 endforeach()
 # Every command's flags and arguments with generated bad values (issue 16): no signal, no status
 # but 0, 1 and 2, no failure without a message, no hang. Two programs at a time.
@@ -92,5 +96,5 @@ add_test(NAME CliBadArgs.generated_bad_values_end_with_a_status_and_a_message
           $<TARGET_FILE:lightpaint> ${LIGHTPAINT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/bad-args
           --jobs 2)
 set_tests_properties(CliBadArgs.generated_bad_values_end_with_a_status_and_a_message PROPERTIES
-  TIMEOUT 1200 PROCESSORS 2)
+  TIMEOUT 1200 PROCESSORS 2 COST 200)
 endif()

@@ -313,10 +313,10 @@ int run_poses(const PosesArgs& a) {
     const auto p = ur_from_pose(T);
     list.push_back(std::vector<double>(p.begin(), p.end()));
   }
-  const json j = {{"setup", std::string(to_string(setup))}, {"robot_poses", list}};
+  const json j = {{"setup", std::string(to_string(setup))}, {"robot_poses_m", list}};
   write_text_file(a.out, json_text(j, 1) + "\n");
   if (a.json) {
-    print_json({{"poses_file", a.out}, {"count", poses.size()}, {"robot_poses", list}});
+    print_json({{"poses_file", a.out}, {"count", poses.size()}, {"robot_poses_m", list}});
     return 0;
   }
   std::printf("wrote %zu robot poses to %s (UR [x, y, z, rx, ry, rz], metres and radians)\n",

@@ -16,6 +16,7 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/live/live_json.hpp"
 #include "lightpaint/live/live_loop.hpp"
 #include "lightpaint/live/qr.hpp"
 #include "lightpaint/live/shoot.hpp"
@@ -46,37 +47,6 @@ struct LiveArgs {
   double delay_ms = 0, jitter_ms = 0, drop_rate = 0, refresh_hz = 60, rate_hz = 500;
   std::string color = "solid", mode = "contour", log, handeye, camera_pose;
 };
-
-nlohmann::json percentiles_json(const Percentiles& p) {
-  return {{"p50", p.p50}, {"p90", p.p90}, {"p99", p.p99}, {"max", p.max}, {"count", p.count}};
-}
-
-nlohmann::json summary_json(const LiveSummary& s) {
-  auto num = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
-  return {{"seconds", s.seconds},
-          {"samples", s.samples},
-          {"pose_hz", s.seconds > 0 ? static_cast<double>(s.samples) / s.seconds : 0},
-          {"frames", s.frames},
-          {"lit", s.lit},
-          {"dark", s.dark},
-          {"sent", s.sent},
-          {"presented", s.presented},
-          {"superseded", s.superseded},
-          {"late", s.late},
-          {"stale_lit", s.stale_lit},
-          {"state_changes", s.state_changes},
-          {"realtime_priority", s.realtime},
-          {"late_wakes", s.late_wakes},
-          {"max_late_wake_ms", s.max_late_wake_ms},
-          {"ready_ms", percentiles_json(s.ready_ms)},
-          {"photon_ms", percentiles_json(s.photon_ms)},
-          {"bytes_per_lit_frame", percentiles_json(s.bytes)},
-          {"display_latency_ms", s.display_latency_ms},
-          {"hold_ms", s.hold_ms},
-          {"mean_displacement_mm", num(s.mean_displacement_mm)},
-          {"max_displacement_mm", num(s.max_displacement_mm)},
-          {"mean_uncompensated_mm", num(s.mean_uncompensated_mm)}};
-}
 
 void check_live_args(const LiveArgs& a) {
   const int sources = !a.robot.empty() + !a.replay.empty() + a.clock;
@@ -129,18 +99,12 @@ std::unique_ptr<LiveSetup> set_up_live(const LiveArgs& a) {
   su->loaded = load_model(su->plan.model_file);
   Mesh& model = su->loaded.mesh;
   for (Vec3d& p : model.positions) p *= su->plan.scale;
+  FrameOptions frame;
+  frame.color = parse_color_mode(a.color);
+  frame.mode = parse_frame_mode(a.mode);
+  frame.line_width_m = a.line_width_mm / 1000;
+  su->scene = plan_scene(su->plan, model, frame, a.uniform);
   LiveScene& scene = su->scene;
-  scene.model = &model;
-  scene.display = display_model(su->plan.display.name);
-  scene.display.spec = su->plan.display;
-  scene.stations = su->plan.stations;
-  scene.T_base_model = su->plan.T_base_model;
-  scene.frame.color = parse_color_mode(a.color);
-  scene.frame.mode = parse_frame_mode(a.mode);
-  scene.frame.line_width_m = a.line_width_mm / 1000;
-  if (a.uniform)
-    scene.frame.uniform_spacing_m =
-        uniform_reference(model, scene.display, su->plan.stations, scene.frame);
   // Kinetic photography: a camera-on-robot calibration and the equivalent light painting's camera.
   if (!a.handeye.empty()) {
     const HandEyeFile he = read_hand_eye_file(a.handeye);
@@ -174,7 +138,7 @@ std::unique_ptr<LiveSetup> set_up_live(const LiveArgs& a) {
     su->window = w.get();
     su->sink = std::move(w);
   } else {
-    su->sink = std::make_unique<SimulatedDisplay>(a.refresh_hz, 0.002);
+    su->sink = std::make_unique<SimulatedDisplay>(a.refresh_hz, std::chrono::milliseconds(2));
   }
   if (WebDisplay* web = su->web) {
     if (a.json) {
@@ -203,7 +167,7 @@ bool wait_for_display(const LiveSetup& su, const LiveArgs& a, const char* who) {
                "%s: waiting up to %.0f s for the display page to connect and be armed (tap it)\n",
                who, a.wait_display_s);
   const double until = host_now_s() + a.wait_display_s;
-  while (!g_stop && !su.web->wait_for_display(0.1, true))
+  while (!g_stop && !su.web->wait_for_display(std::chrono::milliseconds(100), true))
     if (host_now_s() > until)
       throw Error("no display page connected and armed within " +
                   std::to_string(static_cast<int>(a.wait_display_s)) + " s: open " +
@@ -223,12 +187,12 @@ struct LiveStatus {
 LiveOptions live_options(const LiveArgs& a, LiveSetup& su, LiveStatus& status, const char* who) {
   LiveOptions o;
   o.auto_latency = a.latency == "auto";
-  o.display_latency_s =
-      o.auto_latency
-          ? 0.025
-          : parse_numbers(a.latency, 1, "--latency-ms", "auto or milliseconds")[0] / 1000;
+  o.display_latency =
+      Seconds(o.auto_latency
+                  ? 0.025
+                  : parse_numbers(a.latency, 1, "--latency-ms", "auto or milliseconds")[0] / 1000);
   o.predict = !a.no_predict;
-  o.duration_s = a.duration_s;
+  o.duration = Seconds(a.duration_s);
   o.stop = &g_stop;
   o.expected_frames = static_cast<std::size_t>(
       std::min(1e7, (a.duration_s > 0 ? a.duration_s : 120) * std::max(a.rate_hz, a.frequency)));
@@ -243,39 +207,20 @@ LiveOptions live_options(const LiveArgs& a, LiveSetup& su, LiveStatus& status, c
   const bool auto_latency = o.auto_latency;
   o.on_progress = [web, &status, auto_latency](const LiveSummary& s) {
     if (!web) return;
-    nlohmann::json j = summary_json(s);
-    nlohmann::json st{{"source", status.source},
-                      {"robot_connected", status.connected ? status.connected() : true},
-                      {"display", web->describe()},
-                      {"latency_mode", auto_latency ? "measured" : "given"},
-                      {"pose_hz", j["pose_hz"]},
-                      {"frames", s.frames},
-                      {"lit", s.lit},
-                      {"dark", s.dark},
-                      {"late", s.late},
-                      {"presented", s.presented},
-                      {"superseded", s.superseded},
-                      {"display_latency_ms", s.display_latency_ms},
-                      {"state", status.state},
-                      {"reason", status.reason},
-                      {"ready_p50_ms", s.ready_ms.p50},
-                      {"ready_p99_ms", s.ready_ms.p99},
-                      {"photon_p50_ms", s.photon_ms.p50},
-                      {"photon_p99_ms", s.photon_ms.p99},
-                      {"bytes_p50", s.bytes.p50},
-                      {"seconds", s.seconds}};
-    web->set_status(json_text(st));
+    OperatorStatus st;
+    st.state = status.state;
+    st.reason = status.reason;
+    st.source = status.source;
+    st.display = web->describe();
+    st.robot_connected = status.connected ? status.connected() : true;
+    st.latency_measured = auto_latency;
+    web->set_status(json_text(operator_status_json(s, st)));
   };
   return o;
 }
 
-nlohmann::json window_json(const LiveSetup& su) {
-  if (!su.window) return nullptr;
-  const WindowFigures wf = su.window->figures();
-  return {{"presents", wf.presents},     {"missed_refreshes", wf.missed_refreshes},
-          {"refresh_hz", wf.refresh_hz}, {"vsync", wf.vsync},
-          {"width_px", wf.width},        {"height_px", wf.height},
-          {"driver", wf.driver}};
+nlohmann::json window_figures(const LiveSetup& su) {
+  return su.window ? window_json(su.window->figures()) : nlohmann::json();
 }
 
 void print_live_summary(const LiveSummary& sum, bool auto_latency) {
@@ -303,8 +248,8 @@ int run_live(const LiveArgs& a) {
 
   // The pose stream (made when the display is ready: a schedule starts when it is made).
   ScheduledStreamOptions so;
-  so.delay_s = a.delay_ms / 1000;
-  so.jitter_s = a.jitter_ms / 1000;
+  so.delay = std::chrono::duration<double, std::milli>(a.delay_ms);
+  so.jitter = std::chrono::duration<double, std::milli>(a.jitter_ms);
   so.drop_rate = a.drop_rate;
   std::vector<LoggedPose> replay;
   if (!a.replay.empty()) {
@@ -344,14 +289,14 @@ int run_live(const LiveArgs& a) {
   const LiveSummary sum = loop.run(*stream, *su->sink, o);
   if (!a.log.empty()) write_frame_log(a.log, loop.records());
 
-  nlohmann::json j = summary_json(sum);
+  nlohmann::json j = live_summary_json(sum);
   j["plan"] = a.plan;
   j["source"] = status.source;
   j["display"] = su->sink->describe();
   j["latency"] = a.latency;
   j["predict"] = !a.no_predict;
   j["mode"] = su->scene.kinetic ? "kinetic" : "light_painting";
-  if (su->window) j["window"] = window_json(*su);
+  if (su->window) j["window"] = window_figures(*su);
   if (!a.log.empty()) j["frame_log"] = a.log;
   if (a.json)
     std::puts(json_text(j).c_str());
@@ -418,49 +363,17 @@ fs::path make_shoot_folder(const std::string& out) {
 }
 
 nlohmann::json shoot_json(const ShootArgs& s, const LiveSetup& su, const ShootResult& r) {
-  nlohmann::json j;
-  j["end"] = shoot_end_name(r.end);
-  j["reason"] = r.reason;
+  nlohmann::json j = shoot_result_json(r);
   j["plan"] = s.live.plan;
   j["program"] = s.script;
-  j["controller"] = r.controller;
   j["display"] = su.sink->describe();
   j["mode"] = su.scene.kinetic ? "kinetic" : "light_painting";
-  j["live"] = summary_json(r.live);
-  if (su.window) j["window"] = window_json(su);
-  auto since = [&](double t) {
-    return t > 0 && r.program_started_host_s > 0 ? nlohmann::json(t - r.program_started_host_s)
-                                                 : nlohmann::json();
-  };
-  j["lit_start_s"] = since(r.lit_start_host_s);
-  j["lit_end_s"] = since(r.lit_end_host_s);
-  j["lit_duration_s"] = r.lit_end_host_s > r.lit_start_host_s
-                            ? nlohmann::json(r.lit_end_host_s - r.lit_start_host_s)
-                            : nlohmann::json();
-  nlohmann::json hooks = nlohmann::json::array();
-  for (const HookRun& h : r.hooks)
-    hooks.push_back({{"event", h.event},
-                     {"command", h.command},
-                     {"started_s", since(h.started_host_s)},
-                     {"seconds", h.ended_host_s > 0 ? h.ended_host_s - h.started_host_s : -1.0},
-                     {"exit_status", h.exit_status},
-                     // How long the shutter had between the command's start and the light.
-                     {"lead_s", r.lit_start_host_s > 0 && h.event == "lit-start"
-                                    ? nlohmann::json(r.lit_start_host_s - h.started_host_s)
-                                    : nlohmann::json()}});
-  j["hooks"] = hooks;
-  j["events"] = r.events;
-  j["samples"] = r.states.size();
-  if (!su.scene.kinetic) {
-    // How the arm followed the plan (the recorded TCP is the display), over the lit part.
+  if (su.window) j["window"] = window_figures(su);
+  // How the arm followed the plan (the recorded TCP is the display), over the lit part.
+  if (!su.scene.kinetic)
     if (const std::optional<FollowFigures> f = follow_figures(
             r.states, su.loop->path(), su.loop->lit_start(), su.loop->lit_end(), su.plan.speed_m_s))
-      j["follow"] = {{"max_mm", f->max_mm},
-                     {"mean_mm", f->mean_mm},
-                     {"max_deg", f->max_deg},
-                     {"lit_speed_mm_s", f->lit_speed_m_s * 1000},
-                     {"worst_window_speed_mm_s", f->worst_window_speed_m_s * 1000}};
-  }
+      j["follow"] = follow_json(*f);
   return j;
 }
 
@@ -544,9 +457,9 @@ int run_shoot_command(const ShootArgs& s) {
   so.script = script;
   so.on_lit_start = s.on_lit_start;
   so.on_lit_end = s.on_lit_end;
-  so.shutter_lead_s = s.shutter_lead_s;
-  so.timeout_s = s.timeout_s;
-  so.hook_timeout_s = s.hook_timeout_s;
+  so.shutter_lead = Seconds(s.shutter_lead_s);
+  so.timeout = Seconds(s.timeout_s);
+  so.hook_timeout = Seconds(s.hook_timeout_s);
   so.live = live_options(a, *su, status, "shoot");
   so.stop = &g_stop;
   so.say = [](const std::string& line) { std::fprintf(stderr, "shoot: %s\n", line.c_str()); };

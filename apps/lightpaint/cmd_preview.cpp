@@ -68,7 +68,7 @@ PreviewResult run_preview(const PreviewArgs& a) {
   o.occlusion = a.occlusion;
   o.uniform_brightness = a.uniform;
   o.kinetic = a.kinetic;
-  o.latency_s = a.latency_ms / 1000;
+  o.latency = std::chrono::duration<double, std::milli>(a.latency_ms);
   o.prerendered = a.prerendered;
   o.speed_ripple = a.speed_ripple;
   o.ripple_hz = a.ripple_hz;

@@ -24,43 +24,6 @@ struct SliceArgs {
   std::string svg;
 };
 
-/// The contour drawn in the plane's own coordinates (u, v: an orthonormal basis of the plane).
-std::string contour_svg(const Contour& c, const Plane& plane) {
-  const Vec3d n = plane.normal;
-  const Vec3d helper = std::abs(n.x()) < 0.9 ? Vec3d::UnitX() : Vec3d::UnitY();
-  const Vec3d u = n.cross(helper).normalized();
-  const Vec3d v = n.cross(u);
-  double min_u = 1e300, min_v = 1e300, max_u = -1e300, max_v = -1e300;
-  for (const Vec3d& p : c.points) {
-    min_u = std::min(min_u, p.dot(u));
-    max_u = std::max(max_u, p.dot(u));
-    min_v = std::min(min_v, -p.dot(v));
-    max_v = std::max(max_v, -p.dot(v));
-  }
-  if (c.points.empty()) min_u = min_v = 0, max_u = max_v = 1;
-  const double size = std::max({max_u - min_u, max_v - min_v, 1e-12});
-  const double margin = 0.05 * size;
-  std::ostringstream s;
-  s.precision(10);
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << min_u - margin << " "
-    << min_v - margin << " " << max_u - min_u + 2 * margin << " " << max_v - min_v + 2 * margin
-    << "\" width=\"800\" height=\""
-    << static_cast<int>(800 * (max_v - min_v + 2 * margin) / (max_u - min_u + 2 * margin))
-    << "\">\n<rect x=\"" << min_u - margin << "\" y=\"" << min_v - margin << "\" width=\""
-    << max_u - min_u + 2 * margin << "\" height=\"" << max_v - min_v + 2 * margin
-    << "\" fill=\"black\"/>\n";
-  for (const Contour::Range& r : c.polylines) {
-    s << (r.closed ? "<polygon" : "<polyline") << " fill=\"none\" stroke=\"#7fd4ff\" "
-      << "stroke-width=\"" << size / 400 << "\" points=\"";
-    for (std::uint32_t i = r.begin; i < r.end; ++i) {
-      s << c.points[i].dot(u) << "," << -c.points[i].dot(v) << " ";
-    }
-    s << "\"/>\n";
-  }
-  s << "</svg>\n";
-  return s.str();
-}
-
 int run_slice(const SliceArgs& args) {
   const Plane plane = Plane::from_normal_offset(parse_vec3(args.normal, "--normal"), args.offset);
   SlicerOptions options;

@@ -119,6 +119,35 @@ std::string camera_to_json(const CameraCalibration& cal, const Board& board) {
   return j.dump(2) + "\n";
 }
 
+// A sample's robot pose: `robot_pose_mm` (x, y, z in millimetres, as the pendant shows it),
+// `robot_pose_m` (metres, as the controller reports it) or `robot_pose` (the old name of
+// robot_pose_m); the rotation vector in radians in each. Returned in metres.
+URPose sample_robot_pose(const json& s, const std::string& where) {
+  const bool mm = s.contains("robot_pose_mm"), m = s.contains("robot_pose_m"),
+             old = s.contains("robot_pose");
+  if (mm + m + old != 1)
+    throw InputError(where +
+                     ": give the robot's pose once: \"robot_pose_mm\" (millimetres, as "
+                     "the pendant shows it) or \"robot_pose_m\" (metres, as the controller "
+                     "reports it)" +
+                     (mm + m + old > 1 ? ", not both" : ""));
+  const std::string key = mm ? "robot_pose_mm" : m ? "robot_pose_m" : "robot_pose";
+  const auto p = numbers(s[key], 6, where + "." + key);
+  const double reach = std::hypot(p[0], p[1], p[2]);
+  if (!mm && reach > 5)
+    throw InputError(where + "." + key + " is " + std::to_string(reach) +
+                     " from the base: that looks like millimetres; name it robot_pose_mm");
+  if (mm && reach < 5)
+    throw InputError(where + ".robot_pose_mm is " + std::to_string(reach) +
+                     " mm from the base: that looks like metres; name it robot_pose_m");
+  if (std::hypot(p[3], p[4], p[5]) > 2 * M_PI + 1e-6)
+    throw InputError(where + "." + key +
+                     "'s rotation vector is longer than 2 pi: that looks like degrees; UR's "
+                     "rotation vector is in radians");
+  const double scale = mm ? 1e-3 : 1.0;
+  return {p[0] * scale, p[1] * scale, p[2] * scale, p[3], p[4], p[5]};
+}
+
 SamplesFile read_samples(const fs::path& path) {
   const json j = read_json(path, "samples file");
   const std::string w = path.string();
@@ -155,16 +184,7 @@ SamplesFile read_samples(const fs::path& path) {
     const std::string where = w + ": samples[" + std::to_string(i) + "]";
     const json& s = ss[i];
     SampleEntry e;
-    const auto p = numbers(field(s, "robot_pose", where), 6, where + ".robot_pose");
-    std::copy(p.begin(), p.end(), e.robot_pose.begin());
-    const double reach = std::hypot(p[0], p[1], p[2]);
-    if (reach > 5)
-      throw InputError(where + ".robot_pose is " + std::to_string(reach) +
-                       " from the base: that looks like millimetres; UR poses are in metres");
-    if (std::hypot(p[3], p[4], p[5]) > 2 * M_PI + 1e-6)
-      throw InputError(where +
-                       ".robot_pose's rotation vector is longer than 2 pi: that looks "
-                       "like degrees; UR's rotation vector is in radians");
+    e.robot_pose = sample_robot_pose(s, where);
     const bool has_image = s.contains("image"), has_corners = s.contains("corners");
     if (has_image == has_corners)
       throw InputError(where + ": give either \"image\" (a file) or \"corners\" (pixels), not " +
@@ -199,7 +219,7 @@ std::string samples_to_json(const SamplesFile& f, const fs::path& folder) {
   j["board"] = board_json(f.board);
   json ss = json::array();
   for (const SampleEntry& e : f.samples) {
-    json s = {{"robot_pose", std::vector<double>(e.robot_pose.begin(), e.robot_pose.end())}};
+    json s = {{"robot_pose_m", std::vector<double>(e.robot_pose.begin(), e.robot_pose.end())}};
     if (e.image) {
       const fs::path rel = e.image->lexically_relative(folder);
       s["image"] = (rel.empty() || *rel.begin() == "..") ? e.image->string() : rel.string();

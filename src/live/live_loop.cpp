@@ -56,12 +56,12 @@ struct SimulatedDisplay::Impl {
   }
 };
 
-SimulatedDisplay::SimulatedDisplay(double refresh_hz, double transport_s)
+SimulatedDisplay::SimulatedDisplay(double refresh_hz, Seconds transport)
     : impl_(std::make_unique<Impl>()) {
   if (!(refresh_hz >= 1 && refresh_hz <= 1000))
     throw InputError("the simulated display's refresh rate must be 1-1000 Hz");
   impl_->period_s = 1 / refresh_hz;
-  impl_->transport_s = transport_s;
+  impl_->transport_s = transport.count();
   impl_->reports.reserve(1 << 16);
   impl_->thread = std::thread([this] { impl_->run(); });
 }
@@ -254,7 +254,7 @@ FrameRecord LiveLoop::make_frame(std::uint64_t sequence, const Prediction& p,
     renderer_.render_vector(T, frame, s - spacing_ >= path_.start() ? &prev : nullptr,
                             s + spacing_ <= path_.end() ? &next : nullptr);
     rec.crossings = static_cast<std::uint32_t>(renderer_.last_contour().triangles_crossed);
-    if (newest && now - newest->arrival_host_s > scene_.predictor.max_age_s) ++sum.stale_lit;
+    if (newest && now - newest->arrival_host_s > scene_.predictor.max_age.count()) ++sum.stale_lit;
   }
   rec.ready_host_s = host_now_s();
   header.ready_host_ms = rec.ready_host_s * 1e3;
@@ -319,7 +319,7 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
   reports.reserve(4096);
   VectorFrame frame;
   LiveSummary sum;
-  DisplayTiming timing(o.display_latency_s);
+  DisplayTiming timing(o.display_latency.count());
   const double& latency_s = timing.latency_s;
   const double& hold_s = timing.hold_s;
   double last_ready_s = 0.0005;  // the previous frame's arrival -> ready, expected for this one
@@ -347,13 +347,14 @@ LiveSummary LiveLoop::run(PoseStream& stream, FrameSink& sink, const LiveOptions
 
   while (!(o.stop && o.stop->load())) {
     double now = host_now_s();
-    if (o.duration_s > 0 && now - start >= o.duration_s) break;
-    if (o.duration_s <= 0 && stream.finished(now)) break;
+    if (o.duration.count() > 0 && now - start >= o.duration.count()) break;
+    if (o.duration.count() <= 0 && stream.finished(now)) break;
     // Wait for the next pose, but not past the moment the newest one turns stale while lit: a
-    // stream that stops is dark max_age_s after its last pose (12 ms: within a display frame).
-    double deadline = now + o.idle_s;
+    // stream that stops is dark max_age after its last pose (12 ms: within a display frame).
+    double deadline = now + o.idle.count();
     if (newest && last_published_lit)
-      deadline = std::min(deadline, newest->arrival_host_s + scene_.predictor.max_age_s + 2e-4);
+      deadline =
+          std::min(deadline, newest->arrival_host_s + scene_.predictor.max_age.count() + 2e-4);
     std::optional<StreamSample> got = stream.wait_newer(seq_in, std::max(now, deadline));
     {
       // A wait that returned after its deadline (timed out, or with a pose that arrived while
@@ -586,6 +587,20 @@ std::vector<FrameRecord> read_frame_log(const std::string& path) {
     out.push_back(r);
   }
   return out;
+}
+
+LiveScene plan_scene(const PlanFile& plan, const Mesh& model, const FrameOptions& frame,
+                     bool uniform_brightness) {
+  LiveScene scene;
+  scene.model = &model;
+  scene.display = display_model(plan.display.name);
+  scene.display.spec = plan.display;
+  scene.stations = plan.stations;
+  scene.T_base_model = plan.T_base_model;
+  scene.frame = frame;
+  if (uniform_brightness)
+    scene.frame.uniform_spacing_m = uniform_reference(model, scene.display, plan.stations, frame);
+  return scene;
 }
 
 }  // namespace lightpaint

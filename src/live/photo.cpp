@@ -38,7 +38,7 @@ PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoO
 
 void check_photo_options(const PhotoOptions& o, bool has_pose_log, bool has_frame_log) {
   if (!has_frame_log) return;
-  if (has_pose_log || o.latency_s != 0 || o.prerendered || o.speed_ripple != 0)
+  if (has_pose_log || o.latency.count() != 0 || o.prerendered || o.speed_ripple != 0)
     throw InputError(
         "--frame-log is what happened: leave out --pose-log, --latency-ms, --prerendered and "
         "--speed-ripple (the frame log has the poses and the timing)");
@@ -84,7 +84,7 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
   e.occlusion = o.occlusion;
   e.uniform_brightness = o.uniform_brightness;
   e.kinetic = o.kinetic;
-  e.latency_s = o.latency_s;
+  e.latency_s = o.latency.count();
   e.prerendered = o.prerendered;
   e.speed_ripple = o.speed_ripple;
   e.ripple_hz = o.ripple_hz;

@@ -88,7 +88,7 @@ Prediction PlanPredictor::predict(double now_s, double latency_s) const {
   const Entry* o = &n;
   for (std::size_t k = 1; k < count_; ++k) {
     const Entry& e = history_[(head_ + kHistory - k) % kHistory];
-    if (n.t - e.t > options_.speed_window_s && o != &n) break;
+    if (n.t - e.t > options_.speed_window.count() && o != &n) break;
     o = &e;
   }
   const double dt = n.t - o->t;
@@ -116,10 +116,10 @@ Prediction PlanPredictor::predict(double now_s, double latency_s) const {
   } else if (!newest_.program_lit) {
     out.state = GateState::program_dark;
     out.reason = gate_state_name(out.state);
-  } else if (age > options_.max_age_s) {
+  } else if (age > options_.max_age.count()) {
     out.state = GateState::stale;
     std::snprintf(why, sizeof why, "the newest pose is %.1f ms old (at most %.1f)", age * 1e3,
-                  options_.max_age_s * 1e3);
+                  options_.max_age.count() * 1e3);
     out.reason = why;
   } else if (!out.on_plan) {
     out.state = GateState::off_plan;

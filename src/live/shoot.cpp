@@ -313,7 +313,7 @@ class ShootRun {
       if (reg == kRunUp && !runup_seen_) {
         runup_seen_ = true;
         // The shutter's command, its lead before the light (at once without a known run-up).
-        start_hook_at_ = now + (run_up_ ? std::max(0.0, *run_up_ - o_.shutter_lead_s) : 0.0);
+        start_hook_at_ = now + (run_up_ ? std::max(0.0, *run_up_ - o_.shutter_lead.count()) : 0.0);
         event(run_up_ ? "run-up begins" : "run-up begins (its length unknown)");
       }
       if (reg == kLit) start_hook_at_ = std::min(start_hook_at_, now);
@@ -354,18 +354,19 @@ class ShootRun {
     else if (o_.stop != nullptr && o_.stop->load())
       stop_because(ShootEnd::interrupted,
                    "the operator interrupted the shoot (Ctrl-C): the program was stopped");
-    else if (now - last_sample_host_ > o_.lost_after_s)
+    else if (now - last_sample_host_ > o_.lost_after.count())
       stop_because(ShootEnd::robot_lost,
-                   "the robot sent nothing for " + seconds_text(o_.lost_after_s) +
+                   "the robot sent nothing for " + seconds_text(o_.lost_after.count()) +
                        ": the shoot was stopped; check the network and the controller");
-    else if (!started_ && now - sent_at_ > o_.start_timeout_s)
+    else if (!started_ && now - sent_at_ > o_.start_timeout.count())
       stop_because(ShootEnd::timeout,
-                   "the program did not start within " + seconds_text(o_.start_timeout_s) +
+                   "the program did not start within " + seconds_text(o_.start_timeout.count()) +
                        " of sending it: is the arm in remote control, and is the program "
                        "valid? (lightpaint robot send prints the controller's answer)");
-    else if (now - sent_at_ > o_.timeout_s)
+    else if (now - sent_at_ > o_.timeout.count())
       stop_because(ShootEnd::timeout, "the program did not end within " +
-                                          seconds_text(o_.timeout_s) + " (--timeout): stopped it");
+                                          seconds_text(o_.timeout.count()) +
+                                          " (--timeout): stopped it");
   }
 
   void stop_because(ShootEnd end, std::string reason) {
@@ -399,14 +400,14 @@ class ShootRun {
 
   // The shutter commands may still be busy after the sweep (a camera downloading its picture).
   void wait_for_hooks() {
-    const double until = host_now_s() + o_.hook_timeout_s;
+    const double until = host_now_s() + o_.hook_timeout.count();
     while (!(start_hook_.poll() && end_hook_.poll()) && host_now_s() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     for (Hook* h : {&start_hook_, &end_hook_}) {
       if (!h->started()) continue;
       if (!h->poll()) {
         h->kill_now();
-        event("--on-" + h->run().event + " still ran " + seconds_text(o_.hook_timeout_s) +
+        event("--on-" + h->run().event + " still ran " + seconds_text(o_.hook_timeout.count()) +
               " after the sweep (--hook-timeout): stopped it");
       } else if (h->run().exit_status != 0) {
         event("--on-" + h->run().event + " ended with exit status " +
@@ -439,9 +440,10 @@ class ShootRun {
 
 ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
   require_urscript_program(o.script);
-  if (!(o.timeout_s > 0 && o.start_timeout_s > 0 && o.hook_timeout_s >= 0 && o.lost_after_s > 0))
+  if (!(o.timeout.count() > 0 && o.start_timeout.count() > 0 && o.hook_timeout.count() >= 0 &&
+        o.lost_after.count() > 0))
     throw InputError("the shoot's timeouts must be positive");
-  if (!(o.shutter_lead_s >= 0 && o.shutter_lead_s < 3600))
+  if (!(o.shutter_lead.count() >= 0 && o.shutter_lead.count() < 3600))
     throw InputError("the shutter's lead must be 0-3600 s");
   ShootRun shoot(loop, sink, o);
   shoot.connect_and_check();

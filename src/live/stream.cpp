@@ -25,7 +25,7 @@ void sleep_until_host(double host_s) {
 ScheduledStream::ScheduledStream(ScheduledSource source, ScheduledStreamOptions options)
     : options_(std::move(options)) {
   if (source.size() == 0) throw InputError("the pose schedule is empty");
-  if (!(options_.delay_s >= 0) || !(options_.jitter_s >= 0) ||
+  if (!(options_.delay.count() >= 0) || !(options_.jitter.count() >= 0) ||
       !(options_.drop_rate >= 0 && options_.drop_rate < 1))
     throw InputError("the injected delay and jitter must be >= 0 and the drop rate in [0, 1)");
   samples_ = source.samples();
@@ -37,8 +37,8 @@ ScheduledStream::ScheduledStream(ScheduledSource source, ScheduledStreamOptions 
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const bool dropped = options_.drop_rate > 0 && u(rng) < options_.drop_rate;
     arrival_[i] = dropped ? std::numeric_limits<double>::infinity()
-                          : start_host_ + (samples_[i].t_s - t0_) + options_.delay_s +
-                                options_.jitter_s * u(rng);
+                          : start_host_ + (samples_[i].t_s - t0_) + options_.delay.count() +
+                                options_.jitter.count() * u(rng);
   }
   by_arrival_.resize(samples_.size());
   std::iota(by_arrival_.begin(), by_arrival_.end(), std::size_t{0});
@@ -93,7 +93,8 @@ std::optional<LivePose> ScheduledStream::truth(double host_s) const {
 }
 
 bool ScheduledStream::finished(double host_s) const {
-  return controller_time(host_s) > samples_.back().t_s + options_.delay_s + options_.jitter_s;
+  return controller_time(host_s) >
+         samples_.back().t_s + options_.delay.count() + options_.jitter.count();
 }
 
 std::unique_ptr<RtdeStream> connect_rtde_stream(

@@ -433,11 +433,10 @@ DisplayClient WebDisplay::client() const {
   return impl_->client;
 }
 
-bool WebDisplay::wait_for_display(double timeout_s, bool armed) const {
+bool WebDisplay::wait_for_display(Seconds timeout, bool armed) const {
   std::unique_lock lock(impl_->mutex);
-  return impl_->changed.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
-    return impl_->client.connected && (!armed || impl_->client.armed);
-  });
+  return impl_->changed.wait_for(
+      lock, timeout, [&] { return impl_->client.connected && (!armed || impl_->client.armed); });
 }
 
 void WebDisplay::set_status(const std::string& json) {

@@ -411,8 +411,12 @@ TEST(CliCalibrate, poses_suggests_the_count_asked_for) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["count"], 12);
-  EXPECT_EQ(j["robot_poses"].size(), 12u);
-  EXPECT_EQ(j["robot_poses"][0].size(), 6u);
+  EXPECT_EQ(j["robot_poses_m"].size(), 12u);
+  EXPECT_EQ(j["robot_poses_m"][0].size(), 6u);
+  EXPECT_LT(
+      std::hypot(j["robot_poses_m"][0][0].get<double>(), j["robot_poses_m"][0][1].get<double>(),
+                 j["robot_poses_m"][0][2].get<double>()),
+      3.0);  // metres, as the key says
   // Positions in millimetres, as everywhere: a pose typed in metres (the old unit) is refused
   // with the conversion, and the old distance flags (metres) give the same poses as the new.
   r = run("calibrate poses --camera " + (dir / "camera.json").string() +
@@ -427,8 +431,8 @@ TEST(CliCalibrate, poses_suggests_the_count_asked_for) {
   const Result mm =
       run(base + "--near-mm 700 --far-mm 1100 --out " + (dir / "new.json").string() + " --json");
   ASSERT_EQ(mm.code, 0) << mm.err;
-  EXPECT_EQ(nlohmann::json::parse(r.out)["robot_poses"],
-            nlohmann::json::parse(mm.out)["robot_poses"]);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["robot_poses_m"],
+            nlohmann::json::parse(mm.out)["robot_poses_m"]);
   fs::remove_all(dir);
 }
 

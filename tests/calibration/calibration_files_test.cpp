@@ -103,6 +103,37 @@ TEST(SamplesFileInput, robot_pose_in_millimetres) {
   EXPECT_NE(error_reading(j).find("looks like millimetres"), std::string::npos);
 }
 
+// The unit is in the key: millimetres as the pendant shows them, metres as the controller reports
+// them (and the old key, robot_pose, as metres); the same pose either way.
+TEST(SamplesFile, robot_pose_in_millimetres_or_metres_by_its_key) {
+  const fs::path d = temp_dir();
+  json j = good_samples();
+  j["samples"][0].erase("robot_pose");
+  j["samples"][0]["robot_pose_mm"] = {500, 100, 300, 0, 3.14, 0};
+  j["samples"][1].erase("robot_pose");
+  j["samples"][1]["robot_pose_m"] = {0.5, 0.1, 0.3, 0, 3.0, 0.1};
+  const SamplesFile f = read_samples(write(d, "samples.json", j.dump()));
+  const URPose want{0.5, 0.1, 0.3, 0, 3.14, 0};
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(f.samples[0].robot_pose[k], want[k], 1e-12);
+  EXPECT_DOUBLE_EQ(f.samples[1].robot_pose[2], 0.3);
+  // Written back with the unit in the key.
+  const json back = json::parse(samples_to_json(f, d));
+  EXPECT_TRUE(back["samples"][0].contains("robot_pose_m"));
+  EXPECT_FALSE(back["samples"][0].contains("robot_pose"));
+}
+
+TEST(SamplesFileInput, robot_pose_unit_contradicting_its_key_or_given_twice) {
+  json j = good_samples();
+  j["samples"][0].erase("robot_pose");
+  j["samples"][0]["robot_pose_mm"] = {0.5, 0.1, 0.3, 0, 3.14, 0};
+  EXPECT_NE(error_reading(j).find("looks like metres"), std::string::npos);
+  j["samples"][0]["robot_pose_m"] = {0.5, 0.1, 0.3, 0, 3.14, 0};
+  EXPECT_NE(error_reading(j).find("not both"), std::string::npos);
+  j["samples"][0].erase("robot_pose_mm");
+  j["samples"][0].erase("robot_pose_m");
+  EXPECT_NE(error_reading(j).find("robot_pose_mm"), std::string::npos);  // none: say how
+}
+
 TEST(SamplesFileInput, robot_rotation_in_degrees) {
   json j = good_samples();
   j["samples"][0]["robot_pose"] = {0.5, 0.1, 0.3, 0, 180, 0};

@@ -48,10 +48,10 @@ struct Fixture {
 // The sweep at 20 mm/s, poses at 500 Hz arriving 50 ms late, on a simulated 60 Hz display.
 LiveSummary run_delayed(LiveLoop& loop, bool predict) {
   ScheduledStreamOptions so;
-  so.delay_s = 0.050;
+  so.delay = std::chrono::milliseconds(50);
   ScheduledStream stream(
       plan_speed_source(loop.path(), 0.020, loop.lit_start(), loop.lit_end(), 500), so);
-  SimulatedDisplay display(60, 0.002);
+  SimulatedDisplay display(60, std::chrono::milliseconds(2));
   LiveOptions o;
   o.auto_latency = true;
   o.predict = predict;
@@ -127,7 +127,7 @@ TEST(LiveLoop, a_stream_that_stops_is_dark_within_a_frame_and_lit_again_when_it_
   Fixture f;
   LiveLoop loop(f.scene);
   ScheduledStream stream(with_gap(loop.path(), 0.8, 1.2));
-  SimulatedDisplay display(60, 0.002);
+  SimulatedDisplay display(60, std::chrono::milliseconds(2));
   std::vector<std::pair<GateState, std::string>> changes;
   LiveOptions o;
   o.on_state = [&](double, GateState s, const std::string& why) { changes.emplace_back(s, why); };
@@ -169,7 +169,7 @@ TEST(LiveLoop, dark_while_the_program_says_dark_or_the_arm_stops) {
     samples.push_back(p);
   }
   ScheduledStream stream{ScheduledSource(samples)};
-  SimulatedDisplay display(60, 0.002);
+  SimulatedDisplay display(60, std::chrono::milliseconds(2));
   loop.run(stream, display, LiveOptions{});
   for (const FrameRecord& r : loop.records()) {
     if (r.pose_t_s < 0.2 - 1e-9) {
@@ -205,7 +205,7 @@ TEST(LiveLoop, kinetic_the_fixed_display_shows_the_plane_the_moving_camera_stand
   }
   ScheduledStream stream(
       plan_speed_source(loop.path(), 0.06, loop.lit_start(), loop.lit_end(), 500));
-  SimulatedDisplay display(60, 0.002);
+  SimulatedDisplay display(60, std::chrono::milliseconds(2));
   const LiveSummary sum = loop.run(stream, display, LiveOptions{});
   ASSERT_GT(sum.lit, 300u);
   std::size_t inside = 0, outside = 0;
@@ -287,7 +287,7 @@ TEST(FrameLog, written_and_read_back_and_bad_lines_named) {
   LiveLoop loop(f.scene);
   ScheduledStream stream(
       plan_speed_source(loop.path(), 0.06, loop.lit_start(), loop.lit_end(), 500));
-  SimulatedDisplay display(60, 0.002);
+  SimulatedDisplay display(60, std::chrono::milliseconds(2));
   loop.run(stream, display, LiveOptions{});
   const auto dir = std::filesystem::temp_directory_path() / "lightpaint-framelog-test";
   std::filesystem::create_directories(dir);

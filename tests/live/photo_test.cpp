@@ -82,9 +82,9 @@ TEST(Photo, options_that_contradict_each_other_are_refused) {
   PhotoOptions o;
   FrameRecord r;
   o.frame_log.push_back(r);
-  o.latency_s = 0.03;
+  o.latency = std::chrono::milliseconds(30);
   EXPECT_THROW(simulate_photo(s.plan, s.ball, o), InputError);
-  o.latency_s = 0;
+  o.latency = Seconds(0);
   o.kinetic = true;
   EXPECT_THROW(check_photo_options(o, false, true), InputError);
   o.kinetic = false;

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/robot/placement.hpp"
+#include "lightpaint/robot/sweep_json.hpp"
 #include "lightpaint/robot/urscript.hpp"
 #include "lightpaint/robot/urscript_program.hpp"
 #include "robot_test_util.hpp"
@@ -409,6 +411,33 @@ TEST(Sweep, malformed_input_is_an_input_error) {
   SweepOptions o;
   o.slow_factor = 2;
   EXPECT_THROW(plan_robot_sweep(ur_arm("ur10"), test::sweep_input(arc()), o), InputError);
+}
+
+}  // namespace
+}  // namespace lightpaint
+
+namespace lightpaint {
+namespace {
+
+// The figures as JSON carry the sweep's numbers in the units their keys name.
+TEST(SweepJson, the_figures_are_in_the_units_of_their_keys) {
+  const Sweep sw = test::sweep_for(arc(), "ur10e");
+  const nlohmann::json j = sweep_json(sw);
+  EXPECT_EQ(j["robot"], sw.arm.name);
+  EXPECT_EQ(j["mode"], "light-painting");
+  EXPECT_EQ(j["feasible"].get<bool>(), sw.problems.empty());
+  EXPECT_DOUBLE_EQ(j["lit_speed_mm_s"].get<double>(), sw.figures.lit_speed_m_s * 1000);
+  EXPECT_DOUBLE_EQ(j["min_height_mm"].get<double>(), sw.figures.min_height_m * 1000);
+  ASSERT_EQ(j["start_joints_deg"].size(), 6u);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(j["start_joints_deg"][i].get<double>(), sw.samples.front().q[i] * 180 / M_PI, 1e-9);
+  double fastest = 0;
+  for (int i = 0; i < 6; ++i) fastest = std::max(fastest, j["joint_speed_deg_s"][i].get<double>());
+  EXPECT_DOUBLE_EQ(j["max_joint_speed_deg_s"].get<double>(), fastest);
+  EXPECT_NEAR(j["sample_hz"].get<double>(), 1 / sw.sample_dt, 1e-9);
+  Sweep open = sw;
+  open.figures.min_clearance.distance_m = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(sweep_json(open)["min_clearance_mm"].is_null());  // nothing was near
 }
 
 }  // namespace

@@ -311,3 +311,33 @@ TEST(OctreeLevel, follows_the_measured_level_study) {
 
 }  // namespace
 }  // namespace lightpaint
+
+namespace lightpaint {
+namespace {
+
+// The plane z = 0.5 through the unit cube: one closed square, drawn as one polygon of its corners
+// in the plane's coordinates, in a picture 5 % larger than the square.
+TEST(ContourSvg, a_square_cut_is_one_polygon_in_a_picture_with_its_margin) {
+  const Mesh cube = shapes::box(Vec3d(0, 0, 0), Vec3d(1, 1, 1));
+  const Plane plane = Plane::from_normal_offset(Vec3d::UnitZ(), 0.5);
+  Slicer slicer(cube);
+  Contour c;
+  slicer.slice(plane, c);
+  const std::string svg = contour_svg(c, plane);
+  EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
+  std::size_t polygons = 0;
+  for (std::size_t at = svg.find("<polygon"); at != std::string::npos;
+       at = svg.find("<polygon", at + 1))
+    ++polygons;
+  EXPECT_EQ(polygons, 1u);
+  EXPECT_EQ(svg.find("<polyline"), std::string::npos);
+  EXPECT_NE(svg.find(" 1.1 1.1\""), std::string::npos) << svg;  // viewBox: 1 + 2 x 5 %
+  EXPECT_NE(svg.find("height=\"800\""), std::string::npos);     // a square picture
+  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
+  // Nothing cut: still a picture, empty.
+  slicer.slice(Plane::from_normal_offset(Vec3d::UnitZ(), 5), c);
+  EXPECT_EQ(contour_svg(c, plane).find("<polygon"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lightpaint

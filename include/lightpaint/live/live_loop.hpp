@@ -11,9 +11,11 @@
 #include <vector>
 
 #include "lightpaint/core/mesh.hpp"
+#include "lightpaint/core/seconds.hpp"
 #include "lightpaint/core/station.hpp"
 #include "lightpaint/live/predictor.hpp"
 #include "lightpaint/live/stream.hpp"
+#include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/render/exposure.hpp"
 #include "lightpaint/render/frame.hpp"
 
@@ -43,11 +45,11 @@ class FrameSink {
 };
 
 /// A display without a screen, for tests and benchmarks: it refreshes at `refresh_hz`, and at each
-/// refresh shows the newest frame published at least `transport_s` before (as a display fed over a
+/// refresh shows the newest frame published at least `transport` before (as a display fed over a
 /// link of that delay would).
 class SimulatedDisplay final : public FrameSink {
  public:
-  explicit SimulatedDisplay(double refresh_hz = 60, double transport_s = 0.002);
+  explicit SimulatedDisplay(double refresh_hz = 60, Seconds transport = Seconds(0.002));
   ~SimulatedDisplay() override;
   void publish(std::uint64_t sequence, const std::vector<std::uint8_t>& message) override;
   void take_reports(std::vector<SinkReport>& out) override;
@@ -78,16 +80,22 @@ struct LiveScene {
   std::optional<Kinetic> kinetic;
 };
 
+/// The scene of a plan: its model (`model`, in metres: the file's coordinates times plan.scale,
+/// which must outlive the scene), display, stations and placement, drawn with `frame`; with
+/// `uniform_brightness`, frame.uniform_spacing_m is set from the plan's lit contours.
+LiveScene plan_scene(const PlanFile& plan, const Mesh& model, const FrameOptions& frame = {},
+                     bool uniform_brightness = false);
+
 struct LiveOptions {
   /// From the moment a frame is ready to the moment it is lit (transport, the page, scan-out):
   /// given, or measured from the sink's presentation reports when auto_latency.
-  double display_latency_s = 0.025;
+  Seconds display_latency{0.025};
   bool auto_latency = false;
-  bool predict = true;    ///< false: show the measured pose as it is (for comparison)
-  double duration_s = 0;  ///< stop after this long (0: when the stream ends, or on stop)
+  bool predict = true;  ///< false: show the measured pose as it is (for comparison)
+  Seconds duration{0};  ///< stop after this long (0: when the stream ends, or on stop)
   /// Without a new sample, the gate is judged again at least this often (a stream that stops
   /// blanks the display within this).
-  double idle_s = 1.0 / 120;
+  Seconds idle{1.0 / 120};
   std::size_t expected_frames = 0;  ///< the frame log is reserved for this many
   /// Run the loop's thread at a real-time priority (SCHED_FIFO) where the system allows it
   /// (root, CAP_SYS_NICE or an rtprio limit): it then wakes on time under load.

@@ -27,7 +27,8 @@ struct PhotoOptions {
   View view = View::three_quarter;
   FrameOptions frame;  ///< the display's frames (mode, colour, line width)
   bool occlusion = false, uniform_brightness = false, kinetic = false, prerendered = false;
-  double latency_s = 0, speed_ripple = 0, ripple_hz = 1.5;
+  Seconds latency{0};  ///< the display's lag behind the pose (a pose log's or a plan's)
+  double speed_ripple = 0, ripple_hz = 1.5;
   double calib_error_deg = 0, calib_error_mm = 0;  ///< the display's mount off by this
   double contrast = 0, peak_nits = 0;              ///< 0: the display preset's
   double ev = 0;                                   ///< exposure compensation, stops

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "lightpaint/core/pose.hpp"
+#include "lightpaint/core/seconds.hpp"
 #include "lightpaint/robot/sweep.hpp"
 
 namespace lightpaint {
@@ -25,8 +26,8 @@ struct LivePose {
 struct PredictorOptions {
   double on_plan_m = 0.002;                     ///< the pose must be this near the plan's path...
   double on_plan_rad = std::numbers::pi / 180;  ///< ...and turned at most this
-  double max_age_s = 0.012;       ///< the newest pose no older than this (6 periods at 500 Hz)
-  double speed_window_s = 0.040;  ///< the speed is measured over the samples of this window
+  Seconds max_age{0.012};       ///< the newest pose no older than this (6 periods at 500 Hz)
+  Seconds speed_window{0.040};  ///< the speed is measured over the samples of this window
 };
 
 /// Why the display is lit or dark (each a distinct state, logged when it changes).

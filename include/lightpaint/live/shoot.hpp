@@ -19,18 +19,18 @@ struct ShootOptions {
   std::uint16_t rtde_port = 30004, script_port = 30002, dashboard_port = 29999;
   double frequency_hz = 500;  ///< RTDE rate (125 on a CB3: asked again at 125 when refused)
   std::string script;         ///< the URScript program (lightpaint program's)
-  /// Shell commands (/bin/sh -c) for the camera: the first `shutter_lead_s` before the light
+  /// Shell commands (/bin/sh -c) for the camera: the first `shutter_lead` before the light
   /// begins (the display still dark, so that a shutter's lag does not cut the light's start; the
   /// time comes from the program's servo steps between its run-up and lit markers, or at the
   /// run-up's start when the program has none), the second when the lit part ends, or when the
   /// shoot is stopped after the first ran.
   std::string on_lit_start, on_lit_end;
-  double shutter_lead_s = 1.0;
-  double start_timeout_s = 15;  ///< the program must be running by then
-  double timeout_s = 600;       ///< the whole program
-  double hook_timeout_s = 120;  ///< after the sweep, how long the shutter commands may still run
-  double lost_after_s = 2;      ///< the robot silent this long: the shoot is stopped
-  LiveOptions live;             ///< its stop is the shoot's own (set `stop` below instead)
+  Seconds shutter_lead{1.0};
+  Seconds start_timeout{15};  ///< the program must be running by then
+  Seconds timeout{600};       ///< the whole program
+  Seconds hook_timeout{120};  ///< after the sweep, how long the shutter commands may still run
+  Seconds lost_after{2};      ///< the robot silent this long: the shoot is stopped
+  LiveOptions live;           ///< its stop is the shoot's own (set `stop` below instead)
   const std::atomic<bool>* stop = nullptr;              ///< the operator's interrupt (Ctrl-C)
   std::function<void(const std::string&)> say;          ///< progress messages, one line each
   std::function<void(const LiveSummary&)> on_progress;  ///< about once a second

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "lightpaint/core/seconds.hpp"
 #include "lightpaint/live/pose_source.hpp"
 #include "lightpaint/robot/rtde_client.hpp"
 
@@ -45,8 +46,8 @@ class PoseStream {
 };
 
 struct ScheduledStreamOptions {
-  double delay_s = 0;    ///< every sample arrives this much after it was measured
-  double jitter_s = 0;   ///< plus a uniform random delay up to this
+  Seconds delay{0};      ///< every sample arrives this much after it was measured
+  Seconds jitter{0};     ///< plus a uniform random delay up to this
   double drop_rate = 0;  ///< the probability that a sample never arrives
   unsigned seed = 1;
   double start_host_s = 0;  ///< when the first sample is measured (0: at construction)

@@ -49,7 +49,7 @@ class WebDisplay final : public FrameSink {
   std::string operator_url() const;
   DisplayClient client() const;
   /// Waits until a display page is connected (and armed, when `armed`); false on timeout.
-  bool wait_for_display(double timeout_s, bool armed) const;
+  bool wait_for_display(Seconds timeout, bool armed) const;
   /// The operator page's figures (a JSON object), replaced whenever the loop reports.
   void set_status(const std::string& json);
 

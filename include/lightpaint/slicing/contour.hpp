@@ -1,7 +1,9 @@
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "lightpaint/core/plane.hpp"
 #include "lightpaint/core/polyline.hpp"
 
 namespace lightpaint {
@@ -45,5 +47,9 @@ struct Contour {
   std::size_t closed_count() const;
   double length() const;
 };
+
+/// The contour as an SVG picture, 800 px wide: light blue lines on black, drawn in the plane's own
+/// coordinates (u, v: an orthonormal basis of the plane, v up), with a 5 % margin.
+std::string contour_svg(const Contour& contour, const Plane& plane);
 
 }  // namespace lightpaint

@@ -1,0 +1,114 @@
+#include "lightpaint/live/live_json.hpp"
+
+#include <cmath>
+
+namespace lightpaint {
+namespace {
+
+nlohmann::json number_or_null(double v) {
+  return std::isnan(v) ? nlohmann::json() : nlohmann::json(v);
+}
+
+}  // namespace
+
+nlohmann::json percentiles_json(const Percentiles& p) {
+  return {{"p50", p.p50}, {"p90", p.p90}, {"p99", p.p99}, {"max", p.max}, {"count", p.count}};
+}
+
+nlohmann::json live_summary_json(const LiveSummary& s) {
+  return {{"seconds", s.seconds},
+          {"samples", s.samples},
+          {"pose_hz", s.seconds > 0 ? static_cast<double>(s.samples) / s.seconds : 0},
+          {"frames", s.frames},
+          {"lit", s.lit},
+          {"dark", s.dark},
+          {"sent", s.sent},
+          {"presented", s.presented},
+          {"superseded", s.superseded},
+          {"late", s.late},
+          {"stale_lit", s.stale_lit},
+          {"state_changes", s.state_changes},
+          {"realtime_priority", s.realtime},
+          {"late_wakes", s.late_wakes},
+          {"max_late_wake_ms", s.max_late_wake_ms},
+          {"ready_ms", percentiles_json(s.ready_ms)},
+          {"photon_ms", percentiles_json(s.photon_ms)},
+          {"bytes_per_lit_frame", percentiles_json(s.bytes)},
+          {"display_latency_ms", s.display_latency_ms},
+          {"hold_ms", s.hold_ms},
+          {"mean_displacement_mm", number_or_null(s.mean_displacement_mm)},
+          {"max_displacement_mm", number_or_null(s.max_displacement_mm)},
+          {"mean_uncompensated_mm", number_or_null(s.mean_uncompensated_mm)}};
+}
+
+nlohmann::json window_json(const WindowFigures& wf) {
+  return {{"presents", wf.presents},     {"missed_refreshes", wf.missed_refreshes},
+          {"refresh_hz", wf.refresh_hz}, {"vsync", wf.vsync},
+          {"width_px", wf.width},        {"height_px", wf.height},
+          {"driver", wf.driver}};
+}
+
+nlohmann::json operator_status_json(const LiveSummary& s, const OperatorStatus& status) {
+  return {{"source", status.source},
+          {"robot_connected", status.robot_connected},
+          {"display", status.display},
+          {"latency_mode", status.latency_measured ? "measured" : "given"},
+          {"pose_hz", s.seconds > 0 ? static_cast<double>(s.samples) / s.seconds : 0},
+          {"frames", s.frames},
+          {"lit", s.lit},
+          {"dark", s.dark},
+          {"late", s.late},
+          {"presented", s.presented},
+          {"superseded", s.superseded},
+          {"display_latency_ms", s.display_latency_ms},
+          {"state", status.state},
+          {"reason", status.reason},
+          {"ready_p50_ms", s.ready_ms.p50},
+          {"ready_p99_ms", s.ready_ms.p99},
+          {"photon_p50_ms", s.photon_ms.p50},
+          {"photon_p99_ms", s.photon_ms.p99},
+          {"bytes_p50", s.bytes.p50},
+          {"seconds", s.seconds}};
+}
+
+nlohmann::json shoot_result_json(const ShootResult& r) {
+  nlohmann::json j;
+  j["end"] = shoot_end_name(r.end);
+  j["reason"] = r.reason;
+  j["controller"] = r.controller;
+  j["live"] = live_summary_json(r.live);
+  auto since = [&](double t) {
+    return t > 0 && r.program_started_host_s > 0 ? nlohmann::json(t - r.program_started_host_s)
+                                                 : nlohmann::json();
+  };
+  j["lit_start_s"] = since(r.lit_start_host_s);
+  j["lit_end_s"] = since(r.lit_end_host_s);
+  j["lit_duration_s"] = r.lit_end_host_s > r.lit_start_host_s
+                            ? nlohmann::json(r.lit_end_host_s - r.lit_start_host_s)
+                            : nlohmann::json();
+  nlohmann::json hooks = nlohmann::json::array();
+  for (const HookRun& h : r.hooks)
+    hooks.push_back({{"event", h.event},
+                     {"command", h.command},
+                     {"started_s", since(h.started_host_s)},
+                     {"seconds", h.ended_host_s > 0 ? h.ended_host_s - h.started_host_s : -1.0},
+                     {"exit_status", h.exit_status},
+                     // How long the shutter had between the command's start and the light.
+                     {"lead_s", r.lit_start_host_s > 0 && h.event == "lit-start"
+                                    ? nlohmann::json(r.lit_start_host_s - h.started_host_s)
+                                    : nlohmann::json()}});
+  j["hooks"] = hooks;
+  j["events"] = r.events;
+  j["samples"] = r.states.size();
+  return j;
+}
+
+nlohmann::json follow_json(const FollowFigures& f) {
+  return {{"max_mm", f.max_mm},
+          {"mean_mm", f.mean_mm},
+          {"max_deg", f.max_deg},
+          {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
+          {"worst_window_speed_mm_s", f.worst_window_speed_m_s * 1000}};
+}
+
+}  // namespace lightpaint

@@ -1,0 +1,59 @@
+#include "lightpaint/robot/sweep_json.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace lightpaint {
+
+nlohmann::json sweep_json(const Sweep& sw) {
+  constexpr double kDeg = std::numbers::pi / 180;
+  const SweepFigures& f = sw.figures;
+  nlohmann::json per_joint = nlohmann::json::array(), accel = nlohmann::json::array(),
+                 start = nlohmann::json::array();
+  double max_joint = 0;
+  for (int i = 0; i < 6; ++i) {
+    per_joint.push_back(f.max_joint_speed[i] / kDeg);
+    accel.push_back(f.max_joint_accel[i]);
+    max_joint = std::max(max_joint, f.max_joint_speed[i] / kDeg);
+    if (!sw.samples.empty()) start.push_back(sw.samples.front().q[i] / kDeg);
+  }
+  return {
+      {"robot", sw.arm.name},
+      {"mode", sw.mode == SweepMode::kinetic ? "kinetic" : "light-painting"},
+      {"reachable", f.reachable},
+      {"feasible", sw.problems.empty()},
+      {"problems", sw.problems},
+      {"duration_s", f.duration_s},
+      {"lit_duration_s", f.lit_duration_s},
+      {"run_up_s", f.run_up_s},
+      {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
+      {"max_tcp_speed_mm_s", f.max_tcp_speed_m_s * 1000},
+      {"max_tcp_accel_m_s2", f.max_tcp_accel_m_s2},
+      {"max_joint_speed_deg_s", max_joint},
+      {"joint_speed_deg_s", per_joint},
+      {"joint_speed_fraction", f.max_joint_speed_fraction},
+      {"joint_accel_rad_s2", accel},
+      {"min_singularity_margin", f.min_singularity_margin},
+      {"singularity",
+       {{"wrist_deg", f.min_margin.wrist_rad / kDeg},
+        {"elbow_deg", f.min_margin.elbow_rad / kDeg},
+        {"shoulder_mm", f.min_margin.shoulder_m * 1000}}},
+      {"min_height_mm", f.min_height_m * 1000},
+      {"min_clearance_mm", std::isfinite(f.min_clearance.distance_m)
+                               ? nlohmann::json(f.min_clearance.distance_m * 1000)
+                               : nlohmann::json()},
+      {"clearance_pair", {f.min_clearance.a, f.min_clearance.b}},
+      {"clearance_at_mm", f.min_clearance_s_m * 1000},
+      {"camera_checked", sw.camera_checked},
+      {"branch",
+       {{"index", f.branch},
+        {"name", f.branch_name},
+        {"reason", f.branch_reason},
+        {"continuous", f.branches_continuous}}},
+      {"start_joints_deg", start},
+      {"sample_hz", sw.sample_dt > 0 ? 1 / sw.sample_dt : 0},
+  };
+}
+
+}  // namespace lightpaint
