@@ -776,6 +776,8 @@ PolynomialCurve through(const std::vector<Vec3d>& ctrl) {
   return PolynomialCurve::fit(ctrl, static_cast<int>(ctrl.size()) - 1);
 }
 
+constexpr double kRefineFullBudgetTriangles = 20000;
+
 // The coarse search judges paths by the proxy's cross-sections at 80 stations, which miss a
 // little of the model (on the dragon, 2% of A_c). Refine its result on the model itself, by its
 // cross-sections and where the display passes each vertex (which does not depend on the station
@@ -793,15 +795,39 @@ std::vector<Vec3d> refine_on_model(const SweepInputs& in, const OBB& obb,
   double fine = fine_cost(refined);
   const double first = fine;
   const Vec3d dirs[3] = {obb.axes.col(1), obb.axes.col(2), obb.axes.col(0)};
+  // An evaluation costs in proportion to the model's triangles: above 20,000 the budget shrinks
+  // with them (down to 80), so that a large model's plan stays within its time (52k: 4.4 s).
+  const double triangles = static_cast<double>(in.mesh->triangles.size());
+  const int budget =
+      std::max(std::min(80, o.refine_evaluations),
+               static_cast<int>(o.refine_evaluations *
+                                std::min(1.0, kRefineFullBudgetTriangles / triangles)));
   const int used = pattern_search(
-      refined, fine, dirs, 0.02 * o.size_m, 0.001 * o.size_m, o.refine_evaluations, fine_cost,
-      [&](int u) {
-        in.report("refining", std::min(1.0, static_cast<double>(u) / o.refine_evaluations));
-      });
+      refined, fine, dirs, 0.02 * o.size_m, 0.001 * o.size_m, budget, fine_cost,
+      [&](int u) { in.report("refining", std::min(1.0, static_cast<double>(u) / budget)); });
   gain = 1;
   if (!(std::isfinite(first) && fine < first)) return {};
+  // The search may have pushed the path to where it folds between the refinement's stations but
+  // not at the frame spacing's: then back off toward the start, to the last point that does not
+  // fold at the frame spacing (bisection; the start itself is judged later, as any candidate).
+  int backed = 0;
+  if (!evaluate_curve(in, through(refined), 0).valid) {
+    double lo = 0, hi = 1;
+    for (int k = 0; k < 5; ++k, ++backed) {
+      const double t = 0.5 * (lo + hi);
+      std::vector<Vec3d> mid(start.size());
+      for (std::size_t i = 0; i < mid.size(); ++i) mid[i] = start[i] + t * (refined[i] - start[i]);
+      (evaluate_curve(in, through(mid), 0).valid ? lo : hi) = t;
+    }
+    if (lo == 0) return {};
+    for (std::size_t i = 0; i < refined.size(); ++i)
+      refined[i] = start[i] + lo * (refined[i] - start[i]);
+    fine = fine_cost(refined);
+    if (!(fine < first)) return {};
+  }
   gain = fine / first;
-  note = "refined on the model (" + std::to_string(used) + " evaluations): display area " +
+  note = "refined on the model (" + std::to_string(used) + " evaluations" +
+         (backed ? ", backed off where it folded at the frame spacing" : "") + "): display area " +
          std::to_string(first * 1e6) + " -> " + std::to_string(fine * 1e6) + " mm2";
   return refined;
 }

@@ -504,14 +504,16 @@ class PaintedLight {
     }
   }
 
-  /// Whether light fell in p's fine cell or within a quarter cell of it along an axis (a sample
-  /// near a cell's face whose light fell just across it).
+  /// Whether light fell within about a fine cell of p: in one of the eight cells nearest it (p
+  /// moved by half a cell along each axis both ways). A surface that crosses only a corner of
+  /// p's own cell may have no painted pixel there though light lies 0.1 mm away; before, only
+  /// the six faces were looked across, a quarter cell, and such a sample counted as a gap.
   bool lit_near(const Vec3d& p) const {
-    bool lit_here = lit_cells_.get(p);
-    for (int axis = 0; axis < 3 && !lit_here; ++axis)
-      for (int sign = -1; sign <= 1 && !lit_here; sign += 2)
-        lit_here = lit_cells_.get(p + sign * 0.25 * lit_cell_ * Vec3d::Unit(axis));
-    return lit_here;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3d step(corner & 1 ? 0.5 : -0.5, corner & 2 ? 0.5 : -0.5, corner & 4 ? 0.5 : -0.5);
+      if (lit_cells_.get(p + lit_cell_ * step)) return true;
+    }
+    return false;
   }
   const std::vector<double>& cell_energy() const { return cell_energy_; }
   double mean_displacement_mm() const {

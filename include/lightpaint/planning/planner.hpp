@@ -46,9 +46,12 @@ struct PlanOptions {
   int optimize_evaluations = 250;   ///< per start (four starts)
   int optimize_control_points = 4;  ///< the optimised curve interpolates this many (a cubic: 4)
   /// Then refined on the model itself (not the skeleton's proxy), on this many stations, within
-  /// this many evaluations (0: not refined).
+  /// this many evaluations (0: not refined). The search ends earlier when its step is down to
+  /// 0.1 % of the size; 300 lets it get there on the bundled models (80 stopped it short: the
+  /// elephant's gamma 0.847 against 0.822, docs/planning.md). Models over 20,000 triangles get
+  /// a budget shrunk in proportion (not under 80): each evaluation slices the whole model.
   int refine_stations = 80;
-  int refine_evaluations = 80;
+  int refine_evaluations = 300;
   Eigen::Vector3d model_position_m{0.6, 0.0, 0.3};  ///< where the model's OBB centre goes in base
   /// The model's axis that points up in the robot's base frame (base +z): the model is turned
   /// by the smallest rotation that takes it there. Many files are y-up (the bundled dragon).
