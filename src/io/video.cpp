@@ -210,7 +210,9 @@ void write_video(const fs::path& path, const VideoOptions& options, std::size_t 
   if (!(options.fps >= 1 && options.fps <= 1000))
     throw InputError("a video's frame rate is 1 to 1000 per second");
   if (count == 0) throw InputError("a video needs at least one frame");
-  av_log_set_level(AV_LOG_ERROR);
+  // libx264 reports its settings at FFmpeg's default level (info) on stderr; quieter, unless the
+  // program chose a level of its own.
+  if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_WARNING);
   write_atomically(path, [&](const fs::path& tmp) {
     Encoder encoder(tmp, path, options);
     for (std::size_t i = 0; i < count; ++i) {

@@ -776,7 +776,7 @@ PolynomialCurve through(const std::vector<Vec3d>& ctrl) {
   return PolynomialCurve::fit(ctrl, static_cast<int>(ctrl.size()) - 1);
 }
 
-constexpr double kRefineFullBudgetTriangles = 20000;
+constexpr double kRefineFullBudgetTriangles = 10000;
 
 // The coarse search judges paths by the proxy's cross-sections at 80 stations, which miss a
 // little of the model (on the dragon, 2% of A_c). Refine its result on the model itself, by its
@@ -795,8 +795,9 @@ std::vector<Vec3d> refine_on_model(const SweepInputs& in, const OBB& obb,
   double fine = fine_cost(refined);
   const double first = fine;
   const Vec3d dirs[3] = {obb.axes.col(1), obb.axes.col(2), obb.axes.col(0)};
-  // An evaluation costs in proportion to the model's triangles: above 20,000 the budget shrinks
-  // with them (down to 80), so that a large model's plan stays within its time (52k: 4.4 s).
+  // An evaluation costs in proportion to the model's triangles: above 10,000 the budget shrinks
+  // with them (down to 80), so that a large model's plan stays within its time (the 52k dragon
+  // gets 80, as before the budget grew: 3.9 s).
   const double triangles = static_cast<double>(in.mesh->triangles.size());
   const int budget =
       std::max(std::min(80, o.refine_evaluations),

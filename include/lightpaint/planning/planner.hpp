@@ -48,7 +48,7 @@ struct PlanOptions {
   /// Then refined on the model itself (not the skeleton's proxy), on this many stations, within
   /// this many evaluations (0: not refined). The search ends earlier when its step is down to
   /// 0.1 % of the size; 300 lets it get there on the bundled models (80 stopped it short: the
-  /// elephant's gamma 0.847 against 0.822, docs/planning.md). Models over 20,000 triangles get
+  /// elephant's gamma 0.847 against 0.822, docs/planning.md). Models over 10,000 triangles get
   /// a budget shrunk in proportion (not under 80): each evaluation slices the whole model.
   int refine_stations = 80;
   int refine_evaluations = 300;
