@@ -107,7 +107,10 @@ class Encoder {
     av_dict_free(&mux);
     check(header, "write the header");
 
-    scale_.reset(sws_getContext(width_, height_, AV_PIX_FMT_RGBA, width_, height_, c->pix_fmt,
+    // Motion JPEG's yuvj420p is yuv420p in full range: converted as that (swscale warns that the
+    // j formats are deprecated), the range set below.
+    const AVPixelFormat planes = mjpeg ? AV_PIX_FMT_YUV420P : c->pix_fmt;
+    scale_.reset(sws_getContext(width_, height_, AV_PIX_FMT_RGBA, width_, height_, planes,
                                 SWS_POINT, nullptr, nullptr, nullptr));
     if (scale_ == nullptr) throw Error("cannot convert frames for '" + shown_.string() + "'");
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
