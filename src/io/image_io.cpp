@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "file_names.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 
@@ -44,13 +45,6 @@ namespace fs = std::filesystem;
 constexpr const char* kReadable = "PNG, JPEG, TGA, BMP, PSD, GIF, HDR, PIC or PNM";
 // The largest picture decoded: 2^28 pixels (1 GiB of RGBA), four times a 16k x 16k texture.
 constexpr long long kMaxPixels = 1ll << 28;
-
-std::string lower_extension(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
 
 // The bytes decoded into RGBA, 8 bits a channel (16-bit files scaled down, grey expanded, HDR
 // tone-mapped by stb's default gamma); `why` says what failed when the result is empty.

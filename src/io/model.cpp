@@ -11,6 +11,7 @@
 #include <fstream>
 #include <new>
 
+#include "file_names.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "simple_readers.hpp"
@@ -24,12 +25,6 @@ namespace fs = std::filesystem;
 // other corruption in files); drop point and line primitives, which have no surface to slice.
 constexpr unsigned kPostProcess =
     aiProcess_Triangulate | aiProcess_ValidateDataStructure | aiProcess_SortByPType;
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 Mat4d to_eigen(const aiMatrix4x4& m) {
   Mat4d out;
@@ -248,7 +243,7 @@ LoadedModel load_model(const fs::path& path, const LoadOptions& options) {
                      " MiB is larger than the limit " + "of " +
                      std::to_string(options.max_file_bytes >> 20) + " MiB");
   }
-  const std::string ext = lower(path.extension().string());
+  const std::string ext = lower_extension(path);
   if (const OwnReader reader = own_reader(ext)) {
     std::ifstream in(path, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), {});
@@ -281,15 +276,15 @@ LoadedModel load_model_from_memory(const void* data, std::size_t size,
                                    const std::string& extension_hint, const LoadOptions& options) {
   const std::string what = "model (" + extension_hint + " in memory)";
   if (size == 0) throw InputError(what + ": no bytes");
-  if (const OwnReader reader = own_reader("." + lower(extension_hint))) {
+  if (const OwnReader reader = own_reader("." + lowercase(extension_hint))) {
     return read_own(reader, std::string_view(static_cast<const char*>(data), size), what,
-                    "." + lower(extension_hint), options);
+                    "." + lowercase(extension_hint), options);
   }
   quiet_assimp();
   Assimp::Importer importer;
   try {
     const aiScene* scene =
-        importer.ReadFileFromMemory(data, size, kPostProcess, lower(extension_hint).c_str());
+        importer.ReadFileFromMemory(data, size, kPostProcess, lowercase(extension_hint).c_str());
     return convert(scene, importer, what, fs::path(), options);
   } catch (const std::bad_alloc&) {
     throw InputError(what + ": the data asks for more memory than there is; it is corrupt");

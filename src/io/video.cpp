@@ -14,6 +14,7 @@ extern "C" {
 #include <memory>
 #include <string>
 
+#include "file_names.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 
@@ -21,13 +22,6 @@ namespace lightpaint {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lower_extension(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
 
 std::string av_message(int code) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {};
@@ -153,6 +147,7 @@ class Encoder {
   // The extra column and row of an odd-sized video, black.
   void clear_padding() {
     const AVCodecContext* c = codec_.get();
+    if (c->width == width_ && c->height == height_) return;  // an even size has none
     const bool full = c->color_range == AVCOL_RANGE_JPEG;
     for (int plane = 0; plane < 3; ++plane) {
       const int w = plane == 0 ? c->width : c->width / 2,

@@ -9,6 +9,10 @@ nlohmann::json number_or_null(double v) {
   return std::isnan(v) ? nlohmann::json() : nlohmann::json(v);
 }
 
+double pose_hz(const LiveSummary& s) {
+  return s.seconds > 0 ? static_cast<double>(s.samples) / s.seconds : 0;
+}
+
 }  // namespace
 
 nlohmann::json percentiles_json(const Percentiles& p) {
@@ -18,7 +22,7 @@ nlohmann::json percentiles_json(const Percentiles& p) {
 nlohmann::json live_summary_json(const LiveSummary& s) {
   return {{"seconds", s.seconds},
           {"samples", s.samples},
-          {"pose_hz", s.seconds > 0 ? static_cast<double>(s.samples) / s.seconds : 0},
+          {"pose_hz", pose_hz(s)},
           {"frames", s.frames},
           {"lit", s.lit},
           {"dark", s.dark},
@@ -53,7 +57,7 @@ nlohmann::json operator_status_json(const LiveSummary& s, const OperatorStatus& 
           {"robot_connected", status.robot_connected},
           {"display", status.display},
           {"latency_mode", status.latency_measured ? "measured" : "given"},
-          {"pose_hz", s.seconds > 0 ? static_cast<double>(s.samples) / s.seconds : 0},
+          {"pose_hz", pose_hz(s)},
           {"frames", s.frames},
           {"lit", s.lit},
           {"dark", s.dark},

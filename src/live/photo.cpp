@@ -66,12 +66,8 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
   if (!o.frame_log.empty()) {
     // What the display showed: the frames as the live loop drew them, lit when the display
     // reported them, where the measured poses say the display was.
-    LiveScene scene;
-    scene.model = &model;
-    scene.display = display;
-    scene.stations = plan.stations;
-    scene.T_base_model = plan.T_base_model;
-    scene.frame = o.frame;
+    LiveScene scene = plan_scene(plan, model, o.frame);
+    scene.display = display;  // with the contrast and brightness asked for
     const LiveLoop loop(scene);
     r.shown = loop.shown_frames(o.frame_log);
     if (r.shown.frames.empty())

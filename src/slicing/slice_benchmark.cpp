@@ -79,7 +79,6 @@ SliceBenchmark benchmark_slicing(const Mesh& mesh, const std::vector<Plane>& pla
   // A method keeps up when 95% of its planes take less than one frame (drawing and sending come
   // on top: this is a lower bound on what is needed).
   b.frame_budget_ms = 1000.0 / o.fps;
-  b.best_octree = o.methods.size() * 8;
   auto add = [&](SliceMethod m, std::string name, SliceTimings t) {
     if (!b.rows.empty()) {
       const std::vector<double>& ref = b.rows.front().timings.lengths;
@@ -101,12 +100,15 @@ SliceBenchmark benchmark_slicing(const Mesh& mesh, const std::vector<Plane>& pla
     for (int level : octree_levels(o)) {
       SliceTimings t = time_slicer(mesh, SlicerOptions{m, level}, planes, o.repeat, tick);
       const std::string name = "octree L" + std::to_string(t.octree_level);
-      if (b.best_octree >= b.rows.size() || t.mean_ms < b.rows[b.best_octree].timings.mean_ms)
-        b.best_octree = b.rows.size();
       add(m, name, std::move(t));
     }
   }
-  if (b.best_octree >= b.rows.size()) b.best_octree = b.rows.size();
+  b.best_octree = b.rows.size();
+  for (std::size_t i = 0; i < b.rows.size(); ++i)
+    if (b.rows[i].method == SliceMethod::octree &&
+        (b.best_octree == b.rows.size() ||
+         b.rows[i].timings.mean_ms < b.rows[b.best_octree].timings.mean_ms))
+      b.best_octree = i;
   return b;
 }
 

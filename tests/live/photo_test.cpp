@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "ball_sweep.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/live/photo.hpp"
@@ -12,26 +13,10 @@
 namespace lightpaint {
 namespace {
 
-// A 40 mm ball at the base frame's (0.6, 0, 0.3), swept along x at 20 mm/s and 60 fps: stations
-// every 1/3 mm from -30 to +30 mm, lit from -25 to +25 mm.
+// The ball sweep of ball_sweep.hpp: a 40 mm ball swept straight through.
 struct Sweep {
   Mesh ball = shapes::uv_sphere(0.02, 48, 24);
-  PlanFile plan;
-  Sweep() {
-    plan.display = display_preset("ipad-pro-12.9");
-    plan.fps = 60;
-    plan.speed_m_s = 0.02;
-    plan.T_base_model.translation() = Vec3d(0.6, 0, 0.3);
-    for (int i = 0; i <= 180; ++i) {
-      Station st;
-      st.s = i * 0.06 / 180;
-      st.T_model_display.linear() =
-          Eigen::AngleAxisd(std::numbers::pi / 2, Vec3d::UnitY()).toRotationMatrix();
-      st.T_model_display.translation() = Vec3d(-0.03 + st.s, 0, 0);
-      st.lit = std::abs(st.T_model_display.translation().x()) <= 0.025 + 1e-12;
-      plan.stations.push_back(st);
-    }
-  }
+  PlanFile plan = test::ball_sweep_plan();
 };
 
 TEST(Photo, a_planned_sweep_paints_the_whole_ball_where_it_is) {

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "../io/test_files.hpp"
+#include "ball_sweep.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/io/image_io.hpp"
@@ -17,23 +18,10 @@
 namespace lightpaint {
 namespace {
 
-// Stations every 1/3 mm from -30 to +30 mm (181), lit from -25 to +25 mm (151, indices 15-165).
+// The ball sweep of ball_sweep.hpp (151 lit stations, indices 15-165).
 struct Sweep {
   Mesh ball = shapes::uv_sphere(0.02, 96, 48);
-  PlanFile plan;
-  Sweep() {
-    plan.display = display_preset("ipad-pro-12.9");
-    plan.fps = 60;
-    for (int i = 0; i <= 180; ++i) {
-      Station st;
-      st.s = i * 0.06 / 180;
-      st.T_model_display.linear() =
-          Eigen::AngleAxisd(std::numbers::pi / 2, Vec3d::UnitY()).toRotationMatrix();
-      st.T_model_display.translation() = Vec3d(-0.03 + st.s, 0, 0);
-      st.lit = std::abs(st.T_model_display.translation().x()) <= 0.025 + 1e-12;
-      plan.stations.push_back(st);
-    }
-  }
+  PlanFile plan = test::ball_sweep_plan();
 };
 
 TEST(PlanFrames, the_lit_stations_are_the_frames_and_each_is_its_contour) {
