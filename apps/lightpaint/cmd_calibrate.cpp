@@ -335,21 +335,22 @@ void add_calibrate(CLI::App& app, Action& run) {
 
   auto p = std::make_shared<PatternArgs>();
   CLI::App* pat = cal->add_subcommand("pattern", "Draw the chessboard for a display (PNG)");
-  pat->add_option("--display", p->display, "ipad-pro-12.9, tv-50 or WxH in mm")
-      ->capture_default_str();
-  pat->add_option("--cols", p->cols, "inner corners along a row")->capture_default_str();
-  pat->add_option("--rows", p->rows, "inner corners across rows")->capture_default_str();
-  pat->add_option("--out", p->out, "image to write")->capture_default_str();
+  pat->add_option("--display", p->display, "ipad-pro-12.9, tv-50 or WxH in mm");
+  pat->add_option("--cols", p->cols, "inner corners along a row");
+  pat->add_option("--rows", p->rows, "inner corners across rows");
+  pat->add_option("--out", p->out, "image to write");
   pat->add_flag("--json", p->json, "print the board's figures as JSON");
   pat->callback([p, &run] { run = [p] { return run_pattern(*p); }; });
 
   auto c = std::make_shared<CameraArgs>();
   CLI::App* cam = cal->add_subcommand("camera", "Camera intrinsics from chessboard photographs");
-  cam->add_option("IMAGES", c->images, "photographs of the chessboard")->required();
-  cam->add_option("--cols", c->cols, "inner corners along a row")->capture_default_str();
-  cam->add_option("--rows", c->rows, "inner corners across rows")->capture_default_str();
-  cam->add_option("--square-mm", c->square_mm, "the square's size, mm")->capture_default_str();
-  cam->add_option("--out", c->out, "camera file to write")->capture_default_str();
+  cam->add_option("IMAGES", c->images, "photographs of the chessboard")
+      ->required()
+      ->default_str("");
+  cam->add_option("--cols", c->cols, "inner corners along a row");
+  cam->add_option("--rows", c->rows, "inner corners across rows");
+  cam->add_option("--square-mm", c->square_mm, "the square's size, mm");
+  cam->add_option("--out", c->out, "camera file to write");
   cam->add_flag("--estimate-k3", c->estimate_k3, "also estimate the sixth-order radial term");
   cam->add_flag("--json", c->json, "print the result as JSON");
   cam->callback([c, &run] { run = [c] { return run_camera(*c); }; });
@@ -360,32 +361,26 @@ void add_calibrate(CLI::App& app, Action& run) {
   he->add_option("--camera", h->camera, "camera.json")->required();
   he->add_option("--setup", h->setup, "display-on-robot or camera-on-robot (default: the file's)");
   he->add_option("--method", h->method,
-                 "bundle, paper, tsai, park, horaud, andreff, daniilidis, shah or li")
-      ->capture_default_str();
+                 "bundle, paper, tsai, park, horaud, andreff, daniilidis, shah or li");
   he->add_option("--robot-sigma-deg", h->robot_sigma_deg,
-                 "the robot's pose repeatability per axis, degrees (bundle; 0: exact)")
-      ->capture_default_str();
+                 "the robot's pose repeatability per axis, degrees (bundle; 0: exact)");
   he->add_option("--robot-sigma-mm", h->robot_sigma_mm,
-                 "the robot's pose repeatability per axis, mm (bundle; 0: exact)")
-      ->capture_default_str();
-  he->add_option("--out", h->out, "hand-eye file to write")->capture_default_str();
+                 "the robot's pose repeatability per axis, mm (bundle; 0: exact)");
+  he->add_option("--out", h->out, "hand-eye file to write");
   he->add_flag("--json", h->json, "print the result as JSON");
   he->callback([h, &run] { run = [h] { return run_hand_eye(*h); }; });
 
   auto s = std::make_shared<StudioArgs>();
   CLI::App* st = cal->add_subcommand(
       "studio", "A synthetic calibration run with known answer: images, samples.json, truth.json");
-  st->add_option("--out", s->out, "folder to write")->capture_default_str();
-  st->add_option("--setup", s->setup, "display-on-robot or camera-on-robot")->capture_default_str();
-  st->add_option("--display", s->display, "the display showing the board")->capture_default_str();
-  st->add_option("--poses", s->poses, "robot poses")->capture_default_str();
-  st->add_option("--noise-px", s->noise_px, "corner noise of the corner sets (--no-images), px")
-      ->capture_default_str();
-  st->add_option("--robot-noise-deg", s->robot_deg, "robot pose noise per axis, degrees")
-      ->capture_default_str();
-  st->add_option("--robot-noise-mm", s->robot_mm, "robot pose noise per axis, mm")
-      ->capture_default_str();
-  st->add_option("--seed", s->seed, "random seed")->capture_default_str();
+  st->add_option("--out", s->out, "folder to write");
+  st->add_option("--setup", s->setup, "display-on-robot or camera-on-robot");
+  st->add_option("--display", s->display, "the display showing the board");
+  st->add_option("--poses", s->poses, "robot poses");
+  st->add_option("--noise-px", s->noise_px, "corner noise of the corner sets (--no-images), px");
+  st->add_option("--robot-noise-deg", s->robot_deg, "robot pose noise per axis, degrees");
+  st->add_option("--robot-noise-mm", s->robot_mm, "robot pose noise per axis, mm");
+  st->add_option("--seed", s->seed, "random seed");
   st->add_option("--distortion", s->distortion,
                  "the camera's lens distortion k1,k2,p1,p2,k3 (OpenCV's model; default none)");
   st->add_flag("--no-images", s->no_images, "write corner sets instead of photographs");
@@ -403,14 +398,13 @@ void add_calibrate(CLI::App& app, Action& run) {
                  "rough pose of the mounted display (or camera) on the flange: x,y,z (mm),rx,ry,rz "
                  "(rad)")
       ->required();
-  po->add_option("--setup", q->setup, "display-on-robot or camera-on-robot")->capture_default_str();
-  po->add_option("--display", q->display, "the display showing the board")->capture_default_str();
-  po->add_option("--cols", q->cols, "inner corners along a row")->capture_default_str();
-  po->add_option("--rows", q->rows, "inner corners across rows")->capture_default_str();
-  po->add_option("--count", q->count, "how many poses")->capture_default_str();
-  po->add_option("--near-mm", q->near_mm, "nearest board distance from the camera, mm")
-      ->capture_default_str();
-  po->add_option("--far-mm", q->far_mm, "farthest board distance, mm")->capture_default_str();
+  po->add_option("--setup", q->setup, "display-on-robot or camera-on-robot");
+  po->add_option("--display", q->display, "the display showing the board");
+  po->add_option("--cols", q->cols, "inner corners along a row");
+  po->add_option("--rows", q->rows, "inner corners across rows");
+  po->add_option("--count", q->count, "how many poses");
+  po->add_option("--near-mm", q->near_mm, "nearest board distance from the camera, mm");
+  po->add_option("--far-mm", q->far_mm, "farthest board distance, mm");
   // The old spellings, in metres, kept for scripts written before.
   po->add_option("--near", q->near_m, "(old) nearest board distance, m")
       ->excludes("--near-mm")
@@ -418,7 +412,7 @@ void add_calibrate(CLI::App& app, Action& run) {
   po->add_option("--far", q->far_m, "(old) farthest board distance, m")
       ->excludes("--far-mm")
       ->group("");
-  po->add_option("--out", q->out, "poses file to write")->capture_default_str();
+  po->add_option("--out", q->out, "poses file to write");
   po->add_flag("--json", q->json, "print the poses as JSON");
   po->callback([q, &run] { run = [q] { return run_poses(*q); }; });
 
@@ -432,11 +426,11 @@ void add_calibrate(CLI::App& app, Action& run) {
   auto b = std::make_shared<BenchArgs>();
   CLI::App* be = cal->add_subcommand(
       "bench", "Every hand-eye method on random synthetic scenes with known answer, side by side");
-  be->add_option("--scenes", b->scenes, "random scenes")->capture_default_str();
-  be->add_option("--poses", b->poses, "robot poses per scene")->capture_default_str();
-  be->add_option("--noise-px", b->noise_px, "corner noise, px")->capture_default_str();
-  be->add_option("--setup", b->setup, "display-on-robot or camera-on-robot")->capture_default_str();
-  be->add_option("--seed", b->seed, "first scene's seed")->capture_default_str();
+  be->add_option("--scenes", b->scenes, "random scenes");
+  be->add_option("--poses", b->poses, "robot poses per scene");
+  be->add_option("--noise-px", b->noise_px, "corner noise, px");
+  be->add_option("--setup", b->setup, "display-on-robot or camera-on-robot");
+  be->add_option("--seed", b->seed, "first scene's seed");
   be->add_flag("--json", b->json, "print the table as JSON");
   be->callback([b, &run] {
     run = [b] {

@@ -253,14 +253,13 @@ int run_demo(const DemoArgs& args) {
 void add_demo(CLI::App& app, Action& run) {
   auto a = std::make_shared<DemoArgs>();
   CLI::App* cmd = app.add_subcommand("demo", "Run the main job on the bundled model");
-  cmd->add_option("--out", a->out, "output folder")->capture_default_str();
+  cmd->add_option("--out", a->out, "output folder");
   cmd->add_option("--model", a->model, "another model instead of the bundled dragon");
-  cmd->add_option("--planes", a->planes, "number of slicing planes")->capture_default_str();
+  cmd->add_option("--planes", a->planes, "number of slicing planes");
   cmd->add_option("--up", a->up,
                   "the model's up axis, as for plan (default: y for the bundled dragon, which is "
                   "y-up; z for --model)");
-  cmd->add_option("--image-size", a->image_size, "the simulated photo's size, WIDTHxHEIGHT")
-      ->capture_default_str();
+  cmd->add_option("--image-size", a->image_size, "the simulated photo's size, WIDTHxHEIGHT");
   cmd->add_flag("--json", a->json, "print the report as JSON");
   cmd->callback([a, &run] { run = [a] { return run_demo(*a); }; });
 }

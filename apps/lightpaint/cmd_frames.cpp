@@ -105,12 +105,10 @@ void add_frames(CLI::App& app, Action& run) {
          "--out", a->out,
          "a folder for PNG frames, or a video: .mp4, .mov, .mkv (H.264) or .avi (Motion JPEG)")
       ->required();
-  cmd->add_option("--color", a->color, "solid, texture or normal")->capture_default_str();
-  cmd->add_option("--mode", a->mode, "contour, or slab (fills the surface swept in each frame)")
-      ->capture_default_str();
+  cmd->add_option("--color", a->color, "solid, texture or normal");
+  cmd->add_option("--mode", a->mode, "contour, or slab (fills the surface swept in each frame)");
   cmd->add_flag("--uniform", a->uniform, "uniform brightness: dim by the local sweep spacing");
-  cmd->add_option("--line-width-mm", a->line_width_mm, "contour line width on the display, mm")
-      ->capture_default_str();
+  cmd->add_option("--line-width-mm", a->line_width_mm, "contour line width on the display, mm");
   cmd->add_flag("--all", a->all, "include the dark run-up and run-out frames");
   cmd->add_option("--stations", a->stations,
                   "FIRST:LAST: only the plan's stations FIRST to LAST (from 0, lit or not)");

@@ -499,46 +499,33 @@ void add_live_options(CLI::App* cmd, LiveArgs& a, bool shoot) {
                   "handeye.json: camera-on-robot means kinetic photography (the display fixed)");
   cmd->add_option("--camera-pose", a.camera_pose,
                   "kinetic: the equivalent light painting's camera, x,y,z mm, rx,ry,rz rad");
-  cmd->add_option("--rtde-port", a.rtde_port)->capture_default_str();
-  cmd->add_option("--frequency", a.frequency, "RTDE rate, Hz (e-Series 500, CB3 125)")
-      ->capture_default_str();
-  if (!shoot)
-    cmd->add_option("--rate-hz", a.rate_hz, "--clock's pose rate, Hz")->capture_default_str();
+  cmd->add_option("--rtde-port", a.rtde_port);
+  cmd->add_option("--frequency", a.frequency, "RTDE rate, Hz (e-Series 500, CB3 125)");
+  if (!shoot) cmd->add_option("--rate-hz", a.rate_hz, "--clock's pose rate, Hz");
   cmd->add_option("--display", a.display,
-                  "web (a browser page), window (a screen on this computer) or none (simulated)")
-      ->capture_default_str();
-  cmd->add_option("--screen", a.screen, "--display window: which screen (0, 1, ...)")
-      ->capture_default_str();
+                  "web (a browser page), window (a screen on this computer) or none (simulated)");
+  cmd->add_option("--screen", a.screen, "--display window: which screen (0, 1, ...)");
   cmd->add_flag("--windowed", a.windowed, "--display window: a window, not full screen");
   cmd->add_option("--web-host", a.web_host,
                   "address to serve the pages on (0.0.0.0: every "
-                  "network, for a tablet on the WiFi)")
-      ->capture_default_str();
-  cmd->add_option("--web-port", a.web_port, "port (0: any free one)")->capture_default_str();
+                  "network, for a tablet on the WiFi)");
+  cmd->add_option("--web-port", a.web_port, "port (0: any free one)");
   cmd->add_option("--wait-display", a.wait_display_s,
-                  "seconds to wait for the display page to connect and be armed (0: do not wait)")
-      ->capture_default_str();
+                  "seconds to wait for the display page to connect and be armed (0: do not wait)");
   cmd->add_option("--latency-ms", a.latency,
-                  "frame ready -> lit on the display, ms, or auto (measured from the page)")
-      ->capture_default_str();
+                  "frame ready -> lit on the display, ms, or auto (measured from the page)");
   cmd->add_flag("--no-predict", a.no_predict, "show the measured pose (no prediction)");
-  cmd->add_option("--color", a.color, "solid, texture or normal")->capture_default_str();
-  cmd->add_option("--mode", a.mode, "contour or slab")->capture_default_str();
+  cmd->add_option("--color", a.color, "solid, texture or normal");
+  cmd->add_option("--mode", a.mode, "contour or slab");
   cmd->add_flag("--uniform", a.uniform, "uniform brightness: dim by the local sweep spacing");
-  cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm")
-      ->capture_default_str();
+  cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm");
   if (!shoot) {
     cmd->add_option("--log", a.log, "frame log to write (CSV, one row per frame)");
-    cmd->add_option("--duration", a.duration_s, "seconds (0: until the stream ends or Ctrl-C)")
-        ->capture_default_str();
-    cmd->add_option("--refresh-hz", a.refresh_hz, "--display none: the simulated refresh rate")
-        ->capture_default_str();
-    cmd->add_option("--inject-delay-ms", a.delay_ms, "--replay/--clock: every pose arrives late")
-        ->capture_default_str();
-    cmd->add_option("--inject-jitter-ms", a.jitter_ms, "--replay/--clock: plus up to this")
-        ->capture_default_str();
-    cmd->add_option("--drop-rate", a.drop_rate, "--replay/--clock: poses lost")
-        ->capture_default_str();
+    cmd->add_option("--duration", a.duration_s, "seconds (0: until the stream ends or Ctrl-C)");
+    cmd->add_option("--refresh-hz", a.refresh_hz, "--display none: the simulated refresh rate");
+    cmd->add_option("--inject-delay-ms", a.delay_ms, "--replay/--clock: every pose arrives late");
+    cmd->add_option("--inject-jitter-ms", a.jitter_ms, "--replay/--clock: plus up to this");
+    cmd->add_option("--drop-rate", a.drop_rate, "--replay/--clock: poses lost");
   }
 }
 
@@ -561,25 +548,19 @@ void add_live(CLI::App& app, Action& run) {
   sh->add_option("PLAN", s->live.plan, "plan.json")->required();
   sh->add_option("SCRIPT", s->script, "the program (lightpaint program --out)")->required();
   add_live_options(sh, s->live, true);
-  sh->add_option("--script-port", s->script_port, "the controller's secondary interface")
-      ->capture_default_str();
-  sh->add_option("--dashboard-port", s->dashboard_port, "the dashboard server (to stop)")
-      ->capture_default_str();
-  sh->add_option("--out", s->out, "folder for frames.csv, poses.csv, shoot.json, shown.png")
-      ->capture_default_str();
+  sh->add_option("--script-port", s->script_port, "the controller's secondary interface");
+  sh->add_option("--dashboard-port", s->dashboard_port, "the dashboard server (to stop)");
+  sh->add_option("--out", s->out, "folder for frames.csv, poses.csv, shoot.json, shown.png");
   sh->add_option("--on-lit-start", s->on_lit_start,
                  "shell command --shutter-lead before the light begins (open the shutter)");
   sh->add_option("--shutter-lead", s->shutter_lead_s,
                  "seconds before the light to run --on-lit-start (the shutter's lag; the "
-                 "display is dark then, its black glow in the photo)")
-      ->capture_default_str();
+                 "display is dark then, its black glow in the photo)");
   sh->add_option("--on-lit-end", s->on_lit_end,
                  "shell command when the light ends or the shoot stops (close the shutter)");
-  sh->add_option("--timeout", s->timeout_s, "stop the program if it runs longer, s")
-      ->capture_default_str();
+  sh->add_option("--timeout", s->timeout_s, "stop the program if it runs longer, s");
   sh->add_option("--hook-timeout", s->hook_timeout_s,
-                 "after the sweep, how long the shutter commands may run on, s")
-      ->capture_default_str();
+                 "after the sweep, how long the shutter commands may run on, s");
   sh->add_option("--view", s->view, "the preview's camera: front, three-quarter, side or top");
   sh->add_option("--camera", s->camera, "the preview's camera.json (intrinsics)");
   sh->add_option("--image-size", s->image_size, "the preview's WIDTHxHEIGHT without --camera");

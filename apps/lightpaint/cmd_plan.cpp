@@ -242,55 +242,43 @@ void add_plan(CLI::App& app, Action& run) {
   CLI::App* cmd = app.add_subcommand(
       "plan", "Plan the display's sweep for a model (skeleton, backbone, path, checks)");
   cmd->add_option("MODEL", a->model, "model file")->required();
-  cmd->add_option("--display", a->display, "ipad-pro-12.9, tv-50 or WxH in mm")
-      ->capture_default_str();
-  cmd->add_option("--size", a->size_mm, "the model's longest OBB extent, mm")
-      ->capture_default_str();
-  cmd->add_option("--fps", a->fps, "display frames per second")->capture_default_str();
-  auto* speed = cmd->add_option("--speed", a->speed_mm_s, "display speed along the lit part, mm/s")
-                    ->capture_default_str();
+  cmd->add_option("--display", a->display, "ipad-pro-12.9, tv-50 or WxH in mm");
+  cmd->add_option("--size", a->size_mm, "the model's longest OBB extent, mm");
+  cmd->add_option("--fps", a->fps, "display frames per second");
+  auto* speed = cmd->add_option("--speed", a->speed_mm_s, "display speed along the lit part, mm/s");
   cmd->add_option("--exposure", a->exposure_s, "lit duration in seconds (sets the speed)")
-      ->excludes(speed);
-  cmd->add_option("--degree", a->degree, "degree of the path's polynomial fit")
-      ->capture_default_str();
+      ->excludes(speed)
+      ->default_str("");
+  cmd->add_option("--degree", a->degree, "degree of the path's polynomial fit");
   cmd->add_option("--covariance", a->covariance,
-                  "OBB from the surface (area-weighted) or the vertices")
-      ->capture_default_str();
+                  "OBB from the surface (area-weighted) or the vertices");
   auto* position = cmd->add_option("--position", a->position,
                                    "where the model's OBB centre goes in the robot base frame, mm "
                                    "(with --robot and without --position: the best of a grid "
-                                   "in the arm's reach)")
-                       ->capture_default_str();
+                                   "in the arm's reach)");
   cmd->add_option("--heading", a->heading,
                   "the model's turn about the vertical, degrees, or auto: turned so the display "
-                  "heads toward the robot's base")
-      ->capture_default_str();
+                  "heads toward the robot's base");
   cmd->add_option("--robot", a->robot,
                   "place the model for this arm (with --mount): the heading at which it does the "
                   "sweep best, every check of lightpaint program included");
   cmd->add_option("--mount", a->mount, "with --robot: T_ee_display as x,y,z (mm),rx,ry,rz (rad)");
   cmd->add_option("--up", a->up,
                   "the model's axis that points up in the robot's frame: x, y, z, -x, -y, -z or "
-                  "X,Y,Z (y for y-up files)")
-      ->capture_default_str();
+                  "X,Y,Z (y for y-up files)");
   cmd->add_flag("--no-twist", a->no_twist, "keep the rotation-minimising frame (no display turn)");
   cmd->add_flag("--no-optimize", a->no_optimize,
                 "the paper's pipeline only: no path optimisation (candidates still compared)");
   cmd->add_option("--run-up", a->run_up_mm,
-                  "straight unlit distance before and after the lit part, mm")
-      ->capture_default_str();
-  cmd->add_option("--clearance", a->clearance_mm, "the end planes clear the model by this, mm")
-      ->capture_default_str();
+                  "straight unlit distance before and after the lit part, mm");
+  cmd->add_option("--clearance", a->clearance_mm, "the end planes clear the model by this, mm");
   cmd->add_option("--fold-safety", a->fold_safety_mm,
-                  "the display planes' crossing line must clear the light by this, mm")
-      ->capture_default_str();
+                  "the display planes' crossing line must clear the light by this, mm");
   cmd->add_option("--prune-angle", a->prune_angle_deg,
-                  "end branches further than this off the OBB axis are pruned, degrees")
-      ->capture_default_str();
+                  "end branches further than this off the OBB axis are pruned, degrees");
   cmd->add_option("--extend-angle", a->extend_angle_deg,
-                  "unused branches within this of the OBB axis extend the backbone, degrees")
-      ->capture_default_str();
-  cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
+                  "unused branches within this of the OBB axis extend the backbone, degrees");
+  cmd->add_option("--out", a->out, "plan file to write");
   cmd->add_option("--image", a->image, "also draw the plan to this PNG");
   cmd->add_flag("--json", a->json, "print the plan's figures as JSON");
   cmd->callback([a, position, &run] {

@@ -184,12 +184,10 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   cmd->add_option("--camera-pose", a.camera_pose,
                   "T_base_camera as x,y,z (mm),rx,ry,rz (rotation vector, rad), camera z forward");
   cmd->add_option("--image-size", a.image_size, "WIDTHxHEIGHT without --camera (1920x1080)");
-  cmd->add_option("--focal-mm", a.focal_mm, "lens on a full-frame sensor, without --camera")
-      ->capture_default_str();
-  cmd->add_option("--mode", a.mode, "contour or slab")->capture_default_str();
-  cmd->add_option("--color", a.color, "solid, texture or normal")->capture_default_str();
-  cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm")
-      ->capture_default_str();
+  cmd->add_option("--focal-mm", a.focal_mm, "lens on a full-frame sensor, without --camera");
+  cmd->add_option("--mode", a.mode, "contour or slab");
+  cmd->add_option("--color", a.color, "solid, texture or normal");
+  cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm");
   cmd->add_flag("--occlusion", a.occlusion, "draw only what the camera sees of the solid model");
   cmd->add_flag("--uniform", a.uniform, "uniform brightness: dim by the local sweep spacing");
   cmd->add_flag("--kinetic", a.kinetic, "kinetic photography: the camera moves, the display stays");
@@ -198,17 +196,17 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   cmd->add_option("--frame-log", a.frame_log,
                   "a shoot's frame log (live --log): the photo of what the display showed; give "
                   "live's --mode/--color/--uniform (the mode is then contour unless given)");
-  cmd->add_option("--latency-ms", a.latency_ms, "frames shown this late for their pose")
-      ->capture_default_str();
+  cmd->add_option("--latency-ms", a.latency_ms, "frames shown this late for their pose");
   cmd->add_flag("--prerendered", a.prerendered,
                 "frames made beforehand at constant speed instead of from the robot's pose");
-  cmd->add_option("--speed-ripple", a.speed_ripple, "robot speed variation, a fraction")
-      ->capture_default_str();
-  cmd->add_option("--ripple-hz", a.ripple_hz, "frequency of that variation")->capture_default_str();
+  cmd->add_option("--speed-ripple", a.speed_ripple, "robot speed variation, a fraction");
+  cmd->add_option("--ripple-hz", a.ripple_hz, "frequency of that variation");
   cmd->add_option("--calib-error", a.calib_error, "DEG,MM: the display's mount is off by this");
-  cmd->add_option("--contrast", a.contrast, "the display's contrast ratio (default: preset's)");
-  cmd->add_option("--peak-nits", a.peak_nits, "the display's white, cd/m² (default: preset's)");
-  cmd->add_option("--ev", a.ev, "exposure compensation of the photo, stops")->capture_default_str();
+  cmd->add_option("--contrast", a.contrast, "the display's contrast ratio (default: preset's)")
+      ->default_str("");
+  cmd->add_option("--peak-nits", a.peak_nits, "the display's white, cd/m² (default: preset's)")
+      ->default_str("");
+  cmd->add_option("--ev", a.ev, "exposure compensation of the photo, stops");
   cmd->add_option("--reference", a.reference, "the shaded reference render, .png");
   cmd->add_option("--compare", a.compare, "reference and photo side by side, .png");
   cmd->add_option("--linear", a.linear, "the photo in linear light, 16-bit .png");
@@ -219,7 +217,7 @@ void add_preview(CLI::App& app, Action& run) {
   CLI::App* cmd = app.add_subcommand(
       "preview", "The simulated long-exposure photo of a plan, with its fidelity figures");
   cmd->add_option("PLAN", a->plan, "plan.json")->required();
-  cmd->add_option("--out", a->out, "the photo, .png")->capture_default_str();
+  cmd->add_option("--out", a->out, "the photo, .png");
   add_preview_options(cmd, *a);
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, cmd, &run] {

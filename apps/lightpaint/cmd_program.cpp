@@ -146,8 +146,7 @@ void add_program(CLI::App& app, Action& run) {
   CLI::App* cmd = app.add_subcommand(
       "program", "Write the robot's URScript for a plan, checked against the arm's limits");
   cmd->add_option("PLAN", a->plan, "plan.json from lightpaint plan")->required();
-  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e")
-      ->capture_default_str();
+  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e");
   cmd->add_option("--handeye", a->handeye, "handeye.json from lightpaint calibrate hand-eye");
   cmd->add_option("--mount", a->mount,
                   "instead of --handeye: T_ee_display as x,y,z (mm),rx,ry,rz (rad)");
@@ -156,32 +155,27 @@ void add_program(CLI::App& app, Action& run) {
                   "rad; it and its tripod are kept clear of); kinetic mode: the equivalent light "
                   "painting's camera");
   cmd->add_option("--exposure", a->exposure_s,
-                  "lit duration in seconds (default: the plan's speed)");
+                  "lit duration in seconds (default: the plan's speed)")
+      ->default_str("");
   cmd->add_option(
-         "--strategy", a->strategy,
-         "servoj (default: exact timing) or movep (constant tool speed, blended waypoints)")
-      ->capture_default_str();
+      "--strategy", a->strategy,
+      "servoj (default: exact timing) or movep (constant tool speed, blended waypoints)");
   cmd->add_flag("--dry-run", a->dry_run, "sweep with the display dark (register 24 = 3)");
-  cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]")
-      ->capture_default_str();
-  cmd->add_option("--servo-hz", a->servo_hz, "servoj rate (default: the controller's 125/500 Hz)");
+  cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]");
+  cmd->add_option("--servo-hz", a->servo_hz, "servoj rate (default: the controller's 125/500 Hz)")
+      ->default_str("");
   cmd->add_option("--floor", a->floor_mm,
-                  "the table the arm stands on, as a height in the base frame, mm")
-      ->capture_default_str();
+                  "the table the arm stands on, as a height in the base frame, mm");
   cmd->add_option("--clearance", a->clearance_mm,
                   "no link, display or camera comes closer than this to the floor, the camera, "
-                  "an obstacle or another link, mm")
-      ->capture_default_str();
+                  "an obstacle or another link, mm");
   cmd->add_option("--obstacles", a->obstacles,
                   "obstacles.json: boxes in the base frame to keep clear of (docs/robot.md)");
-  cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s")
-      ->capture_default_str();
-  cmd->add_option("--max-joint-accel", a->max_joint_accel, "joint acceleration limit, rad/s²")
-      ->capture_default_str();
+  cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s");
+  cmd->add_option("--max-joint-accel", a->max_joint_accel, "joint acceleration limit, rad/s²");
   cmd->add_option("--joint-speed-fraction", a->joint_speed_fraction,
-                  "joints stay under this fraction of their rated speed")
-      ->capture_default_str();
-  cmd->add_option("--out", a->out, "URScript file to write")->capture_default_str();
+                  "joints stay under this fraction of their rated speed");
+  cmd->add_option("--out", a->out, "URScript file to write");
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, &run] { run = [a] { return run_program(*a); }; });
 }

@@ -306,10 +306,9 @@ void add_robot(CLI::App& app, Action& run) {
   CLI::App* rec =
       robot->add_subcommand("record", "Record the pose stream (RTDE) to a CSV pose log");
   rec->add_option("--robot", r->host, "the controller's address")->required();
-  rec->add_option("--port", r->port, "RTDE port")->capture_default_str();
-  rec->add_option("--frequency", r->frequency, "Hz (CB3: up to 125, e-Series: 500)")
-      ->capture_default_str();
-  rec->add_option("--duration", r->duration_s, "seconds (0: until Ctrl-C)")->capture_default_str();
+  rec->add_option("--port", r->port, "RTDE port");
+  rec->add_option("--frequency", r->frequency, "Hz (CB3: up to 125, e-Series: 500)");
+  rec->add_option("--duration", r->duration_s, "seconds (0: until Ctrl-C)");
   rec->add_flag("--sweep-only", r->sweep_only, "keep only samples while a lightpaint sweep runs");
   rec->add_option("--out", r->out, "pose log to write (t_s,x_mm,y_mm,z_mm,rx,ry,rz)")->required();
   rec->add_flag("--json", r->json, "print the figures as JSON");
@@ -322,12 +321,11 @@ void add_robot(CLI::App& app, Action& run) {
   rn->add_option("--robot", u->host, "the controller's address")->required();
   rn->add_option("--out", u->out, "pose log of the sweep to write");
   rn->add_option("--plan", u->plan, "plan.json: also report how closely the arm followed it");
-  rn->add_option("--rtde-port", u->rtde_port)->capture_default_str();
-  rn->add_option("--script-port", u->script_port)->capture_default_str();
-  rn->add_option("--dashboard-port", u->dashboard_port)->capture_default_str();
-  rn->add_option("--frequency", u->frequency, "RTDE rate, Hz")->capture_default_str();
-  rn->add_option("--timeout", u->timeout_s, "stop the program after this many seconds")
-      ->capture_default_str();
+  rn->add_option("--rtde-port", u->rtde_port);
+  rn->add_option("--script-port", u->script_port);
+  rn->add_option("--dashboard-port", u->dashboard_port);
+  rn->add_option("--frequency", u->frequency, "RTDE rate, Hz");
+  rn->add_option("--timeout", u->timeout_s, "stop the program after this many seconds");
   rn->add_flag("--json", u->json, "print the figures as JSON");
   rn->callback([u, &run] { run = [u] { return run_run(*u); }; });
 
@@ -335,16 +333,18 @@ void add_robot(CLI::App& app, Action& run) {
   CLI::App* snd = robot->add_subcommand("send", "Send a URScript program (secondary interface)");
   snd->add_option("SCRIPT", s->script, "URScript file")->required();
   snd->add_option("--robot", s->host, "the controller's address")->required();
-  snd->add_option("--port", s->port)->capture_default_str();
+  snd->add_option("--port", s->port);
   snd->callback([s, &run] { run = [s] { return run_send(*s); }; });
 
   auto d = std::make_shared<DashArgs>();
   CLI::App* dash = robot->add_subcommand(
       "dashboard",
       "One dashboard command: play, stop, pause, robotmode, programState, safetystatus ...");
-  dash->add_option("COMMAND", d->words, "the command and its arguments")->required();
+  dash->add_option("COMMAND", d->words, "the command and its arguments")
+      ->required()
+      ->default_str("");
   dash->add_option("--robot", d->host, "the controller's address")->required();
-  dash->add_option("--port", d->port)->capture_default_str();
+  dash->add_option("--port", d->port);
   dash->callback([d, &run] { run = [d] { return run_dashboard(*d); }; });
 }
 
@@ -352,28 +352,26 @@ void add_sim_robot(CLI::App& app, Action& run) {
   auto a = std::make_shared<SimArgs>();
   CLI::App* cmd = app.add_subcommand(
       "sim-robot", "A simulated UR controller on loopback: RTDE, script and dashboard ports");
-  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e")
-      ->capture_default_str();
-  cmd->add_option("--host", a->host, "address to listen on")->capture_default_str();
-  cmd->add_option("--rtde-port", a->rtde_port, "0: any free port")->capture_default_str();
-  cmd->add_option("--script-port", a->script_port)->capture_default_str();
-  cmd->add_option("--dashboard-port", a->dashboard_port)->capture_default_str();
-  cmd->add_option("--jitter-ms", a->jitter_ms, "send each data package up to this late")
-      ->capture_default_str();
-  cmd->add_option("--drop-rate", a->drop_rate, "probability of skipping a data package")
-      ->capture_default_str();
-  cmd->add_option("--seed", a->seed)->capture_default_str();
-  cmd->add_option("--programs", a->programs, "folder where dashboard load finds programs")
-      ->capture_default_str();
+  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e");
+  cmd->add_option("--host", a->host, "address to listen on");
+  cmd->add_option("--rtde-port", a->rtde_port, "0: any free port");
+  cmd->add_option("--script-port", a->script_port);
+  cmd->add_option("--dashboard-port", a->dashboard_port);
+  cmd->add_option("--jitter-ms", a->jitter_ms, "send each data package up to this late");
+  cmd->add_option("--drop-rate", a->drop_rate, "probability of skipping a data package");
+  cmd->add_option("--seed", a->seed);
+  cmd->add_option("--programs", a->programs, "folder where dashboard load finds programs");
   cmd->add_flag("--power-off", a->power_off, "start powered off (power on, brake release first)");
-  cmd->add_option("--duration", a->duration_s, "exit after this many seconds (0: until Ctrl-C)")
-      ->capture_default_str();
-  cmd->add_option("--protective-stop-at", a->stop_at_s, "fault: a protective stop after S seconds");
+  cmd->add_option("--duration", a->duration_s, "exit after this many seconds (0: until Ctrl-C)");
+  cmd->add_option("--protective-stop-at", a->stop_at_s, "fault: a protective stop after S seconds")
+      ->default_str("");
   cmd->add_option("--close-rtde-at", a->close_at_s,
-                  "fault: close every RTDE connection after S seconds");
+                  "fault: close every RTDE connection after S seconds")
+      ->default_str("");
   cmd->add_option("--stall-rtde-at", a->stall_at_s,
-                  "fault: the RTDE stream silent (connection open) after S seconds...");
-  cmd->add_option("--stall-for", a->stall_for_s, "...for this long")->capture_default_str();
+                  "fault: the RTDE stream silent (connection open) after S seconds...")
+      ->default_str("");
+  cmd->add_option("--stall-for", a->stall_for_s, "...for this long");
   cmd->add_flag("--faults-after-lit", a->faults_after_lit,
                 "count the fault times from the moment the program first says lit");
   cmd->add_flag("--quiet", a->quiet, "no event log on stderr");

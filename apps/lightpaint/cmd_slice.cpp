@@ -102,13 +102,12 @@ void add_slice(CLI::App& app, Action& run) {
   auto args = std::make_shared<SliceArgs>();
   CLI::App* cmd = app.add_subcommand("slice", "Cut a model by the plane n.x = d");
   cmd->add_option("MODEL", args->model, "model file")->required();
-  cmd->add_option("--normal", args->normal, "plane normal nx,ny,nz (model frame)")
-      ->capture_default_str();
-  cmd->add_option("--offset", args->offset, "plane offset d in model units")->capture_default_str();
-  cmd->add_option("--method", args->method, "auto, bvh, octree or traversal")
-      ->capture_default_str();
+  cmd->add_option("--normal", args->normal, "plane normal nx,ny,nz (model frame)");
+  cmd->add_option("--offset", args->offset, "plane offset d in model units");
+  cmd->add_option("--method", args->method, "auto, bvh, octree or traversal");
   cmd->add_option("--octree-level", args->octree_level,
-                  "octree depth (with --method octree; default: the level study's choice)");
+                  "octree depth (with --method octree; default: the level study's choice)")
+      ->default_str("");
   cmd->add_flag("--json", args->json, "print the contour as JSON");
   cmd->add_flag("--colors", args->colors,
                 "with --json on a textured model: the texture colour at each segment's middle");

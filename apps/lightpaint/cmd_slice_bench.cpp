@@ -155,24 +155,21 @@ void add_slice_bench(CLI::App& app, Action& run) {
   CLI::App* cmd = app.add_subcommand(
       "slice-bench", "Time slicing of a model by many planes with each method (Release build)");
   cmd->add_option("MODEL", a->model, "model file")->required();
-  cmd->add_option("--planes", a->planes, "number of random planes")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "random seed")->capture_default_str();
+  cmd->add_option("--planes", a->planes, "number of random planes");
+  cmd->add_option("--seed", a->seed, "random seed");
   cmd->add_option("--planes-file", a->planes_file, "planes to use, one 'nx ny nz d' per line");
   cmd->add_flag("--sweep", a->sweep,
                 "consecutive planes of a curved sweep instead of random planes");
-  cmd->add_option("--size-mm", a->size_mm, "with --sweep: the model's longest side, mm")
-      ->capture_default_str();
-  cmd->add_option("--step-mm", a->step_mm, "with --sweep: distance between planes, mm")
-      ->capture_default_str();
-  cmd->add_option("--methods", a->methods, "comma-separated methods")->capture_default_str();
-  cmd->add_option("--octree-level", a->octree_level, "octree depth (default: the rule's)");
+  cmd->add_option("--size-mm", a->size_mm, "with --sweep: the model's longest side, mm");
+  cmd->add_option("--step-mm", a->step_mm, "with --sweep: distance between planes, mm");
+  cmd->add_option("--methods", a->methods, "comma-separated methods");
+  cmd->add_option("--octree-level", a->octree_level, "octree depth (default: the rule's)")
+      ->default_str("");
   cmd->add_flag("--octree-study", a->octree_study, "time the octree at every level 0 to 7");
   cmd->add_option("--subdivide", a->subdivide,
-                  "Loop-subdivide the model this many times first (x4 triangles each)")
-      ->capture_default_str();
-  cmd->add_option("--repeat", a->repeat, "runs per plane; the best is kept")->capture_default_str();
-  cmd->add_option("--fps", a->fps, "display frame rate the verdict 'real-time' is judged at")
-      ->capture_default_str();
+                  "Loop-subdivide the model this many times first (x4 triangles each)");
+  cmd->add_option("--repeat", a->repeat, "runs per plane; the best is kept");
+  cmd->add_option("--fps", a->fps, "display frame rate the verdict 'real-time' is judged at");
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, &run] { run = [a] { return run_bench(*a); }; });
 }

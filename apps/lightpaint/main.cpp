@@ -8,6 +8,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"lightpaint: computational light painting and kinetic photography"};
   app.require_subcommand(1);
+  app.option_defaults()->always_capture_default();  // every flag's default in --help
   app.set_version_flag("--version", std::string("lightpaint ") + LIGHTPAINT_VERSION);
   lightpaint::cli::Action run;
   lightpaint::cli::add_info(app, run);
