@@ -166,6 +166,7 @@ add_library(lightpaint_robot
   src/robot/kinematics.cpp
   src/robot/obstacles.cpp
   src/robot/placement.cpp
+  src/robot/recording.cpp
   src/robot/pose_log.cpp
   src/robot/rtde_client.cpp
   src/robot/rtde_protocol.cpp

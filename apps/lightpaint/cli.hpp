@@ -2,6 +2,7 @@
 // Shared pieces of the lightpaint subcommands.
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -32,17 +33,6 @@ void add_program(CLI::App& app, Action& run);
 void add_robot(CLI::App& app, Action& run);
 void add_sim_robot(CLI::App& app, Action& run);
 
-/// Parses "x,y,z"; throws InputError naming the flag otherwise.
-Vec3d parse_vec3(const std::string& text, const std::string& flag);
-/// --up: "x", "y", "z", "-x", "-y", "-z" or a direction "X,Y,Z"; throws InputError otherwise.
-Vec3d parse_up(const std::string& text);
-
-/// A pose as the pendant shows it, "x,y,z,rx,ry,rz" (millimetres, rotation vector in radians);
-/// throws InputError naming the flag otherwise.
-Pose parse_pose_mm(const std::string& text, const std::string& flag);
-/// The pose as parse_pose_mm reads it: "x,y,z,rx,ry,rz" in mm and radians.
-std::string pose_mm_text(const Pose& T);
-
 /// Prints a JSON document on stdout.
 void print_json(const nlohmann::json& j);
 /// A JSON document's text; text from outside (file names, model metadata) that is not UTF-8 is
@@ -58,8 +48,11 @@ nlohmann::json to_json(const Vec3d& v);
 /// so is NaN or an infinity for a number flag (NaN compares false, so a check "x > 0" lets it by).
 void refuse_empty_and_non_finite(const CLI::App& app);
 
-/// --image-size WIDTHxHEIGHT, 16 to 16384 pixels a side.
-std::pair<int, int> parse_image_size(const std::string& text);
+/// A number flag's check: from `lo` to `hi` (inclusive; above `lo` with `above_lo`), refused
+/// otherwise as "--flag: must be ...". Not shown in --help (the help text says the unit).
+CLI::Validator in_range(double lo, double hi, bool above_lo = false);
+/// A port number, 0 to 65535.
+CLI::Validator port_number();
 
 /// The bundled models' folder: the installed one beside the program, else the source tree's.
 std::string data_dir();
@@ -81,6 +74,10 @@ class Progress {
 
 /// plan_sweep() with a progress bar per stage on a terminal.
 Plan plan_with_progress(const Mesh& model, const PlanOptions& options);
+
+/// Ctrl-C and SIGTERM set the flag returned (cleared first): for the commands that run until
+/// they are stopped.
+const std::atomic<bool>& catch_interrupt();
 
 double ms_since(std::chrono::steady_clock::time_point start);
 

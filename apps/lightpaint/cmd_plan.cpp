@@ -12,6 +12,7 @@
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/plan_image.hpp"
 #include "lightpaint/robot/placement.hpp"
+#include "lightpaint/robot/sweep_json.hpp"
 
 namespace lightpaint::cli {
 namespace {
@@ -41,52 +42,6 @@ struct PlanArgs {
   double extend_angle_deg = 30;
   bool no_optimize = false;
 };
-
-nlohmann::json summary(const Plan& p, const std::string& model, const std::string& out) {
-  auto finite_or_null = [](double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-  };
-  return {{"model", model},
-          {"plan", out},
-          {"gamma", p.gamma},
-          {"display_area_curved_mm2", p.display_area_curved_m2 * 1e6},
-          {"display_area_linear_mm2", p.display_area_linear_m2 * 1e6},
-          {"obb_face_area_mm2", p.obb_face_area_m2 * 1e6},
-          {"path_length_mm", p.path_length_m * 1e3},
-          {"lit_length_mm", p.lit_length_m * 1e3},
-          {"lit_duration_s", p.lit_length_m / p.speed_m_s},
-          {"lit_frames", p.lit_stations},
-          {"empty_lit_frames", p.empty_lit_stations},
-          {"empty_lit_fraction", p.lit_stations ? static_cast<double>(p.empty_lit_stations) /
-                                                      static_cast<double>(p.lit_stations)
-                                                : 0.0},
-          {"max_turn_accel_rad_s2", p.max_turn_accel_rad_s2},
-          {"transition_mm", {p.transition_start_m * 1000, p.transition_end_m * 1000}},
-          {"heading_deg", p.heading_rad * 180 / std::numbers::pi},
-          {"speed_mm_s", p.speed_m_s * 1e3},
-          {"stations", p.stations.size()},
-          {"coverage", p.coverage},
-          {"multiply_swept", p.multiply_swept},
-          {"sweep_valid", p.sweep_valid},
-          {"min_radius_mm", finite_or_null(p.min_radius_m * 1e3)},
-          {"fold_margin_mm", finite_or_null(p.fold_margin_m * 1e3)},
-          {"fits_display", p.fits_display},
-          {"needed_display_fraction", p.needed_display_fraction},
-          {"largest_size_mm", p.largest_size_m * 1e3},
-          {"degree", p.degree_used},
-          {"twist_deg", p.twist_rad * 180 / 3.14159265358979323846},
-          {"skeleton_points", p.skeleton.points.size()},
-          {"skeleton_inside_fraction", p.skeleton.inside_fraction},
-          {"backbone_branches", p.backbone.path.steps.size()},
-          {"pruned_branches", p.backbone.pruned.size()},
-          {"added_branches", p.backbone.added.size()},
-          {"cycle_breaks", p.branches.cycle_breaks.size()},
-          {"proxy_wrapped", p.proxy.wrapped},
-          {"covariance", p.covariance == CovarianceKind::surface ? "surface" : "vertices"},
-          {"notes", p.notes},
-          {"skeleton_seconds", p.skeleton_seconds},
-          {"seconds", p.seconds}};
-}
 
 // The flags as the planner's options, each checked.
 PlanOptions plan_options(const PlanArgs& a) {
@@ -157,24 +112,10 @@ nlohmann::json place_for_arm(const URArm& arm, const Pose& mount, const PlanArgs
       [&](int done, int total) { bar.update(static_cast<std::size_t>(1000.0 * done / total)); });
   plan.T_base_model = h.T_base_model;
   plan.heading_rad = std::remainder(plan.heading_rad + h.heading_rad, 2 * std::numbers::pi);
-  char where[160];
-  std::snprintf(where, sizeof where, "at %.0f,%.0f,%.0f mm, heading %.0f degrees",
-                h.position.x() * 1e3, h.position.y() * 1e3, h.position.z() * 1e3,
-                plan.heading_rad * 180 / std::numbers::pi);
-  plan.notes.push_back(
-      "placed for the " + arm.name + " " + where + ": the best of " + std::to_string(h.tried) +
-      " placements (" + std::to_string(h.coarse_feasible) + " feasible on a coarse step" +
-      (h.feasible ? ""
-                  : "; none passes every check at the controller's rate: lightpaint program "
-                    "says why") +
-      ")");
-  return {{"robot", arm.name},
-          {"position_mm", to_json(Vec3d(h.position * 1e3))},
-          {"position_searched", !a.position_given},
-          {"heading_deg", plan.heading_rad * 180 / std::numbers::pi},
-          {"tried", h.tried},
-          {"coarse_feasible", h.coarse_feasible},
-          {"feasible", h.feasible}};
+  plan.notes.push_back(placement_note(h, arm.name, plan.heading_rad));
+  nlohmann::json j = placement_json(h, arm.name, plan.heading_rad);
+  j["position_searched"] = !a.position_given;
+  return j;
 }
 
 void print_plan(const Plan& plan, const PlanArgs& a) {
@@ -213,7 +154,9 @@ int run_plan(const PlanArgs& a) {
     write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
   }
   if (a.json) {
-    nlohmann::json j = summary(plan, a.model, a.out);
+    nlohmann::json j = plan_summary_json(plan);
+    j["model"] = a.model;
+    j["plan"] = a.out;
     j["placement"] = placement;
     print_json(j);
     return 0;

@@ -107,12 +107,5 @@ nlohmann::json shoot_result_json(const ShootResult& r) {
   return j;
 }
 
-nlohmann::json follow_json(const FollowFigures& f) {
-  return {{"max_mm", f.max_mm},
-          {"mean_mm", f.mean_mm},
-          {"max_deg", f.max_deg},
-          {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
-          {"worst_window_speed_mm_s", f.worst_window_speed_m_s * 1000}};
-}
 
 }  // namespace lightpaint

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -228,6 +229,50 @@ PlanFile read_plan(const std::filesystem::path& path) {
     p.stations.push_back(st);
   }
   return p;
+}
+
+json plan_summary_json(const Plan& p) {
+  auto finite_or_null = [](double x) {
+    return std::isfinite(x) ? json(x) : json(nullptr);
+  };
+  return {{"gamma", p.gamma},
+          {"display_area_curved_mm2", p.display_area_curved_m2 * 1e6},
+          {"display_area_linear_mm2", p.display_area_linear_m2 * 1e6},
+          {"obb_face_area_mm2", p.obb_face_area_m2 * 1e6},
+          {"path_length_mm", p.path_length_m * 1e3},
+          {"lit_length_mm", p.lit_length_m * 1e3},
+          {"lit_duration_s", p.lit_length_m / p.speed_m_s},
+          {"lit_frames", p.lit_stations},
+          {"empty_lit_frames", p.empty_lit_stations},
+          {"empty_lit_fraction", p.lit_stations ? static_cast<double>(p.empty_lit_stations) /
+                                                      static_cast<double>(p.lit_stations)
+                                                : 0.0},
+          {"max_turn_accel_rad_s2", p.max_turn_accel_rad_s2},
+          {"transition_mm", {p.transition_start_m * 1000, p.transition_end_m * 1000}},
+          {"heading_deg", p.heading_rad * 180 / std::numbers::pi},
+          {"speed_mm_s", p.speed_m_s * 1e3},
+          {"stations", p.stations.size()},
+          {"coverage", p.coverage},
+          {"multiply_swept", p.multiply_swept},
+          {"sweep_valid", p.sweep_valid},
+          {"min_radius_mm", finite_or_null(p.min_radius_m * 1e3)},
+          {"fold_margin_mm", finite_or_null(p.fold_margin_m * 1e3)},
+          {"fits_display", p.fits_display},
+          {"needed_display_fraction", p.needed_display_fraction},
+          {"largest_size_mm", p.largest_size_m * 1e3},
+          {"degree", p.degree_used},
+          {"twist_deg", p.twist_rad * 180 / std::numbers::pi},
+          {"skeleton_points", p.skeleton.points.size()},
+          {"skeleton_inside_fraction", p.skeleton.inside_fraction},
+          {"backbone_branches", p.backbone.path.steps.size()},
+          {"pruned_branches", p.backbone.pruned.size()},
+          {"added_branches", p.backbone.added.size()},
+          {"cycle_breaks", p.branches.cycle_breaks.size()},
+          {"proxy_wrapped", p.proxy.wrapped},
+          {"covariance", p.covariance == CovarianceKind::surface ? "surface" : "vertices"},
+          {"notes", p.notes},
+          {"skeleton_seconds", p.skeleton_seconds},
+          {"seconds", p.seconds}};
 }
 
 }  // namespace lightpaint

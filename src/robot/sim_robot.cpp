@@ -815,4 +815,41 @@ void SimRobot::dashboard_session(net::Socket socket) {
   }
 }
 
+void run_with_faults(SimRobot& sim, const SimFaults& f, Seconds duration,
+                     const std::atomic<bool>& stop) {
+  using Clock = std::chrono::steady_clock;
+  if (!(f.stall_for_s > 0 && f.stall_for_s < 3600))
+    throw InputError("--stall-for must be 0-3600 s");
+  const auto t0 = Clock::now();
+  bool stopped = false, closed = false, stalled = false;
+  std::optional<Clock::time_point> lit_at;  // the faults' clock with after_lit
+  while (!stop) {
+    const auto now = Clock::now();
+    const Seconds since_start = now - t0;
+    if (duration.count() > 0 && since_start >= duration) break;
+    if (f.after_lit && !lit_at && sim.state().output_int_register[24] == 2) lit_at = now;
+    const double t = !f.after_lit ? since_start.count()
+                     : lit_at     ? Seconds(now - *lit_at).count()
+                                  : -1;
+    if (t < 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      continue;
+    }
+    if (!stopped && f.protective_stop_at_s >= 0 && t >= f.protective_stop_at_s) {
+      sim.protective_stop("--protective-stop-at");
+      stopped = true;
+    }
+    if (!stalled && f.stall_rtde_at_s >= 0 && t >= f.stall_rtde_at_s) {
+      sim.stall_rtde(f.stall_for_s);
+      stalled = true;
+    }
+    if (!closed && f.close_rtde_at_s >= 0 && t >= f.close_rtde_at_s) {
+      sim.close_rtde_connections();
+      closed = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  sim.stop();
+}
+
 }  // namespace lightpaint

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+
+#include "lightpaint/robot/pose_log.hpp"
 
 namespace lightpaint {
 
@@ -54,6 +57,55 @@ nlohmann::json sweep_json(const Sweep& sw) {
       {"start_joints_deg", start},
       {"sample_hz", sw.sample_dt > 0 ? 1 / sw.sample_dt : 0},
   };
+}
+
+nlohmann::json follow_json(const FollowFigures& f) {
+  return {{"max_mm", f.max_mm},
+          {"mean_mm", f.mean_mm},
+          {"max_deg", f.max_deg},
+          {"mean_deg", f.mean_deg},
+          {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
+          {"worst_window_speed_mm_s", f.worst_window_speed_m_s * 1000},
+          {"lit_duration_s", f.lit_duration_s}};
+}
+
+nlohmann::json placement_json(const PlacementChoice& c, const std::string& arm_name,
+                              double heading_rad) {
+  return {{"robot", arm_name},
+          {"position_mm", {c.position.x() * 1e3, c.position.y() * 1e3, c.position.z() * 1e3}},
+          {"heading_deg", heading_rad * 180 / std::numbers::pi},
+          {"tried", c.tried},
+          {"coarse_feasible", c.coarse_feasible},
+          {"feasible", c.feasible}};
+}
+
+std::string placement_note(const PlacementChoice& c, const std::string& arm_name,
+                           double heading_rad) {
+  char where[160];
+  std::snprintf(where, sizeof where, "at %.0f,%.0f,%.0f mm, heading %.0f degrees",
+                c.position.x() * 1e3, c.position.y() * 1e3, c.position.z() * 1e3,
+                heading_rad * 180 / std::numbers::pi);
+  return "placed for the " + arm_name + " " + where + ": the best of " + std::to_string(c.tried) +
+         " placements (" + std::to_string(c.coarse_feasible) + " feasible on a coarse step" +
+         (c.feasible ? ""
+                     : "; none passes every check at the controller's rate: lightpaint program "
+                       "says why") +
+         ")";
+}
+
+nlohmann::json rtde_stream_json(const RtdeClient& c, const std::vector<rtde::RobotState>& s) {
+  const RtdeStats st = c.stats();
+  const double duration = s.size() > 1 ? s.back().timestamp - s.front().timestamp : 0.0;
+  return {{"controller_version", c.version().text()},
+          {"controller_rate_hz", c.actual_frequency()},
+          {"samples", s.size()},
+          {"measured_hz", duration > 0 ? static_cast<double>(s.size() - 1) / duration : 0.0},
+          {"duration_s", duration},
+          {"skipped", st.skipped},
+          {"stalls", st.stalls},
+          {"longest_silence_ms", st.longest_silence_s * 1000},
+          {"drops", st.drops},
+          {"reconnects", st.reconnects}};
 }
 
 }  // namespace lightpaint

@@ -10,6 +10,7 @@
 #include "lightpaint/live/live_loop.hpp"
 #include "lightpaint/live/shoot.hpp"
 #include "lightpaint/live/window_display.hpp"
+#include "lightpaint/robot/sweep_json.hpp"
 
 namespace lightpaint {
 
@@ -42,8 +43,5 @@ nlohmann::json operator_status_json(const LiveSummary& summary, const OperatorSt
 /// lead before the light), events, samples.
 nlohmann::json shoot_result_json(const ShootResult& result);
 
-/// How the arm followed the plan: {max_mm, mean_mm, max_deg, lit_speed_mm_s,
-/// worst_window_speed_mm_s}.
-nlohmann::json follow_json(const FollowFigures& follow);
 
 }  // namespace lightpaint

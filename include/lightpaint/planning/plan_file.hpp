@@ -2,6 +2,7 @@
 // plan.json: the file every later step reads (program, preview, live). Format: docs/plan-format.md.
 // Lengths in the file are millimetres; inside the library, metres.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ struct PlanFile {
 
 /// The plan as JSON text (model_file is recorded as given).
 std::string plan_to_json(const Plan& plan, const std::string& model_file);
+
+/// The plan's figures as `lightpaint plan --json` prints them (gamma, display areas in mm^2, path
+/// and lit lengths in mm, lit frames, coverage, checks, skeleton and backbone counts, notes,
+/// seconds), the keys naming their units; a radius or margin that is infinite is null.
+nlohmann::json plan_summary_json(const Plan& plan);
 
 /// Reads plan.json. Throws InputError naming the file and the field for anything missing or
 /// malformed (wrong type, a non-rigid transform, stations out of order).

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "lightpaint/core/seconds.hpp"
 #include "lightpaint/robot/kinematics.hpp"
 #include "lightpaint/robot/rtde_protocol.hpp"
 #include "lightpaint/robot/socket.hpp"
@@ -127,5 +128,18 @@ class SimRobot {
   std::shared_ptr<Motion> motion_;
   int recipes_ = 0;
 };
+
+/// Faults injected on schedule (lightpaint sim-robot --protective-stop-at ...), in seconds from
+/// the start or, with `after_lit`, from the moment a program first says lit; negative: never.
+struct SimFaults {
+  double protective_stop_at_s = -1, close_rtde_at_s = -1, stall_rtde_at_s = -1;
+  double stall_for_s = 0.5;  ///< how long the stalled stream stays silent
+  bool after_lit = false;
+};
+
+/// Runs `sim` (started) until `duration` has passed (zero: until `stop`), each of `faults` once
+/// when it is due; then stops it. Throws InputError for a stall of 0 or more than an hour.
+void run_with_faults(SimRobot& sim, const SimFaults& faults, Seconds duration,
+                     const std::atomic<bool>& stop);
 
 }  // namespace lightpaint
