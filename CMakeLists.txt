@@ -85,7 +85,8 @@ add_library(lightpaint_slicing
   src/slicing/texture.cpp
   src/slicing/traversal.cpp
 )
-target_link_libraries(lightpaint_slicing PUBLIC lightpaint_core PRIVATE $<BUILD_INTERFACE:lightpaint_flags>)
+target_link_libraries(lightpaint_slicing PUBLIC lightpaint_core nlohmann_json::nlohmann_json
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags>)
 target_include_directories(lightpaint_slicing PRIVATE src)
 
 # --- io: model files (Assimp), images (stb's decoders, libpng), atomic writes ------------------
@@ -117,7 +118,8 @@ add_library(lightpaint_planning
   src/planning/planner.cpp
 )
 target_link_libraries(lightpaint_planning PUBLIC lightpaint_core lightpaint_slicing
-  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json
+  nlohmann_json::nlohmann_json
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> CGAL::CGAL CGAL::Eigen3_support
   opencv_core opencv_imgproc)  # OpenCV: the plan's picture (plan_image.hpp)
 if(LIGHTPAINT_SANITIZE)
   # Under the sanitizers, CGAL's templates (third-party code, checked by CGAL's own tests) are

@@ -18,11 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-void check_board_dims(int cols, int rows) {
-  if (cols < 2 || rows < 2 || cols > 100 || rows > 100)
-    throw InputError("--cols and --rows count inner corners: 2 to 100 each");
-}
-
 // --- pattern
 // ---------------------------------------------------------------------------------------
 
@@ -34,29 +29,11 @@ struct PatternArgs {
 };
 
 int run_pattern(const PatternArgs& a) {
-  check_board_dims(a.cols, a.rows);
   const DisplaySpec d = display_preset(a.display);
   const Pattern p = make_pattern(d, a.cols, a.rows);
   write_image(a.out, p.image);
-  const json j = {
-      {"image", a.out},
-      {"display", d.name},
-      {"width_px", d.width_px},
-      {"height_px", d.height_px},
-      {"cols", a.cols},
-      {"rows", a.rows},
-      {"square_px", p.square_px},
-      {"square_mm", p.board.square_m * 1000},
-      {"square_y_mm", p.square_y_m * 1000},
-      {"first_corner_px", {p.first_corner_px.x(), p.first_corner_px.y()}},
-      {"origin_display_mm",
-       {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000}},
-      {"board",
-       {{"cols", a.cols},
-        {"rows", a.rows},
-        {"square_mm", p.board.square_m * 1000},
-        {"origin_display_mm",
-         {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000}}}}};
+  json j = json::parse(pattern_to_json(p, d));
+  j["image"] = a.out;
   if (a.json) {
     print_json(j);
     return 0;
@@ -85,33 +62,16 @@ struct CameraArgs {
 };
 
 int run_camera(const CameraArgs& a) {
-  check_board_dims(a.cols, a.rows);
-  if (!(a.square_mm >= 1 && a.square_mm <= 1000))
-    throw InputError("--square-mm must be the square's size in millimetres (1 to 1000)");
   Board board;
   board.cols = a.cols;
   board.rows = a.rows;
   board.square_m = a.square_mm / 1000;
-  std::vector<CameraView> views;
-  int width = 0, height = 0;
   Progress bar("finding corners", a.images.size());
-  for (std::size_t i = 0; i < a.images.size(); ++i) {
-    const Image img = read_image(a.images[i]);
-    if (width == 0) {
-      width = img.width;
-      height = img.height;
-    } else if (img.width != width || img.height != height) {
-      throw InputError(a.images[i] + " is " + std::to_string(img.width) + " x " +
-                       std::to_string(img.height) + " px, the first image " +
-                       std::to_string(width) + " x " + std::to_string(height) +
-                       ": calibrate one camera at one resolution at a time");
-    }
-    views.push_back({a.images[i], detect_chessboard(img, a.cols, a.rows)});
-    bar.update(i + 1);
-  }
   CameraCalibrationOptions o;
   o.estimate_k3 = a.estimate_k3;
-  const CameraCalibration cal = calibrate_camera(views, board, width, height, o);
+  const CameraCalibration cal =
+      calibrate_camera_from_images({a.images.begin(), a.images.end()}, board, o,
+                                   [&](std::size_t done, std::size_t) { bar.update(done); });
   const std::string text = camera_to_json(cal, board);
   write_text_file(a.out, text);
   if (a.json) {
@@ -121,7 +81,7 @@ int run_camera(const CameraArgs& a) {
     return 0;
   }
   std::printf("%d of %zu views used, RMS reprojection error %.3f px\n", cal.views_used,
-              views.size(), cal.rms_px);
+              cal.views.size(), cal.rms_px);
   std::printf("fx %.2f fy %.2f cx %.2f cy %.2f  k1 %.5f k2 %.5f p1 %.6f p2 %.6f k3 %.5f\n",
               cal.camera.K(0, 0), cal.camera.K(1, 1), cal.camera.K(0, 2), cal.camera.K(1, 2),
               cal.camera.dist[0], cal.camera.dist[1], cal.camera.dist[2], cal.camera.dist[3],
@@ -155,8 +115,6 @@ int run_hand_eye(const HandEyeArgs& a) {
       std::fprintf(stderr, "lightpaint: note: --setup %s overrides the samples file's %s\n",
                    a.setup.c_str(), std::string(to_string(file.setup)).c_str());
   }
-  if (a.robot_sigma_deg < 0 || a.robot_sigma_mm < 0)
-    throw InputError("--robot-sigma-deg and --robot-sigma-mm must be 0 (exact) or more");
   HandEyeOptions o;
   o.method = parse_hand_eye_method(a.method);
   o.robot_rotation_sigma_deg = a.robot_sigma_deg;
@@ -210,9 +168,6 @@ struct StudioArgs {
 };
 
 int run_studio(const StudioArgs& a) {
-  if (a.poses < 3 || a.poses > 500) throw InputError("--poses must be 3 to 500");
-  if (a.noise_px < 0 || a.robot_deg < 0 || a.robot_mm < 0)
-    throw InputError("noise levels must be 0 or more");
   StudioOptions o;
   o.setup = parse_setup(a.setup);
   o.poses = a.poses;
@@ -232,28 +187,9 @@ int run_studio(const StudioArgs& a) {
   }
   const StudioScene s = make_studio_scene(o);
   const fs::path dir = a.out;
-  fs::create_directories(dir);
-  SamplesFile f;
-  f.setup = s.setup;
-  f.board = s.board;
   Progress bar("rendering views", s.T_base_ee.size());
-  for (std::size_t i = 0; i < s.T_base_ee.size(); ++i) {
-    SampleEntry e;
-    e.robot_pose = ur_from_pose(s.T_base_ee[i]);
-    if (a.no_images) {
-      e.corners = s.corners[i];
-    } else {
-      char name[32];
-      std::snprintf(name, sizeof name, "view%02zu.png", i + 1);
-      write_image(dir / name, render_studio_view(s, i, RenderOptions{}, a.seed));
-      e.image = dir / name;
-    }
-    f.samples.push_back(e);
-    bar.update(i + 1);
-  }
-  write_text_file(dir / "samples.json", samples_to_json(f, dir));
-  write_text_file(dir / "camera.json", camera_model_to_json(s.camera));
-  write_text_file(dir / "truth.json", studio_truth_to_json(s));
+  write_studio_folder(s, dir, a.no_images, a.seed,
+                      [&](std::size_t done, std::size_t) { bar.update(done); });
   if (a.json) {
     print_json({{"folder", dir.string()},
                 {"samples", (dir / "samples.json").string()},
@@ -293,13 +229,11 @@ Pose parse_pose_mm_checked(const std::string& text, const std::string& flag) {
 }
 
 int run_poses(const PosesArgs& a) {
-  check_board_dims(a.cols, a.rows);
   const CameraModel camera = read_camera_file(a.camera);
   const Setup setup = parse_setup(a.setup);
   const Board board = make_pattern(display_preset(a.display), a.cols, a.rows).board;
   const Pose fixed = parse_pose_mm_checked(a.fixed, "--fixed");
   const Pose mount = parse_pose_mm_checked(a.mount, "--mount");
-  if (a.count > 500) throw InputError("--count must be at most 500");
   const double near_m = a.near_m > 0 ? a.near_m : a.near_mm / 1000;
   const double far_m = a.far_m > 0 ? a.far_m : a.far_mm / 1000;
   if (!(near_m > 0.05 && far_m > near_m && far_m < 20))
@@ -308,15 +242,12 @@ int run_poses(const PosesArgs& a) {
         "first, 50 mm to 20 m");
   const auto poses =
       suggest_calibration_poses(setup, camera, board, fixed, mount, a.count, near_m, far_m);
-  json list = json::array();
-  for (const Pose& T : poses) {
-    const auto p = ur_from_pose(T);
-    list.push_back(std::vector<double>(p.begin(), p.end()));
-  }
-  const json j = {{"setup", std::string(to_string(setup))}, {"robot_poses_m", list}};
-  write_text_file(a.out, json_text(j, 1) + "\n");
+  const std::string text = poses_to_json(setup, poses);
+  write_text_file(a.out, text);
   if (a.json) {
-    print_json({{"poses_file", a.out}, {"count", poses.size()}, {"robot_poses_m", list}});
+    print_json({{"poses_file", a.out},
+                {"count", poses.size()},
+                {"robot_poses_m", json::parse(text)["robot_poses_m"]}});
     return 0;
   }
   std::printf("wrote %zu robot poses to %s (UR [x, y, z, rx, ry, rz], metres and radians)\n",
@@ -336,8 +267,8 @@ void add_calibrate(CLI::App& app, Action& run) {
   auto p = std::make_shared<PatternArgs>();
   CLI::App* pat = cal->add_subcommand("pattern", "Draw the chessboard for a display (PNG)");
   pat->add_option("--display", p->display, "ipad-pro-12.9, tv-50 or WxH in mm");
-  pat->add_option("--cols", p->cols, "inner corners along a row");
-  pat->add_option("--rows", p->rows, "inner corners across rows");
+  pat->add_option("--cols", p->cols, "inner corners along a row")->check(in_range(2, 100));
+  pat->add_option("--rows", p->rows, "inner corners across rows")->check(in_range(2, 100));
   pat->add_option("--out", p->out, "image to write");
   pat->add_flag("--json", p->json, "print the board's figures as JSON");
   pat->callback([p, &run] { run = [p] { return run_pattern(*p); }; });
@@ -347,9 +278,9 @@ void add_calibrate(CLI::App& app, Action& run) {
   cam->add_option("IMAGES", c->images, "photographs of the chessboard")
       ->required()
       ->default_str("");
-  cam->add_option("--cols", c->cols, "inner corners along a row");
-  cam->add_option("--rows", c->rows, "inner corners across rows");
-  cam->add_option("--square-mm", c->square_mm, "the square's size, mm");
+  cam->add_option("--cols", c->cols, "inner corners along a row")->check(in_range(2, 100));
+  cam->add_option("--rows", c->rows, "inner corners across rows")->check(in_range(2, 100));
+  cam->add_option("--square-mm", c->square_mm, "the square's size, mm")->check(in_range(1, 1000));
   cam->add_option("--out", c->out, "camera file to write");
   cam->add_flag("--estimate-k3", c->estimate_k3, "also estimate the sixth-order radial term");
   cam->add_flag("--json", c->json, "print the result as JSON");
@@ -363,9 +294,11 @@ void add_calibrate(CLI::App& app, Action& run) {
   he->add_option("--method", h->method,
                  "bundle, paper, tsai, park, horaud, andreff, daniilidis, shah or li");
   he->add_option("--robot-sigma-deg", h->robot_sigma_deg,
-                 "the robot's pose repeatability per axis, degrees (bundle; 0: exact)");
+                 "the robot's pose repeatability per axis, degrees (bundle; 0: exact)")
+      ->check(in_range(0, 90));
   he->add_option("--robot-sigma-mm", h->robot_sigma_mm,
-                 "the robot's pose repeatability per axis, mm (bundle; 0: exact)");
+                 "the robot's pose repeatability per axis, mm (bundle; 0: exact)")
+      ->check(in_range(0, 1000));
   he->add_option("--out", h->out, "hand-eye file to write");
   he->add_flag("--json", h->json, "print the result as JSON");
   he->callback([h, &run] { run = [h] { return run_hand_eye(*h); }; });
@@ -376,10 +309,13 @@ void add_calibrate(CLI::App& app, Action& run) {
   st->add_option("--out", s->out, "folder to write");
   st->add_option("--setup", s->setup, "display-on-robot or camera-on-robot");
   st->add_option("--display", s->display, "the display showing the board");
-  st->add_option("--poses", s->poses, "robot poses");
-  st->add_option("--noise-px", s->noise_px, "corner noise of the corner sets (--no-images), px");
-  st->add_option("--robot-noise-deg", s->robot_deg, "robot pose noise per axis, degrees");
-  st->add_option("--robot-noise-mm", s->robot_mm, "robot pose noise per axis, mm");
+  st->add_option("--poses", s->poses, "robot poses")->check(in_range(3, 500));
+  st->add_option("--noise-px", s->noise_px, "corner noise of the corner sets (--no-images), px")
+      ->check(in_range(0, 1000));
+  st->add_option("--robot-noise-deg", s->robot_deg, "robot pose noise per axis, degrees")
+      ->check(in_range(0, 90));
+  st->add_option("--robot-noise-mm", s->robot_mm, "robot pose noise per axis, mm")
+      ->check(in_range(0, 1000));
   st->add_option("--seed", s->seed, "random seed");
   st->add_option("--distortion", s->distortion,
                  "the camera's lens distortion k1,k2,p1,p2,k3 (OpenCV's model; default none)");
@@ -400,9 +336,9 @@ void add_calibrate(CLI::App& app, Action& run) {
       ->required();
   po->add_option("--setup", q->setup, "display-on-robot or camera-on-robot");
   po->add_option("--display", q->display, "the display showing the board");
-  po->add_option("--cols", q->cols, "inner corners along a row");
-  po->add_option("--rows", q->rows, "inner corners across rows");
-  po->add_option("--count", q->count, "how many poses");
+  po->add_option("--cols", q->cols, "inner corners along a row")->check(in_range(2, 100));
+  po->add_option("--rows", q->rows, "inner corners across rows")->check(in_range(2, 100));
+  po->add_option("--count", q->count, "how many poses")->check(in_range(1, 500));
   po->add_option("--near-mm", q->near_mm, "nearest board distance from the camera, mm");
   po->add_option("--far-mm", q->far_mm, "farthest board distance, mm");
   // The old spellings, in metres, kept for scripts written before.

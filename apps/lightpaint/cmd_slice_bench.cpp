@@ -34,19 +34,6 @@ struct BenchArgs {
   bool json = false;
 };
 
-void check_bench_args(const BenchArgs& args) {
-  if (args.planes < 1) throw InputError("--planes must be at least 1");
-  if (args.repeat < 1) throw InputError("--repeat must be at least 1");
-  if (!(args.fps > 0) || args.fps > 10000) throw InputError("--fps takes a rate in (0, 10000]");
-  if (args.subdivide < 0 || args.subdivide > 5) throw InputError("--subdivide takes 0 to 5");
-  if (!(args.size_mm > 0) || !(args.step_mm > 0)) {
-    throw InputError("--size-mm and --step-mm must be positive");
-  }
-  if (args.sweep && !args.planes_file.empty()) {
-    throw InputError("--sweep and --planes-file choose the planes differently: give one");
-  }
-}
-
 std::vector<SliceMethod> bench_methods(const std::string& list) {
   std::vector<SliceMethod> methods;
   std::stringstream s(list);
@@ -54,50 +41,6 @@ std::vector<SliceMethod> bench_methods(const std::string& list) {
   while (std::getline(s, name, ',')) methods.push_back(parse_slice_method(name));
   if (methods.empty()) throw InputError("--methods names no method");
   return methods;
-}
-
-nlohmann::json row_json(const SliceBenchmarkRow& r) {
-  const SliceTimings& s = r.timings;
-  return {{"build_ms", s.build_ms},
-          {"mean_ms", s.mean_ms},
-          {"median_ms", s.median_ms},
-          {"p95_ms", s.p95_ms},
-          {"min_ms", s.min_ms},
-          {"max_ms", s.max_ms},
-          {"mean_triangles_crossed", s.mean_crossed},
-          {"memory_mb", s.memory_mb},
-          {"realtime", r.realtime}};
-}
-
-nlohmann::json bench_json(const BenchArgs& args, const Mesh& mesh, std::size_t planes,
-                          const SliceBenchmark& b) {
-  nlohmann::json out = {{"model", args.model},
-                        {"triangles", mesh.triangles.size()},
-                        {"planes", planes},
-                        {"plane_source", !args.planes_file.empty() ? "file"
-                                         : args.sweep              ? "sweep"
-                                                                   : "random"},
-                        {"repeat", args.repeat},
-                        {"frame_budget_ms", b.frame_budget_ms}};
-  nlohmann::json methods = nlohmann::json::object(), study = nlohmann::json::object();
-  for (const SliceBenchmarkRow& r : b.rows) {
-    if (r.method != SliceMethod::octree)
-      methods[std::string(to_string(r.method))] = row_json(r);
-    else
-      study[std::to_string(r.timings.octree_level)] = row_json(r);
-  }
-  if (b.best_octree < b.rows.size()) {
-    nlohmann::json r = row_json(b.rows[b.best_octree]);
-    r["level"] = b.rows[b.best_octree].timings.octree_level;
-    if (args.octree_study) {
-      r["levels"] = study;
-      r["chosen_by_rule"] = octree_level_for(mesh.triangles.size());
-    }
-    methods["octree"] = r;
-  }
-  out["methods"] = methods;
-  out["max_relative_length_difference"] = b.max_relative_length_difference;
-  return out;
 }
 
 void print_bench(const BenchArgs& args, const Mesh& mesh, const nlohmann::json& out,
@@ -124,7 +67,6 @@ void print_bench(const BenchArgs& args, const Mesh& mesh, const nlohmann::json& 
 }
 
 int run_bench(const BenchArgs& args) {
-  check_bench_args(args);
   SliceBenchmarkOptions o;
   o.methods = bench_methods(args.methods);
   o.octree_level = args.octree_level;
@@ -139,7 +81,11 @@ int run_bench(const BenchArgs& args) {
   Progress progress("slice-bench", slice_benchmark_runs(o, planes.size()));
   std::size_t done = 0;
   const SliceBenchmark b = benchmark_slicing(mesh, planes, o, [&] { progress.update(++done); });
-  const nlohmann::json out = bench_json(args, mesh, planes.size(), b);
+  nlohmann::json out = slice_benchmark_json(b, mesh.triangles.size(), args.octree_study);
+  out["model"] = args.model;
+  out["planes"] = planes.size();
+  out["plane_source"] = !args.planes_file.empty() ? "file" : args.sweep ? "sweep" : "random";
+  out["repeat"] = args.repeat;
   if (args.json) {
     print_json(out);
     return 0;
@@ -155,21 +101,28 @@ void add_slice_bench(CLI::App& app, Action& run) {
   CLI::App* cmd = app.add_subcommand(
       "slice-bench", "Time slicing of a model by many planes with each method (Release build)");
   cmd->add_option("MODEL", a->model, "model file")->required();
-  cmd->add_option("--planes", a->planes, "number of random planes");
+  cmd->add_option("--planes", a->planes, "number of random planes")->check(in_range(1, 1e7));
   cmd->add_option("--seed", a->seed, "random seed");
-  cmd->add_option("--planes-file", a->planes_file, "planes to use, one 'nx ny nz d' per line");
+  auto* file =
+      cmd->add_option("--planes-file", a->planes_file, "planes to use, one 'nx ny nz d' per line");
   cmd->add_flag("--sweep", a->sweep,
-                "consecutive planes of a curved sweep instead of random planes");
-  cmd->add_option("--size-mm", a->size_mm, "with --sweep: the model's longest side, mm");
-  cmd->add_option("--step-mm", a->step_mm, "with --sweep: distance between planes, mm");
+                "consecutive planes of a curved sweep instead of random planes")
+      ->excludes(file);
+  cmd->add_option("--size-mm", a->size_mm, "with --sweep: the model's longest side, mm")
+      ->check(in_range(0, 1e5, true));
+  cmd->add_option("--step-mm", a->step_mm, "with --sweep: distance between planes, mm")
+      ->check(in_range(0, 1e5, true));
   cmd->add_option("--methods", a->methods, "comma-separated methods");
   cmd->add_option("--octree-level", a->octree_level, "octree depth (default: the rule's)")
       ->default_str("");
   cmd->add_flag("--octree-study", a->octree_study, "time the octree at every level 0 to 7");
   cmd->add_option("--subdivide", a->subdivide,
-                  "Loop-subdivide the model this many times first (x4 triangles each)");
-  cmd->add_option("--repeat", a->repeat, "runs per plane; the best is kept");
-  cmd->add_option("--fps", a->fps, "display frame rate the verdict 'real-time' is judged at");
+                  "Loop-subdivide the model this many times first (x4 triangles each)")
+      ->check(in_range(0, 5));
+  cmd->add_option("--repeat", a->repeat, "runs per plane; the best is kept")
+      ->check(in_range(1, 1000));
+  cmd->add_option("--fps", a->fps, "display frame rate the verdict 'real-time' is judged at")
+      ->check(in_range(0, 10000, true));
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, &run] { run = [a] { return run_bench(*a); }; });
 }

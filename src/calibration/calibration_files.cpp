@@ -1,11 +1,13 @@
 #include "lightpaint/calibration/calibration_files.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
 
 namespace lightpaint {
@@ -331,6 +333,84 @@ std::string studio_truth_to_json(const StudioScene& s) {
   }
   j["robot_poses_true"] = poses;
   return j.dump(2) + "\n";
+}
+
+CameraCalibration calibrate_camera_from_images(
+    const std::vector<std::filesystem::path>& images, const Board& board,
+    const CameraCalibrationOptions& options,
+    const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<CameraView> views;
+  int width = 0, height = 0;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const Image img = read_image(images[i]);
+    if (width == 0) {
+      width = img.width;
+      height = img.height;
+    } else if (img.width != width || img.height != height) {
+      throw InputError(images[i].string() + " is " + std::to_string(img.width) + " x " +
+                       std::to_string(img.height) + " px, the first image " +
+                       std::to_string(width) + " x " + std::to_string(height) +
+                       ": calibrate one camera at one resolution at a time");
+    }
+    views.push_back({images[i].string(), detect_chessboard(img, board.cols, board.rows)});
+    if (progress) progress(i + 1, images.size());
+  }
+  return calibrate_camera(views, board, width, height, options);
+}
+
+std::string pattern_to_json(const Pattern& p, const DisplaySpec& d) {
+  const json origin = {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000};
+  const json j = {{"display", d.name},
+                  {"width_px", d.width_px},
+                  {"height_px", d.height_px},
+                  {"cols", p.board.cols},
+                  {"rows", p.board.rows},
+                  {"square_px", p.square_px},
+                  {"square_mm", p.board.square_m * 1000},
+                  {"square_y_mm", p.square_y_m * 1000},
+                  {"first_corner_px", {p.first_corner_px.x(), p.first_corner_px.y()}},
+                  {"origin_display_mm", origin},
+                  {"board",
+                   {{"cols", p.board.cols},
+                    {"rows", p.board.rows},
+                    {"square_mm", p.board.square_m * 1000},
+                    {"origin_display_mm", origin}}}};
+  return j.dump(2);
+}
+
+std::string poses_to_json(Setup setup, const std::vector<Pose>& poses) {
+  json list = json::array();
+  for (const Pose& T : poses) {
+    const URPose p = ur_from_pose(T);
+    list.push_back(std::vector<double>(p.begin(), p.end()));
+  }
+  return json{{"setup", std::string(to_string(setup))}, {"robot_poses_m", list}}.dump(1) + "\n";
+}
+
+void write_studio_folder(const StudioScene& s, const std::filesystem::path& dir, bool corner_sets,
+                         std::uint64_t seed,
+                         const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::filesystem::create_directories(dir);
+  SamplesFile f;
+  f.setup = s.setup;
+  f.board = s.board;
+  for (std::size_t i = 0; i < s.T_base_ee.size(); ++i) {
+    SampleEntry e;
+    e.robot_pose = ur_from_pose(s.T_base_ee[i]);
+    if (corner_sets) {
+      e.corners = s.corners[i];
+    } else {
+      char name[32];
+      std::snprintf(name, sizeof name, "view%02zu.png", i + 1);
+      write_image(dir / name, render_studio_view(s, i, RenderOptions{}, seed));
+      e.image = dir / name;
+    }
+    f.samples.push_back(e);
+    if (progress) progress(i + 1, s.T_base_ee.size());
+  }
+  write_text_file(dir / "samples.json", samples_to_json(f, dir));
+  write_text_file(dir / "camera.json", camera_model_to_json(s.camera));
+  write_text_file(dir / "truth.json", studio_truth_to_json(s));
 }
 
 }  // namespace lightpaint

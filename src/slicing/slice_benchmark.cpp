@@ -136,4 +136,45 @@ std::vector<Plane> read_planes_file(const std::filesystem::path& file) {
   return planes;
 }
 
+namespace {
+
+nlohmann::json row_json(const SliceBenchmarkRow& r) {
+  const SliceTimings& s = r.timings;
+  return {{"build_ms", s.build_ms},
+          {"mean_ms", s.mean_ms},
+          {"median_ms", s.median_ms},
+          {"p95_ms", s.p95_ms},
+          {"min_ms", s.min_ms},
+          {"max_ms", s.max_ms},
+          {"mean_triangles_crossed", s.mean_crossed},
+          {"memory_mb", s.memory_mb},
+          {"realtime", r.realtime}};
+}
+
+}  // namespace
+
+nlohmann::json slice_benchmark_json(const SliceBenchmark& b, std::size_t triangles,
+                                    bool octree_study) {
+  nlohmann::json out = {{"triangles", triangles}, {"frame_budget_ms", b.frame_budget_ms}};
+  nlohmann::json methods = nlohmann::json::object(), study = nlohmann::json::object();
+  for (const SliceBenchmarkRow& r : b.rows) {
+    if (r.method != SliceMethod::octree)
+      methods[std::string(to_string(r.method))] = row_json(r);
+    else
+      study[std::to_string(r.timings.octree_level)] = row_json(r);
+  }
+  if (b.best_octree < b.rows.size()) {
+    nlohmann::json r = row_json(b.rows[b.best_octree]);
+    r["level"] = b.rows[b.best_octree].timings.octree_level;
+    if (octree_study) {
+      r["levels"] = study;
+      r["chosen_by_rule"] = octree_level_for(triangles);
+    }
+    methods["octree"] = r;
+  }
+  out["methods"] = methods;
+  out["max_relative_length_difference"] = b.max_relative_length_difference;
+  return out;
+}
+
 }  // namespace lightpaint

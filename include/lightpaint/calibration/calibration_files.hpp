@@ -20,6 +20,24 @@ std::string camera_to_json(const CameraCalibration& calibration, const Board& bo
 /// camera.json text for a bare model (e.g. the studio's ground truth).
 std::string camera_model_to_json(const CameraModel& camera);
 
+/// The camera's calibration from photographs of the chessboard (corners found in each, a view
+/// without the board rejected with the reason). Throws InputError when an image cannot be read or
+/// its size differs from the first's, and as calibrate_camera() does. `progress(done, total)`
+/// after each image.
+CameraCalibration calibrate_camera_from_images(
+    const std::vector<std::filesystem::path>& images, const Board& board,
+    const CameraCalibrationOptions& options = {},
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// A display's chessboard pattern as `lightpaint calibrate pattern --json` prints it: the display
+/// (name, width_px, height_px), cols, rows, square_px, square_mm, square_y_mm, first_corner_px,
+/// origin_display_mm, and the `board` object samples.json takes.
+std::string pattern_to_json(const Pattern& pattern, const DisplaySpec& display);
+
+/// poses.json text: the setup and the robot poses (UR [x, y, z, rx, ry, rz], metres, radians)
+/// under robot_poses_m.
+std::string poses_to_json(Setup setup, const std::vector<Pose>& poses);
+
 /// One entry of samples.json: the robot pose and the image or the corners.
 struct SampleEntry {
   URPose robot_pose{};
@@ -63,5 +81,13 @@ std::string hand_eye_to_json(const HandEyeResult& result, const Board& board);
 
 /// The ground truth of a studio scene (truth.json).
 std::string studio_truth_to_json(const StudioScene& scene);
+
+/// Writes a studio scene to `folder` (made if missing) as a calibration run would leave it:
+/// samples.json with the robot poses and a photograph per pose (view01.png, ...; with
+/// `corner_sets`, the corners in the file instead), camera.json (the true intrinsics) and
+/// truth.json. `seed` makes the photographs' noise. `progress(done, total)` after each pose.
+void write_studio_folder(const StudioScene& scene, const std::filesystem::path& folder,
+                         bool corner_sets, std::uint64_t seed,
+                         const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace lightpaint

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,13 @@ std::size_t slice_benchmark_runs(const SliceBenchmarkOptions& options, std::size
 SliceBenchmark benchmark_slicing(const Mesh& mesh, const std::vector<Plane>& planes,
                                  const SliceBenchmarkOptions& options,
                                  const std::function<void()>& tick = {});
+
+/// The benchmark as `lightpaint slice-bench --json` prints it: triangles, frame_budget_ms,
+/// methods (each method's build_ms, mean_ms, median_ms, p95_ms, min_ms, max_ms,
+/// mean_triangles_crossed, memory_mb, realtime; the octree's at its best level, with every
+/// level and the rule's choice under `octree_study`), max_relative_length_difference.
+nlohmann::json slice_benchmark_json(const SliceBenchmark& benchmark, std::size_t triangles,
+                                    bool octree_study);
 
 /// Reads planes, one `nx ny nz d` per line (# comments, blank lines); InputError with the line
 /// number for anything else or a file with none.
