@@ -106,7 +106,7 @@ struct DemoResult {
   FrameFigures frames;
   std::size_t lit = 0;
   PreviewArgs slab_args, contour_args;
-  PreviewResult slab, contour;
+  Preview slab, contour;
   double seconds = 0;
 };
 
@@ -167,8 +167,8 @@ void print_demo(const DemoArgs& args, const Plan& plan, const DemoResult& d) {
             << "frames    " << d.lit << " display frames, " << d.frames.mean_ms
             << " ms each on average (slice + draw at " << d.frames.width_px << " x "
             << d.frames.height_px << ")\n";
-  const ExposureFigures& fs = d.slab.figures;
-  const ExposureFigures& fc = d.contour.figures;
+  const ExposureFigures& fs = d.slab.photo.figures;
+  const ExposureFigures& fc = d.contour.photo.figures;
   std::printf(
       "photo     %zu frames, %.1f s exposure, three-quarter view (%s)\n"
       "          slab mode:    p95 error %.3f mm, coverage %.4f, silhouette IoU %.4f, "

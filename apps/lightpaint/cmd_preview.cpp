@@ -35,7 +35,7 @@ void require_png(const std::string& path, const std::string& flag) {
 
 }  // namespace
 
-PreviewResult run_preview(const PreviewArgs& a) {
+Preview run_preview(const PreviewArgs& a) {
   require_png(a.out, "--out");
   require_png(a.reference, "--reference");
   require_png(a.compare, "--compare");
@@ -92,72 +92,37 @@ PreviewResult run_preview(const PreviewArgs& a) {
   for (const Station& s : plan.stations) lit += s.lit;
   Progress bar("exposing", lit);
   o.progress = [&](std::size_t done, std::size_t) { bar.update(done); };
-  const Photo photo = simulate_photo(plan, model, o);
+  Photo photo = simulate_photo(plan, model, o);
 
   if (!a.out.empty()) write_image(a.out, photo.photo);
   if (!a.reference.empty()) write_image(a.reference, photo.reference);
   if (!a.compare.empty()) write_image(a.compare, side_by_side(photo.reference, photo.photo));
   if (!photo.linear.empty()) write_png16(a.linear, photo.width, photo.height, photo.linear.data());
-  PreviewResult r;
-  r.T_base_camera = photo.T_base_camera;
-  r.figures = photo.figures;
-  r.view = !a.camera_pose.empty() ? "camera-pose" : a.view.empty() ? "three-quarter" : a.view;
-  r.width = photo.width;
-  r.height = photo.height;
-  r.shown = photo.shown;
-  return r;
+  o.progress = nullptr;  // it drew the bar, which ends here
+  return {std::move(o), std::move(photo)};
 }
 
-nlohmann::json preview_json(const PreviewArgs& a, const PreviewResult& r) {
-  const ExposureFigures& f = r.figures;
-  return {{"plan", a.plan},
-          {"view", r.view},
-          {"camera_pose", pose_mm_text(r.T_base_camera)},
-          {"image_size", {r.width, r.height}},
-          {"mode", a.mode},
-          {"occlusion", a.occlusion},
-          {"uniform_brightness", a.uniform},
-          {"kinetic", a.kinetic},
-          {"latency_ms", a.latency_ms},
-          {"prerendered", a.prerendered},
-          {"speed_ripple", a.speed_ripple},
-          {"pose_log", a.pose_log},
-          {"frame_log", a.frame_log},
-          {"frames", f.frames},
-          {"exposure_s", f.exposure_s},
-          {"mean_error_mm", f.mean_error_mm},
-          {"p95_error_mm", f.p95_error_mm},
-          {"max_error_mm", f.max_error_mm},
-          {"mean_displacement_mm", f.mean_displacement_mm},
-          {"coverage", f.coverage},
-          {"haze", f.haze},
-          {"brightness_cv", f.brightness_cv},
-          {"silhouette_iou", f.silhouette_iou},
-          {"mean_lit_pixels", f.mean_lit_pixels},
-          {"reference_spacing_mm", f.reference_spacing_mm},
-          {"haze_frames_skipped", f.haze_frames_skipped},
-          {"seconds", f.seconds},
-          {"shown", a.frame_log.empty()
-                        ? nlohmann::json()
-                        : nlohmann::json{{"lit_frames_logged", r.shown.lit_logged},
-                                         {"lit_frames_shown", r.shown.frames.size()},
-                                         {"not_shown", r.shown.never_shown},
-                                         {"presented_estimated", r.shown.presented_estimated},
-                                         {"refresh_ms", r.shown.refresh_s * 1e3},
-                                         {"long_holds", r.shown.long_holds},
-                                         {"longest_hold_ms", r.shown.longest_hold_s * 1e3},
-                                         {"poses", r.shown.poses.size()}}}};
+nlohmann::json preview_json(const PreviewArgs& a, const Preview& p) {
+  nlohmann::json j = photo_json(p.photo, p.options);
+  j["plan"] = a.plan;
+  j["pose_log"] = a.pose_log;
+  j["frame_log"] = a.frame_log;
+  return j;
 }
 
-void print_preview_summary(const PreviewArgs& a, const PreviewResult& r) {
-  const ExposureFigures& f = r.figures;
+void print_preview_summary(const PreviewArgs& a, const Preview& p) {
+  const ExposureFigures& f = p.photo.figures;
+  const ShownSweep& shown = p.photo.shown;
+  const std::string view = p.options.T_base_camera ? "camera-pose"
+                           : a.view.empty()        ? "three-quarter"
+                                                   : a.view;
   std::printf(
       "%zu frames (%.1f s exposure), %s view, %d x %d, %s mode%s%s\n"
       "  error to the surface: mean %.3f mm, p95 %.3f mm; displacement %.3f mm\n"
       "  coverage of the visible surface %.4f, silhouette IoU %.4f, brightness CV %.3f, "
       "haze %.3f of the model's light\n"
       "  simulated in %.2f s\n",
-      f.frames, f.exposure_s, r.view.c_str(), r.width, r.height, a.mode.c_str(),
+      f.frames, f.exposure_s, view.c_str(), p.photo.width, p.photo.height, a.mode.c_str(),
       a.occlusion ? ", occlusion" : "", a.uniform ? ", uniform brightness" : "", f.mean_error_mm,
       f.p95_error_mm, f.mean_displacement_mm, f.coverage, f.silhouette_iou, f.brightness_cv, f.haze,
       f.seconds);
@@ -165,12 +130,12 @@ void print_preview_summary(const PreviewArgs& a, const PreviewResult& r) {
     std::printf(
         "  from %s: %zu lit frames shown of %zu logged (%zu replaced by newer ones before the "
         "display showed them)\n",
-        a.frame_log.c_str(), r.shown.frames.size(), r.shown.lit_logged, r.shown.never_shown);
-  if (!a.frame_log.empty() && r.shown.long_holds > 0)
+        a.frame_log.c_str(), shown.frames.size(), shown.lit_logged, shown.never_shown);
+  if (!a.frame_log.empty() && shown.long_holds > 0)
     std::printf(
         "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f ms): the "
         "display stalled, which shows as bright lines and gaps\n",
-        r.shown.long_holds, r.shown.longest_hold_s * 1e3);
+        shown.long_holds, shown.longest_hold_s * 1e3);
   if (f.haze_frames_skipped > 0)
     std::printf(
         "  note: %zu frames had the display crossing the camera's plane; their black "
@@ -224,11 +189,11 @@ void add_preview(CLI::App& app, Action& run) {
     // live's default mode is contour: a frame log's photo is of what live drew.
     if (!a->frame_log.empty() && cmd->count("--mode") == 0) a->mode = "contour";
     run = [a] {
-      const PreviewResult r = run_preview(*a);
+      const Preview p = run_preview(*a);
       if (a->json)
-        print_json(preview_json(*a, r));
+        print_json(preview_json(*a, p));
       else
-        print_preview_summary(*a, r);
+        print_preview_summary(*a, p);
       return 0;
     };
   });

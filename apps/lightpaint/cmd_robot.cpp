@@ -1,10 +1,8 @@
 // lightpaint robot ...: talk to a UR controller (or lightpaint sim-robot): record the pose
 // stream, send a program, run a shoot while recording, dashboard commands.
 // lightpaint sim-robot: the simulated controller.
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "cli.hpp"
 #include "lightpaint/core/error.hpp"
@@ -61,16 +59,8 @@ struct RunArgs {
   bool json = false;
 };
 
-std::string read_script(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open " + path + ": check the path");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 int run_run(RunArgs a) {
-  const std::string text = read_script(a.script);
+  const std::string text = read_urscript_file(a.script);
   const auto client = start_client(a.run.host, a.rtde_port, a.frequency);
   a.run.stop = &catch_interrupt();
   a.run.timeout = Seconds(a.timeout_s);
@@ -179,7 +169,7 @@ void add_robot(CLI::App& app, Action& run) {
   snd->add_option("--port", s->port)->check(port_number());
   snd->callback([s, &run] {
     run = [s] {
-      send_script(s->host, s->port, read_script(s->script));
+      send_script(s->host, s->port, read_urscript_file(s->script));
       std::printf("sent %s to %s:%d\n", s->script.c_str(), s->host.c_str(), s->port);
       return 0;
     };

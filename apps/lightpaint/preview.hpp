@@ -3,8 +3,7 @@
 #include <string>
 
 #include "cli.hpp"
-#include "lightpaint/live/live_loop.hpp"
-#include "lightpaint/render/exposure.hpp"
+#include "lightpaint/live/photo.hpp"
 
 namespace lightpaint::cli {
 
@@ -22,18 +21,17 @@ struct PreviewArgs {
   bool json = false;
 };
 
-struct PreviewResult {
-  Pose T_base_camera = Pose::Identity();  ///< where the camera stood (for program --camera-pose)
-  ExposureFigures figures;
-  std::string view;
-  int width = 0, height = 0;
-  ShownSweep shown;  ///< with a frame log: what it says was shown
+/// The simulated photo and the options it was made with.
+struct Preview {
+  PhotoOptions options;
+  Photo photo;
 };
 
 /// Simulates the photo and writes the requested images (atomically). Throws InputError.
-PreviewResult run_preview(const PreviewArgs& args);
-nlohmann::json preview_json(const PreviewArgs& args, const PreviewResult& result);
-void print_preview_summary(const PreviewArgs& args, const PreviewResult& result);
+Preview run_preview(const PreviewArgs& args);
+/// photo_json() with the plan's and the logs' file names.
+nlohmann::json preview_json(const PreviewArgs& args, const Preview& preview);
+void print_preview_summary(const PreviewArgs& args, const Preview& preview);
 void add_preview_options(CLI::App* cmd, PreviewArgs& args);
 
 }  // namespace lightpaint::cli

@@ -107,5 +107,4 @@ nlohmann::json shoot_result_json(const ShootResult& r) {
   return j;
 }
 
-
 }  // namespace lightpaint

@@ -1,5 +1,7 @@
 #include "lightpaint/live/photo.hpp"
 
+#include "lightpaint/core/parse.hpp"
+
 #include "lightpaint/core/error.hpp"
 
 namespace lightpaint {
@@ -105,6 +107,45 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
   r.T_base_camera = plan.T_base_model * camera.T_model_camera;
   r.figures = ex.figures;
   return r;
+}
+
+nlohmann::json photo_json(const Photo& photo, const PhotoOptions& o) {
+  const ExposureFigures& f = photo.figures;
+  const ShownSweep& shown = photo.shown;
+  return {{"view", o.T_base_camera ? "camera-pose" : std::string(to_string(o.view))},
+          {"camera_pose", pose_mm_text(photo.T_base_camera)},
+          {"image_size", {photo.width, photo.height}},
+          {"mode", std::string(to_string(o.frame.mode))},
+          {"occlusion", o.occlusion},
+          {"uniform_brightness", o.uniform_brightness},
+          {"kinetic", o.kinetic},
+          {"latency_ms", o.latency.count() * 1e3},
+          {"prerendered", o.prerendered},
+          {"speed_ripple", o.speed_ripple},
+          {"frames", f.frames},
+          {"exposure_s", f.exposure_s},
+          {"mean_error_mm", f.mean_error_mm},
+          {"p95_error_mm", f.p95_error_mm},
+          {"max_error_mm", f.max_error_mm},
+          {"mean_displacement_mm", f.mean_displacement_mm},
+          {"coverage", f.coverage},
+          {"haze", f.haze},
+          {"brightness_cv", f.brightness_cv},
+          {"silhouette_iou", f.silhouette_iou},
+          {"mean_lit_pixels", f.mean_lit_pixels},
+          {"reference_spacing_mm", f.reference_spacing_mm},
+          {"haze_frames_skipped", f.haze_frames_skipped},
+          {"seconds", f.seconds},
+          {"shown", o.frame_log.empty()
+                        ? nlohmann::json()
+                        : nlohmann::json{{"lit_frames_logged", shown.lit_logged},
+                                         {"lit_frames_shown", shown.frames.size()},
+                                         {"not_shown", shown.never_shown},
+                                         {"presented_estimated", shown.presented_estimated},
+                                         {"refresh_ms", shown.refresh_s * 1e3},
+                                         {"long_holds", shown.long_holds},
+                                         {"longest_hold_ms", shown.longest_hold_s * 1e3},
+                                         {"poses", shown.poses.size()}}}};
 }
 
 }  // namespace lightpaint

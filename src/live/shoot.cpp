@@ -453,4 +453,15 @@ ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
   return shoot.finish();
 }
 
+void make_shoot_folder(const std::filesystem::path& dir) {
+  for (const char* f : {"frames.csv", "poses.csv", "shoot.json", "shown.png"})
+    if (std::filesystem::exists(dir / f))
+      throw InputError(dir.string() + " has a shoot in it already (" + f +
+                       "): give another --out, or move that one away");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError("--out " + dir.string() + ": cannot create the folder (" + ec.message() + ")");
+}
+
 }  // namespace lightpaint

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "lightpaint/core/error.hpp"
 
@@ -327,6 +329,19 @@ void dashboard_expect(DashboardClient& d, const std::string& command, const std:
 }
 
 // --- secondary interface --------------------------------------------------------------------
+
+std::string read_urscript_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open the program " + path.string() + ": check the path");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    require_urscript_program(ss.str());
+  } catch (const InputError& e) {
+    throw InputError(path.string() + ": " + e.what() + " (lightpaint program writes one)");
+  }
+  return ss.str();
+}
 
 void require_urscript_program(const std::string& script) {
   // UR's rules: the first line a def or sec in the first column, the last an end in the first

@@ -43,5 +43,4 @@ nlohmann::json operator_status_json(const LiveSummary& summary, const OperatorSt
 /// lead before the light), events, samples.
 nlohmann::json shoot_result_json(const ShootResult& result);
 
-
 }  // namespace lightpaint

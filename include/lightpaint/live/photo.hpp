@@ -3,6 +3,7 @@
 // (render/exposure.hpp) from a plan file, a camera (calibrated or a preset, placed by a named view
 // or a pose) and what the robot and the display did (a pose log, a frame log). What
 // `lightpaint preview` and `lightpaint shoot` run; the caller reads and writes the files.
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,5 +61,12 @@ void check_photo_options(const PhotoOptions& options, bool has_pose_log, bool ha
 /// other (a frame log with a pose log, latency or ripple; a kinetic frame log), a frame log that
 /// shows nothing, or a camera that does not see the model.
 Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions& options);
+
+/// The photo's figures as `lightpaint preview --json` prints them: view (its name, or
+/// "camera-pose" for a given pose), camera_pose (x,y,z mm, rx,ry,rz rad), image_size, the
+/// options (mode, occlusion, uniform_brightness, kinetic, latency_ms, prerendered, speed_ripple),
+/// the exposure's figures (frames, exposure_s, the errors and displacement in mm, coverage, haze,
+/// brightness_cv, silhouette_iou, ...), and with a frame log what it says was `shown`.
+nlohmann::json photo_json(const Photo& photo, const PhotoOptions& options);
 
 }  // namespace lightpaint

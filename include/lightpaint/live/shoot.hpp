@@ -4,6 +4,7 @@
 // every frame is recorded, and everything stops on the operator's interrupt, a protective stop or a
 // lost robot, with the shutter closed.
 #include <atomic>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -64,6 +65,11 @@ struct ShootResult {
 /// program, and returns when the program has ended and the shutter commands are done, or when
 /// the shoot was stopped (the program stopped through the dashboard, the end command run).
 ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& options);
+
+/// The shoot's folder (made if missing) for frames.csv, poses.csv, shoot.json and shown.png.
+/// Throws InputError when one of them is already there (a previous shoot's files are kept) or the
+/// folder cannot be made.
+void make_shoot_folder(const std::filesystem::path& folder);
 
 /// The time from a lightpaint program's run-up marker (register 24 = 1) to its lit marker (= 2),
 /// from the servoj steps between them; nothing for a program without them (movep, a dry run).

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -139,12 +140,14 @@ class DashboardClient {
 void dashboard_expect(DashboardClient& d, const std::string& command,
                       const std::string& reply_prefix);
 
+/// Throws InputError when `script` is not a URScript program (def/sec name(): ... end).
+void require_urscript_program(const std::string& script);
+/// A URScript program from a file: InputError when it cannot be read or is not a program.
+std::string read_urscript_file(const std::filesystem::path& path);
+
 /// Sends a URScript program to the secondary interface (port 30002) and listens for `wait` for
 /// the controller's answer: a runtime exception (a syntax error, a rejected command) throws Error
 /// with its text. Throws InputError when the script is not a def/sec ... end program.
-/// Throws InputError when `script` is not a URScript program (def/sec name(): ... end).
-void require_urscript_program(const std::string& script);
-
 void send_script(const std::string& host, std::uint16_t port, const std::string& script,
                  std::chrono::milliseconds wait = std::chrono::milliseconds(500));
 

@@ -1,0 +1,110 @@
+#include "lightpaint/live/live_session.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include "lightpaint/calibration/calibration_files.hpp"
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/live/live_json.hpp"
+#include "lightpaint/live/pose_source.hpp"
+#include "lightpaint/robot/pose_log.hpp"
+
+namespace lightpaint {
+
+LiveDisplayKind parse_live_display(const std::string& name) {
+  if (name == "web") return LiveDisplayKind::web;
+  if (name == "window") return LiveDisplayKind::window;
+  if (name == "none") return LiveDisplayKind::simulated;
+  throw InputError(
+      "--display must be web (a browser page), window (a screen wired to this computer) or none "
+      "(a simulated display, for rehearsals), not '" +
+      name + "'");
+}
+
+std::unique_ptr<LiveSession> open_live_session(const LiveSessionOptions& o) {
+  auto su = std::make_unique<LiveSession>();
+  su->plan_path = o.plan;
+  su->plan = read_plan(o.plan);
+  su->loaded = load_model(su->plan.model_file);
+  Mesh& model = su->loaded.mesh;
+  for (Vec3d& p : model.positions) p *= su->plan.scale;
+  su->scene = plan_scene(su->plan, model, o.frame, o.uniform_brightness);
+  if (!o.handeye.empty()) {
+    const HandEyeFile he = read_hand_eye_file(o.handeye);
+    if (he.setup == Setup::camera_on_robot) {
+      if (!o.T_base_camera_virtual)
+        throw InputError("kinetic photography (" + o.handeye.string() +
+                         " is camera-on-robot): give --camera-pose, where the camera of the "
+                         "equivalent light painting would be, as for lightpaint program");
+      su->scene.kinetic = LiveScene::Kinetic{he.T_base_fixed, *o.T_base_camera_virtual};
+    } else {
+      su->T_base_camera = he.T_base_fixed;
+    }
+  } else if (o.T_base_camera_virtual) {
+    throw InputError("--camera-pose is for kinetic photography, with a camera-on-robot --handeye");
+  }
+  su->loop.emplace(su->scene);
+  switch (o.display) {
+    case LiveDisplayKind::web: {
+      auto w = std::make_unique<WebDisplay>(o.web);
+      su->web = w.get();
+      su->sink = std::move(w);
+      break;
+    }
+    case LiveDisplayKind::window: {
+      auto w = std::make_unique<WindowDisplay>(o.window);
+      su->window = w.get();
+      su->sink = std::move(w);
+      break;
+    }
+    case LiveDisplayKind::simulated:
+      su->sink =
+          std::make_unique<SimulatedDisplay>(o.simulated_refresh_hz, std::chrono::milliseconds(2));
+  }
+  return su;
+}
+
+bool LiveSession::wait_for_display(Seconds timeout, const std::atomic<bool>& stop) const {
+  if (web == nullptr || timeout.count() <= 0) return true;
+  const double until = host_now_s() + timeout.count();
+  while (!stop && !web->wait_for_display(std::chrono::milliseconds(100), true))
+    if (host_now_s() > until)
+      throw Error("no display page connected and armed within " +
+                  std::to_string(static_cast<int>(timeout.count())) + " s: open " +
+                  web->display_url() + " on the display and tap it (or --wait-display 0)");
+  return !stop;
+}
+
+nlohmann::json LiveSession::describe_json() const {
+  nlohmann::json j = {{"display", sink->describe()},
+                      {"mode", scene.kinetic ? "kinetic" : "light_painting"}};
+  if (window) j["window"] = window_json(window->figures());
+  return j;
+}
+
+std::optional<FollowFigures> LiveSession::follow(
+    const std::vector<rtde::RobotState>& samples) const {
+  if (scene.kinetic || samples.empty()) return std::nullopt;
+  return follow_figures(samples, loop->path(), loop->lit_start(), loop->lit_end(), plan.speed_m_s);
+}
+
+std::unique_ptr<PoseStream> rehearsal_stream(const LiveSession& su,
+                                             const std::vector<LoggedPose>& replay, double rate_hz,
+                                             ScheduledStreamOptions faults) {
+  const LiveLoop& loop = *su.loop;
+  if (!replay.empty())
+    return std::make_unique<ScheduledStream>(
+        replay_source(replay, loop.path(), loop.lit_start(), loop.lit_end()), std::move(faults));
+  if (!(su.plan.speed_m_s > 0))
+    throw InputError(su.plan_path.string() + " has no speed: plan it again");
+  if (!(rate_hz >= 1 && rate_hz <= 10000)) throw InputError("--rate-hz must be 1-10000");
+  char d[96];
+  std::snprintf(d, sizeof d, "the plan's clock at %.0f Hz (%.1f mm/s)", rate_hz,
+                su.plan.speed_m_s * 1e3);
+  faults.description = d;
+  return std::make_unique<ScheduledStream>(
+      plan_speed_source(loop.path(), su.plan.speed_m_s, loop.lit_start(), loop.lit_end(), rate_hz),
+      std::move(faults));
+}
+
+}  // namespace lightpaint
