@@ -96,7 +96,7 @@ add_library(lightpaint_io
   src/io/model.cpp
   src/io/simple_readers.cpp
 )
-target_link_libraries(lightpaint_io PUBLIC lightpaint_core
+target_link_libraries(lightpaint_io PUBLIC lightpaint_core nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:lightpaint_flags> assimp::assimp PNG::PNG)
 # Videos (H.264 and Motion JPEG through FFmpeg's libraries), a target of their own: FFmpeg's
 # hundred shared libraries cost every program that links them 0.08 s at start-up (measured), and
@@ -142,9 +142,8 @@ add_library(lightpaint_calibration
   src/calibration/hand_eye_ceres.cpp
   src/calibration/studio.cpp
 )
-target_link_libraries(lightpaint_calibration PUBLIC lightpaint_core
-  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Ceres::ceres opencv_core opencv_imgproc opencv_calib3d
-  nlohmann_json::nlohmann_json)
+target_link_libraries(lightpaint_calibration PUBLIC lightpaint_core nlohmann_json::nlohmann_json
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Ceres::ceres opencv_core opencv_imgproc opencv_calib3d)
 
 # --- render: the display model, display frames (later: the long-exposure simulation) ----------
 add_library(lightpaint_render

@@ -362,9 +362,9 @@ void add_calibrate(CLI::App& app, Action& run) {
   auto b = std::make_shared<BenchArgs>();
   CLI::App* be = cal->add_subcommand(
       "bench", "Every hand-eye method on random synthetic scenes with known answer, side by side");
-  be->add_option("--scenes", b->scenes, "random scenes");
-  be->add_option("--poses", b->poses, "robot poses per scene");
-  be->add_option("--noise-px", b->noise_px, "corner noise, px");
+  be->add_option("--scenes", b->scenes, "random scenes")->check(in_range(1, 10000));
+  be->add_option("--poses", b->poses, "robot poses per scene")->check(in_range(3, 500));
+  be->add_option("--noise-px", b->noise_px, "corner noise, px")->check(in_range(0, 20));
   be->add_option("--setup", b->setup, "display-on-robot or camera-on-robot");
   be->add_option("--seed", b->seed, "first scene's seed");
   be->add_flag("--json", b->json, "print the table as JSON");

@@ -17,36 +17,12 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
   o.poses = poses;
   o.noise_px = noise_px;
   o.seed = seed;
-  if (scenes < 1 || scenes > 10000) throw InputError("--scenes must be 1 to 10000");
-  if (poses < 3 || poses > 500) throw InputError("--poses must be 3 to 500");
-  if (!(noise_px >= 0 && noise_px <= 20)) throw InputError("--noise-px must be 0 to 20");
   Progress bar("hand-eye scenes", static_cast<std::size_t>(scenes));
   const std::vector<HandEyeBenchmarkRow> rows =
       benchmark_hand_eye(o, [&](int done) { bar.update(static_cast<std::size_t>(done)); });
   const auto [mounted, fixed] = transform_names(o.setup);
   if (json_out) {
-    nlohmann::json methods = nlohmann::json::array();
-    for (const HandEyeBenchmarkRow& r : rows)
-      methods.push_back({{"method", r.method},
-                         {"mounted_rotation_deg", r.mounted_rotation_deg},
-                         {"mounted_translation_mm", r.mounted_translation_mm},
-                         {"fixed_rotation_deg", r.fixed_rotation_deg},
-                         {"fixed_translation_mm", r.fixed_translation_mm},
-                         {"gross_failures", r.gross_failures},
-                         {"errors", r.errors},
-                         {"median_ms", r.median_ms},
-                         {"within_3sigma", r.within_3sigma ? nlohmann::json(*r.within_3sigma)
-                                                           : nlohmann::json(nullptr)}});
-    print_json({{"setup", setup_name},
-                {"scenes", scenes},
-                {"poses", poses},
-                {"noise_px", noise_px},
-                {"robot_noise",
-                 {{"rotation_deg", o.robot_rotation_noise_deg},
-                  {"translation_mm", o.robot_translation_noise_mm}}},
-                {"mounted", mounted},
-                {"fixed", fixed},
-                {"methods", methods}});
+    print_json(hand_eye_benchmark_json(rows, o));
     return 0;
   }
   std::printf("%s, %d scenes, n = %d poses, corners %.2f px, robot %g deg / %g mm; medians\n",

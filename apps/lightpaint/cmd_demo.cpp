@@ -11,6 +11,7 @@
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/live/plan_frames.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/plan_image.hpp"
 #include "lightpaint/render/contour_stack.hpp"
@@ -21,6 +22,8 @@
 namespace lightpaint::cli {
 namespace {
 
+namespace fs = std::filesystem;
+
 struct DemoArgs {
   std::string out = "out/demo";
   std::string model;
@@ -30,87 +33,48 @@ struct DemoArgs {
   bool json = false;
 };
 
-// The contours at evenly chosen lit stations (what the display shows there), timed.
-struct StackFigures {
-  std::vector<Contour> stack;
-  double build_ms = 0, slice_ms = 0, length = 0;
-  std::size_t loops = 0, open = 0;
-  std::string method;
-};
-
-StackFigures slice_stack(const Mesh& scaled, const Plan& plan, const std::vector<std::size_t>& lit,
-                         int planes) {
-  StackFigures r;
-  auto t0 = std::chrono::steady_clock::now();
-  Slicer slicer(scaled);
-  r.build_ms = ms_since(t0);
-  r.method = std::string(to_string(slicer.method()));
-  r.stack.resize(static_cast<std::size_t>(planes));
-  Progress progress("slicing", r.stack.size());
-  for (int i = 0; i < planes; ++i) {
-    const Station& st = plan.stations[lit[(lit.size() - 1) * static_cast<std::size_t>(i) /
-                                          static_cast<std::size_t>(planes - 1)]];
-    const Vec3d n = st.T_model_display.linear().col(2);
-    t0 = std::chrono::steady_clock::now();
-    slicer.slice(Plane{n, n.dot(st.T_model_display.translation())}, r.stack[i]);
-    r.slice_ms += ms_since(t0);
-    r.length += r.stack[i].length();
-    r.loops += r.stack[i].closed_count();
-    r.open += r.stack[i].size() - r.stack[i].closed_count();
-    progress.update(i + 1);
-  }
-  return r;
-}
-
 // Every lit display frame (slice + draw), timed, three of them written out.
 struct FrameFigures {
-  double mean_ms = 0, max_ms = 0;
+  PlanFramesFigures figures;
   std::vector<std::string> images;
   int width_px = 0, height_px = 0;
 };
 
-FrameFigures time_frames(const Mesh& scaled, const Plan& plan, const std::vector<std::size_t>& lit,
-                         const std::string& out) {
-  DisplayModel display = display_model(plan.display.name);
-  display.spec = plan.display;
-  FrameRenderer renderer(scaled, display);
-  Frame frame;
+FrameFigures write_frames(const Mesh& scaled, const PlanFile& plan, const fs::path& out) {
+  PlanFrames frames(plan, scaled, PlanFramesOptions{});
   FrameFigures r;
-  r.width_px = display.spec.width_px;
-  r.height_px = display.spec.height_px;
-  double total_ms = 0;
-  Progress bar("frames", lit.size());
-  for (std::size_t k = 0; k < lit.size(); ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    renderer.render(plan.stations[lit[k]].T_model_display, frame);
-    const double ms = ms_since(t0);
-    total_ms += ms;
-    r.max_ms = std::max(r.max_ms, ms);
+  r.width_px = frames.display().width_px;
+  r.height_px = frames.display().height_px;
+  Progress bar("frames", frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const Frame& frame = frames.draw(k);
     for (int q = 1; q <= 3; ++q)
-      if (k == lit.size() * static_cast<std::size_t>(q) / 4) {
-        const std::string name =
-            (std::filesystem::path(out) / ("frame_" + std::to_string(25 * q) + ".png")).string();
-        write_image(name, frame.to_image());
-        r.images.push_back(name);
+      if (k == frames.size() * static_cast<std::size_t>(q) / 4) {
+        r.images.push_back((out / ("frame_" + std::to_string(25 * q) + ".png")).string());
+        write_image(r.images.back(), frame.to_image());
       }
     bar.update(k + 1);
   }
-  r.mean_ms = total_ms / static_cast<double>(lit.size());
+  r.figures = frames.figures();
   return r;
 }
 
 struct DemoResult {
   std::string model, plan_path, plan_image, stack_image;
   MeshReport report;
-  StackFigures stack;
+  StationSlices stack;
+  std::size_t loops = 0, open = 0;
+  double length = 0;
   FrameFigures frames;
-  std::size_t lit = 0;
   PreviewArgs slab_args, contour_args;
   Preview slab, contour;
   double seconds = 0;
 };
 
 nlohmann::json demo_json(const DemoArgs& args, const Plan& plan, const DemoResult& d) {
+  nlohmann::json plan_json = plan_summary_json(plan);
+  plan_json["file"] = d.plan_path;
+  plan_json["image"] = d.plan_image;
   return {
       {"model", d.model},
       {"triangles", d.report.triangles},
@@ -119,29 +83,19 @@ nlohmann::json demo_json(const DemoArgs& args, const Plan& plan, const DemoResul
       {"components", d.report.components},
       {"bbox_min", to_json(d.report.bbox.min)},
       {"bbox_max", to_json(d.report.bbox.max)},
-      {"plan",
-       {{"file", d.plan_path},
-        {"image", d.plan_image},
-        {"gamma", plan.gamma},
-        {"coverage", plan.coverage},
-        {"sweep_valid", plan.sweep_valid},
-        {"fits_display", plan.fits_display},
-        {"stations", plan.stations.size()},
-        {"path_length_mm", plan.path_length_m * 1e3},
-        {"seconds", plan.seconds},
-        {"notes", plan.notes}}},
+      {"plan", plan_json},
       {"planes", args.planes},
       {"method", d.stack.method},
       {"build_ms", d.stack.build_ms},
       {"mean_slice_ms", d.stack.slice_ms / args.planes},
-      {"closed_loops", d.stack.loops},
-      {"open_chains", d.stack.open},
-      {"total_contour_length", d.stack.length},
+      {"closed_loops", d.loops},
+      {"open_chains", d.open},
+      {"total_contour_length", d.length},
       {"image", d.stack_image},
       {"frames",
-       {{"count", d.lit},
-        {"mean_ms", d.frames.mean_ms},
-        {"max_ms", d.frames.max_ms},
+       {{"count", d.frames.figures.frames},
+        {"mean_ms", d.frames.figures.mean_frame_ms},
+        {"max_ms", d.frames.figures.max_frame_ms},
         {"images", d.frames.images}}},
       {"preview", preview_json(d.slab_args, d.slab)},
       {"preview_contour", preview_json(d.contour_args, d.contour)},
@@ -162,11 +116,10 @@ void print_demo(const DemoArgs& args, const Plan& plan, const DemoResult& d) {
             << "slicing   " << args.planes << " display stations with " << d.stack.method
             << ": build " << d.stack.build_ms << " ms, " << d.stack.slice_ms / args.planes
             << " ms per plane\n"
-            << "contours  " << d.stack.loops << " closed loops, " << d.stack.open
-            << " open chains\n"
-            << "frames    " << d.lit << " display frames, " << d.frames.mean_ms
-            << " ms each on average (slice + draw at " << d.frames.width_px << " x "
-            << d.frames.height_px << ")\n";
+            << "contours  " << d.loops << " closed loops, " << d.open << " open chains\n"
+            << "frames    " << d.frames.figures.frames << " display frames, "
+            << d.frames.figures.mean_frame_ms << " ms each on average (slice + draw at "
+            << d.frames.width_px << " x " << d.frames.height_px << ")\n";
   const ExposureFigures& fs = d.slab.photo.figures;
   const ExposureFigures& fc = d.contour.photo.figures;
   std::printf(
@@ -198,13 +151,14 @@ int run_demo(const DemoArgs& args) {
   plan_options.model_up = parse_up(!args.up.empty() ? args.up : args.model.empty() ? "y" : "z");
   const Plan plan = plan_with_progress(loaded.mesh, plan_options);
   const Mesh scaled = scaled_model(loaded.mesh, plan.scale);
-  std::vector<std::size_t> lit;
-  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
-    if (plan.stations[k].lit) lit.push_back(k);
+  Progress bar("slicing", static_cast<std::size_t>(args.planes));
+  d.stack = slice_lit_stations(scaled, plan.stations, static_cast<std::size_t>(args.planes),
+                               [&](std::size_t done) { bar.update(done); });
+  for (const Contour& c : d.stack.contours) {
+    d.length += c.length();
+    d.loops += c.closed_count();
+    d.open += c.size() - c.closed_count();
   }
-  if (lit.empty()) throw Error("the plan has no lit station");
-  d.lit = lit.size();
-  d.stack = slice_stack(scaled, plan, lit, args.planes);
 
   auto out_file = [&](const char* name) {
     return (std::filesystem::path(args.out) / name).string();
@@ -213,12 +167,12 @@ int run_demo(const DemoArgs& args) {
   // Three-quarter view from the side of the sweep, slightly above.
   const Vec3d view =
       -plan.obb.axes.col(2) - 0.6 * plan.obb.axes.col(0) - 0.5 * plan.obb.axes.col(1);
-  write_image(d.stack_image, render_contour_stack(d.stack.stack, 1200, 900, view));
+  write_image(d.stack_image, render_contour_stack(d.stack.contours, 1200, 900, view));
   d.plan_path = out_file("plan.json");
   d.plan_image = out_file("plan.png");
   write_text_file(d.plan_path, plan_to_json(plan, std::filesystem::absolute(d.model).string()));
   write_image(d.plan_image, render_plan(plan, scaled, 1200, 900));
-  d.frames = time_frames(scaled, plan, lit, args.out);
+  d.frames = write_frames(scaled, read_plan(d.plan_path), args.out);
 
   // The photo before the shoot, in both modes, from three-quarter.
   PreviewArgs& pa = d.slab_args;

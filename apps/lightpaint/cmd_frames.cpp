@@ -41,8 +41,6 @@ std::optional<std::pair<std::size_t, std::size_t>> station_range(const std::stri
 }
 
 int run_frames(const FramesArgs& a) {
-  if (!(a.line_width_mm > 0 && a.line_width_mm <= 50))
-    throw InputError("--line-width-mm must be between 0 and 50");
   PlanFramesOptions o;
   o.frame.color = parse_color_mode(a.color);
   o.frame.line_width_m = a.line_width_mm / 1000;
@@ -108,7 +106,8 @@ void add_frames(CLI::App& app, Action& run) {
   cmd->add_option("--color", a->color, "solid, texture or normal");
   cmd->add_option("--mode", a->mode, "contour, or slab (fills the surface swept in each frame)");
   cmd->add_flag("--uniform", a->uniform, "uniform brightness: dim by the local sweep spacing");
-  cmd->add_option("--line-width-mm", a->line_width_mm, "contour line width on the display, mm");
+  cmd->add_option("--line-width-mm", a->line_width_mm, "contour line width on the display, mm")
+      ->check(in_range(0, 50, true));
   cmd->add_flag("--all", a->all, "include the dark run-up and run-out frames");
   cmd->add_option("--stations", a->stations,
                   "FIRST:LAST: only the plan's stations FIRST to LAST (from 0, lit or not)");

@@ -16,32 +16,8 @@ struct InfoArgs {
 int run_info(const InfoArgs& args) {
   const LoadedModel loaded = load_model(args.model);
   const MeshReport r = validate(loaded.mesh);
-  nlohmann::json j = {
-      {"model", args.model},
-      {"format", loaded.format},
-      {"meshes", loaded.source_meshes},
-      {"vertices", r.vertices},
-      {"unique_vertices", r.unique_vertices},
-      {"triangles", r.triangles},
-      {"bbox_min", to_json(r.bbox.min)},
-      {"bbox_max", to_json(r.bbox.max)},
-      {"size", to_json(r.bbox.extent())},
-      {"components", r.components},
-      {"closed", r.closed()},
-      {"boundary_edges", r.boundary_edges},
-      {"non_manifold_edges", r.non_manifold_edges},
-      {"inconsistent_orientation_edges", r.inconsistent_edges},
-      {"degenerate_triangles", r.degenerate_triangles},
-      {"duplicate_triangles", r.duplicate_triangles},
-      {"surface_area", r.surface_area},
-      {"volume", r.closed() ? nlohmann::json(r.volume) : nlohmann::json(nullptr)},
-      {"has_uv", r.has_uv},
-      {"has_texture", r.has_texture},
-      {"texture_size", r.has_texture ? nlohmann::json::array(
-                                           {loaded.mesh.texture.width, loaded.mesh.texture.height})
-                                     : nlohmann::json(nullptr)},
-      {"warnings", loaded.warnings},
-  };
+  nlohmann::json j = model_info_json(loaded, r);
+  j["model"] = args.model;
   if (args.json) {
     print_json(j);
     return 0;

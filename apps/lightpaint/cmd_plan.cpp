@@ -64,25 +64,7 @@ PlanOptions plan_options(const PlanArgs& a) {
                        a.heading + "'");
     o.heading_rad = deg * std::numbers::pi / 180;
   }
-  if (a.covariance == "surface") {
-    o.covariance = CovarianceKind::surface;
-  } else if (a.covariance == "vertices") {
-    o.covariance = CovarianceKind::vertices;
-  } else {
-    throw InputError("--covariance must be surface or vertices, got '" + a.covariance + "'");
-  }
-  if (a.exposure_s < 0) throw InputError("--exposure must be positive");
-  auto check_range = [](double v, double lo, double hi, const char* flag) {
-    if (!(v >= lo && v <= hi)) {
-      throw InputError(std::string(flag) + " must be between " + std::to_string(lo) + " and " +
-                       std::to_string(hi) + ", got " + std::to_string(v));
-    }
-  };
-  check_range(a.run_up_mm, 0, 1000, "--run-up");
-  check_range(a.clearance_mm, 0, 1000, "--clearance");
-  check_range(a.fold_safety_mm, 0, 1000, "--fold-safety");
-  check_range(a.prune_angle_deg, 0, 90, "--prune-angle");
-  check_range(a.extend_angle_deg, 0, 90, "--extend-angle");
+  o.covariance = a.covariance == "surface" ? CovarianceKind::surface : CovarianceKind::vertices;
   o.run_up_m = a.run_up_mm / 1000;
   o.clearance_m = a.clearance_mm / 1000;
   o.fold_safety_m = a.fold_safety_mm / 1000;
@@ -191,10 +173,12 @@ void add_plan(CLI::App& app, Action& run) {
   auto* speed = cmd->add_option("--speed", a->speed_mm_s, "display speed along the lit part, mm/s");
   cmd->add_option("--exposure", a->exposure_s, "lit duration in seconds (sets the speed)")
       ->excludes(speed)
-      ->default_str("");
+      ->default_str("")
+      ->check(in_range(0, 3600, true));
   cmd->add_option("--degree", a->degree, "degree of the path's polynomial fit");
   cmd->add_option("--covariance", a->covariance,
-                  "OBB from the surface (area-weighted) or the vertices");
+                  "OBB from the surface (area-weighted) or the vertices")
+      ->check(CLI::IsMember({"surface", "vertices"}));
   auto* position = cmd->add_option("--position", a->position,
                                    "where the model's OBB centre goes in the robot base frame, mm "
                                    "(with --robot and without --position: the best of a grid "
@@ -213,14 +197,19 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_flag("--no-optimize", a->no_optimize,
                 "the paper's pipeline only: no path optimisation (candidates still compared)");
   cmd->add_option("--run-up", a->run_up_mm,
-                  "straight unlit distance before and after the lit part, mm");
-  cmd->add_option("--clearance", a->clearance_mm, "the end planes clear the model by this, mm");
+                  "straight unlit distance before and after the lit part, mm")
+      ->check(in_range(0, 1000));
+  cmd->add_option("--clearance", a->clearance_mm, "the end planes clear the model by this, mm")
+      ->check(in_range(0, 1000));
   cmd->add_option("--fold-safety", a->fold_safety_mm,
-                  "the display planes' crossing line must clear the light by this, mm");
+                  "the display planes' crossing line must clear the light by this, mm")
+      ->check(in_range(0, 1000));
   cmd->add_option("--prune-angle", a->prune_angle_deg,
-                  "end branches further than this off the OBB axis are pruned, degrees");
+                  "end branches further than this off the OBB axis are pruned, degrees")
+      ->check(in_range(0, 90));
   cmd->add_option("--extend-angle", a->extend_angle_deg,
-                  "unused branches within this of the OBB axis extend the backbone, degrees");
+                  "unused branches within this of the OBB axis extend the backbone, degrees")
+      ->check(in_range(0, 90));
   cmd->add_option("--out", a->out, "plan file to write");
   cmd->add_option("--image", a->image, "also draw the plan to this PNG");
   cmd->add_flag("--json", a->json, "print the plan's figures as JSON");

@@ -42,11 +42,6 @@ Preview run_preview(const PreviewArgs& a) {
   require_png(a.linear, "--linear");
   if (!a.view.empty() && !a.camera_pose.empty())
     throw InputError("give either --view or --camera-pose, not both");
-  if (!(a.latency_ms >= 0 && a.latency_ms < 10000))
-    throw InputError("--latency-ms must be between 0 and 10000");
-  if (!(a.line_width_mm > 0 && a.line_width_mm <= 50))
-    throw InputError("--line-width-mm must be between 0 and 50");
-  if (!(std::abs(a.ev) <= 20)) throw InputError("--ev must be between -20 and 20 stops");
   if (!a.frame_log.empty() && !fs::is_regular_file(a.frame_log))
     throw InputError("--frame-log " + a.frame_log + ": no such file");
 
@@ -152,7 +147,8 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   cmd->add_option("--focal-mm", a.focal_mm, "lens on a full-frame sensor, without --camera");
   cmd->add_option("--mode", a.mode, "contour or slab");
   cmd->add_option("--color", a.color, "solid, texture or normal");
-  cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm");
+  cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm")
+      ->check(in_range(0, 50, true));
   cmd->add_flag("--occlusion", a.occlusion, "draw only what the camera sees of the solid model");
   cmd->add_flag("--uniform", a.uniform, "uniform brightness: dim by the local sweep spacing");
   cmd->add_flag("--kinetic", a.kinetic, "kinetic photography: the camera moves, the display stays");
@@ -161,7 +157,8 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   cmd->add_option("--frame-log", a.frame_log,
                   "a shoot's frame log (live --log): the photo of what the display showed; give "
                   "live's --mode/--color/--uniform (the mode is then contour unless given)");
-  cmd->add_option("--latency-ms", a.latency_ms, "frames shown this late for their pose");
+  cmd->add_option("--latency-ms", a.latency_ms, "frames shown this late for their pose")
+      ->check(in_range(0, 10000));
   cmd->add_flag("--prerendered", a.prerendered,
                 "frames made beforehand at constant speed instead of from the robot's pose");
   cmd->add_option("--speed-ripple", a.speed_ripple, "robot speed variation, a fraction");
@@ -171,7 +168,8 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
       ->default_str("");
   cmd->add_option("--peak-nits", a.peak_nits, "the display's white, cd/m² (default: preset's)")
       ->default_str("");
-  cmd->add_option("--ev", a.ev, "exposure compensation of the photo, stops");
+  cmd->add_option("--ev", a.ev, "exposure compensation of the photo, stops")
+      ->check(in_range(-20, 20));
   cmd->add_option("--reference", a.reference, "the shaded reference render, .png");
   cmd->add_option("--compare", a.compare, "reference and photo side by side, .png");
   cmd->add_option("--linear", a.linear, "the photo in linear light, 16-bit .png");

@@ -54,17 +54,6 @@ int run_program(const ProgramArgs& a) {
     throw InputError(
         "give the display's (camera's) mount on the flange: --handeye handeye.json "
         "(from lightpaint calibrate hand-eye) or --mount x,y,z,rx,ry,rz");
-  if (a.exposure_s < 0) throw InputError("--exposure must be positive");
-  if (!(a.slow > 0 && a.slow <= 1))
-    throw InputError("--slow must be in (0, 1]: 0.5 sweeps at half speed");
-  if (!(a.max_tcp_speed_mm_s > 0)) throw InputError("--max-tcp-speed must be positive");
-  if (!(a.max_joint_accel > 0)) throw InputError("--max-joint-accel must be positive");
-  if (!(a.joint_speed_fraction > 0 && a.joint_speed_fraction <= 1))
-    throw InputError("--joint-speed-fraction must be in (0, 1]");
-  if (!(a.clearance_mm >= 0 && a.clearance_mm <= 1000))
-    throw InputError("--clearance must be between 0 and 1000 mm (default 20)");
-  if (!std::isfinite(a.floor_mm) || std::abs(a.floor_mm) > 5000)
-    throw InputError("--floor must be a height within 5000 mm of the robot's base");
   if (a.servo_hz < 0 || a.servo_hz > arm.controller_hz)
     throw InputError("--servo-hz must be at most the controller's " +
                      std::to_string(static_cast<int>(arm.controller_hz)) + " Hz");
@@ -156,25 +145,32 @@ void add_program(CLI::App& app, Action& run) {
                   "painting's camera");
   cmd->add_option("--exposure", a->exposure_s,
                   "lit duration in seconds (default: the plan's speed)")
-      ->default_str("");
+      ->default_str("")
+      ->check(in_range(0, 3600));
   cmd->add_option(
       "--strategy", a->strategy,
       "servoj (default: exact timing) or movep (constant tool speed, blended waypoints)");
   cmd->add_flag("--dry-run", a->dry_run, "sweep with the display dark (register 24 = 3)");
-  cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]");
+  cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]")
+      ->check(in_range(0, 1, true));
   cmd->add_option("--servo-hz", a->servo_hz, "servoj rate (default: the controller's 125/500 Hz)")
       ->default_str("");
   cmd->add_option("--floor", a->floor_mm,
-                  "the table the arm stands on, as a height in the base frame, mm");
+                  "the table the arm stands on, as a height in the base frame, mm")
+      ->check(in_range(-5000, 5000));
   cmd->add_option("--clearance", a->clearance_mm,
                   "no link, display or camera comes closer than this to the floor, the camera, "
-                  "an obstacle or another link, mm");
+                  "an obstacle or another link, mm")
+      ->check(in_range(0, 1000));
   cmd->add_option("--obstacles", a->obstacles,
                   "obstacles.json: boxes in the base frame to keep clear of (docs/robot.md)");
-  cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s");
-  cmd->add_option("--max-joint-accel", a->max_joint_accel, "joint acceleration limit, rad/s²");
+  cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s")
+      ->check(in_range(0, 5000, true));
+  cmd->add_option("--max-joint-accel", a->max_joint_accel, "joint acceleration limit, rad/s²")
+      ->check(in_range(0, 40, true));
   cmd->add_option("--joint-speed-fraction", a->joint_speed_fraction,
-                  "joints stay under this fraction of their rated speed");
+                  "joints stay under this fraction of their rated speed")
+      ->check(in_range(0, 1, true));
   cmd->add_option("--out", a->out, "URScript file to write");
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, &run] { run = [a] { return run_program(*a); }; });

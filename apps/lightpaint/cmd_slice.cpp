@@ -47,37 +47,13 @@ int run_slice(const SliceArgs& args) {
   if (!args.svg.empty()) write_text_file(args.svg, contour_svg(contour, plane));
 
   if (args.json) {
-    nlohmann::json polylines = nlohmann::json::array();
-    for (std::size_t i = 0; i < contour.size(); ++i) {
-      const Contour::Range& r = contour.polylines[i];
-      nlohmann::json points = nlohmann::json::array();
-      for (std::uint32_t k = r.begin; k < r.end; ++k) points.push_back(to_json(contour.points[k]));
-      nlohmann::json p = {
-          {"closed", r.closed}, {"points", points}, {"length", contour.polyline(i).length()}};
-      if (loaded.mesh.has_uv()) {
-        nlohmann::json uvs = nlohmann::json::array();
-        nlohmann::json colors = nlohmann::json::array();
-        const std::uint32_t segs = r.closed ? r.end - r.begin : r.end - r.begin - 1;
-        for (std::uint32_t k = r.begin; k < r.begin + segs; ++k) {
-          const SegmentUV uv = segment_uv(loaded.mesh, contour.sources[k]);
-          uvs.push_back({{uv.start.x(), uv.start.y()}, {uv.end.x(), uv.end.y()}});
-          if (args.colors) {
-            const auto c = segment_color(loaded.mesh, contour.sources[k], 0.5f);
-            colors.push_back({c[0], c[1], c[2], c[3]});
-          }
-        }
-        p["segment_uvs"] = uvs;
-        if (args.colors) p["segment_colors"] = colors;
-      }
-      polylines.push_back(p);
-    }
     print_json({{"model", args.model},
                 {"plane", {{"normal", to_json(plane.normal)}, {"offset", plane.offset}}},
                 {"method", to_string(slicer.method())},
                 {"octree_level", slicer.octree_level() >= 0 ? nlohmann::json(slicer.octree_level())
                                                             : nlohmann::json(nullptr)},
                 {"triangles", slicer.triangle_count()},
-                {"polylines", polylines},
+                {"polylines", polylines_json(contour, loaded.mesh, args.colors)},
                 {"closed_polylines", contour.closed_count()},
                 {"segments", contour.segment_count()},
                 {"length", contour.length()},

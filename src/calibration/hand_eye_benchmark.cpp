@@ -113,4 +113,31 @@ std::vector<HandEyeBenchmarkRow> benchmark_hand_eye(const HandEyeBenchmarkOption
   return rows;
 }
 
+nlohmann::json hand_eye_benchmark_json(const std::vector<HandEyeBenchmarkRow>& rows,
+                                       const HandEyeBenchmarkOptions& o) {
+  nlohmann::json methods = nlohmann::json::array();
+  for (const HandEyeBenchmarkRow& r : rows)
+    methods.push_back({{"method", r.method},
+                       {"mounted_rotation_deg", r.mounted_rotation_deg},
+                       {"mounted_translation_mm", r.mounted_translation_mm},
+                       {"fixed_rotation_deg", r.fixed_rotation_deg},
+                       {"fixed_translation_mm", r.fixed_translation_mm},
+                       {"gross_failures", r.gross_failures},
+                       {"errors", r.errors},
+                       {"median_ms", r.median_ms},
+                       {"within_3sigma", r.within_3sigma ? nlohmann::json(*r.within_3sigma)
+                                                         : nlohmann::json(nullptr)}});
+  const auto [mounted, fixed] = transform_names(o.setup);
+  return {{"setup", std::string(to_string(o.setup))},
+          {"scenes", o.scenes},
+          {"poses", o.poses},
+          {"noise_px", o.noise_px},
+          {"robot_noise",
+           {{"rotation_deg", o.robot_rotation_noise_deg},
+            {"translation_mm", o.robot_translation_noise_mm}}},
+          {"mounted", mounted},
+          {"fixed", fixed},
+          {"methods", methods}};
+}
+
 }  // namespace lightpaint

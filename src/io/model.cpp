@@ -293,4 +293,33 @@ LoadedModel load_model_from_memory(const void* data, std::size_t size,
   }
 }
 
+nlohmann::json model_info_json(const LoadedModel& loaded, const MeshReport& r) {
+  const Vec3d size = r.bbox.extent();
+  return {
+      {"format", loaded.format},
+      {"meshes", loaded.source_meshes},
+      {"vertices", r.vertices},
+      {"unique_vertices", r.unique_vertices},
+      {"triangles", r.triangles},
+      {"bbox_min", {r.bbox.min.x(), r.bbox.min.y(), r.bbox.min.z()}},
+      {"bbox_max", {r.bbox.max.x(), r.bbox.max.y(), r.bbox.max.z()}},
+      {"size", {size.x(), size.y(), size.z()}},
+      {"components", r.components},
+      {"closed", r.closed()},
+      {"boundary_edges", r.boundary_edges},
+      {"non_manifold_edges", r.non_manifold_edges},
+      {"inconsistent_orientation_edges", r.inconsistent_edges},
+      {"degenerate_triangles", r.degenerate_triangles},
+      {"duplicate_triangles", r.duplicate_triangles},
+      {"surface_area", r.surface_area},
+      {"volume", r.closed() ? nlohmann::json(r.volume) : nlohmann::json(nullptr)},
+      {"has_uv", r.has_uv},
+      {"has_texture", r.has_texture},
+      {"texture_size", r.has_texture ? nlohmann::json::array(
+                                           {loaded.mesh.texture.width, loaded.mesh.texture.height})
+                                     : nlohmann::json(nullptr)},
+      {"warnings", loaded.warnings},
+  };
+}
+
 }  // namespace lightpaint

@@ -1,7 +1,11 @@
 #include "lightpaint/render/contour_stack.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/slicing/slicer.hpp"
 
 namespace lightpaint {
 namespace {
@@ -87,6 +91,35 @@ Image render_contour_stack(const std::vector<Contour>& stack, int width, int hei
     img.rgba[4 * i + 3] = 255;
   }
   return img;
+}
+
+StationSlices slice_lit_stations(const Mesh& model, const std::vector<Station>& stations,
+                                 std::size_t count,
+                                 const std::function<void(std::size_t done)>& progress) {
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  };
+  std::vector<const Station*> lit;
+  for (const Station& s : stations)
+    if (s.lit) lit.push_back(&s);
+  if (lit.empty()) throw InputError("the plan has no lit station");
+  if (count < 2) throw InputError("slice at least 2 stations");
+  StationSlices r;
+  auto t0 = Clock::now();
+  Slicer slicer(model);
+  r.build_ms = ms(t0);
+  r.method = std::string(to_string(slicer.method()));
+  r.contours.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Pose& T = lit[(lit.size() - 1) * i / (count - 1)]->T_model_display;
+    const Vec3d n = T.linear().col(2);
+    t0 = Clock::now();
+    slicer.slice(Plane{n, n.dot(T.translation())}, r.contours[i]);
+    r.slice_ms += ms(t0);
+    if (progress) progress(i + 1);
+  }
+  return r;
 }
 
 }  // namespace lightpaint

@@ -19,4 +19,34 @@ std::array<float, 4> segment_color(const Mesh& mesh, const SegmentSource& source
   return mesh.texture.sample(at.x(), at.y());
 }
 
+nlohmann::json polylines_json(const Contour& contour, const Mesh& mesh, bool colors) {
+  nlohmann::json polylines = nlohmann::json::array();
+  for (std::size_t i = 0; i < contour.size(); ++i) {
+    const Contour::Range& r = contour.polylines[i];
+    nlohmann::json points = nlohmann::json::array();
+    for (std::uint32_t k = r.begin; k < r.end; ++k) {
+      const Vec3d& q = contour.points[k];
+      points.push_back({q.x(), q.y(), q.z()});
+    }
+    nlohmann::json p = {
+        {"closed", r.closed}, {"points", points}, {"length", contour.polyline(i).length()}};
+    if (mesh.has_uv()) {
+      nlohmann::json uvs = nlohmann::json::array(), rgba = nlohmann::json::array();
+      const std::uint32_t segs = r.closed ? r.end - r.begin : r.end - r.begin - 1;
+      for (std::uint32_t k = r.begin; k < r.begin + segs; ++k) {
+        const SegmentUV uv = segment_uv(mesh, contour.sources[k]);
+        uvs.push_back({{uv.start.x(), uv.start.y()}, {uv.end.x(), uv.end.y()}});
+        if (colors) {
+          const auto c = segment_color(mesh, contour.sources[k], 0.5f);
+          rgba.push_back({c[0], c[1], c[2], c[3]});
+        }
+      }
+      p["segment_uvs"] = uvs;
+      if (colors) p["segment_colors"] = rgba;
+    }
+    polylines.push_back(p);
+  }
+  return polylines;
+}
+
 }  // namespace lightpaint

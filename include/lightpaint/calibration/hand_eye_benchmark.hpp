@@ -4,6 +4,7 @@
 // README's "Calibration accuracy" tables.
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,5 +40,12 @@ struct HandEyeBenchmarkRow {
 std::vector<HandEyeBenchmarkRow> benchmark_hand_eye(
     const HandEyeBenchmarkOptions& options,
     const std::function<void(int scenes_done)>& progress = {});
+
+/// The benchmark as `lightpaint calibrate bench --json` prints it: scenes, poses, noise_px,
+/// robot_noise {rotation_deg, translation_mm}, the names of the mounted and fixed transforms, and
+/// per method its medians (mounted_/fixed_ rotation_deg and translation_mm), gross_failures,
+/// errors, median_ms and within_3sigma (null for a method without an uncertainty).
+nlohmann::json hand_eye_benchmark_json(const std::vector<HandEyeBenchmarkRow>& rows,
+                                       const HandEyeBenchmarkOptions& options);
 
 }  // namespace lightpaint

@@ -1,9 +1,11 @@
 #pragma once
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "lightpaint/core/mesh.hpp"
+#include "lightpaint/core/mesh_validation.hpp"
 
 namespace lightpaint {
 
@@ -37,5 +39,10 @@ LoadedModel load_model_from_memory(const void* data, std::size_t size,
 
 /// Extensions lightpaint is tested with, for messages and `--help`.
 std::string supported_model_formats();
+
+/// What `lightpaint info --json` reports of a loaded model and its check (`report`, from
+/// validate(loaded.mesh)): format, meshes, counts, bounding box and size (model units), defects,
+/// surface_area, volume (null unless closed), texture coordinates and texture, warnings.
+nlohmann::json model_info_json(const LoadedModel& loaded, const MeshReport& report);
 
 }  // namespace lightpaint

@@ -2,6 +2,7 @@
 // Texture colours along contours (§3.3.2): the UV of each contour point by linear interpolation
 // along the cut edge (Eq. 4), and colours sampled bilinearly from the texture between them.
 #include <array>
+#include <nlohmann/json.hpp>
 
 #include "lightpaint/core/mesh.hpp"
 #include "lightpaint/slicing/contour.hpp"
@@ -20,5 +21,10 @@ SegmentUV segment_uv(const Mesh& mesh, const SegmentSource& source);
 /// RGBA in [0, 1] at fraction `f` (0 = start, 1 = end) along a contour segment: the texture
 /// sampled bilinearly at the UV interpolated between the segment's ends.
 std::array<float, 4> segment_color(const Mesh& mesh, const SegmentSource& source, float f);
+
+/// The contour's polylines as `lightpaint slice --json` prints them: each {closed, points (model
+/// units), length}, with the texture coordinates of each segment's ends (segment_uvs) on a mesh
+/// with them, and with `colors` the texture's colour at each segment's middle (segment_colors).
+nlohmann::json polylines_json(const Contour& contour, const Mesh& mesh, bool colors);
 
 }  // namespace lightpaint
