@@ -65,6 +65,7 @@ add_library(lightpaint_core
   src/core/pose.cpp
   src/core/shapes.cpp
   src/core/subdivide.cpp
+  src/core/text.cpp
 )
 target_include_directories(lightpaint_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

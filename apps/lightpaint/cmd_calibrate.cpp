@@ -80,18 +80,7 @@ int run_camera(const CameraArgs& a) {
     print_json(j);
     return 0;
   }
-  std::printf("%d of %zu views used, RMS reprojection error %.3f px\n", cal.views_used,
-              cal.views.size(), cal.rms_px);
-  std::printf("fx %.2f fy %.2f cx %.2f cy %.2f  k1 %.5f k2 %.5f p1 %.6f p2 %.6f k3 %.5f\n",
-              cal.camera.K(0, 0), cal.camera.K(1, 1), cal.camera.K(0, 2), cal.camera.K(1, 2),
-              cal.camera.dist[0], cal.camera.dist[1], cal.camera.dist[2], cal.camera.dist[3],
-              cal.camera.dist[4]);
-  for (const auto& v : cal.views) {
-    if (v.used)
-      std::printf("  %-40s %.3f px\n", v.name.c_str(), v.rms_px);
-    else
-      std::printf("  %-40s rejected: %s\n", v.name.c_str(), v.reason.c_str());
-  }
+  std::fputs(camera_calibration_text(cal).c_str(), stdout);
   std::printf("wrote %s\n", a.out.c_str());
   return 0;
 }
@@ -131,23 +120,7 @@ int run_hand_eye(const HandEyeArgs& a) {
     print_json(j);
     return 0;
   }
-  const auto [mounted, fixed] = transform_names(setup);
-  std::printf("%s (%s): %d of %zu samples used, %d informative motions, RMS %.3f px\n",
-              std::string(to_string(setup)).c_str(), a.method.c_str(), r.samples_used,
-              samples.size(), r.pairs_used, r.rms_px);
-  auto show = [&](const std::string& name, const Pose& T, int k) {
-    const auto p = ur_from_pose(T);
-    std::printf("%-15s t = (%.2f, %.2f, %.2f) mm, r = (%.5f, %.5f, %.5f) rad", name.c_str(),
-                p[0] * 1000, p[1] * 1000, p[2] * 1000, p[3], p[4], p[5]);
-    if (r.rotation_std_deg[k])
-      std::printf("  +- %.4f deg, %.3f mm", *r.rotation_std_deg[k], *r.translation_std_mm[k]);
-    std::printf("\n");
-  };
-  show(mounted, r.T_ee_mounted, 0);
-  show(fixed, r.T_base_fixed, 1);
-  for (const auto& s : r.samples)
-    if (!s.used) std::printf("  rejected %s: %s\n", s.name.c_str(), s.reason.c_str());
-  for (const auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
+  std::fputs(hand_eye_text(r, setup, a.method).c_str(), stdout);
   std::printf("wrote %s\n", a.out.c_str());
   return 0;
 }

@@ -20,7 +20,6 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
   Progress bar("hand-eye scenes", static_cast<std::size_t>(scenes));
   const std::vector<HandEyeBenchmarkRow> rows =
       benchmark_hand_eye(o, [&](int done) { bar.update(static_cast<std::size_t>(done)); });
-  const auto [mounted, fixed] = transform_names(o.setup);
   if (json_out) {
     print_json(hand_eye_benchmark_json(rows, o));
     return 0;
@@ -28,17 +27,7 @@ int run_calibrate_bench(int scenes, int poses, double noise_px, const std::strin
   std::printf("%s, %d scenes, n = %d poses, corners %.2f px, robot %g deg / %g mm; medians\n",
               setup_name.c_str(), scenes, poses, noise_px, o.robot_rotation_noise_deg,
               o.robot_translation_noise_mm);
-  std::printf(
-      "| method | %s rot (deg) | %s trans (mm) | %s rot (deg) | %s trans (mm) | gross | "
-      "within 3 sigma | ms |\n|---|---|---|---|---|---|---|---|\n",
-      mounted.c_str(), mounted.c_str(), fixed.c_str(), fixed.c_str());
-  for (const HandEyeBenchmarkRow& r : rows) {
-    const std::string within =
-        r.within_3sigma ? std::to_string(std::lround(*r.within_3sigma * 100)) + "%" : "-";
-    std::printf("| %s | %.3f | %.2f | %.3f | %.2f | %d | %s | %.1f |\n", r.method.c_str(),
-                r.mounted_rotation_deg, r.mounted_translation_mm, r.fixed_rotation_deg,
-                r.fixed_translation_mm, r.gross_failures, within.c_str(), r.median_ms);
-  }
+  std::fputs(hand_eye_benchmark_table(rows, o.setup).c_str(), stdout);
   return 0;
 }
 

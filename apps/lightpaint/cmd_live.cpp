@@ -131,22 +131,6 @@ LiveOptions live_options(const LiveArgs& a, LiveSession& su, LiveStatus& status,
   return o;
 }
 
-void print_live_summary(const LiveSummary& sum, bool auto_latency) {
-  std::printf(
-      "live: %.1f s, %zu poses, %zu frames (%zu lit, %zu dark), %zu presented, %zu late\n"
-      "  pose -> frame ready: %.2f ms p50, %.2f ms p99, %.2f ms max\n"
-      "  pose -> photon: %.1f ms p50, %.1f ms p99 (display latency %.1f ms, %s)\n"
-      "  bytes per lit frame: %.0f median, %.0f max\n",
-      sum.seconds, sum.samples, sum.frames, sum.lit, sum.dark, sum.presented, sum.late,
-      sum.ready_ms.p50, sum.ready_ms.p99, sum.ready_ms.max, sum.photon_ms.p50, sum.photon_ms.p99,
-      sum.display_latency_ms, auto_latency ? "measured" : "given", sum.bytes.p50, sum.bytes.max);
-  if (!std::isnan(sum.mean_displacement_mm))
-    std::printf(
-        "  light displaced along the path: %.3f mm mean, %.3f mm max (%.3f mm without "
-        "prediction)\n",
-        sum.mean_displacement_mm, sum.max_displacement_mm, sum.mean_uncompensated_mm);
-}
-
 int run_live(const LiveArgs& a) {
   const LiveSessionOptions session = session_options(a);
   const std::vector<LoggedPose> replay =
@@ -185,7 +169,7 @@ int run_live(const LiveArgs& a) {
   if (a.json)
     std::puts(json_text(j).c_str());
   else
-    print_live_summary(sum, o.auto_latency);
+    std::fputs(live_summary_text(sum, o.auto_latency).c_str(), stdout);
   return 0;  // Ctrl-C is how a live run without --duration ends
 }
 
@@ -231,7 +215,7 @@ void print_shoot(const nlohmann::json& j, const ShootResult& r, bool auto_latenc
                  const fs::path& dir) {
   std::printf("shoot %s%s%s\n", shoot_end_name(r.end), r.reason.empty() ? "" : ": ",
               r.reason.c_str());
-  print_live_summary(r.live, auto_latency);
+  std::fputs(live_summary_text(r.live, auto_latency).c_str(), stdout);
   if (j.contains("follow"))
     std::printf("  the arm followed the plan within %.3f mm (mean %.3f mm)\n",
                 j["follow"]["max_mm"].get<double>(), j["follow"]["mean_mm"].get<double>());

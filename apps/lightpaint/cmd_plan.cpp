@@ -100,24 +100,6 @@ nlohmann::json place_for_arm(const URArm& arm, const Pose& mount, const PlanArgs
   return j;
 }
 
-void print_plan(const Plan& plan, const PlanArgs& a) {
-  std::cout << "planned " << plan.stations.size() << " stations over " << plan.path_length_m * 1e3
-            << " mm (lit " << plan.lit_length_m * 1e3 << " mm, "
-            << plan.lit_length_m / plan.speed_m_s << " s at " << plan.speed_m_s * 1e3 << " mm/s)\n"
-            << "gamma " << plan.gamma << " (display area " << plan.display_area_curved_m2 * 1e6
-            << " mm2 curved vs " << plan.display_area_linear_m2 * 1e6 << " mm2 straight)\n"
-            << "coverage " << plan.coverage << ", sweep " << (plan.sweep_valid ? "valid" : "FOLDS")
-            << ", display " << (plan.fits_display ? "fits" : "too small") << " ("
-            << static_cast<int>(std::ceil(plan.needed_display_fraction * 100)) << "% used)\n"
-            << plan.lit_stations << " lit frames, " << plan.empty_lit_stations
-            << " of them empty; the display's turn accelerates at most "
-            << plan.max_turn_accel_rad_s2 << " rad/s2 (curvature fades "
-            << plan.transition_start_m * 1e3 << " and " << plan.transition_end_m * 1e3 << " mm)\n";
-  for (const std::string& n : plan.notes) std::cout << "note: " << n << "\n";
-  std::cout << "wrote " << a.out << (a.image.empty() ? "" : " and " + a.image) << " in "
-            << plan.seconds << " s\n";
-}
-
 int run_plan(const PlanArgs& a) {
   const PlanOptions o = plan_options(a);
   if (a.robot.empty() != a.mount.empty())
@@ -143,7 +125,8 @@ int run_plan(const PlanArgs& a) {
     print_json(j);
     return 0;
   }
-  print_plan(plan, a);
+  std::cout << plan_summary_text(plan) << "wrote " << a.out
+            << (a.image.empty() ? "" : " and " + a.image) << " in " << plan.seconds << " s\n";
   return 0;
 }
 

@@ -105,39 +105,6 @@ nlohmann::json preview_json(const PreviewArgs& a, const Preview& p) {
   return j;
 }
 
-void print_preview_summary(const PreviewArgs& a, const Preview& p) {
-  const ExposureFigures& f = p.photo.figures;
-  const ShownSweep& shown = p.photo.shown;
-  const std::string view = p.options.T_base_camera ? "camera-pose"
-                           : a.view.empty()        ? "three-quarter"
-                                                   : a.view;
-  std::printf(
-      "%zu frames (%.1f s exposure), %s view, %d x %d, %s mode%s%s\n"
-      "  error to the surface: mean %.3f mm, p95 %.3f mm; displacement %.3f mm\n"
-      "  coverage of the visible surface %.4f, silhouette IoU %.4f, brightness CV %.3f, "
-      "haze %.3f of the model's light\n"
-      "  simulated in %.2f s\n",
-      f.frames, f.exposure_s, view.c_str(), p.photo.width, p.photo.height, a.mode.c_str(),
-      a.occlusion ? ", occlusion" : "", a.uniform ? ", uniform brightness" : "", f.mean_error_mm,
-      f.p95_error_mm, f.mean_displacement_mm, f.coverage, f.silhouette_iou, f.brightness_cv, f.haze,
-      f.seconds);
-  if (!a.frame_log.empty())
-    std::printf(
-        "  from %s: %zu lit frames shown of %zu logged (%zu replaced by newer ones before the "
-        "display showed them)\n",
-        a.frame_log.c_str(), shown.frames.size(), shown.lit_logged, shown.never_shown);
-  if (!a.frame_log.empty() && shown.long_holds > 0)
-    std::printf(
-        "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f ms): the "
-        "display stalled, which shows as bright lines and gaps\n",
-        shown.long_holds, shown.longest_hold_s * 1e3);
-  if (f.haze_frames_skipped > 0)
-    std::printf(
-        "  note: %zu frames had the display crossing the camera's plane; their black "
-        "level was left out\n",
-        f.haze_frames_skipped);
-}
-
 void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   cmd->add_option("--camera", a.camera, "camera.json (intrinsics and distortion)");
   cmd->add_option("--view", a.view, "front, three-quarter (default), side or top");
@@ -191,7 +158,7 @@ void add_preview(CLI::App& app, Action& run) {
       if (a->json)
         print_json(preview_json(*a, p));
       else
-        print_preview_summary(*a, p);
+        std::fputs(photo_summary_text(p.photo, p.options).c_str(), stdout);
       return 0;
     };
   });

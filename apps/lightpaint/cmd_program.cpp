@@ -108,24 +108,10 @@ int run_program(const ProgramArgs& a) {
     print_json(figures_json(sw, &script, a));
     return 0;
   }
-  const SweepFigures& f = sw.figures;
   std::cout << "wrote " << a.out << ": " << script.motion_commands << " "
             << (strategy == ScriptStrategy::servoj ? "servoj steps" : "movep waypoints")
             << " for a " << arm.name << (a.dry_run ? " (dry run, display dark)" : "") << "\n"
-            << "sweep " << f.duration_s << " s, lit " << f.lit_duration_s << " s at "
-            << f.lit_speed_m_s * 1000 << " mm/s; fastest joint at "
-            << f.max_joint_speed_fraction * 100 << "% of its rated speed; tool up to "
-            << f.max_tcp_speed_m_s * 1000 << " mm/s\n"
-            << "singularity margins: wrist " << f.min_margin.wrist_rad / kDeg << " deg, elbow "
-            << f.min_margin.elbow_rad / kDeg << " deg, shoulder " << f.min_margin.shoulder_m * 1000
-            << " mm\n"
-            << "closest approach: the " << f.min_clearance.a << " and the " << f.min_clearance.b
-            << ", " << f.min_clearance.distance_m * 1000 << " mm (clearance " << a.clearance_mm
-            << " mm), " << f.min_clearance_s_m * 1000 << " mm along the path\n"
-            << "arm posture: " << f.branch_name << " (" << f.branch_reason << ")\n";
-  if (!sw.camera_checked)
-    std::cout << "note: the camera was not checked for collisions: give --camera-pose (or a "
-                 "handeye.json with the camera's pose)\n";
+            << sweep_summary_text(sw, a.clearance_mm / 1000);
   return 0;
 }
 }  // namespace

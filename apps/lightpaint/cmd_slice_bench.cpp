@@ -43,29 +43,6 @@ std::vector<SliceMethod> bench_methods(const std::string& list) {
   return methods;
 }
 
-void print_bench(const BenchArgs& args, const Mesh& mesh, const nlohmann::json& out,
-                 const SliceBenchmark& b) {
-  std::printf("%s: %zu triangles, %zu %s planes, best of %d runs per plane\n", args.model.c_str(),
-              mesh.triangles.size(), out["planes"].get<std::size_t>(),
-              out["plane_source"].get<std::string>().c_str(), args.repeat);
-  std::printf("%-12s %10s %10s %10s %10s %10s  %s\n", "method", "build ms", "mean ms", "median ms",
-              "p95 ms", "crossed", "real-time");
-  for (const SliceBenchmarkRow& r : b.rows) {
-    const SliceTimings& s = r.timings;
-    std::printf("%-12s %10.2f %10.4f %10.4f %10.4f %10.0f  %s\n", r.name.c_str(), s.build_ms,
-                s.mean_ms, s.median_ms, s.p95_ms, s.mean_crossed, r.realtime ? "yes" : "NO");
-  }
-  std::printf("real-time: 95%% of planes sliced within one frame at %g fps (%.2f ms)\n", args.fps,
-              b.frame_budget_ms);
-  if (args.octree_study && b.best_octree < b.rows.size()) {
-    std::printf("octree: best level %d, the rule picks %d for this size\n",
-                b.rows[b.best_octree].timings.octree_level,
-                octree_level_for(mesh.triangles.size()));
-  }
-  std::printf("methods agree on contour length within %.1e (relative)\n",
-              b.max_relative_length_difference);
-}
-
 int run_bench(const BenchArgs& args) {
   SliceBenchmarkOptions o;
   o.methods = bench_methods(args.methods);
@@ -90,7 +67,10 @@ int run_bench(const BenchArgs& args) {
     print_json(out);
     return 0;
   }
-  print_bench(args, mesh, out, b);
+  std::printf("%s: %zu triangles, %zu %s planes, best of %d runs per plane\n", args.model.c_str(),
+              mesh.triangles.size(), planes.size(), out["plane_source"].get<std::string>().c_str(),
+              args.repeat);
+  std::fputs(slice_benchmark_table(b, mesh.triangles.size(), args.octree_study).c_str(), stdout);
   return 0;
 }
 

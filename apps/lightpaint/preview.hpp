@@ -31,7 +31,6 @@ struct Preview {
 Preview run_preview(const PreviewArgs& args);
 /// photo_json() with the plan's and the logs' file names.
 nlohmann::json preview_json(const PreviewArgs& args, const Preview& preview);
-void print_preview_summary(const PreviewArgs& args, const Preview& preview);
 void add_preview_options(CLI::App* cmd, PreviewArgs& args);
 
 }  // namespace lightpaint::cli

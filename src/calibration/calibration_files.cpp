@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/text.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
 
@@ -411,6 +412,45 @@ void write_studio_folder(const StudioScene& s, const std::filesystem::path& dir,
   write_text_file(dir / "samples.json", samples_to_json(f, dir));
   write_text_file(dir / "camera.json", camera_model_to_json(s.camera));
   write_text_file(dir / "truth.json", studio_truth_to_json(s));
+}
+
+std::string camera_calibration_text(const CameraCalibration& cal) {
+  std::string s;
+  s += format_text("%d of %zu views used, RMS reprojection error %.3f px\n", cal.views_used,
+                   cal.views.size(), cal.rms_px);
+  s += format_text("fx %.2f fy %.2f cx %.2f cy %.2f  k1 %.5f k2 %.5f p1 %.6f p2 %.6f k3 %.5f\n",
+                   cal.camera.K(0, 0), cal.camera.K(1, 1), cal.camera.K(0, 2), cal.camera.K(1, 2),
+                   cal.camera.dist[0], cal.camera.dist[1], cal.camera.dist[2], cal.camera.dist[3],
+                   cal.camera.dist[4]);
+  for (const auto& v : cal.views) {
+    if (v.used)
+      s += format_text("  %-40s %.3f px\n", v.name.c_str(), v.rms_px);
+    else
+      s += format_text("  %-40s rejected: %s\n", v.name.c_str(), v.reason.c_str());
+  }
+  return s;
+}
+
+std::string hand_eye_text(const HandEyeResult& r, Setup setup, const std::string& method) {
+  std::string s;
+  const auto [mounted, fixed] = transform_names(setup);
+  s += format_text("%s (%s): %d of %zu samples used, %d informative motions, RMS %.3f px\n",
+                   std::string(to_string(setup)).c_str(), method.c_str(), r.samples_used,
+                   r.samples.size(), r.pairs_used, r.rms_px);
+  auto show = [&](const std::string& name, const Pose& T, int k) {
+    const auto p = ur_from_pose(T);
+    s += format_text("%-15s t = (%.2f, %.2f, %.2f) mm, r = (%.5f, %.5f, %.5f) rad", name.c_str(),
+                     p[0] * 1000, p[1] * 1000, p[2] * 1000, p[3], p[4], p[5]);
+    if (r.rotation_std_deg[k])
+      s += format_text("  +- %.4f deg, %.3f mm", *r.rotation_std_deg[k], *r.translation_std_mm[k]);
+    s += "\n";
+  };
+  show(mounted, r.T_ee_mounted, 0);
+  show(fixed, r.T_base_fixed, 1);
+  for (const auto& e : r.samples)
+    if (!e.used) s += format_text("  rejected %s: %s\n", e.name.c_str(), e.reason.c_str());
+  for (const auto& w : r.warnings) s += format_text("warning: %s\n", w.c_str());
+  return s;
 }
 
 }  // namespace lightpaint

@@ -8,6 +8,8 @@
 #include "lightpaint/calibration/studio.hpp"
 #include "lightpaint/core/error.hpp"
 
+#include "lightpaint/core/text.hpp"
+
 namespace lightpaint {
 namespace {
 
@@ -138,6 +140,23 @@ nlohmann::json hand_eye_benchmark_json(const std::vector<HandEyeBenchmarkRow>& r
           {"mounted", mounted},
           {"fixed", fixed},
           {"methods", methods}};
+}
+
+std::string hand_eye_benchmark_table(const std::vector<HandEyeBenchmarkRow>& rows, Setup setup) {
+  const auto [mounted, fixed] = transform_names(setup);
+  std::string s;
+  s += format_text(
+      "| method | %s rot (deg) | %s trans (mm) | %s rot (deg) | %s trans (mm) | gross | "
+      "within 3 sigma | ms |\n|---|---|---|---|---|---|---|---|\n",
+      mounted.c_str(), mounted.c_str(), fixed.c_str(), fixed.c_str());
+  for (const HandEyeBenchmarkRow& r : rows) {
+    const std::string within =
+        r.within_3sigma ? std::to_string(std::lround(*r.within_3sigma * 100)) + "%" : "-";
+    s += format_text("| %s | %.3f | %.2f | %.3f | %.2f | %d | %s | %.1f |\n", r.method.c_str(),
+                     r.mounted_rotation_deg, r.mounted_translation_mm, r.fixed_rotation_deg,
+                     r.fixed_translation_mm, r.gross_failures, within.c_str(), r.median_ms);
+  }
+  return s;
 }
 
 }  // namespace lightpaint

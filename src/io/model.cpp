@@ -322,4 +322,33 @@ nlohmann::json model_info_json(const LoadedModel& loaded, const MeshReport& r) {
   };
 }
 
+std::string model_info_text(const LoadedModel& loaded, const MeshReport& r) {
+  std::ostringstream o;
+  o << " (" << loaded.format << ", " << loaded.source_meshes << " mesh"
+    << (loaded.source_meshes == 1 ? "" : "es") << ")\n";
+  o << "  vertices            " << r.vertices << " (" << r.unique_vertices
+    << " after welding equal positions)\n";
+  o << "  triangles           " << r.triangles << "\n";
+  o << "  bounding box        [" << r.bbox.min.transpose() << "] .. [" << r.bbox.max.transpose()
+    << "]\n";
+  o << "  size                " << r.bbox.extent().transpose() << "\n";
+  o << "  components          " << r.components << "\n";
+  o << "  closed (watertight) " << (r.closed() ? "yes" : "no") << "\n";
+  o << "  boundary edges      " << r.boundary_edges << "\n";
+  o << "  non-manifold edges  " << r.non_manifold_edges << "\n";
+  o << "  flipped edges       " << r.inconsistent_edges << "\n";
+  o << "  degenerate tris     " << r.degenerate_triangles << "\n";
+  o << "  duplicate tris      " << r.duplicate_triangles << "\n";
+  o << "  surface area        " << r.surface_area << "\n";
+  if (r.closed()) o << "  volume              " << r.volume << "\n";
+  o << "  texture coordinates " << (r.has_uv ? "yes" : "no") << "\n";
+  o << "  texture             "
+    << (r.has_texture ? std::to_string(loaded.mesh.texture.width) + "x" +
+                            std::to_string(loaded.mesh.texture.height)
+                      : std::string("none"))
+    << "\n";
+  for (const std::string& w : loaded.warnings) o << "  warning: " << w << "\n";
+  return o.str();
+}
+
 }  // namespace lightpaint

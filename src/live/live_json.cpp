@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "lightpaint/core/text.hpp"
+
 namespace lightpaint {
 namespace {
 
@@ -105,6 +107,23 @@ nlohmann::json shoot_result_json(const ShootResult& r) {
   j["events"] = r.events;
   j["samples"] = r.states.size();
   return j;
+}
+
+std::string live_summary_text(const LiveSummary& sum, bool auto_latency) {
+  std::string s = format_text(
+      "live: %.1f s, %zu poses, %zu frames (%zu lit, %zu dark), %zu presented, %zu late\n"
+      "  pose -> frame ready: %.2f ms p50, %.2f ms p99, %.2f ms max\n"
+      "  pose -> photon: %.1f ms p50, %.1f ms p99 (display latency %.1f ms, %s)\n"
+      "  bytes per lit frame: %.0f median, %.0f max\n",
+      sum.seconds, sum.samples, sum.frames, sum.lit, sum.dark, sum.presented, sum.late,
+      sum.ready_ms.p50, sum.ready_ms.p99, sum.ready_ms.max, sum.photon_ms.p50, sum.photon_ms.p99,
+      sum.display_latency_ms, auto_latency ? "measured" : "given", sum.bytes.p50, sum.bytes.max);
+  if (!std::isnan(sum.mean_displacement_mm))
+    s += format_text(
+        "  light displaced along the path: %.3f mm mean, %.3f mm max (%.3f mm without "
+        "prediction)\n",
+        sum.mean_displacement_mm, sum.max_displacement_mm, sum.mean_uncompensated_mm);
+  return s;
 }
 
 }  // namespace lightpaint

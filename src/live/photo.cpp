@@ -1,6 +1,7 @@
 #include "lightpaint/live/photo.hpp"
 
 #include "lightpaint/core/parse.hpp"
+#include "lightpaint/core/text.hpp"
 
 #include "lightpaint/core/error.hpp"
 
@@ -146,6 +147,38 @@ nlohmann::json photo_json(const Photo& photo, const PhotoOptions& o) {
                                          {"long_holds", shown.long_holds},
                                          {"longest_hold_ms", shown.longest_hold_s * 1e3},
                                          {"poses", shown.poses.size()}}}};
+}
+
+std::string photo_summary_text(const Photo& photo, const PhotoOptions& o) {
+  const ExposureFigures& f = photo.figures;
+  const ShownSweep& shown = photo.shown;
+  const std::string view = o.T_base_camera ? "camera-pose" : std::string(to_string(o.view));
+  std::string s = format_text(
+      "%zu frames (%.1f s exposure), %s view, %d x %d, %s mode%s%s\n"
+      "  error to the surface: mean %.3f mm, p95 %.3f mm; displacement %.3f mm\n"
+      "  coverage of the visible surface %.4f, silhouette IoU %.4f, brightness CV %.3f, "
+      "haze %.3f of the model's light\n"
+      "  simulated in %.2f s\n",
+      f.frames, f.exposure_s, view.c_str(), photo.width, photo.height,
+      std::string(to_string(o.frame.mode)).c_str(), o.occlusion ? ", occlusion" : "",
+      o.uniform_brightness ? ", uniform brightness" : "", f.mean_error_mm, f.p95_error_mm,
+      f.mean_displacement_mm, f.coverage, f.silhouette_iou, f.brightness_cv, f.haze, f.seconds);
+  if (!o.frame_log.empty())
+    s += format_text(
+        "  from %s: %zu lit frames shown of %zu logged (%zu replaced by newer ones before the "
+        "display showed them)\n",
+        o.frame_log_name.c_str(), shown.frames.size(), shown.lit_logged, shown.never_shown);
+  if (!o.frame_log.empty() && shown.long_holds > 0)
+    s += format_text(
+        "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f ms): the "
+        "display stalled, which shows as bright lines and gaps\n",
+        shown.long_holds, shown.longest_hold_s * 1e3);
+  if (f.haze_frames_skipped > 0)
+    s += format_text(
+        "  note: %zu frames had the display crossing the camera's plane; their black "
+        "level was left out\n",
+        f.haze_frames_skipped);
+  return s;
 }
 
 }  // namespace lightpaint

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "lightpaint/core/error.hpp"
@@ -232,9 +232,7 @@ PlanFile read_plan(const std::filesystem::path& path) {
 }
 
 json plan_summary_json(const Plan& p) {
-  auto finite_or_null = [](double x) {
-    return std::isfinite(x) ? json(x) : json(nullptr);
-  };
+  auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   return {{"gamma", p.gamma},
           {"display_area_curved_mm2", p.display_area_curved_m2 * 1e6},
           {"display_area_linear_mm2", p.display_area_linear_m2 * 1e6},
@@ -273,6 +271,24 @@ json plan_summary_json(const Plan& p) {
           {"notes", p.notes},
           {"skeleton_seconds", p.skeleton_seconds},
           {"seconds", p.seconds}};
+}
+
+std::string plan_summary_text(const Plan& plan) {
+  std::ostringstream out;
+  out << "planned " << plan.stations.size() << " stations over " << plan.path_length_m * 1e3
+      << " mm (lit " << plan.lit_length_m * 1e3 << " mm, " << plan.lit_length_m / plan.speed_m_s
+      << " s at " << plan.speed_m_s * 1e3 << " mm/s)\n"
+      << "gamma " << plan.gamma << " (display area " << plan.display_area_curved_m2 * 1e6
+      << " mm2 curved vs " << plan.display_area_linear_m2 * 1e6 << " mm2 straight)\n"
+      << "coverage " << plan.coverage << ", sweep " << (plan.sweep_valid ? "valid" : "FOLDS")
+      << ", display " << (plan.fits_display ? "fits" : "too small") << " ("
+      << static_cast<int>(std::ceil(plan.needed_display_fraction * 100)) << "% used)\n"
+      << plan.lit_stations << " lit frames, " << plan.empty_lit_stations
+      << " of them empty; the display's turn accelerates at most " << plan.max_turn_accel_rad_s2
+      << " rad/s2 (curvature fades " << plan.transition_start_m * 1e3 << " and "
+      << plan.transition_end_m * 1e3 << " mm)\n";
+  for (const std::string& n : plan.notes) out << "note: " << n << "\n";
+  return out.str();
 }
 
 }  // namespace lightpaint

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <sstream>
 
 #include "lightpaint/robot/pose_log.hpp"
 
@@ -106,6 +107,26 @@ nlohmann::json rtde_stream_json(const RtdeClient& c, const std::vector<rtde::Rob
           {"longest_silence_ms", st.longest_silence_s * 1000},
           {"drops", st.drops},
           {"reconnects", st.reconnects}};
+}
+
+std::string sweep_summary_text(const Sweep& sw, double clearance_m) {
+  constexpr double kDeg = std::numbers::pi / 180;
+  const SweepFigures& f = sw.figures;
+  std::ostringstream out;
+  out << "sweep " << f.duration_s << " s, lit " << f.lit_duration_s << " s at "
+      << f.lit_speed_m_s * 1000 << " mm/s; fastest joint at " << f.max_joint_speed_fraction * 100
+      << "% of its rated speed; tool up to " << f.max_tcp_speed_m_s * 1000 << " mm/s\n"
+      << "singularity margins: wrist " << f.min_margin.wrist_rad / kDeg << " deg, elbow "
+      << f.min_margin.elbow_rad / kDeg << " deg, shoulder " << f.min_margin.shoulder_m * 1000
+      << " mm\n"
+      << "closest approach: the " << f.min_clearance.a << " and the " << f.min_clearance.b << ", "
+      << f.min_clearance.distance_m * 1000 << " mm (clearance " << clearance_m * 1000 << " mm), "
+      << f.min_clearance_s_m * 1000 << " mm along the path\n"
+      << "arm posture: " << f.branch_name << " (" << f.branch_reason << ")\n";
+  if (!sw.camera_checked)
+    out << "note: the camera was not checked for collisions: give --camera-pose (or a "
+           "handeye.json with the camera's pose)\n";
+  return out.str();
 }
 
 }  // namespace lightpaint

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/text.hpp"
 #include "lightpaint/slicing/octree.hpp"
 
 namespace lightpaint {
@@ -175,6 +176,27 @@ nlohmann::json slice_benchmark_json(const SliceBenchmark& b, std::size_t triangl
   out["methods"] = methods;
   out["max_relative_length_difference"] = b.max_relative_length_difference;
   return out;
+}
+
+std::string slice_benchmark_table(const SliceBenchmark& b, std::size_t triangles,
+                                  bool octree_study) {
+  std::string s;
+  s += format_text("%-12s %10s %10s %10s %10s %10s  %s\n", "method", "build ms", "mean ms",
+                   "median ms", "p95 ms", "crossed", "real-time");
+  for (const SliceBenchmarkRow& r : b.rows) {
+    const SliceTimings& t = r.timings;
+    s += format_text("%-12s %10.2f %10.4f %10.4f %10.4f %10.0f  %s\n", r.name.c_str(), t.build_ms,
+                     t.mean_ms, t.median_ms, t.p95_ms, t.mean_crossed, r.realtime ? "yes" : "NO");
+  }
+  s += format_text("real-time: 95%% of planes sliced within one frame at %g fps (%.2f ms)\n",
+                   1000 / b.frame_budget_ms, b.frame_budget_ms);
+  if (octree_study && b.best_octree < b.rows.size()) {
+    s += format_text("octree: best level %d, the rule picks %d for this size\n",
+                     b.rows[b.best_octree].timings.octree_level, octree_level_for(triangles));
+  }
+  s += format_text("methods agree on contour length within %.1e (relative)\n",
+                   b.max_relative_length_difference);
+  return s;
 }
 
 }  // namespace lightpaint

@@ -17,6 +17,10 @@ namespace lightpaint {
 CameraModel read_camera_file(const std::filesystem::path& path);
 /// camera.json text for a calibration (the model plus its RMS and per-view report).
 std::string camera_to_json(const CameraCalibration& calibration, const Board& board);
+/// The calibration for people: views used, RMS, the intrinsics and distortion, each view's error
+/// or why it was rejected.
+std::string camera_calibration_text(const CameraCalibration& calibration);
+
 /// camera.json text for a bare model (e.g. the studio's ground truth).
 std::string camera_model_to_json(const CameraModel& camera);
 
@@ -75,6 +79,10 @@ struct HandEyeFile {
 };
 /// Reads handeye.json; throws InputError naming the file and field for anything malformed.
 HandEyeFile read_hand_eye_file(const std::filesystem::path& path);
+
+/// The hand-eye result for people: the setup and `method`, samples and motions used, RMS, both
+/// transforms (mm, rotation vector) with their uncertainty, rejected samples, warnings.
+std::string hand_eye_text(const HandEyeResult& result, Setup setup, const std::string& method);
 
 /// handeye.json text (docs/calibration-files.md).
 std::string hand_eye_to_json(const HandEyeResult& result, const Board& board);

@@ -45,6 +45,9 @@ std::vector<HandEyeBenchmarkRow> benchmark_hand_eye(
 /// robot_noise {rotation_deg, translation_mm}, the names of the mounted and fixed transforms, and
 /// per method its medians (mounted_/fixed_ rotation_deg and translation_mm), gross_failures,
 /// errors, median_ms and within_3sigma (null for a method without an uncertainty).
+/// The benchmark as a Markdown table, one row per method (the README's "Calibration accuracy").
+std::string hand_eye_benchmark_table(const std::vector<HandEyeBenchmarkRow>& rows, Setup setup);
+
 nlohmann::json hand_eye_benchmark_json(const std::vector<HandEyeBenchmarkRow>& rows,
                                        const HandEyeBenchmarkOptions& options);
 

@@ -44,5 +44,7 @@ std::string supported_model_formats();
 /// validate(loaded.mesh)): format, meshes, counts, bounding box and size (model units), defects,
 /// surface_area, volume (null unless closed), texture coordinates and texture, warnings.
 nlohmann::json model_info_json(const LoadedModel& loaded, const MeshReport& report);
+/// The same for people, one line each, after the model's name: " (format, N meshes)\n  ...".
+std::string model_info_text(const LoadedModel& loaded, const MeshReport& report);
 
 }  // namespace lightpaint

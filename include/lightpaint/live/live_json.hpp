@@ -21,6 +21,10 @@ nlohmann::json percentiles_json(const Percentiles& p);
 /// bytes_per_lit_frame, display_latency_ms, the light's displacement (null where not measured).
 nlohmann::json live_summary_json(const LiveSummary& summary);
 
+/// The summary for people: the poses, frames and their timing percentiles, the bytes per frame,
+/// the light's displacement (`latency_measured`: the display latency was measured, not given).
+std::string live_summary_text(const LiveSummary& summary, bool latency_measured);
+
 /// The native window's figures: presents, missed_refreshes, refresh_hz, vsync, size, driver.
 nlohmann::json window_json(const WindowFigures& figures);
 

@@ -68,5 +68,8 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
 /// the exposure's figures (frames, exposure_s, the errors and displacement in mm, coverage, haze,
 /// brightness_cv, silhouette_iou, ...), and with a frame log what it says was `shown`.
 nlohmann::json photo_json(const Photo& photo, const PhotoOptions& options);
+/// The photo's figures for people: frames, view, mode, the errors, coverage, silhouette, haze,
+/// and what a frame log said was shown (stalls as a warning).
+std::string photo_summary_text(const Photo& photo, const PhotoOptions& options);
 
 }  // namespace lightpaint

@@ -29,6 +29,10 @@ std::string plan_to_json(const Plan& plan, const std::string& model_file);
 /// seconds), the keys naming their units; a radius or margin that is infinite is null.
 nlohmann::json plan_summary_json(const Plan& plan);
 
+/// The plan for people: stations and lengths, gamma, coverage and the checks, lit and empty
+/// frames, the display's turn, the notes.
+std::string plan_summary_text(const Plan& plan);
+
 /// Reads plan.json. Throws InputError naming the file and the field for anything missing or
 /// malformed (wrong type, a non-rigid transform, stations out of order).
 PlanFile read_plan(const std::filesystem::path& path);

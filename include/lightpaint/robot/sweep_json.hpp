@@ -20,6 +20,10 @@ namespace lightpaint {
 /// camera_checked.
 nlohmann::json sweep_json(const Sweep& sweep);
 
+/// The sweep for people: its duration and speeds, the singularity margins, the closest approach
+/// (with the `clearance_m` asked for), the arm's posture, and whether the camera was checked.
+std::string sweep_summary_text(const Sweep& sweep, double clearance_m);
+
 /// How the arm followed the plan: {max_mm, mean_mm, max_deg, mean_deg, lit_speed_mm_s,
 /// worst_window_speed_mm_s, lit_duration_s}.
 nlohmann::json follow_json(const FollowFigures& follow);

@@ -72,6 +72,11 @@ SliceBenchmark benchmark_slicing(const Mesh& mesh, const std::vector<Plane>& pla
 nlohmann::json slice_benchmark_json(const SliceBenchmark& benchmark, std::size_t triangles,
                                     bool octree_study);
 
+/// The benchmark for people: a table of the methods' timings and verdicts, the frame budget, the
+/// octree's best level (with `octree_study`) and how well the methods agree.
+std::string slice_benchmark_table(const SliceBenchmark& benchmark, std::size_t triangles,
+                                  bool octree_study);
+
 /// Reads planes, one `nx ny nz d` per line (# comments, blank lines); InputError with the line
 /// number for anything else or a file with none.
 std::vector<Plane> read_planes_file(const std::filesystem::path& file);
