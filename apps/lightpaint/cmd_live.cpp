@@ -196,7 +196,7 @@ nlohmann::json preview_shown(const ShootArgs& s, const LiveSession& su, const Sh
   pa.frame_log = (dir / "frames.csv").string();
   pa.mode = a.mode;
   pa.color = a.color;
-  pa.uniform = a.session.uniform_brightness;
+  pa.photo.uniform_brightness = a.session.uniform_brightness;
   pa.line_width_mm = a.line_width_mm;
   pa.camera = s.camera;
   pa.image_size = s.image_size;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "cli.hpp"
 #include "lightpaint/calibration/calibration_files.hpp"
@@ -18,34 +19,15 @@
 #include "preview.hpp"
 
 namespace lightpaint::cli {
-namespace {
-
-namespace fs = std::filesystem;
-
-// Checked before the simulation, so a typo costs no time.
-void require_png(const std::string& path, const std::string& flag) {
-  if (path.empty()) return;
-  if (fs::path(path).extension() != ".png")
-    throw InputError(flag + " " + path + ": the file must be a .png");
-  const fs::path dir = fs::absolute(path).parent_path();
-  if (!fs::is_directory(dir))
-    throw InputError(flag + " " + path + ": the folder " + dir.string() +
-                     " does not exist; create it first");
-}
-
-}  // namespace
 
 Preview run_preview(const PreviewArgs& a) {
-  require_png(a.out, "--out");
-  require_png(a.reference, "--reference");
-  require_png(a.compare, "--compare");
-  require_png(a.linear, "--linear");
+  const PhotoFiles files{a.out, a.reference, a.compare, a.linear};
+  check_photo_files(files);
   if (!a.view.empty() && !a.camera_pose.empty())
     throw InputError("give either --view or --camera-pose, not both");
-  if (!a.frame_log.empty() && !fs::is_regular_file(a.frame_log))
+  if (!a.frame_log.empty() && !std::filesystem::is_regular_file(a.frame_log))
     throw InputError("--frame-log " + a.frame_log + ": no such file");
-
-  PhotoOptions o;
+  PhotoOptions o = a.photo;
   if (!a.camera.empty()) {
     o.camera = read_camera_file(a.camera);
     if (!a.image_size.empty())
@@ -54,45 +36,28 @@ Preview run_preview(const PreviewArgs& a) {
   } else if (!a.image_size.empty()) {
     std::tie(o.width, o.height) = parse_image_size(a.image_size);
   }
-  o.focal_mm = a.focal_mm;
   if (!a.camera_pose.empty()) o.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
   if (!a.view.empty()) o.view = parse_view(a.view);
   o.frame.mode = parse_frame_mode(a.mode);
   o.frame.color = parse_color_mode(a.color);
   o.frame.line_width_m = a.line_width_mm / 1000;
-  o.occlusion = a.occlusion;
-  o.uniform_brightness = a.uniform;
-  o.kinetic = a.kinetic;
   o.latency = std::chrono::duration<double, std::milli>(a.latency_ms);
-  o.prerendered = a.prerendered;
-  o.speed_ripple = a.speed_ripple;
-  o.ripple_hz = a.ripple_hz;
   if (!a.calib_error.empty()) {
     const std::vector<double> e = parse_numbers(a.calib_error, 2, "--calib-error", "DEG,MM");
     o.calib_error_deg = e[0];
     o.calib_error_mm = e[1];
   }
-  o.contrast = a.contrast;
-  o.peak_nits = a.peak_nits;
-  o.ev = a.ev;
   o.linear = !a.linear.empty();
-
   check_photo_options(o, !a.pose_log.empty(), !a.frame_log.empty());
-  const PlanFile plan = read_plan(a.plan);
-  const Mesh model = scaled_model(load_model(plan.model_file).mesh, plan.scale);
   if (!a.pose_log.empty()) o.pose_log = read_pose_log(a.pose_log);
   if (!a.frame_log.empty())
     o.frame_log = read_frame_log(a.frame_log), o.frame_log_name = a.frame_log;
-  std::size_t lit = 0;
-  for (const Station& s : plan.stations) lit += s.lit;
-  Progress bar("exposing", lit);
-  o.progress = [&](std::size_t done, std::size_t) { bar.update(done); };
-  Photo photo = simulate_photo(plan, model, o);
-
-  if (!a.out.empty()) write_image(a.out, photo.photo);
-  if (!a.reference.empty()) write_image(a.reference, photo.reference);
-  if (!a.compare.empty()) write_image(a.compare, side_by_side(photo.reference, photo.photo));
-  if (!photo.linear.empty()) write_png16(a.linear, photo.width, photo.height, photo.linear.data());
+  std::optional<Progress> bar;
+  o.progress = [&](std::size_t done, std::size_t total) {
+    if (!bar) bar.emplace("exposing", total);
+    bar->update(done);
+  };
+  Photo photo = preview_plan(a.plan, o, files);
   o.progress = nullptr;  // it drew the bar, which ends here
   return {std::move(o), std::move(photo)};
 }
@@ -111,14 +76,17 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   cmd->add_option("--camera-pose", a.camera_pose,
                   "T_base_camera as x,y,z (mm),rx,ry,rz (rotation vector, rad), camera z forward");
   cmd->add_option("--image-size", a.image_size, "WIDTHxHEIGHT without --camera (1920x1080)");
-  cmd->add_option("--focal-mm", a.focal_mm, "lens on a full-frame sensor, without --camera");
+  cmd->add_option("--focal-mm", a.photo.focal_mm, "lens on a full-frame sensor, without --camera");
   cmd->add_option("--mode", a.mode, "contour or slab");
   cmd->add_option("--color", a.color, "solid, texture or normal");
   cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm")
       ->check(in_range(0, 50, true));
-  cmd->add_flag("--occlusion", a.occlusion, "draw only what the camera sees of the solid model");
-  cmd->add_flag("--uniform", a.uniform, "uniform brightness: dim by the local sweep spacing");
-  cmd->add_flag("--kinetic", a.kinetic, "kinetic photography: the camera moves, the display stays");
+  cmd->add_flag("--occlusion", a.photo.occlusion,
+                "draw only what the camera sees of the solid model");
+  cmd->add_flag("--uniform", a.photo.uniform_brightness,
+                "uniform brightness: dim by the local sweep spacing");
+  cmd->add_flag("--kinetic", a.photo.kinetic,
+                "kinetic photography: the camera moves, the display stays");
   cmd->add_option("--pose-log", a.pose_log,
                   "recorded display poses, CSV t_s,x_mm,y_mm,z_mm,rx,ry,rz (docs/preview.md)");
   cmd->add_option("--frame-log", a.frame_log,
@@ -126,16 +94,18 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
                   "live's --mode/--color/--uniform (the mode is then contour unless given)");
   cmd->add_option("--latency-ms", a.latency_ms, "frames shown this late for their pose")
       ->check(in_range(0, 10000));
-  cmd->add_flag("--prerendered", a.prerendered,
+  cmd->add_flag("--prerendered", a.photo.prerendered,
                 "frames made beforehand at constant speed instead of from the robot's pose");
-  cmd->add_option("--speed-ripple", a.speed_ripple, "robot speed variation, a fraction");
-  cmd->add_option("--ripple-hz", a.ripple_hz, "frequency of that variation");
+  cmd->add_option("--speed-ripple", a.photo.speed_ripple, "robot speed variation, a fraction");
+  cmd->add_option("--ripple-hz", a.photo.ripple_hz, "frequency of that variation");
   cmd->add_option("--calib-error", a.calib_error, "DEG,MM: the display's mount is off by this");
-  cmd->add_option("--contrast", a.contrast, "the display's contrast ratio (default: preset's)")
+  cmd->add_option("--contrast", a.photo.contrast,
+                  "the display's contrast ratio (default: preset's)")
       ->default_str("");
-  cmd->add_option("--peak-nits", a.peak_nits, "the display's white, cd/m² (default: preset's)")
+  cmd->add_option("--peak-nits", a.photo.peak_nits,
+                  "the display's white, cd/m² (default: preset's)")
       ->default_str("");
-  cmd->add_option("--ev", a.ev, "exposure compensation of the photo, stops")
+  cmd->add_option("--ev", a.photo.ev, "exposure compensation of the photo, stops")
       ->check(in_range(-20, 20));
   cmd->add_option("--reference", a.reference, "the shaded reference render, .png");
   cmd->add_option("--compare", a.compare, "reference and photo side by side, .png");

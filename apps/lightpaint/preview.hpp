@@ -9,15 +9,11 @@ namespace lightpaint::cli {
 
 struct PreviewArgs {
   std::string plan, out = "photo.png", reference, compare, linear;
-  std::string camera, view, camera_pose, image_size;
-  double focal_mm = 50;
-  std::string mode = "slab", color = "solid";
-  double line_width_mm = 0.3;
-  bool occlusion = false, uniform = false, kinetic = false, prerendered = false;
-  double latency_ms = 0, speed_ripple = 0, ripple_hz = 1.5;
+  PhotoOptions photo;  ///< the flags that are the options as they are
+  std::string camera, view, camera_pose, image_size, mode = "slab", color = "solid";
+  double line_width_mm = 0.3, latency_ms = 0;
   std::string calib_error, pose_log;
   std::string frame_log;  ///< a shoot's frame log: the photo of what the display showed
-  double contrast = 0, peak_nits = 0, ev = 0;
   bool json = false;
 };
 

@@ -1,7 +1,11 @@
 #include "lightpaint/live/photo.hpp"
 
+#include <filesystem>
+
 #include "lightpaint/core/parse.hpp"
 #include "lightpaint/core/text.hpp"
+#include "lightpaint/io/image_io.hpp"
+#include "lightpaint/io/model.hpp"
 
 #include "lightpaint/core/error.hpp"
 
@@ -179,6 +183,38 @@ std::string photo_summary_text(const Photo& photo, const PhotoOptions& o) {
         "level was left out\n",
         f.haze_frames_skipped);
   return s;
+}
+
+void check_photo_files(const PhotoFiles& files) {
+  const std::pair<const std::filesystem::path*, const char*> named[] = {
+      {&files.photo, "--out"},
+      {&files.reference, "--reference"},
+      {&files.compare, "--compare"},
+      {&files.linear, "--linear"}};
+  for (const auto& [path, flag] : named) {
+    if (path->empty()) continue;
+    if (path->extension() != ".png")
+      throw InputError(std::string(flag) + " " + path->string() + ": the file must be a .png");
+    const std::filesystem::path dir = std::filesystem::absolute(*path).parent_path();
+    if (!std::filesystem::is_directory(dir))
+      throw InputError(std::string(flag) + " " + path->string() + ": the folder " + dir.string() +
+                       " does not exist; create it first");
+  }
+}
+
+Photo preview_plan(const std::filesystem::path& plan_file, const PhotoOptions& options,
+                   const PhotoFiles& files) {
+  check_photo_files(files);
+  const PlanFile plan = read_plan(plan_file);
+  const Mesh model = scaled_model(load_model(plan.model_file).mesh, plan.scale);
+  Photo photo = simulate_photo(plan, model, options);
+  if (!files.photo.empty()) write_image(files.photo, photo.photo);
+  if (!files.reference.empty()) write_image(files.reference, photo.reference);
+  if (!files.compare.empty())
+    write_image(files.compare, side_by_side(photo.reference, photo.photo));
+  if (!files.linear.empty() && !photo.linear.empty())
+    write_png16(files.linear, photo.width, photo.height, photo.linear.data());
+  return photo;
 }
 
 }  // namespace lightpaint

@@ -3,6 +3,7 @@
 // (render/exposure.hpp) from a plan file, a camera (calibrated or a preset, placed by a named view
 // or a pose) and what the robot and the display did (a pose log, a frame log). What
 // `lightpaint preview` and `lightpaint shoot` run; the caller reads and writes the files.
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -61,6 +62,22 @@ void check_photo_options(const PhotoOptions& options, bool has_pose_log, bool ha
 /// other (a frame log with a pose log, latency or ripple; a kinetic frame log), a frame log that
 /// shows nothing, or a camera that does not see the model.
 Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions& options);
+
+/// The images a preview writes, each when named (.png, atomically): the photo, the shaded
+/// reference render, both side by side, and the photo in linear light (16-bit; options.linear
+/// must be set for it).
+struct PhotoFiles {
+  std::filesystem::path photo, reference, compare, linear;
+};
+
+/// Throws InputError for a file that is not a .png or whose folder does not exist: checked
+/// before anything is simulated, so that a typo costs no time.
+void check_photo_files(const PhotoFiles& files);
+
+/// `lightpaint preview` as a call: reads the plan and its model, simulates the photo as
+/// simulate_photo() does, and writes `files`. Throws what they throw.
+Photo preview_plan(const std::filesystem::path& plan_file, const PhotoOptions& options,
+                   const PhotoFiles& files);
 
 /// The photo's figures as `lightpaint preview --json` prints them: view (its name, or
 /// "camera-pose" for a given pose), camera_pose (x,y,z mm, rx,ry,rz rad), image_size, the
