@@ -238,7 +238,6 @@ add_executable(lightpaint
   apps/lightpaint/main.cpp
   apps/lightpaint/cli.cpp
   apps/lightpaint/cmd_calibrate.cpp
-  apps/lightpaint/cmd_calibrate_bench.cpp
   apps/lightpaint/cmd_demo.cpp
   apps/lightpaint/cmd_frames.cpp
   apps/lightpaint/cmd_live.cpp

@@ -14,8 +14,9 @@
 
 namespace lightpaint::cli {
 
-void print_json(const nlohmann::json& j) {
+int print_json(const nlohmann::json& j) {
   std::cout << json_text(j, 2) << "\n";
+  return 0;
 }
 
 std::string json_text(const nlohmann::json& j, int indent) {

@@ -33,8 +33,8 @@ void add_program(CLI::App& app, Action& run);
 void add_robot(CLI::App& app, Action& run);
 void add_sim_robot(CLI::App& app, Action& run);
 
-/// Prints a JSON document on stdout.
-void print_json(const nlohmann::json& j);
+/// Prints a JSON document on stdout; returns 0, the command's status.
+int print_json(const nlohmann::json& j);
 /// A JSON document's text; text from outside (file names, model metadata) that is not UTF-8 is
 /// replaced (U+FFFD), not thrown on.
 std::string json_text(const nlohmann::json& j, int indent = -1);

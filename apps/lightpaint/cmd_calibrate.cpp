@@ -7,6 +7,7 @@
 #include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/calibration/camera_calibration.hpp"
 #include "lightpaint/calibration/hand_eye.hpp"
+#include "lightpaint/calibration/hand_eye_benchmark.hpp"
 #include "lightpaint/calibration/studio.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
@@ -18,8 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// --- pattern
-// ---------------------------------------------------------------------------------------
+// --- pattern -------------------------------------------------------------------------------------
 
 struct PatternArgs {
   std::string display = "ipad-pro-12.9";
@@ -34,10 +34,7 @@ int run_pattern(const PatternArgs& a) {
   write_image(a.out, p.image);
   json j = json::parse(pattern_to_json(p, d));
   j["image"] = a.out;
-  if (a.json) {
-    print_json(j);
-    return 0;
-  }
+  if (a.json) return print_json(j);
   std::printf("wrote %s: %d x %d inner corners, squares of %d px = %.4f mm (%.4f mm across rows)\n",
               a.out.c_str(), a.cols, a.rows, p.square_px, p.board.square_m * 1000,
               p.square_y_m * 1000);
@@ -49,8 +46,7 @@ int run_pattern(const PatternArgs& a) {
   return 0;
 }
 
-// --- camera
-// ----------------------------------------------------------------------------------------
+// --- camera --------------------------------------------------------------------------------------
 
 struct CameraArgs {
   std::vector<std::string> images;
@@ -85,12 +81,11 @@ int run_camera(const CameraArgs& a) {
   return 0;
 }
 
-// --- hand-eye
-// --------------------------------------------------------------------------------------
+// --- hand-eye ------------------------------------------------------------------------------------
 
 struct HandEyeArgs {
+  HandEyeOptions o;
   std::string samples, camera, setup, method = "bundle", out = "handeye.json";
-  double robot_sigma_deg = 0.05, robot_sigma_mm = 0.1;
   bool json = false;
 };
 
@@ -104,10 +99,8 @@ int run_hand_eye(const HandEyeArgs& a) {
       std::fprintf(stderr, "lightpaint: note: --setup %s overrides the samples file's %s\n",
                    a.setup.c_str(), std::string(to_string(file.setup)).c_str());
   }
-  HandEyeOptions o;
+  HandEyeOptions o = a.o;
   o.method = parse_hand_eye_method(a.method);
-  o.robot_rotation_sigma_deg = a.robot_sigma_deg;
-  o.robot_translation_sigma_mm = a.robot_sigma_mm;
   Progress bar("finding corners", file.samples.size());
   const auto samples = load_hand_eye_samples(
       file, camera, a.samples, [&](std::size_t done, std::size_t) { bar.update(done); });
@@ -125,30 +118,18 @@ int run_hand_eye(const HandEyeArgs& a) {
   return 0;
 }
 
-// --- studio
-// ----------------------------------------------------------------------------------------
+// --- studio --------------------------------------------------------------------------------------
 
 struct StudioArgs {
-  std::string out = "studio";
-  std::string setup = "display-on-robot";
-  std::string display = "ipad-pro-12.9";
-  int poses = 20;
-  double noise_px = 0.3, robot_deg = 0.05, robot_mm = 0.1;
-  std::uint64_t seed = 1;
-  std::string distortion;
-  bool no_images = false;
-  bool json = false;
+  StudioOptions o;
+  std::string out = "studio", setup = "display-on-robot", display = "ipad-pro-12.9", distortion;
+  bool no_images = false, json = false;
 };
 
-int run_studio(const StudioArgs& a) {
-  StudioOptions o;
+int run_studio(StudioArgs a) {
+  StudioOptions& o = a.o;
   o.setup = parse_setup(a.setup);
-  o.poses = a.poses;
   o.display = display_preset(a.display);
-  o.corner_noise_px = a.noise_px;
-  o.robot_rotation_noise_deg = a.robot_deg;
-  o.robot_translation_noise_mm = a.robot_mm;
-  o.seed = a.seed;
   if (!a.distortion.empty()) {
     const auto d = parse_numbers(a.distortion, 5, "--distortion", "k1,k2,p1,p2,k3");
     for (std::size_t k = 0; k < 5; ++k) {
@@ -161,24 +142,21 @@ int run_studio(const StudioArgs& a) {
   const StudioScene s = make_studio_scene(o);
   const fs::path dir = a.out;
   Progress bar("rendering views", s.T_base_ee.size());
-  write_studio_folder(s, dir, a.no_images, a.seed,
+  write_studio_folder(s, dir, a.no_images, o.seed,
                       [&](std::size_t done, std::size_t) { bar.update(done); });
-  if (a.json) {
-    print_json({{"folder", dir.string()},
-                {"samples", (dir / "samples.json").string()},
-                {"camera", (dir / "camera.json").string()},
-                {"truth", (dir / "truth.json").string()},
-                {"poses", a.poses},
-                {"images", !a.no_images}});
-    return 0;
-  }
+  if (a.json)
+    return print_json({{"folder", dir.string()},
+                       {"samples", (dir / "samples.json").string()},
+                       {"camera", (dir / "camera.json").string()},
+                       {"truth", (dir / "truth.json").string()},
+                       {"poses", o.poses},
+                       {"images", !a.no_images}});
   std::printf("wrote %s: samples.json (%d %s), camera.json (true intrinsics), truth.json\n",
-              dir.string().c_str(), a.poses, a.no_images ? "corner sets" : "images");
+              dir.string().c_str(), o.poses, a.no_images ? "corner sets" : "images");
   return 0;
 }
 
-// --- poses
-// -----------------------------------------------------------------------------------------
+// --- poses ---------------------------------------------------------------------------------------
 
 struct PosesArgs {
   std::string camera, fixed, mount, setup = "display-on-robot", display = "ipad-pro-12.9";
@@ -217,21 +195,38 @@ int run_poses(const PosesArgs& a) {
       suggest_calibration_poses(setup, camera, board, fixed, mount, a.count, near_m, far_m);
   const std::string text = poses_to_json(setup, poses);
   write_text_file(a.out, text);
-  if (a.json) {
-    print_json({{"poses_file", a.out},
-                {"count", poses.size()},
-                {"robot_poses_m", json::parse(text)["robot_poses_m"]}});
-    return 0;
-  }
+  if (a.json)
+    return print_json({{"poses_file", a.out},
+                       {"count", poses.size()},
+                       {"robot_poses_m", json::parse(text)["robot_poses_m"]}});
   std::printf("wrote %zu robot poses to %s (UR [x, y, z, rx, ry, rz], metres and radians)\n",
               poses.size(), a.out.c_str());
   return 0;
 }
 
-}  // namespace
+// --- bench ------------------------------------------------------------------------------------
 
-int run_calibrate_bench(int scenes, int poses, double noise_px, const std::string& setup,
-                        std::uint64_t seed, bool json_out);
+struct BenchArgs {
+  HandEyeBenchmarkOptions o;
+  std::string setup = "display-on-robot";
+  bool json = false;
+};
+
+int run_bench(BenchArgs b) {
+  HandEyeBenchmarkOptions& o = b.o;
+  o.setup = parse_setup(b.setup);
+  Progress bar("hand-eye scenes", static_cast<std::size_t>(o.scenes));
+  const std::vector<HandEyeBenchmarkRow> rows =
+      benchmark_hand_eye(o, [&](int done) { bar.update(static_cast<std::size_t>(done)); });
+  if (b.json) return print_json(hand_eye_benchmark_json(rows, o));
+  std::printf("%s, %d scenes, n = %d poses, corners %.2f px, robot %g deg / %g mm; medians\n",
+              b.setup.c_str(), o.scenes, o.poses, o.noise_px, o.robot_rotation_noise_deg,
+              o.robot_translation_noise_mm);
+  std::fputs(hand_eye_benchmark_table(rows, o.setup).c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
 
 void add_calibrate(CLI::App& app, Action& run) {
   CLI::App* cal = app.add_subcommand("calibrate", "Calibrate the camera and the robot's mounts");
@@ -266,10 +261,10 @@ void add_calibrate(CLI::App& app, Action& run) {
   he->add_option("--setup", h->setup, "display-on-robot or camera-on-robot (default: the file's)");
   he->add_option("--method", h->method,
                  "bundle, paper, tsai, park, horaud, andreff, daniilidis, shah or li");
-  he->add_option("--robot-sigma-deg", h->robot_sigma_deg,
+  he->add_option("--robot-sigma-deg", h->o.robot_rotation_sigma_deg,
                  "the robot's pose repeatability per axis, degrees (bundle; 0: exact)")
       ->check(in_range(0, 90));
-  he->add_option("--robot-sigma-mm", h->robot_sigma_mm,
+  he->add_option("--robot-sigma-mm", h->o.robot_translation_sigma_mm,
                  "the robot's pose repeatability per axis, mm (bundle; 0: exact)")
       ->check(in_range(0, 1000));
   he->add_option("--out", h->out, "hand-eye file to write");
@@ -282,14 +277,17 @@ void add_calibrate(CLI::App& app, Action& run) {
   st->add_option("--out", s->out, "folder to write");
   st->add_option("--setup", s->setup, "display-on-robot or camera-on-robot");
   st->add_option("--display", s->display, "the display showing the board");
-  st->add_option("--poses", s->poses, "robot poses")->check(in_range(3, 500));
-  st->add_option("--noise-px", s->noise_px, "corner noise of the corner sets (--no-images), px")
+  st->add_option("--poses", s->o.poses, "robot poses")->check(in_range(3, 500));
+  st->add_option("--noise-px", s->o.corner_noise_px,
+                 "corner noise of the corner sets (--no-images), px")
       ->check(in_range(0, 1000));
-  st->add_option("--robot-noise-deg", s->robot_deg, "robot pose noise per axis, degrees")
+  st->add_option("--robot-noise-deg", s->o.robot_rotation_noise_deg,
+                 "robot pose noise per axis, degrees")
       ->check(in_range(0, 90));
-  st->add_option("--robot-noise-mm", s->robot_mm, "robot pose noise per axis, mm")
+  st->add_option("--robot-noise-mm", s->o.robot_translation_noise_mm,
+                 "robot pose noise per axis, mm")
       ->check(in_range(0, 1000));
-  st->add_option("--seed", s->seed, "random seed");
+  st->add_option("--seed", s->o.seed, "random seed");
   st->add_option("--distortion", s->distortion,
                  "the camera's lens distortion k1,k2,p1,p2,k3 (OpenCV's model; default none)");
   st->add_flag("--no-images", s->no_images, "write corner sets instead of photographs");
@@ -325,27 +323,16 @@ void add_calibrate(CLI::App& app, Action& run) {
   po->add_flag("--json", q->json, "print the poses as JSON");
   po->callback([q, &run] { run = [q] { return run_poses(*q); }; });
 
-  struct BenchArgs {
-    int scenes = 50, poses = 20;
-    double noise_px = 0.3;
-    std::string setup = "display-on-robot";
-    std::uint64_t seed = 1;
-    bool json = false;
-  };
   auto b = std::make_shared<BenchArgs>();
   CLI::App* be = cal->add_subcommand(
       "bench", "Every hand-eye method on random synthetic scenes with known answer, side by side");
-  be->add_option("--scenes", b->scenes, "random scenes")->check(in_range(1, 10000));
-  be->add_option("--poses", b->poses, "robot poses per scene")->check(in_range(3, 500));
-  be->add_option("--noise-px", b->noise_px, "corner noise, px")->check(in_range(0, 20));
+  be->add_option("--scenes", b->o.scenes, "random scenes")->check(in_range(1, 10000));
+  be->add_option("--poses", b->o.poses, "robot poses per scene")->check(in_range(3, 500));
+  be->add_option("--noise-px", b->o.noise_px, "corner noise, px")->check(in_range(0, 20));
   be->add_option("--setup", b->setup, "display-on-robot or camera-on-robot");
-  be->add_option("--seed", b->seed, "first scene's seed");
+  be->add_option("--seed", b->o.seed, "first scene's seed");
   be->add_flag("--json", b->json, "print the table as JSON");
-  be->callback([b, &run] {
-    run = [b] {
-      return run_calibrate_bench(b->scenes, b->poses, b->noise_px, b->setup, b->seed, b->json);
-    };
-  });
+  be->callback([b, &run] { run = [b] { return run_bench(*b); }; });
 }
 
 }  // namespace lightpaint::cli

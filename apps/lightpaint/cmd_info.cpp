@@ -18,10 +18,7 @@ int run_info(const InfoArgs& args) {
   const MeshReport r = validate(loaded.mesh);
   nlohmann::json j = model_info_json(loaded, r);
   j["model"] = args.model;
-  if (args.json) {
-    print_json(j);
-    return 0;
-  }
+  if (args.json) return print_json(j);
   std::cout << args.model << model_info_text(loaded, r);
   return 0;
 }

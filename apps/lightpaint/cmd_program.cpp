@@ -104,10 +104,7 @@ int run_program(const ProgramArgs& a) {
   sco.dry_run = a.dry_run;
   const Script script = write_urscript(sw, sco);
   write_text_file(a.out, script.text);
-  if (a.json) {
-    print_json(figures_json(sw, &script, a));
-    return 0;
-  }
+  if (a.json) return print_json(figures_json(sw, &script, a));
   std::cout << "wrote " << a.out << ": " << script.motion_commands << " "
             << (strategy == ScriptStrategy::servoj ? "servoj steps" : "movep waypoints")
             << " for a " << arm.name << (a.dry_run ? " (dry run, display dark)" : "") << "\n"

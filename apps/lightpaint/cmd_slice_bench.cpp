@@ -63,10 +63,7 @@ int run_bench(const BenchArgs& args) {
   out["planes"] = planes.size();
   out["plane_source"] = !args.planes_file.empty() ? "file" : args.sweep ? "sweep" : "random";
   out["repeat"] = args.repeat;
-  if (args.json) {
-    print_json(out);
-    return 0;
-  }
+  if (args.json) return print_json(out);
   std::printf("%s: %zu triangles, %zu %s planes, best of %d runs per plane\n", args.model.c_str(),
               mesh.triangles.size(), planes.size(), out["plane_source"].get<std::string>().c_str(),
               args.repeat);
