@@ -94,13 +94,9 @@ std::unique_ptr<LiveSession> open_session(const LiveArgs& a, const LiveSessionOp
 }
 
 // The loop's options from the flags; the operator page fed from the progress reports.
-struct LiveStatus {
-  std::string state = "no_pose", reason, source;
-  std::function<bool()> connected;
-};
-
-LiveOptions live_options(const LiveArgs& a, LiveSession& su, LiveStatus& status,
-                         const std::atomic<bool>& stop, const char* who) {
+LiveOptions live_options(const LiveArgs& a, LiveSession& su, const std::string& source,
+                         std::function<bool()> connected, const std::atomic<bool>& stop,
+                         bool say_state) {
   LiveOptions o;
   const std::optional<Seconds> latency = given_latency(a.latency);
   o.auto_latency = !latency;
@@ -110,24 +106,13 @@ LiveOptions live_options(const LiveArgs& a, LiveSession& su, LiveStatus& status,
   o.stop = &stop;
   o.expected_frames = static_cast<std::size_t>(
       std::min(1e7, (a.duration_s > 0 ? a.duration_s : 120) * std::max(a.rate_hz, a.frequency)));
-  o.on_state = [&status, who](double, GateState s, const std::string& why) {
-    const bool lit = s == GateState::lit;
-    if (std::string_view(who) == "live")
+  if (say_state)
+    o.on_state = [](double, GateState s, const std::string& why) {
+      const bool lit = s == GateState::lit;
       std::fprintf(stderr, "live: %s%s%s\n", lit ? "LIT" : "dark", lit ? "" : ": ",
                    lit ? "" : why.c_str());
-    status.state = lit ? "lit" : "dark";
-    status.reason = lit ? "" : why;
-  };
-  o.on_progress = [web = su.web, &status, auto_latency = o.auto_latency](const LiveSummary& s) {
-    if (!web) return;
-    const OperatorStatus st{status.state,
-                            status.reason,
-                            status.source,
-                            web->describe(),
-                            status.connected ? status.connected() : true,
-                            auto_latency};
-    web->set_status(json_text(operator_status_json(s, st)));
-  };
+    };
+  su.feed_operator_page(o, source, std::move(connected));
   return o;
 }
 
@@ -152,17 +137,15 @@ int run_live(const LiveArgs& a) {
   }
   std::fprintf(stderr, "live: poses from %s\n", stream->describe().c_str());
 
-  LiveStatus status;
-  status.source = stream->describe();
-  status.connected = [s = stream.get()] { return s->connected(); };
-  const LiveOptions o = live_options(a, *su, status, stop, "live");
+  const LiveOptions o = live_options(
+      a, *su, stream->describe(), [s = stream.get()] { return s->connected(); }, stop, true);
   const LiveSummary sum = su->loop->run(*stream, *su->sink, o);
   if (!a.log.empty()) write_frame_log(a.log, su->loop->records());
 
   nlohmann::json j = live_summary_json(sum);
   j.update(su->describe_json());
   j["plan"] = a.plan;
-  j["source"] = status.source;
+  j["source"] = stream->describe();
   j["latency"] = a.latency;
   j["predict"] = !a.no_predict;
   if (!a.log.empty()) j["frame_log"] = a.log;
@@ -253,15 +236,13 @@ int run_shoot_command(const ShootArgs& s) {
   const std::atomic<bool>& stop = catch_interrupt();
   std::unique_ptr<LiveSession> su = open_session(a, session, stop, "shoot");
   if (!su) return 130;
-  LiveStatus status;
-  status.source = "RTDE from " + a.robot;
   so.host = a.robot;
   so.rtde_port = a.rtde_port;
   so.frequency_hz = a.frequency;
   so.shutter_lead = Seconds(s.shutter_lead_s);
   so.timeout = Seconds(s.timeout_s);
   so.hook_timeout = Seconds(s.hook_timeout_s);
-  so.live = live_options(a, *su, status, stop, "shoot");
+  so.live = live_options(a, *su, "RTDE from " + a.robot, {}, stop, false);
   so.stop = &stop;
   so.say = [](const std::string& line) { std::fprintf(stderr, "shoot: %s\n", line.c_str()); };
   std::size_t lit_stations = 0;

@@ -88,6 +88,25 @@ std::optional<FollowFigures> LiveSession::follow(
   return follow_figures(samples, loop->path(), loop->lit_start(), loop->lit_end(), plan.speed_m_s);
 }
 
+void LiveSession::feed_operator_page(LiveOptions& o, const std::string& source,
+                                     std::function<bool()> connected) {
+  if (web == nullptr) return;
+  o.on_state = [this, next = o.on_state](double t, GateState s, const std::string& why) {
+    gate_state_ = s == GateState::lit ? "lit" : "dark";
+    dark_reason_ = s == GateState::lit ? "" : why;
+    if (next) next(t, s, why);
+  };
+  o.on_progress = [this, next = o.on_progress, source, connected = std::move(connected),
+                   measured = o.auto_latency](const LiveSummary& sum) {
+    const OperatorStatus st{
+        gate_state_, dark_reason_, source, web->describe(), connected ? connected() : true,
+        measured};
+    web->set_status(operator_status_json(sum, st).dump(-1, ' ', false,
+                                                       nlohmann::json::error_handler_t::replace));
+    if (next) next(sum);
+  };
+}
+
 std::unique_ptr<PoseStream> rehearsal_stream(const LiveSession& su,
                                              const std::vector<LoggedPose>& replay, double rate_hz,
                                              ScheduledStreamOptions faults) {

@@ -5,6 +5,7 @@
 // a simulated display for rehearsals).
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +63,14 @@ struct LiveSession {
   /// How the arm followed the plan over the lit part, from a shoot's recorded samples (light
   /// painting: the recorded TCP is the display); nothing in kinetic mode or without samples.
   std::optional<FollowFigures> follow(const std::vector<rtde::RobotState>& samples) const;
+  /// With a web page: wraps `options`' on_state and on_progress (each still called) so that the
+  /// operator page shows the loop's figures, the gate's state and why it is dark, the poses'
+  /// `source` and whether it is `connected`. Nothing without a page.
+  void feed_operator_page(LiveOptions& options, const std::string& source,
+                          std::function<bool()> connected);
+
+ private:
+  std::string gate_state_ = "no_pose", dark_reason_;
 };
 
 /// Loads the plan and its model, makes the scene and the loop, opens the display (a web page's
