@@ -214,6 +214,7 @@ add_library(lightpaint_live
   src/live/live_json.cpp
   src/live/live_loop.cpp
   src/live/live_session.cpp
+  src/live/rig.cpp
   src/live/photo.cpp
   src/live/plan_frames.cpp
   src/live/shoot.cpp

@@ -71,6 +71,22 @@ void refuse_empty_and_non_finite(const CLI::App& app) {
   for (const CLI::App* sub : app.get_subcommands()) refuse_empty_and_non_finite(*sub);
 }
 
+FrameOptions FrameFlags::options() const {
+  FrameOptions o;
+  o.color = parse_color_mode(color);
+  o.mode = parse_frame_mode(mode);
+  o.line_width_m = line_width_mm / 1000;
+  return o;
+}
+
+void add_frame_flags(CLI::App* cmd, FrameFlags& f, const std::string& mode_help) {
+  cmd->add_option("--color", f.color, "solid, texture or normal");
+  cmd->add_option("--mode", f.mode, mode_help);
+  cmd->add_option("--line-width-mm", f.line_width_mm, "contour line width on the display, mm")
+      ->check(in_range(0, 50, true));
+  cmd->add_flag("--uniform", f.uniform, "uniform brightness: dim by the local sweep spacing");
+}
+
 std::string data_dir() {
   // Installed: <prefix>/bin/lightpaint finds <prefix>/share/lightpaint/data. Otherwise the
   // program runs from its build tree and the source tree's data/ is the one.

@@ -15,6 +15,7 @@
 #include "lightpaint/core/pose.hpp"
 #include "lightpaint/core/types.hpp"
 #include "lightpaint/planning/planner.hpp"
+#include "lightpaint/render/frame.hpp"
 
 namespace lightpaint::cli {
 
@@ -53,6 +54,17 @@ void refuse_empty_and_non_finite(const CLI::App& app);
 CLI::Validator in_range(double lo, double hi, bool above_lo = false);
 /// A port number, 0 to 65535.
 CLI::Validator port_number();
+
+/// The display frames' flags (frames, live, shoot, preview): --color, --mode, --line-width-mm,
+/// --uniform.
+struct FrameFlags {
+  std::string color = "solid", mode = "contour";
+  double line_width_mm = 0.3;
+  bool uniform = false;
+  FrameOptions options() const;  ///< throws InputError for an unknown colour or mode
+};
+void add_frame_flags(CLI::App* cmd, FrameFlags& flags,
+                     const std::string& mode_help = "contour or slab");
 
 /// The bundled models' folder: the installed one beside the program, else the source tree's.
 std::string data_dir();

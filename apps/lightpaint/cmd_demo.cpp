@@ -179,14 +179,14 @@ int run_demo(const DemoArgs& args) {
   pa.plan = d.plan_path;
   pa.image_size = args.image_size;
   pa.view = "three-quarter";
-  pa.mode = "slab";
+  pa.frame.mode = "slab";
   pa.out = out_file("photo.png");
   pa.reference = out_file("reference.png");
   pa.compare = out_file("compare.png");
   d.slab = run_preview(pa);
   PreviewArgs& pc = d.contour_args;
   pc = pa;
-  pc.mode = "contour";
+  pc.frame.mode = "contour";
   pc.out = out_file("photo_contour.png");
   pc.reference.clear();
   pc.compare.clear();

@@ -19,9 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct FramesArgs {
-  std::string plan, out, color = "solid", mode = "contour";
-  bool uniform = false;
-  double line_width_mm = 0.3;
+  std::string plan, out;
+  FrameFlags frame;
   bool all = false;
   bool json = false;
   std::string stations;
@@ -42,10 +41,8 @@ std::optional<std::pair<std::size_t, std::size_t>> station_range(const std::stri
 
 int run_frames(const FramesArgs& a) {
   PlanFramesOptions o;
-  o.frame.color = parse_color_mode(a.color);
-  o.frame.line_width_m = a.line_width_mm / 1000;
-  o.frame.mode = parse_frame_mode(a.mode);
-  o.uniform = a.uniform;
+  o.frame = a.frame.options();
+  o.uniform = a.frame.uniform;
   o.include_dark = a.all;
   o.stations = station_range(a.stations);
   const fs::path out = a.out;
@@ -75,10 +72,10 @@ int run_frames(const FramesArgs& a) {
                        {"width_px", frames.display().width_px},
                        {"height_px", frames.display().height_px},
                        {"fps", plan.fps},
-                       {"color", a.color},
-                       {"mode", a.mode},
-                       {"uniform_brightness", a.uniform},
-                       {"line_width_mm", a.line_width_mm},
+                       {"color", a.frame.color},
+                       {"mode", a.frame.mode},
+                       {"uniform_brightness", a.frame.uniform},
+                       {"line_width_mm", a.frame.line_width_mm},
                        {"mean_lit_pixels", f.mean_lit_pixels},
                        {"mean_frame_ms", f.mean_frame_ms},
                        {"max_frame_ms", f.max_frame_ms},
@@ -101,11 +98,7 @@ void add_frames(CLI::App& app, Action& run) {
          "--out", a->out,
          "a folder for PNG frames, or a video: .mp4, .mov, .mkv (H.264) or .avi (Motion JPEG)")
       ->required();
-  cmd->add_option("--color", a->color, "solid, texture or normal");
-  cmd->add_option("--mode", a->mode, "contour, or slab (fills the surface swept in each frame)");
-  cmd->add_flag("--uniform", a->uniform, "uniform brightness: dim by the local sweep spacing");
-  cmd->add_option("--line-width-mm", a->line_width_mm, "contour line width on the display, mm")
-      ->check(in_range(0, 50, true));
+  add_frame_flags(cmd, a->frame, "contour, or slab (fills the surface swept in each frame)");
   cmd->add_flag("--all", a->all, "include the dark run-up and run-out frames");
   cmd->add_option("--stations", a->stations,
                   "FIRST:LAST: only the plan's stations FIRST to LAST (from 0, lit or not)");

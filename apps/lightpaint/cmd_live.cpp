@@ -26,10 +26,11 @@ namespace fs = std::filesystem;
 struct LiveArgs {
   LiveSessionOptions session;
   std::string plan, robot, replay, display = "web", latency = "auto";
-  std::string color = "solid", mode = "contour", log, handeye, camera_pose;
+  FrameFlags frame;
+  std::string log, handeye, camera_pose;
   bool clock = false, json = false, no_predict = false, windowed = false;
   std::uint16_t rtde_port = 30004;
-  double frequency = 500, duration_s = 0, wait_display_s = 600, line_width_mm = 0.3;
+  double frequency = 500, duration_s = 0, wait_display_s = 600;
   double delay_ms = 0, jitter_ms = 0, drop_rate = 0, rate_hz = 500;
 };
 
@@ -56,9 +57,8 @@ LiveSessionOptions session_options(const LiveArgs& a) {
   o.plan = a.plan;
   o.display = parse_live_display(a.display);
   o.window.fullscreen = !a.windowed;
-  o.frame.color = parse_color_mode(a.color);
-  o.frame.mode = parse_frame_mode(a.mode);
-  o.frame.line_width_m = a.line_width_mm / 1000;
+  o.frame = a.frame.options();
+  o.uniform_brightness = a.frame.uniform;
   o.handeye = a.handeye;
   if (!a.camera_pose.empty())
     o.T_base_camera_virtual = parse_pose_mm(a.camera_pose, "--camera-pose");
@@ -177,10 +177,7 @@ nlohmann::json preview_shown(const ShootArgs& s, const LiveSession& su, const Sh
   pa.plan = a.plan;
   pa.out = (dir / "shown.png").string();
   pa.frame_log = (dir / "frames.csv").string();
-  pa.mode = a.mode;
-  pa.color = a.color;
-  pa.photo.uniform_brightness = a.session.uniform_brightness;
-  pa.line_width_mm = a.line_width_mm;
+  pa.frame = a.frame;
   pa.camera = s.camera;
   pa.image_size = s.image_size;
   if (su.T_base_camera && s.view.empty())
@@ -305,12 +302,7 @@ void add_live_options(CLI::App* cmd, LiveArgs& a, bool shoot) {
   cmd->add_option("--latency-ms", a.latency,
                   "frame ready -> lit on the display, ms, or auto (measured from the page)");
   cmd->add_flag("--no-predict", a.no_predict, "show the measured pose (no prediction)");
-  cmd->add_option("--color", a.color, "solid, texture or normal");
-  cmd->add_option("--mode", a.mode, "contour or slab");
-  cmd->add_flag("--uniform", a.session.uniform_brightness,
-                "uniform brightness: dim by the local sweep spacing");
-  cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm")
-      ->check(in_range(0, 50, true));
+  add_frame_flags(cmd, a.frame);
   if (shoot) return;
   cmd->add_option("--log", a.log, "frame log to write (CSV, one row per frame)");
   cmd->add_option("--duration", a.duration_s, "seconds (0: until the stream ends or Ctrl-C)")

@@ -9,9 +9,9 @@
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/live/rig.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/plan_image.hpp"
-#include "lightpaint/robot/placement.hpp"
 #include "lightpaint/robot/sweep_json.hpp"
 
 namespace lightpaint::cli {
@@ -74,32 +74,6 @@ PlanOptions plan_options(const PlanArgs& a) {
   return o;
 }
 
-// Places the model where, and turns it about the vertical to the heading at which, the arm does
-// the sweep best (every check of lightpaint program, collisions included, at the plan's speed);
-// the place is searched unless --position names it. Returns the placement's figures.
-nlohmann::json place_for_arm(const URArm& arm, const Pose& mount, const PlanArgs& a,
-                             const PlanOptions& o, Plan& plan) {
-  SweepInput in;
-  in.stations = plan.stations;
-  in.T_base_model = plan.T_base_model;
-  in.display = plan.display;
-  in.plan_speed_m_s = plan.speed_m_s;
-  in.T_ee_tool = mount;
-  const std::vector<Vec3d> places =
-      a.position_given ? std::vector<Vec3d>{o.model_position_m}
-                       : placement_candidates(arm, o.model_position_m, plan.obb.half_extent.norm());
-  Progress bar("plan: placing for the " + arm.name, 1000);
-  const PlacementChoice h = choose_placement(
-      arm, in, o.model_position_m, places, SweepOptions{}, 24, 50,
-      [&](int done, int total) { bar.update(static_cast<std::size_t>(1000.0 * done / total)); });
-  plan.T_base_model = h.T_base_model;
-  plan.heading_rad = std::remainder(plan.heading_rad + h.heading_rad, 2 * std::numbers::pi);
-  plan.notes.push_back(placement_note(h, arm.name, plan.heading_rad));
-  nlohmann::json j = placement_json(h, arm.name, plan.heading_rad);
-  j["position_searched"] = !a.position_given;
-  return j;
-}
-
 int run_plan(const PlanArgs& a) {
   const PlanOptions o = plan_options(a);
   if (a.robot.empty() != a.mount.empty())
@@ -112,7 +86,15 @@ int run_plan(const PlanArgs& a) {
   const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
   const LoadedModel loaded = load_model(a.model);
   Plan plan = plan_with_progress(loaded.mesh, o);
-  const nlohmann::json placement = arm ? place_for_arm(*arm, mount, a, o, plan) : nullptr;
+  nlohmann::json placement;
+  if (arm) {
+    Progress bar("plan: placing for the " + arm->name, 1000);
+    const PlacementChoice h =
+        place_for_arm(plan, *arm, mount, o.model_position_m, !a.position_given,
+                      [&](int i, int n) { bar.update(static_cast<std::size_t>(1000.0 * i / n)); });
+    placement = placement_json(h, arm->name, plan.heading_rad);
+    placement["position_searched"] = !a.position_given;
+  }
   write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
   if (!a.image.empty()) {
     write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));

@@ -38,9 +38,8 @@ Preview run_preview(const PreviewArgs& a) {
   }
   if (!a.camera_pose.empty()) o.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
   if (!a.view.empty()) o.view = parse_view(a.view);
-  o.frame.mode = parse_frame_mode(a.mode);
-  o.frame.color = parse_color_mode(a.color);
-  o.frame.line_width_m = a.line_width_mm / 1000;
+  o.frame = a.frame.options();
+  o.uniform_brightness = a.frame.uniform;
   o.latency = std::chrono::duration<double, std::milli>(a.latency_ms);
   if (!a.calib_error.empty()) {
     const std::vector<double> e = parse_numbers(a.calib_error, 2, "--calib-error", "DEG,MM");
@@ -77,14 +76,9 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
                   "T_base_camera as x,y,z (mm),rx,ry,rz (rotation vector, rad), camera z forward");
   cmd->add_option("--image-size", a.image_size, "WIDTHxHEIGHT without --camera (1920x1080)");
   cmd->add_option("--focal-mm", a.photo.focal_mm, "lens on a full-frame sensor, without --camera");
-  cmd->add_option("--mode", a.mode, "contour or slab");
-  cmd->add_option("--color", a.color, "solid, texture or normal");
-  cmd->add_option("--line-width-mm", a.line_width_mm, "contour line width on the display, mm")
-      ->check(in_range(0, 50, true));
+  add_frame_flags(cmd, a.frame);
   cmd->add_flag("--occlusion", a.photo.occlusion,
                 "draw only what the camera sees of the solid model");
-  cmd->add_flag("--uniform", a.photo.uniform_brightness,
-                "uniform brightness: dim by the local sweep spacing");
   cmd->add_flag("--kinetic", a.photo.kinetic,
                 "kinetic photography: the camera moves, the display stays");
   cmd->add_option("--pose-log", a.pose_log,
@@ -122,7 +116,7 @@ void add_preview(CLI::App& app, Action& run) {
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, cmd, &run] {
     // live's default mode is contour: a frame log's photo is of what live drew.
-    if (!a->frame_log.empty() && cmd->count("--mode") == 0) a->mode = "contour";
+    if (!a->frame_log.empty() && cmd->count("--mode") == 0) a->frame.mode = "contour";
     run = [a] {
       const Preview p = run_preview(*a);
       if (a->json)

@@ -7,8 +7,8 @@
 #include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/live/rig.hpp"
 #include "lightpaint/planning/plan_file.hpp"
-#include "lightpaint/robot/obstacles.hpp"
 #include "lightpaint/robot/sweep_json.hpp"
 #include "lightpaint/robot/urscript.hpp"
 
@@ -50,41 +50,17 @@ nlohmann::json figures_json(const Sweep& sw, const Script* script, const Program
 int run_program(const ProgramArgs& a) {
   const URArm& arm = ur_arm(a.robot);
   const ScriptStrategy strategy = parse_strategy(a.strategy);
-  if (a.handeye.empty() == a.mount.empty())
-    throw InputError(
-        "give the display's (camera's) mount on the flange: --handeye handeye.json "
-        "(from lightpaint calibrate hand-eye) or --mount x,y,z,rx,ry,rz");
   if (a.servo_hz < 0 || a.servo_hz > arm.controller_hz)
     throw InputError("--servo-hz must be at most the controller's " +
                      std::to_string(static_cast<int>(arm.controller_hz)) + " Hz");
   const PlanFile plan = read_plan(a.plan);
 
-  SweepInput in;
-  in.stations = plan.stations;
-  in.T_base_model = plan.T_base_model;
-  in.display = plan.display;
-  in.plan_speed_m_s = plan.speed_m_s;
-  if (!a.handeye.empty()) {
-    const HandEyeFile he = read_hand_eye_file(a.handeye);
-    in.T_ee_tool = he.T_ee_mounted;
-    if (he.setup == Setup::camera_on_robot) {
-      in.mode = SweepMode::kinetic;
-      in.T_base_display_fixed = he.T_base_fixed;
-      if (a.camera_pose.empty())
-        throw InputError("kinetic photography (" + a.handeye +
-                         " is camera-on-robot): give "
-                         "--camera-pose, where the camera of the equivalent light painting "
-                         "would be (T_base_camera, x,y,z mm, rx,ry,rz rad)");
-      in.T_base_camera_virtual = parse_pose_mm(a.camera_pose, "--camera-pose");
-    } else {
-      in.T_base_camera = he.T_base_fixed;  // the fixed camera of the calibration: an obstacle
-      if (!a.camera_pose.empty()) in.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
-    }
-  } else {
-    in.T_ee_tool = parse_pose_mm(a.mount, "--mount");
-    if (!a.camera_pose.empty()) in.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
-  }
-  if (!a.obstacles.empty()) in.obstacles = read_obstacles(a.obstacles);
+  RigSetup rig;
+  rig.handeye = a.handeye;
+  if (!a.mount.empty()) rig.T_ee_display = parse_pose_mm(a.mount, "--mount");
+  if (!a.camera_pose.empty()) rig.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
+  rig.obstacles = a.obstacles;
+  const SweepInput in = sweep_input(plan, rig);
   SweepOptions so;
   so.exposure_s = a.exposure_s;
   so.slow_factor = a.slow;

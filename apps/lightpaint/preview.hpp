@@ -10,8 +10,9 @@ namespace lightpaint::cli {
 struct PreviewArgs {
   std::string plan, out = "photo.png", reference, compare, linear;
   PhotoOptions photo;  ///< the flags that are the options as they are
-  std::string camera, view, camera_pose, image_size, mode = "slab", color = "solid";
-  double line_width_mm = 0.3, latency_ms = 0;
+  FrameFlags frame{.mode = "slab"};
+  std::string camera, view, camera_pose, image_size;
+  double latency_ms = 0;
   std::string calib_error, pose_log;
   std::string frame_log;  ///< a shoot's frame log: the photo of what the display showed
   bool json = false;

@@ -1,0 +1,38 @@
+#pragma once
+// The rig a plan is shot with: the arm, what its flange carries (the display, or the camera in
+// kinetic photography), the camera and whatever else stands in the cell. What `lightpaint
+// program` and `plan --robot` hand to the robot layer (robot/sweep.hpp, robot/placement.hpp).
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/robot/placement.hpp"
+#include "lightpaint/robot/sweep.hpp"
+
+namespace lightpaint {
+
+struct RigSetup {
+  /// handeye.json (lightpaint calibrate hand-eye): the flange's mount and the fixed camera, or
+  /// in camera-on-robot setup the flange's camera and the fixed display (kinetic photography).
+  std::filesystem::path handeye;
+  std::optional<Pose> T_ee_display;  ///< without handeye: the display's mount, given
+  /// Light painting: where the camera stands (it and its tripod are kept clear of; overrides the
+  /// calibration's). Kinetic photography: the camera of the equivalent light painting.
+  std::optional<Pose> T_base_camera;
+  std::filesystem::path obstacles;  ///< obstacles.json (robot/obstacles.hpp), optional
+};
+
+/// The robot's sweep input for `plan` on `rig`. Throws InputError for neither or both of a
+/// hand-eye file and a mount, a bad file, or kinetic photography without T_base_camera.
+SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig);
+
+/// Places `plan`'s model for `arm` with the display mounted at `T_ee_display` (plan --robot):
+/// at `position` (base frame, the OBB centre), or with `search` the best of
+/// placement_candidates() around it, turned to the best heading (choose_placement, 24 headings at
+/// 50 Hz). The plan's T_base_model and heading are set and a note added. `progress(done, total)`.
+PlacementChoice place_for_arm(Plan& plan, const URArm& arm, const Pose& T_ee_display,
+                              const Vec3d& position, bool search,
+                              const std::function<void(int, int)>& progress = {});
+
+}  // namespace lightpaint

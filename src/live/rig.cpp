@@ -1,0 +1,67 @@
+#include "lightpaint/live/rig.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "lightpaint/calibration/calibration_files.hpp"
+#include "lightpaint/core/error.hpp"
+#include "lightpaint/robot/obstacles.hpp"
+#include "lightpaint/robot/sweep_json.hpp"
+
+namespace lightpaint {
+
+SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig) {
+  if (rig.handeye.empty() == !rig.T_ee_display)
+    throw InputError(
+        "give the display's (camera's) mount on the flange: --handeye handeye.json "
+        "(from lightpaint calibrate hand-eye) or --mount x,y,z,rx,ry,rz");
+  SweepInput in;
+  in.stations = plan.stations;
+  in.T_base_model = plan.T_base_model;
+  in.display = plan.display;
+  in.plan_speed_m_s = plan.speed_m_s;
+  in.T_base_camera = rig.T_base_camera;
+  if (rig.T_ee_display) {
+    in.T_ee_tool = *rig.T_ee_display;
+  } else {
+    const HandEyeFile he = read_hand_eye_file(rig.handeye);
+    in.T_ee_tool = he.T_ee_mounted;
+    if (he.setup == Setup::camera_on_robot) {
+      if (!rig.T_base_camera)
+        throw InputError("kinetic photography (" + rig.handeye.string() +
+                         " is camera-on-robot): give --camera-pose, where the camera of the "
+                         "equivalent light painting would be (T_base_camera, x,y,z mm, rx,ry,rz "
+                         "rad)");
+      in.mode = SweepMode::kinetic;
+      in.T_base_display_fixed = he.T_base_fixed;
+      in.T_base_camera_virtual = *rig.T_base_camera;
+      in.T_base_camera.reset();
+    } else if (!rig.T_base_camera) {
+      in.T_base_camera = he.T_base_fixed;  // the fixed camera of the calibration: an obstacle
+    }
+  }
+  if (!rig.obstacles.empty()) in.obstacles = read_obstacles(rig.obstacles);
+  return in;
+}
+
+PlacementChoice place_for_arm(Plan& plan, const URArm& arm, const Pose& T_ee_display,
+                              const Vec3d& position, bool search,
+                              const std::function<void(int, int)>& progress) {
+  SweepInput in;
+  in.stations = plan.stations;
+  in.T_base_model = plan.T_base_model;
+  in.display = plan.display;
+  in.plan_speed_m_s = plan.speed_m_s;
+  in.T_ee_tool = T_ee_display;
+  const std::vector<Vec3d> places =
+      search ? placement_candidates(arm, position, plan.obb.half_extent.norm())
+             : std::vector<Vec3d>{position};
+  const PlacementChoice h =
+      choose_placement(arm, in, position, places, SweepOptions{}, 24, 50, progress);
+  plan.T_base_model = h.T_base_model;
+  plan.heading_rad = std::remainder(plan.heading_rad + h.heading_rad, 2 * std::numbers::pi);
+  plan.notes.push_back(placement_note(h, arm.name, plan.heading_rad));
+  return h;
+}
+
+}  // namespace lightpaint
