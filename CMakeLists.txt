@@ -213,6 +213,7 @@ const char* const kOperatorPage = R\"LPPAGE(@LIGHTPAINT_OPERATOR_PAGE@)LPPAGE\";
 add_library(lightpaint_live
   src/live/live_json.cpp
   src/live/live_loop.cpp
+  src/live/demo.cpp
   src/live/live_session.cpp
   src/live/rig.cpp
   src/live/photo.cpp
