@@ -65,21 +65,9 @@ int run_frames(const FramesArgs& a) {
   }
   const double seconds = ms_since(start) / 1000;
   const PlanFramesFigures& f = frames.figures();
-  if (a.json)
-    return print_json({{"plan", a.plan},
-                       {"out", a.out},
-                       {"frames", f.frames},
-                       {"width_px", frames.display().width_px},
-                       {"height_px", frames.display().height_px},
-                       {"fps", plan.fps},
-                       {"color", a.frame.color},
-                       {"mode", a.frame.mode},
-                       {"uniform_brightness", a.frame.uniform},
-                       {"line_width_mm", a.frame.line_width_mm},
-                       {"mean_lit_pixels", f.mean_lit_pixels},
-                       {"mean_frame_ms", f.mean_frame_ms},
-                       {"max_frame_ms", f.max_frame_ms},
-                       {"seconds", seconds}});
+  nlohmann::json j = plan_frames_json(frames, o);
+  j.update({{"plan", a.plan}, {"out", a.out}, {"fps", plan.fps}, {"seconds", seconds}});
+  if (a.json) return print_json(j);
   std::printf(
       "wrote %zu frames (%d x %d) to %s in %.1f s; slice + draw %.2f ms per frame on "
       "average, %.2f ms at most\n",

@@ -191,35 +191,6 @@ nlohmann::json preview_shown(const ShootArgs& s, const LiveSession& su, const Sh
   }
 }
 
-void print_shoot(const nlohmann::json& j, const ShootResult& r, bool auto_latency,
-                 const fs::path& dir) {
-  std::printf("shoot %s%s%s\n", shoot_end_name(r.end), r.reason.empty() ? "" : ": ",
-              r.reason.c_str());
-  std::fputs(live_summary_text(r.live, auto_latency).c_str(), stdout);
-  if (j.contains("follow"))
-    std::printf("  the arm followed the plan within %.3f mm (mean %.3f mm)\n",
-                j["follow"]["max_mm"].get<double>(), j["follow"]["mean_mm"].get<double>());
-  for (const HookRun& h : r.hooks)
-    std::printf("  --on-%s: exit status %d after %.2f s\n", h.event.c_str(), h.exit_status,
-                h.ended_host_s - h.started_host_s);
-  const nlohmann::json& pv = j["preview"];
-  std::printf("  wrote %s/frames.csv, poses.csv, shoot.json%s\n", dir.c_str(),
-              pv.contains("skipped") ? "" : ", shown.png");
-  if (pv.contains("skipped"))
-    std::printf("  no photo of what was shown: %s\n", pv["skipped"].get<std::string>().c_str());
-  if (!pv.contains("shown")) return;
-  std::printf(
-      "  the photo of what was shown: %zu frames, light %.3f mm from its place, coverage %.3f\n",
-      pv["frames"].get<std::size_t>(), pv["mean_displacement_mm"].get<double>(),
-      pv["coverage"].get<double>());
-  if (pv["shown"]["long_holds"].get<std::size_t>() > 0)
-    std::printf(
-        "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f ms): the "
-        "display stalled; look at %s for bright lines and gaps\n",
-        pv["shown"]["long_holds"].get<std::size_t>(), pv["shown"]["longest_hold_ms"].get<double>(),
-        (dir / "shown.png").c_str());
-}
-
 int run_shoot_command(const ShootArgs& s) {
   const LiveArgs& a = s.live;
   if (a.robot.empty()) throw InputError("give --robot HOST: the arm (or lightpaint sim-robot)");
@@ -267,7 +238,7 @@ int run_shoot_command(const ShootArgs& s) {
   if (a.json)
     std::puts(json_text(j).c_str());
   else
-    print_shoot(j, r, so.live.auto_latency, dir);
+    std::fputs(shoot_summary_text(r, j, so.live.auto_latency, dir).c_str(), stdout);
   if (r.end == ShootEnd::interrupted) return 130;
   return r.end == ShootEnd::finished ? 0 : 1;
 }

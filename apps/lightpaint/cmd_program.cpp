@@ -33,17 +33,8 @@ nlohmann::json figures_json(const Sweep& sw, const Script* script, const Program
   j["strategy"] = a.strategy;
   j["dry_run"] = a.dry_run;
   j["clearance_required_mm"] = a.clearance_mm;
-  if (script) {
-    j["waypoints"] = script->motion_commands;
-    j["script"] = a.out;
-    j["script_bytes"] = script->text.size();
-    if (script->strategy == ScriptStrategy::movep) {
-      j["movep_accel_m_s2"] = script->movep_accel_m_s2;
-      j["movep_tool_speed_mm_s"] = script->movep_speed_m_s * 1000;
-    }
-  } else {
-    j["waypoints"] = 0;
-  }
+  j.update(script_json(script));
+  if (script) j["script"] = a.out;
   return j;
 }
 

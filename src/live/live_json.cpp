@@ -126,4 +126,35 @@ std::string live_summary_text(const LiveSummary& sum, bool auto_latency) {
   return s;
 }
 
+std::string shoot_summary_text(const ShootResult& r, const nlohmann::json& j, bool auto_latency,
+                               const std::filesystem::path& dir) {
+  std::string s = format_text("shoot %s%s%s\n", shoot_end_name(r.end), r.reason.empty() ? "" : ": ",
+                              r.reason.c_str());
+  s += live_summary_text(r.live, auto_latency);
+  if (j.contains("follow"))
+    s += format_text("  the arm followed the plan within %.3f mm (mean %.3f mm)\n",
+                     j["follow"]["max_mm"].get<double>(), j["follow"]["mean_mm"].get<double>());
+  for (const HookRun& h : r.hooks)
+    s += format_text("  --on-%s: exit status %d after %.2f s\n", h.event.c_str(), h.exit_status,
+                     h.ended_host_s - h.started_host_s);
+  const nlohmann::json& pv = j["preview"];
+  s += format_text("  wrote %s/frames.csv, poses.csv, shoot.json%s\n", dir.c_str(),
+                   pv.contains("skipped") ? "" : ", shown.png");
+  if (pv.contains("skipped"))
+    s +=
+        format_text("  no photo of what was shown: %s\n", pv["skipped"].get<std::string>().c_str());
+  if (!pv.contains("shown")) return s;
+  s += format_text(
+      "  the photo of what was shown: %zu frames, light %.3f mm from its place, coverage %.3f\n",
+      pv["frames"].get<std::size_t>(), pv["mean_displacement_mm"].get<double>(),
+      pv["coverage"].get<double>());
+  if (pv["shown"]["long_holds"].get<std::size_t>() > 0)
+    s += format_text(
+        "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f ms): the "
+        "display stalled; look at %s for bright lines and gaps\n",
+        pv["shown"]["long_holds"].get<std::size_t>(), pv["shown"]["longest_hold_ms"].get<double>(),
+        (dir / "shown.png").c_str());
+  return s;
+}
+
 }  // namespace lightpaint

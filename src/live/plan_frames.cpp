@@ -75,4 +75,18 @@ void write_frame_pngs(PlanFrames& frames, const std::filesystem::path& dir,
   }
 }
 
+nlohmann::json plan_frames_json(const PlanFrames& frames, const PlanFramesOptions& o) {
+  const PlanFramesFigures& f = frames.figures();
+  return {{"frames", f.frames},
+          {"width_px", frames.display().width_px},
+          {"height_px", frames.display().height_px},
+          {"color", std::string(to_string(o.frame.color))},
+          {"mode", std::string(to_string(o.frame.mode))},
+          {"uniform_brightness", o.uniform},
+          {"line_width_mm", o.frame.line_width_m * 1000},
+          {"mean_lit_pixels", f.mean_lit_pixels},
+          {"mean_frame_ms", f.mean_frame_ms},
+          {"max_frame_ms", f.max_frame_ms}};
+}
+
 }  // namespace lightpaint

@@ -129,4 +129,15 @@ std::string sweep_summary_text(const Sweep& sw, double clearance_m) {
   return out.str();
 }
 
+nlohmann::json script_json(const Script* script) {
+  if (!script) return {{"waypoints", 0}};
+  nlohmann::json j = {{"waypoints", script->motion_commands},
+                      {"script_bytes", script->text.size()}};
+  if (script->strategy == ScriptStrategy::movep) {
+    j["movep_accel_m_s2"] = script->movep_accel_m_s2;
+    j["movep_tool_speed_mm_s"] = script->movep_speed_m_s * 1000;
+  }
+  return j;
+}
+
 }  // namespace lightpaint

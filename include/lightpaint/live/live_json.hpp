@@ -2,6 +2,7 @@
 // The live layer's figures as JSON: what `lightpaint live --json` and `shoot --json` print, what
 // shoot.json holds, and the status the operator page (src/live/pages/operator.html) reads. The
 // key names are the files' and the page's contract: docs/live.md lists them.
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -46,5 +47,10 @@ nlohmann::json operator_status_json(const LiveSummary& summary, const OperatorSt
 /// lit_duration_s (from the program's start; null where it did not happen), hooks (each with its
 /// lead before the light), events, samples.
 nlohmann::json shoot_result_json(const ShootResult& result);
+/// The shoot for people, from its result and shoot.json (`report`: the follow figures, the photo
+/// of what was shown or why there is none) written in `folder`: how it ended, the live summary,
+/// the shutter commands, the files, and a warning where the display stalled.
+std::string shoot_summary_text(const ShootResult& result, const nlohmann::json& report,
+                               bool latency_measured, const std::filesystem::path& folder);
 
 }  // namespace lightpaint

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -51,6 +52,11 @@ class PlanFrames {
   std::size_t lit_pixels_ = 0;
   PlanFramesFigures figures_;
 };
+
+/// The frames' figures after drawing them, as `lightpaint frames --json` prints them: frames,
+/// width_px, height_px, the options (color, mode, uniform_brightness, line_width_mm),
+/// mean_lit_pixels, mean_frame_ms, max_frame_ms.
+nlohmann::json plan_frames_json(const PlanFrames& frames, const PlanFramesOptions& options);
 
 /// Writes every frame as `dir/frame_00001.png`, ... (the folder is created), each atomically;
 /// `progress(done)` after each. Throws InputError if the folder cannot be created.

@@ -11,6 +11,7 @@
 #include "lightpaint/robot/placement.hpp"
 #include "lightpaint/robot/rtde_client.hpp"
 #include "lightpaint/robot/sweep.hpp"
+#include "lightpaint/robot/urscript.hpp"
 
 namespace lightpaint {
 
@@ -23,6 +24,10 @@ nlohmann::json sweep_json(const Sweep& sweep);
 /// The sweep for people: its duration and speeds, the singularity margins, the closest approach
 /// (with the `clearance_m` asked for), the arm's posture, and whether the camera was checked.
 std::string sweep_summary_text(const Sweep& sweep, double clearance_m);
+
+/// A program's figures: waypoints (its motion commands, 0 without a program), script_bytes, and
+/// for movep its acceleration and tool speed.
+nlohmann::json script_json(const Script* script);
 
 /// How the arm followed the plan: {max_mm, mean_mm, max_deg, mean_deg, lit_speed_mm_s,
 /// worst_window_speed_mm_s, lit_duration_s}.
