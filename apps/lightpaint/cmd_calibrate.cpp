@@ -1,7 +1,6 @@
 // lightpaint calibrate pattern|camera|hand-eye|studio|poses: the paper's §3.1 and §3.4.
 #include <cmath>
 #include <filesystem>
-#include <iostream>
 
 #include "cli.hpp"
 #include "lightpaint/calibration/calibration_files.hpp"

@@ -2,7 +2,7 @@
 // contour of the plane it is in, driven by the pose stream (issue 15, docs/live.md).
 // lightpaint shoot PLAN SCRIPT --robot HOST: the live display, the program and the shutter.
 #include <unistd.h>
-#include <cmath>
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>

@@ -18,58 +18,33 @@ namespace lightpaint::cli {
 namespace {
 
 struct PlanArgs {
-  std::string model;
-  std::string display = "ipad-pro-12.9";
-  double size_mm = 200;
-  double fps = 60;
-  double speed_mm_s = 10;
-  double exposure_s = 0;
-  int degree = 3;
-  std::string covariance = "surface";
-  std::string out = "plan.json";
-  std::string image;
-  bool json = false;
-  bool no_twist = false;
-  std::string position = "600,0,300";
-  bool position_given = false;  // --robot searches the place when the user names none
-  std::string up = "z";
-  std::string heading = "auto";
+  PlanOptions o;  ///< the flags that are the options as they are (fps, exposure, degree, angles)
+  std::string model, display = "ipad-pro-12.9", covariance = "surface", out = "plan.json", image;
+  std::string position = "600,0,300", up = "z", heading = "auto";
   std::string robot, mount;  // place the model for this arm and mount (optional)
-  double run_up_mm = 20;
-  double clearance_mm = 2;
-  double fold_safety_mm = 2;
-  double prune_angle_deg = 45;
-  double extend_angle_deg = 30;
-  bool no_optimize = false;
+  double size_mm = 200, speed_mm_s = 10, run_up_mm = 20, clearance_mm = 2, fold_safety_mm = 2;
+  bool json = false, no_twist = false, no_optimize = false;
+  bool position_given = false;  // --robot searches the place when the user names none
 };
 
 // The flags as the planner's options, each checked.
 PlanOptions plan_options(const PlanArgs& a) {
-  PlanOptions o;
+  PlanOptions o = a.o;
   o.display = display_preset(a.display);
   o.size_m = a.size_mm / 1000;
-  o.fps = a.fps;
   o.speed_m_s = a.speed_mm_s / 1000;
-  o.exposure_s = a.exposure_s;
-  o.degree = a.degree;
   o.optimize_twist = !a.no_twist;
   o.model_position_m = parse_vec3(a.position, "--position") / 1000;
   o.model_up = parse_up(a.up);
   if (a.heading != "auto") {
-    char* end = nullptr;
-    const double deg = std::strtod(a.heading.c_str(), &end);
-    if (a.heading.empty() || end != a.heading.c_str() + a.heading.size() || !std::isfinite(deg) ||
-        std::abs(deg) > 360)
-      throw InputError("--heading must be auto or an angle in degrees within ±360, not '" +
-                       a.heading + "'");
+    const double deg = parse_numbers(a.heading, 1, "--heading", "(auto or degrees)")[0];
+    if (!(std::abs(deg) <= 360)) throw InputError("--heading must be auto or within ±360 degrees");
     o.heading_rad = deg * std::numbers::pi / 180;
   }
   o.covariance = a.covariance == "surface" ? CovarianceKind::surface : CovarianceKind::vertices;
   o.run_up_m = a.run_up_mm / 1000;
   o.clearance_m = a.clearance_mm / 1000;
   o.fold_safety_m = a.fold_safety_mm / 1000;
-  o.backbone.prune_angle_deg = a.prune_angle_deg;
-  o.backbone.extend_angle_deg = a.extend_angle_deg;
   o.optimize_path = !a.no_optimize;
   return o;
 }
@@ -134,13 +109,13 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_option("MODEL", a->model, "model file")->required();
   cmd->add_option("--display", a->display, "ipad-pro-12.9, tv-50 or WxH in mm");
   cmd->add_option("--size", a->size_mm, "the model's longest OBB extent, mm");
-  cmd->add_option("--fps", a->fps, "display frames per second");
+  cmd->add_option("--fps", a->o.fps, "display frames per second");
   auto* speed = cmd->add_option("--speed", a->speed_mm_s, "display speed along the lit part, mm/s");
-  cmd->add_option("--exposure", a->exposure_s, "lit duration in seconds (sets the speed)")
+  cmd->add_option("--exposure", a->o.exposure_s, "lit duration in seconds (sets the speed)")
       ->excludes(speed)
       ->default_str("")
       ->check(in_range(0, 3600, true));
-  cmd->add_option("--degree", a->degree, "degree of the path's polynomial fit");
+  cmd->add_option("--degree", a->o.degree, "degree of the path's polynomial fit");
   cmd->add_option("--covariance", a->covariance,
                   "OBB from the surface (area-weighted) or the vertices")
       ->check(CLI::IsMember({"surface", "vertices"}));
@@ -169,10 +144,10 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_option("--fold-safety", a->fold_safety_mm,
                   "the display planes' crossing line must clear the light by this, mm")
       ->check(in_range(0, 1000));
-  cmd->add_option("--prune-angle", a->prune_angle_deg,
+  cmd->add_option("--prune-angle", a->o.backbone.prune_angle_deg,
                   "end branches further than this off the OBB axis are pruned, degrees")
       ->check(in_range(0, 90));
-  cmd->add_option("--extend-angle", a->extend_angle_deg,
+  cmd->add_option("--extend-angle", a->o.backbone.extend_angle_deg,
                   "unused branches within this of the OBB axis extend the backbone, degrees")
       ->check(in_range(0, 90));
   cmd->add_option("--out", a->out, "plan file to write");

@@ -1,20 +1,11 @@
 // lightpaint preview plan.json: the photo before the shoot, with its fidelity figures (issue 5).
-#include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <optional>
 
 #include "cli.hpp"
 #include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/core/error.hpp"
-#include "lightpaint/io/atomic_file.hpp"
-#include "lightpaint/io/image_io.hpp"
-#include "lightpaint/io/model.hpp"
 #include "lightpaint/live/photo.hpp"
-#include "lightpaint/planning/plan_file.hpp"
-#include "lightpaint/planning/planner.hpp"
-#include "lightpaint/render/exposure.hpp"
 #include "lightpaint/robot/pose_log.hpp"
 #include "preview.hpp"
 

@@ -1,10 +1,7 @@
 // lightpaint program PLAN: the robot's URScript for a shoot, timed and checked against the arm.
-#include <cmath>
 #include <iostream>
-#include <numbers>
 
 #include "cli.hpp"
-#include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/live/rig.hpp"
@@ -14,8 +11,6 @@
 
 namespace lightpaint::cli {
 namespace {
-constexpr double kDeg = std::numbers::pi / 180;
-
 struct ProgramArgs {
   std::string plan, robot = "ur10", handeye, mount, camera_pose, obstacles;
   double exposure_s = 0, slow = 1;

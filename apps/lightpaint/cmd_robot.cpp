@@ -5,7 +5,6 @@
 #include <memory>
 
 #include "cli.hpp"
-#include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/robot/pose_log.hpp"

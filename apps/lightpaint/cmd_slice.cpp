@@ -1,7 +1,6 @@
 // lightpaint slice MODEL --normal n --offset d: the contour of one plane.
 #include <chrono>
 #include <iostream>
-#include <sstream>
 
 #include "cli.hpp"
 #include "lightpaint/core/error.hpp"
@@ -46,21 +45,11 @@ int run_slice(const SliceArgs& args) {
 
   if (!args.svg.empty()) write_text_file(args.svg, contour_svg(contour, plane));
 
-  if (args.json)
-    return print_json(
-        {{"model", args.model},
-         {"plane", {{"normal", to_json(plane.normal)}, {"offset", plane.offset}}},
-         {"method", to_string(slicer.method())},
-         {"octree_level", slicer.octree_level() >= 0 ? nlohmann::json(slicer.octree_level())
-                                                     : nlohmann::json(nullptr)},
-         {"triangles", slicer.triangle_count()},
-         {"polylines", polylines_json(contour, loaded.mesh, args.colors)},
-         {"closed_polylines", contour.closed_count()},
-         {"segments", contour.segment_count()},
-         {"length", contour.length()},
-         {"triangles_crossed", contour.triangles_crossed},
-         {"build_ms", build_ms},
-         {"slice_ms", slice_ms}});
+  if (args.json) {
+    nlohmann::json j = slice_json(slicer, loaded.mesh, plane, contour, args.colors);
+    j.update({{"model", args.model}, {"build_ms", build_ms}, {"slice_ms", slice_ms}});
+    return print_json(j);
+  }
   std::cout << contour.size() << " polyline(s), " << contour.closed_count() << " closed; length "
             << contour.length() << "; " << contour.segment_count() << " segments from "
             << contour.triangles_crossed << " crossed triangles\n"

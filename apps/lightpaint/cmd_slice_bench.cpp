@@ -1,16 +1,10 @@
 // lightpaint slice-bench MODEL: is this model real-time on this machine, with which method?
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <fstream>
-#include <iostream>
 #include <sstream>
 
 #include "cli.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/subdivide.hpp"
 #include "lightpaint/io/model.hpp"
-#include "lightpaint/slicing/octree.hpp"
 #include "lightpaint/slicing/plane_sets.hpp"
 #include "lightpaint/slicing/slice_benchmark.hpp"
 

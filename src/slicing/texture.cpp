@@ -49,4 +49,19 @@ nlohmann::json polylines_json(const Contour& contour, const Mesh& mesh, bool col
   return polylines;
 }
 
+nlohmann::json slice_json(const Slicer& slicer, const Mesh& mesh, const Plane& plane,
+                          const Contour& contour, bool colors) {
+  const Vec3d& n = plane.normal;
+  return {{"plane", {{"normal", {n.x(), n.y(), n.z()}}, {"offset", plane.offset}}},
+          {"method", std::string(to_string(slicer.method()))},
+          {"octree_level", slicer.octree_level() >= 0 ? nlohmann::json(slicer.octree_level())
+                                                      : nlohmann::json(nullptr)},
+          {"triangles", slicer.triangle_count()},
+          {"polylines", polylines_json(contour, mesh, colors)},
+          {"closed_polylines", contour.closed_count()},
+          {"segments", contour.segment_count()},
+          {"length", contour.length()},
+          {"triangles_crossed", contour.triangles_crossed}};
+}
+
 }  // namespace lightpaint

@@ -6,6 +6,7 @@
 
 #include "lightpaint/core/mesh.hpp"
 #include "lightpaint/slicing/contour.hpp"
+#include "lightpaint/slicing/slicer.hpp"
 
 namespace lightpaint {
 
@@ -26,5 +27,11 @@ std::array<float, 4> segment_color(const Mesh& mesh, const SegmentSource& source
 /// units), length}, with the texture coordinates of each segment's ends (segment_uvs) on a mesh
 /// with them, and with `colors` the texture's colour at each segment's middle (segment_colors).
 nlohmann::json polylines_json(const Contour& contour, const Mesh& mesh, bool colors);
+
+/// One slice of `mesh` (the slicer's) as `lightpaint slice --json` prints it: the plane, the
+/// slicer's method, octree level (null for the others) and triangles, the polylines
+/// (polylines_json), their counts and length, and the triangles the plane crossed.
+nlohmann::json slice_json(const Slicer& slicer, const Mesh& mesh, const Plane& plane,
+                          const Contour& contour, bool colors);
 
 }  // namespace lightpaint
