@@ -66,10 +66,12 @@ figures: demo
 # at -O1 -g1 (line tables): the build takes half the time of GCC's -O2 -g and the reports still
 # name file and line; CGAL's templates uninstrumented (CMakeLists.txt says why). Left out: the
 # command-line program and its tests (LIGHTPAINT_APP=OFF: the program parses and prints over the
-# library the other tests run here; its tests were half of this run's time), and two tests that
+# library the other tests run here; its tests were half of this run's time), two tests that
 # repeat, on every sample model or place, planning and placement that lighter tests run under the
-# sanitizers too. The Release run (make test) runs them all.
-ASAN_SKIP := Planner.every_sample_model_plans|Placement.the_chosen_heading_passes
+# sanitizers too, and two planner tests of a property of the plan (the display's turn, the lit
+# stations' content) on the same tube the other planner tests plan under the sanitizers (40 s of
+# this run). The Release run (make test) runs them all.
+ASAN_SKIP := Planner.every_sample_model_plans|Placement.the_chosen_heading_passes|Planner.the_displays_turn_accelerates|Planner.every_lit_station_shows_content
 asan: setup
 	CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DLIGHTPAINT_SANITIZE=ON \
@@ -85,7 +87,7 @@ asan: setup
 FUZZ_SECONDS ?= 60
 fuzz: setup
 	CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DLIGHTPAINT_FUZZ=ON -DLIGHTPAINT_TESTS=OFF -DLIGHTPAINT_BENCH=OFF
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DLIGHTPAINT_FUZZ=ON -DLIGHTPAINT_TESTS=OFF -DLIGHTPAINT_BENCH=OFF
 	cmake --build build-fuzz -j $(JOBS) --target load_model_fuzz
 	mkdir -p build-fuzz/corpus
 	LSAN_OPTIONS=suppressions=$(CURDIR)/fuzz/lsan.supp:print_suppressions=0 \
