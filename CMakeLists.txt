@@ -254,6 +254,9 @@ add_executable(lightpaint
 target_link_libraries(lightpaint PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_slicing lightpaint_io
   lightpaint_planning lightpaint_calibration lightpaint_render lightpaint_robot lightpaint_live lightpaint_video opencv_core opencv_imgproc
   nlohmann_json::nlohmann_json CLI11::CLI11)
+# Two unity files instead of fifteen: every subcommand instantiates CLI11's and nlohmann-json's
+# templates, which were most of each file's compile time (measured: 86 s -> 25 s on two cores).
+set_target_properties(lightpaint PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 # The bundled models: share/lightpaint/data beside the installed program, else the source tree's.
 target_compile_definitions(lightpaint PRIVATE
   LIGHTPAINT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

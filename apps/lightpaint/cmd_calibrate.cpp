@@ -205,13 +205,13 @@ int run_poses(const PosesArgs& a) {
 
 // --- bench ------------------------------------------------------------------------------------
 
-struct BenchArgs {
+struct HandEyeBenchArgs {
   HandEyeBenchmarkOptions o;
   std::string setup = "display-on-robot";
   bool json = false;
 };
 
-int run_bench(BenchArgs b) {
+int run_hand_eye_bench(HandEyeBenchArgs b) {
   HandEyeBenchmarkOptions& o = b.o;
   o.setup = parse_setup(b.setup);
   Progress bar("hand-eye scenes", static_cast<std::size_t>(o.scenes));
@@ -322,7 +322,7 @@ void add_calibrate(CLI::App& app, Action& run) {
   po->add_flag("--json", q->json, "print the poses as JSON");
   po->callback([q, &run] { run = [q] { return run_poses(*q); }; });
 
-  auto b = std::make_shared<BenchArgs>();
+  auto b = std::make_shared<HandEyeBenchArgs>();
   CLI::App* be = cal->add_subcommand(
       "bench", "Every hand-eye method on random synthetic scenes with known answer, side by side");
   be->add_option("--scenes", b->o.scenes, "random scenes")->check(in_range(1, 10000));
@@ -331,7 +331,7 @@ void add_calibrate(CLI::App& app, Action& run) {
   be->add_option("--setup", b->setup, "display-on-robot or camera-on-robot");
   be->add_option("--seed", b->o.seed, "first scene's seed");
   be->add_flag("--json", b->json, "print the table as JSON");
-  be->callback([b, &run] { run = [b] { return run_bench(*b); }; });
+  be->callback([b, &run] { run = [b] { return run_hand_eye_bench(*b); }; });
 }
 
 }  // namespace lightpaint::cli
