@@ -14,8 +14,16 @@ function(lightpaint_test name)
   # Every test file includes GoogleTest and Eigen: parsed once per test program, not per file.
   target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
     <vector> <string>)
+  # Test files compiled four to a unity file: GoogleTest's macros and the library's headers are
+  # parsed and instantiated once per four files (CI's build). Files whose helpers share a name
+  # with another's stay apart (SKIP_UNITY_BUILD_INCLUSION below).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+set_source_files_properties(apps/robot_cli_test.cpp apps/live_cli_test.cpp
+  calibration/chessboard_test.cpp render/vector_frame_test.cpp live/plan_frames_test.cpp
+  live/photo_test.cpp robot/collision_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 lightpaint_test(core_tests
   SOURCES core/mesh_validation_test.cpp core/morton_test.cpp core/plane_test.cpp

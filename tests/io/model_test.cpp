@@ -15,7 +15,12 @@ namespace lightpaint {
 namespace {
 
 std::string data(const std::string& name) {
-  return std::string(LIGHTPAINT_TEST_DATA) + "/" + name;
+  // Appended, not `std::string(...) + "/" + name`: GCC 12 warns falsely about that (PR 105329)
+  // once the unity build inlines it.
+  std::string path = LIGHTPAINT_TEST_DATA;
+  path += '/';
+  path += name;
+  return path;
 }
 
 TEST(LoadModel, reads_off_sample_models_with_their_published_counts) {
