@@ -13,6 +13,12 @@ DisplaySpec display_preset(std::string_view name) {
   if (name == "ipad-pro-12.9")
     return {"ipad-pro-12.9", 2732, 2048, 0.2629, 0.1971, 120, 0.2806, 0.2149, 0.0064};
   if (name == "tv-50") return {"tv-50", 1920, 1080, 1.107, 0.623, 60, 1.117, 0.648, 0.08};
+  // Apple's specification of the 13- and 11-inch iPad Pro (M4, 2024): tandem OLED, 264 pixels
+  // per inch (the active area from the pixel count), ProMotion up to 120 Hz.
+  if (name == "ipad-pro-13")
+    return {"ipad-pro-13", 2752, 2064, 0.264776, 0.198582, 120, 0.2816, 0.2155, 0.0051};
+  if (name == "ipad-pro-11")
+    return {"ipad-pro-11", 2420, 1668, 0.232833, 0.160482, 120, 0.2497, 0.1775, 0.0053};
   const std::string text(name);
   const std::size_t x = text.find('x');
   if (x != std::string::npos) {
@@ -33,7 +39,8 @@ DisplaySpec display_preset(std::string_view name) {
     }
   }
   throw InputError("unknown display '" + text +
-                   "': use ipad-pro-12.9, tv-50, or the active area in millimetres as WxH "
+                   "': use ipad-pro-12.9, ipad-pro-13, ipad-pro-11, tv-50, or the active area in "
+                   "millimetres as WxH "
                    "(e.g. 300x200)");
 }
 

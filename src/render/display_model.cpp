@@ -1,6 +1,7 @@
 #include "lightpaint/render/display_model.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace lightpaint {
 
@@ -16,6 +17,12 @@ DisplayModel display_model(std::string_view name) {
     m.peak_nits = 600;
     m.contrast = 1000;
     m.falloff_exponent = 1.2;  // IPS: wide viewing angles
+  } else if (name == "ipad-pro-13" || name == "ipad-pro-11") {
+    // OLED: a pixel that is off emits nothing (Apple gives 2,000,000:1), so the black glows not
+    // at all; 1000 nits full-screen (SDR); an emissive panel's wide viewing angles.
+    m.peak_nits = 1000;
+    m.contrast = std::numeric_limits<double>::infinity();
+    m.falloff_exponent = 1.0;
   } else if (name == "tv-50") {
     m.peak_nits = 350;
     m.contrast = 3000;

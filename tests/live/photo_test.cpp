@@ -41,6 +41,23 @@ TEST(Photo, a_planned_sweep_paints_the_whole_ball_where_it_is) {
   EXPECT_GT(to_ball.normalized().dot(p.T_base_camera.linear().col(2)), 0.95);
 }
 
+TEST(Photo, an_oled_display_has_no_black_glow) {
+  // The same sweep on the 12.9-inch LCD iPad and on the 13-inch OLED one: the LCD's black is in
+  // the photo as haze, the OLED's is not there at all; the model's light is.
+  Sweep s;
+  PhotoOptions o;
+  o.width = 240;
+  o.height = 160;
+  o.frame.mode = FrameMode::slab;
+  const Photo lcd = simulate_photo(s.plan, s.ball, o);
+  EXPECT_GT(lcd.figures.haze, 0.01);
+  s.plan.display = display_preset("ipad-pro-13");
+  const Photo oled = simulate_photo(s.plan, s.ball, o);
+  EXPECT_EQ(oled.figures.haze, 0.0);
+  EXPECT_GT(oled.figures.coverage, 0.95);
+  EXPECT_GT(oled.figures.silhouette_iou, 0.9);
+}
+
 TEST(Photo, a_camera_pose_given_is_where_the_camera_stands) {
   Sweep s;
   PhotoOptions o;

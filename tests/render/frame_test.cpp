@@ -6,6 +6,7 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/shapes.hpp"
+#include "lightpaint/render/display_model.hpp"
 
 namespace lightpaint {
 namespace {
@@ -180,6 +181,27 @@ TEST(FrameRendererUniform, dims_the_inner_side_of_a_turn_by_its_spacing) {
     ++checked;
   }
   EXPECT_GT(checked, 500);
+}
+
+}  // namespace
+}  // namespace lightpaint
+
+namespace lightpaint {
+namespace {
+
+TEST(DisplayModel, the_oled_ipads_have_their_pixel_pitch_and_no_black_light) {
+  // Apple's 264 pixels per inch on both 2024 iPad Pros; an OLED's black emits nothing, an LCD's
+  // a thousandth of its white.
+  for (const char* name : {"ipad-pro-13", "ipad-pro-11"}) {
+    const DisplayModel d = display_model(name);
+    EXPECT_NEAR(d.spec.pixel_pitch_m(), 0.0254 / 264, 1e-9) << name;
+    EXPECT_GT(d.spec.outer_width_m(), d.spec.width_m) << name;
+    EXPECT_EQ(d.black_nits(), 0.0) << name;
+    EXPECT_EQ(d.spec.refresh_hz, 120) << name;
+  }
+  EXPECT_EQ(display_model("ipad-pro-13").spec.width_px, 2752);
+  EXPECT_EQ(display_model("ipad-pro-11").spec.height_px, 1668);
+  EXPECT_NEAR(display_model("ipad-pro-12.9").black_nits(), 0.6, 1e-12);
 }
 
 }  // namespace

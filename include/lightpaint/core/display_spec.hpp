@@ -24,7 +24,10 @@ struct DisplaySpec {
 };
 
 /// "ipad-pro-12.9" (2732 x 2048 px, 262.9 x 197.1 mm active, 280.6 x 214.9 x 6.4 mm outside),
-/// "tv-50" (1920 x 1080 px, 1107 x 623 mm active, 1117 x 648 x 80 mm outside, without its stand),
+/// "ipad-pro-13" (2024, OLED: 2752 x 2064 px, 264.8 x 198.6 mm active, 281.6 x 215.5 x 5.1 mm
+/// outside), "ipad-pro-11" (2024, OLED: 2420 x 1668 px, 232.8 x 160.5 mm active, 249.7 x 177.5 x
+/// 5.3 mm outside), "tv-50" (1920 x 1080 px, 1107 x 623 mm active, 1117 x 648 x 80 mm outside,
+/// without its stand),
 /// or a custom active area "WxH" in millimetres ("300x200", pixels at 0.1 mm). Throws InputError
 /// naming the accepted forms otherwise.
 DisplaySpec display_preset(std::string_view name);

@@ -11,7 +11,7 @@ struct DisplayModel {
   DisplaySpec spec;
   double peak_nits = 500;  ///< white, cd/m²
   /// White over black. An LCD's black is not dark: its light, over a whole exposure, is the haze
-  /// that users see around a light painting.
+  /// that users see around a light painting. An OLED's is: infinity, no black light at all.
   double contrast = 1000;
   /// Luminance towards a viewer at angle θ from the normal: peak · cos(θ)^falloff_exponent.
   double falloff_exponent = 1.5;
@@ -21,8 +21,9 @@ struct DisplayModel {
   double falloff(double cos_theta) const;
 };
 
-/// "ipad-pro-12.9" (LCD: 600 nits, 1000:1, IPS viewing angles), "tv-50" (350 nits, 3000:1, a VA
-/// panel's steeper falloff), or any display_preset() name with generic LCD values (500 nits,
+/// "ipad-pro-12.9" (LCD: 600 nits, 1000:1, IPS viewing angles), "ipad-pro-13" and "ipad-pro-11"
+/// (OLED: 1000 nits, true black, cos θ falloff), "tv-50" (350 nits, 3000:1, a VA panel's steeper
+/// falloff), or any display_preset() name with generic LCD values (500 nits,
 /// 1000:1). Throws InputError for unknown names, as display_preset().
 DisplayModel display_model(std::string_view name);
 
