@@ -233,8 +233,7 @@ void add_calibrate(CLI::App& app, Action& run) {
 
   auto p = std::make_shared<PatternArgs>();
   CLI::App* pat = cal->add_subcommand("pattern", "Draw the chessboard for a display (PNG)");
-  pat->add_option("--display", p->display,
-                  "ipad-pro-12.9, ipad-pro-13, ipad-pro-11 (OLED), tv-50 or WxH in mm");
+  pat->add_option("--display", p->display, "ipad-pro-12.9, ipad-pro-13|11 (OLED), tv-50 or WxH mm");
   pat->add_option("--cols", p->cols, "inner corners along a row")->check(in_range(2, 100));
   pat->add_option("--rows", p->rows, "inner corners across rows")->check(in_range(2, 100));
   pat->add_option("--out", p->out, "image to write");

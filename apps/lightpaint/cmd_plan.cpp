@@ -107,8 +107,7 @@ void add_plan(CLI::App& app, Action& run) {
   CLI::App* cmd = app.add_subcommand(
       "plan", "Plan the display's sweep for a model (skeleton, backbone, path, checks)");
   cmd->add_option("MODEL", a->model, "model file")->required();
-  cmd->add_option("--display", a->display,
-                  "ipad-pro-12.9, ipad-pro-13, ipad-pro-11 (OLED), tv-50 or WxH in mm");
+  cmd->add_option("--display", a->display, "ipad-pro-12.9, ipad-pro-13|11 (OLED), tv-50 or WxH mm");
   cmd->add_option("--size", a->size_mm, "the model's longest OBB extent, mm");
   cmd->add_option("--fps", a->o.fps, "display frames per second");
   auto* speed = cmd->add_option("--speed", a->speed_mm_s, "display speed along the lit part, mm/s");
