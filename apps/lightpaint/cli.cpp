@@ -23,10 +23,6 @@ std::string json_text(const nlohmann::json& j, int indent) {
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-nlohmann::json to_json(const Vec3d& v) {
-  return nlohmann::json::array({v.x(), v.y(), v.z()});
-}
-
 CLI::Validator in_range(double lo, double hi, bool above_lo) {
   return CLI::Validator(
       [=](std::string& text) -> std::string {
@@ -135,6 +131,11 @@ const std::atomic<bool>& catch_interrupt() {
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   return g_interrupted;
+}
+
+void StageProgress::update(const std::string& stage, std::size_t done, std::size_t total) {
+  if (!bar_ || stage != stage_) bar_.emplace(stage_ = stage, total);
+  bar_->update(done);
 }
 
 double ms_since(std::chrono::steady_clock::time_point start) {

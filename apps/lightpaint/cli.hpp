@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,7 +15,6 @@
 #include "lightpaint/core/parse.hpp"
 #include "lightpaint/core/pose.hpp"
 #include "lightpaint/core/types.hpp"
-#include "lightpaint/planning/planner.hpp"
 #include "lightpaint/render/frame.hpp"
 
 namespace lightpaint::cli {
@@ -39,8 +39,6 @@ int print_json(const nlohmann::json& j);
 /// A JSON document's text; text from outside (file names, model metadata) that is not UTF-8 is
 /// replaced (U+FFFD), not thrown on.
 std::string json_text(const nlohmann::json& j, int indent = -1);
-
-nlohmann::json to_json(const Vec3d& v);
 
 /// The bundled default model.
 /// CLI11 reads an empty value ("--duration ''") of a number flag as 0, which for some flags means
@@ -84,8 +82,15 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
 };
 
-/// plan_sweep() with a progress bar per stage on a terminal.
-Plan plan_with_progress(const Mesh& model, const PlanOptions& options);
+/// One progress bar per stage of a long job: a new bar whenever the stage's name changes.
+class StageProgress {
+ public:
+  void update(const std::string& stage, std::size_t done, std::size_t total);
+
+ private:
+  std::string stage_;
+  std::optional<Progress> bar_;
+};
 
 /// Ctrl-C and SIGTERM set the flag returned (cleared first): for the commands that run until
 /// they are stopped.

@@ -1,7 +1,6 @@
 // lightpaint demo: the main job on the bundled model (live/demo.hpp): load, report, plan the
 // sweep, picture the stack of contours, render the display frames, and simulate the photo (slab
 // and contour modes) beside a reference render, with the fidelity figures.
-#include <optional>
 
 #include "cli.hpp"
 #include "lightpaint/live/demo.hpp"
@@ -31,11 +30,9 @@ void add_demo(CLI::App& app, Action& run) {
       std::tie(o.width, o.height) = parse_image_size(a->image_size);
       o.model = a->model.empty() ? default_model_path() : a->model;
       o.up = parse_up(!a->up.empty() ? a->up : a->model.empty() ? "y" : "z");
-      std::string stage;
-      std::optional<Progress> bar;
+      StageProgress bars;
       o.progress = [&](const std::string& s, std::size_t done, std::size_t total) {
-        if (s != stage) bar.emplace(stage = s, total);  // one bar per stage
-        bar->update(done);
+        bars.update(s, done, total);
       };
       const DemoReport r = run_demo(o);
       if (a->json) return print_json(r.json);

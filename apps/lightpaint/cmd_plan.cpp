@@ -12,6 +12,7 @@
 #include "lightpaint/live/rig.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/plan_image.hpp"
+#include "lightpaint/planning/planner.hpp"
 #include "lightpaint/robot/sweep_json.hpp"
 
 namespace lightpaint::cli {
@@ -60,7 +61,10 @@ int run_plan(const PlanArgs& a) {
   const URArm* arm = a.robot.empty() ? nullptr : &ur_arm(a.robot);
   const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
   const LoadedModel loaded = load_model(a.model);
-  Plan plan = plan_with_progress(loaded.mesh, o);
+  StageProgress bars;
+  Plan plan = plan_sweep(loaded.mesh, o, [&](const std::string& stage, double f) {
+    bars.update("plan: " + stage, static_cast<std::size_t>(f * 1000), 1000);
+  });
   nlohmann::json placement;
   if (arm) {
     Progress bar("plan: placing for the " + arm->name, 1000);
@@ -88,19 +92,6 @@ int run_plan(const PlanArgs& a) {
 }
 
 }  // namespace
-
-Plan plan_with_progress(const Mesh& model, const PlanOptions& options) {
-  Progress bar("planning", 1000);
-  std::string stage;
-  Plan plan = plan_sweep(model, options, [&](const std::string& s, double f) {
-    if (s != stage) {
-      stage = s;
-      bar = Progress("plan: " + s, 1000);  // one bar per stage
-    }
-    bar.update(static_cast<std::size_t>(f * 1000));
-  });
-  return plan;
-}
 
 void add_plan(CLI::App& app, Action& run) {
   auto a = std::make_shared<PlanArgs>();

@@ -1,6 +1,5 @@
 // lightpaint preview plan.json: the photo before the shoot, with its fidelity figures (issue 5).
 #include <filesystem>
-#include <optional>
 
 #include "cli.hpp"
 #include "lightpaint/calibration/calibration_files.hpp"
@@ -42,11 +41,8 @@ Preview run_preview(const PreviewArgs& a) {
   if (!a.pose_log.empty()) o.pose_log = read_pose_log(a.pose_log);
   if (!a.frame_log.empty())
     o.frame_log = read_frame_log(a.frame_log), o.frame_log_name = a.frame_log;
-  std::optional<Progress> bar;
-  o.progress = [&](std::size_t done, std::size_t total) {
-    if (!bar) bar.emplace("exposing", total);
-    bar->update(done);
-  };
+  StageProgress bar;
+  o.progress = [&](std::size_t done, std::size_t total) { bar.update("exposing", done, total); };
   Photo photo = preview_plan(a.plan, o, files);
   o.progress = nullptr;  // it drew the bar, which ends here
   return {std::move(o), std::move(photo)};
