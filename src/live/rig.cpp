@@ -9,17 +9,28 @@
 #include "lightpaint/robot/sweep_json.hpp"
 
 namespace lightpaint {
+namespace {
+
+// What the robot needs of a plan (Plan, or PlanFile as read back): its stations, placement,
+// display and speed.
+template <class P>
+SweepInput plan_input(const P& plan) {
+  SweepInput in;
+  in.stations = plan.stations;
+  in.T_base_model = plan.T_base_model;
+  in.display = plan.display;
+  in.plan_speed_m_s = plan.speed_m_s;
+  return in;
+}
+
+}  // namespace
 
 SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig) {
   if (rig.handeye.empty() == !rig.T_ee_display)
     throw InputError(
         "give the display's (camera's) mount on the flange: --handeye handeye.json "
         "(from lightpaint calibrate hand-eye) or --mount x,y,z,rx,ry,rz");
-  SweepInput in;
-  in.stations = plan.stations;
-  in.T_base_model = plan.T_base_model;
-  in.display = plan.display;
-  in.plan_speed_m_s = plan.speed_m_s;
+  SweepInput in = plan_input(plan);
   in.T_base_camera = rig.T_base_camera;
   if (rig.T_ee_display) {
     in.T_ee_tool = *rig.T_ee_display;
@@ -47,11 +58,7 @@ SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig) {
 PlacementChoice place_for_arm(Plan& plan, const URArm& arm, const Pose& T_ee_display,
                               const Vec3d& position, bool search,
                               const std::function<void(int, int)>& progress) {
-  SweepInput in;
-  in.stations = plan.stations;
-  in.T_base_model = plan.T_base_model;
-  in.display = plan.display;
-  in.plan_speed_m_s = plan.speed_m_s;
+  SweepInput in = plan_input(plan);
   in.T_ee_tool = T_ee_display;
   const std::vector<Vec3d> places =
       search ? placement_candidates(arm, position, plan.obb.half_extent.norm())
