@@ -216,6 +216,7 @@ add_library(lightpaint_live
   src/live/demo.cpp
   src/live/live_session.cpp
   src/live/rig.cpp
+  src/live/camera_plan.cpp
   src/live/photo.cpp
   src/live/plan_frames.cpp
   src/live/shoot.cpp

@@ -5,10 +5,14 @@
 #include <numbers>
 
 #include "cli.hpp"
+#include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/parse.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/live/camera_plan.hpp"
+#include "lightpaint/live/photo.hpp"
 #include "lightpaint/live/rig.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/plan_image.hpp"
@@ -23,6 +27,8 @@ struct PlanArgs {
   std::string model, display = "ipad-pro-12.9", covariance = "surface", out = "plan.json", image;
   std::string position = "600,0,300", up = "z", heading = "auto";
   std::string robot, mount;  // place the model for this arm and mount (optional)
+  std::string view, camera_pose, camera, handeye, image_size;  // the camera (optional)
+  double max_view_angle_deg = 60;
   double size_mm = 200, speed_mm_s = 10, run_up_mm = 20, clearance_mm = 2, fold_safety_mm = 2;
   bool json = false, no_twist = false, no_optimize = false;
   bool position_given = false;  // --robot searches the place when the user names none
@@ -47,7 +53,39 @@ PlanOptions plan_options(const PlanArgs& a) {
   o.clearance_m = a.clearance_mm / 1000;
   o.fold_safety_m = a.fold_safety_mm / 1000;
   o.optimize_path = !a.no_optimize;
+  o.max_view_angle_rad = a.max_view_angle_deg * std::numbers::pi / 180;
   return o;
+}
+
+// The camera the plan is for, when one is given (--view, --camera-pose, --handeye's).
+std::optional<CameraRequest> camera_request(const PlanArgs& a) {
+  if (a.view.empty() && a.camera_pose.empty() && a.handeye.empty()) {
+    if (!a.camera.empty() || !a.image_size.empty())
+      throw InputError(
+          "--camera and --image-size are the lens of the camera the plan is for: "
+          "give where it stands too (--view, --camera-pose or --handeye)");
+    return std::nullopt;
+  }
+  if (!a.view.empty() + !a.camera_pose.empty() + !a.handeye.empty() > 1)
+    throw InputError("give the camera one way: --view, --camera-pose or --handeye");
+  CameraRequest r;
+  if (!a.view.empty()) r.view = parse_view(a.view);
+  if (!a.camera_pose.empty()) r.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
+  if (!a.handeye.empty()) {
+    const HandEyeFile he = read_hand_eye_file(a.handeye);
+    if (he.setup != Setup::display_on_robot)
+      throw InputError("--handeye " + a.handeye +
+                       ": a camera-on-robot calibration has no fixed camera to plan for");
+    r.T_base_camera = he.T_base_fixed;
+  }
+  if (!a.camera.empty()) r.camera = read_camera_file(a.camera);
+  if (!a.image_size.empty()) std::tie(r.width, r.height) = parse_image_size(a.image_size);
+  if (!a.robot.empty() && r.T_base_camera)
+    throw InputError(
+        "--robot turns the model to place it for the arm, away from a camera fixed "
+        "in the room: with --robot name a view (--view), or place the model "
+        "yourself (--position, --heading)");
+  return r;
 }
 
 int run_plan(const PlanArgs& a) {
@@ -61,20 +99,30 @@ int run_plan(const PlanArgs& a) {
   const URArm* arm = a.robot.empty() ? nullptr : &ur_arm(a.robot);
   const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
   const LoadedModel loaded = load_model(a.model);
+  const std::optional<CameraRequest> camera = camera_request(a);
   StageProgress bars;
-  Plan plan = plan_sweep(loaded.mesh, o, [&](const std::string& stage, double f) {
+  const PlanProgress progress = [&](const std::string& stage, double f) {
     bars.update("plan: " + stage, static_cast<std::size_t>(f * 1000), 1000);
-  });
+  };
+  Plan plan = camera ? plan_for_camera(loaded.mesh, o, *camera, progress)
+                     : plan_sweep(loaded.mesh, o, progress);
   nlohmann::json placement;
   if (arm) {
     Progress bar("plan: placing for the " + arm->name, 1000);
+    const Pose before = plan.T_base_model;
     const PlacementChoice h =
         place_for_arm(plan, *arm, mount, o.model_position_m, !a.position_given,
                       [&](int i, int n) { bar.update(static_cast<std::size_t>(1000.0 * i / n)); });
+    follow_model(plan, before);
     placement = placement_json(h, arm->name, plan.heading_rad);
     placement["position_searched"] = !a.position_given;
   }
-  write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
+  const std::string model_file = std::filesystem::absolute(a.model).string();
+  const ExposureFigures predicted =
+      predict_photo(plan_file_of(plan, model_file), scaled_model(loaded.mesh, plan.scale));
+  if (const std::string note = haze_note(predicted, plan.display.name); !note.empty())
+    plan.notes.push_back(note);
+  write_text_file(a.out, plan_to_json(plan, model_file));
   if (!a.image.empty()) {
     write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
   }
@@ -83,10 +131,13 @@ int run_plan(const PlanArgs& a) {
     j["model"] = a.model;
     j["plan"] = a.out;
     j["placement"] = placement;
+    j["predicted_haze"] = predicted.haze;
+    j["predicted_silhouette_iou"] = predicted.silhouette_iou;
     print_json(j);
     return 0;
   }
-  std::cout << plan_summary_text(plan) << "wrote " << a.out
+  std::cout << plan_summary_text(plan) << "predicted haze " << predicted.haze
+            << " of the model's light (contour mode)\nwrote " << a.out
             << (a.image.empty() ? "" : " and " + a.image) << " in " << plan.seconds << " s\n";
   return 0;
 }
@@ -141,6 +192,14 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_option("--extend-angle", a->o.backbone.extend_angle_deg,
                   "unused branches within this of the OBB axis extend the backbone, degrees")
       ->check(in_range(0, 90));
+  cmd->add_option("--view", a->view, "plan for this camera: front, three-quarter, side or top");
+  cmd->add_option("--camera-pose", a->camera_pose, "plan for a camera here: x,y,z mm,rx,ry,rz rad");
+  cmd->add_option("--handeye", a->handeye, "plan for the calibrated camera of handeye.json");
+  cmd->add_option("--camera", a->camera, "that camera's lens: camera.json");
+  cmd->add_option("--image-size", a->image_size, "or a full-frame camera's image, WxH (50 mm)");
+  cmd->add_option("--max-view-angle", a->max_view_angle_deg,
+                  "the display must face that camera within this, degrees")
+      ->check(in_range(1, 89));
   cmd->add_option("--out", a->out, "plan file to write");
   cmd->add_option("--image", a->image, "also draw the plan to this PNG");
   cmd->add_flag("--json", a->json, "print the plan's figures as JSON");

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <numbers>
 #include <sstream>
 #include <thread>
 
@@ -589,17 +590,34 @@ std::vector<FrameRecord> read_frame_log(const std::string& path) {
   return out;
 }
 
+FrameOptions plan_frame_options(const PlanFile& plan, const Mesh& model,
+                                const DisplayModel& display, FrameOptions frame,
+                                bool uniform_brightness, std::optional<bool> compensate) {
+  if (compensate.value_or(plan.camera.has_value())) {
+    if (!plan.camera)
+      throw InputError(
+          "view compensation needs the camera: the plan was made without one (plan it with "
+          "--view or --camera-pose), or leave compensation off");
+    const Vec3d camera_m =
+        plan.T_base_model.inverse() * plan.camera->camera.T_base_camera.translation();
+    frame.view = view_compensation(model, display, plan.stations, camera_m,
+                                   plan.camera->max_view_angle_deg * std::numbers::pi / 180);
+  } else if (uniform_brightness) {
+    frame.uniform_spacing_m = uniform_reference(model, display, plan.stations, frame);
+  }
+  return frame;
+}
+
 LiveScene plan_scene(const PlanFile& plan, const Mesh& model, const FrameOptions& frame,
-                     bool uniform_brightness) {
+                     bool uniform_brightness, std::optional<bool> compensate) {
   LiveScene scene;
   scene.model = &model;
   scene.display = display_model(plan.display.name);
   scene.display.spec = plan.display;
   scene.stations = plan.stations;
   scene.T_base_model = plan.T_base_model;
-  scene.frame = frame;
-  if (uniform_brightness)
-    scene.frame.uniform_spacing_m = uniform_reference(model, scene.display, plan.stations, frame);
+  scene.frame =
+      plan_frame_options(plan, model, scene.display, frame, uniform_brightness, compensate);
   return scene;
 }
 

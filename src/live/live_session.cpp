@@ -28,7 +28,7 @@ std::unique_ptr<LiveSession> open_live_session(const LiveSessionOptions& o) {
   su->loaded = load_model(su->plan.model_file);
   Mesh& model = su->loaded.mesh;
   for (Vec3d& p : model.positions) p *= su->plan.scale;
-  su->scene = plan_scene(su->plan, model, o.frame, o.uniform_brightness);
+  su->scene = plan_scene(su->plan, model, o.frame, o.uniform_brightness, o.view_compensation);
   if (!o.handeye.empty()) {
     const HandEyeFile he = read_hand_eye_file(o.handeye);
     if (he.setup == Setup::camera_on_robot) {

@@ -1,6 +1,9 @@
 #include "lightpaint/live/photo.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include "lightpaint/core/parse.hpp"
 #include "lightpaint/core/text.hpp"
@@ -13,10 +16,22 @@ namespace lightpaint {
 
 namespace {
 
-// The camera's intrinsics (calibrated, or the full-frame preset) and its pose in the model frame.
-PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoOptions& o) {
+// The camera's intrinsics (calibrated, or the full-frame preset) and its pose in the model frame;
+// `name` says which.
+PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoOptions& o,
+                           std::string& name) {
   PinholeCamera camera;
-  if (o.camera) {
+  const bool plan_camera = !o.T_base_camera && plan.camera &&
+                           (!o.view || std::string(to_string(*o.view)) == plan.camera->camera.view);
+  if (plan_camera && !o.camera) {
+    const PlanCamera& pc = plan.camera->camera;
+    camera.width = pc.width;
+    camera.height = pc.height;
+    camera.fx = pc.fx;
+    camera.fy = pc.fy;
+    camera.cx = pc.cx;
+    camera.cy = pc.cy;
+  } else if (o.camera) {
     camera.width = o.camera->width;
     camera.height = o.camera->height;
     camera.fx = o.camera->K(0, 0);
@@ -33,10 +48,16 @@ PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoO
   }
   if (o.T_base_camera) {
     camera.T_model_camera = plan.T_base_model.inverse() * *o.T_base_camera;
+    name = "camera-pose";
+  } else if (plan_camera) {
+    camera.T_model_camera = plan.T_base_model.inverse() * plan.camera->camera.T_base_camera;
+    name = "plan camera (" + plan.camera->camera.view + ")";
   } else {
     // Upright in the world: the base's z, in the model frame.
-    place_camera(camera, o.view, model.positions, plan.stations,
+    const View view = o.view.value_or(View::three_quarter);
+    place_camera(camera, view, model.positions, plan.stations,
                  plan.T_base_model.linear().transpose() * Vec3d::UnitZ());
+    name = std::string(to_string(view));
   }
   return camera;
 }
@@ -62,14 +83,14 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
   display.spec = plan.display;
   if (o.contrast > 0) display.contrast = o.contrast;
   if (o.peak_nits > 0) display.peak_nits = o.peak_nits;
-  const PinholeCamera camera = photo_camera(plan, model, o);
+  Photo r;
+  const PinholeCamera camera = photo_camera(plan, model, o, r.view);
 
   ExposureOptions e;
   const Pose T_model_base = plan.T_base_model.inverse();
   for (const LoggedPose& x : o.pose_log)
     e.pose_log.push_back({x.t_s, T_model_base * x.T_base_tool});
   e.frame = o.frame;
-  Photo r;
   if (!o.frame_log.empty()) {
     // What the display showed: the frames as the live loop drew them, lit when the display
     // reported them, where the measured poses say the display was.
@@ -86,6 +107,8 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
   }
   e.occlusion = o.occlusion;
   e.uniform_brightness = o.uniform_brightness;
+  e.view_compensation = o.view_compensation.value_or(plan.camera.has_value());
+  if (plan.camera) e.max_view_angle_rad = plan.camera->max_view_angle_deg * std::numbers::pi / 180;
   e.kinetic = o.kinetic;
   e.latency_s = o.latency.count();
   e.prerendered = o.prerendered;
@@ -114,10 +137,48 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
   return r;
 }
 
+ExposureFigures predict_photo(const PlanFile& plan, const Mesh& model) {
+  PlanFile quick = plan;
+  std::size_t lit = 0;
+  for (const Station& s : plan.stations) lit += s.lit;
+  const std::size_t k = std::max<std::size_t>(1, (lit + 239) / 240);
+  quick.stations.clear();
+  std::size_t seen = 0;
+  for (const Station& s : plan.stations) {
+    if (s.lit && seen++ % k != 0) continue;
+    quick.stations.push_back(s);
+  }
+  quick.fps = plan.fps / static_cast<double>(k);
+  PhotoOptions o;
+  o.width = 480;
+  o.height = 270;
+  if (plan.camera) {  // its lens, at the quick size
+    const double f = 480.0 / plan.camera->camera.width;
+    CameraModel lens =
+        ideal_camera(480, static_cast<int>(std::lround(plan.camera->camera.height * f)),
+                     plan.camera->camera.fx * f);
+    lens.K(1, 1) = plan.camera->camera.fy * f;
+    lens.K(0, 2) = (plan.camera->camera.cx + 0.5) * f - 0.5;
+    lens.K(1, 2) = (plan.camera->camera.cy + 0.5) * f - 0.5;
+    o.camera = lens;
+  }
+  return simulate_photo(quick, model, o).figures;
+}
+
+std::string haze_note(const ExposureFigures& predicted, const std::string& display_name) {
+  if (!(predicted.haze > 1)) return {};
+  return format_text(
+      "the display's black glow will outshine the model in the photo (predicted haze %.2f of "
+      "the model's light, %s): use an OLED display (--display ipad-pro-13 or ipad-pro-11: true "
+      "black), or draw more light per frame (--mode slab at the shoot, a wider --line-width-mm); "
+      "the exposure's length does not change the ratio",
+      predicted.haze, display_name.c_str());
+}
+
 nlohmann::json photo_json(const Photo& photo, const PhotoOptions& o) {
   const ExposureFigures& f = photo.figures;
   const ShownSweep& shown = photo.shown;
-  return {{"view", o.T_base_camera ? "camera-pose" : std::string(to_string(o.view))},
+  return {{"view", photo.view},
           {"camera_pose", pose_mm_text(photo.T_base_camera)},
           {"image_size", {photo.width, photo.height}},
           {"mode", std::string(to_string(o.frame.mode))},
@@ -136,6 +197,11 @@ nlohmann::json photo_json(const Photo& photo, const PhotoOptions& o) {
           {"coverage", f.coverage},
           {"haze", f.haze},
           {"brightness_cv", f.brightness_cv},
+          {"received_cv", f.received_cv},
+          {"view_compensation", f.view_compensated},
+          {"view_clipped", f.view_compensated ? nlohmann::json(f.view_clipped) : nlohmann::json()},
+          {"largest_view_angle_deg",
+           f.view_compensated ? nlohmann::json(f.largest_view_angle_deg) : nlohmann::json()},
           {"silhouette_iou", f.silhouette_iou},
           {"mean_lit_pixels", f.mean_lit_pixels},
           {"reference_spacing_mm", f.reference_spacing_mm},
@@ -156,7 +222,7 @@ nlohmann::json photo_json(const Photo& photo, const PhotoOptions& o) {
 std::string photo_summary_text(const Photo& photo, const PhotoOptions& o) {
   const ExposureFigures& f = photo.figures;
   const ShownSweep& shown = photo.shown;
-  const std::string view = o.T_base_camera ? "camera-pose" : std::string(to_string(o.view));
+  const std::string& view = photo.view;
   std::string s = format_text(
       "%zu frames (%.1f s exposure), %s view, %d x %d, %s mode%s%s\n"
       "  error to the surface: mean %.3f mm, p95 %.3f mm; displacement %.3f mm\n"
@@ -177,6 +243,13 @@ std::string photo_summary_text(const Photo& photo, const PhotoOptions& o) {
         "  warning: %zu lit frames stayed up longer than 1.5 refreshes (up to %.0f ms): the "
         "display stalled, which shows as bright lines and gaps\n",
         shown.long_holds, shown.longest_hold_s * 1e3);
+  s += format_text("  light received by the camera per unit of visible surface: CV %.3f\n",
+                   f.received_cv);
+  if (f.view_compensated)
+    s += format_text(
+        "  view-compensated: %.1f%% of the contours clipped at full value (seen beyond the "
+        "limit; up to %.0f degrees)\n",
+        f.view_clipped * 100, f.largest_view_angle_deg);
   if (f.haze_frames_skipped > 0)
     s += format_text(
         "  note: %zu frames had the display crossing the camera's plane; their black "

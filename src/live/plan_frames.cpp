@@ -7,6 +7,7 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/image_io.hpp"
+#include "lightpaint/live/live_loop.hpp"
 #include "lightpaint/render/display_model.hpp"
 
 namespace lightpaint {
@@ -27,9 +28,10 @@ PlanFrames::PlanFrames(const PlanFile& plan, const Mesh& model, const PlanFrames
     if (options.include_dark || options.stations || plan.stations[i].lit)
       stations_.push_back(&plan.stations[i]);
   if (stations_.empty()) throw InputError("the plan has no lit stations");
-  FrameOptions fo = options.frame;
-  // Uniform brightness: dimmed against the largest local spacing over the lit contours.
-  if (options.uniform) fo.uniform_spacing_m = uniform_reference(model, display_, plan.stations, fo);
+  // View-compensated for the plan's camera, or with uniform brightness.
+  const FrameOptions fo = plan_frame_options(plan, model, display_, options.frame, options.uniform,
+                                             options.view_compensation);
+  view_ = fo.view;
   renderer_.emplace(model, display_, fo);
 }
 
@@ -83,6 +85,9 @@ nlohmann::json plan_frames_json(const PlanFrames& frames, const PlanFramesOption
           {"color", std::string(to_string(o.frame.color))},
           {"mode", std::string(to_string(o.frame.mode))},
           {"uniform_brightness", o.uniform},
+          {"view_compensation", frames.view_compensated()},
+          {"view_clipped",
+           frames.view_compensated() ? nlohmann::json(frames.view().clipped) : nlohmann::json()},
           {"line_width_mm", o.frame.line_width_m * 1000},
           {"mean_lit_pixels", f.mean_lit_pixels},
           {"mean_frame_ms", f.mean_frame_ms},

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/parse.hpp"
 
 namespace lightpaint {
 namespace {
@@ -32,6 +33,20 @@ const char* covariance_name(CovarianceKind k) {
 }
 
 }  // namespace
+
+PlanFile plan_file_of(const Plan& p, const std::string& model_file) {
+  PlanFile f;
+  f.model_file = model_file;
+  f.scale = p.scale;
+  f.T_base_model = p.T_base_model;
+  f.display = p.display;
+  f.fps = p.fps;
+  f.speed_m_s = p.speed_m_s;
+  f.lit_length_m = p.lit_length_m;
+  f.stations = p.stations;
+  if (p.camera) f.camera = PlanFileCamera{*p.camera, p.view_angle_limit_deg};
+  return f;
+}
 
 std::string plan_to_json(const Plan& p, const std::string& model_file) {
   json j;
@@ -109,6 +124,23 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
                    {"inside_fraction", p.skeleton.inside_fraction},
                    {"proxy_wrapped", p.proxy.wrapped},
                    {"proxy_decimated", p.proxy.decimated}};
+  if (p.camera) {
+    const PlanCamera& c = *p.camera;
+    j["camera"] = {
+        {"view", c.view},
+        {"T_base_camera", pose_mm(c.T_base_camera)},
+        {"width_px", c.width},
+        {"height_px", c.height},
+        {"fx", c.fx},
+        {"fy", c.fy},
+        {"cx", c.cx},
+        {"cy", c.cy},
+        {"max_view_angle_limit_deg", p.view_angle_limit_deg},
+        {"max_view_angle_deg", p.max_view_angle_deg},
+        {"beyond_view_fraction", p.beyond_view_fraction},
+        {"gamma_camera_free",
+         std::isfinite(p.gamma_camera_free) ? json(p.gamma_camera_free) : json(nullptr)}};
+  }
   j["notes"] = p.notes;
   j["seconds"] = p.seconds;
   try {
@@ -157,6 +189,29 @@ Pose pose(const json& a, const std::filesystem::path& path, const std::string& w
   T.linear() = r;
   T.translation() = m.topRightCorner<3, 1>() / kMm;
   return T;
+}
+
+// The camera the plan was made for (plan_to_json's "camera").
+PlanFileCamera read_camera(const json& c, const std::filesystem::path& path) {
+  PlanFileCamera r;
+  const json& view = field(c, "view", path, "camera.");
+  if (!view.is_string()) bad(path, "camera.view is not a string");
+  r.camera.view = view.get<std::string>();
+  r.camera.T_base_camera =
+      pose(field(c, "T_base_camera", path, "camera."), path, "camera.T_base_camera");
+  r.camera.width = static_cast<int>(number(c, "width_px", path, "camera."));
+  r.camera.height = static_cast<int>(number(c, "height_px", path, "camera."));
+  r.camera.fx = number(c, "fx", path, "camera.");
+  r.camera.fy = number(c, "fy", path, "camera.");
+  r.camera.cx = number(c, "cx", path, "camera.");
+  r.camera.cy = number(c, "cy", path, "camera.");
+  if (r.camera.width < 16 || r.camera.height < 16 || r.camera.width > 16384 ||
+      r.camera.height > 16384 || !(r.camera.fx > 0) || !(r.camera.fy > 0))
+    bad(path, "camera: the image must be 16 to 16384 pixels a side and the focal lengths positive");
+  r.max_view_angle_deg = number(c, "max_view_angle_limit_deg", path, "camera.");
+  if (!(r.max_view_angle_deg > 0 && r.max_view_angle_deg < 90))
+    bad(path, "camera.max_view_angle_limit_deg must be between 0 and 90");
+  return r;
 }
 
 }  // namespace
@@ -228,6 +283,7 @@ PlanFile read_plan(const std::filesystem::path& path) {
       bad(path, where + "s_mm does not increase");
     p.stations.push_back(st);
   }
+  if (j.contains("camera")) p.camera = read_camera(j["camera"], path);
   return p;
 }
 
@@ -268,6 +324,12 @@ json plan_summary_json(const Plan& p) {
           {"cycle_breaks", p.branches.cycle_breaks.size()},
           {"proxy_wrapped", p.proxy.wrapped},
           {"covariance", p.covariance == CovarianceKind::surface ? "surface" : "vertices"},
+          {"camera", p.camera ? json(p.camera->view) : json(nullptr)},
+          {"camera_pose", p.camera ? json(pose_mm_text(p.camera->T_base_camera)) : json(nullptr)},
+          {"max_view_angle_limit_deg", p.camera ? json(p.view_angle_limit_deg) : json(nullptr)},
+          {"max_view_angle_deg", p.camera ? json(p.max_view_angle_deg) : json(nullptr)},
+          {"beyond_view_fraction", p.camera ? json(p.beyond_view_fraction) : json(nullptr)},
+          {"gamma_camera_free", finite_or_null(p.gamma_camera_free)},
           {"notes", p.notes},
           {"skeleton_seconds", p.skeleton_seconds},
           {"seconds", p.seconds}};
@@ -287,6 +349,15 @@ std::string plan_summary_text(const Plan& plan) {
       << " of them empty; the display's turn accelerates at most " << plan.max_turn_accel_rad_s2
       << " rad/s2 (curvature fades " << plan.transition_start_m * 1e3 << " and "
       << plan.transition_end_m * 1e3 << " mm)\n";
+  if (plan.camera) {
+    out << "camera " << plan.camera->view << ": content seen at up to " << plan.max_view_angle_deg
+        << " degrees (limit " << plan.view_angle_limit_deg << "), "
+        << plan.beyond_view_fraction * 100 << "% beyond";
+    if (std::isfinite(plan.gamma_camera_free))
+      out << "; gamma " << plan.gamma << " against " << plan.gamma_camera_free
+          << " planned without the camera";
+    out << "\n";
+  }
   for (const std::string& n : plan.notes) out << "note: " << n << "\n";
   return out.str();
 }

@@ -43,8 +43,17 @@ struct Sweep {
   double min_radius = std::numeric_limits<double>::infinity();
   double half_extent = 0, margin = std::numeric_limits<double>::infinity();
   double area = 0;  ///< A_c: the smallest rectangle holding every cross-section
+  /// With a camera (PlanOptions::camera_model_m): over the lit cross-sections' hull points, the
+  /// mean of how far each is seen beyond the viewing-angle limit (radians), the fraction beyond
+  /// it, and the largest viewing angle.
+  double view_excess = 0, view_beyond = 0, view_max_angle = 0;
   std::string label;
 };
+
+/// What the search minimises: infinite for a sweep that folds; with a camera, a sweep that shows
+/// content beyond the viewing-angle limit costs more than any display area (1000 m² plus its
+/// excess), so the limit comes first and the area second; otherwise A_c.
+double path_cost(const Sweep& sw);
 
 using Report = std::function<void(const std::string&, double)>;
 
@@ -83,17 +92,19 @@ std::vector<Vec3d> skeleton_and_backbone(const Mesh& mesh, const PlanOptions& o,
 Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int coarse_stations,
                      bool on_model = false);
 
-/// The valid candidates by label and curve with their areas on coarse stations, and the best one
-/// (valid before invalid, then the smallest area).
+/// The valid candidates by label and curve with their costs (path_cost: the area, without a
+/// camera) on coarse stations, and the best one (valid before invalid, then the smallest cost).
 struct Candidates {
   Sweep best;
   std::vector<std::pair<std::string, PolynomialCurve>> ranked;
-  std::vector<double> area;
+  std::vector<double> area;  ///< path_cost
   int tried = 0, folded = 0;
 };
 
 /// The paper's candidates: the backbone and the unpruned longest path, each fitted with every
-/// degree up to o.degree, and the straight sweep along the OBB's major axis.
+/// degree up to o.degree, and the straight sweep along the OBB's major axis. With a camera, every
+/// path runs away from it (the display's light side towards it), and straight sweeps turned from
+/// the major axis towards the camera's line of sight join them.
 Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
                            const std::vector<Vec3d>& backbone_points);
 

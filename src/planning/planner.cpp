@@ -501,6 +501,33 @@ void cross_sections(const SweepInputs& in, Slicer& slicer, bool report, Sweep& s
   }
 }
 
+// With a camera: how the lit content is seen. A content point p of the station with tangent t
+// (the display's z; its light leaves towards -z) is seen at the angle whose cosine is
+// t . (p - c) / |p - c|. Over a convex cross-section the largest angle is on its outline, so the
+// hull's points stand for it.
+void view_angles(const SweepInputs& in, Sweep& sw) {
+  sw.view_excess = sw.view_beyond = sw.view_max_angle = 0;
+  if (!in.options->camera_model_m) return;
+  const Vec3d& c = *in.options->camera_model_m;
+  const double limit = in.options->max_view_angle_rad;
+  std::size_t n = 0, beyond = 0;
+  double excess = 0;
+  for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
+    for (const Vec2& h : sw.hulls[k]) {
+      const Vec3d p = sw.origin[k] + h.x() * sw.x_axis[k] + h.y() * sw.y_axis[k];
+      const Vec3d v = p - c;
+      const double cos_theta = sw.tangent[k].dot(v) / std::max(v.norm(), 1e-12);
+      const double angle = std::acos(std::clamp(cos_theta, -1.0, 1.0));
+      ++n;
+      sw.view_max_angle = std::max(sw.view_max_angle, angle);
+      if (angle > limit) ++beyond, excess += angle - limit;
+    }
+  }
+  if (n == 0) return;
+  sw.view_excess = excess / static_cast<double>(n);
+  sw.view_beyond = static_cast<double>(beyond) / static_cast<double>(n);
+}
+
 // Where the display plane passes each vertex (and how often), over the lit part: from the first
 // lit station to one interval past the last.
 void vertex_passes(const SweepInputs& in, bool report, Sweep& sw) {
@@ -635,6 +662,13 @@ void check_plan_options(const PlanOptions& o) {
   if (o.refine_evaluations < 0 || (o.refine_evaluations > 0 && o.refine_stations < 8)) {
     throw InputError("the path's refinement needs at least 8 stations and a non-negative budget");
   }
+  if (!(o.max_view_angle_rad > 0 && o.max_view_angle_rad < kPi / 2)) {
+    throw InputError(
+        "the largest viewing angle must be between 0 and 90 degrees (--max-view-angle)");
+  }
+  if (o.camera_model_m && !o.camera_model_m->allFinite()) {
+    throw InputError("the camera's position must be finite");
+  }
 }
 
 Mesh place_model(const Mesh& model, const PlanOptions& o, Plan& plan) {
@@ -685,6 +719,12 @@ std::vector<Vec3d> skeleton_and_backbone(const Mesh& mesh, const PlanOptions& o,
   return points;
 }
 
+double path_cost(const Sweep& sw) {
+  if (!sw.valid) return std::numeric_limits<double>::infinity();
+  if (sw.view_excess > 0) return 1000 + sw.view_excess;
+  return sw.area;
+}
+
 Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int coarse_stations,
                      bool on_model) {
   Sweep sw;
@@ -707,6 +747,7 @@ Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int co
   // A_c of this path (the twist and the display's centre are chosen for the winner only).
   sw.area = min_rect_area(swept_hull(sw, 0.0));
   check_folds(*in.options, sw);
+  view_angles(in, sw);
   return sw;
 }
 
@@ -731,16 +772,22 @@ Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
     if (!cand.valid) ++c.folded;
     if (cand.valid) {
       c.ranked.emplace_back(cand.label, cand.curve);
-      c.area.push_back(cand.area);
+      c.area.push_back(path_cost(cand));
     }
     const bool better = !have || (cand.valid && !c.best.valid) ||
-                        (cand.valid == c.best.valid && cand.area < c.best.area * (1 - 1e-9));
+                        (cand.valid == c.best.valid &&
+                         (cand.valid ? path_cost(cand) < path_cost(c.best) * (1 - 1e-9)
+                                     : cand.area < c.best.area * (1 - 1e-9)));
     if (better) {
       c.best = std::move(cand);
       have = true;
     }
   };
-  auto attempt = [&](const std::vector<Vec3d>& points, int degree, std::string label) {
+  // With a camera the path runs away from it: the display's screen (its light) faces it.
+  const std::optional<Vec3d>& camera = in.options->camera_model_m;
+  auto attempt = [&](std::vector<Vec3d> points, int degree, std::string label) {
+    if (camera && (points.back() - points.front()).dot(plan.obb.center - *camera) < 0)
+      std::reverse(points.begin(), points.end());
     Sweep cand = evaluate_curve(in, PolynomialCurve::fit(points, degree), kCoarseStations);
     cand.label = std::move(label);
     consider(std::move(cand));
@@ -750,6 +797,26 @@ Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
       attempt(pts, d, name + ", degree " + std::to_string(d));
   }
   attempt(straight, 1, "straight, along the OBB's major axis");
+  if (camera) {
+    // Straight sweeps turned from the major axis towards the camera's line of sight to the
+    // model: along it the display faces the camera everywhere.
+    Vec3d sight = (plan.obb.center - *camera).normalized();
+    const Vec3d a = axis.dot(sight) >= 0 ? axis : Vec3d(-axis);
+    const double angle = std::acos(std::clamp(a.dot(sight), -1.0, 1.0));
+    const Vec3d turn_axis = a.cross(sight);
+    for (int k = 1; k <= 4 && angle > 1e-3 && turn_axis.norm() > 1e-9; ++k) {
+      const Vec3d d = Eigen::AngleAxisd(angle * k / 4, turn_axis.normalized()) * a;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Vec3d& p : in.hull_points) {
+        lo = std::min(lo, (p - plan.obb.center).dot(d));
+        hi = std::max(hi, (p - plan.obb.center).dot(d));
+      }
+      attempt({plan.obb.center + lo * d, plan.obb.center + hi * d}, 1,
+              "straight, turned " +
+                  std::to_string(static_cast<int>(std::lround(angle * k / 4 * 180 / kPi))) +
+                  " degrees towards the camera");
+    }
+  }
   return c;
 }
 
@@ -757,7 +824,7 @@ namespace {
 
 // The optimiser's starts: the three best valid candidates, and the straight sweep.
 std::vector<std::size_t> optimiser_starts(const Candidates& c) {
-  auto straight = [&](std::size_t i) { return c.ranked[i].first.rfind("straight", 0) == 0; };
+  auto straight = [&](std::size_t i) { return c.ranked[i].first.rfind("straight, along", 0) == 0; };
   std::vector<std::size_t> starts(c.ranked.size());
   for (std::size_t i = 0; i < starts.size(); ++i) starts[i] = i;
   std::stable_sort(starts.begin(), starts.end(),
@@ -789,8 +856,7 @@ std::vector<Vec3d> refine_on_model(const SweepInputs& in, const OBB& obb,
   const PlanOptions& o = *in.options;
   std::vector<Vec3d> refined = start;
   auto fine_cost = [&](const std::vector<Vec3d>& c) {
-    const Sweep s2 = evaluate_curve(in, through(c), o.refine_stations, true);
-    return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
+    return path_cost(evaluate_curve(in, through(c), o.refine_stations, true));
   };
   double fine = fine_cost(refined);
   const double first = fine;
@@ -845,8 +911,7 @@ void optimise_path(const SweepInputs& in, const OBB& obb, Candidates& c,
   in.report("optimising", 0);
   const Vec3d across[2] = {obb.axes.col(1), obb.axes.col(2)};
   auto cost = [&](const std::vector<Vec3d>& ctrl) {
-    const Sweep s2 = evaluate_curve(in, through(ctrl), kCoarseStations);
-    return s2.valid ? s2.area : std::numeric_limits<double>::infinity();
+    return path_cost(evaluate_curve(in, through(ctrl), kCoarseStations));
   };
   const std::vector<std::size_t> starts = optimiser_starts(c);
   const int budget = o.optimize_evaluations;
@@ -900,7 +965,11 @@ Sweep choose_at_frame_spacing(const SweepInputs& in, const Candidates& c, double
       notes.push_back(c.ranked[i].first + " folds at the frame spacing: next candidate");
       continue;
     }
-    if (full.area > linear_area_m2 * (1 + 1e-9) && c.ranked[i].first.rfind("straight", 0) != 0) {
+    // With a camera, a path within the viewing-angle limit may need more display than the
+    // straight sweep along the major axis: that is the trade.
+    const bool view_trade = in.options->camera_model_m && full.view_excess == 0;
+    if (!view_trade && full.area > linear_area_m2 * (1 + 1e-9) &&
+        c.ranked[i].first.rfind("straight", 0) != 0) {
       notes.push_back(c.ranked[i].first +
                       " needs more display than the straight sweep at the frame spacing: "
                       "next candidate");
@@ -1109,6 +1178,11 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   plan.max_turn_accel_rad_s2 = sw.turn_accel;
   plan.transition_start_m = sw.fade_start;
   plan.transition_end_m = sw.fade_end;
+  if (o.camera_model_m) {
+    plan.view_angle_limit_deg = o.max_view_angle_rad * 180 / kPi;
+    plan.max_view_angle_deg = sw.view_max_angle * 180 / kPi;
+    plan.beyond_view_fraction = sw.view_beyond;
+  }
 
   const Twist twist = fit_twist(sw, o, plan.notes);
   plan.twist_rad = twist.at(0.5);

@@ -466,6 +466,7 @@ class PaintedLight {
             static_cast<int>(box.extent().y() / coarse_) + 3,
             static_cast<int>(box.extent().z() / coarse_) + 3},
         cell_energy_(static_cast<std::size_t>(cn_[0]) * cn_[1] * cn_[2], 0.0),
+        cell_received_(cell_energy_.size(), 0.0),
         reservoir_(std::max<std::size_t>(1, reservoir)),
         U_(std::numeric_limits<double>::min(), 1.0) {
     Wr_ = std::exp(std::log(U_(rng_)) / static_cast<double>(reservoir_));
@@ -480,11 +481,16 @@ class PaintedLight {
   }
 
   /// A lit display pixel at p_true (model frame) meant for p_meant, of this intensity, which
-  /// put this much energy into the scene.
-  void add(const Vec3d& p_true, const Vec3d& p_meant, double intensity, double energy) {
+  /// put this much energy into the scene, of which the camera received `received` (up to a
+  /// constant: energy x falloff / distance²).
+  void add(const Vec3d& p_true, const Vec3d& p_meant, double intensity, double energy,
+           double received) {
     lit_cells_.set(p_true);
     const std::int64_t cell = coarse_cell(p_true);
-    if (cell >= 0) cell_energy_[static_cast<std::size_t>(cell)] += energy;
+    if (cell >= 0) {
+      cell_energy_[static_cast<std::size_t>(cell)] += energy;
+      cell_received_[static_cast<std::size_t>(cell)] += received;
+    }
     displacement_sum_ += intensity * (p_true - p_meant).norm();
     weight_sum_ += intensity;
     if (counter_ < reservoir_) {
@@ -516,6 +522,7 @@ class PaintedLight {
     return false;
   }
   const std::vector<double>& cell_energy() const { return cell_energy_; }
+  const std::vector<double>& cell_received() const { return cell_received_; }
   double mean_displacement_mm() const {
     return weight_sum_ > 0 ? 1000 * displacement_sum_ / weight_sum_ : 0;
   }
@@ -531,7 +538,7 @@ class PaintedLight {
   double coarse_;
   Vec3d coarse_origin_;
   std::array<int, 3> cn_;
-  std::vector<double> cell_energy_;
+  std::vector<double> cell_energy_, cell_received_;
   std::vector<Vec3d> error_points_;
   std::vector<double> error_weights_;
   double displacement_sum_ = 0, weight_sum_ = 0;
@@ -614,9 +621,12 @@ void expose_frame(const Frame& frame, const Exposed& ef, const Pose& T_camera_di
     const auto& rgb = frame.rgb[m];
     const double intensity = (rgb[0] + rgb[1] + rgb[2]) / 3.0;
     if (!(intensity > 0)) continue;
-    painted.add(truly.at(x, y), meant.at(x, y), intensity,
-                intensity * lm.white_nits * lm.A_pix * ef.dt);
-    splat(camera, lm, in_camera.at(x, y), r3, rgb, ef.dt, light);
+    const Vec3d pc = in_camera.at(x, y);
+    const double energy = intensity * lm.white_nits * lm.A_pix * ef.dt;
+    const double d2 = pc.squaredNorm();
+    painted.add(truly.at(x, y), meant.at(x, y), intensity, energy,
+                d2 > 0 ? energy * lm.falloff(r3.dot(pc) / std::sqrt(d2)) / d2 : 0);
+    splat(camera, lm, pc, r3, rgb, ef.dt, light);
   }
 }
 
@@ -628,11 +638,13 @@ void surface_figures(const Mesh& model, const ModelView& view, const PaintedLigh
   const std::vector<Vec3d> samples = sample_surface(model, surface_samples, total_area);
   std::size_t visible = 0, covered = 0;
   const std::vector<double>& cell_energy = painted.cell_energy();
-  std::vector<std::uint32_t> cell_samples(cell_energy.size(), 0);
+  std::vector<std::uint32_t> cell_samples(cell_energy.size(), 0),
+      cell_visible(cell_energy.size(), 0);
   for (const Vec3d& p : samples) {
     const std::int64_t c = painted.coarse_cell(p);
     if (c >= 0) ++cell_samples[static_cast<std::size_t>(c)];
     if (!view.visible(p)) continue;
+    if (c >= 0) ++cell_visible[static_cast<std::size_t>(c)];
     ++visible;
     covered += painted.lit_near(p);
   }
@@ -650,6 +662,21 @@ void surface_figures(const Mesh& model, const ModelView& view, const PaintedLigh
   if (a_sum > 0) {
     const double mean = r_sum / a_sum;
     fig.brightness_cv = std::sqrt(std::max(0.0, r2_sum / a_sum - mean * mean)) / mean;
+  }
+  // The same for the light the camera receives, over the cells the camera mostly sees.
+  const std::vector<double>& cell_received = painted.cell_received();
+  a_sum = r_sum = r2_sum = 0;
+  for (std::size_t c = 0; c < cell_received.size(); ++c) {
+    if (cell_samples[c] < 40 || 2 * cell_visible[c] < cell_samples[c]) continue;
+    const double a = cell_samples[c] * sample_area;
+    const double r = cell_received[c] / a;
+    a_sum += a;
+    r_sum += a * r;
+    r2_sum += a * r * r;
+  }
+  if (a_sum > 0 && r_sum > 0) {
+    const double mean = r_sum / a_sum;
+    fig.received_cv = std::sqrt(std::max(0.0, r2_sum / a_sum - mean * mean)) / mean;
   }
 }
 
@@ -772,9 +799,16 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   const SweepClock clock(stations, fps, o);
   FrameOptions fo = o.frame;
   double reference_spacing = 0;
-  if (o.uniform_brightness)
+  if (o.view_compensation) {
+    fo.view = view_compensation(model, display, stations, camera.center(), o.max_view_angle_rad);
+    ex.figures.view_compensated = true;
+    ex.figures.view_clipped = fo.view.clipped;
+    ex.figures.largest_view_angle_deg = fo.view.largest_angle_rad * 180 / std::numbers::pi;
+    ex.figures.view_dimmest = fo.view.dimmest;
+  } else if (o.uniform_brightness) {
     fo.uniform_spacing_m = reference_spacing =
         uniform_spacing(model, display, stations, lit, clock, o, fo);
+  }
   FrameRenderer renderer(model, display, fo);
   if (o.occlusion) renderer.set_occlusion(&view);
 

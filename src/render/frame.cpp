@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/render/model_view.hpp"
@@ -77,7 +78,8 @@ FrameRenderer::FrameRenderer(const Mesh& model, const DisplayModel& display,
   const auto n = static_cast<std::size_t>(display.spec.width_px) * display.spec.height_px;
   slot_.assign(n, 0);
   if (options.mode == FrameMode::slab) tree_ = std::make_unique<TriangleTree>(mesh_);
-  if (options.color == ColorMode::normal) {
+  if (options.color == ColorMode::normal ||
+      (options.view.on() && options.mode == FrameMode::slab)) {
     triangle_normals_.reserve(model.triangles.size());
     for (const Triangle& t : model.triangles) {
       const Vec3d& a = model.positions[t[0]];
@@ -116,15 +118,68 @@ double height_to(const Pose& plane_pose, const Vec3d& p, const Vec3d& n) {
   const Vec3d m = plane_pose.linear().col(2);
   return m.dot(plane_pose.translation() - p) / m.dot(n);
 }
+
+double spacing_at(const Pose& T, const Pose& prev, const Pose& nxt, const Vec2d& q) {
+  const Vec3d p = T * Vec3d(q.x(), q.y(), 0);
+  const Vec3d n = T.linear().col(2);
+  return 0.5 * (height_to(nxt, p, n) - height_to(prev, p, n));
+}
+
+// What the light of a display point at p (model frame) on the display at T is worth to the
+// camera at c, per unit of painted surface: falloff(θ) / (spacing · d²) (ViewCompensation).
+double view_worth(const DisplayModel& display, const Pose& T, const Vec3d& p, const Vec3d& c,
+                  double spacing, double* angle = nullptr) {
+  const Vec3d v = p - c;  // light leaves the screen towards -z: from the camera, along +z
+  const double d2 = v.squaredNorm();
+  const double cos_theta = d2 > 0 ? T.linear().col(2).dot(v) / std::sqrt(d2) : 0;
+  if (angle) *angle = std::acos(std::clamp(cos_theta, -1.0, 1.0));
+  const double f = display.falloff(cos_theta);
+  return spacing > 0 && d2 > 0 ? f / (spacing * d2) : 0;
+}
+
+// How a frame's pixels are dimmed: by the local spacing over the uniform reference, or by the
+// view compensation. The spacing is affine over the display (a rigid step moves the display's
+// plane to a plane): its value at the centre and its slopes per pixel.
+class Dimmer {
+ public:
+  Dimmer(const FrameOptions& o, const DisplayModel& display, const Pose& T, bool around,
+         const Pose& prev, const Pose& nxt)
+      : o_(o), display_(display), T_(T), around_(around) {
+    const DisplaySpec& spec = display.spec;
+    sx_ = spec.width_px / spec.width_m;
+    sy_ = spec.height_px / spec.height_m;
+    active_ = o.view.on() || (around && o.uniform_spacing_m > 0);
+    if (around) {
+      s0_ = spacing_at(T, prev, nxt, Vec2d(0, 0));
+      sxp_ = spacing_at(T, prev, nxt, Vec2d(1 / sx_, 0)) - s0_;
+      syp_ = spacing_at(T, prev, nxt, Vec2d(0, 1 / sy_)) - s0_;
+    }
+  }
+  bool active() const { return active_; }
+  /// The factor at (x, y) pixels from the display's centre.
+  float at(double x, double y) const {
+    const double spacing = around_ ? s0_ + sxp_ * x + syp_ * y : o_.view.spacing_m;
+    if (!o_.view.on())
+      return static_cast<float>(std::clamp(spacing / o_.uniform_spacing_m, 0.0, 1.0));
+    const Vec3d p = T_ * Vec3d(x / sx_, y / sy_, 0);
+    const double worth = view_worth(display_, T_, p, o_.view.camera_m, spacing);
+    return worth > 0 ? static_cast<float>(std::min(1.0, o_.view.gain / worth)) : 1.f;
+  }
+
+ private:
+  const FrameOptions& o_;
+  const DisplayModel& display_;
+  const Pose& T_;
+  bool around_, active_ = false;
+  double sx_ = 1, sy_ = 1, s0_ = 0, sxp_ = 0, syp_ = 0;
+};
 }  // namespace
 
 double FrameRenderer::local_spacing(const Pose& T, const Pose* previous, const Pose* next,
                                     const Vec2d& q) {
   Pose prev, nxt;
   if (!neighbours(T, previous, next, prev, nxt)) return 0;
-  const Vec3d p = T * Vec3d(q.x(), q.y(), 0);
-  const Vec3d n = T.linear().col(2);
-  return 0.5 * (height_to(nxt, p, n) - height_to(prev, p, n));
+  return spacing_at(T, prev, nxt, q);
 }
 
 double FrameRenderer::max_contour_spacing(const Pose& T, const Pose* previous, const Pose* next) {
@@ -228,6 +283,7 @@ void FrameRenderer::for_each_slab_polygon(const Pose& T, const Pose& lower, cons
     if (std::abs(area2) < 1e-9) return;  // seen edge-on: the contour line draws it
 
     std::array<float, 3> colour = options_.solid_rgb;
+    const float evening = orientation_factor(t);
     if (options_.color == ColorMode::normal) {
       const Vec3d& nn = triangle_normals_[t];
       colour = {static_cast<float>(0.5 * (nn.x() + 1)), static_cast<float>(0.5 * (nn.y() + 1)),
@@ -245,7 +301,7 @@ void FrameRenderer::for_each_slab_polygon(const Pose& T, const Pose& lower, cons
       const auto rgba = mesh_.texture.sample(uv.x(), uv.y());
       colour = {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
     }
-
+    for (float& c : colour) c *= evening;
     fn(px, count, colour);
   });
 }
@@ -337,17 +393,40 @@ void FrameRenderer::slice_to_pixels(const Pose& T_model_display) {
 
 std::array<float, 3> FrameRenderer::point_colour(std::size_t i, float t) const {
   const SegmentSource& src = contour_.sources[i];
+  const float evening = orientation_factor(src.triangle);
+  std::array<float, 3> c = options_.solid_rgb;
   if (options_.color == ColorMode::normal) {
     const Vec3d& n = triangle_normals_[src.triangle];
-    return {static_cast<float>(0.5 * (n.x() + 1)), static_cast<float>(0.5 * (n.y() + 1)),
-            static_cast<float>(0.5 * (n.z() + 1))};
-  }
-  if (options_.color == ColorMode::texture) {
+    c = {static_cast<float>(0.5 * (n.x() + 1)), static_cast<float>(0.5 * (n.y() + 1)),
+         static_cast<float>(0.5 * (n.z() + 1))};
+  } else if (options_.color == ColorMode::texture) {
     // Texture images hold sRGB values; the display's light is linear.
     const auto rgba = segment_color(mesh_, src, t);
-    return {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
+    c = {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
   }
-  return options_.solid_rgb;
+  return {c[0] * evening, c[1] * evening, c[2] * evening};
+}
+
+// Slab mode lights a surface point in the frame whose slab holds it (its pixel covers cos β of
+// surface per unit area, β between the surface's and the display's normals) and in every frame
+// whose line passes within half a width of it (w tan β / s of them): per unit of surface it gets
+// max(cos β, (w / s) sin β) of light. The view compensation evens that out too: each triangle's
+// light times the least of that over β, r / sqrt(1 + r²) with r = w / s, over its own.
+void FrameRenderer::set_orientation(const Pose& T, bool around, const Pose& prev, const Pose& nxt) {
+  orient_ratio_ = 0;
+  if (!options_.view.on() || options_.mode != FrameMode::slab || !around) return;
+  const double spacing = spacing_at(T, prev, nxt, Vec2d(0, 0));
+  if (!(spacing > 0)) return;
+  orient_ratio_ = options_.line_width_m / spacing;
+  orient_z_ = T.linear().col(2);
+}
+
+float FrameRenderer::orientation_factor(std::uint32_t triangle) const {
+  if (!(orient_ratio_ > 0)) return 1.f;
+  const double r = orient_ratio_;
+  const double c = std::min(1.0, std::abs(triangle_normals_[triangle].dot(orient_z_)));
+  const double e = std::max(c, r * std::sqrt(std::max(0.0, 1 - c * c)));
+  return static_cast<float>(std::min(1.0, r / std::sqrt(1 + r * r) / e));
 }
 
 void VectorFrame::clear() {
@@ -365,7 +444,7 @@ void FrameRenderer::render_vector(const Pose& T_model_display, VectorFrame& out,
                                   const Pose* previous, const Pose* next) {
   const DisplaySpec& spec = display_.spec;
   const int W = spec.width_px, H = spec.height_px;
-  const double sx = W / spec.width_m, sy = H / spec.height_m;
+  const double sx = W / spec.width_m;
   slice_to_pixels(T_model_display);
   out.clear();
   out.width = W;
@@ -375,18 +454,12 @@ void FrameRenderer::render_vector(const Pose& T_model_display, VectorFrame& out,
 
   Pose prev, nxt;
   const bool around = neighbours(T_model_display, previous, next, prev, nxt);
-  // Uniform brightness, as render(): the spacing is affine over the display, in pixels here.
-  const bool uniform = around && options_.uniform_spacing_m > 0;
-  double s0 = 0, sxp = 0, syp = 0;
-  if (uniform) {
-    s0 = local_spacing(T_model_display, &prev, &nxt, Vec2d(0, 0));
-    sxp = local_spacing(T_model_display, &prev, &nxt, Vec2d(1 / sx, 0)) - s0;
-    syp = local_spacing(T_model_display, &prev, &nxt, Vec2d(0, 1 / sy)) - s0;
-  }
+  set_orientation(T_model_display, around, prev, nxt);
+  // Dimmed as render() dims (pixel-edge coordinates here).
+  const Dimmer dimmer(options_, display_, T_model_display, around, prev, nxt);
   auto dim = [&](const Vec2d& p, std::array<float, 3> c) {
-    if (!uniform) return c;
-    const double spacing = s0 + sxp * (p.x() - W / 2.0) + syp * (p.y() - H / 2.0);
-    const auto f = static_cast<float>(std::clamp(spacing / options_.uniform_spacing_m, 0.0, 1.0));
+    if (!dimmer.active()) return c;
+    const float f = dimmer.at(p.x() - W / 2.0, p.y() - H / 2.0);
     return std::array<float, 3>{c[0] * f, c[1] * f, c[2] * f};
   };
   const bool merge = options_.merge_runs && options_.color == ColorMode::solid;
@@ -461,6 +534,80 @@ void FrameRenderer::render_vector(const Pose& T_model_display, VectorFrame& out,
           out.polygon_rgb.push_back(dim(centroid / count, colour));
         });
   }
+}
+
+ViewCompensation view_compensation(const Mesh& model, const DisplayModel& display,
+                                   const std::vector<Station>& stations, const Vec3d& camera_m,
+                                   double max_angle_rad) {
+  if (!(max_angle_rad > 0 && max_angle_rad < std::numbers::pi / 2))
+    throw InputError(
+        "the view compensation's largest viewing angle must be between 0 and 90 "
+        "degrees");
+  Slicer slicer(model);
+  Contour contour;
+  std::vector<std::size_t> lit;
+  for (std::size_t i = 0; i < stations.size(); ++i)
+    if (stations[i].lit) lit.push_back(i);
+  if (lit.empty()) throw InputError("the sweep has no lit stations to compensate");
+  // Each contour point, weighted by the contour's length it stands for: its worth to the camera
+  // (falloff / (spacing d²)) and its viewing angle.
+  struct Probe {
+    double worth, angle, weight, spacing;
+  };
+  std::vector<Probe> probes;
+  for (std::size_t k = 0; k < lit.size(); k += std::max<std::size_t>(1, lit.size() / 256)) {
+    const std::size_t i = lit[k];
+    const Pose& T = stations[i].T_model_display;
+    const Pose* before = i > 0 ? &stations[i - 1].T_model_display : nullptr;
+    const Pose* after = i + 1 < stations.size() ? &stations[i + 1].T_model_display : nullptr;
+    Pose prev, nxt;
+    if (!neighbours(T, before, after, prev, nxt)) continue;
+    slicer.slice(display_plane(T), contour);
+    const Pose T_display_model = T.inverse();
+    for (const Contour::Range& r : contour.polylines) {
+      for (std::uint32_t m = r.begin; m < r.end; ++m) {
+        const std::uint32_t n = m + 1 < r.end ? m + 1 : (r.closed ? r.begin : m);
+        const double w = (contour.points[n] - contour.points[m]).norm();
+        const Vec3d q = T_display_model * contour.points[m];
+        const double spacing = spacing_at(T, prev, nxt, Vec2d(q.x(), q.y()));
+        Probe pr{0, 0, w > 0 ? w : 1e-9, spacing};
+        pr.worth = view_worth(display, T, contour.points[m], camera_m, spacing, &pr.angle);
+        probes.push_back(pr);
+      }
+    }
+  }
+  if (probes.empty()) throw InputError("the sweep's lit stations show no contour to compensate");
+  ViewCompensation vc;
+  vc.camera_m = camera_m;
+  vc.max_angle_rad = max_angle_rad;
+  // The gain: the smallest worth within the angle (else among all the camera sees at all).
+  double gain = std::numeric_limits<double>::infinity(), seen = gain, best = 0, total = 0;
+  for (const Probe& p : probes) {
+    total += p.weight;
+    if (p.worth > 0) seen = std::min(seen, p.worth);
+    if (p.worth > 0 && p.angle <= max_angle_rad) gain = std::min(gain, p.worth);
+    best = std::max(best, p.worth);
+  }
+  if (!std::isfinite(gain)) gain = seen;
+  if (!std::isfinite(gain))
+    throw InputError(
+        "the camera sees no light of the sweep: it stands "
+        "on the display's back side");
+  vc.gain = gain;
+  double clipped = 0;
+  std::vector<double> spacings;
+  for (const Probe& p : probes) {
+    if (p.worth < gain * (1 - 1e-9)) clipped += p.weight;
+    if (p.angle > vc.largest_angle_rad && p.worth > 0) vc.largest_angle_rad = p.angle;
+    spacings.push_back(p.spacing);
+  }
+  vc.clipped = clipped / total;
+  vc.dimmest = gain / best;
+  std::nth_element(spacings.begin(),
+                   spacings.begin() + static_cast<std::ptrdiff_t>(spacings.size() / 2),
+                   spacings.end());
+  vc.spacing_m = spacings[spacings.size() / 2];
+  return vc;
 }
 
 double uniform_reference(const Mesh& model, const DisplayModel& display,
@@ -559,7 +706,7 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
                            const Pose* next) {
   const DisplaySpec& spec = display_.spec;
   const int W = spec.width_px, H = spec.height_px;
-  const double sx = W / spec.width_m, sy = H / spec.height_m;
+  const double sx = W / spec.width_m;
   const double half_width_px = 0.5 * options_.line_width_m * sx;
   slice_to_pixels(T_model_display);
   touched_.clear();
@@ -567,6 +714,9 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
   colour_.clear();
   out.contour_points = contour_.points.size();
   out.contour_length_m = 0;
+  Pose prev, nxt;
+  const bool around = neighbours(T_model_display, previous, next, prev, nxt);
+  set_orientation(T_model_display, around, prev, nxt);
   for (const Contour::Range& r : contour_.polylines) {
     const std::uint32_t count = r.end - r.begin;
     const std::uint32_t segments = r.closed ? count : (count > 0 ? count - 1 : 0);
@@ -584,20 +734,11 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
       k = e;
     }
   }
-  Pose prev, nxt;
-  const bool around = neighbours(T_model_display, previous, next, prev, nxt);
   if (around && options_.mode == FrameMode::slab)
     draw_slab(T_model_display, interpolate(prev, T_model_display, 0.5),
               interpolate(T_model_display, nxt, 0.5));
-  // Uniform brightness: the local spacing is affine over the display (a rigid step moves the
-  // display's plane to a plane): its value at the centre and its slopes per pixel.
-  const bool uniform = around && options_.uniform_spacing_m > 0;
-  double s0 = 0, sxp = 0, syp = 0;
-  if (uniform) {
-    s0 = local_spacing(T_model_display, &prev, &nxt, Vec2d(0, 0));
-    sxp = (local_spacing(T_model_display, &prev, &nxt, Vec2d(1 / sx, 0)) - s0);
-    syp = (local_spacing(T_model_display, &prev, &nxt, Vec2d(0, 1 / sy)) - s0);
-  }
+  // Uniform brightness or view compensation.
+  const Dimmer dimmer(options_, display_, T_model_display, around, prev, nxt);
   out.width = W;
   out.height = H;
   out.pixels.resize(touched_.size());
@@ -606,12 +747,9 @@ void FrameRenderer::render(const Pose& T_model_display, Frame& out, const Pose* 
     const std::uint32_t idx = touched_[k];
     out.pixels[k] = idx;
     float cov = coverage_[k];
-    if (uniform) {
-      const double x = idx % static_cast<std::uint32_t>(W) + 0.5 - W / 2.0;
-      const double y = idx / static_cast<std::uint32_t>(W) + 0.5 - H / 2.0;
-      const double spacing = s0 + sxp * x + syp * y;
-      cov *= static_cast<float>(std::clamp(spacing / options_.uniform_spacing_m, 0.0, 1.0));
-    }
+    if (dimmer.active())
+      cov *= dimmer.at(idx % static_cast<std::uint32_t>(W) + 0.5 - W / 2.0,
+                       idx / static_cast<std::uint32_t>(W) + 0.5 - H / 2.0);
     out.rgb[k] = {colour_[k][0] * cov, colour_[k][1] * cov, colour_[k][2] * cov};
     slot_[idx] = 0;
   }

@@ -80,11 +80,19 @@ struct LiveScene {
   std::optional<Kinetic> kinetic;
 };
 
+/// `frame` as a plan's frames are drawn: view-compensated for the plan's camera when `compensate`
+/// (unset: when the plan was made for a camera: plan --view, --camera-pose), else with
+/// `uniform_brightness` dimmed by the local spacing against the plan's largest. Throws
+/// InputError for compensation asked of a plan made without a camera.
+FrameOptions plan_frame_options(const PlanFile& plan, const Mesh& model,
+                                const DisplayModel& display, FrameOptions frame,
+                                bool uniform_brightness, std::optional<bool> compensate = {});
+
 /// The scene of a plan: its model (`model`, in metres: the file's coordinates times plan.scale,
-/// which must outlive the scene), display, stations and placement, drawn with `frame`; with
-/// `uniform_brightness`, frame.uniform_spacing_m is set from the plan's lit contours.
+/// which must outlive the scene), display, stations and placement, drawn with `frame` as
+/// plan_frame_options() sets it.
 LiveScene plan_scene(const PlanFile& plan, const Mesh& model, const FrameOptions& frame = {},
-                     bool uniform_brightness = false);
+                     bool uniform_brightness = false, std::optional<bool> compensate = {});
 
 struct LiveOptions {
   /// From the moment a frame is ready to the moment it is lit (transport, the page, scan-out):

@@ -30,6 +30,7 @@ struct LiveSessionOptions {
   std::filesystem::path plan;
   FrameOptions frame;  ///< how the frames are drawn (mode, colour, line width)
   bool uniform_brightness = false;
+  std::optional<bool> view_compensation;  ///< plan_frame_options(): unset, the plan's camera
   /// handeye.json, optional. Camera-on-robot means kinetic photography (the display fixed where
   /// the calibration found it, the camera on the flange): T_base_camera_virtual is then needed,
   /// the camera of the equivalent light painting. Display-on-robot: its camera is recorded.

@@ -24,9 +24,15 @@ struct PhotoOptions {
   std::optional<CameraModel> camera;
   int width = 1920, height = 1080;
   double focal_mm = 50;
-  /// Where the camera stands: T_base_camera (z forward), or else a named view of the model.
+  /// Where the camera stands: T_base_camera (z forward), or else a named view of the model, or
+  /// else the camera the plan was made for (plan --view, --camera-pose), or else three-quarter.
+  /// A named view that is the plan's is the plan's camera (its pose and, unless `camera` is
+  /// given, its lens).
   std::optional<Pose> T_base_camera;
-  View view = View::three_quarter;
+  std::optional<View> view;
+  /// View compensation (ViewCompensation): on or off; unset, on exactly when the plan was made
+  /// for a camera (the live display then compensates for it, and the preview shows what it will).
+  std::optional<bool> view_compensation;
   FrameOptions frame;  ///< the display's frames (mode, colour, line width)
   bool occlusion = false, uniform_brightness = false, kinetic = false, prerendered = false;
   Seconds latency{0};  ///< the display's lag behind the pose (a pose log's or a plan's)
@@ -48,6 +54,7 @@ struct Photo {
   std::vector<std::uint16_t> linear;  ///< RGB, 16 bits, when asked for
   int width = 0, height = 0;
   Pose T_base_camera = Pose::Identity();  ///< where the camera stood
+  std::string view;                       ///< the named view, "plan camera (VIEW)" or "camera-pose"
   ExposureFigures figures;
   ShownSweep shown;  ///< with a frame log: what it says was shown
 };
@@ -62,6 +69,17 @@ void check_photo_options(const PhotoOptions& options, bool has_pose_log, bool ha
 /// other (a frame log with a pose log, latency or ripple; a kinetic frame log), a frame log that
 /// shows nothing, or a camera that does not see the model.
 Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions& options);
+
+/// The photo's figures as the plan predicts them (lightpaint plan): a quick exposure (480 x 270
+/// pixels, every k-th lit frame for at most 240, each lit k times as long: the ratios of light
+/// are kept) of the frames as the live display draws them by default (contour mode, view-
+/// compensated for the plan's camera), from the plan's camera or else the three-quarter view.
+/// Its haze says whether the display's black glow will outshine the model.
+ExposureFigures predict_photo(const PlanFile& plan, const Mesh& model);
+
+/// A note for the user when the predicted haze exceeds the model's light (what to change), or
+/// empty.
+std::string haze_note(const ExposureFigures& predicted, const std::string& display_name);
 
 /// The images a preview writes, each when named (.png, atomically): the photo, the shaded
 /// reference render, both side by side, and the photo in linear light (16-bit; options.linear

@@ -15,8 +15,10 @@
 namespace lightpaint {
 
 struct PlanFramesOptions {
-  FrameOptions frame;         ///< colour, mode, line width (its uniform_spacing_m is set here)
-  bool uniform = false;       ///< dim by the local sweep spacing (uniform brightness)
+  FrameOptions frame;    ///< colour, mode, line width (its uniform_spacing_m is set here)
+  bool uniform = false;  ///< dim by the local sweep spacing (uniform brightness)
+  /// View compensation for the plan's camera (plan_frame_options(); unset: when it has one).
+  std::optional<bool> view_compensation;
   bool include_dark = false;  ///< the dark run-up and run-out stations too
   /// Only the plan's stations FIRST..LAST (from 0, both included, lit or not); all without it.
   std::optional<std::pair<std::size_t, std::size_t>> stations;
@@ -39,6 +41,9 @@ class PlanFrames {
   /// Draws the i-th frame (0 <= i < size()); the reference stays valid until the next call.
   const Frame& draw(std::size_t i);
   const PlanFramesFigures& figures() const { return figures_; }
+  /// The view compensation the frames are drawn with (off: view().on() is false).
+  const ViewCompensation& view() const { return view_; }
+  bool view_compensated() const { return view_.on(); }
 
  private:
   const Pose* neighbour(const Station* s, int step) const;
@@ -47,6 +52,7 @@ class PlanFrames {
   DisplayModel display_;
   std::vector<const Station*> stations_;
   std::optional<FrameRenderer> renderer_;
+  ViewCompensation view_;
   Frame frame_;
   double total_ms_ = 0;
   std::size_t lit_pixels_ = 0;
@@ -54,7 +60,8 @@ class PlanFrames {
 };
 
 /// The frames' figures after drawing them, as `lightpaint frames --json` prints them: frames,
-/// width_px, height_px, the options (color, mode, uniform_brightness, line_width_mm),
+/// width_px, height_px, the options (color, mode, uniform_brightness, view_compensation and what
+/// it clipped, line_width_mm),
 /// mean_lit_pixels, mean_frame_ms, max_frame_ms.
 nlohmann::json plan_frames_json(const PlanFrames& frames, const PlanFramesOptions& options);
 

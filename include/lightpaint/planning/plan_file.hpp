@@ -3,12 +3,19 @@
 // Lengths in the file are millimetres; inside the library, metres.
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "lightpaint/planning/planner.hpp"
 
 namespace lightpaint {
+
+/// The camera a plan was made for, as read back.
+struct PlanFileCamera {
+  PlanCamera camera;
+  double max_view_angle_deg = 60;  ///< the limit it was planned for
+};
 
 /// What a later step needs from a plan.
 struct PlanFile {
@@ -19,7 +26,11 @@ struct PlanFile {
   double fps = 60, speed_m_s = 0;
   double lit_length_m = 0;
   std::vector<Station> stations;
+  std::optional<PlanFileCamera> camera;  ///< when planned for one (plan --view, --camera-pose)
 };
+
+/// What a later step reads of `plan` (as read_plan() would read it back from its file).
+PlanFile plan_file_of(const Plan& plan, const std::string& model_file);
 
 /// The plan as JSON text (model_file is recorded as given).
 std::string plan_to_json(const Plan& plan, const std::string& model_file);

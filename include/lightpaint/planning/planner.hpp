@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,9 +62,25 @@ struct PlanOptions {
   /// robot's base (the flange leads the display, so the arm then draws back along the sweep
   /// instead of reaching around the display: docs/planning.md).
   double heading_rad = std::numeric_limits<double>::quiet_NaN();
+  /// The camera the photo is taken from, when known (issue 17): its centre in the model frame
+  /// (the scaled model's, before `heading_rad`, which turns the model and its camera together).
+  /// The path is then chosen so that the angle between the display's light and the direction to
+  /// the camera stays within max_view_angle_rad wherever the display shows content, at the least
+  /// cost in display area; each path runs away from the camera (the screen faces it).
+  std::optional<Vec3d> camera_model_m;
+  double max_view_angle_rad = 1.0471975511965976;  ///< 60 degrees
   ProxyOptions proxy;
   SkeletonOptions skeleton;
   BackboneOptions backbone;
+};
+
+/// The camera a plan was made for (recorded in plan.json; preview and the live display use it):
+/// the named view it was placed by, or "camera-pose", its pose and its lens.
+struct PlanCamera {
+  std::string view = "camera-pose";
+  Pose T_base_camera = Pose::Identity();
+  int width = 1920, height = 1080;
+  double fx = 2667, fy = 2667, cx = 959.5, cy = 539.5;
 };
 
 /// A plan: where the model is, where the display goes, and how good that is.
@@ -113,6 +130,16 @@ struct Plan {
   double display_area_linear_m2 = 0;  ///< A_OBB: the same for a straight sweep along the OBB axis
   double obb_face_area_m2 = 0;        ///< the OBB's face area (the paper's A_OBB)
   double gamma = 0;                   ///< A_c / A_OBB
+
+  // The camera (PlanOptions::camera_model_m), when the plan was made for one.
+  std::optional<PlanCamera> camera;
+  double view_angle_limit_deg = 0;  ///< PlanOptions::max_view_angle_rad
+  /// Over the lit cross-sections' outlines (their hulls, at every lit station): the largest angle
+  /// between the display's light and the direction to the camera, and the fraction of the
+  /// outlines' points seen beyond the limit.
+  double max_view_angle_deg = 0, beyond_view_fraction = 0;
+  /// γ of the same model planned without the camera (NaN when not planned).
+  double gamma_camera_free = std::numeric_limits<double>::quiet_NaN();
 
   std::vector<std::string> notes;  ///< what was done on the way (proxy, smoothing), for the user
   double seconds = 0;

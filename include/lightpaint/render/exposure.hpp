@@ -35,6 +35,11 @@ struct ExposureOptions {
   FrameOptions frame;               ///< line width, colour, contour or slab mode
   bool occlusion = false;           ///< draw only what the camera sees of the model as a solid
   bool uniform_brightness = false;  ///< dim each pixel by its local sweep spacing (FrameOptions)
+  /// Scale each pixel for the camera (ViewCompensation: the viewing angle, the distance and the
+  /// spacing together; supersedes uniform_brightness), its gain set for points seen within
+  /// max_view_angle_rad.
+  bool view_compensation = false;
+  double max_view_angle_rad = 1.0471975511965976;  // 60 degrees
   /// Kinetic photography: the display stays where the sweep's first lit frame is and the camera
   /// moves by the inverse motion. The geometry is the same; the program computes it that way.
   bool kinetic = false;
@@ -63,8 +68,8 @@ struct ExposureOptions {
   double calib_error_mm = 0;
 
   int haze_downsample = 4;  ///< the black level is accumulated at 1/this of the image's resolution
-  std::size_t error_samples = 200000;    ///< painted points measured against the surface
-  std::size_t surface_samples = 400000;  ///< surface points for coverage and brightness
+  std::size_t error_samples = 200000;     ///< painted points measured against the surface
+  std::size_t surface_samples = 1600000;  ///< surface points for coverage and brightness
   /// Called after each frame with (frames done, frames).
   std::function<void(std::size_t, std::size_t)> progress;
 };
@@ -85,6 +90,14 @@ struct ExposureFigures {
   /// Coefficient of variation of the light per unit area over the painted surface (in cells
   /// of 1/32 of the model's size).
   double brightness_cv = 0;
+  /// The same for the light the camera receives (the emitted light times the display's falloff
+  /// towards the camera, over the distance squared), over the cells the camera mostly sees.
+  double received_cv = 0;
+  /// With view compensation: the share of the contours that clipped at full value (seen beyond
+  /// the angle the gain was set for), the largest viewing angle, and the value the best-seen
+  /// point got (the range the compensation spans).
+  bool view_compensated = false;
+  double view_clipped = 0, largest_view_angle_deg = 0, view_dimmest = 0;
   /// The simulated photo's lit region against the reference render's silhouette.
   double silhouette_iou = 0;
   double mean_lit_pixels = 0;  ///< per frame

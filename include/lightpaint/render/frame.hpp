@@ -41,6 +41,25 @@ FrameMode parse_frame_mode(std::string_view name);
 
 class ModelView;
 
+/// View compensation (issue 17, docs/preview.md): each lit pixel's value is scaled so that the
+/// light a camera at `camera_m` receives per unit of model surface is the same everywhere. That
+/// light goes as the display's viewing-angle falloff(θ) (θ between the display's light side and
+/// the direction to the camera), over the distance squared, over the local sweep spacing (how
+/// densely the frames stack there): the value is gain · spacing · d² / falloff(θ), clamped to 1.
+/// `gain` is set over a whole sweep (view_compensation()) so that the point that needs the most
+/// light and is seen within `max_angle_rad` gets the display's full value; points seen more
+/// obliquely clip at full value (reported as `clipped`).
+struct ViewCompensation {
+  Vec3d camera_m = Vec3d::Zero();  ///< the camera's centre in the model frame
+  double gain = 0;                 ///< 1 / (m · m²); 0: off
+  double spacing_m = 0;  ///< the spacing used where a frame has no neighbours (the sweep's median)
+  double max_angle_rad = 0;  ///< the viewing angle the gain was set for
+  /// Over the probed contours (length-weighted): what clips, the largest viewing angle, and the
+  /// dimmest value a lit point gets (the range the compensation spans).
+  double clipped = 0, largest_angle_rad = 0, dimmest = 0;
+  bool on() const { return gain > 0; }
+};
+
 struct FrameOptions {
   double line_width_m = 0.0003;  ///< about 3 pixels of an iPad Pro 12.9"
   ColorMode color = ColorMode::solid;
@@ -54,6 +73,8 @@ struct FrameOptions {
   /// curve the inner side moves less and would collect more light) over this reference,
   /// clamped to 1. Use the largest spacing of the sweep (FrameRenderer::local_spacing).
   double uniform_spacing_m = 0;
+  /// View compensation (supersedes uniform_spacing_m: the spacing is one of its terms).
+  ViewCompensation view;
 };
 
 /// 8-bit sRGB of linear light in [0, 1] (what a picture file, a canvas or a window takes).
@@ -163,10 +184,24 @@ class FrameRenderer {
   // Slices at T and maps the contour to display pixels (px_) with each point's visibility.
   void slice_to_pixels(const Pose& T);
   std::array<float, 3> point_colour(std::size_t i, float t) const;
+  // With view compensation in slab mode: the frame's line width over its spacing, its normal,
+  // and the factor that evens a triangle's light over its orientation (frame.cpp).
+  double orient_ratio_ = 0;
+  Vec3d orient_z_ = Vec3d::UnitZ();
+  void set_orientation(const Pose& T, bool around, const Pose& prev, const Pose& nxt);
+  float orientation_factor(std::uint32_t triangle) const;
   // The pixel's place in touched_, registering it (with `colour`) on its first touch.
   std::uint32_t slot_of(std::size_t idx, const std::array<float, 3>& colour);
   void splat(std::size_t idx, float cov, const std::array<float, 3>& colour);
 };
+
+/// The view compensation of a sweep for a camera at `camera_m` (model frame): the gain that
+/// brings the dimmest-needed point seen within `max_angle_rad` to full value, from the contours
+/// of up to 256 lit stations, and what clips. Throws InputError for a sweep without lit stations
+/// or a camera on the model.
+ViewCompensation view_compensation(const Mesh& model, const DisplayModel& display,
+                                   const std::vector<Station>& stations, const Vec3d& camera_m,
+                                   double max_angle_rad);
 
 /// The reference spacing for uniform brightness over a sweep (FrameOptions::uniform_spacing_m):
 /// the largest local spacing over the lit stations' contours, probed at up to 256 of them.
