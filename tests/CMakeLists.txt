@@ -68,11 +68,12 @@ lightpaint_test(calibration_tests
 lightpaint_test(render_tests
   SOURCES render/frame_test.cpp render/exposure_test.cpp render/triangle_tree_test.cpp
           render/vector_frame_test.cpp render/contour_stack_test.cpp
+          render/view_compensation_test.cpp
   LIBS lightpaint_render)
 
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
   live/live_loop_test.cpp live/qr_test.cpp live/photo_test.cpp live/plan_frames_test.cpp
-  live/live_json_test.cpp
+  live/live_json_test.cpp live/camera_plan_test.cpp
   LIBS lightpaint_live lightpaint_planning opencv_core zbar)
 
 lightpaint_test(robot_tests

@@ -81,6 +81,9 @@ void add_frame_flags(CLI::App* cmd, FrameFlags& f, const std::string& mode_help)
   cmd->add_option("--line-width-mm", f.line_width_mm, "contour line width on the display, mm")
       ->check(in_range(0, 50, true));
   cmd->add_flag("--uniform", f.uniform, "uniform brightness: dim by the local sweep spacing");
+  cmd->add_option("--compensate", f.compensate,
+                  "view compensation for the plan's camera: auto (when it has one), on or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
 }
 
 std::string data_dir() {

@@ -59,7 +59,11 @@ struct FrameFlags {
   std::string color = "solid", mode = "contour";
   double line_width_mm = 0.3;
   bool uniform = false;
-  FrameOptions options() const;  ///< throws InputError for an unknown colour or mode
+  std::string compensate = "auto";  ///< view compensation: auto (the plan's camera), on, off
+  FrameOptions options() const;     ///< throws InputError for an unknown colour or mode
+  std::optional<bool> compensation() const {
+    return compensate == "auto" ? std::nullopt : std::optional<bool>(compensate == "on");
+  }
 };
 void add_frame_flags(CLI::App* cmd, FrameFlags& flags,
                      const std::string& mode_help = "contour or slab");

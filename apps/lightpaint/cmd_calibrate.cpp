@@ -34,14 +34,7 @@ int run_pattern(const PatternArgs& a) {
   json j = json::parse(pattern_to_json(p, d));
   j["image"] = a.out;
   if (a.json) return print_json(j);
-  std::printf("wrote %s: %d x %d inner corners, squares of %d px = %.4f mm (%.4f mm across rows)\n",
-              a.out.c_str(), a.cols, a.rows, p.square_px, p.board.square_m * 1000,
-              p.square_y_m * 1000);
-  std::printf("first inner corner at pixel (%d, %d), at (%.4f, %.4f) mm in the display frame\n",
-              p.first_corner_px.x(), p.first_corner_px.y(), p.board.origin_display_m->x() * 1000,
-              p.board.origin_display_m->y() * 1000);
-  std::printf("show it full screen, without scaling; put this in samples.json:\n  \"board\": %s\n",
-              json_text(j["board"]).c_str());
+  std::printf("wrote %s: %s", a.out.c_str(), pattern_text(p, json_text(j["board"])).c_str());
   return 0;
 }
 
@@ -72,8 +65,7 @@ int run_camera(const CameraArgs& a) {
   if (a.json) {
     json j = json::parse(text);
     j["camera_file"] = a.out;
-    print_json(j);
-    return 0;
+    return print_json(j);
   }
   std::fputs(camera_calibration_text(cal).c_str(), stdout);
   std::printf("wrote %s\n", a.out.c_str());
@@ -109,8 +101,7 @@ int run_hand_eye(const HandEyeArgs& a) {
   if (a.json) {
     json j = json::parse(text);
     j["handeye_file"] = a.out;
-    print_json(j);
-    return 0;
+    return print_json(j);
   }
   std::fputs(hand_eye_text(r, setup, a.method).c_str(), stdout);
   std::printf("wrote %s\n", a.out.c_str());

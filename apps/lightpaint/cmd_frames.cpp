@@ -42,6 +42,7 @@ int run_frames(const FramesArgs& a) {
   PlanFramesOptions o;
   o.frame = a.frame.options();
   o.uniform = a.frame.uniform;
+  o.view_compensation = a.frame.compensation();
   o.include_dark = a.all;
   o.stations = station_range(a.stations);
   const fs::path out = a.out;

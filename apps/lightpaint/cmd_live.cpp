@@ -59,6 +59,7 @@ LiveSessionOptions session_options(const LiveArgs& a) {
   o.window.fullscreen = !a.windowed;
   o.frame = a.frame.options();
   o.uniform_brightness = a.frame.uniform;
+  o.view_compensation = a.frame.compensation();
   o.handeye = a.handeye;
   if (!a.camera_pose.empty())
     o.T_base_camera_virtual = parse_pose_mm(a.camera_pose, "--camera-pose");

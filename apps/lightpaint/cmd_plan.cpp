@@ -27,7 +27,7 @@ struct PlanArgs {
   std::string model, display = "ipad-pro-12.9", covariance = "surface", out = "plan.json", image;
   std::string position = "600,0,300", up = "z", heading = "auto";
   std::string robot, mount;  // place the model for this arm and mount (optional)
-  std::string view, camera_pose, camera, handeye, image_size;  // the camera (optional)
+  CameraFlags camera;        // the camera the plan is for (optional)
   double max_view_angle_deg = 60;
   double size_mm = 200, speed_mm_s = 10, run_up_mm = 20, clearance_mm = 2, fold_safety_mm = 2;
   bool json = false, no_twist = false, no_optimize = false;
@@ -57,37 +57,6 @@ PlanOptions plan_options(const PlanArgs& a) {
   return o;
 }
 
-// The camera the plan is for, when one is given (--view, --camera-pose, --handeye's).
-std::optional<CameraRequest> camera_request(const PlanArgs& a) {
-  if (a.view.empty() && a.camera_pose.empty() && a.handeye.empty()) {
-    if (!a.camera.empty() || !a.image_size.empty())
-      throw InputError(
-          "--camera and --image-size are the lens of the camera the plan is for: "
-          "give where it stands too (--view, --camera-pose or --handeye)");
-    return std::nullopt;
-  }
-  if (!a.view.empty() + !a.camera_pose.empty() + !a.handeye.empty() > 1)
-    throw InputError("give the camera one way: --view, --camera-pose or --handeye");
-  CameraRequest r;
-  if (!a.view.empty()) r.view = parse_view(a.view);
-  if (!a.camera_pose.empty()) r.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
-  if (!a.handeye.empty()) {
-    const HandEyeFile he = read_hand_eye_file(a.handeye);
-    if (he.setup != Setup::display_on_robot)
-      throw InputError("--handeye " + a.handeye +
-                       ": a camera-on-robot calibration has no fixed camera to plan for");
-    r.T_base_camera = he.T_base_fixed;
-  }
-  if (!a.camera.empty()) r.camera = read_camera_file(a.camera);
-  if (!a.image_size.empty()) std::tie(r.width, r.height) = parse_image_size(a.image_size);
-  if (!a.robot.empty() && r.T_base_camera)
-    throw InputError(
-        "--robot turns the model to place it for the arm, away from a camera fixed "
-        "in the room: with --robot name a view (--view), or place the model "
-        "yourself (--position, --heading)");
-  return r;
-}
-
 int run_plan(const PlanArgs& a) {
   const PlanOptions o = plan_options(a);
   if (a.robot.empty() != a.mount.empty())
@@ -99,7 +68,7 @@ int run_plan(const PlanArgs& a) {
   const URArm* arm = a.robot.empty() ? nullptr : &ur_arm(a.robot);
   const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
   const LoadedModel loaded = load_model(a.model);
-  const std::optional<CameraRequest> camera = camera_request(a);
+  const std::optional<CameraRequest> camera = camera_request(a.camera, arm != nullptr);
   StageProgress bars;
   const PlanProgress progress = [&](const std::string& stage, double f) {
     bars.update("plan: " + stage, static_cast<std::size_t>(f * 1000), 1000);
@@ -133,8 +102,7 @@ int run_plan(const PlanArgs& a) {
     j["placement"] = placement;
     j["predicted_haze"] = predicted.haze;
     j["predicted_silhouette_iou"] = predicted.silhouette_iou;
-    print_json(j);
-    return 0;
+    return print_json(j);
   }
   std::cout << plan_summary_text(plan) << "predicted haze " << predicted.haze
             << " of the model's light (contour mode)\nwrote " << a.out
@@ -192,11 +160,13 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_option("--extend-angle", a->o.backbone.extend_angle_deg,
                   "unused branches within this of the OBB axis extend the backbone, degrees")
       ->check(in_range(0, 90));
-  cmd->add_option("--view", a->view, "plan for this camera: front, three-quarter, side or top");
-  cmd->add_option("--camera-pose", a->camera_pose, "plan for a camera here: x,y,z mm,rx,ry,rz rad");
-  cmd->add_option("--handeye", a->handeye, "plan for the calibrated camera of handeye.json");
-  cmd->add_option("--camera", a->camera, "that camera's lens: camera.json");
-  cmd->add_option("--image-size", a->image_size, "or a full-frame camera's image, WxH (50 mm)");
+  cmd->add_option("--view", a->camera.view,
+                  "plan for this camera: front, three-quarter, side, top");
+  cmd->add_option("--camera-pose", a->camera.pose, "plan for a camera here: x,y,z mm,rx,ry,rz rad");
+  cmd->add_option("--handeye", a->camera.handeye, "plan for the calibrated camera of handeye.json");
+  cmd->add_option("--camera", a->camera.lens, "that camera's lens: camera.json");
+  cmd->add_option("--image-size", a->camera.image_size,
+                  "or a full-frame camera's image, WxH (50 mm)");
   cmd->add_option("--max-view-angle", a->max_view_angle_deg,
                   "the display must face that camera within this, degrees")
       ->check(in_range(1, 89));

@@ -30,6 +30,7 @@ Preview run_preview(const PreviewArgs& a) {
   if (!a.view.empty()) o.view = parse_view(a.view);
   o.frame = a.frame.options();
   o.uniform_brightness = a.frame.uniform;
+  o.view_compensation = a.frame.compensation();
   o.latency = std::chrono::duration<double, std::milli>(a.latency_ms);
   if (!a.calib_error.empty()) {
     const std::vector<double> e = parse_numbers(a.calib_error, 2, "--calib-error", "DEG,MM");

@@ -42,11 +42,9 @@ int run_record(const RecordArgs& a) {
   nlohmann::json j = rtde_stream_json(*client, samples);
   j["requested_hz"] = a.frequency;
   j["out"] = a.out;
-  if (a.json)
-    print_json(j);
-  else
-    std::printf("recorded %zu poses at %g Hz (controller %s) to %s\n", samples.size(),
-                j["measured_hz"].get<double>(), client->version().text().c_str(), a.out.c_str());
+  if (a.json) return print_json(j);
+  std::printf("recorded %zu poses at %g Hz (controller %s) to %s\n", samples.size(),
+              j["measured_hz"].get<double>(), client->version().text().c_str(), a.out.c_str());
   return 0;
 }
 
@@ -71,21 +69,16 @@ int run_run(RunArgs a) {
   if (!a.plan.empty()) {
     // How the arm followed the plan (light painting: the recorded TCP is the display).
     const PlanFile plan = read_plan(a.plan);
-    double lit_start = 0, lit_end = 0;
-    lit_range(plan.stations, lit_start, lit_end);
-    if (const auto f = follow_figures(samples, display_path(plan.stations, plan.T_base_model),
-                                      lit_start, lit_end, plan.speed_m_s))
+    if (const auto f = follow_stations(samples, plan.stations, plan.T_base_model, plan.speed_m_s))
       j["follow"] = follow_json(*f);
   }
   j["requested_hz"] = a.frequency;
   j["lit_samples"] = lit;
   j["lit_duration_s"] = static_cast<double>(lit) / std::max(1.0, client->actual_frequency());
   j["out"] = a.out;
-  if (a.json)
-    print_json(j);
-  else
-    std::printf("sweep done: %zu poses (%zu lit) at %g Hz%s\n", samples.size(), lit,
-                j["measured_hz"].get<double>(), a.out.empty() ? "" : (" to " + a.out).c_str());
+  if (a.json) return print_json(j);
+  std::printf("sweep done: %zu poses (%zu lit) at %g Hz%s\n", samples.size(), lit,
+              j["measured_hz"].get<double>(), a.out.empty() ? "" : (" to " + a.out).c_str());
   return 0;
 }
 

@@ -359,6 +359,16 @@ CameraCalibration calibrate_camera_from_images(
   return calibrate_camera(views, board, width, height, options);
 }
 
+std::string pattern_text(const Pattern& p, const std::string& board_json) {
+  return format_text(
+      "%d x %d inner corners, squares of %d px = %.4f mm (%.4f mm across rows)\n"
+      "first inner corner at pixel (%d, %d), at (%.4f, %.4f) mm in the display frame\n"
+      "show it full screen, without scaling; put this in samples.json:\n  \"board\": %s\n",
+      p.board.cols, p.board.rows, p.square_px, p.board.square_m * 1000, p.square_y_m * 1000,
+      p.first_corner_px.x(), p.first_corner_px.y(), p.board.origin_display_m->x() * 1000,
+      p.board.origin_display_m->y() * 1000, board_json.c_str());
+}
+
 std::string pattern_to_json(const Pattern& p, const DisplaySpec& d) {
   const json origin = {p.board.origin_display_m->x() * 1000, p.board.origin_display_m->y() * 1000};
   const json j = {{"display", d.name},

@@ -3,9 +3,43 @@
 #include <cmath>
 #include <numbers>
 
+#include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/parse.hpp"
 
 namespace lightpaint {
+
+std::optional<CameraRequest> camera_request(const CameraFlags& a, bool for_arm) {
+  if (a.view.empty() && a.pose.empty() && a.handeye.empty()) {
+    if (!a.lens.empty() || !a.image_size.empty())
+      throw InputError(
+          "--camera and --image-size are the lens of the camera the plan is for: "
+          "give where it stands too (--view, --camera-pose or --handeye)");
+    return std::nullopt;
+  }
+  if (!a.view.empty() + !a.pose.empty() + !a.handeye.empty() > 1)
+    throw InputError("give the camera one way: --view, --camera-pose or --handeye");
+  CameraRequest r;
+  if (!a.view.empty()) r.view = parse_view(a.view);
+  if (!a.pose.empty()) r.T_base_camera = parse_pose_mm(a.pose, "--camera-pose");
+  if (!a.handeye.empty()) {
+    const HandEyeFile he = read_hand_eye_file(a.handeye);
+    if (he.setup != Setup::display_on_robot)
+      throw InputError("--handeye " + a.handeye +
+                       ": a camera-on-robot calibration has no fixed camera to plan for");
+    r.T_base_camera = he.T_base_fixed;
+  }
+  if (!a.lens.empty()) r.camera = read_camera_file(a.lens);
+  if (!a.lens.empty() && !a.image_size.empty())
+    throw InputError("--image-size: the image size comes from " + a.lens + "; leave it out");
+  if (!a.image_size.empty()) std::tie(r.width, r.height) = parse_image_size(a.image_size);
+  if (for_arm && r.T_base_camera)
+    throw InputError(
+        "--robot turns the model to place it for the arm, away from a camera fixed "
+        "in the room: with --robot name a view (--view), or place the model "
+        "yourself (--position, --heading)");
+  return r;
+}
 
 PinholeCamera request_lens(const CameraRequest& r) {
   if (!r.camera) return full_frame_camera(r.width, r.height, r.focal_mm);

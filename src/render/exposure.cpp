@@ -482,7 +482,8 @@ class PaintedLight {
 
   /// A lit display pixel at p_true (model frame) meant for p_meant, of this intensity, which
   /// put this much energy into the scene, of which the camera received `received` (up to a
-  /// constant: energy x falloff / distance²).
+  /// constant and the distance: energy x falloff(θ) x cos θ, the display pixel's luminance
+  /// towards the camera times its area as the camera sees it).
   void add(const Vec3d& p_true, const Vec3d& p_meant, double intensity, double energy,
            double received) {
     lit_cells_.set(p_true);
@@ -623,9 +624,10 @@ void expose_frame(const Frame& frame, const Exposed& ef, const Pose& T_camera_di
     if (!(intensity > 0)) continue;
     const Vec3d pc = in_camera.at(x, y);
     const double energy = intensity * lm.white_nits * lm.A_pix * ef.dt;
-    const double d2 = pc.squaredNorm();
+    const double d = pc.norm();
+    const double cos_theta = d > 0 ? r3.dot(pc) / d : 0;
     painted.add(truly.at(x, y), meant.at(x, y), intensity, energy,
-                d2 > 0 ? energy * lm.falloff(r3.dot(pc) / std::sqrt(d2)) / d2 : 0);
+                cos_theta > 0 ? energy * lm.falloff(cos_theta) * cos_theta : 0);
     splat(camera, lm, pc, r3, rgb, ef.dt, light);
   }
 }

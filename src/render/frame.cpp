@@ -125,16 +125,17 @@ double spacing_at(const Pose& T, const Pose& prev, const Pose& nxt, const Vec2d&
   return 0.5 * (height_to(nxt, p, n) - height_to(prev, p, n));
 }
 
-// What the light of a display point at p (model frame) on the display at T is worth to the
-// camera at c, per unit of painted surface: falloff(θ) / (spacing · d²) (ViewCompensation).
+// What the light of a display point at p (model frame) on the display at T is worth in the
+// camera at c's photo, per unit of painted surface: falloff(θ) cos θ / spacing
+// (ViewCompensation).
 double view_worth(const DisplayModel& display, const Pose& T, const Vec3d& p, const Vec3d& c,
                   double spacing, double* angle = nullptr) {
   const Vec3d v = p - c;  // light leaves the screen towards -z: from the camera, along +z
-  const double d2 = v.squaredNorm();
-  const double cos_theta = d2 > 0 ? T.linear().col(2).dot(v) / std::sqrt(d2) : 0;
+  const double d = v.norm();
+  const double cos_theta = d > 0 ? T.linear().col(2).dot(v) / d : 0;
   if (angle) *angle = std::acos(std::clamp(cos_theta, -1.0, 1.0));
   const double f = display.falloff(cos_theta);
-  return spacing > 0 && d2 > 0 ? f / (spacing * d2) : 0;
+  return spacing > 0 && cos_theta > 0 ? f * cos_theta / spacing : 0;
 }
 
 // How a frame's pixels are dimmed: by the local spacing over the uniform reference, or by the

@@ -6,6 +6,7 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/parse.hpp"
+#include "lightpaint/robot/sweep.hpp"
 #include "lightpaint/robot/urscript.hpp"
 
 namespace lightpaint {
@@ -80,6 +81,15 @@ std::optional<FollowFigures> follow_figures(const std::vector<rtde::RobotState>&
   // A dry run says nothing lit: its lit part is then the path's, by arc length.
   return compare_to_path(path, t, T, lit_start_m, lit_end_m, requested_speed_m_s,
                          any ? &lit : nullptr);
+}
+
+std::optional<FollowFigures> follow_stations(const std::vector<rtde::RobotState>& samples,
+                                             const std::vector<Station>& stations,
+                                             const Pose& T_base_model, double speed_m_s) {
+  double lit_start = 0, lit_end = 0;
+  lit_range(stations, lit_start, lit_end);
+  return follow_figures(samples, display_path(stations, T_base_model), lit_start, lit_end,
+                        speed_m_s);
 }
 
 }  // namespace lightpaint

@@ -321,6 +321,71 @@ TEST(CliPlan, bad_input_exits_with_status_2_and_writes_nothing) {
   fs::remove_all(dir);
 }
 
+TEST(CliPlan, a_plan_for_a_camera_is_previewed_and_drawn_for_it) {
+  const fs::path dir = temp_dir("plancamera");
+  const std::string plan = (dir / "plan.json").string();
+  const Result r = run("plan " + kTriceratops + " --speed 30 --view side --image-size 480x270 " +
+                       "--out " + plan + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["camera"], "side");
+  EXPECT_LE(j["max_view_angle_deg"].get<double>(), 60.0 + 1e-6);
+  EXPECT_EQ(j["beyond_view_fraction"], 0.0);
+  EXPECT_TRUE(j["gamma_camera_free"].is_number());
+  EXPECT_TRUE(j["predicted_haze"].is_number());
+  const Result p = run("preview " + plan + " --out " + (dir / "photo.png").string() + " --json");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto pj = nlohmann::json::parse(p.out);
+  EXPECT_EQ(pj["view"], "plan camera (side)");
+  EXPECT_EQ(pj["view_compensation"], true);
+  EXPECT_EQ(pj["image_size"][0], 480);
+  EXPECT_GT(pj["silhouette_iou"].get<double>(), 0.95);
+  const Result off = run("preview " + plan + " --compensate off --out " +
+                         (dir / "photo.png").string() + " --json");
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_EQ(nlohmann::json::parse(off.out)["view_compensation"], false);
+  const Result f =
+      run("frames " + plan + " --stations 40:41 --out " + (dir / "f").string() + " --json");
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_EQ(nlohmann::json::parse(f.out)["view_compensation"], true);
+  fs::remove_all(dir);
+}
+
+TEST(CliPlan, a_camera_given_wrong_exits_2_with_what_to_change) {
+  const fs::path dir = temp_dir("plancamerabad");
+  const std::string out = (dir / "plan.json").string();
+  const std::string plan = "plan " + kTriceratops + " --speed 30 --out " + out + " ";
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {plan + "--view sideways", "unknown view"},
+      {plan + "--view top --camera-pose 0,0,0,0,0,0", "one way"},
+      {plan + "--image-size 640x480", "give where it stands too"},
+      {plan + "--max-view-angle 95 --view top", "--max-view-angle"},
+      {plan + "--camera-pose 600,0,300,0,0,0", "inside the model"},
+      {plan + "--camera-pose 1,2,3", "--camera-pose"},
+      // 0.5 m before the model's centre along the base's x, looking away from it.
+      {plan + "--camera-pose 100,0,300,0,-1.5708,0", "does not see the model"},
+      {plan + "--handeye /no/such/handeye.json", "handeye.json"},
+      {plan + "--view top --camera /no/such/camera.json", "camera.json"},
+      {plan + "--camera-pose 100,0,300,0,1.5708,0 --robot ur10e --mount 0,0,40,0,0,0",
+       "--robot turns the model"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  // Compensation asked of a plan made without a camera.
+  ASSERT_EQ(run(plan).code, 0);
+  const Result f = run("frames " + out + " --compensate on --out " + (dir / "f").string());
+  EXPECT_EQ(f.code, 2);
+  EXPECT_NE(f.err.find("view compensation needs the camera"), std::string::npos) << f.err;
+  fs::remove_all(dir);
+}
+
 TEST(CliCalibrate, pattern_reports_whole_pixel_squares_and_their_size) {
   const fs::path dir = temp_dir("pattern");
   const Result r = run("calibrate pattern --display ipad-pro-12.9 --out " +

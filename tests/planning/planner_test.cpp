@@ -435,5 +435,27 @@ TEST(PlanFile, bad_files_are_refused_with_the_field_named) {
   std::filesystem::remove(old);
 }
 
+TEST(PlanFile, a_bad_camera_is_refused_with_the_field_named) {
+  Plan p = plan_sweep(shapes::torus(80, 20, 32, 12), test_options());
+  p.camera = PlanCamera{};
+  p.view_angle_limit_deg = 60;
+  const nlohmann::json good = nlohmann::json::parse(plan_to_json(p, "m.off"));
+  nlohmann::json j = good;
+  j["camera"].erase("fx");
+  expect_bad_plan("camera-fx.json", j.dump(), "camera.fx");
+  j = good;
+  j["camera"]["T_base_camera"][0] = 3.0;
+  expect_bad_plan("camera-pose.json", j.dump(), "not a rigid transform");
+  j = good;
+  j["camera"]["width_px"] = 4;
+  expect_bad_plan("camera-size.json", j.dump(), "16 to 16384 pixels");
+  j = good;
+  j["camera"]["max_view_angle_limit_deg"] = 95;
+  expect_bad_plan("camera-angle.json", j.dump(), "between 0 and 90");
+  j = good;
+  j["camera"]["view"] = 7;
+  expect_bad_plan("camera-view.json", j.dump(), "camera.view is not a string");
+}
+
 }  // namespace
 }  // namespace lightpaint

@@ -35,6 +35,10 @@ CameraCalibration calibrate_camera_from_images(
 
 /// A display's chessboard pattern as `lightpaint calibrate pattern --json` prints it: the display
 /// (name, width_px, height_px), cols, rows, square_px, square_mm, square_y_mm, first_corner_px,
+/// The pattern for people: its corners and squares, where its first corner is, and how to show
+/// it, with `board_json` (the "board" entry of pattern_to_json) to put in samples.json.
+std::string pattern_text(const Pattern& pattern, const std::string& board_json);
+
 /// origin_display_mm, and the `board` object samples.json takes.
 std::string pattern_to_json(const Pattern& pattern, const DisplaySpec& display);
 

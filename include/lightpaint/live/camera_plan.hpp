@@ -23,6 +23,19 @@ struct CameraRequest {
   double focal_mm = 50;
 };
 
+/// The camera as `lightpaint plan` is told of it, each empty when not given: where it stands (a
+/// named view, a pose "x,y,z,rx,ry,rz" in mm and rad, or handeye.json's fixed camera) and its
+/// lens (camera.json, or a full-frame camera's image size "WxH").
+struct CameraFlags {
+  std::string view, pose, handeye, lens, image_size;
+};
+
+/// The request of `flags`, or nothing when no place is given. Throws InputError for more than
+/// one place, a lens without a place, a bad value or file, a camera-on-robot calibration (it has
+/// no fixed camera), and a fixed pose for a plan that is then placed for an arm (the placement
+/// turns the model away from it: `for_arm`).
+std::optional<CameraRequest> camera_request(const CameraFlags& flags, bool for_arm = false);
+
 /// The pinhole (no distortion) of `request`'s lens. Throws InputError for a size or focal length
 /// out of range.
 PinholeCamera request_lens(const CameraRequest& request);

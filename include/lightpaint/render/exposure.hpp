@@ -91,7 +91,9 @@ struct ExposureFigures {
   /// of 1/32 of the model's size).
   double brightness_cv = 0;
   /// The same for the light the camera receives (the emitted light times the display's falloff
-  /// towards the camera, over the distance squared), over the cells the camera mostly sees.
+  /// towards the camera and the cosine of that angle: the display's luminance times its area as
+  /// the camera sees it), over the cells the camera mostly sees. The distance is left out: a
+  /// surface's brightness in the photo does not depend on it (docs/preview.md).
   double received_cv = 0;
   /// With view compensation: the share of the contours that clipped at full value (seen beyond
   /// the angle the gain was set for), the largest viewing angle, and the value the best-seen

@@ -43,15 +43,18 @@ class ModelView;
 
 /// View compensation (issue 17, docs/preview.md): each lit pixel's value is scaled so that the
 /// light a camera at `camera_m` receives per unit of model surface is the same everywhere. That
-/// light goes as the display's viewing-angle falloff(θ) (θ between the display's light side and
-/// the direction to the camera), over the distance squared, over the local sweep spacing (how
-/// densely the frames stack there): the value is gain · spacing · d² / falloff(θ), clamped to 1.
+/// light goes as the display's viewing-angle falloff(θ) times cos θ (θ between the display's
+/// light side and the direction to the camera: its luminance times its area as the camera sees
+/// it), over the local sweep spacing (how densely the frames stack there): the value is
+/// gain · spacing / (falloff(θ) cos θ), clamped to 1; in slab mode also evened over the surface's
+/// orientation to the display. Not over the distance: a surface's brightness in the photo does
+/// not depend on it.
 /// `gain` is set over a whole sweep (view_compensation()) so that the point that needs the most
 /// light and is seen within `max_angle_rad` gets the display's full value; points seen more
 /// obliquely clip at full value (reported as `clipped`).
 struct ViewCompensation {
   Vec3d camera_m = Vec3d::Zero();  ///< the camera's centre in the model frame
-  double gain = 0;                 ///< 1 / (m · m²); 0: off
+  double gain = 0;                 ///< 1 / m; 0: off
   double spacing_m = 0;  ///< the spacing used where a frame has no neighbours (the sweep's median)
   double max_angle_rad = 0;  ///< the viewing angle the gain was set for
   /// Over the probed contours (length-weighted): what clips, the largest viewing angle, and the

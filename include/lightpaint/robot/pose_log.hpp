@@ -35,5 +35,10 @@ void order_by_timestamp(std::vector<rtde::RobotState>& samples);
 std::optional<FollowFigures> follow_figures(const std::vector<rtde::RobotState>& samples,
                                             const ToolPath& path, double lit_start_m,
                                             double lit_end_m, double requested_speed_m_s);
+/// The same against a light painting's stations (the display's path, T_base_model its place),
+/// lit where they are lit.
+std::optional<FollowFigures> follow_stations(const std::vector<rtde::RobotState>& samples,
+                                             const std::vector<Station>& stations,
+                                             const Pose& T_base_model, double speed_m_s);
 
 }  // namespace lightpaint
