@@ -58,9 +58,11 @@ bench: build
 	/usr/bin/python3 tests/live/browser_test.py $(BUILD)/lightpaint data out/live-browser shoot
 	/usr/bin/python3 tests/live/browser_test.py $(BUILD)/lightpaint data out/live-photo photo
 
-# The README's simulated photos: every preview mode and imperfection on the demo's plan.
+# The README's simulated photos: every preview mode and imperfection on the demo's plan; and the
+# table of plans made for the camera (11 models x 4 views and the camera-free plan: 10 minutes).
 figures: demo
 	scripts/preview_figures.py $(BUILD)/lightpaint out/demo/plan.json docs/images
+	scripts/camera_figures.py $(BUILD)/lightpaint --out out/camera_figures.json --images docs/images
 
 # The library's test suite under AddressSanitizer and UndefinedBehaviorSanitizer. Built with clang
 # at -O1 -g1 (line tables): the build takes half the time of GCC's -O2 -g and the reports still

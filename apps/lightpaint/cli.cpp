@@ -75,6 +75,10 @@ FrameOptions FrameFlags::options() const {
   return o;
 }
 
+std::optional<bool> FrameFlags::compensation() const {
+  return compensate == "auto" ? std::nullopt : std::optional<bool>(compensate == "on");
+}
+
 void add_frame_flags(CLI::App* cmd, FrameFlags& f, const std::string& mode_help) {
   cmd->add_option("--color", f.color, "solid, texture or normal");
   cmd->add_option("--mode", f.mode, mode_help);

@@ -61,9 +61,7 @@ struct FrameFlags {
   bool uniform = false;
   std::string compensate = "auto";  ///< view compensation: auto (the plan's camera), on, off
   FrameOptions options() const;     ///< throws InputError for an unknown colour or mode
-  std::optional<bool> compensation() const {
-    return compensate == "auto" ? std::nullopt : std::optional<bool>(compensate == "on");
-  }
+  std::optional<bool> compensation() const;  ///< unset for auto
 };
 void add_frame_flags(CLI::App* cmd, FrameFlags& flags,
                      const std::string& mode_help = "contour or slab");

@@ -86,26 +86,18 @@ int run_plan(const PlanArgs& a) {
     placement = placement_json(h, arm->name, plan.heading_rad);
     placement["position_searched"] = !a.position_given;
   }
-  const std::string model_file = std::filesystem::absolute(a.model).string();
-  const ExposureFigures predicted =
-      predict_photo(plan_file_of(plan, model_file), scaled_model(loaded.mesh, plan.scale));
-  if (const std::string note = haze_note(predicted, plan.display.name); !note.empty())
-    plan.notes.push_back(note);
-  write_text_file(a.out, plan_to_json(plan, model_file));
-  if (!a.image.empty()) {
+  predict_for_plan(plan, loaded.mesh);
+  write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
+  if (!a.image.empty())
     write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
-  }
   if (a.json) {
     nlohmann::json j = plan_summary_json(plan);
     j["model"] = a.model;
     j["plan"] = a.out;
     j["placement"] = placement;
-    j["predicted_haze"] = predicted.haze;
-    j["predicted_silhouette_iou"] = predicted.silhouette_iou;
     return print_json(j);
   }
-  std::cout << plan_summary_text(plan) << "predicted haze " << predicted.haze
-            << " of the model's light (contour mode)\nwrote " << a.out
+  std::cout << plan_summary_text(plan) << "wrote " << a.out
             << (a.image.empty() ? "" : " and " + a.image) << " in " << plan.seconds << " s\n";
   return 0;
 }

@@ -4,6 +4,7 @@
 #include "cli.hpp"
 #include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/live/camera_plan.hpp"
 #include "lightpaint/live/photo.hpp"
 #include "lightpaint/robot/pose_log.hpp"
 #include "preview.hpp"
@@ -13,21 +14,14 @@ namespace lightpaint::cli {
 Preview run_preview(const PreviewArgs& a) {
   const PhotoFiles files{a.out, a.reference, a.compare, a.linear};
   check_photo_files(files);
-  if (!a.view.empty() && !a.camera_pose.empty())
-    throw InputError("give either --view or --camera-pose, not both");
   if (!a.frame_log.empty() && !std::filesystem::is_regular_file(a.frame_log))
     throw InputError("--frame-log " + a.frame_log + ": no such file");
   PhotoOptions o = a.photo;
-  if (!a.camera.empty()) {
-    o.camera = read_camera_file(a.camera);
-    if (!a.image_size.empty())
-      throw InputError("--image-size: the image size comes from " + a.camera +
-                       " (its intrinsics are for that size); leave --image-size out");
-  } else if (!a.image_size.empty()) {
-    std::tie(o.width, o.height) = parse_image_size(a.image_size);
-  }
-  if (!a.camera_pose.empty()) o.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
-  if (!a.view.empty()) o.view = parse_view(a.view);
+  const CameraRequest c = read_camera_flags({a.view, a.camera_pose, "", a.camera, a.image_size});
+  o.camera = c.camera;
+  o.width = c.width, o.height = c.height;
+  o.T_base_camera = c.T_base_camera;
+  o.view = c.view;
   o.frame = a.frame.options();
   o.uniform_brightness = a.frame.uniform;
   o.view_compensation = a.frame.compensation();

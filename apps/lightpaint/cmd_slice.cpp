@@ -28,13 +28,11 @@ int run_slice(const SliceArgs& args) {
   SlicerOptions options;
   options.method = parse_slice_method(args.method);
   options.octree_level = args.octree_level;
-  if (args.octree_level >= 0 && options.method != SliceMethod::octree) {
+  if (args.octree_level >= 0 && options.method != SliceMethod::octree)
     throw InputError("--octree-level goes with --method octree");
-  }
   const LoadedModel loaded = load_model(args.model);
-  if (args.colors && !loaded.mesh.has_texture()) {
+  if (args.colors && !loaded.mesh.has_texture())
     throw InputError("--colors needs a textured model; '" + args.model + "' has no texture");
-  }
   auto t0 = std::chrono::steady_clock::now();
   Slicer slicer(loaded.mesh, options);
   const double build_ms = ms_since(t0);

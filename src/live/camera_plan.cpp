@@ -9,16 +9,9 @@
 
 namespace lightpaint {
 
-std::optional<CameraRequest> camera_request(const CameraFlags& a, bool for_arm) {
-  if (a.view.empty() && a.pose.empty() && a.handeye.empty()) {
-    if (!a.lens.empty() || !a.image_size.empty())
-      throw InputError(
-          "--camera and --image-size are the lens of the camera the plan is for: "
-          "give where it stands too (--view, --camera-pose or --handeye)");
-    return std::nullopt;
-  }
+CameraRequest read_camera_flags(const CameraFlags& a) {
   if (!a.view.empty() + !a.pose.empty() + !a.handeye.empty() > 1)
-    throw InputError("give the camera one way: --view, --camera-pose or --handeye");
+    throw InputError("give the camera one way (--view, --camera-pose or --handeye), not both");
   CameraRequest r;
   if (!a.view.empty()) r.view = parse_view(a.view);
   if (!a.pose.empty()) r.T_base_camera = parse_pose_mm(a.pose, "--camera-pose");
@@ -29,10 +22,23 @@ std::optional<CameraRequest> camera_request(const CameraFlags& a, bool for_arm) 
                        ": a camera-on-robot calibration has no fixed camera to plan for");
     r.T_base_camera = he.T_base_fixed;
   }
-  if (!a.lens.empty()) r.camera = read_camera_file(a.lens);
   if (!a.lens.empty() && !a.image_size.empty())
-    throw InputError("--image-size: the image size comes from " + a.lens + "; leave it out");
+    throw InputError("--image-size: the image size comes from " + a.lens +
+                     " (its intrinsics are for that size); leave --image-size out");
+  if (!a.lens.empty()) r.camera = read_camera_file(a.lens);
   if (!a.image_size.empty()) std::tie(r.width, r.height) = parse_image_size(a.image_size);
+  return r;
+}
+
+std::optional<CameraRequest> camera_request(const CameraFlags& a, bool for_arm) {
+  if (a.view.empty() && a.pose.empty() && a.handeye.empty()) {
+    if (!a.lens.empty() || !a.image_size.empty())
+      throw InputError(
+          "--camera and --image-size are the lens of the camera the plan is for: "
+          "give where it stands too (--view, --camera-pose or --handeye)");
+    return std::nullopt;
+  }
+  CameraRequest r = read_camera_flags(a);
   if (for_arm && r.T_base_camera)
     throw InputError(
         "--robot turns the model to place it for the arm, away from a camera fixed "

@@ -175,6 +175,15 @@ std::string haze_note(const ExposureFigures& predicted, const std::string& displ
       predicted.haze, display_name.c_str());
 }
 
+void predict_for_plan(Plan& plan, const Mesh& model) {
+  const ExposureFigures f =
+      predict_photo(plan_file_of(plan, "(in memory)"), scaled_model(model, plan.scale));
+  plan.predicted_haze = f.haze;
+  plan.predicted_silhouette_iou = f.silhouette_iou;
+  if (const std::string note = haze_note(f, plan.display.name); !note.empty())
+    plan.notes.push_back(note);
+}
+
 nlohmann::json photo_json(const Photo& photo, const PhotoOptions& o) {
   const ExposureFigures& f = photo.figures;
   const ShownSweep& shown = photo.shown;

@@ -111,10 +111,12 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
       {"needed_display_fraction", p.needed_display_fraction},
       {"largest_size_mm", p.largest_size_m * kMm},
       {"content_extent_mm", {p.content_extent_m.x() * kMm, p.content_extent_m.y() * kMm}}};
-  j["evaluation"] = {{"gamma", p.gamma},
-                     {"display_area_curved_mm2", p.display_area_curved_m2 * kMm * kMm},
-                     {"display_area_linear_mm2", p.display_area_linear_m2 * kMm * kMm},
-                     {"obb_face_area_mm2", p.obb_face_area_m2 * kMm * kMm}};
+  j["evaluation"] = {
+      {"gamma", p.gamma},
+      {"display_area_curved_mm2", p.display_area_curved_m2 * kMm * kMm},
+      {"display_area_linear_mm2", p.display_area_linear_m2 * kMm * kMm},
+      {"obb_face_area_mm2", p.obb_face_area_m2 * kMm * kMm},
+      {"predicted_haze", std::isfinite(p.predicted_haze) ? json(p.predicted_haze) : json(nullptr)}};
   j["skeleton"] = {{"points", p.skeleton.points.size()},
                    {"branches", p.branches.branches.size()},
                    {"cycle_breaks", p.branches.cycle_breaks.size()},
@@ -330,6 +332,8 @@ json plan_summary_json(const Plan& p) {
           {"max_view_angle_deg", p.camera ? json(p.max_view_angle_deg) : json(nullptr)},
           {"beyond_view_fraction", p.camera ? json(p.beyond_view_fraction) : json(nullptr)},
           {"gamma_camera_free", finite_or_null(p.gamma_camera_free)},
+          {"predicted_haze", finite_or_null(p.predicted_haze)},
+          {"predicted_silhouette_iou", finite_or_null(p.predicted_silhouette_iou)},
           {"notes", p.notes},
           {"skeleton_seconds", p.skeleton_seconds},
           {"seconds", p.seconds}};
@@ -358,6 +362,10 @@ std::string plan_summary_text(const Plan& plan) {
           << " planned without the camera";
     out << "\n";
   }
+  if (std::isfinite(plan.predicted_haze))
+    out << "predicted photo (contour mode, as the live display draws by default): haze "
+        << plan.predicted_haze << " of the model's light, silhouette IoU "
+        << plan.predicted_silhouette_iou << "\n";
   for (const std::string& n : plan.notes) out << "note: " << n << "\n";
   return out.str();
 }

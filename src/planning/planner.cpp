@@ -504,12 +504,13 @@ void cross_sections(const SweepInputs& in, Slicer& slicer, bool report, Sweep& s
 // With a camera: how the lit content is seen. A content point p of the station with tangent t
 // (the display's z; its light leaves towards -z) is seen at the angle whose cosine is
 // t . (p - c) / |p - c|. Over a convex cross-section the largest angle is on its outline, so the
-// hull's points stand for it.
-void view_angles(const SweepInputs& in, Sweep& sw) {
+// hull's points stand for it. Quick evaluations keep a degree's margin: their stations are
+// sparse, and the frames between them may turn a little further.
+void view_angles(const SweepInputs& in, double margin_rad, Sweep& sw) {
   sw.view_excess = sw.view_beyond = sw.view_max_angle = 0;
   if (!in.options->camera_model_m) return;
   const Vec3d& c = *in.options->camera_model_m;
-  const double limit = in.options->max_view_angle_rad;
+  const double limit = in.options->max_view_angle_rad - margin_rad;
   std::size_t n = 0, beyond = 0;
   double excess = 0;
   for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
@@ -747,7 +748,7 @@ Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int co
   // A_c of this path (the twist and the display's centre are chosen for the winner only).
   sw.area = min_rect_area(swept_hull(sw, 0.0));
   check_folds(*in.options, sw);
-  view_angles(in, sw);
+  view_angles(in, full ? 0.0 : kPi / 180, sw);
   return sw;
 }
 

@@ -123,9 +123,8 @@ TEST(ViewCompensation, refuses_an_angle_out_of_range_and_a_sweep_without_light) 
   const Scene s = two_cubes(0);
   EXPECT_THROW(view_compensation(s.mesh, small_display(), s.stations, Vec3d::Zero(), 0),
                InputError);
-  EXPECT_THROW(
-      view_compensation(s.mesh, small_display(), s.stations, Vec3d::Zero(), 90 * kDeg),
-      InputError);
+  EXPECT_THROW(view_compensation(s.mesh, small_display(), s.stations, Vec3d::Zero(), 90 * kDeg),
+               InputError);
   std::vector<Station> dark = s.stations;
   for (Station& st : dark) st.lit = false;
   EXPECT_THROW(view_compensation(s.mesh, small_display(), dark, Vec3d::Zero(), 60 * kDeg),

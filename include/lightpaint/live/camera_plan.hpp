@@ -30,6 +30,12 @@ struct CameraFlags {
   std::string view, pose, handeye, lens, image_size;
 };
 
+/// The camera of `flags`, its place and lens as far as given (the preview's: without a place,
+/// the plan's camera or a named view). Throws InputError for more than one place ("give the
+/// camera one way, not both"), a lens given twice (camera.json and a size), a bad value or file,
+/// and a camera-on-robot calibration (it has no fixed camera).
+CameraRequest read_camera_flags(const CameraFlags& flags);
+
 /// The request of `flags`, or nothing when no place is given. Throws InputError for more than
 /// one place, a lens without a place, a bad value or file, a camera-on-robot calibration (it has
 /// no fixed camera), and a fixed pose for a plan that is then placed for an arm (the placement

@@ -81,6 +81,10 @@ ExposureFigures predict_photo(const PlanFile& plan, const Mesh& model);
 /// empty.
 std::string haze_note(const ExposureFigures& predicted, const std::string& display_name);
 
+/// predict_photo() for `plan` of `model` (the model file's coordinates, as plan_sweep took it):
+/// sets plan.predicted_haze and predicted_silhouette_iou, and adds the haze note when it has one.
+void predict_for_plan(Plan& plan, const Mesh& model);
+
 /// The images a preview writes, each when named (.png, atomically): the photo, the shaded
 /// reference render, both side by side, and the photo in linear light (16-bit; options.linear
 /// must be set for it).

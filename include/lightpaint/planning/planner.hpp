@@ -140,6 +140,10 @@ struct Plan {
   double max_view_angle_deg = 0, beyond_view_fraction = 0;
   /// γ of the same model planned without the camera (NaN when not planned).
   double gamma_camera_free = std::numeric_limits<double>::quiet_NaN();
+  /// The photo as predicted (live/photo.hpp's predict_for_plan; NaN until then): the display's
+  /// black glow over the model's light, and the silhouette's IoU, in contour mode.
+  double predicted_haze = std::numeric_limits<double>::quiet_NaN();
+  double predicted_silhouette_iou = std::numeric_limits<double>::quiet_NaN();
 
   std::vector<std::string> notes;  ///< what was done on the way (proxy, smoothing), for the user
   double seconds = 0;
