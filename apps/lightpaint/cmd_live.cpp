@@ -179,6 +179,7 @@ nlohmann::json preview_shown(const ShootArgs& s, const LiveSession& su, const Sh
   pa.out = (dir / "shown.png").string();
   pa.frame_log = (dir / "frames.csv").string();
   pa.frame = a.frame;
+  pa.frame.compensate = su.scene.frame.view.on() ? "on" : "off";  // as the frames were drawn
   pa.camera = s.camera;
   pa.image_size = s.image_size;
   if (su.T_base_camera && s.view.empty())

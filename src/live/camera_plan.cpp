@@ -121,9 +121,9 @@ Plan plan_for_camera(const Mesh& model, PlanOptions o, const CameraRequest& r,
         std::to_string(plan.beyond_view_fraction * 100) + "% of the content's outline is seen " +
         "beyond " + std::to_string(o.max_view_angle_rad / kDeg) + " degrees (up to " +
         std::to_string(plan.max_view_angle_deg) +
-        "): it will be dim in the photo. Choose another view, a camera farther away, or a "
-        "display with wider viewing angles (an OLED preset: ipad-pro-13), or raise "
-        "--max-view-angle");
+        "): it will be dim in the photo. Choose another view, a camera farther away, a straight "
+        "path (--degree 1), a display with wider viewing angles (an OLED preset: ipad-pro-13), "
+        "or raise --max-view-angle");
   }
   return plan;
 }

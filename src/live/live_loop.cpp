@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/parse.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/live/wire.hpp"
 #include "lightpaint/render/model_view.hpp"
@@ -592,16 +593,27 @@ std::vector<FrameRecord> read_frame_log(const std::string& path) {
 
 FrameOptions plan_frame_options(const PlanFile& plan, const Mesh& model,
                                 const DisplayModel& display, FrameOptions frame,
-                                bool uniform_brightness, std::optional<bool> compensate) {
-  if (compensate.value_or(plan.camera.has_value())) {
-    if (!plan.camera)
+                                bool uniform_brightness, std::optional<bool> compensate,
+                                const std::optional<Pose>& T_base_camera) {
+  std::optional<Pose> camera = T_base_camera;
+  if (!camera && plan.camera) camera = plan.camera->camera.T_base_camera;
+  if (compensate.value_or(camera.has_value())) {
+    if (!camera)
       throw InputError(
           "view compensation needs the camera: the plan was made without one (plan it with "
-          "--view or --camera-pose), or leave compensation off");
-    const Vec3d camera_m =
-        plan.T_base_model.inverse() * plan.camera->camera.T_base_camera.translation();
-    frame.view = view_compensation(model, display, plan.stations, camera_m,
-                                   plan.camera->max_view_angle_deg * std::numbers::pi / 180);
+          "--view or --camera-pose) and no calibrated camera was given, or leave compensation "
+          "off");
+    const Vec3d camera_m = plan.T_base_model.inverse() * camera->translation();
+    const double limit_deg = plan.camera ? plan.camera->max_view_angle_deg : 60;
+    try {
+      frame.view = view_compensation(model, display, plan.stations, camera_m,
+                                     limit_deg * std::numbers::pi / 180);
+    } catch (const InputError& e) {
+      throw InputError(std::string("view compensation for the camera at ") + pose_mm_text(*camera) +
+                       ": " + e.what() +
+                       " (the plan was made for another camera, or none): plan for this camera "
+                       "(plan --handeye handeye.json or --camera-pose), or --compensate off");
+    }
   } else if (uniform_brightness) {
     frame.uniform_spacing_m = uniform_reference(model, display, plan.stations, frame);
   }
@@ -609,15 +621,16 @@ FrameOptions plan_frame_options(const PlanFile& plan, const Mesh& model,
 }
 
 LiveScene plan_scene(const PlanFile& plan, const Mesh& model, const FrameOptions& frame,
-                     bool uniform_brightness, std::optional<bool> compensate) {
+                     bool uniform_brightness, std::optional<bool> compensate,
+                     const std::optional<Pose>& T_base_camera) {
   LiveScene scene;
   scene.model = &model;
   scene.display = display_model(plan.display.name);
   scene.display.spec = plan.display;
   scene.stations = plan.stations;
   scene.T_base_model = plan.T_base_model;
-  scene.frame =
-      plan_frame_options(plan, model, scene.display, frame, uniform_brightness, compensate);
+  scene.frame = plan_frame_options(plan, model, scene.display, frame, uniform_brightness,
+                                   compensate, T_base_camera);
   return scene;
 }
 

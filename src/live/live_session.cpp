@@ -28,7 +28,7 @@ std::unique_ptr<LiveSession> open_live_session(const LiveSessionOptions& o) {
   su->loaded = load_model(su->plan.model_file);
   Mesh& model = su->loaded.mesh;
   for (Vec3d& p : model.positions) p *= su->plan.scale;
-  su->scene = plan_scene(su->plan, model, o.frame, o.uniform_brightness, o.view_compensation);
+  std::optional<LiveScene::Kinetic> kinetic;
   if (!o.handeye.empty()) {
     const HandEyeFile he = read_hand_eye_file(o.handeye);
     if (he.setup == Setup::camera_on_robot) {
@@ -36,13 +36,17 @@ std::unique_ptr<LiveSession> open_live_session(const LiveSessionOptions& o) {
         throw InputError("kinetic photography (" + o.handeye.string() +
                          " is camera-on-robot): give --camera-pose, where the camera of the "
                          "equivalent light painting would be, as for lightpaint program");
-      su->scene.kinetic = LiveScene::Kinetic{he.T_base_fixed, *o.T_base_camera_virtual};
+      kinetic = LiveScene::Kinetic{he.T_base_fixed, *o.T_base_camera_virtual};
     } else {
       su->T_base_camera = he.T_base_fixed;
     }
   } else if (o.T_base_camera_virtual) {
     throw InputError("--camera-pose is for kinetic photography, with a camera-on-robot --handeye");
   }
+  // View-compensated for the calibrated camera, else the plan's (live_loop.hpp).
+  su->scene = plan_scene(su->plan, model, o.frame, o.uniform_brightness, o.view_compensation,
+                         su->T_base_camera);
+  su->scene.kinetic = kinetic;
   su->loop.emplace(su->scene);
   switch (o.display) {
     case LiveDisplayKind::web: {
@@ -77,7 +81,8 @@ bool LiveSession::wait_for_display(Seconds timeout, const std::atomic<bool>& sto
 
 nlohmann::json LiveSession::describe_json() const {
   nlohmann::json j = {{"display", sink->describe()},
-                      {"mode", scene.kinetic ? "kinetic" : "light_painting"}};
+                      {"mode", scene.kinetic ? "kinetic" : "light_painting"},
+                      {"view_compensation", scene.frame.view.on()}};
   if (window) j["window"] = window_json(window->figures());
   return j;
 }

@@ -10,6 +10,7 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/live/camera_plan.hpp"
+#include "lightpaint/live/live_loop.hpp"
 #include "lightpaint/live/photo.hpp"
 #include "lightpaint/live/plan_frames.hpp"
 #include "lightpaint/planning/plan_file.hpp"
@@ -174,6 +175,38 @@ TEST(CameraPlan, the_preview_and_the_frames_use_the_plans_camera) {
   no_camera.camera.reset();
   fo.view_compensation = true;
   EXPECT_THROW(PlanFrames(no_camera, model, fo), InputError);
+}
+
+TEST(CameraPlan, the_live_frames_compensate_for_a_calibrated_camera) {
+  // A plan made without a camera, shot with a calibrated one (live --handeye): its frames are
+  // compensated for where that camera stands; without either, they are not.
+  const Mesh ball = shapes::uv_sphere(0.1, 24, 48);
+  const Plan plan = plan_sweep(ball, quick());
+  const PlanFile file = plan_file_of(plan, "ball.off");
+  const Mesh model = scaled_model(ball, plan.scale);
+  // The display runs towards the robot's base (-x), its light side facing +x: the camera stands
+  // 0.5 m beyond the ball, looking back at it along -x.
+  Pose T_base_camera = Pose::Identity();
+  T_base_camera.linear() << 0, 0, -1, 1, 0, 0, 0, -1, 0;
+  T_base_camera.translation() = Vec3d(1.1, 0, 0.3);
+  const LiveScene plain = plan_scene(file, model);
+  EXPECT_FALSE(plain.frame.view.on());
+  const LiveScene calibrated = plan_scene(file, model, {}, false, {}, T_base_camera);
+  ASSERT_TRUE(calibrated.frame.view.on());
+  EXPECT_TRUE(calibrated.frame.view.camera_m.isApprox(
+      plan.T_base_model.inverse() * T_base_camera.translation(), 1e-12));
+  EXPECT_FALSE(plan_scene(file, model, {}, false, false, T_base_camera).frame.view.on());
+  EXPECT_THROW(plan_scene(file, model, {}, false, true), InputError);
+  // A camera on the base's side sees only the display's back: refused, with what to do.
+  Pose behind = T_base_camera;
+  behind.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  behind.translation() = Vec3d(0.1, 0, 0.3);
+  try {
+    plan_scene(file, model, {}, false, {}, behind);
+    ADD_FAILURE() << "compensated for a camera behind the display";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("plan for this camera"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CameraPlan, a_named_views_camera_moves_with_the_model) {

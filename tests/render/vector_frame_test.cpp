@@ -187,6 +187,54 @@ TEST(VectorFrame, uniform_brightness_dims_each_point_as_render_does) {
   }
 }
 
+TEST(VectorFrame, view_compensation_dims_each_point_as_render_does) {
+  // The plate cut along the display's x axis; the camera off to the side, so the line is seen
+  // from 30° at one end to 45° at the other: each point's value is gain s / (falloff(θ) cos θ).
+  Mesh plate;
+  plate.positions = {{-0.05, 0, -0.05}, {0.05, 0, -0.05}, {0.05, 0, 0.05}, {-0.05, 0, 0.05}};
+  plate.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const Pose prev = display_at(Vec3d(0, 0, 0.0098)), at = display_at(Vec3d(0, 0, 0.01)),
+             next = display_at(Vec3d(0, 0, 0.0102));
+  const DisplayModel display = display_model("ipad-pro-12.9");
+  const Vec3d camera(-0.3, 0.0, -0.35);
+  auto worth = [&](const Vec3d& p) {
+    const Vec3d v = (p - camera).normalized();
+    return display.falloff(v.z()) * v.z() / 0.0002;
+  };
+  FrameOptions o;
+  o.merge_runs = false;
+  o.view.camera_m = camera;
+  o.view.gain = std::min(worth(Vec3d(-0.05, 0, 0.01)), worth(Vec3d(0.05, 0, 0.01)));
+  o.view.spacing_m = 0.0002;
+  o.view.max_angle_rad = 1.2;
+  FrameRenderer renderer(plate, display, o);
+  VectorFrame v;
+  renderer.render_vector(at, v, &prev, &next);
+  ASSERT_GE(v.points.size(), 2u);
+  const DisplaySpec& d = renderer.display().spec;
+  auto at_px = [&](double x_px) {
+    return Vec3d((x_px - d.width_px / 2.0) * d.width_m / d.width_px, 0, 0.01);
+  };
+  for (std::size_t i = 0; i < v.points.size(); ++i)
+    EXPECT_NEAR(v.rgb[i][0], std::min(1.0, o.view.gain / worth(at_px(v.points[i].x()))), 0.01);
+  // render(): the pixels on the line's middle row, fully covered, carry the same values.
+  const Frame f = renderer.render(at, &prev, &next);
+  std::size_t checked = 0;
+  double lo = 1, hi = 0;
+  for (std::size_t k = 0; k < f.pixels.size(); ++k) {
+    const int x = static_cast<int>(f.pixels[k] % static_cast<std::uint32_t>(d.width_px));
+    const int y = static_cast<int>(f.pixels[k] / static_cast<std::uint32_t>(d.width_px));
+    const double half_px = 0.05 * d.width_px / d.width_m;  // the line's ends, less the caps
+    if (y != d.height_px / 2 || std::abs(x + 0.5 - d.width_px / 2.0) > half_px - 5) continue;
+    const double expected = std::min(1.0, o.view.gain / worth(at_px(x + 0.5)));
+    EXPECT_NEAR(f.rgb[k][0], expected, 0.01) << x;
+    lo = std::min(lo, expected), hi = std::max(hi, expected);
+    ++checked;
+  }
+  EXPECT_GT(checked, 500u);
+  EXPECT_LT(lo, 0.8 * hi);  // the compensation varies along the line
+}
+
 TEST(VectorFrame, a_plane_that_misses_the_model_sends_nothing) {
   FrameRenderer renderer(shapes::uv_sphere(0.05, 64, 32), display_model("ipad-pro-12.9"));
   VectorFrame v;

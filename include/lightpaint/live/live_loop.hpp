@@ -80,19 +80,22 @@ struct LiveScene {
   std::optional<Kinetic> kinetic;
 };
 
-/// `frame` as a plan's frames are drawn: view-compensated for the plan's camera when `compensate`
-/// (unset: when the plan was made for a camera: plan --view, --camera-pose), else with
-/// `uniform_brightness` dimmed by the local spacing against the plan's largest. Throws
-/// InputError for compensation asked of a plan made without a camera.
+/// `frame` as a plan's frames are drawn: view-compensated when `compensate` (unset: when the
+/// camera is known) for the camera at `T_base_camera` (a calibrated one: where it stands) or else
+/// the one the plan was made for (plan --view, --camera-pose), else with `uniform_brightness`
+/// dimmed by the local spacing against the plan's largest. Throws InputError for compensation
+/// asked without a camera.
 FrameOptions plan_frame_options(const PlanFile& plan, const Mesh& model,
                                 const DisplayModel& display, FrameOptions frame,
-                                bool uniform_brightness, std::optional<bool> compensate = {});
+                                bool uniform_brightness, std::optional<bool> compensate = {},
+                                const std::optional<Pose>& T_base_camera = {});
 
 /// The scene of a plan: its model (`model`, in metres: the file's coordinates times plan.scale,
 /// which must outlive the scene), display, stations and placement, drawn with `frame` as
 /// plan_frame_options() sets it.
 LiveScene plan_scene(const PlanFile& plan, const Mesh& model, const FrameOptions& frame = {},
-                     bool uniform_brightness = false, std::optional<bool> compensate = {});
+                     bool uniform_brightness = false, std::optional<bool> compensate = {},
+                     const std::optional<Pose>& T_base_camera = {});
 
 struct LiveOptions {
   /// From the moment a frame is ready to the moment it is lit (transport, the page, scan-out):
