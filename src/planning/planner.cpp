@@ -840,6 +840,13 @@ std::vector<std::size_t> optimiser_starts(const Candidates& c) {
   return starts;
 }
 
+// A path's cost for people: its display area, or that it shows content beyond the viewing-angle
+// limit (path_cost).
+std::string cost_text(double cost) {
+  return cost >= 1000 ? std::string("(beyond the viewing-angle limit)")
+                      : std::to_string(cost * 1e6) + " mm2";
+}
+
 PolynomialCurve through(const std::vector<Vec3d>& ctrl) {
   return PolynomialCurve::fit(ctrl, static_cast<int>(ctrl.size()) - 1);
 }
@@ -896,7 +903,7 @@ std::vector<Vec3d> refine_on_model(const SweepInputs& in, const OBB& obb,
   gain = fine / first;
   note = "refined on the model (" + std::to_string(used) + " evaluations" +
          (backed ? ", backed off where it folded at the frame spacing" : "") + "): display area " +
-         std::to_string(first * 1e6) + " -> " + std::to_string(fine * 1e6) + " mm2";
+         cost_text(first) + " -> " + cost_text(fine);
   return refined;
 }
 
@@ -939,11 +946,10 @@ void optimise_path(const SweepInputs& in, const OBB& obb, Candidates& c,
   double refined_gain = 1;
   if (!best_ctrl.empty() && o.refine_evaluations > 0)
     refined = refine_on_model(in, obb, best_ctrl, refined_gain, refine_note);
-  if (best_ctrl.empty() || !(best_area < c.best.area)) return;
+  if (best_ctrl.empty() || !(best_area < path_cost(c.best))) return;
   notes.push_back("optimised the path across the major axis from " + std::to_string(starts.size()) +
                   " starts (" + std::to_string(evaluations) + " evaluations): display area " +
-                  std::to_string(c.best.area * 1e6) + " -> " + std::to_string(best_area * 1e6) +
-                  " mm2");
+                  cost_text(path_cost(c.best)) + " -> " + cost_text(best_area));
   c.ranked.emplace_back("optimised curve", through(best_ctrl));
   c.area.push_back(best_area);
   // Tried first; should it fold at the frame spacing, the coarse optimum is next.

@@ -683,18 +683,26 @@ void surface_figures(const Mesh& model, const ModelView& view, const PaintedLigh
 }
 
 // Silhouette, and haze against the model's light over it. A pixel is lit when it received at
-// least a quarter of what one pass of the line at full white deposits (the line's image width at
-// the middle frame's distance, at most a pixel, times one frame's radiance).
+// least a quarter of what one pass of the line deposits (the line's image width at the middle
+// frame's distance, at most a pixel, times one frame's radiance: at full white, or with view
+// compensation at the value the middle frame is drawn with, the least of its orientations').
 void silhouette_figures(const Exposure& ex, const Pose& mid, double frame_s,
-                        const PinholeCamera& camera, const LightModel& lm, double line_width_m,
+                        const PinholeCamera& camera, const LightModel& lm, const FrameOptions& fo,
                         ExposureFigures& fig) {
   const std::size_t npx = ex.silhouette.size();
   const Pose T_camera_model = camera.T_model_camera.inverse();
   const Vec3d pc = T_camera_model * mid.translation();
-  const double line_px = line_width_m * camera.fx / std::max(pc.z(), kNear);
-  const double one_pass =
-      lm.white_nits * frame_s * std::min(1.0, line_px) *
-      lm.falloff((T_camera_model.linear() * mid.linear().col(2)).dot(pc.normalized()));
+  const double line_px = fo.line_width_m * camera.fx / std::max(pc.z(), kNear);
+  const double cos_mid = (T_camera_model.linear() * mid.linear().col(2)).dot(pc.normalized());
+  double drawn = lm.falloff(cos_mid);  // the middle frame's value times its falloff
+  if (fo.view.on() && cos_mid > 0) {
+    // View-compensated: drawn at gain x spacing / (falloff cos θ), and in slab mode evened
+    // over the orientation down to r / sqrt(1 + r²) / max(1, r) (frame.cpp).
+    drawn = std::min(drawn, fo.view.gain * fo.view.spacing_m / cos_mid);
+    const double r = fo.line_width_m / fo.view.spacing_m;
+    if (fo.mode == FrameMode::slab && r > 0) drawn *= r / std::sqrt(1 + r * r) / std::max(1.0, r);
+  }
+  const double one_pass = lm.white_nits * frame_s * std::min(1.0, line_px) * drawn;
   const auto threshold = static_cast<float>(0.25 * one_pass);
   std::size_t inter = 0, uni = 0;
   double haze_sum = 0, light_sum = 0;
@@ -857,8 +865,7 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   error_figures(model, painted.error_points(), painted.error_weights(), fig);
   surface_figures(model, view, painted, o.surface_samples, fig);
   silhouette_figures(ex, frames[frames.size() / 2].S,
-                     exposure_s / static_cast<double>(frames.size()), camera, lm, fo.line_width_m,
-                     fig);
+                     exposure_s / static_cast<double>(frames.size()), camera, lm, fo, fig);
   fig.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return ex;
 }
