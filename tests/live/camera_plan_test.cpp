@@ -33,8 +33,18 @@ Mesh bent_tube() {
 PlanOptions quick() {
   PlanOptions o;
   o.proxy.max_triangles = 2500;
-  o.refine_evaluations = 40;
-  o.optimize_evaluations = 60;
+  o.refine_evaluations = 20;
+  o.optimize_evaluations = 30;
+  return o;
+}
+
+// The candidates only (no optimiser), 100 lit frames: for the tests whose point is not the path.
+PlanOptions fast() {
+  PlanOptions o = quick();
+  o.optimize_path = false;
+  o.refine_evaluations = 0;
+  o.fps = 20;
+  o.exposure_s = 5;
   return o;
 }
 
@@ -46,23 +56,27 @@ TEST(CameraPlan, a_path_that_would_turn_the_display_past_the_limit_is_planned_wi
   front.height = 360;
   const Plan plan = plan_for_camera(tube, quick(), front);
   ASSERT_TRUE(plan.camera);
-  // The same camera, the limit out of the way: the path the camera-free plan takes (it follows
-  // the bend) shows the display to the camera well past 60°.
-  PlanOptions loose = quick();
-  loose.heading_rad = plan.heading_rad;
-  loose.camera_model_m = plan.T_base_model.inverse() * plan.camera->T_base_camera.translation();
-  loose.max_view_angle_rad = 89 * kPi / 180;
-  const Plan free = plan_sweep(tube, loose);
-  EXPECT_GT(free.max_view_angle_deg, 70);
-  EXPECT_NEAR(free.gamma, plan.gamma_camera_free, 0.02);
+  // The camera-free plan (the same heading) follows the bend: its display is seen well past 60°
+  // from that camera, over its lit contours.
+  PlanOptions free_options = quick();
+  free_options.heading_rad = plan.heading_rad;
+  const Plan free = plan_sweep(tube, free_options);
+  EXPECT_NEAR(free.gamma, plan.gamma_camera_free, 1e-9);
+  const Vec3d c = plan.T_base_model.inverse() * plan.camera->T_base_camera.translation();
+  const Mesh model = scaled_model(tube, plan.scale);
+  const DisplayModel display = display_model("ipad-pro-12.9");
+  const double seen_free =
+      view_compensation(model, display, free.stations, c, kPi / 3).largest_angle_rad;
+  EXPECT_GT(seen_free * 180 / kPi, 70);
   // Planned for the camera: within 60° everywhere, at the cost of some display area.
   EXPECT_LE(plan.max_view_angle_deg, 60.0 + 1e-6);
   EXPECT_EQ(plan.beyond_view_fraction, 0.0);
   EXPECT_NEAR(plan.view_angle_limit_deg, 60, 1e-9);
   EXPECT_TRUE(plan.sweep_valid);
   EXPECT_GE(plan.gamma, plan.gamma_camera_free - 1e-9);
+  EXPECT_LE(view_compensation(model, display, plan.stations, c, kPi / 3).largest_angle_rad,
+            kPi / 3 + 1e-6);
   // The display's light side faces the camera: every lit station's z points away from it.
-  const Vec3d c = loose.camera_model_m.value();
   for (const Station& st : plan.stations) {
     if (!st.lit) continue;
     EXPECT_GT(st.T_model_display.linear().col(2).dot(st.T_model_display.translation() - c), 0);
@@ -77,7 +91,7 @@ TEST(CameraPlan, the_plan_file_round_trips_the_camera) {
   r.T_base_camera->linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   r.T_base_camera->translation() = Vec3d(0.1, 0, 0.3);
   r.camera = ideal_camera(800, 600, 1000);
-  PlanOptions o = quick();
+  PlanOptions o = fast();
   o.max_view_angle_rad = 50 * kPi / 180;
   const Plan plan = plan_for_camera(ball, o, r);
   ASSERT_TRUE(plan.camera);
@@ -96,7 +110,7 @@ TEST(CameraPlan, the_plan_file_round_trips_the_camera) {
   EXPECT_DOUBLE_EQ(back.camera->camera.cy, 299.5);
   EXPECT_NEAR(back.camera->max_view_angle_deg, 50, 1e-9);
   // A plan made without a camera has none.
-  std::ofstream(path) << plan_to_json(plan_sweep(ball, quick()), "ball.off");
+  std::ofstream(path) << plan_to_json(plan_sweep(ball, fast()), "ball.off");
   EXPECT_FALSE(read_plan(path).camera);
   std::filesystem::remove(path);
 }
@@ -108,7 +122,7 @@ TEST(CameraPlan, refuses_a_camera_that_does_not_see_the_model) {
   r.T_base_camera->linear() << 0, 0, -1, 1, 0, 0, 0, -1, 0;
   r.T_base_camera->translation() = Vec3d(0.1, 0, 0.3);
   try {
-    plan_for_camera(shapes::uv_sphere(0.1, 16, 32), quick(), r);
+    plan_for_camera(shapes::uv_sphere(0.1, 16, 32), fast(), r);
     FAIL() << "planned for a camera looking away";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("does not see the model"), std::string::npos);
@@ -120,7 +134,7 @@ TEST(CameraPlan, refuses_a_camera_inside_the_model) {
   r.T_base_camera = Pose::Identity();
   r.T_base_camera->translation() = Vec3d(0.6, 0, 0.3);  // the ball's centre
   try {
-    plan_for_camera(shapes::uv_sphere(0.1, 16, 32), quick(), r);
+    plan_for_camera(shapes::uv_sphere(0.1, 16, 32), fast(), r);
     FAIL() << "planned for a camera inside the model";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("inside the model"), std::string::npos);
@@ -129,12 +143,12 @@ TEST(CameraPlan, refuses_a_camera_inside_the_model) {
 
 TEST(CameraPlan, refuses_neither_or_both_of_a_view_and_a_pose) {
   const Mesh ball = shapes::uv_sphere(0.1, 16, 32);
-  EXPECT_THROW(plan_for_camera(ball, quick(), CameraRequest{}), InputError);
+  EXPECT_THROW(plan_for_camera(ball, fast(), CameraRequest{}), InputError);
   CameraRequest both;
   both.view = View::top;
   both.T_base_camera = Pose::Identity();
-  EXPECT_THROW(plan_for_camera(ball, quick(), both), InputError);
-  PlanOptions bad = quick();
+  EXPECT_THROW(plan_for_camera(ball, fast(), both), InputError);
+  PlanOptions bad = fast();
   bad.max_view_angle_rad = kPi / 2;
   EXPECT_THROW(plan_sweep(ball, bad), InputError);
 }
@@ -145,7 +159,7 @@ TEST(CameraPlan, the_preview_and_the_frames_use_the_plans_camera) {
   r.view = View::side;
   r.width = 320;
   r.height = 180;
-  const Plan plan = plan_for_camera(ball, quick(), r);
+  const Plan plan = plan_for_camera(ball, fast(), r);
   const PlanFile file = plan_file_of(plan, "ball.off");
   const Mesh model = scaled_model(ball, plan.scale);
   PhotoOptions o;
@@ -181,7 +195,7 @@ TEST(CameraPlan, the_live_frames_compensate_for_a_calibrated_camera) {
   // A plan made without a camera, shot with a calibrated one (live --handeye): its frames are
   // compensated for where that camera stands; without either, they are not.
   const Mesh ball = shapes::uv_sphere(0.1, 24, 48);
-  const Plan plan = plan_sweep(ball, quick());
+  const Plan plan = plan_sweep(ball, fast());
   const PlanFile file = plan_file_of(plan, "ball.off");
   const Mesh model = scaled_model(ball, plan.scale);
   // The display runs towards the robot's base (-x), its light side facing +x: the camera stands
@@ -222,12 +236,12 @@ TEST(CameraPlan, a_named_views_camera_moves_with_the_model) {
 
 TEST(CameraPlan, the_plan_predicts_the_haze_and_says_what_to_change) {
   const Mesh ball = shapes::uv_sphere(0.1, 24, 48);
-  PlanOptions o = quick();
+  PlanOptions o = fast();
   const Plan lcd = plan_sweep(ball, o);
   const Mesh model = scaled_model(ball, lcd.scale);
   const ExposureFigures predicted = predict_photo(plan_file_of(lcd, "ball.off"), model);
   EXPECT_GT(predicted.haze, 0.01);
-  EXPECT_GT(predicted.silhouette_iou, 0.8);
+  EXPECT_GT(predicted.silhouette_iou, 0.5);  // contour mode at 2.5 mm spacing: gaps
   o.display = display_preset("ipad-pro-13");
   const Plan oled = plan_sweep(ball, o);
   EXPECT_EQ(predict_photo(plan_file_of(oled, "ball.off"), model).haze, 0.0);
