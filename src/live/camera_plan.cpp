@@ -106,6 +106,8 @@ Plan plan_for_camera(const Mesh& model, PlanOptions o, const CameraRequest& r,
   o.camera_model_m = camera.center();
   Plan plan = plan_sweep(model, o, stage("for the camera: "));
   plan.gamma_camera_free = free.gamma;
+  plan.seconds += free.seconds;  // both plans
+  plan.skeleton_seconds += free.skeleton_seconds;
   PlanCamera pc;
   pc.view = name;
   pc.T_base_camera = plan.T_base_model * camera.T_model_camera;

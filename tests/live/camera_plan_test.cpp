@@ -154,12 +154,17 @@ TEST(CameraPlan, refuses_neither_or_both_of_a_view_and_a_pose) {
 }
 
 TEST(CameraPlan, the_preview_and_the_frames_use_the_plans_camera) {
+  // A 40 mm ball on a 60 x 45 mm display (600 x 450 pixels): quick to draw, also under the
+  // sanitizers.
   const Mesh ball = shapes::uv_sphere(0.1, 24, 48);
   CameraRequest r;
   r.view = View::side;
   r.width = 320;
   r.height = 180;
-  const Plan plan = plan_for_camera(ball, fast(), r);
+  PlanOptions small = fast();
+  small.size_m = 0.04;
+  small.display = display_preset("60x45");
+  const Plan plan = plan_for_camera(ball, small, r);
   const PlanFile file = plan_file_of(plan, "ball.off");
   const Mesh model = scaled_model(ball, plan.scale);
   PhotoOptions o;
