@@ -133,10 +133,15 @@ class BlackLevel {
       ymin = std::min(ymin, p.y());
       ymax = std::max(ymax, p.y());
     }
-    const int i0 = std::max(0, static_cast<int>(std::floor(xmin)));
-    const int i1 = std::min(wc_ - 1, static_cast<int>(std::floor(xmax)));
-    const int j0 = std::max(0, static_cast<int>(std::floor(ymin)));
-    const int j1 = std::min(hc_ - 1, static_cast<int>(std::floor(ymax)));
+    // Clamped before the conversion: a display seen nearly edge-on, or nearly at the camera's
+    // plane, projects far outside the image (beyond int's range).
+    auto cell = [](double x, int n) {
+      return static_cast<int>(std::floor(std::clamp(x, -1.0, static_cast<double>(n))));
+    };
+    const int i0 = std::max(0, cell(xmin, wc_));
+    const int i1 = std::min(wc_ - 1, cell(xmax, wc_));
+    const int j0 = std::max(0, cell(ymin, hc_));
+    const int j1 = std::min(hc_ - 1, cell(ymax, hc_));
     const Vec3d r3 = R.col(2);
     for (int jj = j0; jj <= j1; ++jj) {
       // The row's span inside the convex quad: intersect the four edge half-planes.
@@ -158,8 +163,9 @@ class BlackLevel {
         }
       }
       if (empty) continue;
-      const int ia = std::max(i0, static_cast<int>(std::ceil(lo)));
-      const int ib = std::min(i1, static_cast<int>(std::floor(hi)));
+      if (!(lo <= hi)) continue;
+      const int ia = std::max(i0, static_cast<int>(std::ceil(std::max(lo, i0 - 1.0))));
+      const int ib = std::min(i1, static_cast<int>(std::floor(std::min(hi, i1 + 1.0))));
       for (int ii = ia; ii <= ib; ++ii) {
         const std::size_t ci = static_cast<std::size_t>(jj) * wc_ + ii;
         sum_[ci] += black_dt * falloff(r3.dot(ray_[ci]));
@@ -573,10 +579,11 @@ void splat(const PinholeCamera& camera, const LightModel& lm, const Vec3d& pc, c
   const double half = 0.5 * std::sqrt(area);
   const double ua = u - half, ub = u + half, va = v - half, vb = v + half;
   if (ub <= 0 || vb <= 0 || ua >= W || va >= H) return;
-  const int xa = std::max(0, static_cast<int>(std::floor(ua)));
-  const int xb = std::min(W - 1, static_cast<int>(std::floor(ub)));
-  const int ya = std::max(0, static_cast<int>(std::floor(va)));
-  const int yb = std::min(H - 1, static_cast<int>(std::floor(vb)));
+  // Clamped before the conversion (a pixel nearly at the camera's plane splats far and wide).
+  const int xa = static_cast<int>(std::floor(std::max(ua, 0.0)));
+  const int xb = static_cast<int>(std::floor(std::min(ub, W - 1.0)));
+  const int ya = static_cast<int>(std::floor(std::max(va, 0.0)));
+  const int yb = static_cast<int>(std::floor(std::min(vb, H - 1.0)));
   const double scale = lm.white_nits * f * dt;  // radiance x time per unit image area covered
   const float lr = static_cast<float>(rgb[0] * scale), lg = static_cast<float>(rgb[1] * scale),
               lb = static_cast<float>(rgb[2] * scale);
