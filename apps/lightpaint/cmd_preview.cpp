@@ -19,7 +19,7 @@ Preview run_preview(const PreviewArgs& a) {
   PhotoOptions o = a.photo;
   const CameraRequest c = read_camera_flags({a.view, a.camera_pose, "", a.camera, a.image_size});
   o.camera = c.camera;
-  o.width = c.width, o.height = c.height;
+  if (!a.image_size.empty()) o.width = c.width, o.height = c.height;
   o.T_base_camera = c.T_base_camera;
   o.view = c.view;
   o.frame = a.frame.options();

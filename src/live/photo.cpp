@@ -25,12 +25,18 @@ PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoO
                            (!o.view || std::string(to_string(*o.view)) == plan.camera->camera.view);
   if (plan_camera && !o.camera) {
     const PlanCamera& pc = plan.camera->camera;
-    camera.width = pc.width;
-    camera.height = pc.height;
-    camera.fx = pc.fx;
-    camera.fy = pc.fy;
-    camera.cx = pc.cx;
-    camera.cy = pc.cy;
+    // At the size asked for (a quick look), the same field of view.
+    const int w = o.width != 0 ? o.width : pc.width;
+    const double f = static_cast<double>(w) / pc.width;
+    camera.width = w;
+    camera.height = o.height != 0 ? o.height : static_cast<int>(std::lround(pc.height * f));
+    camera.fx = pc.fx * f;
+    camera.fy = pc.fy * f;
+    camera.cx = (pc.cx + 0.5) * f - 0.5;
+    camera.cy = (pc.cy + 0.5) * (static_cast<double>(camera.height) / pc.height) - 0.5;
+    if (camera.width < 16 || camera.height < 16 || camera.width > 16384 || camera.height > 16384)
+      throw InputError("the photo (--image-size) must be 16 to 16384 pixels a side, not " +
+                       std::to_string(camera.width) + " x " + std::to_string(camera.height));
   } else if (o.camera) {
     camera.width = o.camera->width;
     camera.height = o.camera->height;
@@ -39,12 +45,13 @@ PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoO
     camera.cx = o.camera->K(0, 2);
     camera.cy = o.camera->K(1, 2);
   } else {
-    if (o.width < 16 || o.height < 16 || o.width > 16384 || o.height > 16384)
+    const int w = o.width != 0 ? o.width : 1920, h = o.height != 0 ? o.height : 1080;
+    if (w < 16 || h < 16 || w > 16384 || h > 16384)
       throw InputError("the photo (--image-size) must be 16 to 16384 pixels a side, not " +
-                       std::to_string(o.width) + " x " + std::to_string(o.height));
+                       std::to_string(w) + " x " + std::to_string(h));
     if (!(o.focal_mm > 1 && o.focal_mm < 10000))
       throw InputError("the lens's focal length (--focal-mm) must be between 1 and 10000 mm");
-    camera = full_frame_camera(o.width, o.height, o.focal_mm);
+    camera = full_frame_camera(w, h, o.focal_mm);
   }
   if (o.T_base_camera) {
     camera.T_model_camera = plan.T_base_model.inverse() * *o.T_base_camera;
@@ -150,18 +157,8 @@ ExposureFigures predict_photo(const PlanFile& plan, const Mesh& model) {
   }
   quick.fps = plan.fps / static_cast<double>(k);
   PhotoOptions o;
-  o.width = 480;
-  o.height = 270;
-  if (plan.camera) {  // its lens, at the quick size
-    const double f = 480.0 / plan.camera->camera.width;
-    CameraModel lens =
-        ideal_camera(480, static_cast<int>(std::lround(plan.camera->camera.height * f)),
-                     plan.camera->camera.fx * f);
-    lens.K(1, 1) = plan.camera->camera.fy * f;
-    lens.K(0, 2) = (plan.camera->camera.cx + 0.5) * f - 0.5;
-    lens.K(1, 2) = (plan.camera->camera.cy + 0.5) * f - 0.5;
-    o.camera = lens;
-  }
+  o.width = 480;  // the plan camera's lens scaled to it (its aspect kept), or a full-frame camera
+  o.height = plan.camera ? 0 : 270;
   return simulate_photo(quick, model, o).figures;
 }
 

@@ -175,6 +175,14 @@ TEST(CameraPlan, the_preview_and_the_frames_use_the_plans_camera) {
   EXPECT_TRUE(p.T_base_camera.isApprox(plan.camera->T_base_camera, 1e-9));
   EXPECT_TRUE(p.figures.view_compensated);
   EXPECT_GT(p.figures.silhouette_iou, 0.9);
+  // A smaller photo from the same camera: its lens scaled, the same field of view.
+  PhotoOptions small_photo = o;
+  small_photo.width = 160;
+  const Photo quick_look = simulate_photo(file, model, small_photo);
+  EXPECT_EQ(quick_look.width, 160);
+  EXPECT_EQ(quick_look.height, 90);
+  EXPECT_TRUE(quick_look.T_base_camera.isApprox(p.T_base_camera, 1e-9));
+  EXPECT_NEAR(quick_look.figures.silhouette_iou, p.figures.silhouette_iou, 0.05);
   // Naming the plan's view is the plan's camera; another view is placed as always, and
   // compensation can be turned off.
   o.view = View::side;

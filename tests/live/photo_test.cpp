@@ -94,7 +94,9 @@ TEST(Photo, options_that_contradict_each_other_are_refused) {
   EXPECT_NO_THROW(check_photo_options(o, true, false));
   // A picture size or a lens no camera has.
   PhotoOptions tiny;
-  tiny.width = 0;
+  tiny.width = 8;
+  EXPECT_THROW(simulate_photo(s.plan, s.ball, tiny), InputError);
+  tiny.width = -640;
   EXPECT_THROW(simulate_photo(s.plan, s.ball, tiny), InputError);
   PhotoOptions lens;
   lens.focal_mm = 0;

@@ -20,9 +20,10 @@ namespace lightpaint {
 
 struct PhotoOptions {
   /// The camera's intrinsics and lens distortion; without one, a full-frame camera of
-  /// width x height pixels with a focal_mm lens.
+  /// width x height pixels with a focal_mm lens, or the plan's camera's lens (scaled to
+  /// width x height when those are given: its field of view kept).
   std::optional<CameraModel> camera;
-  int width = 1920, height = 1080;
+  int width = 0, height = 0;  ///< 0: the plan camera's size, or 1920 x 1080
   double focal_mm = 50;
   /// Where the camera stands: T_base_camera (z forward), or else a named view of the model, or
   /// else the camera the plan was made for (plan --view, --camera-pose), or else three-quarter.
