@@ -47,16 +47,19 @@ std::optional<CameraRequest> camera_request(const CameraFlags& a, bool for_arm) 
   return r;
 }
 
-PinholeCamera request_lens(const CameraRequest& r) {
-  if (!r.camera) return full_frame_camera(r.width, r.height, r.focal_mm);
+PinholeCamera pinhole_camera(const CameraModel& camera) {
   PinholeCamera c;
-  c.width = r.camera->width;
-  c.height = r.camera->height;
-  c.fx = r.camera->K(0, 0);
-  c.fy = r.camera->K(1, 1);
-  c.cx = r.camera->K(0, 2);
-  c.cy = r.camera->K(1, 2);
+  c.width = camera.width;
+  c.height = camera.height;
+  c.fx = camera.K(0, 0);
+  c.fy = camera.K(1, 1);
+  c.cx = camera.K(0, 2);
+  c.cy = camera.K(1, 2);
   return c;
+}
+
+PinholeCamera request_lens(const CameraRequest& r) {
+  return r.camera ? pinhole_camera(*r.camera) : full_frame_camera(r.width, r.height, r.focal_mm);
 }
 
 namespace {

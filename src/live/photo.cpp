@@ -9,6 +9,7 @@
 #include "lightpaint/core/text.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/live/camera_plan.hpp"
 
 #include "lightpaint/core/error.hpp"
 
@@ -20,38 +21,35 @@ namespace {
 // `name` says which.
 PinholeCamera photo_camera(const PlanFile& plan, const Mesh& model, const PhotoOptions& o,
                            std::string& name) {
-  PinholeCamera camera;
   const bool plan_camera = !o.T_base_camera && plan.camera &&
                            (!o.view || std::string(to_string(*o.view)) == plan.camera->camera.view);
-  if (plan_camera && !o.camera) {
-    const PlanCamera& pc = plan.camera->camera;
-    // At the size asked for (a quick look), the same field of view.
-    const int w = o.width != 0 ? o.width : pc.width;
-    const double f = static_cast<double>(w) / pc.width;
-    camera.width = w;
-    camera.height = o.height != 0 ? o.height : static_cast<int>(std::lround(pc.height * f));
-    camera.fx = pc.fx * f;
-    camera.fy = pc.fy * f;
-    camera.cx = (pc.cx + 0.5) * f - 0.5;
-    camera.cy = (pc.cy + 0.5) * (static_cast<double>(camera.height) / pc.height) - 0.5;
-    if (camera.width < 16 || camera.height < 16 || camera.width > 16384 || camera.height > 16384)
-      throw InputError("the photo (--image-size) must be 16 to 16384 pixels a side, not " +
-                       std::to_string(camera.width) + " x " + std::to_string(camera.height));
-  } else if (o.camera) {
-    camera.width = o.camera->width;
-    camera.height = o.camera->height;
-    camera.fx = o.camera->K(0, 0);
-    camera.fy = o.camera->K(1, 1);
-    camera.cx = o.camera->K(0, 2);
-    camera.cy = o.camera->K(1, 2);
+  PinholeCamera camera;
+  if (o.camera) {
+    camera = pinhole_camera(*o.camera);
   } else {
-    const int w = o.width != 0 ? o.width : 1920, h = o.height != 0 ? o.height : 1080;
+    const int w = o.width != 0 ? o.width : plan_camera ? plan.camera->camera.width : 1920;
+    int h = o.height != 0 ? o.height : 1080;
+    if (plan_camera && o.height == 0)  // the plan camera's aspect at the width asked for
+      h = static_cast<int>(std::lround(plan.camera->camera.height * static_cast<double>(w) /
+                                       plan.camera->camera.width));
     if (w < 16 || h < 16 || w > 16384 || h > 16384)
       throw InputError("the photo (--image-size) must be 16 to 16384 pixels a side, not " +
                        std::to_string(w) + " x " + std::to_string(h));
-    if (!(o.focal_mm > 1 && o.focal_mm < 10000))
-      throw InputError("the lens's focal length (--focal-mm) must be between 1 and 10000 mm");
-    camera = full_frame_camera(w, h, o.focal_mm);
+    if (plan_camera) {
+      // The plan camera's lens at the size asked for (a quick look): the same field of view.
+      const PlanCamera& pc = plan.camera->camera;
+      const double fw = static_cast<double>(w) / pc.width, fh = static_cast<double>(h) / pc.height;
+      camera.width = w;
+      camera.height = h;
+      camera.fx = pc.fx * fw;
+      camera.fy = pc.fy * fw;
+      camera.cx = (pc.cx + 0.5) * fw - 0.5;
+      camera.cy = (pc.cy + 0.5) * fh - 0.5;
+    } else {
+      if (!(o.focal_mm > 1 && o.focal_mm < 10000))
+        throw InputError("the lens's focal length (--focal-mm) must be between 1 and 10000 mm");
+      camera = full_frame_camera(w, h, o.focal_mm);
+    }
   }
   if (o.T_base_camera) {
     camera.T_model_camera = plan.T_base_model.inverse() * *o.T_base_camera;
@@ -101,7 +99,7 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
   if (!o.frame_log.empty()) {
     // What the display showed: the frames as the live loop drew them, lit when the display
     // reported them, where the measured poses say the display was.
-    LiveScene scene = plan_scene(plan, model, o.frame);
+    LiveScene scene = plan_scene(plan, model, o.frame, false, false);  // the log's poses only
     scene.display = display;  // with the contrast and brightness asked for
     const LiveLoop loop(scene);
     r.shown = loop.shown_frames(o.frame_log);

@@ -97,7 +97,7 @@ Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int co
 struct Candidates {
   Sweep best;
   std::vector<std::pair<std::string, PolynomialCurve>> ranked;
-  std::vector<double> area;  ///< path_cost
+  std::vector<double> cost;  ///< path_cost, parallel to ranked
   int tried = 0, folded = 0;
 };
 
@@ -114,7 +114,7 @@ Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
 void optimise_path(const SweepInputs& in, const OBB& obb, Candidates& c,
                    std::vector<std::string>& notes);
 
-/// The candidates in order of area, evaluated at the frame spacing: the first that neither folds
+/// The candidates in order of cost, evaluated at the frame spacing: the first that neither folds
 /// nor needs more display than the straight sweep (`linear_area_m2`), else the best's curve.
 Sweep choose_at_frame_spacing(const SweepInputs& in, const Candidates& c, double linear_area_m2,
                               std::vector<std::string>& notes);

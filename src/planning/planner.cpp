@@ -773,7 +773,7 @@ Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
     if (!cand.valid) ++c.folded;
     if (cand.valid) {
       c.ranked.emplace_back(cand.label, cand.curve);
-      c.area.push_back(path_cost(cand));
+      c.cost.push_back(path_cost(cand));
     }
     const bool better = !have || (cand.valid && !c.best.valid) ||
                         (cand.valid == c.best.valid &&
@@ -829,7 +829,7 @@ std::vector<std::size_t> optimiser_starts(const Candidates& c) {
   std::vector<std::size_t> starts(c.ranked.size());
   for (std::size_t i = 0; i < starts.size(); ++i) starts[i] = i;
   std::stable_sort(starts.begin(), starts.end(),
-                   [&](std::size_t x, std::size_t y) { return c.area[x] < c.area[y]; });
+                   [&](std::size_t x, std::size_t y) { return c.cost[x] < c.cost[y]; });
   std::vector<std::size_t> straight_start;
   for (std::size_t i : starts) {
     if (straight(i)) straight_start.push_back(i);
@@ -951,12 +951,12 @@ void optimise_path(const SweepInputs& in, const OBB& obb, Candidates& c,
                   " starts (" + std::to_string(evaluations) + " evaluations): display area " +
                   cost_text(path_cost(c.best)) + " -> " + cost_text(best_area));
   c.ranked.emplace_back("optimised curve", through(best_ctrl));
-  c.area.push_back(best_area);
+  c.cost.push_back(best_area);
   // Tried first; should it fold at the frame spacing, the coarse optimum is next.
   if (!refined.empty()) {
     notes.push_back(refine_note);
     c.ranked.emplace_back("refined curve", through(refined));
-    c.area.push_back(best_area * refined_gain);
+    c.cost.push_back(best_area * refined_gain);
   }
 }
 
@@ -965,7 +965,7 @@ Sweep choose_at_frame_spacing(const SweepInputs& in, const Candidates& c, double
   std::vector<std::size_t> order(c.ranked.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return c.area[a] < c.area[b]; });
+                   [&](std::size_t a, std::size_t b) { return c.cost[a] < c.cost[b]; });
   for (std::size_t i : order) {
     Sweep full = evaluate_curve(in, c.ranked[i].second, 0);
     if (!full.valid) {

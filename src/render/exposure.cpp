@@ -704,10 +704,11 @@ void silhouette_figures(const Exposure& ex, const Pose& mid, double frame_s,
   double drawn = lm.falloff(cos_mid);  // the middle frame's value times its falloff
   if (fo.view.on() && cos_mid > 0) {
     // View-compensated: drawn at gain x spacing / (falloff cos θ), and in slab mode evened
-    // over the orientation down to r / sqrt(1 + r²) / max(1, r) (frame.cpp).
+    // over the orientation, at the least at the orientation that gets the most light (β = 90°
+    // when the line is wider than the spacing, else 0).
     drawn = std::min(drawn, fo.view.gain * fo.view.spacing_m / cos_mid);
     const double r = fo.line_width_m / fo.view.spacing_m;
-    if (fo.mode == FrameMode::slab && r > 0) drawn *= r / std::sqrt(1 + r * r) / std::max(1.0, r);
+    if (fo.mode == FrameMode::slab && r > 0) drawn *= slab_orientation_factor(r, r >= 1 ? 0 : 1);
   }
   const double one_pass = lm.white_nits * frame_s * std::min(1.0, line_px) * drawn;
   const auto threshold = static_cast<float>(0.25 * one_pass);

@@ -422,12 +422,16 @@ void FrameRenderer::set_orientation(const Pose& T, bool around, const Pose& prev
   orient_z_ = T.linear().col(2);
 }
 
+double slab_orientation_factor(double r, double cos_beta) {
+  const double c = std::min(1.0, std::abs(cos_beta));
+  const double e = std::max(c, r * std::sqrt(std::max(0.0, 1 - c * c)));
+  return std::min(1.0, r / std::sqrt(1 + r * r) / e);
+}
+
 float FrameRenderer::orientation_factor(std::uint32_t triangle) const {
   if (!(orient_ratio_ > 0)) return 1.f;
-  const double r = orient_ratio_;
-  const double c = std::min(1.0, std::abs(triangle_normals_[triangle].dot(orient_z_)));
-  const double e = std::max(c, r * std::sqrt(std::max(0.0, 1 - c * c)));
-  return static_cast<float>(std::min(1.0, r / std::sqrt(1 + r * r) / e));
+  return static_cast<float>(
+      slab_orientation_factor(orient_ratio_, triangle_normals_[triangle].dot(orient_z_)));
 }
 
 void VectorFrame::clear() {

@@ -167,7 +167,8 @@ TEST(PlanStages, the_candidates_of_a_bent_tube_follow_its_bend) {
   EXPECT_GT(c.best.degree, 1);
   double straight_area = 0;
   for (std::size_t i = 0; i < c.ranked.size(); ++i)
-    if (c.ranked[i].first.rfind("straight", 0) == 0) straight_area = c.area[i];
+    if (c.ranked[i].first.rfind("straight", 0) == 0)
+      straight_area = c.cost[i];  // without a camera: the area
   ASSERT_GT(straight_area, 0);
   // The straight sweep's display holds the arc's sagitta and the tube (1.77e-3 m² here); following
   // the bend needs little more than the tube's section (0.67e-3 m² for a round one).
@@ -181,7 +182,7 @@ TEST(PlanStages, the_candidates_of_a_bent_tube_follow_its_bend) {
   optimise_path(s.in, plan.obb, optimised, optimiser_notes);
   ASSERT_GT(optimised.ranked.size(), c.ranked.size());
   EXPECT_EQ(optimised.ranked[c.ranked.size()].first, "optimised curve");
-  EXPECT_LT(optimised.area[c.ranked.size()], c.best.area);
+  EXPECT_LT(optimised.cost[c.ranked.size()], c.best.area);
   EXPECT_FALSE(optimiser_notes.empty());
   // At the frame spacing the best is kept, and it needs less display than the straight sweep.
   std::vector<std::string> notes;

@@ -42,6 +42,9 @@ CameraRequest read_camera_flags(const CameraFlags& flags);
 /// turns the model away from it: `for_arm`).
 std::optional<CameraRequest> camera_request(const CameraFlags& flags, bool for_arm = false);
 
+/// The pinhole (no distortion) of a calibrated camera's intrinsics.
+PinholeCamera pinhole_camera(const CameraModel& camera);
+
 /// The pinhole (no distortion) of `request`'s lens. Throws InputError for a size or focal length
 /// out of range.
 PinholeCamera request_lens(const CameraRequest& request);

@@ -198,6 +198,12 @@ class FrameRenderer {
   void splat(std::size_t idx, float cov, const std::array<float, 3>& colour);
 };
 
+/// Slab mode's evening over orientation (ViewCompensation, frame.cpp): a surface point whose
+/// normal makes cos β with the display's gets max(cos β, r sin β) of light per unit of surface
+/// (r: line width over spacing); its light is multiplied by the least of that over β,
+/// r / sqrt(1 + r²), over its own.
+double slab_orientation_factor(double r, double cos_beta);
+
 /// The view compensation of a sweep for a camera at `camera_m` (model frame): the gain that
 /// brings the dimmest-needed point seen within `max_angle_rad` to full value, from the contours
 /// of up to 256 lit stations, and what clips. Throws InputError for a sweep without lit stations
