@@ -217,6 +217,7 @@ add_library(lightpaint_live
   src/live/live_session.cpp
   src/live/rig.cpp
   src/live/camera_plan.cpp
+  src/live/kinetic.cpp
   src/live/photo.cpp
   src/live/plan_frames.cpp
   src/live/shoot.cpp
@@ -247,6 +248,7 @@ add_executable(lightpaint
   apps/lightpaint/cmd_info.cpp
   apps/lightpaint/cmd_plan.cpp
   apps/lightpaint/cmd_preview.cpp
+  apps/lightpaint/cmd_kinetic.cpp
   apps/lightpaint/cmd_program.cpp
   apps/lightpaint/cmd_robot.cpp
   apps/lightpaint/cmd_slice.cpp

@@ -73,7 +73,7 @@ lightpaint_test(render_tests
 
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
   live/live_loop_test.cpp live/qr_test.cpp live/photo_test.cpp live/plan_frames_test.cpp
-  live/live_json_test.cpp live/camera_plan_test.cpp
+  live/live_json_test.cpp live/camera_plan_test.cpp live/kinetic_test.cpp
   LIBS lightpaint_live lightpaint_planning opencv_core zbar)
 
 lightpaint_test(robot_tests

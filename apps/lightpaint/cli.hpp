@@ -33,6 +33,7 @@ void add_preview(CLI::App& app, Action& run);
 void add_program(CLI::App& app, Action& run);
 void add_robot(CLI::App& app, Action& run);
 void add_sim_robot(CLI::App& app, Action& run);
+void add_kinetic(CLI::App& app, Action& run);
 
 /// Prints a JSON document on stdout; returns 0, the command's status.
 int print_json(const nlohmann::json& j);

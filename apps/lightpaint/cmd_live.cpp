@@ -28,6 +28,7 @@ struct LiveArgs {
   std::string plan, robot, replay, display = "web", latency = "auto";
   FrameFlags frame;
   std::string log, handeye, camera_pose;
+  std::size_t viewpoint = 1;
   bool clock = false, json = false, no_predict = false, windowed = false;
   std::uint16_t rtde_port = 30004;
   double frequency = 500, duration_s = 0, wait_display_s = 600;
@@ -55,6 +56,7 @@ LiveSessionOptions session_options(const LiveArgs& a) {
   given_latency(a.latency);
   LiveSessionOptions o = a.session;
   o.plan = a.plan;
+  o.viewpoint = a.viewpoint - 1;
   o.display = parse_live_display(a.display);
   o.window.fullscreen = !a.windowed;
   o.frame = a.frame.options();
@@ -255,6 +257,8 @@ void add_live_options(CLI::App* cmd, LiveArgs& a, bool shoot) {
                   "handeye.json: camera-on-robot means kinetic photography (the display fixed)");
   cmd->add_option("--camera-pose", a.camera_pose,
                   "kinetic: the equivalent light painting's camera, x,y,z mm, rx,ry,rz rad");
+  cmd->add_option("--viewpoint", a.viewpoint, "a kinetic file's viewpoint, from 1")
+      ->check(in_range(1, 12));
   cmd->add_option("--rtde-port", a.rtde_port)->check(port_number());
   cmd->add_option("--frequency", a.frequency, "RTDE rate, Hz (e-Series 500, CB3 125)")
       ->check(in_range(1, 500));
@@ -297,7 +301,7 @@ void add_live(CLI::App& app, Action& run) {
   auto a = std::make_shared<LiveArgs>();
   CLI::App* cmd = app.add_subcommand(
       "live", "Show the display's contour live, driven by the robot's pose stream");
-  cmd->add_option("PLAN", a->plan, "plan.json")->required();
+  cmd->add_option("PLAN", a->plan, "plan.json or kinetic.json")->required();
   add_live_options(cmd, *a, false);
   cmd->add_flag("--json", a->json, "print the URLs (first line) and the summary (last) as JSON");
   cmd->callback([a, &run] { run = [a] { return run_live(*a); }; });
@@ -307,7 +311,7 @@ void add_live(CLI::App& app, Action& run) {
       "shoot",
       "A shoot in one go: the live display, the robot's program, the camera's shutter "
       "commands, the pose and frame logs, and the photo of what was shown");
-  sh->add_option("PLAN", s->live.plan, "plan.json")->required();
+  sh->add_option("PLAN", s->live.plan, "plan.json or kinetic.json")->required();
   sh->add_option("SCRIPT", s->script, "the program (lightpaint program --out)")->required();
   add_live_options(sh, s->live, true);
   sh->add_option("--script-port", s->shoot.script_port, "the controller's secondary interface")

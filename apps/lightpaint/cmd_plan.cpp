@@ -135,6 +135,9 @@ void add_plan(CLI::App& app, Action& run) {
   cmd->add_option("--up", a->up,
                   "the model's axis that points up in the robot's frame: x, y, z, -x, -y, -z or "
                   "X,Y,Z (y for y-up files)");
+  cmd->add_flag("--kinetic", a->o.kinetic,
+                "for kinetic photography (lightpaint kinetic): the shortest straight sweep that "
+                "fits the display");
   cmd->add_flag("--no-twist", a->no_twist, "keep the rotation-minimising frame (no display turn)");
   cmd->add_flag("--no-optimize", a->no_optimize,
                 "the paper's pipeline only: no path optimisation (candidates still compared)");

@@ -32,6 +32,7 @@ Preview run_preview(const PreviewArgs& a) {
     o.calib_error_mm = e[1];
   }
   o.linear = !a.linear.empty();
+  o.kinetic_viewpoint = a.viewpoint - 1;
   check_photo_options(o, !a.pose_log.empty(), !a.frame_log.empty());
   if (!a.pose_log.empty()) o.pose_log = read_pose_log(a.pose_log);
   if (!a.frame_log.empty())
@@ -63,8 +64,10 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
                 "draw only what the camera sees of the solid model");
   cmd->add_flag("--kinetic", a.photo.kinetic,
                 "kinetic photography: the camera moves, the display stays");
+  cmd->add_option("--viewpoint", a.viewpoint, "a kinetic file's viewpoint, from 1")
+      ->check(in_range(1, 12));
   cmd->add_option("--pose-log", a.pose_log,
-                  "recorded display poses, CSV t_s,x_mm,y_mm,z_mm,rx,ry,rz (docs/preview.md)");
+                  "recorded display (kinetic file: camera) poses, CSV t_s,x_mm,y_mm,z_mm,rx,ry,rz");
   cmd->add_option("--frame-log", a.frame_log,
                   "a shoot's frame log (live --log): the photo of what the display showed; give "
                   "live's --mode/--color/--uniform (the mode is then contour unless given)");
@@ -92,7 +95,7 @@ void add_preview(CLI::App& app, Action& run) {
   auto a = std::make_shared<PreviewArgs>();
   CLI::App* cmd = app.add_subcommand(
       "preview", "The simulated long-exposure photo of a plan, with its fidelity figures");
-  cmd->add_option("PLAN", a->plan, "plan.json")->required();
+  cmd->add_option("PLAN", a->plan, "plan.json, or kinetic.json (lightpaint kinetic)")->required();
   cmd->add_option("--out", a->out, "the photo, .png");
   add_preview_options(cmd, *a);
   cmd->add_flag("--json", a->json, "print the figures as JSON");

@@ -12,7 +12,8 @@
 namespace lightpaint::cli {
 namespace {
 struct ProgramArgs {
-  std::string plan, robot = "ur10", handeye, mount, camera_pose, obstacles;
+  std::string plan, robot, handeye, mount, camera_pose, obstacles;
+  std::size_t viewpoint = 1;
   double exposure_s = 0, slow = 1;
   std::string strategy = "servoj";
   std::string out = "sweep.script";
@@ -34,19 +35,12 @@ nlohmann::json figures_json(const Sweep& sw, const Script* script, const Program
 }
 
 int run_program(const ProgramArgs& a) {
-  const URArm& arm = ur_arm(a.robot);
   const ScriptStrategy strategy = parse_strategy(a.strategy);
-  if (a.servo_hz < 0 || a.servo_hz > arm.controller_hz)
-    throw InputError("--servo-hz must be at most the controller's " +
-                     std::to_string(static_cast<int>(arm.controller_hz)) + " Hz");
-  const PlanFile plan = read_plan(a.plan);
-
   RigSetup rig;
   rig.handeye = a.handeye;
   if (!a.mount.empty()) rig.T_ee_display = parse_pose_mm(a.mount, "--mount");
   if (!a.camera_pose.empty()) rig.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
   rig.obstacles = a.obstacles;
-  const SweepInput in = sweep_input(plan, rig);
   SweepOptions so;
   so.exposure_s = a.exposure_s;
   so.slow_factor = a.slow;
@@ -56,6 +50,12 @@ int run_program(const ProgramArgs& a) {
   so.max_tcp_speed_m_s = a.max_tcp_speed_mm_s / 1000;
   so.max_joint_accel_rad_s2 = a.max_joint_accel;
   so.max_joint_speed_fraction = a.joint_speed_fraction;
+  std::string robot = a.robot;
+  const SweepInput in = program_input(a.plan, rig, a.viewpoint - 1, so, robot);
+  const URArm& arm = ur_arm(robot);
+  if (a.servo_hz < 0 || a.servo_hz > arm.controller_hz)
+    throw InputError("--servo-hz must be at most the controller's " +
+                     std::to_string(static_cast<int>(arm.controller_hz)) + " Hz");
   const Sweep sw = plan_robot_sweep(arm, in, so);
   if (!sw.problems.empty()) {
     if (a.json) print_json(figures_json(sw, nullptr, a));
@@ -79,17 +79,20 @@ void add_program(CLI::App& app, Action& run) {
   auto a = std::make_shared<ProgramArgs>();
   CLI::App* cmd = app.add_subcommand(
       "program", "Write the robot's URScript for a plan, checked against the arm's limits");
-  cmd->add_option("PLAN", a->plan, "plan.json from lightpaint plan")->required();
-  cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e");
+  cmd->add_option("PLAN", a->plan, "plan.json (lightpaint plan) or kinetic.json (lightpaint kinetic)")
+      ->required();
+  cmd->add_option("--robot", a->robot,
+                  "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e (default: ur10, or the kinetic file's)");
+  cmd->add_option("--viewpoint", a->viewpoint, "a kinetic file's viewpoint, from 1")
+      ->check(in_range(1, 12));
   cmd->add_option("--handeye", a->handeye, "handeye.json from lightpaint calibrate hand-eye");
   cmd->add_option("--mount", a->mount,
                   "instead of --handeye: T_ee_display as x,y,z (mm),rx,ry,rz (rad)");
   cmd->add_option("--camera-pose", a->camera_pose,
                   "light painting: where the camera stands (T_base_camera, x,y,z mm,rx,ry,rz "
-                  "rad; it and its tripod are kept clear of); kinetic mode: the equivalent light "
-                  "painting's camera");
+                  "rad; it and its tripod are kept clear of)");
   cmd->add_option("--exposure", a->exposure_s,
-                  "lit duration in seconds (default: the plan's speed)")
+                  "lit duration in seconds (default: the plan's speed, or the kinetic file's)")
       ->default_str("")
       ->check(in_range(0, 3600));
   cmd->add_option(

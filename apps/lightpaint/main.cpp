@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   lightpaint::cli::add_frames(app, run);
   lightpaint::cli::add_live(app, run);
   lightpaint::cli::add_preview(app, run);
+  lightpaint::cli::add_kinetic(app, run);
   lightpaint::cli::add_program(app, run);
   lightpaint::cli::add_robot(app, run);
   lightpaint::cli::add_sim_robot(app, run);

@@ -13,6 +13,7 @@ struct PreviewArgs {
   FrameFlags frame{.mode = "slab"};
   std::string camera, view, camera_pose, image_size;
   double latency_ms = 0;
+  std::size_t viewpoint = 1;  ///< a kinetic file's, from 1
   std::string calib_error, pose_log;
   std::string frame_log;  ///< a shoot's frame log: the photo of what the display showed
   bool json = false;

@@ -79,9 +79,7 @@ json optional_number(const std::optional<double>& v) {
 }
 }  // namespace
 
-CameraModel read_camera_file(const fs::path& path) {
-  const json j = read_json(path, "camera file");
-  const std::string w = path.string();
+CameraModel camera_from_json(const json& j, const std::string& w) {
   CameraModel c;
   const auto size = numbers(field(j, "image_size", w), 2, w + ": image_size");
   c.width = static_cast<int>(size[0]);
@@ -98,6 +96,12 @@ CameraModel read_camera_file(const fs::path& path) {
   const auto d = numbers(field(j, "dist", w), 5, w + ": dist (k1, k2, p1, p2, k3)");
   for (std::size_t i = 0; i < 5; ++i) c.dist[i] = d[i];
   return c;
+}
+
+nlohmann::json camera_model_json(const CameraModel& camera) { return camera_json(camera); }
+
+CameraModel read_camera_file(const fs::path& path) {
+  return camera_from_json(read_json(path, "camera file"), path.string());
 }
 
 std::string camera_model_to_json(const CameraModel& camera) {

@@ -10,6 +10,7 @@
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/live/camera_plan.hpp"
+#include "lightpaint/live/kinetic.hpp"
 
 #include "lightpaint/core/error.hpp"
 
@@ -282,9 +283,23 @@ void check_photo_files(const PhotoFiles& files) {
 Photo preview_plan(const std::filesystem::path& plan_file, const PhotoOptions& options,
                    const PhotoFiles& files) {
   check_photo_files(files);
-  const PlanFile plan = read_plan(plan_file);
+  PlanFile plan;
+  PhotoOptions o = options;
+  if (is_kinetic_file(plan_file)) {
+    // Kinetic photography: the rig's lens at the viewpoint's virtual camera.
+    if (o.camera || o.T_base_camera || o.view)
+      throw InputError(plan_file.string() +
+                       " is a kinetic file: its camera is the rig's lens at the viewpoint's "
+                       "virtual camera; leave out --camera, --camera-pose and --view (choose "
+                       "the viewpoint with --viewpoint)");
+    const KineticFile k = read_kinetic(plan_file);
+    kinetic_photo_options(k, o.kinetic_viewpoint, o);
+    plan = k.plan;
+  } else {
+    plan = read_plan(plan_file);
+  }
   const Mesh model = scaled_model(load_model(plan.model_file).mesh, plan.scale);
-  Photo photo = simulate_photo(plan, model, options);
+  Photo photo = simulate_photo(plan, model, o);
   if (!files.photo.empty()) write_image(files.photo, photo.photo);
   if (!files.reference.empty()) write_image(files.reference, photo.reference);
   if (!files.compare.empty())

@@ -5,6 +5,7 @@
 
 #include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/live/kinetic.hpp"
 #include "lightpaint/robot/obstacles.hpp"
 #include "lightpaint/robot/sweep_json.hpp"
 
@@ -53,6 +54,25 @@ SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig) {
   }
   if (!rig.obstacles.empty()) in.obstacles = read_obstacles(rig.obstacles);
   return in;
+}
+
+SweepInput program_input(const std::filesystem::path& path, const RigSetup& rig,
+                         std::size_t viewpoint, SweepOptions& o, std::string& robot) {
+  if (!is_kinetic_file(path)) {
+    if (robot.empty()) robot = "ur10";
+    return sweep_input(read_plan(path), rig);
+  }
+  if (!rig.handeye.empty() || rig.T_ee_display || rig.T_base_camera || !rig.obstacles.empty())
+    throw InputError(path.string() +
+                     " is a kinetic file: it holds the rig (the display, the camera's mount, the "
+                     "viewpoint, the obstacles); leave out --handeye, --mount, --camera-pose and "
+                     "--obstacles, or make it again with lightpaint kinetic");
+  const KineticFile k = read_kinetic(path);
+  if (robot.empty()) robot = k.robot;
+  if (!(o.exposure_s > 0)) o.exposure_s = k.exposure_s;
+  o.floor_m = std::max(o.floor_m, k.floor_m);
+  o.clearance_m = std::max(o.clearance_m, k.clearance_m);
+  return kinetic_sweep_input(k, viewpoint);
 }
 
 PlacementChoice place_for_arm(Plan& plan, const URArm& arm, const Pose& T_ee_display,

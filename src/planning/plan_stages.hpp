@@ -47,12 +47,16 @@ struct Sweep {
   /// mean of how far each is seen beyond the viewing-angle limit (radians), the fraction beyond
   /// it, and the largest viewing angle.
   double view_excess = 0, view_beyond = 0, view_max_angle = 0;
+  /// Kinetic plans (PlanOptions::kinetic): how much of the display the cross-sections need at
+  /// their best turn (> 1: they do not fit); 0 otherwise.
+  double fit_fraction = 0;
   std::string label;
 };
 
 /// What the search minimises: infinite for a sweep that folds; with a camera, a sweep that shows
 /// content beyond the viewing-angle limit costs more than any display area (1000 m² plus its
-/// excess), so the limit comes first and the area second; otherwise A_c.
+/// excess), so the limit comes first and the area second; for a kinetic plan the length of a
+/// sweep whose cross-sections fit the display (else 1000 + the fraction they need); otherwise A_c.
 double path_cost(const Sweep& sw);
 
 using Report = std::function<void(const std::string&, double)>;

@@ -163,6 +163,16 @@ double min_rect_area(const std::vector<Vec2>& hull, Rect* rect = nullptr) {
   return r.width * r.height;
 }
 
+// How much of the display the cross-sections need at the best turn about the path: the largest
+// of width / W and height / H, minimised over the turn (a grid of 0.5 degrees, refined).
+double fit_fraction(const std::vector<Vec2>& hull, const DisplaySpec& d) {
+  auto fraction = [&](double t) {
+    const Rect r = rect_at(hull, t);
+    return std::max(r.width / d.width_m, r.height / d.height_m);
+  };
+  return fraction(minimise_angle(kPi, fraction));
+}
+
 // The unit tangent and the curvature vector (dT/ds) of a curve from its first two derivatives
 // by any parameter.
 void tangent_and_curvature(const Vec3d& d1, const Vec3d& d2, Vec3d& t, Vec3d& k) {
@@ -722,6 +732,7 @@ std::vector<Vec3d> skeleton_and_backbone(const Mesh& mesh, const PlanOptions& o,
 
 double path_cost(const Sweep& sw) {
   if (!sw.valid) return std::numeric_limits<double>::infinity();
+  if (sw.fit_fraction > 0) return sw.fit_fraction <= 1 ? sw.length : 1000 + sw.fit_fraction;
   if (sw.view_excess > 0) return 1000 + sw.view_excess;
   return sw.area;
 }
@@ -747,6 +758,7 @@ Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int co
   if (full || on_model) vertex_passes(in, full, sw);
   // A_c of this path (the twist and the display's centre are chosen for the winner only).
   sw.area = min_rect_area(swept_hull(sw, 0.0));
+  if (in.options->kinetic) sw.fit_fraction = fit_fraction(swept_hull(sw, 0.0), in.options->display);
   check_folds(*in.options, sw);
   view_angles(in, full ? 0.0 : kPi / 180, sw);
   return sw;
@@ -768,6 +780,7 @@ Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
                                        plan.obb.center + plan.obb.half_extent.x() * axis};
   Candidates c;
   bool have = false;
+  const bool kinetic = in.options->kinetic;
   auto consider = [&](Sweep cand) {
     ++c.tried;
     if (!cand.valid) ++c.folded;
@@ -793,6 +806,22 @@ Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
     cand.label = std::move(label);
     consider(std::move(cand));
   };
+  if (kinetic) {
+    // Straight sweeps along each of the OBB's axes, over the model's extent along it: the
+    // shortest whose cross-sections fit the display wins (path_cost).
+    const char* names[3] = {"major", "middle", "minor"};
+    for (int k = 0; k < 3; ++k) {
+      const Vec3d d = plan.obb.axes.col(k);
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Vec3d& p : in.hull_points) {
+        lo = std::min(lo, (p - plan.obb.center).dot(d));
+        hi = std::max(hi, (p - plan.obb.center).dot(d));
+      }
+      attempt({plan.obb.center + lo * d, plan.obb.center + hi * d}, 1,
+              std::string("straight, along the OBB's ") + names[k] + " axis");
+    }
+    return c;
+  }
   for (auto& [name, pts] : sources) {
     for (int d = 1; d <= in.options->degree; ++d)
       attempt(pts, d, name + ", degree " + std::to_string(d));
@@ -995,7 +1024,7 @@ Twist fit_twist(const Sweep& sw, const PlanOptions& o, std::vector<std::string>&
   Twist twist;
   std::vector<Vec2> hull_all = swept_hull(sw, 0.0);
   twist.area = min_rect_area(hull_all);
-  if (o.optimize_twist && o.twist_rate) {
+  if (o.optimize_twist && o.twist_rate && !o.kinetic) {
     auto area_at = [&](double r) { return min_rect_area(swept_hull(sw, r)); };
     // Rates up to 90 degrees over the path: a grid of 5 degrees, then refined.
     const double best_rate = minimise_on(-kPi / 2, kPi / 2, 36, area_at);
@@ -1149,13 +1178,16 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   in.scratch = &scratch;
 
   Candidates candidates = candidate_paths(in, plan, backbone_points);
-  plan.notes.push_back("path: " + candidates.best.label + " (the smallest display of " +
+  plan.notes.push_back("path: " + candidates.best.label +
+                       (o.kinetic ? " (kinetic: the shortest straight sweep that fits the display, of "
+                                  : " (the smallest display of ") +
                        std::to_string(candidates.tried) + " candidate paths" +
                        (candidates.folded
                             ? ", " + std::to_string(candidates.folded) + " of which fold"
                             : std::string()) +
                        ")");
-  if (o.optimize_path && o.degree >= 2) optimise_path(in, plan.obb, candidates, plan.notes);
+  if (o.optimize_path && o.degree >= 2 && !o.kinetic)
+    optimise_path(in, plan.obb, candidates, plan.notes);
 
   // The candidates were compared on coarse stations: the best at the frame spacing, unless it
   // folds there or needs more display than the straight sweep along the OBB axis (A_OBB: the

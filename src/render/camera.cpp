@@ -51,8 +51,41 @@ std::string_view to_string(View view) {
   return "?";
 }
 
+std::vector<View> parse_views(std::string_view names) {
+  std::vector<View> views;
+  while (!names.empty()) {
+    const std::size_t comma = names.find(',');
+    views.push_back(parse_view(names.substr(0, comma)));
+    if (comma == std::string_view::npos) break;
+    names.remove_prefix(comma + 1);
+    if (names.empty()) throw InputError("a view name is missing after the last comma");
+  }
+  return views;
+}
+
+Viewpoint named_viewpoint(View view) {
+  constexpr double deg = std::numbers::pi / 180;
+  switch (view) {
+    case View::front:
+      return {};
+    case View::three_quarter:
+      return {35 * deg, 15 * deg, 1};
+    case View::side:
+      return {60 * deg, 0, 1};
+    case View::top:
+      return {0, 60 * deg, 1};
+  }
+  return {};
+}
+
 void place_camera(PinholeCamera& camera, View view, const std::vector<Vec3d>& model_points,
                   const std::vector<Station>& stations, const Vec3d& up_model) {
+  place_camera(camera, named_viewpoint(view), model_points, stations, up_model);
+}
+
+double place_camera(PinholeCamera& camera, const Viewpoint& viewpoint,
+                    const std::vector<Vec3d>& model_points, const std::vector<Station>& stations,
+                    const Vec3d& up_model) {
   if (model_points.empty()) throw InputError("the model has no points to frame");
   // The sweep's mean direction of travel (display z) and screen vertical (display y, down).
   Vec3d z = Vec3d::Zero(), y = Vec3d::Zero();
@@ -79,22 +112,7 @@ void place_camera(PinholeCamera& camera, View view, const std::vector<Vec3d>& mo
   double radius = 0;
   for (const Vec3d& p : model_points) radius = std::max(radius, (p - centre).norm());
 
-  constexpr double deg = std::numbers::pi / 180;
-  double yaw = 0, pitch = 0;  // turn about the screen's vertical; tilt towards looking down
-  switch (view) {
-    case View::front:
-      break;
-    case View::three_quarter:
-      yaw = 35 * deg;
-      pitch = 15 * deg;
-      break;
-    case View::side:
-      yaw = 60 * deg;
-      break;
-    case View::top:
-      pitch = 60 * deg;
-      break;
-  }
+  const double yaw = viewpoint.yaw_rad, pitch = viewpoint.pitch_rad;
   // Up on the screen is -y. Looking down means the viewing direction gains a +y (downward)
   // component, the camera rising towards -y.
   const Eigen::AngleAxisd turn(yaw, -y);
@@ -113,12 +131,14 @@ void place_camera(PinholeCamera& camera, View view, const std::vector<Vec3d>& mo
     distance = std::max({distance, std::abs(d.dot(right)) / tan_x - along,
                          std::abs(d.dot(down)) / tan_y - along, radius * 1.05});
   }
+  distance *= std::max(viewpoint.distance_factor, 1e-3);
   Pose T = Pose::Identity();
   T.linear().col(0) = right.normalized();
   T.linear().col(1) = down.normalized();
   T.linear().col(2) = forward.normalized();
   T.translation() = centre - distance * forward;
   camera.T_model_camera = T;
+  return distance;
 }
 
 }  // namespace lightpaint

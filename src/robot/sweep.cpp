@@ -351,6 +351,43 @@ const Branch* choose_branch(const std::vector<Branch>& continuous, double cleara
   return chosen;
 }
 
+// What to change, in the words of the mode: light painting moves the model or the display's
+// mount; kinetic photography the viewpoint, the fixed display or the camera's mount.
+struct Advice {
+  const char *reach, *flip, *joint, *singular, *floor, *camera, *tool, *other;
+};
+const Advice& advice(SweepMode mode) {
+  static const Advice light{
+      "move the model closer to the robot (plan --position), plan a smaller --size, or mount the "
+      "display closer to the flange",
+      "move or turn the model (plan --position) so the path stays clear of the base axis and of "
+      "the stretched-out arm",
+      "turn the model about the path or mount the display turned on the flange",
+      "move the model (plan --position) or turn the display on its mount so the wrist stays bent",
+      "raise the model (plan --position, z), mount the display so the arm can stay higher, or if "
+      "the table really is lower, give --floor",
+      "move the camera further from the sweep (--camera-pose), or the model away from it (plan "
+      "--position)",
+      "mount the display further from the flange or turned (--mount), or move the model (plan "
+      "--position) so the arm stretches less",
+      "move the model (plan --position) so the arm takes another posture, or the obstacle away"};
+  static const Advice kinetic{
+      "choose a nearer viewpoint, or move the display closer to the robot (--display-pose)",
+      "choose another viewpoint (its camera path runs elsewhere), or move the display "
+      "(--display-pose) so the camera's path stays clear of the base axis and of the "
+      "stretched-out arm",
+      "choose another viewpoint, or mount the camera turned on the flange",
+      "choose another viewpoint or move the display (--display-pose), or turn the camera on its "
+      "mount so the wrist stays bent",
+      "choose a viewpoint from higher up, raise the display (--display-pose, z), or if the table "
+      "really is lower, give --floor",
+      "choose a viewpoint farther from the display",
+      "choose a viewpoint farther from the display, or move the display (--display-pose) so the "
+      "arm passes clear of it",
+      "choose another viewpoint so the arm takes another posture, or move the obstacle away"};
+  return mode == SweepMode::kinetic ? kinetic : light;
+}
+
 // Why no branch follows the path, where, and what to change.
 std::string no_branch_problem(const URArm& arm, const Sweep& sw, bool any_start,
                               const std::vector<Pose>& T_base_ee, std::size_t furthest) {
@@ -360,21 +397,18 @@ std::string no_branch_problem(const URArm& arm, const Sweep& sw, bool any_start,
   if (!any_start || !inverse_kinematics(arm, T_base_ee[k]).size()) {
     return "out of reach: the " + arm.name + " cannot put the flange at (" + mm(p.x()) + ", " +
            mm(p.y()) + ", " + mm(p.z()) + ") in its base frame, " + mm(x.s) +
-           " along the path (its reach is " + mm(arm.reach() + arm.d6) +
-           "): move the model closer to the robot (plan --position), plan a smaller --size, or "
-           "mount the display closer to the flange";
+           " along the path (its reach is " + mm(arm.reach() + arm.d6) + "): " +
+           advice(sw.mode).reach;
   }
   return "no continuous arm motion: every branch of the arm's inverse kinematics flips or passes "
          "through a singularity " +
          mm(x.s) + " along the path (flange at (" + mm(p.x()) + ", " + mm(p.y()) + ", " +
-         mm(p.z()) +
-         ")): move or turn the model (plan --position) so the path stays clear of the base "
-         "axis and of the stretched-out arm";
+         mm(p.z()) + ")): " + advice(sw.mode).flip;
 }
 
 // Joint limits: shifts a joint's whole motion by whole turns when that centres it; a problem for
 // each joint that still leaves its range.
-void centre_joint_turns(const URArm& arm, std::vector<Joints>& q,
+void centre_joint_turns(const URArm& arm, SweepMode mode, std::vector<Joints>& q,
                         std::vector<std::string>& problems) {
   for (int i = 0; i < 6; ++i) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -386,8 +420,7 @@ void centre_joint_turns(const URArm& arm, std::vector<Joints>& q,
       problems.push_back("joint " + std::to_string(i + 1) + " would turn from " +
                          fmt("%.0f", lo / kDeg) + " to " + fmt("%.0f", hi / kDeg) +
                          " degrees, beyond its ±" + fmt("%.0f", arm.position_limit[i] / kDeg) +
-                         " degree limit: turn the model about the path or mount the display "
-                         "turned on the flange");
+                         " degree limit: " + advice(mode).joint);
   }
 }
 
@@ -483,7 +516,8 @@ void speed_problems(const URArm& arm, const SweepOptions& o, const SweepFigures&
 }
 
 // The places the arm must keep away from: its singularities, and every part it could meet.
-void clearance_problems(const SweepOptions& o, const SweepFigures& f, const Worst& w,
+void clearance_problems(SweepMode mode, const SweepOptions& o, const SweepFigures& f,
+                        const Worst& w,
                         std::vector<std::string>& problems) {
   if (f.min_margin.wrist_rad < o.min_wrist_deg * kDeg ||
       f.min_margin.elbow_rad < o.min_elbow_deg * kDeg ||
@@ -500,33 +534,24 @@ void clearance_problems(const SweepOptions& o, const SweepFigures& f, const Wors
       which = "the shoulder singularity (wrist " + mm(f.min_margin.shoulder_m) +
               " from the base axis plane, limit " + mm(o.min_shoulder_m) + ")";
     problems.push_back("the path passes too near " + which + " around " + mm(w.margin_s) +
-                       " along the path: move the model (plan --position) or turn the "
-                       "display on its mount so the wrist stays bent");
+                       " along the path: " + advice(mode).singular);
   }
   if (!(f.min_clearance.distance_m < o.clearance_m)) return;
   const Clearance& c = f.min_clearance;
   const std::string what = c.distance_m <= 0 ? "the " + c.a + " would hit the " + c.b
                                              : "the " + c.a + " would come within " +
                                                    mm(c.distance_m) + " of the " + c.b;
-  std::string advice;
+  const Advice& a = advice(mode);
+  const char* what_to_do = a.other;
+  const bool kinetic = mode == SweepMode::kinetic;
   if (c.b == "floor")
-    advice =
-        "raise the model (plan --position, z), mount the display so the arm can stay "
-        "higher, or if the table really is lower, give --floor";
-  else if (c.b == "camera" || c.b == "tripod")
-    advice =
-        "move the camera further from the sweep (--camera-pose), or the model away from "
-        "it (plan --position)";
-  else if (c.a == "display" || c.a == "camera")
-    advice =
-        "mount the display further from the flange or turned (--mount), or move the "
-        "model (plan --position) so the arm stretches less";
-  else
-    advice =
-        "move the model (plan --position) so the arm takes another posture, or the "
-        "obstacle away";
+    what_to_do = a.floor;
+  else if (kinetic ? (c.a == "camera" && c.b == "display") : (c.b == "camera" || c.b == "tripod"))
+    what_to_do = a.camera;
+  else if (kinetic ? c.b == "display" : (c.a == "display" || c.a == "camera"))
+    what_to_do = a.tool;
   problems.push_back(what + " (clearance " + mm(o.clearance_m) + ") " + mm(f.min_clearance_s_m) +
-                     " along the path: " + advice + "; --clearance sets the distance kept");
+                     " along the path: " + what_to_do + "; --clearance sets the distance kept");
 }
 
 }  // namespace
@@ -562,12 +587,12 @@ Sweep plan_robot_sweep(const URArm& arm, const SweepInput& in, const SweepOption
   }
   f.reachable = true;
   std::vector<Joints> best = chosen->q;
-  centre_joint_turns(arm, best, sw.problems);
+  centre_joint_turns(arm, sw.mode, best, sw.problems);
   for (std::size_t k = 0; k < best.size(); ++k) sw.samples[k].q = best[k];
 
   const Worst worst = measure_motion(arm, checker, sw);
   speed_problems(arm, o, f, worst, sw.problems);
-  clearance_problems(o, f, worst, sw.problems);
+  clearance_problems(sw.mode, o, f, worst, sw.problems);
   return sw;
 }
 

@@ -3,6 +3,7 @@
 // metres for transforms and robot poses (as UR reports them), millimetres for board sizes.
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,11 @@ namespace lightpaint {
 
 /// Reads camera.json; throws InputError naming the file and the field.
 CameraModel read_camera_file(const std::filesystem::path& path);
+/// The camera of a camera.json object (image_size, K, dist), e.g. embedded in another file;
+/// `where` names it in errors.
+CameraModel camera_from_json(const nlohmann::json& j, const std::string& where);
+/// The camera.json object of a model.
+nlohmann::json camera_model_json(const CameraModel& camera);
 /// camera.json text for a calibration (the model plus its RMS and per-view report).
 std::string camera_to_json(const CameraCalibration& calibration, const Board& board);
 /// The calibration for people: views used, RMS, the intrinsics and distortion, each view's error

@@ -11,6 +11,10 @@ namespace lightpaint {
 void write_atomically(const std::filesystem::path& path,
                       const std::function<void(const std::filesystem::path& tmp)>& write);
 
+/// Throws InputError when `path`'s folder does not exist: for a long job to check before it
+/// starts what write_atomically() would refuse at its end.
+void check_output_folder(const std::filesystem::path& path);
+
 /// write_atomically() of a text.
 void write_text_file(const std::filesystem::path& path, std::string_view text);
 

@@ -27,7 +27,10 @@ enum class LiveDisplayKind { web, window, simulated };
 LiveDisplayKind parse_live_display(const std::string& name);
 
 struct LiveSessionOptions {
+  /// plan.json, or kinetic.json (lightpaint kinetic: kinetic photography with its rig and the
+  /// virtual camera of viewpoint `viewpoint`, 0-based).
   std::filesystem::path plan;
+  std::size_t viewpoint = 0;
   FrameOptions frame;  ///< how the frames are drawn (mode, colour, line width)
   bool uniform_brightness = false;
   std::optional<bool> view_compensation;  ///< plan_frame_options(): unset, the plan's camera

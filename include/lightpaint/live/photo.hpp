@@ -36,6 +36,9 @@ struct PhotoOptions {
   std::optional<bool> view_compensation;
   FrameOptions frame;  ///< the display's frames (mode, colour, line width)
   bool occlusion = false, uniform_brightness = false, kinetic = false, prerendered = false;
+  /// preview_plan() of a kinetic file: which of its viewpoints (0-based). The pose log is then
+  /// the moving camera's.
+  std::size_t kinetic_viewpoint = 0;
   Seconds latency{0};  ///< the display's lag behind the pose (a pose log's or a plan's)
   double speed_ripple = 0, ripple_hz = 1.5;
   double calib_error_deg = 0, calib_error_mm = 0;  ///< the display's mount off by this
@@ -97,8 +100,9 @@ struct PhotoFiles {
 /// before anything is simulated, so that a typo costs no time.
 void check_photo_files(const PhotoFiles& files);
 
-/// `lightpaint preview` as a call: reads the plan and its model, simulates the photo as
-/// simulate_photo() does, and writes `files`. Throws what they throw.
+/// `lightpaint preview` as a call: reads the plan (or a kinetic file: kinetic_photo_options())
+/// and its model, simulates the photo as simulate_photo() does, and writes `files`. Throws what
+/// they throw, and InputError for a camera given with a kinetic file (it has its own).
 Photo preview_plan(const std::filesystem::path& plan_file, const PhotoOptions& options,
                    const PhotoFiles& files);
 

@@ -27,6 +27,15 @@ struct RigSetup {
 /// hand-eye file and a mount, a bad file, or kinetic photography without T_base_camera.
 SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig);
 
+/// The sweep of a plan or a kinetic file (lightpaint program PLAN|KINETIC): a plan shot with `rig`
+/// as sweep_input() takes it; a kinetic file (live/kinetic.hpp) with its own rig and viewpoint
+/// `viewpoint` (0-based), its exposure when `options` has none, and its floor and clearance where
+/// they are stricter than `options`'. `robot`: empty becomes the kinetic file's arm (else ur10).
+/// Throws InputError for a mount, calibration or camera pose given with a kinetic file (it holds
+/// the rig), and what the readers throw.
+SweepInput program_input(const std::filesystem::path& path, const RigSetup& rig,
+                         std::size_t viewpoint, SweepOptions& options, std::string& robot);
+
 /// Places `plan`'s model for `arm` with the display mounted at `T_ee_display` (plan --robot):
 /// at `position` (base frame, the OBB centre), or with `search` the best of
 /// placement_candidates() around it, turned to the best heading (choose_placement, 24 headings at

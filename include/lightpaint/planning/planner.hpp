@@ -69,6 +69,13 @@ struct PlanOptions {
   /// cost in display area; each path runs away from the camera (the screen faces it).
   std::optional<Vec3d> camera_model_m;
   double max_view_angle_rad = 1.0471975511965976;  ///< 60 degrees
+  /// Kinetic photography (plan --kinetic; lightpaint kinetic takes the plan): only straight
+  /// sweeps, along each of the OBB's axes, and the shortest whose cross-sections fit the display
+  /// wins; no curve, no path optimisation, no twist rate. The moving camera's path is the
+  /// display's path seen from the display (live/kinetic.hpp): every radian the display turns
+  /// swings the camera by its distance, and on a large display (a TV) the short way through the
+  /// model fits.
+  bool kinetic = false;
   ProxyOptions proxy;
   SkeletonOptions skeleton;
   BackboneOptions backbone;

@@ -28,6 +28,8 @@ PinholeCamera full_frame_camera(int width, int height, double focal_mm = 50);
 enum class View { front, three_quarter, side, top };
 /// "front", "three-quarter", "side" or "top"; throws InputError otherwise.
 View parse_view(std::string_view name);
+/// Comma-separated view names ("front,side"); empty text gives none. Throws as parse_view().
+std::vector<View> parse_views(std::string_view names);
 std::string_view to_string(View view);
 
 /// Places `camera` (its intrinsics kept) for a named view of the model whose points are
@@ -42,5 +44,19 @@ std::string_view to_string(View view);
 /// bounding sphere).
 void place_camera(PinholeCamera& camera, View view, const std::vector<Vec3d>& model_points,
                   const std::vector<Station>& stations, const Vec3d& up_model = Vec3d::UnitZ());
+
+/// Where a camera looks from, relative to the model and its sweep: turned `yaw_rad` about the
+/// vertical from the front view (positive: towards the screen's right as the front camera sees
+/// it), tilted `pitch_rad` to look down (negative: up), at `distance_factor` times the nearest
+/// distance that frames the model (place_camera's, >= 1 keeps the whole model in the image).
+struct Viewpoint {
+  double yaw_rad = 0, pitch_rad = 0, distance_factor = 1;
+};
+/// The named view's viewpoint (place_camera's angles, at the framing distance).
+Viewpoint named_viewpoint(View view);
+/// place_camera() for any viewpoint; returns the camera's distance from the model's centre, m.
+double place_camera(PinholeCamera& camera, const Viewpoint& viewpoint,
+                    const std::vector<Vec3d>& model_points, const std::vector<Station>& stations,
+                    const Vec3d& up_model = Vec3d::UnitZ());
 
 }  // namespace lightpaint
