@@ -71,6 +71,9 @@ void add_kinetic(CLI::App& app, Action& run) {
                                        "(default: 150 mm out along the flange's axis)");
   cmd->add_option("--view", a->views,
                   "honour these views (front, three-quarter, side, top; comma-separated)");
+  cmd->add_option("--distance-factor", a->o.distance_factor,
+                  "the views' distance, times the distance that frames the model")
+      ->check(in_range(1, 10));
   cmd->add_option("--virtual-camera-pose", a->virtual_pose,
                   "honour this virtual camera (plan's base frame), x,y,z mm, rx,ry,rz rad");
   cmd->add_option("--viewpoints", a->o.viewpoints, "how many well-spread viewpoints to choose")

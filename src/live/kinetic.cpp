@@ -4,8 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <mutex>
 #include <numbers>
@@ -190,9 +188,10 @@ std::string reach_problem(const Context& x, const Pose& T_model_camera) {
     const double d = (wrist - shoulder).norm();
     if (d > x.arm.reach() + std::abs(x.arm.d4))
       return "out of reach: the camera's path takes the " + x.arm.name + "'s wrist " +
-             mm_text(d) + " from its shoulder " + mm_text(st.s) + " along the path (it reaches " +
-             mm_text(x.arm.reach()) + "): choose a nearer viewpoint, or move the display closer "
-             "to the robot (--display-pose)";
+             mm_text(d) + " from its shoulder " + mm_text(st.s) + " along the path (at most " +
+             mm_text(x.arm.reach() + std::abs(x.arm.d4)) +
+             " with its shoulder offset): choose a nearer viewpoint, or move the display closer to "
+             "the robot (--display-pose)";
   }
   return {};
 }
@@ -325,6 +324,25 @@ std::vector<std::size_t> by_cost(std::vector<Candidate>& grid, const Candidate& 
   return order;
 }
 
+// When the plan's display turns, the camera swings by its distance for every radian: a hint to
+// plan straight for kinetic photography.
+std::string turn_hint(const PlanFile& plan, double distance_m) {
+  const Station* first = nullptr;
+  double turn = 0;
+  for (const Station& st : plan.stations) {
+    if (!st.lit) continue;
+    if (!first) first = &st;
+    turn = std::max(turn, rotation_angle_between(first->T_model_display.linear(),
+                                                 st.T_model_display.linear()));
+  }
+  if (turn < 10 * kDeg) return {};
+  return format_text(
+      "\nthe plan's display turns by %.0f degrees, which swings the camera by about %.0f mm at "
+      "this distance: plan it for kinetic photography (plan --kinetic: the shortest straight "
+      "sweep that fits the display)",
+      turn / kDeg, turn * distance_m * 1000);
+}
+
 std::string pose_suggestion(const PlanFile& plan, const KineticViewpoint& v) {
   return "--virtual-camera-pose " + pose_mm_text(plan.T_base_model * v.T_model_camera);
 }
@@ -343,13 +361,15 @@ std::string pose_suggestion(const PlanFile& plan, const KineticViewpoint& v) {
     msg += "\nno viewpoint of the " + std::to_string(grid.size()) +
            " kinetic tries works with this display pose: move the display so the camera's path "
            "is within the arm's reach (--display-pose), or use a wider lens";
+    msg += turn_hint(x.plan, asked.v.figures.distance_m);
   } else {
-    const KineticViewpoint& v = grid[near.front()].v;
+    const Candidate& c = grid[near.front()];
+    const double angle = std::acos(std::clamp(c.direction.dot(asked.direction), -1.0, 1.0));
     msg += format_text(
-        "\nthe nearest viewpoint that works: %s (%.0f mm from the model's centre, %.0f deg from "
-        "the one asked for): %s",
-        v.name.c_str(), v.figures.distance_m * 1000, grid[near.front()].cost,
-        pose_suggestion(x.plan, v).c_str());
+        "\nthe nearest viewpoint that works: %s (%.0f mm from the model's centre, its direction "
+        "%.0f deg from the one asked for): %s",
+        c.v.name.c_str(), c.v.figures.distance_m * 1000, angle / kDeg,
+        pose_suggestion(x.plan, c.v).c_str());
   }
   throw InputError(msg);
 }
@@ -377,7 +397,15 @@ KineticPlan plan_kinetic(const URArm& arm, const PlanFile& plan, const Mesh& mod
 
   // What was asked for: each honoured if the arm can follow it, else refused.
   std::vector<Candidate> asked;
-  for (View v : o.views) asked.push_back(at_viewpoint(x, named_viewpoint(v), std::string(to_string(v))));
+  if (!(o.distance_factor >= 1 && o.distance_factor <= 10))
+    throw InputError("--distance-factor must be from 1 (the framing distance) to 10");
+  for (View v : o.views) {
+    Viewpoint vp = named_viewpoint(v);
+    vp.distance_factor = o.distance_factor;
+    std::string name(to_string(v));
+    if (o.distance_factor != 1) name += format_text(" at %.2fx the framing distance", o.distance_factor);
+    asked.push_back(at_viewpoint(x, vp, name));
+  }
   if (o.T_base_camera_virtual)
     asked.push_back(make_candidate(x, "virtual pose",
                                    plan.T_base_model.inverse() * *o.T_base_camera_virtual, {}));
@@ -407,11 +435,6 @@ KineticPlan plan_kinetic(const URArm& arm, const PlanFile& plan, const Mesh& mod
     const std::vector<std::size_t> order = by_cost(grid, preferred, true);
     for (std::size_t i : first_feasible(x, grid, order, o.viewpoints, spread, k.arm_checked))
       k.viewpoints.push_back(grid[i].v);
-    if (std::getenv("LP_DEBUG"))
-      for (std::size_t i : order)
-        if (grid[i].view_ok)
-          std::fprintf(stderr, "%s | %s\n", grid[i].v.name.c_str(),
-                       grid[i].v.problems.empty() ? "ok" : (grid[i].v.problems.front() + " / " + std::to_string(grid[i].v.problems.size()) + " / " + std::to_string(grid[i].v.sweep.figures.min_height_m) + " " + grid[i].v.sweep.figures.branch_name + " " + pose_mm_text(grid[i].v.sweep.samples.empty() ? Pose::Identity() : grid[i].v.sweep.samples.front().T_base_tool)).c_str());
     if (k.viewpoints.empty()) {
       // Say why the most preferred failed, and what would change it: the first with the display
       // in view, else the first.
@@ -429,6 +452,7 @@ KineticPlan plan_kinetic(const URArm& arm, const PlanFile& plan, const Mesh& mod
       for (const std::string& p : best.v.problems) msg += "\n  - " + p;
       msg += "\nmove the display so the camera's path is within the arm's reach "
              "(--display-pose), use a wider lens (--camera), or plan a smaller model (plan --size)";
+      msg += turn_hint(plan, best.v.figures.distance_m);
       throw InputError(msg);
     }
   }

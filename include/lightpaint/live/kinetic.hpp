@@ -61,6 +61,7 @@ struct KineticOptions {
   /// Honour these (each refused, with the nearest viewpoint that works, when the arm cannot
   /// follow it): named views, or a virtual camera pose in the plan's base frame.
   std::vector<View> views;
+  double distance_factor = 1;  ///< the views' distance, times their framing distance (1 to 10)
   std::optional<Pose> T_base_camera_virtual;
   int viewpoints = 1;             ///< without views or a pose: how many, well spread (Figure 11)
   double min_separation_deg = 30; ///< between those viewpoints' directions
