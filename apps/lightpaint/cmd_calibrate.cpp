@@ -113,6 +113,7 @@ int run_hand_eye(const HandEyeArgs& a) {
 struct StudioArgs {
   StudioOptions o;
   std::string out = "studio", setup = "display-on-robot", display = "ipad-pro-12.9", distortion;
+  std::string mount, fixed;
   bool no_images = false, json = false;
 };
 
@@ -129,6 +130,8 @@ int run_studio(StudioArgs a) {
       o.camera.dist[k] = d[k];
     }
   }
+  if (!a.mount.empty()) o.T_ee_mounted = parse_pose_mm(a.mount, "--mount");
+  if (!a.fixed.empty()) o.T_base_fixed = parse_pose_mm(a.fixed, "--fixed");
   const StudioScene s = make_studio_scene(o);
   const fs::path dir = a.out;
   Progress bar("rendering views", s.T_base_ee.size());
@@ -278,6 +281,10 @@ void add_calibrate(CLI::App& app, Action& run) {
                  "robot pose noise per axis, mm")
       ->check(in_range(0, 1000));
   st->add_option("--seed", s->o.seed, "random seed");
+  st->add_option("--mount", s->mount, "the flange's display or camera, x,y,z mm, rx,ry,rz rad "
+                                       "(default: at random)");
+  st->add_option("--fixed", s->fixed, "the fixed camera or display, x,y,z mm, rx,ry,rz rad "
+                                       "(default: at random)");
   st->add_option("--distortion", s->distortion,
                  "the camera's lens distortion k1,k2,p1,p2,k3 (OpenCV's model; default none)");
   st->add_flag("--no-images", s->no_images, "write corner sets instead of photographs");

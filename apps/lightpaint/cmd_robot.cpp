@@ -6,7 +6,7 @@
 
 #include "cli.hpp"
 #include "lightpaint/io/atomic_file.hpp"
-#include "lightpaint/planning/plan_file.hpp"
+#include "lightpaint/live/rig.hpp"
 #include "lightpaint/robot/pose_log.hpp"
 #include "lightpaint/robot/recording.hpp"
 #include "lightpaint/robot/sim_robot.hpp"
@@ -66,12 +66,8 @@ int run_run(RunArgs a) {
   if (!a.out.empty()) write_text_file(a.out, pose_log_csv(samples));
   const std::size_t lit = lit_samples(samples);
   nlohmann::json j = rtde_stream_json(*client, samples);
-  if (!a.plan.empty()) {
-    // How the arm followed the plan (light painting: the recorded TCP is the display).
-    const PlanFile plan = read_plan(a.plan);
-    if (const auto f = follow_stations(samples, plan.stations, plan.T_base_model, plan.speed_m_s))
-      j["follow"] = follow_json(*f);
-  }
+  if (!a.plan.empty())  // how the arm followed the plan (the display's path) or kinetic file
+    if (const auto f = follow_file(samples, a.plan)) j["follow"] = follow_json(*f);
   j["requested_hz"] = a.frequency;
   j["lit_samples"] = lit;
   j["lit_duration_s"] = static_cast<double>(lit) / std::max(1.0, client->actual_frequency());
@@ -144,7 +140,8 @@ void add_robot(CLI::App& app, Action& run) {
   rn->add_option("SCRIPT", u->script, "URScript from lightpaint program")->required();
   rn->add_option("--robot", u->run.host, "the controller's address")->required();
   rn->add_option("--out", u->out, "pose log of the sweep to write");
-  rn->add_option("--plan", u->plan, "plan.json: also report how closely the arm followed it");
+  rn->add_option("--plan", u->plan,
+                 "plan.json or kinetic.json: also report how closely the arm followed it");
   rn->add_option("--rtde-port", u->rtde_port)->check(port_number());
   rn->add_option("--script-port", u->run.script_port)->check(port_number());
   rn->add_option("--dashboard-port", u->run.dashboard_port)->check(port_number());

@@ -112,6 +112,16 @@ StudioScene make_studio_scene(const StudioOptions& o) {
   s.T_ee_board_or_camera.translation() = (random_vec3(u01, rng) - Vec3d::Constant(0.5)) * 0.3;
   s.T_base_fixed.linear() = random_rotation(rng);
   s.T_base_fixed.translation() = (random_vec3(u01, rng) - Vec3d(0.5, 0.5, 0)) * 2.0;
+  // The cell as it stands, when given (in the frames calibrate_hand_eye() reports).
+  const bool in_display = s.board.origin_display_m.has_value();
+  if (o.T_ee_mounted)
+    s.T_ee_board_or_camera = o.setup == Setup::display_on_robot && in_display
+                                 ? *o.T_ee_mounted * s.board.T_display_board()
+                                 : *o.T_ee_mounted;
+  if (o.T_base_fixed)
+    s.T_base_fixed = o.setup == Setup::camera_on_robot && in_display
+                         ? *o.T_base_fixed * s.board.T_display_board()
+                         : *o.T_base_fixed;
 
   std::normal_distribution<double> g(0, 1);
   for (int i = 0; i < o.poses; ++i) {

@@ -107,7 +107,7 @@ nlohmann::json LiveSession::describe_json() const {
 
 std::optional<FollowFigures> LiveSession::follow(
     const std::vector<rtde::RobotState>& samples) const {
-  if (scene.kinetic || samples.empty()) return std::nullopt;
+  if (samples.empty()) return std::nullopt;  // kinetic: the loop's path is the camera's
   return follow_figures(samples, loop->path(), loop->lit_start(), loop->lit_end(), plan.speed_m_s);
 }
 

@@ -75,6 +75,22 @@ SweepInput program_input(const std::filesystem::path& path, const RigSetup& rig,
   return kinetic_sweep_input(k, viewpoint);
 }
 
+std::optional<FollowFigures> follow_file(const std::vector<rtde::RobotState>& samples,
+                                         const std::filesystem::path& path, std::size_t viewpoint) {
+  if (!is_kinetic_file(path)) {
+    const PlanFile plan = read_plan(path);
+    return follow_stations(samples, plan.stations, plan.T_base_model, plan.speed_m_s);
+  }
+  const KineticFile k = read_kinetic(path);
+  const SweepInput in = kinetic_sweep_input(k, viewpoint);
+  double lit_start = 0, lit_end = 0;
+  lit_range(in.stations, lit_start, lit_end);
+  return follow_figures(samples,
+                        kinetic_camera_path(in.stations, in.T_base_model, in.T_base_display_fixed,
+                                            in.T_base_camera_virtual),
+                        lit_start, lit_end, k.plan.speed_m_s);
+}
+
 PlacementChoice place_for_arm(Plan& plan, const URArm& arm, const Pose& T_ee_display,
                               const Vec3d& position, bool search,
                               const std::function<void(int, int)>& progress) {

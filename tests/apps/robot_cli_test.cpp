@@ -447,3 +447,128 @@ TEST(CliShoot, each_kind_of_bad_input_is_a_clear_error_and_the_robot_does_not_mo
 }
 
 }  // namespace
+
+// --- kinetic photography --------------------------------------------------------------------------
+
+const std::string kTv = "2400,0,1000,-1.2092,1.2092,-1.2092";  // the 50" TV facing the arm
+
+/// The triceratops at 600 mm planned for the TV, for kinetic photography (5 s).
+const fs::path& kinetic_plan() {
+  static const fs::path p = [] {
+    const fs::path dir = temp_dir("kinetic-plan");
+    const Result r = run("plan " + kTriceratops + " --display tv-50 --size 600 --exposure 5 " +
+                         "--kinetic --out " + (dir / "plan.json").string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("kinetic: the shortest straight sweep"), std::string::npos) << r.out;
+    return dir / "plan.json";
+  }();
+  return p;
+}
+
+TEST(CliKinetic, studio_calibration_to_the_photo_of_the_recorded_camera_on_loopback) {
+  const fs::path dir = temp_dir("kinetic-chain");
+  const std::string st = (dir / "studio").string();
+  // Photographs of the fixed TV's chessboard from robot-held camera poses, then the calibration.
+  Result r = run("calibrate studio --setup camera-on-robot --display tv-50 --poses 14 --fixed " +
+                 kTv + " --mount 0,0,250,0,0,0 --out " + st);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("calibrate hand-eye --samples " + st + "/samples.json --camera " + st +
+          "/camera.json --out " + st + "/handeye.json --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The viewpoint, chosen without a pose given.
+  const std::string kinetic = (dir / "kinetic.json").string();
+  r = run("kinetic " + kinetic_plan().string() + " --handeye " + st + "/handeye.json --camera " +
+          st + "/camera.json --robot ur10e --out " + kinetic + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto k = nlohmann::json::parse(r.out);
+  ASSERT_EQ(k["viewpoints"].size(), 1u);
+  const auto& v = k["viewpoints"][0];
+  EXPECT_GE(v["min_fov_margin_percent"].get<double>(), 3);
+  EXPECT_GE(v["min_display_distance_mm"].get<double>(), 300);
+  EXPECT_TRUE(v["sweep"]["problems"].empty());
+  // The program (the camera's path, checked), run on the simulated controller and recorded.
+  const std::string script = (dir / "sweep.script").string(), poses = (dir / "poses.csv").string();
+  r = run("program " + kinetic + " --out " + script + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["mode"], "kinetic");
+  Simulator sim;
+  r = run("robot run " + script + " --robot 127.0.0.1 --rtde-port " + sim.port("rtde_port") +
+          " --script-port " + sim.port("script_port") + " --dashboard-port " +
+          sim.port("dashboard_port") + " --frequency 500 --out " + poses + " --plan " + kinetic +
+          " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto follow = nlohmann::json::parse(r.out)["follow"];
+  EXPECT_LT(follow["max_mm"].get<double>(), 0.1);  // the recorded camera on its planned path
+  EXPECT_NEAR(follow["lit_duration_s"].get<double>(), 5, 0.05);
+  // The photo of what the recorded camera saw, against the plan's own.
+  r = run("preview " + kinetic + " --pose-log " + poses + " --image-size 960x540 --out " +
+          (dir / "recorded.png").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto recorded = nlohmann::json::parse(r.out);
+  r = run("preview " + kinetic + " --image-size 960x540 --out " + (dir / "planned.png").string() +
+          " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto planned = nlohmann::json::parse(r.out);
+  EXPECT_GE(recorded["silhouette_iou"].get<double>(), 0.95);
+  EXPECT_NEAR(recorded["silhouette_iou"].get<double>(), planned["silhouette_iou"].get<double>(),
+              0.01);
+  EXPECT_NEAR(recorded["mean_error_mm"].get<double>(), planned["mean_error_mm"].get<double>(), 0.1);
+}
+
+TEST(CliKinetic, each_kind_of_bad_input_is_a_clear_error_and_nothing_is_written) {
+  const fs::path dir = temp_dir("kinetic-bad");
+  const std::string plan = kinetic_plan().string(), out = (dir / "k.json").string();
+  std::ofstream(dir / "lp.json")  // a display-on-robot calibration
+      << "{\"setup\": \"display-on-robot\", \"T_ee_display\": [1,0,0,0, 0,1,0,0, 0,0,1,0.05, "
+         "0,0,0,1], \"T_base_camera\": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}";
+  const std::string tv = " --display-pose " + kTv;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"kinetic " + plan, "where the display stands"},
+      {"kinetic " + plan + tv + " --handeye " + (dir / "lp.json").string(), "not both"},
+      {"kinetic " + plan + " --handeye " + (dir / "lp.json").string(), "display-on-robot"},
+      {"kinetic " + plan + tv + " --view sideways", "sideways"},
+      {"kinetic " + plan + tv + " --viewpoints 0", "--viewpoints"},
+      {"kinetic " + plan + tv + " --focal-mm 0", "--focal-mm"},
+      {"kinetic " + plan + tv + " --image-size 10x10", "16"},
+      {"kinetic " + plan + tv + " --distance-factor 0.5", "--distance-factor"},
+      {"kinetic " + plan + tv + " --view top,front --virtual-camera-pose 0,0,0,0,0,0",
+       "cannot be taken"},
+      {"kinetic " + plan + " --display-pose 9000,0,1000,-1.2092,1.2092,-1.2092",
+       "no viewpoint lets the ur10"},
+      {"kinetic /no/plan.json" + tv, "/no/plan.json"},
+      {"kinetic " + plan + tv + " --out /no/such/folder/k.json", "does not exist"},
+      {"kinetic " + plan + tv + " --robot ur11", "ur11"}};
+  for (const auto& [args, what] : cases) {
+    const Result r = run(args + (args.find("--out") == std::string::npos ? " --out " + out : ""));
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  // A good kinetic file, then what program, preview and live refuse with it.
+  Result r = run("kinetic " + plan + tv + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string script = (dir / "s.script").string();
+  const std::vector<std::pair<std::string, std::string>> with_file = {
+      {"program " + out + " --mount 0,0,40,0,0,0 --out " + script, "holds the rig"},
+      {"program " + out + " --viewpoint 2 --out " + script, "1 viewpoint"},
+      {"preview " + out + " --view front --out " + (dir / "p.png").string(), "kinetic file"},
+      {"preview " + out + " --viewpoint 3 --out " + (dir / "p.png").string(), "1 viewpoint"},
+      {"live " + out + " --clock --display none --camera-pose 0,0,0,0,0,0 --duration 1",
+       "kinetic file"}};
+  for (const auto& [args, what] : with_file) {
+    const Result x = run(args);
+    EXPECT_EQ(x.code, 2) << args;
+    EXPECT_NE(x.err.find(what), std::string::npos) << args << ": " << x.err;
+  }
+  EXPECT_FALSE(fs::exists(script));
+  // A light-painting plan whose display turns (the dino's curved path) swings the camera out of
+  // the arm's reach: refused, with the advice to plan for kinetic photography.
+  const std::string curved = (dir / "curved.json").string();
+  r = run("plan " + std::string(LIGHTPAINT_TEST_DATA) +
+          "/dino.off --display tv-50 --size 1000 --exposure 30 --out " + curved);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("kinetic " + curved + tv + " --out " + out + "2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("plan --kinetic"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "2"));
+}

@@ -10,6 +10,7 @@
 #include "lightpaint/calibration/hand_eye.hpp"
 #include "lightpaint/core/display_spec.hpp"
 #include "lightpaint/core/image.hpp"
+#include "lightpaint/core/pose.hpp"
 
 namespace lightpaint {
 
@@ -29,6 +30,10 @@ struct StudioOptions {
   double robot_rotation_noise_deg = 0.05;  ///< per axis, in the tool frame (UR repeatability)
   double robot_translation_noise_mm = 0.1;
   std::uint64_t seed = 1;
+  /// The cell as it stands, instead of at random: the mounted device on the flange (T_ee_display
+  /// or T_ee_camera) and the fixed one in the base frame (T_base_camera or T_base_display), in
+  /// the display's frame when `display` is set (as the calibration reports them).
+  std::optional<Pose> T_ee_mounted, T_base_fixed;
 };
 
 /// Ground truth and measurements of one scene. The mounted transform is for the board frame.

@@ -64,8 +64,8 @@ struct LiveSession {
   /// The run's description for its JSON: display (the sink's), mode (light_painting or
   /// kinetic), window (its figures, with a window).
   nlohmann::json describe_json() const;
-  /// How the arm followed the plan over the lit part, from a shoot's recorded samples (light
-  /// painting: the recorded TCP is the display); nothing in kinetic mode or without samples.
+  /// How the arm followed the plan over the lit part, from a shoot's recorded samples (the
+  /// recorded TCP is the display, or in kinetic mode the camera); nothing without samples.
   std::optional<FollowFigures> follow(const std::vector<rtde::RobotState>& samples) const;
   /// With a web page: wraps `options`' on_state and on_progress (each still called) so that the
   /// operator page shows the loop's figures, the gate's state and why it is dark, the poses'

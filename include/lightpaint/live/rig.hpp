@@ -8,6 +8,7 @@
 
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/robot/placement.hpp"
+#include "lightpaint/robot/pose_log.hpp"
 #include "lightpaint/robot/sweep.hpp"
 
 namespace lightpaint {
@@ -35,6 +36,13 @@ SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig);
 /// the rig), and what the readers throw.
 SweepInput program_input(const std::filesystem::path& path, const RigSetup& rig,
                          std::size_t viewpoint, SweepOptions& options, std::string& robot);
+
+/// How a program's recorded samples followed a plan (the display's path) or a kinetic file (the
+/// camera's path of viewpoint `viewpoint`, 0-based): follow_figures(). Throws what the readers
+/// throw.
+std::optional<FollowFigures> follow_file(const std::vector<rtde::RobotState>& samples,
+                                         const std::filesystem::path& path,
+                                         std::size_t viewpoint = 0);
 
 /// Places `plan`'s model for `arm` with the display mounted at `T_ee_display` (plan --robot):
 /// at `position` (base frame, the OBB centre), or with `search` the best of
