@@ -16,7 +16,6 @@ VARIANTS = [
     ("contour (the paper)", ["--mode", "contour"], "preview_contour.png"),
     ("slab + occlusion", ["--occlusion"], "preview_occlusion.png"),
     ("slab + uniform brightness", ["--uniform"], None),
-    ("kinetic (camera moves)", ["--kinetic"], None),
     ("latency 30 ms", ["--latency-ms", "30"], "preview_latency.png"),
     ("speed ripple 5 % at 1.5 Hz, real-time slicing", ["--speed-ripple", "0.05"], None),
     ("speed ripple 5 % at 1.5 Hz, pre-rendered video", ["--speed-ripple", "0.05", "--prerendered"],

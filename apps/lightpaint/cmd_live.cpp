@@ -27,7 +27,7 @@ struct LiveArgs {
   LiveSessionOptions session;
   std::string plan, robot, replay, display = "web", latency = "auto";
   FrameFlags frame;
-  std::string log, handeye, camera_pose;
+  std::string log, handeye;
   std::size_t viewpoint = 1;
   bool clock = false, json = false, no_predict = false, windowed = false;
   std::uint16_t rtde_port = 30004;
@@ -63,8 +63,6 @@ LiveSessionOptions session_options(const LiveArgs& a) {
   o.uniform_brightness = a.frame.uniform;
   o.view_compensation = a.frame.compensation();
   o.handeye = a.handeye;
-  if (!a.camera_pose.empty())
-    o.T_base_camera_virtual = parse_pose_mm(a.camera_pose, "--camera-pose");
   return o;
 }
 
@@ -173,7 +171,6 @@ struct ShootArgs {
 nlohmann::json preview_shown(const ShootArgs& s, const LiveSession& su, const ShootResult& r,
                              const fs::path& dir) {
   if (s.no_preview) return {{"skipped", "--no-preview"}};
-  if (su.scene.kinetic) return {{"skipped", "a kinetic shoot's frame log cannot be previewed yet"}};
   if (r.live.lit == 0) return {{"skipped", "no lit frame was shown"}};
   const LiveArgs& a = s.live;
   PreviewArgs pa;
@@ -253,10 +250,7 @@ void add_live_options(CLI::App* cmd, LiveArgs& a, bool shoot) {
     cmd->add_flag("--clock", a.clock, "no robot: the display along the plan at the plan's speed");
   }
   cmd->add_option("--robot", a.robot, "the controller's address (RTDE; or lightpaint sim-robot)");
-  cmd->add_option("--handeye", a.handeye,
-                  "handeye.json: camera-on-robot means kinetic photography (the display fixed)");
-  cmd->add_option("--camera-pose", a.camera_pose,
-                  "kinetic: the equivalent light painting's camera, x,y,z mm, rx,ry,rz rad");
+  cmd->add_option("--handeye", a.handeye, "handeye.json (display-on-robot: its camera)");
   cmd->add_option("--viewpoint", a.viewpoint, "a kinetic file's viewpoint, from 1")
       ->check(in_range(1, 12));
   cmd->add_option("--rtde-port", a.rtde_port)->check(port_number());

@@ -62,8 +62,6 @@ void add_preview_options(CLI::App* cmd, PreviewArgs& a) {
   add_frame_flags(cmd, a.frame);
   cmd->add_flag("--occlusion", a.photo.occlusion,
                 "draw only what the camera sees of the solid model");
-  cmd->add_flag("--kinetic", a.photo.kinetic,
-                "kinetic photography: the camera moves, the display stays");
   cmd->add_option("--viewpoint", a.viewpoint, "a kinetic file's viewpoint, from 1")
       ->check(in_range(1, 12));
   cmd->add_option("--pose-log", a.pose_log,

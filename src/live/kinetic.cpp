@@ -202,6 +202,7 @@ Candidate make_candidate(const Context& x, std::string name, const Pose& T_model
   c.v.name = std::move(name);
   c.v.viewpoint = vp;
   c.v.T_model_camera = T_model_camera;
+  c.v.T_base_camera_virtual = x.plan.T_base_model * T_model_camera;
   c.v.figures = kinetic_figures(x.plan, x.rig, T_model_camera, x.o, &c.v.problems);
   const Vec3d d = T_model_camera.translation() - x.centre;
   c.v.figures.distance_m = d.norm();
@@ -343,8 +344,8 @@ std::string turn_hint(const PlanFile& plan, double distance_m) {
       turn / kDeg, turn * distance_m * 1000);
 }
 
-std::string pose_suggestion(const PlanFile& plan, const KineticViewpoint& v) {
-  return "--virtual-camera-pose " + pose_mm_text(plan.T_base_model * v.T_model_camera);
+std::string pose_suggestion(const KineticViewpoint& v) {
+  return "--virtual-camera-pose " + pose_mm_text(v.T_base_camera_virtual);
 }
 
 // The refusal of a viewpoint asked for, with the nearest one that works.
@@ -369,7 +370,7 @@ std::string pose_suggestion(const PlanFile& plan, const KineticViewpoint& v) {
         "\nthe nearest viewpoint that works: %s (%.0f mm from the model's centre, its direction "
         "%.0f deg from the one asked for): %s",
         c.v.name.c_str(), c.v.figures.distance_m * 1000, angle / kDeg,
-        pose_suggestion(x.plan, c.v).c_str());
+        pose_suggestion(c.v).c_str());
   }
   throw InputError(msg);
 }
@@ -472,7 +473,8 @@ json pose_json(const Pose& T) {
 
 json figures_json(const KineticViewpoint& v) {
   const KineticFigures& f = v.figures;
-  return {{"distance_mm", f.distance_m * 1000},
+  return {{"virtual_camera_pose", pose_mm_text(v.T_base_camera_virtual)},
+          {"distance_mm", f.distance_m * 1000},
           {"path_length_mm", f.path_length_m * 1000},
           {"lit_path_length_mm", f.lit_path_length_m * 1000},
           {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
@@ -643,6 +645,7 @@ void kinetic_photo_options(const KineticFile& k, std::size_t index, PhotoOptions
   }
   o.T_base_camera = T_base_virtual;
   o.view.reset();
+  o.kinetic = LiveScene::Kinetic{k.rig.T_base_display, T_base_virtual};
   // The frames are view-compensated for the virtual camera, as the live display draws them.
   if (!o.view_compensation) o.view_compensation = true;
   // The moving camera's poses stand for the display poses of the equivalent light painting.

@@ -7,6 +7,7 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/live/kinetic.hpp"
 #include "lightpaint/live/live_json.hpp"
+#include "lightpaint/live/rig.hpp"
 #include "lightpaint/live/pose_source.hpp"
 #include "lightpaint/robot/pose_log.hpp"
 
@@ -29,10 +30,10 @@ std::unique_ptr<LiveSession> open_live_session(const LiveSessionOptions& o) {
   std::optional<Pose> compensate_for;  // the camera the frames are view-compensated for
   if (is_kinetic_file(o.plan)) {
     // The kinetic file holds the rig: the fixed display and the viewpoint's virtual camera.
-    if (!o.handeye.empty() || o.T_base_camera_virtual)
+    if (!o.handeye.empty())
       throw InputError(o.plan.string() +
                        " is a kinetic file: it holds the rig and the viewpoint; leave out "
-                       "--handeye and --camera-pose");
+                       "--handeye");
     const KineticFile k = read_kinetic(o.plan);
     su->plan = k.plan;
     kinetic = LiveScene::Kinetic{k.rig.T_base_display, kinetic_virtual_camera(k, o.viewpoint)};
@@ -45,20 +46,8 @@ std::unique_ptr<LiveSession> open_live_session(const LiveSessionOptions& o) {
   for (Vec3d& p : model.positions) p *= su->plan.scale;
   if (!o.handeye.empty()) {
     const HandEyeFile he = read_hand_eye_file(o.handeye);
-    if (he.setup == Setup::camera_on_robot) {
-      if (!o.T_base_camera_virtual)
-        throw InputError("kinetic photography (" + o.handeye.string() +
-                         " is camera-on-robot): give the kinetic file (lightpaint kinetic PLAN "
-                         "--handeye " + o.handeye.string() + ") instead of the plan, or "
-                         "--camera-pose, where the camera of the equivalent light painting "
-                         "would be");
-      kinetic = LiveScene::Kinetic{he.T_base_fixed, *o.T_base_camera_virtual};
-      compensate_for = o.T_base_camera_virtual;
-    } else {
-      su->T_base_camera = compensate_for = he.T_base_fixed;
-    }
-  } else if (o.T_base_camera_virtual) {
-    throw InputError("--camera-pose is for kinetic photography, with a camera-on-robot --handeye");
+    if (he.setup == Setup::camera_on_robot) throw InputError(kinetic_first(o.handeye));
+    su->T_base_camera = compensate_for = he.T_base_fixed;
   }
   // View-compensated for the calibrated camera (kinetic: the virtual one), else the plan's
   // (live_loop.hpp).

@@ -76,11 +76,6 @@ void check_photo_options(const PhotoOptions& o, bool has_pose_log, bool has_fram
     throw InputError(
         "--frame-log is what happened: leave out --pose-log, --latency-ms, --prerendered and "
         "--speed-ripple (the frame log has the poses and the timing)");
-  if (o.kinetic)
-    throw InputError(
-        "--frame-log with --kinetic: a kinetic shoot's frame log cannot be previewed yet (it "
-        "needs the fixed display's and the virtual camera's poses); preview the plan with "
-        "--kinetic instead");
 }
 
 Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions& o) {
@@ -101,6 +96,7 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
     // What the display showed: the frames as the live loop drew them, lit when the display
     // reported them, where the measured poses say the display was.
     LiveScene scene = plan_scene(plan, model, o.frame, false, false);  // the log's poses only
+    scene.kinetic = o.kinetic;  // kinetic: the camera's poses, standing for the display's
     scene.display = display;  // with the contrast and brightness asked for
     const LiveLoop loop(scene);
     r.shown = loop.shown_frames(o.frame_log);
@@ -115,7 +111,6 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
   e.uniform_brightness = o.uniform_brightness;
   e.view_compensation = o.view_compensation.value_or(plan.camera.has_value());
   if (plan.camera) e.max_view_angle_rad = plan.camera->max_view_angle_deg * std::numbers::pi / 180;
-  e.kinetic = o.kinetic;
   e.latency_s = o.latency.count();
   e.prerendered = o.prerendered;
   e.speed_ripple = o.speed_ripple;
@@ -189,7 +184,7 @@ nlohmann::json photo_json(const Photo& photo, const PhotoOptions& o) {
           {"mode", std::string(to_string(o.frame.mode))},
           {"occlusion", o.occlusion},
           {"uniform_brightness", o.uniform_brightness},
-          {"kinetic", o.kinetic},
+          {"kinetic", o.kinetic.has_value()},
           {"latency_ms", o.latency.count() * 1e3},
           {"prerendered", o.prerendered},
           {"speed_ripple", o.speed_ripple},

@@ -26,6 +26,14 @@ SweepInput plan_input(const P& plan) {
 
 }  // namespace
 
+std::string kinetic_first(const std::filesystem::path& handeye) {
+  return "kinetic photography (" + handeye.string() +
+         " is camera-on-robot): choose its viewpoint first, lightpaint kinetic PLAN --handeye " +
+         handeye.string() +
+         " (the camera's path the arm can follow, the display in view), then give the kinetic "
+         "file it writes instead of the plan";
+}
+
 SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig) {
   if (rig.handeye.empty() == !rig.T_ee_display)
     throw InputError(
@@ -38,17 +46,9 @@ SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig) {
   } else {
     const HandEyeFile he = read_hand_eye_file(rig.handeye);
     in.T_ee_tool = he.T_ee_mounted;
-    if (he.setup == Setup::camera_on_robot) {
-      if (!rig.T_base_camera)
-        throw InputError("kinetic photography (" + rig.handeye.string() +
-                         " is camera-on-robot): give --camera-pose, where the camera of the "
-                         "equivalent light painting would be (T_base_camera, x,y,z mm, rx,ry,rz "
-                         "rad)");
-      in.mode = SweepMode::kinetic;
-      in.T_base_display_fixed = he.T_base_fixed;
-      in.T_base_camera_virtual = *rig.T_base_camera;
-      in.T_base_camera.reset();
-    } else if (!rig.T_base_camera) {
+    if (he.setup == Setup::camera_on_robot)
+      throw InputError(kinetic_first(rig.handeye));
+    if (!rig.T_base_camera) {
       in.T_base_camera = he.T_base_fixed;  // the fixed camera of the calibration: an obstacle
     }
   }

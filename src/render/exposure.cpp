@@ -838,7 +838,6 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   const std::vector<Exposed> frames = exposed_frames(o, lit, clock, fps);
   double exposure_s = 0;
   for (const Exposed& f : frames) exposure_s += f.dt;
-  const Pose D = frames.front().S;  // kinetic: where the display stays
 
   BlackLevel black_level(camera, o.haze_downsample);
   PaintedLight painted(box, o.error_samples);
@@ -848,13 +847,9 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
     const Exposed& ef = frames[k];
     renderer.render(ef.C, frame, ef.has_prev ? &ef.Cp : nullptr, ef.has_next ? &ef.Cn : nullptr);
     lit_pixels += frame.pixels.size();
-    Pose T_camera_display;
-    if (o.kinetic) {
-      const Pose T_world_camera = D * ef.S.inverse() * camera.T_model_camera;
-      T_camera_display = T_world_camera.inverse() * D;
-    } else {
-      T_camera_display = T_camera_model * ef.S;
-    }
+    // Kinetic photography too: the moving camera sees the fixed display as the virtual camera
+    // sees the moving one (live/kinetic.hpp), so its poses arrive here as the display's.
+    const Pose T_camera_display = T_camera_model * ef.S;
     expose_frame(frame, ef, T_camera_display, camera, lm, painted, ex.light);
     // The black level of the whole display, every pixel of it, during the whole frame.
     if (!black_level.add(T_camera_display.linear(), T_camera_display.translation(), spec,

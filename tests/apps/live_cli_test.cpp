@@ -94,7 +94,6 @@ TEST(CliLive, preview_of_a_frame_log_refuses_each_kind_of_bad_input) {
       {"--frame-log " + good.string() + " --latency-ms 20", "--frame-log is what happened"},
       {"--frame-log " + good.string() + " --pose-log " + good.string(),
        "--frame-log is what happened"},
-      {"--frame-log " + good.string() + " --kinetic", "kinetic"},
   };
   for (const Case& c : cases) {
     const Result r = run("preview " + plan + " " + c.args + out);
@@ -126,7 +125,7 @@ TEST(CliLive, each_kind_of_bad_input_is_a_clear_error_and_writes_nothing) {
       {"live " + plan + " --clock --color plaid" + tail, "colour mode", 2},
       {"live " + plan + " --clock --drop-rate 1" + tail, "--drop-rate", 2},
       {"live " + plan + " --robot 127.0.0.1 --inject-delay-ms 5" + tail, "--inject", 2},
-      {"live " + plan + " --clock --camera-pose 0,0,500,0,0,0" + tail, "--handeye", 2},
+      {"live " + plan + " --clock --camera-pose 0,0,500,0,0,0" + tail, "--camera-pose", 2},
       {"live " + plan + " --clock --handeye " + (dir / "nothing.json").string() + tail,
        "nothing.json", 2},
       {"live " + (dir / "broken.json").string() + " --clock" + tail, "broken.json", 2},

@@ -146,7 +146,7 @@ TEST(CliProgram, each_kind_of_bad_input_is_a_clear_error) {
       {"program " + plan + " " + kMount + " --slow 2", "--slow"},
       {"program " + plan + " " + kMount + " --exposure -1", "--exposure"},
       {"program " + plan + " --handeye " + (dir / "bad.json").string(), "T_ee_display"},
-      {"program " + plan + " --handeye " + (dir / "kinetic.json").string(), "--camera-pose"},
+      {"program " + plan + " --handeye " + (dir / "kinetic.json").string(), "lightpaint kinetic"},
       {"program " + plan + " --robot ur10 " + kMount + " --servo-hz 500", "--servo-hz"},
       {"program " + plan + " " + kMount + " --clearance -5", "--clearance"},
       {"program " + plan + " " + kMount + " --floor nan", "--floor"},
@@ -553,7 +553,8 @@ TEST(CliKinetic, each_kind_of_bad_input_is_a_clear_error_and_nothing_is_written)
       {"program " + out + " --viewpoint 2 --out " + script, "1 viewpoint"},
       {"preview " + out + " --view front --out " + (dir / "p.png").string(), "kinetic file"},
       {"preview " + out + " --viewpoint 3 --out " + (dir / "p.png").string(), "1 viewpoint"},
-      {"live " + out + " --clock --display none --camera-pose 0,0,0,0,0,0 --duration 1",
+      {"live " + out + " --clock --display none --duration 1 --handeye " +
+           (dir / "lp.json").string(),
        "kinetic file"}};
   for (const auto& [args, what] : with_file) {
     const Result x = run(args);

@@ -87,9 +87,6 @@ TEST(Photo, options_that_contradict_each_other_are_refused) {
   o.latency = std::chrono::milliseconds(30);
   EXPECT_THROW(simulate_photo(s.plan, s.ball, o), InputError);
   o.latency = Seconds(0);
-  o.kinetic = true;
-  EXPECT_THROW(check_photo_options(o, false, true), InputError);
-  o.kinetic = false;
   EXPECT_THROW(check_photo_options(o, true, true), InputError);
   EXPECT_NO_THROW(check_photo_options(o, true, false));
   // A picture size or a lens no camera has.

@@ -230,23 +230,6 @@ TEST(Exposure, a_calibration_offset_moves_every_point_of_light_by_that_offset) {
   EXPECT_NEAR(e.figures.mean_displacement_mm, 1.5, 1e-6);
 }
 
-TEST(Exposure, kinetic_photography_gives_the_light_painting_photo) {
-  const Mesh sphere = shapes::uv_sphere(0.012, 32, 64);
-  const auto s = straight_sweep(-0.013, 0.013, 0.0004);
-  const PinholeCamera cam = front_camera(sphere, s, View::three_quarter);
-  ExposureOptions o = quick(FrameMode::slab);
-  const Exposure painting = simulate_exposure(sphere, small_display(), s, kFps, cam, o);
-  o.kinetic = true;
-  const Exposure kinetic = simulate_exposure(sphere, small_display(), s, kFps, cam, o);
-  double total = 0, diff = 0;
-  for (std::size_t i = 0; i < painting.light.size(); ++i) {
-    total += painting.light[i];
-    diff += std::abs(painting.light[i] - kinetic.light[i]);
-  }
-  ASSERT_GT(total, 0);
-  EXPECT_LT(diff / total, 1e-4);
-}
-
 TEST(Exposure, the_haze_is_the_black_level_and_scales_with_one_over_the_contrast) {
   const Mesh sphere = shapes::uv_sphere(0.012, 32, 64);
   const auto s = straight_sweep(-0.013, 0.013, 0.0004);

@@ -84,6 +84,7 @@ struct KineticViewpoint {
   std::string name;  ///< "three-quarter", "virtual pose", or "yaw 30, pitch 15, 1.15x"
   Viewpoint viewpoint;
   Pose T_model_camera = Pose::Identity();
+  Pose T_base_camera_virtual = Pose::Identity();  ///< the same in the plan's base frame
   KineticFigures figures;
   Sweep sweep;                        ///< the camera's sweep, at the full rate when feasible
   std::vector<std::string> problems;  ///< the view's own (field of view, distance), then the arm's

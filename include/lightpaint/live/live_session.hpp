@@ -34,11 +34,9 @@ struct LiveSessionOptions {
   FrameOptions frame;  ///< how the frames are drawn (mode, colour, line width)
   bool uniform_brightness = false;
   std::optional<bool> view_compensation;  ///< plan_frame_options(): unset, the plan's camera
-  /// handeye.json, optional. Camera-on-robot means kinetic photography (the display fixed where
-  /// the calibration found it, the camera on the flange): T_base_camera_virtual is then needed,
-  /// the camera of the equivalent light painting. Display-on-robot: its camera is recorded.
+  /// handeye.json, optional: a display-on-robot calibration (its camera is recorded and the
+  /// frames are view-compensated for it). Kinetic photography takes a kinetic file as `plan`.
   std::filesystem::path handeye;
-  std::optional<Pose> T_base_camera_virtual;
   LiveDisplayKind display = LiveDisplayKind::web;
   WebDisplayOptions web;
   WindowDisplayOptions window;
@@ -78,8 +76,8 @@ struct LiveSession {
 };
 
 /// Loads the plan and its model, makes the scene and the loop, opens the display (a web page's
-/// server listens when this returns). Throws InputError for a bad plan, model or calibration,
-/// kinetic photography without T_base_camera_virtual, or a virtual camera without it; Error when
+/// server listens when this returns). Throws InputError for a bad plan, kinetic file, model or
+/// calibration, a camera-on-robot calibration with a plan (kinetic_first()); Error when
 /// the display cannot be opened (a port in use, no screen).
 std::unique_ptr<LiveSession> open_live_session(const LiveSessionOptions& options);
 

@@ -35,10 +35,13 @@ struct PhotoOptions {
   /// for a camera (the live display then compensates for it, and the preview shows what it will).
   std::optional<bool> view_compensation;
   FrameOptions frame;  ///< the display's frames (mode, colour, line width)
-  bool occlusion = false, uniform_brightness = false, kinetic = false, prerendered = false;
+  bool occlusion = false, uniform_brightness = false, prerendered = false;
   /// preview_plan() of a kinetic file: which of its viewpoints (0-based). The pose log is then
   /// the moving camera's.
   std::size_t kinetic_viewpoint = 0;
+  /// Kinetic photography's rig (kinetic_photo_options() sets it): a frame log's poses are the
+  /// moving camera's, each standing for the display pose of the equivalent light painting.
+  std::optional<LiveScene::Kinetic> kinetic;
   Seconds latency{0};  ///< the display's lag behind the pose (a pose log's or a plan's)
   double speed_ripple = 0, ripple_hz = 1.5;
   double calib_error_deg = 0, calib_error_mm = 0;  ///< the display's mount off by this
@@ -64,13 +67,12 @@ struct Photo {
 };
 
 /// Throws InputError for options that contradict each other, before anything is loaded: a frame
-/// log (what happened) with a pose log, latency, pre-rendering or speed ripple; a kinetic frame
-/// log.
+/// log (what happened) with a pose log, latency, pre-rendering or speed ripple.
 void check_photo_options(const PhotoOptions& options, bool has_pose_log, bool has_frame_log);
 
 /// The photo of `plan`, whose model (`model`, in metres: the model file's coordinates times
 /// plan.scale) is exposed as the options say. Throws InputError for options that contradict each
-/// other (a frame log with a pose log, latency or ripple; a kinetic frame log), a frame log that
+/// other (a frame log with a pose log, latency or ripple), a frame log that
 /// shows nothing, or a camera that does not see the model.
 Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions& options);
 

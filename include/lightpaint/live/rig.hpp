@@ -18,22 +18,25 @@ struct RigSetup {
   /// in camera-on-robot setup the flange's camera and the fixed display (kinetic photography).
   std::filesystem::path handeye;
   std::optional<Pose> T_ee_display;  ///< without handeye: the display's mount, given
-  /// Light painting: where the camera stands (it and its tripod are kept clear of; overrides the
-  /// calibration's). Kinetic photography: the camera of the equivalent light painting.
+  /// Where the camera stands (it and its tripod are kept clear of; overrides the calibration's).
   std::optional<Pose> T_base_camera;
   std::filesystem::path obstacles;  ///< obstacles.json (robot/obstacles.hpp), optional
 };
 
 /// The robot's sweep input for `plan` on `rig`. Throws InputError for neither or both of a
-/// hand-eye file and a mount, a bad file, or kinetic photography without T_base_camera.
+/// hand-eye file and a mount, a bad file, or a camera-on-robot calibration (kinetic photography
+/// takes a kinetic file: kinetic_first()).
 SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig);
+
+/// The refusal of a plan with a camera-on-robot calibration: make the kinetic file first.
+std::string kinetic_first(const std::filesystem::path& handeye);
 
 /// The sweep of a plan or a kinetic file (lightpaint program PLAN|KINETIC): a plan shot with `rig`
 /// as sweep_input() takes it; a kinetic file (live/kinetic.hpp) with its own rig and viewpoint
 /// `viewpoint` (0-based), its exposure when `options` has none, and its floor and clearance where
 /// they are stricter than `options`'. `robot`: empty becomes the kinetic file's arm (else ur10).
-/// Throws InputError for a mount, calibration or camera pose given with a kinetic file (it holds
-/// the rig), and what the readers throw.
+/// Throws InputError for a mount, calibration, camera pose or obstacles given with a kinetic file
+/// (it holds the rig), and what the readers throw.
 SweepInput program_input(const std::filesystem::path& path, const RigSetup& rig,
                          std::size_t viewpoint, SweepOptions& options, std::string& robot);
 

@@ -40,10 +40,6 @@ struct ExposureOptions {
   /// max_view_angle_rad.
   bool view_compensation = false;
   double max_view_angle_rad = 1.0471975511965976;  // 60 degrees
-  /// Kinetic photography: the display stays where the sweep's first lit frame is and the camera
-  /// moves by the inverse motion. The geometry is the same; the program computes it that way.
-  bool kinetic = false;
-
   /// The display's poses as recorded (increasing times, covering the lit part), instead of the
   /// plan's timing; speed ripple does not apply then (the log is what happened).
   std::vector<TimedPose> pose_log;
