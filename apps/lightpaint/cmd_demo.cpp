@@ -23,6 +23,8 @@ void add_demo(CLI::App& app, Action& run) {
                   "the model's up axis, as for plan (default: y for the bundled dragon, which is "
                   "y-up; z for --model)");
   cmd->add_option("--image-size", a->image_size, "the simulated photo's size, WIDTHxHEIGHT");
+  cmd->add_flag("--kinetic", a->o.kinetic,
+                "also kinetic photography: the model on the 50\" TV, the camera on a UR10");
   cmd->add_flag("--json", a->json, "print the report as JSON");
   cmd->callback([a, &run] {
     run = [a] {

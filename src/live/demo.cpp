@@ -9,7 +9,9 @@
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/live/kinetic.hpp"
 #include "lightpaint/live/photo.hpp"
+#include "lightpaint/robot/urscript.hpp"
 #include "lightpaint/live/plan_frames.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/plan_image.hpp"
@@ -63,6 +65,66 @@ nlohmann::json photo(const fs::path& plan, const DemoOptions& o, FrameMode mode,
   return j;
 }
 
+// Kinetic photography of the model: planned for the TV, the viewpoint for a UR10, the program,
+// and the kinetic photo beside the light painting of the same plan from the same camera.
+nlohmann::json kinetic_demo(const Mesh& mesh, const DemoOptions& o, std::string& text) {
+  PlanOptions po;
+  po.model_up = o.up;
+  po.display = display_preset("tv-50");
+  po.size_m = 1.0;
+  po.exposure_s = 30;
+  po.kinetic = true;
+  const Plan plan = plan_sweep(mesh, po, [&](const std::string& s, double f) {
+    if (o.progress) o.progress("kinetic plan: " + s, static_cast<std::size_t>(f * 1000), 1000);
+  });
+  const fs::path plan_path = o.out / "kinetic_plan.json", kinetic_path = o.out / "kinetic.json";
+  write_text_file(plan_path, plan_to_json(plan, fs::absolute(o.model).string()));
+  const PlanFile pf = read_plan(plan_path);
+  const Mesh scaled = scaled_model(mesh, pf.scale);
+  const URArm& arm = ur_arm("ur10");
+  const KineticRig rig =
+      kinetic_rig("", kinetic_studio_display(), std::nullopt, kinetic_lens("", "1920x1080", 24));
+  KineticOptions ko;
+  ko.sweep.exposure_s = 30;
+  const KineticPlan k = plan_kinetic(arm, pf, scaled, rig, ko);
+  write_text_file(kinetic_path,
+                  kinetic_to_json(k, rig, fs::absolute(plan_path).string(), arm.name, ko.sweep));
+  const Script script = write_urscript(k.viewpoints.front().sweep, ScriptOptions{});
+  write_text_file(o.out / "kinetic.script", script.text);
+
+  PhotoOptions lp;  // the light painting of the same plan, from the virtual camera
+  lp.width = o.width;
+  lp.camera = rig.camera;
+  kinetic_photo_options(read_kinetic(kinetic_path), 0, lp);
+  lp.kinetic.reset();
+  lp.frame.mode = FrameMode::slab;
+  if (o.progress) lp.progress = [&](std::size_t d, std::size_t n) { o.progress("exposing light painting", d, n); };
+  const Photo painted = simulate_photo(pf, scaled, lp);
+  PhotoOptions kp;
+  kp.width = o.width;
+  kp.frame.mode = FrameMode::slab;
+  if (o.progress) kp.progress = [&](std::size_t d, std::size_t n) { o.progress("exposing kinetic", d, n); };
+  const Photo kinetic = preview_plan(kinetic_path, kp, {o.out / "kinetic_photo.png", {}, {}, {}});
+  write_image(o.out / "kinetic_compare.png", side_by_side(painted.photo, kinetic.photo));
+  const KineticViewpoint& v = k.viewpoints.front();
+  text = format_text(
+      "kinetic   the model at 1000 mm on the 50\" TV, %s, camera path %.0f mm at %.1f mm/s on a "
+      "%s (%.1f s to choose)\n"
+      "          kinetic photo: silhouette IoU %.4f, mean error %.3f mm, haze %.3f; the light "
+      "painting of the same plan from that camera: IoU %.4f, mean error %.3f mm\n",
+      v.name.c_str(), v.figures.path_length_m * 1000, v.figures.lit_speed_m_s * 1000,
+      arm.name.c_str(), k.seconds, kinetic.figures.silhouette_iou, kinetic.figures.mean_error_mm,
+      kinetic.figures.haze, painted.figures.silhouette_iou, painted.figures.mean_error_mm);
+  nlohmann::json j = kinetic_json(k, arm);
+  j["plan"] = plan_path.string();
+  j["kinetic_file"] = kinetic_path.string();
+  j["script"] = (o.out / "kinetic.script").string();
+  j["photo"] = photo_json(kinetic, kp);
+  j["light_painting_photo"] = photo_json(painted, lp);
+  j["compare"] = (o.out / "kinetic_compare.png").string();
+  return j;
+}
+
 }  // namespace
 
 DemoReport run_demo(const DemoOptions& o) {
@@ -105,6 +167,9 @@ DemoReport run_demo(const DemoOptions& o) {
   const nlohmann::json slab = photo(plan_path, o, FrameMode::slab, slab_files, fs_);
   const nlohmann::json contour =
       photo(plan_path, o, FrameMode::contour, {o.out / "photo_contour.png", {}, {}, {}}, fc);
+  std::string kinetic_text;
+  const nlohmann::json kinetic =
+      o.kinetic ? kinetic_demo(loaded.mesh, o, kinetic_text) : nlohmann::json();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -139,6 +204,7 @@ DemoReport run_demo(const DemoOptions& o) {
             {"photo", slab_files.photo.string()},
             {"reference", slab_files.reference.string()},
             {"compare", slab_files.compare.string()},
+            {"kinetic", kinetic},
             {"seconds", seconds}};
   write_text_file(o.out / "report.json",
                   r.json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
@@ -163,7 +229,7 @@ DemoReport run_demo(const DemoOptions& o) {
            fs_.frames, fs_.exposure_s, o.width, o.height, fs_.p95_error_mm, fs_.coverage,
            fs_.silhouette_iou, fs_.brightness_cv, fs_.haze, fc.p95_error_mm, fc.coverage,
            fc.silhouette_iou)
-    << "wrote     " << stack_image.string() << ", " << plan_image.string() << ", "
+    << kinetic_text << "wrote     " << stack_image.string() << ", " << plan_image.string() << ", "
     << plan_path.string() << ", " << slab_files.photo.string() << ", "
     << slab_files.reference.string() << ", " << slab_files.compare.string() << ", "
     << (o.out / "photo_contour.png").string() << ", three frames and "

@@ -37,6 +37,8 @@ double exposure_of(const PlanFile& plan, const SweepOptions& o) {
 
 }  // namespace
 
+Pose kinetic_studio_display() { return parse_pose_mm("2400,0,1000,-1.2092,1.2092,-1.2092", "tv"); }
+
 Pose default_camera_mount() {
   Pose T = Pose::Identity();
   T.translation() = Vec3d(0, 0, 0.25);

@@ -50,6 +50,7 @@ struct Sweep {
   /// Kinetic plans (PlanOptions::kinetic): how much of the display the cross-sections need at
   /// their best turn (> 1: they do not fit); 0 otherwise.
   double fit_fraction = 0;
+  double kinetic_penalty = 0;  ///< added to a kinetic plan's length: 100 for a steep sweep
   std::string label;
 };
 

@@ -732,7 +732,8 @@ std::vector<Vec3d> skeleton_and_backbone(const Mesh& mesh, const PlanOptions& o,
 
 double path_cost(const Sweep& sw) {
   if (!sw.valid) return std::numeric_limits<double>::infinity();
-  if (sw.fit_fraction > 0) return sw.fit_fraction <= 1 ? sw.length : 1000 + sw.fit_fraction;
+  if (sw.fit_fraction > 0)
+    return sw.fit_fraction <= 1 ? sw.length + sw.kinetic_penalty : 1000 + sw.fit_fraction;
   if (sw.view_excess > 0) return 1000 + sw.view_excess;
   return sw.area;
 }
@@ -808,8 +809,10 @@ Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
   };
   if (kinetic) {
     // Straight sweeps along each of the OBB's axes, over the model's extent along it: the
-    // shortest whose cross-sections fit the display wins (path_cost).
+    // shortest whose cross-sections fit the display wins (path_cost), a level one before a steep
+    // one (the camera looks along the sweep: along a steep one it would look down on the model).
     const char* names[3] = {"major", "middle", "minor"};
+    const Vec3d up = in.options->model_up.normalized();
     for (int k = 0; k < 3; ++k) {
       const Vec3d d = plan.obb.axes.col(k);
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -817,8 +820,15 @@ Candidates candidate_paths(const SweepInputs& in, const Plan& plan,
         lo = std::min(lo, (p - plan.obb.center).dot(d));
         hi = std::max(hi, (p - plan.obb.center).dot(d));
       }
-      attempt({plan.obb.center + lo * d, plan.obb.center + hi * d}, 1,
-              std::string("straight, along the OBB's ") + names[k] + " axis");
+      const bool steep = std::abs(d.dot(up)) > std::cos(kPi / 4);
+      std::vector<Vec3d> ends = {plan.obb.center + lo * d, plan.obb.center + hi * d};
+      if (camera && (ends[1] - ends[0]).dot(plan.obb.center - *camera) < 0)  // away from it
+        std::swap(ends[0], ends[1]);
+      Sweep cand = evaluate_curve(in, PolynomialCurve::fit(ends, 1), kCoarseStations);
+      cand.label = std::string("straight, along the OBB's ") + names[k] + " axis" +
+                   (steep ? " (steep)" : "");
+      if (steep) cand.kinetic_penalty = 100;
+      consider(std::move(cand));
     }
     return c;
   }

@@ -33,6 +33,10 @@ struct KineticRig {
   std::string source;                      ///< where the rig came from, for messages and files
 };
 
+/// The README's kinetic rig (and the demo's): the 50" TV standing upright 2.4 m in front of the
+/// arm, its centre 1 m up, its screen facing the arm (display x = -y, y = -z, z = +x of the base).
+Pose kinetic_studio_display();
+
 /// The camera's mount when none is calibrated or given: the optical centre 250 mm out along the
 /// flange's axis, looking along it (the camera body, robot/collision.hpp, then just clears the
 /// flange).

@@ -71,7 +71,9 @@ struct PlanOptions {
   double max_view_angle_rad = 1.0471975511965976;  ///< 60 degrees
   /// Kinetic photography (plan --kinetic; lightpaint kinetic takes the plan): only straight
   /// sweeps, along each of the OBB's axes, and the shortest whose cross-sections fit the display
-  /// wins; no curve, no path optimisation, no twist rate. The moving camera's path is the
+  /// wins, a level one (within 45 degrees of horizontal) before a steep one: the camera looks
+  /// along the sweep, and along a steep one it would look down on the model. No curve, no path
+  /// optimisation, no twist rate. The moving camera's path is the
   /// display's path seen from the display (live/kinetic.hpp): every radian the display turns
   /// swings the camera by its distance, and on a large display (a TV) the short way through the
   /// model fits.
