@@ -79,6 +79,35 @@ std::optional<bool> FrameFlags::compensation() const {
   return compensate == "auto" ? std::nullopt : std::optional<bool>(compensate == "on");
 }
 
+SweepOptions SweepFlags::options() const {
+  SweepOptions s = o;
+  s.floor_m = floor_mm / 1000;
+  s.clearance_m = clearance_mm / 1000;
+  s.max_tcp_speed_m_s = max_tcp_speed_mm_s / 1000;
+  return s;
+}
+
+void add_sweep_flags(CLI::App* cmd, SweepFlags& f, const std::string& exposure_help) {
+  cmd->add_option("--exposure", f.o.exposure_s, exposure_help)
+      ->default_str("")
+      ->check(in_range(0, 3600));
+  cmd->add_option("--floor", f.floor_mm,
+                  "the table the arm stands on, as a height in the base frame, mm")
+      ->check(in_range(-5000, 5000));
+  cmd->add_option("--clearance", f.clearance_mm,
+                  "no link, display or camera comes closer than this to the floor, the camera, "
+                  "an obstacle or another link, mm")
+      ->check(in_range(0, 1000));
+  cmd->add_option("--max-tcp-speed", f.max_tcp_speed_mm_s, "tool speed limit, mm/s")
+      ->check(in_range(0, 5000, true));
+  cmd->add_option("--max-joint-accel", f.o.max_joint_accel_rad_s2,
+                  "joint acceleration limit, rad/s²")
+      ->check(in_range(0, 40, true));
+  cmd->add_option("--joint-speed-fraction", f.o.max_joint_speed_fraction,
+                  "joints stay under this fraction of their rated speed")
+      ->check(in_range(0, 1, true));
+}
+
 void add_frame_flags(CLI::App* cmd, FrameFlags& f, const std::string& mode_help) {
   cmd->add_option("--color", f.color, "solid, texture or normal");
   cmd->add_option("--mode", f.mode, mode_help);

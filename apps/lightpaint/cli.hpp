@@ -16,6 +16,7 @@
 #include "lightpaint/core/pose.hpp"
 #include "lightpaint/core/types.hpp"
 #include "lightpaint/render/frame.hpp"
+#include "lightpaint/robot/sweep.hpp"
 
 namespace lightpaint::cli {
 
@@ -66,6 +67,15 @@ struct FrameFlags {
 };
 void add_frame_flags(CLI::App* cmd, FrameFlags& flags,
                      const std::string& mode_help = "contour or slab");
+
+/// The arm's limits of a sweep (program, kinetic): --exposure, --floor, --clearance,
+/// --max-tcp-speed, --max-joint-accel, --joint-speed-fraction; lengths in mm at the edge.
+struct SweepFlags {
+  SweepOptions o;  ///< the flags whose units agree (exposure_s, accelerations, fractions)
+  double floor_mm = 0, clearance_mm = 20, max_tcp_speed_mm_s = 1000;
+  SweepOptions options() const;
+};
+void add_sweep_flags(CLI::App* cmd, SweepFlags& flags, const std::string& exposure_help);
 
 /// The bundled models' folder: the installed one beside the program, else the source tree's.
 std::string data_dir();

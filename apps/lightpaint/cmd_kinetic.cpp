@@ -14,8 +14,8 @@ struct KineticArgs {
   KineticOptions o;
   std::string plan, robot = "ur10", handeye, display_pose, mount, views, virtual_pose;
   std::string camera, image_size = "1920x1080", obstacles, out = "kinetic.json";
-  double focal_mm = 24, fov_margin_pct = 3, min_distance_mm = 300, floor_mm = 0,
-         clearance_mm = 20;
+  SweepFlags sweep;
+  double focal_mm = 24, fov_margin_pct = 3, min_distance_mm = 300;
   bool json = false;
 };
 
@@ -33,8 +33,7 @@ int run_kinetic(KineticArgs& a) {
   o.T_base_camera_virtual = pose(a.virtual_pose, "--virtual-camera-pose");
   o.fov_margin = a.fov_margin_pct / 100;
   o.min_display_distance_m = a.min_distance_mm / 1000;
-  o.sweep.floor_m = a.floor_mm / 1000;
-  o.sweep.clearance_m = a.clearance_mm / 1000;
+  o.sweep = a.sweep.options();
   check_output_folder(a.out);
   const PlanFile plan = read_plan(a.plan);
   const Mesh model = scaled_model(load_model(plan.model_file).mesh, plan.scale);
@@ -82,9 +81,7 @@ void add_kinetic(CLI::App& app, Action& run) {
   cmd->add_option("--image-size", a->image_size, "without --camera: WxH pixels");
   cmd->add_option("--focal-mm", a->focal_mm, "without --camera: the lens, mm (full frame)")
       ->check(in_range(1, 2000, true));
-  cmd->add_option("--exposure", a->o.sweep.exposure_s, "lit duration, s (default: the plan's)")
-      ->default_str("")
-      ->check(in_range(0, 3600));
+  add_sweep_flags(cmd, a->sweep, "lit duration, s (default: the plan's)");
   cmd->add_option("--fov-margin", a->fov_margin_pct,
                   "the display's corners this far inside the image, % of its size")
       ->check(in_range(0, 40));
@@ -94,11 +91,6 @@ void add_kinetic(CLI::App& app, Action& run) {
   cmd->add_option("--max-view-angle", a->o.max_view_angle_deg,
                   "viewpoints that see the display within this angle are preferred, degrees")
       ->check(in_range(0, 89, true));
-  cmd->add_option("--floor", a->floor_mm, "the table's height in the base frame, mm")
-      ->check(in_range(-5000, 5000));
-  cmd->add_option("--clearance", a->clearance_mm, "distance kept between the arm, camera, "
-                                                  "display and obstacles, mm")
-      ->check(in_range(0, 1000));
   cmd->add_option("--obstacles", a->obstacles, "obstacles.json: boxes to keep clear of");
   cmd->add_option("--out", a->out, "kinetic file to write");
   cmd->add_flag("--json", a->json, "print the figures as JSON");

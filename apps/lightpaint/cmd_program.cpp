@@ -14,13 +14,10 @@ namespace {
 struct ProgramArgs {
   std::string plan, robot, handeye, mount, camera_pose, obstacles;
   std::size_t viewpoint = 1;
-  double exposure_s = 0, slow = 1;
+  SweepFlags sweep;  // --slow and --servo-hz bound to sweep.o as well
   std::string strategy = "servoj";
   std::string out = "sweep.script";
   bool dry_run = false, json = false;
-  double floor_mm = 0, clearance_mm = 20;
-  double max_tcp_speed_mm_s = 1000, max_joint_accel = 4, joint_speed_fraction = 0.9;
-  double servo_hz = 0;
 };
 
 nlohmann::json figures_json(const Sweep& sw, const Script* script, const ProgramArgs& a) {
@@ -28,7 +25,7 @@ nlohmann::json figures_json(const Sweep& sw, const Script* script, const Program
   j["plan"] = a.plan;
   j["strategy"] = a.strategy;
   j["dry_run"] = a.dry_run;
-  j["clearance_required_mm"] = a.clearance_mm;
+  j["clearance_required_mm"] = a.sweep.clearance_mm;
   j.update(script_json(script));
   if (script) j["script"] = a.out;
   return j;
@@ -41,19 +38,11 @@ int run_program(const ProgramArgs& a) {
   if (!a.mount.empty()) rig.T_ee_display = parse_pose_mm(a.mount, "--mount");
   if (!a.camera_pose.empty()) rig.T_base_camera = parse_pose_mm(a.camera_pose, "--camera-pose");
   rig.obstacles = a.obstacles;
-  SweepOptions so;
-  so.exposure_s = a.exposure_s;
-  so.slow_factor = a.slow;
-  so.sample_hz = a.servo_hz;
-  so.floor_m = a.floor_mm / 1000;
-  so.clearance_m = a.clearance_mm / 1000;
-  so.max_tcp_speed_m_s = a.max_tcp_speed_mm_s / 1000;
-  so.max_joint_accel_rad_s2 = a.max_joint_accel;
-  so.max_joint_speed_fraction = a.joint_speed_fraction;
+  SweepOptions so = a.sweep.options();
   std::string robot = a.robot;
   const SweepInput in = program_input(a.plan, rig, a.viewpoint - 1, so, robot);
   const URArm& arm = ur_arm(robot);
-  if (a.servo_hz < 0 || a.servo_hz > arm.controller_hz)
+  if (so.sample_hz < 0 || so.sample_hz > arm.controller_hz)
     throw InputError("--servo-hz must be at most the controller's " +
                      std::to_string(static_cast<int>(arm.controller_hz)) + " Hz");
   const Sweep sw = plan_robot_sweep(arm, in, so);
@@ -70,7 +59,7 @@ int run_program(const ProgramArgs& a) {
   std::cout << "wrote " << a.out << ": " << script.motion_commands << " "
             << (strategy == ScriptStrategy::servoj ? "servoj steps" : "movep waypoints")
             << " for a " << arm.name << (a.dry_run ? " (dry run, display dark)" : "") << "\n"
-            << sweep_summary_text(sw, a.clearance_mm / 1000);
+            << sweep_summary_text(sw, so.clearance_m);
   return 0;
 }
 }  // namespace
@@ -91,34 +80,20 @@ void add_program(CLI::App& app, Action& run) {
   cmd->add_option("--camera-pose", a->camera_pose,
                   "light painting: where the camera stands (T_base_camera, x,y,z mm,rx,ry,rz "
                   "rad; it and its tripod are kept clear of)");
-  cmd->add_option("--exposure", a->exposure_s,
-                  "lit duration in seconds (default: the plan's speed, or the kinetic file's)")
-      ->default_str("")
-      ->check(in_range(0, 3600));
+  add_sweep_flags(cmd, a->sweep,
+                  "lit duration in seconds (default: the plan's speed, or the kinetic file's)");
   cmd->add_option(
       "--strategy", a->strategy,
       "servoj (default: exact timing) or movep (constant tool speed, blended waypoints)");
   cmd->add_flag("--dry-run", a->dry_run, "sweep with the display dark (register 24 = 3)");
-  cmd->add_option("--slow", a->slow, "sweep slower: every speed times this, in (0, 1]")
+  cmd->add_option("--slow", a->sweep.o.slow_factor,
+                  "sweep slower: every speed times this, in (0, 1]")
       ->check(in_range(0, 1, true));
-  cmd->add_option("--servo-hz", a->servo_hz, "servoj rate (default: the controller's 125/500 Hz)")
+  cmd->add_option("--servo-hz", a->sweep.o.sample_hz,
+                  "servoj rate (default: the controller's 125/500 Hz)")
       ->default_str("");
-  cmd->add_option("--floor", a->floor_mm,
-                  "the table the arm stands on, as a height in the base frame, mm")
-      ->check(in_range(-5000, 5000));
-  cmd->add_option("--clearance", a->clearance_mm,
-                  "no link, display or camera comes closer than this to the floor, the camera, "
-                  "an obstacle or another link, mm")
-      ->check(in_range(0, 1000));
   cmd->add_option("--obstacles", a->obstacles,
                   "obstacles.json: boxes in the base frame to keep clear of (docs/robot.md)");
-  cmd->add_option("--max-tcp-speed", a->max_tcp_speed_mm_s, "tool speed limit, mm/s")
-      ->check(in_range(0, 5000, true));
-  cmd->add_option("--max-joint-accel", a->max_joint_accel, "joint acceleration limit, rad/s²")
-      ->check(in_range(0, 40, true));
-  cmd->add_option("--joint-speed-fraction", a->joint_speed_fraction,
-                  "joints stay under this fraction of their rated speed")
-      ->check(in_range(0, 1, true));
   cmd->add_option("--out", a->out, "URScript file to write");
   cmd->add_flag("--json", a->json, "print the figures as JSON");
   cmd->callback([a, &run] { run = [a] { return run_program(*a); }; });

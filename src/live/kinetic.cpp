@@ -535,6 +535,9 @@ std::string kinetic_to_json(const KineticPlan& k, const KineticRig& rig, const s
                   {"exposure_s", k.exposure_s},
                   {"floor_mm", so.floor_m * 1000},
                   {"clearance_mm", so.clearance_m * 1000},
+                  {"max_tcp_speed_mm_s", so.max_tcp_speed_m_s * 1000},
+                  {"max_joint_accel_rad_s2", so.max_joint_accel_rad_s2},
+                  {"max_joint_speed_fraction", so.max_joint_speed_fraction},
                   {"rig_source", rig.source},
                   {"T_base_display", pose_json(rig.T_base_display)},
                   {"T_ee_camera", pose_json(rig.T_ee_camera)},
@@ -583,8 +586,14 @@ KineticFile read_kinetic(const fs::path& path) {
   f.exposure_s = member_number(j, "exposure_s", w);
   f.floor_m = member_number(j, "floor_mm", w) / 1000;
   f.clearance_m = member_number(j, "clearance_mm", w) / 1000;
+  f.max_tcp_speed_m_s = j.value("max_tcp_speed_mm_s", 1000.0) / 1000;
+  f.max_joint_accel_rad_s2 = j.value("max_joint_accel_rad_s2", 4.0);
+  f.max_joint_speed_fraction = j.value("max_joint_speed_fraction", 0.9);
   if (!(f.exposure_s > 0) || !(f.clearance_m >= 0))
     throw InputError(w + ": exposure_s must be positive and clearance_mm not negative");
+  if (!(f.max_tcp_speed_m_s > 0) || !(f.max_joint_accel_rad_s2 > 0) ||
+      !(f.max_joint_speed_fraction > 0 && f.max_joint_speed_fraction <= 1))
+    throw InputError(w + ": the arm's limits must be positive (a speed fraction at most 1)");
   f.rig.T_base_display = member_pose(j, "T_base_display", w);
   f.rig.T_ee_camera = member_pose(j, "T_ee_camera", w);
   f.rig.camera = camera_from_json(member(j, "camera", w), w + ": camera");

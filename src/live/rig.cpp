@@ -72,6 +72,9 @@ SweepInput program_input(const std::filesystem::path& path, const RigSetup& rig,
   if (!(o.exposure_s > 0)) o.exposure_s = k.exposure_s;
   o.floor_m = std::max(o.floor_m, k.floor_m);
   o.clearance_m = std::max(o.clearance_m, k.clearance_m);
+  o.max_tcp_speed_m_s = std::min(o.max_tcp_speed_m_s, k.max_tcp_speed_m_s);
+  o.max_joint_accel_rad_s2 = std::min(o.max_joint_accel_rad_s2, k.max_joint_accel_rad_s2);
+  o.max_joint_speed_fraction = std::min(o.max_joint_speed_fraction, k.max_joint_speed_fraction);
   return kinetic_sweep_input(k, viewpoint);
 }
 

@@ -123,6 +123,8 @@ struct KineticFile {
   PlanFile plan;
   std::string robot;
   double exposure_s = 0, floor_m = 0, clearance_m = 0.02;
+  /// The arm's limits the viewpoint was checked with (SweepOptions').
+  double max_tcp_speed_m_s = 1.0, max_joint_accel_rad_s2 = 4.0, max_joint_speed_fraction = 0.9;
   KineticRig rig;
   struct Virtual {
     std::string name;
