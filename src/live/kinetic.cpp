@@ -232,12 +232,13 @@ double viewpoint_cost(const Candidate& c, const Candidate& preferred) {
 }
 
 // The viewpoints kinetic chooses from: turned about the vertical from -75 to 75 degrees, looking
-// from 15 degrees below to 60 above, from the framing distance to three times it.
+// from 15 degrees below to 60 above, from the framing distance to five times it (a model much
+// smaller than the display needs the distance that holds the display in view).
 std::vector<Candidate> viewpoint_grid(const Context& x) {
   std::vector<Candidate> grid;
   for (int yaw = -75; yaw <= 75; yaw += 15)
     for (int pitch = -15; pitch <= 60; pitch += 15)
-      for (double df : {1.0, 1.15, 1.3, 1.5, 1.75, 2.0, 2.5, 3.0}) {
+      for (double df : {1.0, 1.15, 1.3, 1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0}) {
         const Viewpoint vp{yaw * kDeg, pitch * kDeg, df};
         grid.push_back(at_viewpoint(x, vp, viewpoint_name(vp)));
       }

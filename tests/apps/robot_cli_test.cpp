@@ -501,11 +501,11 @@ TEST(CliKinetic, studio_calibration_to_the_photo_of_the_recorded_camera_on_loopb
   EXPECT_LT(follow["max_mm"].get<double>(), 0.1);  // the recorded camera on its planned path
   EXPECT_NEAR(follow["lit_duration_s"].get<double>(), 5, 0.05);
   // The photo of what the recorded camera saw, against the plan's own.
-  r = run("preview " + kinetic + " --pose-log " + poses + " --image-size 960x540 --out " +
+  r = run("preview " + kinetic + " --pose-log " + poses + " --out " +
           (dir / "recorded.png").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto recorded = nlohmann::json::parse(r.out);
-  r = run("preview " + kinetic + " --image-size 960x540 --out " + (dir / "planned.png").string() +
+  r = run("preview " + kinetic + " --out " + (dir / "planned.png").string() +
           " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto planned = nlohmann::json::parse(r.out);
@@ -562,6 +562,12 @@ TEST(CliKinetic, each_kind_of_bad_input_is_a_clear_error_and_nothing_is_written)
     EXPECT_NE(x.err.find(what), std::string::npos) << args << ": " << x.err;
   }
   EXPECT_FALSE(fs::exists(script));
+  // The live display takes it: the poses are the camera's (here the plan's clock along its path).
+  r = run("live " + out + " --clock --display none --duration 2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto live = last_json(r.out);
+  EXPECT_EQ(live["mode"], "kinetic");
+  EXPECT_GT(live["lit"].get<int>(), 0);
   // A light-painting plan whose display turns (the dino's curved path) swings the camera out of
   // the arm's reach: refused, with the advice to plan for kinetic photography.
   const std::string curved = (dir / "curved.json").string();

@@ -64,9 +64,10 @@ TEST(KineticPlanning, plans_the_shortest_straight_sweep_that_fits_the_display) {
   const PlanFile& plan = ellipsoid_plan();
   double a = 0, b = 0;
   ASSERT_TRUE(lit_range(plan.stations, a, b));
-  // Along the 300 mm axis (the 1000 x 500 cross-section fits the 1107 x 623 mm screen), not the
-  // 1000 mm one the light-painting planner takes.
-  EXPECT_NEAR(plan.lit_length_m, 0.3, 0.02);
+  // Along the 500 mm axis, level: its 1000 x 300 cross-section fits the 1107 x 623 mm screen.
+  // Not the 1000 mm one the light-painting planner takes, nor the vertical 300 mm one (shorter,
+  // and its cross-section fits too, but the camera would look down on the model).
+  EXPECT_NEAR(plan.lit_length_m, 0.5, 0.02);
   const Mat3d R0 = plan.stations.front().T_model_display.linear();
   for (const Station& st : plan.stations)
     EXPECT_LT(rotation_angle_between(R0, st.T_model_display.linear()), 1e-9);
