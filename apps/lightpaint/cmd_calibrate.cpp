@@ -281,10 +281,12 @@ void add_calibrate(CLI::App& app, Action& run) {
                  "robot pose noise per axis, mm")
       ->check(in_range(0, 1000));
   st->add_option("--seed", s->o.seed, "random seed");
-  st->add_option("--mount", s->mount, "the flange's display or camera, x,y,z mm, rx,ry,rz rad "
-                                       "(default: at random)");
-  st->add_option("--fixed", s->fixed, "the fixed camera or display, x,y,z mm, rx,ry,rz rad "
-                                       "(default: at random)");
+  st->add_option("--mount", s->mount,
+                 "the flange's display or camera, x,y,z mm, rx,ry,rz rad "
+                 "(default: at random)");
+  st->add_option("--fixed", s->fixed,
+                 "the fixed camera or display, x,y,z mm, rx,ry,rz rad "
+                 "(default: at random)");
   st->add_option("--distortion", s->distortion,
                  "the camera's lens distortion k1,k2,p1,p2,k3 (OpenCV's model; default none)");
   st->add_flag("--no-images", s->no_images, "write corner sets instead of photographs");

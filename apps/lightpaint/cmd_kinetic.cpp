@@ -57,8 +57,9 @@ int run_kinetic(KineticArgs& a) {
 void add_kinetic(CLI::App& app, Action& run) {
   auto a = std::make_shared<KineticArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "kinetic", "Kinetic photography: the camera's path for a plan, its viewpoint chosen so the "
-                 "arm can follow it and the fixed display stays in view");
+      "kinetic",
+      "Kinetic photography: the camera's path for a plan, its viewpoint chosen so the "
+      "arm can follow it and the fixed display stays in view");
   cmd->add_option("PLAN", a->plan, "plan.json (lightpaint plan) for the fixed display")->required();
   cmd->add_option("--robot", a->robot, "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e");
   cmd->add_option("--handeye", a->handeye,
@@ -66,8 +67,9 @@ void add_kinetic(CLI::App& app, Action& run) {
                   "display's pose)");
   cmd->add_option("--display-pose", a->display_pose,
                   "instead of --handeye: the display's centre and frame, x,y,z mm, rx,ry,rz rad");
-  cmd->add_option("--mount", a->mount, "with --display-pose: T_ee_camera, x,y,z mm, rx,ry,rz rad "
-                                       "(default: 150 mm out along the flange's axis)");
+  cmd->add_option("--mount", a->mount,
+                  "with --display-pose: T_ee_camera, x,y,z mm, rx,ry,rz rad "
+                  "(default: 150 mm out along the flange's axis)");
   cmd->add_option("--view", a->views,
                   "honour these views (front, three-quarter, side, top; comma-separated)");
   cmd->add_option("--distance-factor", a->o.distance_factor,

@@ -68,10 +68,12 @@ void add_program(CLI::App& app, Action& run) {
   auto a = std::make_shared<ProgramArgs>();
   CLI::App* cmd = app.add_subcommand(
       "program", "Write the robot's URScript for a plan, checked against the arm's limits");
-  cmd->add_option("PLAN", a->plan, "plan.json (lightpaint plan) or kinetic.json (lightpaint kinetic)")
+  cmd->add_option("PLAN", a->plan,
+                  "plan.json (lightpaint plan) or kinetic.json (lightpaint kinetic)")
       ->required();
-  cmd->add_option("--robot", a->robot,
-                  "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e (default: ur10, or the kinetic file's)");
+  cmd->add_option(
+      "--robot", a->robot,
+      "ur3, ur5, ur10, ur3e, ur5e, ur10e, ur16e (default: ur10, or the kinetic file's)");
   cmd->add_option("--viewpoint", a->viewpoint, "a kinetic file's viewpoint, from 1")
       ->check(in_range(1, 12));
   cmd->add_option("--handeye", a->handeye, "handeye.json from lightpaint calibrate hand-eye");

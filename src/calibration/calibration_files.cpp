@@ -98,7 +98,9 @@ CameraModel camera_from_json(const json& j, const std::string& w) {
   return c;
 }
 
-nlohmann::json camera_model_json(const CameraModel& camera) { return camera_json(camera); }
+nlohmann::json camera_model_json(const CameraModel& camera) {
+  return camera_json(camera);
+}
 
 CameraModel read_camera_file(const fs::path& path) {
   return camera_from_json(read_json(path, "camera file"), path.string());

@@ -11,11 +11,11 @@
 #include "lightpaint/io/model.hpp"
 #include "lightpaint/live/kinetic.hpp"
 #include "lightpaint/live/photo.hpp"
-#include "lightpaint/robot/urscript.hpp"
 #include "lightpaint/live/plan_frames.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/plan_image.hpp"
 #include "lightpaint/render/contour_stack.hpp"
+#include "lightpaint/robot/urscript.hpp"
 
 namespace lightpaint {
 namespace {
@@ -98,12 +98,16 @@ nlohmann::json kinetic_demo(const Mesh& mesh, const DemoOptions& o, std::string&
   kinetic_photo_options(read_kinetic(kinetic_path), 0, lp);
   lp.kinetic.reset();
   lp.frame.mode = FrameMode::slab;
-  if (o.progress) lp.progress = [&](std::size_t d, std::size_t n) { o.progress("exposing light painting", d, n); };
+  if (o.progress)
+    lp.progress = [&](std::size_t d, std::size_t n) {
+      o.progress("exposing light painting", d, n);
+    };
   const Photo painted = simulate_photo(pf, scaled, lp);
   PhotoOptions kp;
   kp.width = o.width;
   kp.frame.mode = FrameMode::slab;
-  if (o.progress) kp.progress = [&](std::size_t d, std::size_t n) { o.progress("exposing kinetic", d, n); };
+  if (o.progress)
+    kp.progress = [&](std::size_t d, std::size_t n) { o.progress("exposing kinetic", d, n); };
   const Photo kinetic = preview_plan(kinetic_path, kp, {o.out / "kinetic_photo.png", {}, {}, {}});
   write_image(o.out / "kinetic_compare.png", side_by_side(painted.photo, kinetic.photo));
   const KineticViewpoint& v = k.viewpoints.front();

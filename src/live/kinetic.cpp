@@ -25,7 +25,9 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 constexpr double kDeg = std::numbers::pi / 180;
 
-std::string mm_text(double m) { return format_text("%.0f mm", m * 1000); }
+std::string mm_text(double m) {
+  return format_text("%.0f mm", m * 1000);
+}
 
 // The lit part's duration: the exposure asked for, else the plan's speed.
 double exposure_of(const PlanFile& plan, const SweepOptions& o) {
@@ -37,7 +39,9 @@ double exposure_of(const PlanFile& plan, const SweepOptions& o) {
 
 }  // namespace
 
-Pose kinetic_studio_display() { return parse_pose_mm("2400,0,1000,-1.2092,1.2092,-1.2092", "tv"); }
+Pose kinetic_studio_display() {
+  return parse_pose_mm("2400,0,1000,-1.2092,1.2092,-1.2092", "tv");
+}
 
 Pose default_camera_mount() {
   Pose T = Pose::Identity();
@@ -173,8 +177,8 @@ struct Context {
 };
 
 std::string viewpoint_name(const Viewpoint& v) {
-  return format_text("yaw %+.0f deg, pitch %+.0f deg, %.2fx the framing distance",
-                     v.yaw_rad / kDeg, v.pitch_rad / kDeg, v.distance_factor);
+  return format_text("yaw %+.0f deg, pitch %+.0f deg, %.2fx the framing distance", v.yaw_rad / kDeg,
+                     v.pitch_rad / kDeg, v.distance_factor);
 }
 
 // The flange must stay within the arm's reach: a bound (the wrist centre no farther from the
@@ -189,8 +193,8 @@ std::string reach_problem(const Context& x, const Pose& T_model_camera) {
     const Vec3d wrist = T_base_ee.translation() - x.arm.d6 * T_base_ee.linear().col(2);
     const double d = (wrist - shoulder).norm();
     if (d > x.arm.reach() + std::abs(x.arm.d4))
-      return "out of reach: the camera's path takes the " + x.arm.name + "'s wrist " +
-             mm_text(d) + " from its shoulder " + mm_text(st.s) + " along the path (at most " +
+      return "out of reach: the camera's path takes the " + x.arm.name + "'s wrist " + mm_text(d) +
+             " from its shoulder " + mm_text(st.s) + " along the path (at most " +
              mm_text(x.arm.reach() + std::abs(x.arm.d4)) +
              " with its shoulder offset): choose a nearer viewpoint, or move the display closer to "
              "the robot (--display-pose)";
@@ -245,7 +249,8 @@ std::vector<Candidate> viewpoint_grid(const Context& x) {
   return grid;
 }
 
-SweepInput sweep_input_for(const PlanFile& plan, const KineticRig& rig, const Pose& T_model_camera) {
+SweepInput sweep_input_for(const PlanFile& plan, const KineticRig& rig,
+                           const Pose& T_model_camera) {
   SweepInput in;
   in.stations = plan.stations;
   in.T_base_model = plan.T_base_model;
@@ -276,8 +281,7 @@ std::vector<std::size_t> first_feasible(const Context& x, std::vector<Candidate>
                                         const std::vector<std::size_t>& order, int count,
                                         const Accept& accept, int& checked) {
   std::vector<std::size_t> kept;
-  const std::size_t workers =
-      std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 4);
+  const std::size_t workers = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 4);
   std::size_t done = 0;
   for (std::size_t i = 0; i < order.size() && static_cast<int>(kept.size()) < count;) {
     std::vector<std::size_t> batch;
@@ -336,8 +340,8 @@ std::string turn_hint(const PlanFile& plan, double distance_m) {
   for (const Station& st : plan.stations) {
     if (!st.lit) continue;
     if (!first) first = &st;
-    turn = std::max(turn, rotation_angle_between(first->T_model_display.linear(),
-                                                 st.T_model_display.linear()));
+    turn = std::max(
+        turn, rotation_angle_between(first->T_model_display.linear(), st.T_model_display.linear()));
   }
   if (turn < 10 * kDeg) return {};
   return format_text(
@@ -354,8 +358,8 @@ std::string pose_suggestion(const KineticViewpoint& v) {
 // The refusal of a viewpoint asked for, with the nearest one that works.
 [[noreturn]] void refuse(const Context& x, const Candidate& asked, std::vector<Candidate>& grid,
                          int& checked) {
-  std::string msg = "the camera cannot be taken through viewpoint " + asked.v.name +
-                    ", nothing was written:";
+  std::string msg =
+      "the camera cannot be taken through viewpoint " + asked.v.name + ", nothing was written:";
   for (const std::string& p : asked.v.problems) msg += "\n  - " + p;
   const std::vector<std::size_t> order = by_cost(grid, asked, false);
   const auto near = first_feasible(
@@ -407,7 +411,8 @@ KineticPlan plan_kinetic(const URArm& arm, const PlanFile& plan, const Mesh& mod
     Viewpoint vp = named_viewpoint(v);
     vp.distance_factor = o.distance_factor;
     std::string name(to_string(v));
-    if (o.distance_factor != 1) name += format_text(" at %.2fx the framing distance", o.distance_factor);
+    if (o.distance_factor != 1)
+      name += format_text(" at %.2fx the framing distance", o.distance_factor);
     asked.push_back(at_viewpoint(x, vp, name));
   }
   if (o.T_base_camera_virtual)
@@ -425,10 +430,10 @@ KineticPlan plan_kinetic(const URArm& arm, const PlanFile& plan, const Mesh& mod
   if (asked.empty()) {
     // The plan's own camera, when it was made for one, else three-quarter (preview's default).
     Candidate preferred =
-        plan.camera ? make_candidate(x, "the plan's camera",
-                                     plan.T_base_model.inverse() * plan.camera->camera.T_base_camera,
-                                     {})
-                    : at_viewpoint(x, named_viewpoint(View::three_quarter), "three-quarter");
+        plan.camera
+            ? make_candidate(x, "the plan's camera",
+                             plan.T_base_model.inverse() * plan.camera->camera.T_base_camera, {})
+            : at_viewpoint(x, named_viewpoint(View::three_quarter), "three-quarter");
     auto spread = [&](const Candidate& c, const std::vector<std::size_t>& kept) {
       for (std::size_t i : kept)
         if (std::acos(std::clamp(grid[i].direction.dot(c.direction), -1.0, 1.0)) / kDeg <
@@ -454,8 +459,9 @@ KineticPlan plan_kinetic(const URArm& arm, const PlanFile& plan, const Mesh& mod
           "display in view and at its distance, %d checked with the arm); the preferred one, %s:",
           arm.name.c_str(), k.candidates, k.view_feasible, k.arm_checked, best.v.name.c_str());
       for (const std::string& p : best.v.problems) msg += "\n  - " + p;
-      msg += "\nmove the display so the camera's path is within the arm's reach "
-             "(--display-pose), use a wider lens (--camera), or plan a smaller model (plan --size)";
+      msg +=
+          "\nmove the display so the camera's path is within the arm's reach "
+          "(--display-pose), use a wider lens (--camera), or plan a smaller model (plan --size)";
       msg += turn_hint(plan, best.v.figures.distance_m);
       throw InputError(msg);
     }
@@ -463,7 +469,6 @@ KineticPlan plan_kinetic(const URArm& arm, const PlanFile& plan, const Mesh& mod
   k.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return k;
 }
-
 
 // ---- kinetic.json ----
 
@@ -488,8 +493,7 @@ json figures_json(const KineticViewpoint& v) {
 }
 
 const json& member(const json& j, const char* key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key))
-    throw InputError(where + ": missing \"" + key + "\"");
+  if (!j.is_object() || !j.contains(key)) throw InputError(where + ": missing \"" + key + "\"");
   return j.at(key);
 }
 
@@ -525,10 +529,10 @@ std::string kinetic_to_json(const KineticPlan& k, const KineticRig& rig, const s
                      {"figures", figures_json(v)}});
   json obstacles = json::array();
   for (const NamedBox& b : rig.obstacles)
-    obstacles.push_back({{"name", b.name},
-                         {"T_base_box", pose_json(b.box.T_frame_box)},
-                         {"half_extent_m", {b.box.half_extent.x(), b.box.half_extent.y(),
-                                            b.box.half_extent.z()}}});
+    obstacles.push_back(
+        {{"name", b.name},
+         {"T_base_box", pose_json(b.box.T_frame_box)},
+         {"half_extent_m", {b.box.half_extent.x(), b.box.half_extent.y(), b.box.half_extent.z()}}});
   const json j = {{"format", "lightpaint kinetic"},
                   {"version", 1},
                   {"plan", plan},
@@ -570,8 +574,9 @@ KineticFile read_kinetic(const fs::path& path) {
   }
   const std::string w = path.string();
   if (!j.is_object() || j.value("format", "") != "lightpaint kinetic")
-    throw InputError(w + ": not a kinetic file (\"format\": \"lightpaint kinetic\"); make one "
-                         "with lightpaint kinetic PLAN");
+    throw InputError(w +
+                     ": not a kinetic file (\"format\": \"lightpaint kinetic\"); make one "
+                     "with lightpaint kinetic PLAN");
   KineticFile f;
   const json& plan = member(j, "plan", w);
   if (!plan.is_string()) throw InputError(w + ": \"plan\" must be the plan file's path");
@@ -662,9 +667,9 @@ void kinetic_photo_options(const KineticFile& k, std::size_t index, PhotoOptions
   if (!o.view_compensation) o.view_compensation = true;
   // The moving camera's poses stand for the display poses of the equivalent light painting.
   for (LoggedPose& p : o.pose_log)
-    p.T_base_tool = k.plan.T_base_model *
-                    kinetic_content_pose(p.T_base_tool, k.plan.T_base_model,
-                                         k.rig.T_base_display, T_base_virtual);
+    p.T_base_tool =
+        k.plan.T_base_model * kinetic_content_pose(p.T_base_tool, k.plan.T_base_model,
+                                                   k.rig.T_base_display, T_base_virtual);
 }
 
 nlohmann::json kinetic_json(const KineticPlan& k, const URArm& arm) {

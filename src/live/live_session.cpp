@@ -7,8 +7,8 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/live/kinetic.hpp"
 #include "lightpaint/live/live_json.hpp"
-#include "lightpaint/live/rig.hpp"
 #include "lightpaint/live/pose_source.hpp"
+#include "lightpaint/live/rig.hpp"
 #include "lightpaint/robot/pose_log.hpp"
 
 namespace lightpaint {

@@ -97,7 +97,7 @@ Photo simulate_photo(const PlanFile& plan, const Mesh& model, const PhotoOptions
     // reported them, where the measured poses say the display was.
     LiveScene scene = plan_scene(plan, model, o.frame, false, false);  // the log's poses only
     scene.kinetic = o.kinetic;  // kinetic: the camera's poses, standing for the display's
-    scene.display = display;  // with the contrast and brightness asked for
+    scene.display = display;    // with the contrast and brightness asked for
     const LiveLoop loop(scene);
     r.shown = loop.shown_frames(o.frame_log);
     if (r.shown.frames.empty())

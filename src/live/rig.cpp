@@ -46,8 +46,7 @@ SweepInput sweep_input(const PlanFile& plan, const RigSetup& rig) {
   } else {
     const HandEyeFile he = read_hand_eye_file(rig.handeye);
     in.T_ee_tool = he.T_ee_mounted;
-    if (he.setup == Setup::camera_on_robot)
-      throw InputError(kinetic_first(rig.handeye));
+    if (he.setup == Setup::camera_on_robot) throw InputError(kinetic_first(rig.handeye));
     if (!rig.T_base_camera) {
       in.T_base_camera = he.T_base_fixed;  // the fixed camera of the calibration: an obstacle
     }

@@ -1188,14 +1188,14 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   in.scratch = &scratch;
 
   Candidates candidates = candidate_paths(in, plan, backbone_points);
-  plan.notes.push_back("path: " + candidates.best.label +
-                       (o.kinetic ? " (kinetic: the shortest straight sweep that fits the display, of "
-                                  : " (the smallest display of ") +
-                       std::to_string(candidates.tried) + " candidate paths" +
-                       (candidates.folded
-                            ? ", " + std::to_string(candidates.folded) + " of which fold"
-                            : std::string()) +
-                       ")");
+  plan.notes.push_back(
+      "path: " + candidates.best.label +
+      (o.kinetic ? " (kinetic: the shortest straight sweep that fits the display, of "
+                 : " (the smallest display of ") +
+      std::to_string(candidates.tried) + " candidate paths" +
+      (candidates.folded ? ", " + std::to_string(candidates.folded) + " of which fold"
+                         : std::string()) +
+      ")");
   if (o.optimize_path && o.degree >= 2 && !o.kinetic)
     optimise_path(in, plan.obb, candidates, plan.notes);
 

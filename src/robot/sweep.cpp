@@ -397,8 +397,8 @@ std::string no_branch_problem(const URArm& arm, const Sweep& sw, bool any_start,
   if (!any_start || !inverse_kinematics(arm, T_base_ee[k]).size()) {
     return "out of reach: the " + arm.name + " cannot put the flange at (" + mm(p.x()) + ", " +
            mm(p.y()) + ", " + mm(p.z()) + ") in its base frame, " + mm(x.s) +
-           " along the path (its reach is " + mm(arm.reach() + arm.d6) + "): " +
-           advice(sw.mode).reach;
+           " along the path (its reach is " + mm(arm.reach() + arm.d6) +
+           "): " + advice(sw.mode).reach;
   }
   return "no continuous arm motion: every branch of the arm's inverse kinematics flips or passes "
          "through a singularity " +
@@ -517,8 +517,7 @@ void speed_problems(const URArm& arm, const SweepOptions& o, const SweepFigures&
 
 // The places the arm must keep away from: its singularities, and every part it could meet.
 void clearance_problems(SweepMode mode, const SweepOptions& o, const SweepFigures& f,
-                        const Worst& w,
-                        std::vector<std::string>& problems) {
+                        const Worst& w, std::vector<std::string>& problems) {
   if (f.min_margin.wrist_rad < o.min_wrist_deg * kDeg ||
       f.min_margin.elbow_rad < o.min_elbow_deg * kDeg ||
       f.min_margin.shoulder_m < o.min_shoulder_m) {

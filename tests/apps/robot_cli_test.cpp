@@ -448,7 +448,8 @@ TEST(CliShoot, each_kind_of_bad_input_is_a_clear_error_and_the_robot_does_not_mo
 
 }  // namespace
 
-// --- kinetic photography --------------------------------------------------------------------------
+// --- kinetic photography
+// --------------------------------------------------------------------------
 
 const std::string kTv = "2400,0,1000,-1.2092,1.2092,-1.2092";  // the 50" TV facing the arm
 
@@ -505,8 +506,7 @@ TEST(CliKinetic, studio_calibration_to_the_photo_of_the_recorded_camera_on_loopb
           (dir / "recorded.png").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto recorded = nlohmann::json::parse(r.out);
-  r = run("preview " + kinetic + " --out " + (dir / "planned.png").string() +
-          " --json");
+  r = run("preview " + kinetic + " --out " + (dir / "planned.png").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto planned = nlohmann::json::parse(r.out);
   EXPECT_GE(recorded["silhouette_iou"].get<double>(), 0.95);

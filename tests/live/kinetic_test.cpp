@@ -25,9 +25,13 @@ constexpr double kDeg = std::numbers::pi / 180;
 
 // The 50" TV upright 2.4 m in front of the arm, its centre 1 m up, its screen facing the arm
 // (display x = -y, y = -z, z = +x of the base): the README's kinetic rig.
-Pose tv_pose() { return parse_pose_mm("2400,0,1000,-1.2092,1.2092,-1.2092", "tv"); }
+Pose tv_pose() {
+  return parse_pose_mm("2400,0,1000,-1.2092,1.2092,-1.2092", "tv");
+}
 
-CameraModel lens() { return kinetic_lens("", "960x540", 24); }
+CameraModel lens() {
+  return kinetic_lens("", "960x540", 24);
+}
 
 // An ellipsoid 1000 x 500 x 300 mm.
 Mesh ellipsoid() {
@@ -52,7 +56,9 @@ const PlanFile& ellipsoid_plan(Mesh* model = nullptr) {
   return plan;
 }
 
-KineticRig tv_rig() { return kinetic_rig("", tv_pose(), std::nullopt, lens()); }
+KineticRig tv_rig() {
+  return kinetic_rig("", tv_pose(), std::nullopt, lens());
+}
 
 KineticOptions quick_options() {
   KineticOptions o;
@@ -117,7 +123,7 @@ TEST(KineticFigures, the_camera_path_and_the_view_of_a_known_sweep) {
   std::vector<std::string> problems;
   const KineticFigures f = kinetic_figures(plan, rig, C, o, &problems);
   EXPECT_TRUE(problems.empty()) << problems.front();
-  EXPECT_NEAR(f.path_length_m, 0.4, 1e-9);      // the display's own path, seen from it
+  EXPECT_NEAR(f.path_length_m, 0.4, 1e-9);       // the display's own path, seen from it
   EXPECT_NEAR(f.lit_path_length_m, 0.29, 1e-9);  // stations 5 to 34
   EXPECT_NEAR(f.lit_speed_m_s, 0.29 / 3, 1e-9);  // over the plan's 30 lit frames at 10 fps
   EXPECT_NEAR(f.min_display_distance_m, 1.0, 1e-9);
@@ -162,8 +168,8 @@ TEST(Kinetic, chooses_viewpoints_the_arm_can_follow_with_the_display_in_view) {
     const Pose T_base_virtual = plan.T_base_model * v.T_model_camera;
     for (const SweepSample& x : v.sweep.samples) {
       const Pose seen = x.T_base_tool.inverse() * rig.T_base_display;
-      const Pose shown = kinetic_content_pose(x.T_base_tool, plan.T_base_model,
-                                              rig.T_base_display, T_base_virtual);
+      const Pose shown = kinetic_content_pose(x.T_base_tool, plan.T_base_model, rig.T_base_display,
+                                              T_base_virtual);
       const Pose virtual_seen = v.T_model_camera.inverse() * shown;
       EXPECT_LT((seen.translation() - virtual_seen.translation()).norm(), 1e-9);
     }
@@ -245,8 +251,7 @@ TEST(KineticFile, round_trips_and_every_malformed_file_is_a_clear_error) {
   const KineticRig rig = tv_rig();
   KineticOptions o = quick_options();
   const KineticPlan k = plan_kinetic(ur_arm("ur10"), plan, model, rig, o);
-  const std::string text =
-      kinetic_to_json(k, rig, (dir / "plan.json").string(), "ur10", o.sweep);
+  const std::string text = kinetic_to_json(k, rig, (dir / "plan.json").string(), "ur10", o.sweep);
   std::ofstream(dir / "kinetic.json") << text;
   ASSERT_TRUE(is_kinetic_file(dir / "kinetic.json"));
   EXPECT_FALSE(is_kinetic_file(dir / "plan.json"));
@@ -254,9 +259,9 @@ TEST(KineticFile, round_trips_and_every_malformed_file_is_a_clear_error) {
   EXPECT_EQ(f.robot, "ur10");
   EXPECT_NEAR(f.exposure_s, 5, 1e-9);
   ASSERT_EQ(f.viewpoints.size(), 1u);
-  EXPECT_LT((f.viewpoints[0].T_model_camera.matrix() - k.viewpoints[0].T_model_camera.matrix())
-                .norm(),
-            1e-9);
+  EXPECT_LT(
+      (f.viewpoints[0].T_model_camera.matrix() - k.viewpoints[0].T_model_camera.matrix()).norm(),
+      1e-9);
   EXPECT_LT((f.rig.T_base_display.matrix() - rig.T_base_display.matrix()).norm(), 1e-9);
   EXPECT_NEAR(f.rig.camera.K(0, 0), rig.camera.K(0, 0), 1e-9);
   const SweepInput in = kinetic_sweep_input(f, 0);
@@ -274,7 +279,10 @@ TEST(KineticFile, round_trips_and_every_malformed_file_is_a_clear_error) {
       {"not a kinetic file", [](nlohmann::json& j) { j["format"] = "lightpaint-plan"; }},
       {"missing \"viewpoints\"", [](nlohmann::json& j) { j.erase("viewpoints"); }},
       {"non-empty array", [](nlohmann::json& j) { j["viewpoints"] = nlohmann::json::array(); }},
-      {"T_model_camera", [](nlohmann::json& j) { j["viewpoints"][0]["T_model_camera"] = {1, 2}; }},
+      {"T_model_camera",
+       [](nlohmann::json& j) {
+         j["viewpoints"][0]["T_model_camera"] = {1, 2};
+       }},
       {"T_base_display", [](nlohmann::json& j) { j["T_base_display"][0] = 7; }},
       {"exposure_s", [](nlohmann::json& j) { j["exposure_s"] = -1; }},
       {"camera: missing \"K\"", [](nlohmann::json& j) { j["camera"].erase("K"); }},
@@ -321,7 +329,7 @@ TEST(Kinetic, the_kinetic_photo_agrees_with_the_light_painting_of_the_same_viewp
   lp.camera = rig.camera;
   lp.T_base_camera = T_base_virtual;
   lp.view_compensation = true;
-  lp.contrast = 1e6;  // the TV's black glow off: the silhouette is the model's
+  lp.contrast = 1e6;                // the TV's black glow off: the silhouette is the model's
   lp.frame.mode = FrameMode::slab;  // filled cross-sections, as preview draws by default
   const Photo painted = simulate_photo(plan, model, lp);
 
@@ -353,7 +361,8 @@ TEST(Kinetic, the_kinetic_photo_agrees_with_the_light_painting_of_the_same_viewp
   for (const LoggedPose& p : kp.pose_log) {
     hint = path.nearest_s(p.T_base_tool.translation(), hint);
     const Pose q = path.at(hint);
-    for (const Vec3d& c : {Vec3d(-hw, -hh, 0), Vec3d(hw, -hh, 0), Vec3d(hw, hh, 0), Vec3d(-hw, hh, 0)})
+    for (const Vec3d& c :
+         {Vec3d(-hw, -hh, 0), Vec3d(hw, -hh, 0), Vec3d(hw, hh, 0), Vec3d(-hw, hh, 0)})
       worst = std::max(worst, (p.T_base_tool * c - q * c).norm());
   }
   EXPECT_LT(worst, 0.2e-3);

@@ -46,7 +46,8 @@ Pose default_camera_mount();
 /// T_base_fixed) or from a given display pose and camera mount, with the lens. Throws InputError
 /// for a display-on-robot calibration (that is light painting: plan, program) or both or neither
 /// of a calibration and a display pose.
-KineticRig kinetic_rig(const std::filesystem::path& handeye, const std::optional<Pose>& display_pose,
+KineticRig kinetic_rig(const std::filesystem::path& handeye,
+                       const std::optional<Pose>& display_pose,
                        const std::optional<Pose>& camera_mount, const CameraModel& camera);
 
 /// The lens: camera.json when `camera_file` is given, else a full-frame camera of `image_size`
@@ -67,19 +68,19 @@ struct KineticOptions {
   std::vector<View> views;
   double distance_factor = 1;  ///< the views' distance, times their framing distance (1 to 10)
   std::optional<Pose> T_base_camera_virtual;
-  int viewpoints = 1;             ///< without views or a pose: how many, well spread (Figure 11)
-  double min_separation_deg = 30; ///< between those viewpoints' directions
-  double search_hz = 50;          ///< the quick check's rate; the chosen are checked at the full
+  int viewpoints = 1;              ///< without views or a pose: how many, well spread (Figure 11)
+  double min_separation_deg = 30;  ///< between those viewpoints' directions
+  double search_hz = 50;           ///< the quick check's rate; the chosen are checked at the full
   std::function<void(int done, int total)> progress;
 };
 
 /// How a viewpoint's camera path looks, before the arm is asked.
 struct KineticFigures {
-  double distance_m = 0;            ///< virtual camera from the model's centre
-  double path_length_m = 0;         ///< the camera's whole path (run-up and run-out included)
-  double lit_path_length_m = 0;     ///< during the exposure
-  double lit_speed_m_s = 0;         ///< lit_path_length / exposure
-  double min_fov_margin = 0;        ///< smallest margin of the display's corners, of the image
+  double distance_m = 0;         ///< virtual camera from the model's centre
+  double path_length_m = 0;      ///< the camera's whole path (run-up and run-out included)
+  double lit_path_length_m = 0;  ///< during the exposure
+  double lit_speed_m_s = 0;      ///< lit_path_length / exposure
+  double min_fov_margin = 0;     ///< smallest margin of the display's corners, of the image
   double min_display_distance_m = 0;
   double largest_view_angle_deg = 0;  ///< the screen's centre and corners, lit stations
 };
@@ -97,9 +98,9 @@ struct KineticViewpoint {
 
 struct KineticPlan {
   std::vector<KineticViewpoint> viewpoints;  ///< the chosen, in the order asked (best first)
-  int candidates = 0;       ///< viewpoints considered
-  int view_feasible = 0;    ///< of them, with the display in view and at its distance
-  int arm_checked = 0;      ///< checked with the arm
+  int candidates = 0;                        ///< viewpoints considered
+  int view_feasible = 0;  ///< of them, with the display in view and at its distance
+  int arm_checked = 0;    ///< checked with the arm
   double exposure_s = 0;
   double seconds = 0;
 };

@@ -34,9 +34,10 @@ std::string kinetic_first(const std::filesystem::path& handeye);
 /// The sweep of a plan or a kinetic file (lightpaint program PLAN|KINETIC): a plan shot with `rig`
 /// as sweep_input() takes it; a kinetic file (live/kinetic.hpp) with its own rig and viewpoint
 /// `viewpoint` (0-based), its exposure when `options` has none, and its floor, clearance and the
-/// arm's limits where they are stricter than `options`' (what the viewpoint was checked with). `robot`: empty becomes the kinetic file's arm (else ur10).
-/// Throws InputError for a mount, calibration, camera pose or obstacles given with a kinetic file
-/// (it holds the rig), and what the readers throw.
+/// arm's limits where they are stricter than `options`' (what the viewpoint was checked with).
+/// `robot`: empty becomes the kinetic file's arm (else ur10). Throws InputError for a mount,
+/// calibration, camera pose or obstacles given with a kinetic file (it holds the rig), and what the
+/// readers throw.
 SweepInput program_input(const std::filesystem::path& path, const RigSetup& rig,
                          std::size_t viewpoint, SweepOptions& options, std::string& robot);
 
