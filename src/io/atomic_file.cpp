@@ -14,6 +14,8 @@ void check_output_folder(const std::filesystem::path& path) {
   if (!fs::is_directory(dir, ec))
     throw InputError("cannot write '" + path.string() + "': folder '" + dir.string() +
                      "' does not exist; create it first");
+  if (fs::is_directory(path, ec))
+    throw InputError("cannot write '" + path.string() + "': it is a folder; give a file's name");
 }
 
 void write_atomically(const std::filesystem::path& path,

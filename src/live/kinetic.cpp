@@ -553,19 +553,23 @@ std::string kinetic_to_json(const KineticPlan& k, const KineticRig& rig, const s
 }
 
 bool is_kinetic_file(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
   std::ifstream in(path);
   if (!in) return false;
   try {
     const json j = json::parse(in);
     return j.is_object() && j.value("format", "") == "lightpaint kinetic";
-  } catch (const json::exception&) {
+  } catch (const std::exception&) {  // not JSON, or not readable: not a kinetic file
     return false;
   }
 }
 
 KineticFile read_kinetic(const fs::path& path) {
+  std::error_code ec;
   std::ifstream in(path);
-  if (!in) throw InputError("cannot open the kinetic file " + path.string() + ": check the path");
+  if (!in || !fs::is_regular_file(path, ec))
+    throw InputError("cannot open the kinetic file " + path.string() + ": check the path");
   json j;
   try {
     j = json::parse(in);

@@ -57,6 +57,9 @@ def base_commands(f):
         "shoot": ["shoot", f["robot_plan"], f["script"], "--robot", "127.0.0.1", *ports.split(),
                   "--display", "none", "--out", f["w"] + "/shoot", "--no-preview"],
         "preview": ["preview", f["plan"], "--image-size", "96x64", "--out", f["w"] + "/ph.png"],
+        "kinetic": ["kinetic", f["kinetic_plan"], "--display-pose",
+                    "2400,0,1000,-1.2092,1.2092,-1.2092", "--exposure", "5", "--out",
+                    f["w"] + "/k.json"],
         "program": ["program", f["robot_plan"], "--robot", "ur10e", "--mount", "0,0,40,0,0,0",
                     "--exposure", "20", "--servo-hz", "125", "--out", f["w"] + "/s.script"],
         "robot record": ["robot", "record", "--robot", "127.0.0.1", "--port", "1", "--duration",
@@ -154,6 +157,9 @@ def make_fixtures(binary, data, work):
     f["robot_plan"] = os.path.join(work, "fixture-robot-plan.json")
     run("plan", f["model"], "--exposure", "20", "--robot", "ur10e", "--mount", "0,0,40,0,0,0",
         "--position", "600,0,300", "--out", f["robot_plan"])
+    f["kinetic_plan"] = os.path.join(work, "fixture-kinetic-plan.json")
+    run("plan", f["model"], "--display", "tv-50", "--size", "600", "--exposure", "5", "--kinetic",
+        "--out", f["kinetic_plan"])
     f["script"] = os.path.join(work, "fixture.script")
     run("program", f["robot_plan"], "--robot", "ur10e", "--mount", "0,0,40,0,0,0", "--exposure",
         "20", "--servo-hz", "125", "--out", f["script"])

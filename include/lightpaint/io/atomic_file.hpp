@@ -11,8 +11,8 @@ namespace lightpaint {
 void write_atomically(const std::filesystem::path& path,
                       const std::function<void(const std::filesystem::path& tmp)>& write);
 
-/// Throws InputError when `path`'s folder does not exist: for a long job to check before it
-/// starts what write_atomically() would refuse at its end.
+/// Throws InputError when `path`'s folder does not exist or `path` is a folder: for a long job to
+/// check before it starts what write_atomically() would refuse at its end.
 void check_output_folder(const std::filesystem::path& path);
 
 /// write_atomically() of a text.
