@@ -37,10 +37,9 @@ int run_kinetic(KineticArgs& a) {
   check_output_folder(a.out);
   const PlanFile plan = read_plan(a.plan);
   const Mesh model = scaled_model(load_model(plan.model_file).mesh, plan.scale);
-  Progress bar("viewpoints", 1);
+  StageProgress bar;
   o.progress = [&](int done, int total) {
-    bar = Progress("viewpoints", static_cast<std::size_t>(total));
-    bar.update(static_cast<std::size_t>(done));
+    bar.update("viewpoints", static_cast<std::size_t>(done), static_cast<std::size_t>(total));
   };
   const KineticPlan k = plan_kinetic(arm, plan, model, rig, o);
   write_text_file(a.out, kinetic_to_json(k, rig, a.plan, arm.name, o.sweep));

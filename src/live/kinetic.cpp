@@ -193,8 +193,8 @@ std::string reach_problem(const Context& x, const Pose& T_model_camera) {
     const Vec3d wrist = T_base_ee.translation() - x.arm.d6 * T_base_ee.linear().col(2);
     const double d = (wrist - shoulder).norm();
     if (d > x.arm.reach() + std::abs(x.arm.d4))
-      return "out of reach: the camera's path takes the " + x.arm.name + "'s wrist " + mm_text(d) +
-             " from its shoulder " + mm_text(st.s) + " along the path (at most " +
+      return "out of reach: " + mm_text(st.s) + " along the path the camera's path takes the " +
+             x.arm.name + "'s wrist " + mm_text(d) + " from its shoulder (at most " +
              mm_text(x.arm.reach() + std::abs(x.arm.d4)) +
              " with its shoulder offset): choose a nearer viewpoint, or move the display closer to "
              "the robot (--display-pose)";

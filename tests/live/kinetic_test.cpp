@@ -14,7 +14,9 @@
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/io/image_io.hpp"
 #include "lightpaint/live/kinetic.hpp"
+#include "lightpaint/live/live_loop.hpp"
 #include "lightpaint/live/photo.hpp"
+#include "lightpaint/live/pose_source.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 
 namespace lightpaint {
@@ -207,6 +209,20 @@ TEST(Kinetic, a_viewpoint_the_arm_cannot_follow_is_refused_with_one_that_works) 
   EXPECT_TRUE(k.viewpoints[0].feasible());
   EXPECT_EQ(k.viewpoints[0].name, "virtual pose");
 
+  // A view that loses the display: front at the framing distance, where the TV (larger than the
+  // model's framing) leaves the image; refused with a farther viewpoint that works.
+  o.T_base_camera_virtual.reset();
+  o.views = {View::front};
+  msg.clear();
+  try {
+    plan_kinetic(ur_arm("ur10"), plan, model, tv_rig(), o);
+  } catch (const InputError& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("the display leaves the camera's view"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("the nearest viewpoint that works"), std::string::npos) << msg;
+  o.views.clear();
+
   // A display out of every viewpoint's reach: refused, saying what to move.
   const KineticRig far = kinetic_rig("", parse_pose_mm("9000,0,1000,-1.2092,1.2092,-1.2092", "x"),
                                      std::nullopt, lens());
@@ -377,6 +393,46 @@ TEST(Kinetic, the_kinetic_photo_agrees_with_the_light_painting_of_the_same_viewp
   EXPECT_GE(kinetic.figures.silhouette_iou, 0.95);
   EXPECT_GE(painted.figures.silhouette_iou, 0.95);
   EXPECT_NEAR(kinetic.figures.mean_error_mm, painted.figures.mean_error_mm, 0.2);
+}
+
+TEST(Kinetic, a_kinetic_shoots_frame_log_previews_as_the_planned_photo) {
+  // The live loop on the camera's timed sweep (the servo samples, in real time), the fixed display
+  // showing what each camera pose stands for; then the photo of what its frame log says was shown.
+  Mesh model;
+  const PlanFile& plan = ellipsoid_plan(&model);
+  const KineticRig rig = tv_rig();
+  const KineticPlan k = plan_kinetic(ur_arm("ur10"), plan, model, rig, quick_options());
+  const KineticViewpoint& v = k.viewpoints.at(0);
+  KineticFile kf;
+  kf.plan = plan;
+  kf.rig = rig;
+  kf.viewpoints = {{v.name, v.T_model_camera}};
+  FrameOptions slab;
+  slab.mode = FrameMode::slab;
+  LiveScene scene = plan_scene(plan, model, slab, false, true, v.T_base_camera_virtual);
+  scene.kinetic = LiveScene::Kinetic{rig.T_base_display, v.T_base_camera_virtual};
+  LiveLoop loop(scene);
+  ScheduledStream stream(plan_clock_source(v.sweep));
+  SimulatedDisplay display(60, std::chrono::milliseconds(2));
+  LiveOptions lo;
+  lo.display_latency = std::chrono::milliseconds(2);  // the simulated display's
+  const LiveSummary sum = loop.run(stream, display, lo);
+  ASSERT_GT(sum.lit, 200u);
+  PhotoOptions shown;
+  shown.frame = slab;
+  shown.frame_log = loop.records();
+  kinetic_photo_options(kf, 0, shown);
+  const Photo from_log = simulate_photo(plan, model, shown);
+  EXPECT_GT(from_log.shown.frames.size(), 200u);
+  PhotoOptions planned;
+  planned.frame = slab;
+  kinetic_photo_options(kf, 0, planned);
+  const Photo p = simulate_photo(plan, model, planned);
+  EXPECT_NEAR(from_log.figures.silhouette_iou, p.figures.silhouette_iou, 0.02);
+  EXPECT_LT(from_log.figures.mean_error_mm, p.figures.mean_error_mm + 0.2);
+  // The live loop's prediction error (0.4 mm measured on a loaded machine); frames placed by the
+  // camera's pose instead of the display pose it stands for would be metres off.
+  EXPECT_LT(from_log.figures.mean_displacement_mm, 2.0);
 }
 
 }  // namespace
