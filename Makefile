@@ -74,9 +74,10 @@ figures: demo
 # sanitizers too, and two planner tests of a property of the plan (the display's turn, the lit
 # stations' content) on the same tube the other planner tests plan under the sanitizers (40 s of
 # this run); the largest size that fits (arithmetic on a plan, 48 s) and the camera plan's
-# optimised bent tube (36 s; the other camera-plan tests plan for cameras here). The Release run
-# (make test) runs them all.
-ASAN_SKIP := Planner.every_sample_model_plans|Placement.the_chosen_heading_passes|Planner.the_displays_turn_accelerates|Planner.every_lit_station_shows_content|Planner.a_display_too_small|CameraPlan.a_path_that_would_turn
+# optimised bent tube (36 s; the other camera-plan tests plan for cameras here); the two kinetic
+# photo tests (whole exposures and a real-time live run; the kinetic planning, figures and file
+# tests run here). The Release run (make test) runs them all.
+ASAN_SKIP := Planner.every_sample_model_plans|Placement.the_chosen_heading_passes|Planner.the_displays_turn_accelerates|Planner.every_lit_station_shows_content|Planner.a_display_too_small|CameraPlan.a_path_that_would_turn|Kinetic.the_kinetic_photo_agrees|Kinetic.a_kinetic_shoots_frame_log
 asan: setup
 	CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DLIGHTPAINT_SANITIZE=ON \

@@ -68,7 +68,7 @@ void add_kinetic(CLI::App& app, Action& run) {
                   "instead of --handeye: the display's centre and frame, x,y,z mm, rx,ry,rz rad");
   cmd->add_option("--mount", a->mount,
                   "with --display-pose: T_ee_camera, x,y,z mm, rx,ry,rz rad "
-                  "(default: 150 mm out along the flange's axis)");
+                  "(default: 250 mm out along the flange's axis)");
   cmd->add_option("--view", a->views,
                   "honour these views (front, three-quarter, side, top; comma-separated)");
   cmd->add_option("--distance-factor", a->o.distance_factor,

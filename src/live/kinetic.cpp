@@ -418,6 +418,7 @@ KineticPlan plan_kinetic(const URArm& arm, const PlanFile& plan, const Mesh& mod
   if (o.T_base_camera_virtual)
     asked.push_back(make_candidate(x, "virtual pose",
                                    plan.T_base_model.inverse() * *o.T_base_camera_virtual, {}));
+  k.asked = asked.empty() ? o.viewpoints : static_cast<int>(asked.size());
   for (Candidate& c : asked) {
     if (c.view_ok && !c.arm_checked) {
       check_arm(x, c, o.search_hz);
@@ -688,6 +689,7 @@ nlohmann::json kinetic_json(const KineticPlan& k, const URArm& arm) {
     views.push_back(e);
   }
   return {{"robot", arm.name},
+          {"asked", k.asked},
           {"exposure_s", k.exposure_s},
           {"candidates", k.candidates},
           {"view_feasible", k.view_feasible},
@@ -702,6 +704,9 @@ std::string kinetic_summary_text(const KineticPlan& k, const URArm& arm) {
       "with the display in view, %d checked with the arm, %.1f s):\n",
       k.viewpoints.size(), arm.name.c_str(), k.exposure_s, k.candidates, k.view_feasible,
       k.arm_checked, k.seconds);
+  if (static_cast<int>(k.viewpoints.size()) < k.asked)
+    s += format_text("  only %zu of the %d asked for pass and stand 30 degrees apart\n",
+                     k.viewpoints.size(), k.asked);
   for (std::size_t i = 0; i < k.viewpoints.size(); ++i) {
     const KineticViewpoint& v = k.viewpoints[i];
     const KineticFigures& f = v.figures;

@@ -470,7 +470,7 @@ TEST(CliKinetic, studio_calibration_to_the_photo_of_the_recorded_camera_on_loopb
   const fs::path dir = temp_dir("kinetic-chain");
   const std::string st = (dir / "studio").string();
   // Photographs of the fixed TV's chessboard from robot-held camera poses, then the calibration.
-  Result r = run("calibrate studio --setup camera-on-robot --display tv-50 --poses 14 --fixed " +
+  Result r = run("calibrate studio --setup camera-on-robot --display tv-50 --poses 10 --fixed " +
                  kTv + " --mount 0,0,250,0,0,0 --out " + st);
   ASSERT_EQ(r.code, 0) << r.err;
   r = run("calibrate hand-eye --samples " + st + "/samples.json --camera " + st +

@@ -38,8 +38,9 @@ struct KineticRig {
 Pose kinetic_studio_display();
 
 /// The camera's mount when none is calibrated or given: the optical centre 250 mm out along the
-/// flange's axis, looking along it (the camera body, robot/collision.hpp, then just clears the
-/// flange).
+/// flange's axis, looking along it: the camera's body (robot/collision.hpp, 140 mm behind the
+/// optical centre) then keeps 110 mm from the flange and clear of the wrist's links (at 150 mm it
+/// came within 4 mm of wrist 2).
 Pose default_camera_mount();
 
 /// The rig from a camera-on-robot calibration (handeye.json: T_ee_camera and the display's
@@ -101,6 +102,7 @@ struct KineticPlan {
   int candidates = 0;                        ///< viewpoints considered
   int view_feasible = 0;  ///< of them, with the display in view and at its distance
   int arm_checked = 0;    ///< checked with the arm
+  int asked = 0;          ///< viewpoints asked for (KineticOptions::viewpoints, or the views)
   double exposure_s = 0;
   double seconds = 0;
 };
