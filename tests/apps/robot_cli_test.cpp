@@ -513,6 +513,20 @@ TEST(CliKinetic, studio_calibration_to_the_photo_of_the_recorded_camera_on_loopb
   EXPECT_NEAR(recorded["silhouette_iou"].get<double>(), planned["silhouette_iou"].get<double>(),
               0.01);
   EXPECT_NEAR(recorded["mean_error_mm"].get<double>(), planned["mean_error_mm"].get<double>(), 0.1);
+  // The shoot: the live display in kinetic mode on the arm's stream, the program, and the photo
+  // of what the fixed display showed where the recorded camera was.
+  const fs::path shot = dir / "shot";
+  r = run("shoot " + kinetic + " " + script + sim.where() + " --display none --out " +
+          shot.string() + " --image-size 480x270 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = last_json(r.out);
+  EXPECT_EQ(j["end"], "finished");
+  EXPECT_EQ(j["mode"], "kinetic");
+  EXPECT_LT(j["follow"]["max_mm"].get<double>(), 0.1);  // the camera on its path
+  EXPECT_NEAR(j["preview"]["frames"].get<double>(), 5 * 60, 10);
+  EXPECT_GE(j["preview"]["silhouette_iou"].get<double>(), 0.9);
+  EXPECT_LT(j["preview"]["mean_displacement_mm"].get<double>(), 0.5);
+  EXPECT_TRUE(fs::exists(shot / "shown.png"));
 }
 
 TEST(CliKinetic, each_kind_of_bad_input_is_a_clear_error_and_nothing_is_written) {
