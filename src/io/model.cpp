@@ -115,6 +115,79 @@ struct Merger {
   }
 };
 
+// A texture reference as files carry it: %-escapes decoded (glTF URIs), backslashes as folder
+// separators (files made on Windows), an optional file:// scheme.
+std::string texture_reference(std::string ref) {
+  if (ref.rfind("file://", 0) == 0) ref.erase(0, 7);
+  std::string out;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const auto hex = [](char c) {
+      return std::isdigit(static_cast<unsigned char>(c)) ? c - '0'
+             : (c >= 'a' && c <= 'f')                    ? c - 'a' + 10
+             : (c >= 'A' && c <= 'F')                    ? c - 'A' + 10
+                                                         : -1;
+    };
+    if (ref[i] == '%' && i + 2 < ref.size() && hex(ref[i + 1]) >= 0 && hex(ref[i + 2]) >= 0) {
+      out += static_cast<char>(hex(ref[i + 1]) * 16 + hex(ref[i + 2]));
+      i += 2;
+    } else {
+      out += ref[i] == '\\' ? '/' : ref[i];
+    }
+  }
+  return out;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// `rel` under `folder`, each component matched without regard to case where the exact name is
+// missing; empty when none matches.
+fs::path case_insensitive(const fs::path& folder, const fs::path& rel) {
+  fs::path at = folder;
+  std::error_code ec;
+  for (const fs::path& part : rel) {
+    if (part.empty() || part == ".") continue;
+    if (fs::exists(at / part, ec)) {
+      at /= part;
+      continue;
+    }
+    fs::path found;
+    for (fs::directory_iterator it(at, ec), end; !ec && it != end; it.increment(ec))
+      if (lower(it->path().filename().string()) == lower(part.string())) {
+        found = it->path();
+        break;
+      }
+    if (found.empty()) return {};
+    at = found;
+  }
+  return at;
+}
+
+// Where a material's texture file is: the reference relative to the model's folder, then its
+// file name alone beside the model, each exactly and then without regard to case (with a
+// warning naming the match). Empty when none is a file.
+fs::path find_texture_file(const fs::path& folder, const std::string& ref,
+                           std::vector<std::string>& warnings) {
+  const fs::path rel = texture_reference(ref);
+  std::error_code ec;
+  const std::vector<fs::path> tries = {rel.is_absolute() ? rel : folder / rel,
+                                       folder / rel.filename()};
+  for (const fs::path& f : tries)
+    if (fs::is_regular_file(f, ec)) return f;
+  for (const fs::path& r : {rel.is_absolute() ? fs::path() : rel, rel.filename()}) {
+    if (r.empty()) continue;
+    const fs::path f = case_insensitive(folder, r);
+    if (!f.empty() && fs::is_regular_file(f, ec)) {
+      warnings.push_back("texture '" + ref + "' not found as named; using '" + f.string() +
+                         "' (the same name in another case)");
+      return f;
+    }
+  }
+  return {};
+}
+
 void load_texture(const aiScene& scene, int material, const fs::path& folder, LoadedModel& out) {
   const aiMaterial* mat = scene.mMaterials[material];
   aiString name;
@@ -148,12 +221,8 @@ void load_texture(const aiScene& scene, int material, const fs::path& folder, Lo
     out.warnings.push_back("texture '" + ref + "' is an external file; loaded without it");
     return;
   }
-  std::string rel = ref;
-  std::replace(rel.begin(), rel.end(), '\\', '/');
-  fs::path file = folder / rel;
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) file = folder / fs::path(rel).filename();
-  if (!fs::is_regular_file(file, ec)) {
+  fs::path file = find_texture_file(folder, ref, out.warnings);
+  if (file.empty()) {
     out.warnings.push_back("texture '" + ref + "' not found next to the model; loaded without it");
     return;
   }

@@ -156,6 +156,41 @@ TEST(LoadModel, missing_texture_is_a_warning_not_an_error) {
   EXPECT_NE(m.warnings[0].find("gone.png"), std::string::npos);
 }
 
+TEST(LoadModel, texture_names_as_real_files_carry_them_are_found) {
+  // A name in another case (made on Windows), a backslash folder, a %-escaped space: each found,
+  // the case-insensitive match with a warning naming the file used.
+  const auto dir = test::temp_dir("obj-texnames");
+  Image tex;
+  tex.width = tex.height = 2;
+  tex.rgba.assign(2 * 2 * 4, 255);
+  std::filesystem::create_directories(dir / "Maps");
+  write_image(dir / "Maps" / "my skin.png", tex);
+  write_image(dir / "my skin.png", tex);  // beside the model, for a path from another machine
+  const std::string obj =
+      "mtllib quad.mtl\nusemtl paint\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+      "f 1/1 2/2 3/3\n";
+  test::write_file(dir / "quad.obj", obj);
+  struct Case {
+    std::string ref;
+    bool case_warning;
+  };
+  for (const Case& c : {Case{"Maps\\my skin.png", false}, Case{"maps/MY SKIN.PNG", true},
+                        Case{"Maps/my%20skin.png", false}, Case{"C:\\art\\MY SKIN.png", true}}) {
+    test::write_file(dir / "quad.mtl", "newmtl paint\nmap_Kd " + c.ref + "\n");
+    const LoadedModel m = load_model(dir / "quad.obj");
+    EXPECT_TRUE(m.mesh.has_texture()) << c.ref;
+    const bool warned =
+        !m.warnings.empty() && m.warnings.back().find("in another case") != std::string::npos;
+    EXPECT_EQ(warned, c.case_warning) << c.ref;
+  }
+  // A name no file matches in any case: a warning, no texture.
+  test::write_file(dir / "quad.mtl", "newmtl paint\nmap_Kd Maps/other.png\n");
+  const LoadedModel none = load_model(dir / "quad.obj");
+  EXPECT_FALSE(none.mesh.has_texture());
+  ASSERT_FALSE(none.warnings.empty());
+  EXPECT_NE(none.warnings.back().find("not found"), std::string::npos);
+}
+
 std::string base64(const std::string& bytes) {
   static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
