@@ -94,7 +94,6 @@ nlohmann::json kinetic_demo(const Mesh& mesh, const DemoOptions& o, std::string&
 
   PhotoOptions lp;  // the light painting of the same plan, from the virtual camera
   lp.width = o.width;
-  lp.camera = rig.camera;
   kinetic_photo_options(read_kinetic(kinetic_path), 0, lp);
   lp.kinetic.reset();
   lp.frame.mode = FrameMode::slab;

@@ -53,12 +53,8 @@ CameraModel kinetic_lens(const std::string& camera_file, const std::string& imag
                          double focal_mm) {
   if (!camera_file.empty()) return read_camera_file(camera_file);
   const auto [w, h] = parse_image_size(image_size);
-  const PinholeCamera p = full_frame_camera(w, h, focal_mm);
-  CameraModel c;
-  c.width = p.width;
-  c.height = p.height;
-  c.K << p.fx, 0, p.cx, 0, p.fy, p.cy, 0, 0, 1;
-  return c;
+  const PinholeCamera p = full_frame_camera(w, h, focal_mm);  // checks the size and the lens
+  return ideal_camera(p.width, p.height, p.fx);
 }
 
 KineticRig kinetic_rig(const fs::path& handeye, const std::optional<Pose>& display_pose,
@@ -636,18 +632,22 @@ KineticFile read_kinetic(const fs::path& path) {
   return f;
 }
 
-SweepInput kinetic_sweep_input(const KineticFile& k, std::size_t index) {
+namespace {
+// Viewpoint `index` (0-based) of the file, refused when it has none of that number.
+const Pose& viewpoint_camera(const KineticFile& k, std::size_t index) {
   if (index >= k.viewpoints.size())
     throw InputError("--viewpoint " + std::to_string(index + 1) + ": the kinetic file has " +
                      std::to_string(k.viewpoints.size()) + " viewpoint(s)");
-  return sweep_input_for(k.plan, k.rig, k.viewpoints[index].T_model_camera);
+  return k.viewpoints[index].T_model_camera;
+}
+}  // namespace
+
+SweepInput kinetic_sweep_input(const KineticFile& k, std::size_t index) {
+  return sweep_input_for(k.plan, k.rig, viewpoint_camera(k, index));
 }
 
 Pose kinetic_virtual_camera(const KineticFile& k, std::size_t index) {
-  if (index >= k.viewpoints.size())
-    throw InputError("--viewpoint " + std::to_string(index + 1) + ": the kinetic file has " +
-                     std::to_string(k.viewpoints.size()) + " viewpoint(s)");
-  return k.plan.T_base_model * k.viewpoints[index].T_model_camera;
+  return k.plan.T_base_model * viewpoint_camera(k, index);
 }
 
 void kinetic_photo_options(const KineticFile& k, std::size_t index, PhotoOptions& o) {

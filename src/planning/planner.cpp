@@ -163,14 +163,21 @@ double min_rect_area(const std::vector<Vec2>& hull, Rect* rect = nullptr) {
   return r.width * r.height;
 }
 
-// How much of the display the cross-sections need at the best turn about the path: the largest
-// of width / W and height / H, minimised over the turn (a grid of 0.5 degrees, refined).
+// How much of the display `hull` needs turned by `theta`: the larger of width / W and height / H.
+double display_fraction(const std::vector<Vec2>& hull, const DisplaySpec& d, double theta) {
+  const Rect r = rect_at(hull, theta);
+  return std::max(r.width / d.width_m, r.height / d.height_m);
+}
+
+// The turn about the path at which `hull` needs the least of the display (a grid of 0.5 degrees,
+// refined).
+double best_fit_turn(const std::vector<Vec2>& hull, const DisplaySpec& d) {
+  return minimise_angle(kPi, [&](double t) { return display_fraction(hull, d, t); });
+}
+
+// How much of the display the cross-sections need at their best turn.
 double fit_fraction(const std::vector<Vec2>& hull, const DisplaySpec& d) {
-  auto fraction = [&](double t) {
-    const Rect r = rect_at(hull, t);
-    return std::max(r.width / d.width_m, r.height / d.height_m);
-  };
-  return fraction(minimise_angle(kPi, fraction));
+  return display_fraction(hull, d, best_fit_turn(hull, d));
 }
 
 // The unit tangent and the curvature vector (dT/ds) of a curve from its first two derivatives
@@ -1049,13 +1056,7 @@ Twist fit_twist(const Sweep& sw, const PlanOptions& o, std::vector<std::string>&
     }
   }
   // The constant part: the display's best fit, and the content centred on it.
-  const double W = o.display.width_m, H = o.display.height_m;
-  if (o.optimize_twist) {
-    twist.twist0 = minimise_angle(kPi, [&](double th) {
-      const Rect r = rect_at(hull_all, th);
-      return std::max(r.width / W, r.height / H);
-    });
-  }
+  if (o.optimize_twist) twist.twist0 = best_fit_turn(hull_all, o.display);
   twist.center = rect_at(hull_all, twist.twist0).center;
   return twist;
 }

@@ -42,18 +42,21 @@ Mesh ellipsoid() {
   return m;
 }
 
-// The ellipsoid planned for the TV, for kinetic photography (5 s, 20 fps).
+// Planning for kinetic photography on the TV at 1000 mm (5 s, 20 fps).
+PlanOptions tv_kinetic() {
+  PlanOptions o;
+  o.display = display_preset("tv-50");
+  o.size_m = 1.0;
+  o.kinetic = true;
+  o.fps = 20;
+  o.exposure_s = 5;
+  return o;
+}
+
+// The ellipsoid planned so.
 const PlanFile& ellipsoid_plan(Mesh* model = nullptr) {
   static const Mesh mesh = ellipsoid();
-  static const PlanFile plan = [] {
-    PlanOptions o;
-    o.display = display_preset("tv-50");
-    o.size_m = 1.0;
-    o.kinetic = true;
-    o.fps = 20;
-    o.exposure_s = 5;
-    return plan_file_of(plan_sweep(mesh, o), "box.off");
-  }();
+  static const PlanFile plan = plan_file_of(plan_sweep(mesh, tv_kinetic()), "ellipsoid.off");
   if (model) *model = scaled_model(mesh, plan.scale);
   return plan;
 }
@@ -81,13 +84,7 @@ TEST(KineticPlanning, plans_the_shortest_straight_sweep_that_fits_the_display) {
     EXPECT_LT(rotation_angle_between(R0, st.T_model_display.linear()), 1e-9);
   // A cross-section that does not fit the short way is swept along the next axis.
   const Mesh tall = shapes::box(Vec3d(-0.5, -0.45, -0.15), Vec3d(0.5, 0.45, 0.15));
-  PlanOptions o;
-  o.display = display_preset("tv-50");
-  o.size_m = 1.0;
-  o.kinetic = true;
-  o.fps = 20;
-  o.exposure_s = 5;
-  const Plan p = plan_sweep(tall, o);
+  const Plan p = plan_sweep(tall, tv_kinetic());
   EXPECT_NEAR(p.lit_length_m, 0.9, 0.02);  // 1000 x 300 fits, 1000 x 900 does not
   EXPECT_TRUE(p.fits_display);
 }
@@ -257,13 +254,8 @@ TEST(KineticFile, round_trips_and_every_malformed_file_is_a_clear_error) {
   const fs::path dir = fs::temp_directory_path() / "lightpaint-kinetic-file";
   fs::create_directories(dir);
   // The plan file the kinetic file names: written from the plan (as plan --kinetic does).
-  PlanOptions po;
-  po.display = display_preset("tv-50");
-  po.size_m = 1.0;
-  po.kinetic = true;
-  po.fps = 20;
-  po.exposure_s = 5;
-  std::ofstream(dir / "plan.json") << plan_to_json(plan_sweep(ellipsoid(), po), "box.off");
+  std::ofstream(dir / "plan.json")
+      << plan_to_json(plan_sweep(ellipsoid(), tv_kinetic()), "ellipsoid.off");
   const KineticRig rig = tv_rig();
   KineticOptions o = quick_options();
   const KineticPlan k = plan_kinetic(ur_arm("ur10"), plan, model, rig, o);
