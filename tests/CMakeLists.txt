@@ -23,7 +23,7 @@ endfunction()
 
 set_source_files_properties(apps/robot_cli_test.cpp apps/live_cli_test.cpp
   calibration/chessboard_test.cpp render/vector_frame_test.cpp live/plan_frames_test.cpp
-  live/photo_test.cpp robot/collision_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  live/photo_test.cpp robot/collision_test.cpp io/colours_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 lightpaint_test(core_tests
   SOURCES core/mesh_validation_test.cpp core/morton_test.cpp core/plane_test.cpp
@@ -36,7 +36,7 @@ lightpaint_test(slicing_tests
   LIBS lightpaint_slicing lightpaint_io)
 
 lightpaint_test(io_tests
-  SOURCES io/model_test.cpp io/bad_input_test.cpp io/atomic_file_test.cpp
+  SOURCES io/model_test.cpp io/colours_test.cpp io/bad_input_test.cpp io/atomic_file_test.cpp
   LIBS lightpaint_io lightpaint_slicing assimp::assimp)
 lightpaint_test(video_tests SOURCES io/video_test.cpp LIBS lightpaint_video avformat avcodec swscale avutil)
 

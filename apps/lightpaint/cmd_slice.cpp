@@ -31,8 +31,9 @@ int run_slice(const SliceArgs& args) {
   if (args.octree_level >= 0 && options.method != SliceMethod::octree)
     throw InputError("--octree-level goes with --method octree");
   const LoadedModel loaded = load_model(args.model);
-  if (args.colors && !loaded.mesh.has_texture())
-    throw InputError("--colors needs a textured model; '" + args.model + "' has no texture");
+  if (args.colors && !loaded.mesh.has_colors())
+    throw InputError("--colors needs a model with colours: '" + args.model +
+                     "' has no colours (no texture, vertex or material colours)");
   auto t0 = std::chrono::steady_clock::now();
   Slicer slicer(loaded.mesh, options);
   const double build_ms = ms_since(t0);
@@ -72,7 +73,7 @@ void add_slice(CLI::App& app, Action& run) {
       ->default_str("");
   cmd->add_flag("--json", args->json, "print the contour as JSON");
   cmd->add_flag("--colors", args->colors,
-                "with --json on a textured model: the texture colour at each segment's middle");
+                "with --json on a model with colours: the sRGB colour at each segment's middle");
   cmd->add_option("--svg", args->svg, "write the contour, drawn in the plane, to this SVG file");
   cmd->callback([args, &run] { run = [args] { return run_slice(*args); }; });
 }

@@ -51,4 +51,41 @@ Image side_by_side(const Image& left, const Image& right) {
   return out;
 }
 
+float srgb_to_linear(float s) {
+  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+}
+
+float linear_to_srgb(float linear) {
+  const float c = std::clamp(linear, 0.f, 1.f);
+  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
+}
+
+std::uint8_t srgb_byte(float linear) {
+  return static_cast<std::uint8_t>(std::lround(linear_to_srgb(linear) * 255));
+}
+
+Hsv hsv_of_linear(const std::array<double, 3>& rgb) {
+  const double peak = std::max({rgb[0], rgb[1], rgb[2]});
+  const double scale = peak > 1 ? 1 / peak : 1;
+  std::array<double, 3> s{};
+  for (int c = 0; c < 3; ++c) s[c] = linear_to_srgb(static_cast<float>(rgb[c] * scale));
+  const double hi = std::max({s[0], s[1], s[2]}), lo = std::min({s[0], s[1], s[2]});
+  Hsv out;
+  out.value = hi;
+  out.saturation = hi > 0 ? (hi - lo) / hi : 0;
+  if (hi - lo <= 0) return out;
+  const double d = hi - lo;
+  double h = hi == s[0]   ? (s[1] - s[2]) / d
+             : hi == s[1] ? 2 + (s[2] - s[0]) / d
+                          : 4 + (s[0] - s[1]) / d;
+  h *= 60;
+  out.hue_deg = h < 0 ? h + 360 : h;
+  return out;
+}
+
+double hue_distance_deg(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 360.0);
+  return d > 180 ? 360 - d : d;
+}
+
 }  // namespace lightpaint

@@ -15,6 +15,8 @@ MeshReport validate(const Mesh& mesh) {
   r.triangles = mesh.triangles.size();
   r.has_uv = mesh.has_uv();
   r.has_texture = mesh.has_texture();
+  r.has_vertex_colors = mesh.has_vertex_colors();
+  r.has_colors = mesh.has_colors();
   for (const Vec3d& p : mesh.positions) r.bbox.add(p);
 
   const WeldedVertices welded = weld_by_position(mesh.positions);

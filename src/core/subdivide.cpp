@@ -10,7 +10,7 @@ namespace lightpaint {
 Mesh loop_subdivide(const Mesh& mesh) {
   const WeldedVertices welded = weld_by_position(mesh.positions);
   std::vector<Triangle> tris;
-  std::vector<std::size_t> source;  // input triangle of each kept triangle, for UVs
+  std::vector<std::size_t> source;  // input triangle of each kept triangle, for its colours
   tris.reserve(mesh.triangles.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Triangle& in = mesh.triangles[t];
@@ -23,7 +23,8 @@ Mesh loop_subdivide(const Mesh& mesh) {
   const auto nbr = triangle_neighbors(tris, nv);
 
   Mesh out;
-  out.texture = mesh.texture;
+  out.materials = mesh.materials;
+  out.textures = mesh.textures;
   out.positions.resize(nv);
   std::vector<std::array<std::uint32_t, 3>> edge_vertex(tris.size());
   std::vector<Vec3d> ring_sum(nv, Vec3d::Zero()), rim_sum(nv, Vec3d::Zero());
@@ -87,6 +88,8 @@ Mesh loop_subdivide(const Mesh& mesh) {
 
   out.triangles.reserve(4 * tris.size());
   if (mesh.has_uv()) out.corner_uvs.reserve(12 * tris.size());
+  if (mesh.has_vertex_colors()) out.corner_colors.reserve(12 * tris.size());
+  if (!mesh.triangle_materials.empty()) out.triangle_materials.reserve(4 * tris.size());
   for (std::size_t t = 0; t < tris.size(); ++t) {
     const auto [a, b, c] = tris[t];
     const auto [ab, bc, ca] = edge_vertex[t];
@@ -102,6 +105,19 @@ Mesh loop_subdivide(const Mesh& mesh) {
         out.corner_uvs.push_back(q);
       }
     }
+    if (mesh.has_vertex_colors()) {
+      const Rgba* k = &mesh.corner_colors[3 * source[t]];
+      const auto mid = [](const Rgba& p, const Rgba& q) {
+        return Rgba{0.5f * (p[0] + q[0]), 0.5f * (p[1] + q[1]), 0.5f * (p[2] + q[2]),
+                    0.5f * (p[3] + q[3])};
+      };
+      const Rgba kab = mid(k[0], k[1]), kbc = mid(k[1], k[2]), kca = mid(k[2], k[0]);
+      for (const Rgba& q : {k[0], kab, kca, kab, k[1], kbc, kca, kbc, k[2], kab, kbc, kca})
+        out.corner_colors.push_back(q);
+    }
+    if (!mesh.triangle_materials.empty())
+      out.triangle_materials.insert(out.triangle_materials.end(), 4,
+                                    mesh.triangle_materials[source[t]]);
   }
   return out;
 }

@@ -1,6 +1,7 @@
 #include "lightpaint/io/model.hpp"
 
 #include <assimp/importerdesc.h>
+#include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/DefaultLogger.hpp>
@@ -9,7 +10,10 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <map>
 #include <new>
+#include <sstream>
+#include <tuple>
 
 #include "file_names.hpp"
 #include "lightpaint/core/error.hpp"
@@ -22,9 +26,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // Triangulate polygons; validate what the importer built (catches indices out of range and
-// other corruption in files); drop point and line primitives, which have no surface to slice.
-constexpr unsigned kPostProcess =
-    aiProcess_Triangulate | aiProcess_ValidateDataStructure | aiProcess_SortByPType;
+// other corruption in files); drop point and line primitives, which have no surface to slice;
+// bake each material's texture transform (glTF's KHR_texture_transform...) into its UVs.
+constexpr unsigned kPostProcess = aiProcess_Triangulate | aiProcess_ValidateDataStructure |
+                                  aiProcess_SortByPType | aiProcess_TransformUVCoords;
 
 Mat4d to_eigen(const aiMatrix4x4& m) {
   Mat4d out;
@@ -33,87 +38,6 @@ Mat4d to_eigen(const aiMatrix4x4& m) {
   }
   return out;
 }
-
-struct Merger {
-  const aiScene& scene;
-  const LoadOptions& options;
-  const std::string& what;
-  LoadedModel& out;
-  std::size_t triangles = 0;
-  bool any_uv = false;
-  int textured_material = -1;
-
-  void count(const aiNode& node) {
-    for (unsigned i = 0; i < node.mNumMeshes; ++i) {
-      const aiMesh* m = scene.mMeshes[node.mMeshes[i]];
-      if (m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) {
-        triangles += m->mNumFaces;
-        any_uv = any_uv || m->HasTextureCoords(0);
-      }
-    }
-    for (unsigned c = 0; c < node.mNumChildren; ++c) count(*node.mChildren[c]);
-  }
-
-  void add(const aiNode& node, const Mat4d& parent) {
-    const Mat4d T = parent * to_eigen(node.mTransformation);
-    for (unsigned i = 0; i < node.mNumMeshes; ++i) add_mesh(*scene.mMeshes[node.mMeshes[i]], T);
-    for (unsigned c = 0; c < node.mNumChildren; ++c) add(*node.mChildren[c], T);
-  }
-
-  void add_mesh(const aiMesh& m, const Mat4d& T) {
-    if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) return;
-    ++out.source_meshes;
-    Mesh& mesh = out.mesh;
-    const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
-    for (unsigned v = 0; v < m.mNumVertices; ++v) {
-      const aiVector3D& p = m.mVertices[v];
-      mesh.positions.push_back((T * Eigen::Vector4d(p.x, p.y, p.z, 1.0)).head<3>());
-    }
-    const bool uv = m.HasTextureCoords(0);
-    if (uv && options.load_texture && textured_material < 0 && material_texture(m.mMaterialIndex)) {
-      textured_material = static_cast<int>(m.mMaterialIndex);
-    } else if (uv && textured_material >= 0 &&
-               static_cast<int>(m.mMaterialIndex) != textured_material &&
-               material_texture(m.mMaterialIndex)) {
-      warn_once(
-          "the model uses several textures; only the first one is loaded, so other parts "
-          "take colours from it: bake the textures into one atlas for coloured painting");
-    }
-    for (unsigned f = 0; f < m.mNumFaces; ++f) {
-      const aiFace& face = m.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines mixed into a triangle mesh
-      Triangle t;
-      for (int k = 0; k < 3; ++k) {
-        if (face.mIndices[k] >= m.mNumVertices) {
-          throw InputError(what + ": a face refers to vertex " + std::to_string(face.mIndices[k]) +
-                           " of a mesh with " + std::to_string(m.mNumVertices) +
-                           " vertices; the file is corrupt");
-        }
-        t[k] = base + face.mIndices[k];
-      }
-      mesh.triangles.push_back(t);
-      if (any_uv) {
-        for (int k = 0; k < 3; ++k) {
-          const aiVector3D w = uv ? m.mTextureCoords[0][face.mIndices[k]] : aiVector3D(0, 0, 0);
-          mesh.corner_uvs.emplace_back(w.x, w.y);
-        }
-      }
-    }
-  }
-
-  bool material_texture(unsigned index) const {
-    if (index >= scene.mNumMaterials) return false;
-    const aiMaterial* mat = scene.mMaterials[index];
-    return mat->GetTextureCount(aiTextureType_DIFFUSE) > 0 ||
-           mat->GetTextureCount(aiTextureType_BASE_COLOR) > 0;
-  }
-
-  void warn_once(const std::string& w) {
-    if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end()) {
-      out.warnings.push_back(w);
-    }
-  }
-};
 
 // A texture reference as files carry it: %-escapes decoded (glTF URIs), backslashes as folder
 // separators (files made on Windows), an optional file:// scheme.
@@ -188,55 +112,229 @@ fs::path find_texture_file(const fs::path& folder, const std::string& ref,
   return {};
 }
 
-void load_texture(const aiScene& scene, int material, const fs::path& folder, LoadedModel& out) {
-  const aiMaterial* mat = scene.mMaterials[material];
-  aiString name;
-  if (mat->GetTexture(aiTextureType_BASE_COLOR, 0, &name) != AI_SUCCESS &&
-      mat->GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS) {
-    return;
+// An embedded texture's image: compressed bytes (PNG, JPEG...) or raw ARGB8888 texels.
+Image embedded_image(const aiTexture& embedded) {
+  if (embedded.mHeight == 0) return decode_image(embedded.pcData, embedded.mWidth);
+  Image img;
+  img.width = static_cast<int>(embedded.mWidth);
+  img.height = static_cast<int>(embedded.mHeight);
+  img.rgba.resize(std::size_t{embedded.mWidth} * embedded.mHeight * 4);
+  for (std::size_t i = 0; i < std::size_t{embedded.mWidth} * embedded.mHeight; ++i) {
+    const aiTexel& t = embedded.pcData[i];
+    img.rgba[4 * i] = t.r;
+    img.rgba[4 * i + 1] = t.g;
+    img.rgba[4 * i + 2] = t.b;
+    img.rgba[4 * i + 3] = t.a;
   }
-  const std::string ref = name.C_Str();
-  if (const aiTexture* embedded = scene.GetEmbeddedTexture(ref.c_str())) {
-    if (embedded->mHeight == 0) {  // compressed (PNG, JPEG...) bytes
-      out.mesh.texture = decode_image(embedded->pcData, embedded->mWidth);
-    } else {  // raw ARGB8888 texels
-      Image& img = out.mesh.texture;
-      img.width = static_cast<int>(embedded->mWidth);
-      img.height = static_cast<int>(embedded->mHeight);
-      img.rgba.resize(std::size_t{embedded->mWidth} * embedded->mHeight * 4);
-      for (std::size_t i = 0; i < std::size_t{embedded->mWidth} * embedded->mHeight; ++i) {
-        const aiTexel& t = embedded->pcData[i];
-        img.rgba[4 * i] = t.r;
-        img.rgba[4 * i + 1] = t.g;
-        img.rgba[4 * i + 2] = t.b;
-        img.rgba[4 * i + 3] = t.a;
-      }
-    }
-    if (out.mesh.texture.empty()) {
-      out.warnings.push_back("the embedded texture could not be decoded; loaded without it");
-    }
-    return;
-  }
-  if (folder.empty()) {
-    out.warnings.push_back("texture '" + ref + "' is an external file; loaded without it");
-    return;
-  }
-  fs::path file = find_texture_file(folder, ref, out.warnings);
-  if (file.empty()) {
-    out.warnings.push_back("texture '" + ref + "' not found next to the model; loaded without it");
-    return;
-  }
-  try {
-    out.mesh.texture = read_image(file);
-  } catch (const InputError&) {
-    out.warnings.push_back("texture '" + file.string() +
-                           "' is not a readable image; loaded "
-                           "without it");
-  }
+  return img;
 }
 
+// Loads texture images once each (several materials may share one) and says what became of
+// each material's reference.
+struct TextureLoader {
+  const aiScene* scene;  // for embedded textures; nullptr for lightpaint's own readers
+  fs::path folder;       // empty for a model read from memory
+  LoadedModel& out;
+  std::map<std::string, int> loaded = {};  // file or embedded name -> index, -1 if it failed
+
+  // The index of the texture `ref` names into out.mesh.textures, or -1 with the reason in
+  // `use.status` (and a warning).
+  int load(const std::string& ref, TextureUse& use) {
+    use.reference = ref;
+    const aiTexture* embedded = scene ? scene->GetEmbeddedTexture(ref.c_str()) : nullptr;
+    std::string key = "embedded:" + ref;
+    fs::path file;
+    if (!embedded) {
+      if (folder.empty())
+        return fail(use, "external",
+                    "is an external file of a model read "
+                    "from memory");
+      file = find_texture_file(folder, ref, out.warnings);
+      if (file.empty()) return fail(use, "not found", "is not found next to the model");
+      key = file.string();
+      use.file = key;
+    }
+    if (const auto it = loaded.find(key); it != loaded.end()) {
+      use.status = it->second >= 0 ? "loaded" : "unreadable";
+      return it->second;
+    }
+    Image img;
+    std::string why;
+    if (embedded) {
+      img = embedded_image(*embedded);
+      if (img.empty()) why = "the embedded image cannot be decoded";
+    } else {
+      try {
+        img = read_image(file);
+      } catch (const InputError& e) {
+        why = e.what();
+      }
+    }
+    if (img.empty()) {
+      loaded[key] = -1;
+      return fail(use, "unreadable", "cannot be used: " + why);
+    }
+    out.mesh.textures.push_back(std::move(img));
+    use.status = embedded ? "embedded" : "loaded";
+    return loaded[key] = static_cast<int>(out.mesh.textures.size()) - 1;
+  }
+
+  int fail(TextureUse& use, const std::string& status, const std::string& why) {
+    use.status = status;
+    const std::string w = "texture '" + use.reference + "' of material '" + use.material + "' " +
+                          why + "; its triangles take the material's colour instead";
+    if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end())
+      out.warnings.push_back(w);
+    return -1;
+  }
+};
+
+// Every mesh of the scene into one Mesh, node transforms applied; each mesh's triangles keep
+// their own material (its texture, in the UV channel the material names, transforms baked in
+// by aiProcess_TransformUVCoords), and their vertex colours.
+struct Merger {
+  const aiScene& scene;
+  const LoadOptions& options;
+  const std::string& what;
+  bool linear_vertex_colors;  // glTF's COLOR_0 is linear; other formats store sRGB
+  TextureLoader textures;
+  std::size_t triangles = 0;
+  bool any_uv = false;
+  bool any_color = false;
+  // (scene material, mesh has texture coordinates, mesh has vertex colours) -> ours.
+  std::map<std::tuple<unsigned, bool, bool>, std::uint32_t> materials = {};
+
+  LoadedModel& out() { return textures.out; }
+
+  void count(const aiNode& node) {
+    for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+      const aiMesh* m = scene.mMeshes[node.mMeshes[i]];
+      if (m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) {
+        triangles += m->mNumFaces;
+        any_uv = any_uv || m->GetNumUVChannels() > 0;
+        any_color = any_color || m->HasVertexColors(0);
+      }
+    }
+    for (unsigned c = 0; c < node.mNumChildren; ++c) count(*node.mChildren[c]);
+  }
+
+  void add(const aiNode& node, const Mat4d& parent) {
+    const Mat4d T = parent * to_eigen(node.mTransformation);
+    for (unsigned i = 0; i < node.mNumMeshes; ++i) add_mesh(*scene.mMeshes[node.mMeshes[i]], T);
+    for (unsigned c = 0; c < node.mNumChildren; ++c) add(*node.mChildren[c], T);
+  }
+
+  void add_mesh(const aiMesh& m, const Mat4d& T) {
+    if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) return;
+    ++out().source_meshes;
+    Mesh& mesh = out().mesh;
+    const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+      const aiVector3D& p = m.mVertices[v];
+      mesh.positions.push_back((T * Eigen::Vector4d(p.x, p.y, p.z, 1.0)).head<3>());
+    }
+    const unsigned channel = uv_channel(m.mMaterialIndex);
+    const bool uv = m.HasTextureCoords(channel);
+    const bool colours = m.HasVertexColors(0);
+    const std::uint32_t material = material_index(m.mMaterialIndex, uv, colours);
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+      const aiFace& face = m.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines mixed into a triangle mesh
+      Triangle t;
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= m.mNumVertices) {
+          throw InputError(what + ": a face refers to vertex " + std::to_string(face.mIndices[k]) +
+                           " of a mesh with " + std::to_string(m.mNumVertices) +
+                           " vertices; the file is corrupt");
+        }
+        t[k] = base + face.mIndices[k];
+      }
+      mesh.triangles.push_back(t);
+      mesh.triangle_materials.push_back(material);
+      for (int k = 0; k < 3 && any_uv; ++k) {
+        const aiVector3D w = uv ? m.mTextureCoords[channel][face.mIndices[k]] : aiVector3D(0, 0, 0);
+        mesh.corner_uvs.emplace_back(w.x, w.y);
+      }
+      for (int k = 0; k < 3 && any_color; ++k) {
+        const aiColor4D c = colours ? m.mColors[0][face.mIndices[k]] : aiColor4D(1, 1, 1, 1);
+        mesh.corner_colors.push_back(vertex_color(c));
+      }
+    }
+  }
+
+  Rgba vertex_color(const aiColor4D& c) const {
+    if (linear_vertex_colors) return {c.r, c.g, c.b, c.a};
+    return {srgb_to_linear(std::clamp(c.r, 0.f, 1.f)), srgb_to_linear(std::clamp(c.g, 0.f, 1.f)),
+            srgb_to_linear(std::clamp(c.b, 0.f, 1.f)), c.a};
+  }
+
+  const aiMaterial* scene_material(unsigned index) const {
+    return index < scene.mNumMaterials ? scene.mMaterials[index] : nullptr;
+  }
+
+  // The base-colour (else diffuse) texture's type, or aiTextureType_NONE.
+  static aiTextureType colour_texture(const aiMaterial* a) {
+    if (!a) return aiTextureType_NONE;
+    if (a->GetTextureCount(aiTextureType_BASE_COLOR) > 0) return aiTextureType_BASE_COLOR;
+    if (a->GetTextureCount(aiTextureType_DIFFUSE) > 0) return aiTextureType_DIFFUSE;
+    return aiTextureType_NONE;
+  }
+
+  unsigned uv_channel(unsigned index) const {
+    const aiMaterial* a = scene_material(index);
+    const aiTextureType type = colour_texture(a);
+    int channel = 0;
+    if (type != aiTextureType_NONE) a->Get(AI_MATKEY_UVWSRC(type, 0), channel);
+    return channel >= 0 && channel < AI_MAX_NUMBER_OF_TEXTURECOORDS ? static_cast<unsigned>(channel)
+                                                                    : 0u;
+  }
+
+  std::uint32_t material_index(unsigned index, bool uv, bool colours) {
+    const auto key = std::make_tuple(index, uv, colours);
+    if (const auto it = materials.find(key); it != materials.end()) return it->second;
+    Mesh& mesh = out().mesh;
+    mesh.materials.push_back(convert_material(scene_material(index), uv, colours));
+    return materials[key] = static_cast<std::uint32_t>(mesh.materials.size() - 1);
+  }
+
+  Material convert_material(const aiMaterial* a, bool uv, bool colours) {
+    Material m;
+    m.vertex_colors = colours;
+    if (!a) return m;
+    aiString name;
+    if (a->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) m.name = name.C_Str();
+    aiColor4D c;
+    if (a->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS) {
+      m.color = {c.r, c.g, c.b, c.a};
+      m.color_multiplies = m.has_color = true;
+    } else if (a->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS &&
+               m.name != AI_DEFAULT_MATERIAL_NAME) {
+      m.color = {c.r, c.g, c.b, 1.f};
+      m.has_color = true;
+    }
+    const aiTextureType type = colour_texture(a);
+    aiString ref;
+    if (type == aiTextureType_NONE || a->GetTexture(type, 0, &ref) != AI_SUCCESS) return m;
+    TextureUse use;
+    use.material = m.name;
+    if (!options.load_texture) {
+      use.reference = ref.C_Str();
+      use.status = "not loaded";
+    } else if (!uv) {
+      use.reference = ref.C_Str();
+      textures.fail(use, "no texture coordinates",
+                    "is on a mesh without texture coordinates (unwrap it in the editor)");
+    } else {
+      m.texture = textures.load(ref.C_Str(), use);
+    }
+    out().textures.push_back(use);
+    if (m.texture >= 0 || m.has_color) m.has_color = true;
+    return m;
+  }
+};
+
 LoadedModel convert(const aiScene* scene, const Assimp::Importer& importer, const std::string& what,
-                    const fs::path& folder, const LoadOptions& options) {
+                    const fs::path& folder, const std::string& ext, const LoadOptions& options) {
   if (!scene) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown reason";
@@ -245,7 +343,8 @@ LoadedModel convert(const aiScene* scene, const Assimp::Importer& importer, cons
   }
   if (!scene->mRootNode) throw InputError(what + ": the file holds no scene");
   LoadedModel out;
-  Merger merger{*scene, options, what, out};
+  Merger merger{*scene, options, what, ext == ".gltf" || ext == ".glb",
+                TextureLoader{scene, folder, out}};
   merger.count(*scene->mRootNode);
   if (merger.triangles == 0) {
     throw InputError(what +
@@ -258,28 +357,55 @@ LoadedModel convert(const aiScene* scene, const Assimp::Importer& importer, cons
                      std::to_string(options.max_triangles) + "; decimate the model first");
   }
   out.mesh.triangles.reserve(merger.triangles);
+  out.mesh.triangle_materials.reserve(merger.triangles);
   merger.add(*scene->mRootNode, Mat4d::Identity());
-  if (merger.textured_material >= 0) load_texture(*scene, merger.textured_material, folder, out);
   check_mesh(out.mesh, what);
   return out;
 }
 
-using OwnReader = Mesh (*)(std::string_view, const std::string&, std::size_t);
+using OwnReader = Mesh (*)(std::string_view, const std::string&, std::size_t, std::string*);
+
+Mesh read_off(std::string_view text, const std::string& what, std::size_t max, std::string*) {
+  return parse_off(text, what, max);
+}
+Mesh read_stl(std::string_view data, const std::string& what, std::size_t max, std::string*) {
+  return parse_stl(data, what, max);
+}
 
 // Formats lightpaint reads itself (src/io/simple_readers.hpp says why); the rest go to Assimp.
 OwnReader own_reader(const std::string& ext) {
-  if (ext == ".off") return parse_off;
+  if (ext == ".off") return read_off;
   if (ext == ".ply") return parse_ply;
-  if (ext == ".stl") return parse_stl;
+  if (ext == ".stl") return read_stl;
   return nullptr;
 }
 
 LoadedModel read_own(OwnReader reader, std::string_view bytes, const std::string& what,
-                     const std::string& ext, const LoadOptions& options) {
+                     const std::string& ext, const fs::path& folder, const LoadOptions& options) {
   LoadedModel out;
-  out.mesh = reader(bytes, what, options.max_triangles);
+  std::string texture_file;
+  out.mesh = reader(bytes, what, options.max_triangles, &texture_file);
   out.format = ext.substr(1) + " (lightpaint's own reader)";
   out.source_meshes = 1;
+  if (!texture_file.empty()) {  // a MeshLab-style PLY's texture: one material
+    Material m;
+    m.name = "texture";
+    TextureUse use;
+    use.material = m.name;
+    TextureLoader textures{nullptr, folder, out};
+    if (!options.load_texture) {
+      use.reference = texture_file;
+      use.status = "not loaded";
+    } else if (!out.mesh.has_uv()) {
+      use.reference = texture_file;
+      textures.fail(use, "no texture coordinates", "names no texture coordinates in the file");
+    } else {
+      m.texture = textures.load(texture_file, use);
+    }
+    m.has_color = m.texture >= 0;
+    out.mesh.materials.push_back(m);
+    out.textures.push_back(use);
+  }
   check_mesh(out.mesh, what);
   return out;
 }
@@ -317,7 +443,8 @@ LoadedModel load_model(const fs::path& path, const LoadOptions& options) {
     std::ifstream in(path, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), {});
     if (bytes.size() != bytes_on_disk) throw InputError(what + ": cannot be read completely");
-    return read_own(reader, bytes, what, ext, options);
+    return read_own(reader, bytes, what, ext, path.parent_path().empty() ? "." : path.parent_path(),
+                    options);
   }
   quiet_assimp();
   Assimp::Importer importer;
@@ -328,7 +455,7 @@ LoadedModel load_model(const fs::path& path, const LoadOptions& options) {
   try {
     const aiScene* scene = importer.ReadFile(path.string(), kPostProcess);
     LoadedModel out = convert(scene, importer, what,
-                              path.parent_path().empty() ? "." : path.parent_path(), options);
+                              path.parent_path().empty() ? "." : path.parent_path(), ext, options);
     if (const aiImporterDesc* desc =
             importer.GetImporterInfo(importer.GetImporterIndex(ext.c_str()))) {
       out.format = desc->mName;
@@ -347,14 +474,14 @@ LoadedModel load_model_from_memory(const void* data, std::size_t size,
   if (size == 0) throw InputError(what + ": no bytes");
   if (const OwnReader reader = own_reader("." + lowercase(extension_hint))) {
     return read_own(reader, std::string_view(static_cast<const char*>(data), size), what,
-                    "." + lowercase(extension_hint), options);
+                    "." + lowercase(extension_hint), fs::path(), options);
   }
   quiet_assimp();
   Assimp::Importer importer;
   try {
     const aiScene* scene =
         importer.ReadFileFromMemory(data, size, kPostProcess, lowercase(extension_hint).c_str());
-    return convert(scene, importer, what, fs::path(), options);
+    return convert(scene, importer, what, fs::path(), "." + lowercase(extension_hint), options);
   } catch (const std::bad_alloc&) {
     throw InputError(what + ": the data asks for more memory than there is; it is corrupt");
   } catch (const std::length_error&) {
@@ -362,8 +489,59 @@ LoadedModel load_model_from_memory(const void* data, std::size_t size,
   }
 }
 
+namespace {
+
+std::vector<std::size_t> triangles_per_material(const Mesh& mesh) {
+  std::vector<std::size_t> n(mesh.materials.size(), 0);
+  if (mesh.materials.empty()) return n;
+  if (mesh.triangle_materials.empty()) n[0] = mesh.triangles.size();
+  for (std::uint32_t m : mesh.triangle_materials) ++n[m];
+  return n;
+}
+
+// Materials as one line each: "name: colour, texture ..., N triangles".
+std::string material_line(const Material& m, std::size_t triangles, const Mesh& mesh) {
+  std::ostringstream o;
+  o << (m.name.empty() ? "(unnamed)" : m.name) << ": ";
+  if (m.has_color)
+    o << "colour " << int{srgb_byte(m.color[0])} << "," << int{srgb_byte(m.color[1])} << ","
+      << int{srgb_byte(m.color[2])} << (m.color_multiplies ? " (x texture)" : "");
+  else
+    o << "no colour";
+  if (m.texture >= 0) {
+    const Image& t = mesh.textures[static_cast<std::size_t>(m.texture)];
+    o << ", texture " << t.width << "x" << t.height;
+  }
+  if (m.vertex_colors && mesh.has_vertex_colors()) o << ", vertex colours";
+  o << ", " << triangles << " triangles";
+  return o.str();
+}
+
+}  // namespace
+
 nlohmann::json model_info_json(const LoadedModel& loaded, const MeshReport& r) {
   const Vec3d size = r.bbox.extent();
+  const Mesh& mesh = loaded.mesh;
+  const std::vector<std::size_t> per_material = triangles_per_material(mesh);
+  nlohmann::json materials = nlohmann::json::array();
+  for (std::size_t i = 0; i < mesh.materials.size(); ++i) {
+    const Material& m = mesh.materials[i];
+    materials.push_back({{"name", m.name},
+                         {"color", m.has_color ? nlohmann::json(m.color) : nlohmann::json(nullptr)},
+                         {"color_multiplies", m.color_multiplies},
+                         {"texture", m.texture >= 0 ? nlohmann::json(m.texture) : nullptr},
+                         {"vertex_colors", m.vertex_colors && mesh.has_vertex_colors()},
+                         {"triangles", per_material[i]}});
+  }
+  nlohmann::json textures = nlohmann::json::array();
+  for (const TextureUse& t : loaded.textures)
+    textures.push_back({{"material", t.material},
+                        {"reference", t.reference},
+                        {"file", t.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.file)},
+                        {"status", t.status}});
+  nlohmann::json images = nlohmann::json::array();
+  for (const Image& t : mesh.textures) images.push_back({t.width, t.height});
+  const auto mean = mean_surface_color(mesh);
   return {
       {"format", loaded.format},
       {"meshes", loaded.source_meshes},
@@ -384,14 +562,19 @@ nlohmann::json model_info_json(const LoadedModel& loaded, const MeshReport& r) {
       {"volume", r.closed() ? nlohmann::json(r.volume) : nlohmann::json(nullptr)},
       {"has_uv", r.has_uv},
       {"has_texture", r.has_texture},
-      {"texture_size", r.has_texture ? nlohmann::json::array(
-                                           {loaded.mesh.texture.width, loaded.mesh.texture.height})
-                                     : nlohmann::json(nullptr)},
+      {"has_vertex_colors", r.has_vertex_colors},
+      {"has_colors", r.has_colors},
+      {"texture_size", images.empty() ? nlohmann::json(nullptr) : images[0]},
+      {"texture_sizes", images},
+      {"materials", materials},
+      {"textures", textures},
+      {"mean_surface_color", r.has_colors ? nlohmann::json(mean) : nlohmann::json(nullptr)},
       {"warnings", loaded.warnings},
   };
 }
 
 std::string model_info_text(const LoadedModel& loaded, const MeshReport& r) {
+  const Mesh& mesh = loaded.mesh;
   std::ostringstream o;
   o << " (" << loaded.format << ", " << loaded.source_meshes << " mesh"
     << (loaded.source_meshes == 1 ? "" : "es") << ")\n";
@@ -411,11 +594,22 @@ std::string model_info_text(const LoadedModel& loaded, const MeshReport& r) {
   o << "  surface area        " << r.surface_area << "\n";
   if (r.closed()) o << "  volume              " << r.volume << "\n";
   o << "  texture coordinates " << (r.has_uv ? "yes" : "no") << "\n";
-  o << "  texture             "
-    << (r.has_texture ? std::to_string(loaded.mesh.texture.width) + "x" +
-                            std::to_string(loaded.mesh.texture.height)
-                      : std::string("none"))
-    << "\n";
+  o << "  vertex colours      " << (r.has_vertex_colors ? "yes" : "no") << "\n";
+  o << "  textures            " << mesh.textures.size() << " loaded";
+  for (const TextureUse& t : loaded.textures)
+    if (t.status != "loaded" && t.status != "embedded")
+      o << ", '" << t.reference << "' " << t.status;
+  o << "\n";
+  const std::vector<std::size_t> per_material = triangles_per_material(mesh);
+  o << "  materials           " << mesh.materials.size() << "\n";
+  for (std::size_t i = 0; i < mesh.materials.size(); ++i)
+    o << "    " << material_line(mesh.materials[i], per_material[i], mesh) << "\n";
+  if (r.has_colors) {
+    const auto c = mean_surface_color(mesh);
+    o << "  mean surface colour " << int{srgb_byte(static_cast<float>(c[0]))} << ","
+      << int{srgb_byte(static_cast<float>(c[1]))} << "," << int{srgb_byte(static_cast<float>(c[2]))}
+      << " (sRGB, area-weighted)\n";
+  }
   for (const std::string& w : loaded.warnings) o << "  warning: " << w << "\n";
   return o.str();
 }

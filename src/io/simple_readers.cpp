@@ -62,6 +62,26 @@ class Tokens {
   void skip_rest_of_line() {
     while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
   }
+  // The numbers left on the current line (up to a comment), consumed; fails on a non-number.
+  std::vector<double> rest_of_line(const char* what_is_expected) {
+    std::vector<double> out;
+    for (;;) {
+      while (pos_ < text_.size() && text_[pos_] != '\n' &&
+             std::isspace(static_cast<unsigned char>(text_[pos_])))
+        ++pos_;
+      if (pos_ >= text_.size() || text_[pos_] == '\n' || text_[pos_] == '#') break;
+      const std::size_t start = pos_;
+      while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+      const std::string s(text_.substr(start, pos_ - start));
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end != s.c_str() + s.size() || !std::isfinite(v))
+        fail("'" + s + "' is not a number (" + what_is_expected + ")");
+      out.push_back(v);
+    }
+    skip_rest_of_line();
+    return out;
+  }
   [[noreturn]] void fail(const std::string& why) const {
     throw InputError(what_ + ":" + std::to_string(line_) + ": " + why +
                      "; the file is corrupt or truncated");
@@ -81,6 +101,18 @@ class Tokens {
     if (pos_ < text_.size()) ++pos_, ++line_;
   }
 };
+
+// An OFF colour of n (3 or 4) values from `at`: integers 0..255 when any exceeds 1, else reals
+// in [0, 1]; sRGB-encoded in the file, linear here.
+Rgba off_color(const std::vector<double>& v, std::size_t at, std::size_t n) {
+  bool bytes = false;
+  for (std::size_t k = 0; k < n; ++k) bytes = bytes || v[at + k] > 1;
+  const auto channel = [&](std::size_t k) {
+    return static_cast<float>(std::clamp(bytes ? v[at + k] / 255 : v[at + k], 0.0, 1.0));
+  };
+  return {srgb_to_linear(channel(0)), srgb_to_linear(channel(1)), srgb_to_linear(channel(2)),
+          n == 4 ? channel(3) : 1.f};
+}
 
 }  // namespace
 
@@ -107,11 +139,19 @@ Mesh parse_off(std::string_view text, const std::string& what, std::size_t max_t
   }
   Mesh mesh;
   mesh.positions.reserve(nv);
+  std::vector<Rgba> vertex_rgba;
   for (std::uint64_t v = 0; v < nv; ++v) {
     const double x = in.real("a vertex x"), y = in.real("a vertex y"), z = in.real("a vertex z");
     mesh.positions.emplace_back(x, y, z);
-    // Per-vertex normals, colours or texture coordinates may follow on the line: not used here.
-    if (colours || normals || texcoords) in.skip_rest_of_line();
+    if (!(colours || normals || texcoords)) continue;
+    // Then, as Geomview's OFF has it: [nx ny nz] [r g b [a]] [s t].
+    const std::vector<double> rest = in.rest_of_line("a vertex's normal, colour or texture");
+    if (!colours) continue;
+    const std::size_t at = normals ? 3 : 0;
+    const std::size_t n = rest.size() - at - (texcoords ? 2 : 0);
+    if (rest.size() < at + 3 || (n != 3 && n != 4))
+      in.fail("vertex " + std::to_string(v) + " of a COFF file has no r g b colour");
+    vertex_rgba.push_back(off_color(rest, at, n));
   }
   for (std::uint64_t f = 0; f < nf; ++f) {
     const std::uint64_t n = in.count("a face's corner count");
@@ -133,6 +173,11 @@ Mesh parse_off(std::string_view text, const std::string& what, std::size_t max_t
               " triangles; decimate the model first");
     }
     in.skip_rest_of_line();  // an optional face colour
+  }
+  if (!vertex_rgba.empty()) {
+    mesh.corner_colors.reserve(3 * mesh.triangles.size());
+    for (const Triangle& t : mesh.triangles)
+      for (std::uint32_t v : t) mesh.corner_colors.push_back(vertex_rgba[v]);
   }
   return mesh;
 }
@@ -344,9 +389,11 @@ PlyHeader parse_ply_header(std::string_view data, const std::string& what) {
   return h;
 }
 
-// Which of an element's properties are the position, the texture coordinates and the face list.
+// Which of an element's properties are the position, the texture coordinates, the colour and the
+// face list.
 struct PlyColumns {
   int x = -1, y = -1, z = -1, u = -1, v = -1, list = -1;
+  int rgba[4] = {-1, -1, -1, -1};
   explicit PlyColumns(const PlyElement& e) {
     for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
       const std::string& n = e.properties[k].name;
@@ -356,14 +403,45 @@ struct PlyColumns {
       if (n == "s" || n == "u" || n == "texture_u") u = k;
       if (n == "t" || n == "v" || n == "texture_v") v = k;
       if (n == "vertex_indices" || n == "vertex_index") list = k;
+      const char* names[4][2] = {{"red", "diffuse_red"},
+                                 {"green", "diffuse_green"},
+                                 {"blue", "diffuse_blue"},
+                                 {"alpha", "diffuse_alpha"}};
+      for (int c = 0; c < 4; ++c)
+        if (n == names[c][0] || n == names[c][1]) rgba[c] = k;
     }
   }
+  bool has_color() const { return rgba[0] >= 0 && rgba[1] >= 0 && rgba[2] >= 0; }
 };
 
-// One element's entries: vertices into mesh.positions (and vertex_uv), faces fanned into
-// triangles; any other element read past.
+// A colour channel as PLY files hold it: integers over their type's range (uchar 0..255, as
+// MeshLab and scanners write), reals in [0, 1].
+float ply_channel(PlyType t, double v) {
+  switch (t) {
+    case PlyType::u8:
+      return static_cast<float>(v / 255.0);
+    case PlyType::u16:
+      return static_cast<float>(v / 65535.0);
+    case PlyType::f32:
+    case PlyType::f64:
+      return static_cast<float>(std::clamp(v, 0.0, 1.0));
+    default:
+      return static_cast<float>(std::clamp(v / 255.0, 0.0, 1.0));
+  }
+}
+
+// What the elements carry beside the mesh: per-vertex UVs and colours, per-face colours (sRGB,
+// as files store them).
+struct PlyExtras {
+  std::vector<Vec2f> vertex_uv;
+  std::vector<Rgba> vertex_rgba;
+  std::vector<Rgba> triangle_rgba;
+};
+
+// One element's entries: vertices into mesh.positions (and their UVs and colours), faces fanned
+// into triangles (and their colours); any other element read past.
 void read_ply_element(PlyBody& in, const PlyElement& e, const std::string& what,
-                      std::size_t max_triangles, Mesh& mesh, std::vector<Vec2f>& vertex_uv) {
+                      std::size_t max_triangles, Mesh& mesh, PlyExtras& extras) {
   auto fail = [&](const std::string& why) { ply_fail(what, why); };
   // Every element takes at least one byte of the file: a count beyond that is a corrupt header.
   if (e.count > in.remaining() + 1) {
@@ -382,6 +460,8 @@ void read_ply_element(PlyBody& in, const PlyElement& e, const std::string& what,
   for (std::uint64_t i = 0; i < e.count; ++i) {
     Vec3d p = Vec3d::Zero();
     Vec2f uv = Vec2f::Zero();
+    Rgba rgba{1.f, 1.f, 1.f, 1.f};
+    std::size_t first_triangle = mesh.triangles.size();
     for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
       const PlyProperty& prop = e.properties[k];
       if (!prop.list) {
@@ -391,6 +471,8 @@ void read_ply_element(PlyBody& in, const PlyElement& e, const std::string& what,
         if (k == col.z) p.z() = v;
         if (k == col.u) uv.x() = static_cast<float>(v);
         if (k == col.v) uv.y() = static_cast<float>(v);
+        for (int c = 0; c < 4; ++c)
+          if (k == col.rgba[c]) rgba[static_cast<std::size_t>(c)] = ply_channel(prop.type, v);
         continue;
       }
       const double count = in.value(prop.count_type);
@@ -410,6 +492,7 @@ void read_ply_element(PlyBody& in, const PlyElement& e, const std::string& what,
       }
       if (!faces) continue;
       if (corners.size() < 3) fail("face " + std::to_string(i) + " has fewer than 3 corners");
+      first_triangle = mesh.triangles.size();
       for (std::size_t c = 2; c < corners.size(); ++c) {
         mesh.triangles.push_back({corners[0], corners[c - 1], corners[c]});
       }
@@ -424,29 +507,71 @@ void read_ply_element(PlyBody& in, const PlyElement& e, const std::string& what,
                          " has a non-finite coordinate (NaN or infinity); repair the model");
       }
       mesh.positions.push_back(p);
-      if (col.u >= 0 && col.v >= 0) vertex_uv.push_back(uv);
+      if (col.u >= 0 && col.v >= 0) extras.vertex_uv.push_back(uv);
+      if (col.has_color()) extras.vertex_rgba.push_back(rgba);
+    }
+    if (is_face && col.has_color()) {
+      extras.triangle_rgba.resize(first_triangle, Rgba{1.f, 1.f, 1.f, 1.f});
+      extras.triangle_rgba.resize(mesh.triangles.size(), rgba);
     }
   }
 }
 
+// sRGB-encoded RGB (alpha kept) as linear light.
+Rgba linear(const Rgba& c) {
+  return {srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3]};
+}
+
+// A MeshLab-style "comment TextureFile NAME" line of the header.
+std::string ply_texture_file(std::string_view data) {
+  const std::size_t header_end = data.find("end_header");
+  std::istringstream header(std::string(data.substr(0, header_end)));
+  std::string line;
+  while (std::getline(header, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string comment, key, name;
+    words >> comment >> key;
+    if (comment == "comment" && (key == "TextureFile" || key == "texturefile")) {
+      std::getline(words >> std::ws, name);
+      return name;
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
-Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_triangles) {
+Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_triangles,
+               std::string* texture_file) {
   const PlyHeader header = parse_ply_header(data, what);
   PlyBody in(data, header.body, header.format, what);
   Mesh mesh;
-  std::vector<Vec2f> vertex_uv;
+  PlyExtras extras;
   bool have_vertices = false;
   for (const PlyElement& e : header.elements) {
-    read_ply_element(in, e, what, max_triangles, mesh, vertex_uv);
+    read_ply_element(in, e, what, max_triangles, mesh, extras);
     have_vertices = have_vertices || e.name == "vertex";
   }
   if (!have_vertices) ply_fail(what, "there is no vertex element");
-  if (!vertex_uv.empty()) {
+  if (!extras.vertex_uv.empty()) {
     for (const Triangle& t : mesh.triangles) {
-      for (std::uint32_t v : t) mesh.corner_uvs.push_back(vertex_uv[v]);
+      for (std::uint32_t v : t) mesh.corner_uvs.push_back(extras.vertex_uv[v]);
     }
   }
+  if (!extras.vertex_rgba.empty() || !extras.triangle_rgba.empty()) {
+    if (extras.vertex_rgba.empty())
+      extras.triangle_rgba.resize(mesh.triangles.size(), Rgba{1.f, 1.f, 1.f, 1.f});
+    mesh.corner_colors.reserve(3 * mesh.triangles.size());
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      for (std::uint32_t v : mesh.triangles[t]) {
+        // Vertex colours, interpolated, where the file has them; else each face's own.
+        mesh.corner_colors.push_back(
+            linear(extras.vertex_rgba.empty() ? extras.triangle_rgba[t] : extras.vertex_rgba[v]));
+      }
+    }
+  }
+  if (texture_file) *texture_file = ply_texture_file(data);
   return mesh;
 }
 

@@ -203,6 +203,11 @@ nlohmann::json photo_json(const Photo& photo, const PhotoOptions& o) {
           {"largest_view_angle_deg",
            f.view_compensated ? nlohmann::json(f.largest_view_angle_deg) : nlohmann::json()},
           {"silhouette_iou", f.silhouette_iou},
+          {"colour", f.colour ? nlohmann::json{{"photo_rgb", f.photo_rgb},
+                                               {"surface_rgb", f.surface_rgb},
+                                               {"hue_error_deg", f.hue_error_deg},
+                                               {"saturation_ratio", f.saturation_ratio}}
+                              : nlohmann::json()},
           {"mean_lit_pixels", f.mean_lit_pixels},
           {"reference_spacing_mm", f.reference_spacing_mm},
           {"haze_frames_skipped", f.haze_frames_skipped},
@@ -233,6 +238,10 @@ std::string photo_summary_text(const Photo& photo, const PhotoOptions& o) {
       std::string(to_string(o.frame.mode)).c_str(), o.occlusion ? ", occlusion" : "",
       o.uniform_brightness ? ", uniform brightness" : "", f.mean_error_mm, f.p95_error_mm,
       f.mean_displacement_mm, f.coverage, f.silhouette_iou, f.brightness_cv, f.haze, f.seconds);
+  if (f.colour)
+    s += format_text(
+        "  colour: hue %.1f degrees from the surface's mean colour, saturation %.2f of its\n",
+        f.hue_error_deg, f.saturation_ratio);
   if (!o.frame_log.empty())
     s += format_text(
         "  from %s: %zu lit frames shown of %zu logged (%zu replaced by newer ones before the "

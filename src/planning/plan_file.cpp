@@ -101,6 +101,7 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
   j["stations"] = std::move(stations);
   j["checks"] = {
       {"coverage", p.coverage},
+      {"vertex_coverage", p.vertex_coverage},
       {"multiply_swept", p.multiply_swept},
       {"sweep_valid", p.sweep_valid},
       {"min_radius_mm", std::isfinite(p.min_radius_m) ? json(p.min_radius_m * kMm) : json(nullptr)},
@@ -309,6 +310,7 @@ json plan_summary_json(const Plan& p) {
           {"speed_mm_s", p.speed_m_s * 1e3},
           {"stations", p.stations.size()},
           {"coverage", p.coverage},
+          {"vertex_coverage", p.vertex_coverage},
           {"multiply_swept", p.multiply_swept},
           {"sweep_valid", p.sweep_valid},
           {"min_radius_mm", finite_or_null(p.min_radius_m * 1e3)},
@@ -346,8 +348,9 @@ std::string plan_summary_text(const Plan& plan) {
       << " s at " << plan.speed_m_s * 1e3 << " mm/s)\n"
       << "gamma " << plan.gamma << " (display area " << plan.display_area_curved_m2 * 1e6
       << " mm2 curved vs " << plan.display_area_linear_m2 * 1e6 << " mm2 straight)\n"
-      << "coverage " << plan.coverage << ", sweep " << (plan.sweep_valid ? "valid" : "FOLDS")
-      << ", display " << (plan.fits_display ? "fits" : "too small") << " ("
+      << "coverage " << plan.coverage << " of the surface (" << plan.vertex_coverage
+      << " of the vertices), sweep " << (plan.sweep_valid ? "valid" : "FOLDS") << ", display "
+      << (plan.fits_display ? "fits" : "too small") << " ("
       << static_cast<int>(std::ceil(plan.needed_display_fraction * 100)) << "% used)\n"
       << plan.lit_stations << " lit frames, " << plan.empty_lit_stations
       << " of them empty; the display's turn accelerates at most " << plan.max_turn_accel_rad_s2

@@ -39,6 +39,10 @@ struct Sweep {
   std::vector<Vec2> vertex_at;           ///< per vertex, RMF coords where the plane first passes
   std::vector<int> crossings;            ///< per vertex
   std::vector<double> vertex_t;          ///< per vertex, s / length where the plane first passes
+  /// The same for the surface samples (SweepInputs::samples), full evaluations only.
+  std::vector<Vec2> sample_at;
+  std::vector<int> sample_crossings;
+  std::vector<double> sample_t;
   bool valid = false;
   double min_radius = std::numeric_limits<double>::infinity();
   double half_extent = 0, margin = std::numeric_limits<double>::infinity();
@@ -69,10 +73,15 @@ struct SweepInputs {
   Slicer* model_slicer = nullptr;  ///< the model's
   Slicer* proxy_slicer = nullptr;  ///< the skeleton proxy's (quick evaluations)
   std::vector<Vec3d> hull_points;  ///< the model's convex hull's vertices
+  /// Points spread over the surface by area (surface_samples): what coverage is measured on.
+  std::vector<Vec3d> samples;
   Mat3d obb_axes = Mat3d::Identity();
   Report report;
   Contour* scratch = nullptr;  ///< reused between slices
 };
+
+/// Coverage is measured on this many points spread over the surface by area.
+inline constexpr std::size_t kCoverageSamples = 20000;
 
 /// Quick evaluations (candidates, the optimiser) space this many stations over the path.
 inline constexpr int kCoarseStations = 80;

@@ -546,27 +546,32 @@ void view_angles(const SweepInputs& in, double margin_rad, Sweep& sw) {
   sw.view_beyond = static_cast<double>(beyond) / static_cast<double>(n);
 }
 
-// Where the display plane passes each vertex (and how often), over the lit part: from the first
-// lit station to one interval past the last.
-void vertex_passes(const SweepInputs& in, bool report, Sweep& sw) {
-  const std::vector<Vec3d>& positions = in.mesh->positions;
-  const std::size_t nv = positions.size(), n = sw.s.size(), k0 = sw.lit_first;
+// Where the display plane passes each point (and how often), over the lit part: from the first
+// lit station to one interval past the last. `at` and `t` hold the first pass's place (RMF
+// coordinates) and path fraction.
+void point_passes(const SweepInputs& in, const std::vector<Vec3d>& points, bool report,
+                  const Sweep& sw, std::vector<Vec2>& at, std::vector<int>& crossings,
+                  std::vector<double>& t_at) {
+  const std::size_t nv = points.size(), n = sw.s.size(), k0 = sw.lit_first;
+  at.assign(nv, Vec2::Zero());
+  t_at.assign(nv, 0.0);
+  crossings.assign(nv, 0);
   std::vector<double> prev(nv);
   for (std::size_t k = k0; k <= k0 + sw.lit_count; ++k) {
     if (k % 64 == 0 && report) in.report("coverage", static_cast<double>(k) / n);
     const Vec3d& t = sw.tangent[k];
     const double off = t.dot(sw.origin[k]);
     for (std::size_t v = 0; v < nv; ++v) {
-      const double d = t.dot(positions[v]) - off;
+      const double d = t.dot(points[v]) - off;
       if (k > k0 && (prev[v] >= 0) != (d >= 0)) {
-        if (sw.crossings[v]++ == 0) {
+        if (crossings[v]++ == 0) {
           const double lam = prev[v] / (prev[v] - d);
-          const Vec3d q = positions[v];
+          const Vec3d& q = points[v];
           const Vec2 a((q - sw.origin[k - 1]).dot(sw.x_axis[k - 1]),
                        (q - sw.origin[k - 1]).dot(sw.y_axis[k - 1]));
           const Vec2 b((q - sw.origin[k]).dot(sw.x_axis[k]), (q - sw.origin[k]).dot(sw.y_axis[k]));
-          sw.vertex_at[v] = (1 - lam) * a + lam * b;
-          sw.vertex_t[v] = ((1 - lam) * sw.s[k - 1] + lam * sw.s[k]) / sw.length;
+          at[v] = (1 - lam) * a + lam * b;
+          t_at[v] = ((1 - lam) * sw.s[k - 1] + lam * sw.s[k]) / sw.length;
         }
       }
       prev[v] = d;
@@ -759,11 +764,15 @@ Sweep evaluate_curve(const SweepInputs& in, const PolynomialCurve& curve, int co
                  sw);
   // Where the plane passes the vertices: not for quick evaluations, which judge a path by its
   // cross-sections alone.
-  const std::size_t nv = in.mesh->positions.size();
-  sw.vertex_at.assign(nv, Vec2::Zero());
-  sw.vertex_t.assign(nv, 0.0);
-  sw.crossings.assign(nv, 0);
-  if (full || on_model) vertex_passes(in, full, sw);
+  if (full || on_model) {
+    point_passes(in, in.mesh->positions, full, sw, sw.vertex_at, sw.crossings, sw.vertex_t);
+  } else {
+    const std::size_t nv = in.mesh->positions.size();
+    sw.vertex_at.assign(nv, Vec2::Zero());
+    sw.vertex_t.assign(nv, 0.0);
+    sw.crossings.assign(nv, 0);
+  }
+  if (full) point_passes(in, in.samples, false, sw, sw.sample_at, sw.sample_crossings, sw.sample_t);
   // A_c of this path (the twist and the display's centre are chosen for the winner only).
   sw.area = min_rect_area(swept_hull(sw, 0.0));
   if (in.options->kinetic) sw.fit_fraction = fit_fraction(swept_hull(sw, 0.0), in.options->display);
@@ -1113,24 +1122,39 @@ void head_toward_robot(const PlanOptions& o, Plan& plan) {
 
 void coverage_figures(const Sweep& sw, const Twist& twist, const PlanOptions& o, Plan& plan) {
   const double W = o.display.width_m, H = o.display.height_m;
-  const std::size_t nv = sw.crossings.size();
-  std::size_t covered = 0, multiple = 0;
   std::vector<Vec2> all;
   for (std::size_t k = 0; k < sw.hulls.size(); ++k) {
     for (const Vec2& p : sw.hulls[k])
       all.push_back(rotate(p, twist.at(sw.s[k] / sw.length)) - twist.center);
   }
-  for (std::size_t v = 0; v < nv; ++v) {
-    if (sw.crossings[v] > 1) ++multiple;
-    if (sw.crossings[v] == 0) continue;
-    const Vec2 p = rotate(sw.vertex_at[v], twist.at(sw.vertex_t[v])) - twist.center;
-    all.push_back(p);
-    if (std::abs(p.x()) <= 0.5 * W * (1 + 1e-9) && std::abs(p.y()) <= 0.5 * H * (1 + 1e-9)) {
-      ++covered;
+  // The share of points swept inside the display rectangle and of those passed more than once.
+  struct Shares {
+    double covered = 0, multiple = 0;
+  };
+  const auto shares = [&](const std::vector<Vec2>& at, const std::vector<int>& crossings,
+                          const std::vector<double>& t, bool hull) {
+    std::size_t covered = 0, multiple = 0;
+    for (std::size_t v = 0; v < crossings.size(); ++v) {
+      if (crossings[v] > 1) ++multiple;
+      if (crossings[v] == 0) continue;
+      const Vec2 p = rotate(at[v], twist.at(t[v])) - twist.center;
+      if (hull) all.push_back(p);
+      if (std::abs(p.x()) <= 0.5 * W * (1 + 1e-9) && std::abs(p.y()) <= 0.5 * H * (1 + 1e-9))
+        ++covered;
     }
+    const double n = std::max<double>(1, static_cast<double>(crossings.size()));
+    return Shares{static_cast<double>(covered) / n, static_cast<double>(multiple) / n};
+  };
+  const Shares vertices = shares(sw.vertex_at, sw.crossings, sw.vertex_t, true);
+  plan.vertex_coverage = vertices.covered;
+  if (sw.sample_crossings.empty()) {  // no samples (a mesh of zero area): the vertices' figures
+    plan.coverage = vertices.covered;
+    plan.multiply_swept = vertices.multiple;
+  } else {
+    const Shares surface = shares(sw.sample_at, sw.sample_crossings, sw.sample_t, false);
+    plan.coverage = surface.covered;
+    plan.multiply_swept = surface.multiple;
   }
-  plan.coverage = static_cast<double>(covered) / static_cast<double>(nv);
-  plan.multiply_swept = static_cast<double>(multiple) / static_cast<double>(nv);
   const std::vector<Vec2> hull = convex_hull(all);
   const Rect used = rect_at(hull, 0.0);
   plan.content_extent_m = Vec2(used.width, used.height);
@@ -1184,6 +1208,7 @@ Plan plan_sweep(const Mesh& model, const PlanOptions& o, const PlanProgress& pro
   in.proxy_slicer = &proxy_slicer;
   // The model's convex hull: whether a plane cuts the model is decided by its vertices alone.
   in.hull_points = convex_hull_vertices(mesh.positions);
+  in.samples = surface_samples(mesh, kCoverageSamples);
   in.obb_axes = plan.obb.axes;
   in.report = report;
   in.scratch = &scratch;

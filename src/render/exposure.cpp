@@ -239,38 +239,6 @@ class BitGrid {
 };
 
 // Points uniformly distributed over the surface (area-weighted triangles, uniform barycentric).
-std::vector<Vec3d> sample_surface(const Mesh& mesh, std::size_t count, double& total_area) {
-  std::vector<double> cumulative(mesh.triangles.size());
-  double sum = 0;
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Triangle& tri = mesh.triangles[t];
-    const Vec3d& a = mesh.positions[tri[0]];
-    sum += 0.5 * (mesh.positions[tri[1]] - a).cross(mesh.positions[tri[2]] - a).norm();
-    cumulative[t] = sum;
-  }
-  total_area = sum;
-  std::vector<Vec3d> out;
-  if (!(sum > 0)) return out;
-  out.reserve(count);
-  std::mt19937_64 rng(20261214);
-  std::uniform_real_distribution<double> U(0, 1);
-  for (std::size_t k = 0; k < count; ++k) {
-    const double r = U(rng) * sum;
-    const std::size_t t = std::min<std::size_t>(
-        static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), r) -
-                                 cumulative.begin()),
-        mesh.triangles.size() - 1);
-    double u = U(rng), v = U(rng);
-    if (u + v > 1) {
-      u = 1 - u;
-      v = 1 - v;
-    }
-    const Triangle& tri = mesh.triangles[t];
-    const Vec3d& a = mesh.positions[tri[0]];
-    out.push_back(a + u * (mesh.positions[tri[1]] - a) + v * (mesh.positions[tri[2]] - a));
-  }
-  return out;
-}
 
 double weighted_quantile(std::vector<std::pair<double, double>>& v, double q) {
   if (v.empty()) return 0;
@@ -642,9 +610,9 @@ void expose_frame(const Frame& frame, const Exposed& ef, const Pose& T_camera_di
 // Coverage of the visible surface, and light per unit area over the painted surface (its
 // coefficient of variation over cells with at least 40 samples, whose area is known to ~15%).
 void surface_figures(const Mesh& model, const ModelView& view, const PaintedLight& painted,
-                     std::size_t surface_samples, ExposureFigures& fig) {
+                     std::size_t n_samples, ExposureFigures& fig) {
   double total_area = 0;
-  const std::vector<Vec3d> samples = sample_surface(model, surface_samples, total_area);
+  const std::vector<Vec3d> samples = surface_samples(model, n_samples, &total_area);
   std::size_t visible = 0, covered = 0;
   const std::vector<double>& cell_energy = painted.cell_energy();
   std::vector<std::uint32_t> cell_samples(cell_energy.size(), 0),
@@ -726,6 +694,23 @@ void silhouette_figures(const Exposure& ex, const Pose& mid, double frame_s,
   }
   fig.silhouette_iou = uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0;
   fig.haze = light_sum > 0 ? haze_sum / light_sum : 0;
+}
+
+// The photo's mean colour over the silhouette against the surface's mean colour.
+void colour_figures(const Mesh& model, const Exposure& ex, ExposureFigures& fig) {
+  std::array<double, 3> sum{0, 0, 0};
+  for (std::size_t i = 0; i < ex.silhouette.size(); ++i)
+    if (ex.silhouette[i])
+      for (int c = 0; c < 3; ++c) sum[c] += ex.value(i, c);
+  const double peak = std::max({sum[0], sum[1], sum[2]});
+  if (!(peak > 0)) return;
+  for (double& v : sum) v /= peak;
+  fig.colour = true;
+  fig.photo_rgb = sum;
+  fig.surface_rgb = mean_surface_color(model);
+  const Hsv photo = hsv_of_linear(fig.photo_rgb), surface = hsv_of_linear(fig.surface_rgb);
+  fig.hue_error_deg = hue_distance_deg(photo.hue_deg, surface.hue_deg);
+  fig.saturation_ratio = surface.saturation > 0 ? photo.saturation / surface.saturation : 1;
 }
 
 }  // namespace
@@ -869,6 +854,7 @@ Exposure simulate_exposure(const Mesh& model, const DisplayModel& display,
   surface_figures(model, view, painted, o.surface_samples, fig);
   silhouette_figures(ex, frames[frames.size() / 2].S,
                      exposure_s / static_cast<double>(frames.size()), camera, lm, fo, fig);
+  if (fo.color == ColorMode::texture) colour_figures(model, ex, fig);
   fig.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return ex;
 }

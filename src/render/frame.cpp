@@ -41,19 +41,6 @@ FrameMode parse_frame_mode(std::string_view name) {
   throw InputError("unknown frame mode \"" + std::string(name) + "\": use contour or slab");
 }
 
-namespace {
-float srgb_to_linear(float s) {
-  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
-}
-
-}  // namespace
-
-std::uint8_t srgb_byte(float linear) {
-  const float c = std::clamp(linear, 0.f, 1.f);
-  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
-  return static_cast<std::uint8_t>(std::lround(s * 255));
-}
-
 Image Frame::to_image() const {
   Image img;
   img.width = width;
@@ -72,8 +59,10 @@ FrameRenderer::FrameRenderer(const Mesh& model, const DisplayModel& display,
     : mesh_(model), display_(display), options_(options), slicer_(model) {
   if (!(options.line_width_m > 0) || options.line_width_m > 0.05)
     throw InputError("the line width must be between 0 and 50 mm");
-  if (options.color == ColorMode::texture && !(model.has_uv() && model.has_texture()))
-    throw InputError("colour mode texture needs a model with texture coordinates and a texture");
+  if (options.color == ColorMode::texture && !model.has_colors())
+    throw InputError(
+        "colour mode texture needs a model with colours (a texture with texture coordinates, "
+        "vertex colours or material colours); `lightpaint info MODEL` shows what it has");
   if (options.uniform_spacing_m < 0) throw InputError("the uniform spacing must be >= 0");
   const auto n = static_cast<std::size_t>(display.spec.width_px) * display.spec.height_px;
   slot_.assign(n, 0);
@@ -290,17 +279,17 @@ void FrameRenderer::for_each_slab_polygon(const Pose& T, const Pose& lower, cons
       colour = {static_cast<float>(0.5 * (nn.x() + 1)), static_cast<float>(0.5 * (nn.y() + 1)),
                 static_cast<float>(0.5 * (nn.z() + 1))};
     } else if (options_.color == ColorMode::texture) {
-      // The texture at the clipped polygon's centroid (the polygon is a sliver of the triangle).
+      // The surface's colour at the clipped polygon's centroid (the polygon is a sliver of the
+      // triangle).
       const Vec3d& a = mesh_.positions[tri[0]];
       const Vec3d e1 = mesh_.positions[tri[1]] - a, e2 = mesh_.positions[tri[2]] - a;
       const Vec3d cn = e1.cross(e2);
       const double w1 = (centroid - a).cross(e2).dot(cn) / cn.squaredNorm();
       const double w2 = e1.cross(centroid - a).dot(cn) / cn.squaredNorm();
-      const Vec2f uv = static_cast<float>(1 - w1 - w2) * mesh_.corner_uvs[3 * t] +
-                       static_cast<float>(w1) * mesh_.corner_uvs[3 * t + 1] +
-                       static_cast<float>(w2) * mesh_.corner_uvs[3 * t + 2];
-      const auto rgba = mesh_.texture.sample(uv.x(), uv.y());
-      colour = {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
+      const Rgba c = surface_color(
+          mesh_, t,
+          {static_cast<float>(1 - w1 - w2), static_cast<float>(w1), static_cast<float>(w2)});
+      colour = {c[0], c[1], c[2]};
     }
     for (float& c : colour) c *= evening;
     fn(px, count, colour);
@@ -401,9 +390,8 @@ std::array<float, 3> FrameRenderer::point_colour(std::size_t i, float t) const {
     c = {static_cast<float>(0.5 * (n.x() + 1)), static_cast<float>(0.5 * (n.y() + 1)),
          static_cast<float>(0.5 * (n.z() + 1))};
   } else if (options_.color == ColorMode::texture) {
-    // Texture images hold sRGB values; the display's light is linear.
-    const auto rgba = segment_color(mesh_, src, t);
-    c = {srgb_to_linear(rgba[0]), srgb_to_linear(rgba[1]), srgb_to_linear(rgba[2])};
+    const Rgba rgba = segment_color(mesh_, src, t);  // linear, as the display's light
+    c = {rgba[0], rgba[1], rgba[2]};
   }
   return {c[0] * evening, c[1] * evening, c[2] * evening};
 }

@@ -13,10 +13,19 @@ SegmentUV segment_uv(const Mesh& mesh, const SegmentSource& source) {
   return SegmentUV{along(0), along(1)};
 }
 
-std::array<float, 4> segment_color(const Mesh& mesh, const SegmentSource& source, float f) {
-  const SegmentUV uv = segment_uv(mesh, source);
-  const Vec2f at = uv.start + f * (uv.end - uv.start);
-  return mesh.texture.sample(at.x(), at.y());
+std::array<float, 3> segment_weights(const SegmentSource& source, float f) {
+  std::array<float, 3> w{0.f, 0.f, 0.f};
+  for (int k = 0; k < 2; ++k) {
+    const int e = source.edge[k];
+    const float share = k == 0 ? 1.f - f : f;
+    w[static_cast<std::size_t>(e)] += share * (1.f - source.t[k]);
+    w[static_cast<std::size_t>(e == 2 ? 0 : e + 1)] += share * source.t[k];
+  }
+  return w;
+}
+
+Rgba segment_color(const Mesh& mesh, const SegmentSource& source, float f) {
+  return surface_color(mesh, source.triangle, segment_weights(source, f));
 }
 
 nlohmann::json polylines_json(const Contour& contour, const Mesh& mesh, bool colors) {
@@ -30,19 +39,22 @@ nlohmann::json polylines_json(const Contour& contour, const Mesh& mesh, bool col
     }
     nlohmann::json p = {
         {"closed", r.closed}, {"points", points}, {"length", contour.polyline(i).length()}};
+    const std::uint32_t segs = r.closed ? r.end - r.begin : r.end - r.begin - 1;
     if (mesh.has_uv()) {
-      nlohmann::json uvs = nlohmann::json::array(), rgba = nlohmann::json::array();
-      const std::uint32_t segs = r.closed ? r.end - r.begin : r.end - r.begin - 1;
+      nlohmann::json uvs = nlohmann::json::array();
       for (std::uint32_t k = r.begin; k < r.begin + segs; ++k) {
         const SegmentUV uv = segment_uv(mesh, contour.sources[k]);
         uvs.push_back({{uv.start.x(), uv.start.y()}, {uv.end.x(), uv.end.y()}});
-        if (colors) {
-          const auto c = segment_color(mesh, contour.sources[k], 0.5f);
-          rgba.push_back({c[0], c[1], c[2], c[3]});
-        }
       }
       p["segment_uvs"] = uvs;
-      if (colors) p["segment_colors"] = rgba;
+    }
+    if (colors) {
+      nlohmann::json rgba = nlohmann::json::array();
+      for (std::uint32_t k = r.begin; k < r.begin + segs; ++k) {
+        const Rgba c = segment_color(mesh, contour.sources[k], 0.5f);
+        rgba.push_back({linear_to_srgb(c[0]), linear_to_srgb(c[1]), linear_to_srgb(c[2]), c[3]});
+      }
+      p["segment_colors"] = rgba;
     }
     polylines.push_back(p);
   }

@@ -130,7 +130,7 @@ TEST(CliSlice, colors_of_a_textured_model_come_from_its_texture) {
 TEST(CliSlice, colors_without_a_texture_exits_2) {
   const Result r = run("slice " + kDragon + " --json --colors");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("no texture"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("has no colours"), std::string::npos) << r.err;
 }
 
 TEST(CliSlice, bad_normal_exits_2) {

@@ -131,8 +131,8 @@ TEST(LoadModel, obj_with_mtl_loads_uvs_and_texture) {
   ASSERT_EQ(m.mesh.triangles.size(), 2u);
   ASSERT_TRUE(m.mesh.has_uv());
   ASSERT_TRUE(m.mesh.has_texture());
-  EXPECT_EQ(m.mesh.texture.width, 8);
-  EXPECT_EQ(m.mesh.texture.height, 4);
+  EXPECT_EQ(m.mesh.textures.at(0).width, 8);
+  EXPECT_EQ(m.mesh.textures.at(0).height, 4);
   for (std::size_t t = 0; t < 2; ++t) {
     for (int k = 0; k < 3; ++k) {  // UV equals (x, y) at every corner
       const Vec3d& p = m.mesh.positions[m.mesh.triangles[t][k]];
@@ -140,7 +140,7 @@ TEST(LoadModel, obj_with_mtl_loads_uvs_and_texture) {
       EXPECT_NEAR(m.mesh.corner_uvs[3 * t + k].y(), p.y(), 1e-6);
     }
   }
-  EXPECT_FLOAT_EQ(m.mesh.texture.sample(0.5f, 0.5f)[0], 1.f);
+  EXPECT_FLOAT_EQ(m.mesh.textures.at(0).sample(0.5f, 0.5f)[0], 1.f);
 }
 
 TEST(LoadModel, missing_texture_is_a_warning_not_an_error) {
@@ -243,10 +243,10 @@ TEST(LoadModel, gltf_with_embedded_buffer_and_texture) {
   EXPECT_NEAR(m.mesh.positions[m.mesh.triangles[0][1]].x(), 6.0, 1e-6);  // node translation
   ASSERT_TRUE(m.mesh.has_uv());
   ASSERT_TRUE(m.mesh.has_texture()) << (m.warnings.empty() ? "" : m.warnings[0]);
-  EXPECT_EQ(m.mesh.texture.width, 2);
-  EXPECT_EQ(m.mesh.texture.height, 1);
-  EXPECT_FLOAT_EQ(m.mesh.texture.sample(0.25f, 0.5f)[0], 1.f);  // red on the left
-  EXPECT_FLOAT_EQ(m.mesh.texture.sample(0.75f, 0.5f)[2], 1.f);  // blue on the right
+  EXPECT_EQ(m.mesh.textures.at(0).width, 2);
+  EXPECT_EQ(m.mesh.textures.at(0).height, 1);
+  EXPECT_FLOAT_EQ(m.mesh.textures.at(0).sample(0.25f, 0.5f)[0], 1.f);  // red on the left
+  EXPECT_FLOAT_EQ(m.mesh.textures.at(0).sample(0.75f, 0.5f)[2], 1.f);  // blue on the right
 }
 
 TEST(LoadModel, glb_with_external_texture) {
@@ -261,7 +261,7 @@ TEST(LoadModel, glb_with_external_texture) {
   const LoadedModel m = load_model(dir / "boxes.glb");
   EXPECT_TRUE(m.mesh.has_uv());
   ASSERT_TRUE(m.mesh.has_texture()) << (m.warnings.empty() ? "" : m.warnings[0]);
-  EXPECT_EQ(m.mesh.texture.width, 2);
+  EXPECT_EQ(m.mesh.textures.at(0).width, 2);
 }
 
 TEST(LoadModel, from_memory_reads_stl) {

@@ -312,6 +312,19 @@ TEST(Planner, a_display_too_small_says_the_largest_size_that_fits) {
   EXPECT_DOUBLE_EQ(q.coverage, 1.0);
 }
 
+TEST(Planner, coverage_is_measured_on_the_surface_not_the_vertices) {
+  // A cube 2% taller than the display is tall, swept along an axis: its eight corners all lie
+  // outside the display (vertex coverage 0), but only the two faces parallel to the display's
+  // width fall outside it; the other four are swept inside over 1/1.02 of their height.
+  PlanOptions o = test_options();
+  o.display = display_preset("60x40");
+  o.size_m = 1.02 * o.display.height_m;
+  const Plan p = plan_sweep(shapes::box(Vec3d(-1, -1, -1), Vec3d(1, 1, 1)), o);
+  EXPECT_FALSE(p.fits_display);
+  EXPECT_DOUBLE_EQ(p.vertex_coverage, 0.0);
+  EXPECT_NEAR(p.coverage, 4.0 / 6 / 1.02, 0.01);
+}
+
 TEST(Planner, exposure_sets_the_speed_of_the_lit_part) {
   PlanOptions o = test_options();
   o.exposure_s = 20;

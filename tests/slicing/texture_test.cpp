@@ -37,12 +37,13 @@ TEST(Texture, contour_points_get_uvs_interpolated_along_the_cut_edge) {
 
 TEST(Texture, colours_are_sampled_bilinearly_at_the_interpolated_uv) {
   Mesh quad = shapes::textured_quad();
-  quad.texture = red_blue();
-  // u = 0.5 lies halfway between the texel centres 0.25 and 0.75: purple.
+  quad.set_texture(red_blue());
+  // u = 0.5 lies halfway between the texel centres 0.25 and 0.75: purple, half of each texel's
+  // sRGB value (the colour is linear light).
   Contour c = slice(quad, Plane{Vec3d(1, 0, 0), 0.5});
   auto colour = segment_color(quad, c.sources[0], 0.5f);
-  EXPECT_NEAR(colour[0], 0.5f, 1e-3);
-  EXPECT_NEAR(colour[2], 0.5f, 1e-3);
+  EXPECT_NEAR(colour[0], srgb_to_linear(0.5f), 1e-3);
+  EXPECT_NEAR(colour[2], srgb_to_linear(0.5f), 1e-3);
   // u = 0.25 is the red texel's centre.
   c = slice(quad, Plane{Vec3d(1, 0, 0), 0.25});
   colour = segment_color(quad, c.sources[0], 0.3f);

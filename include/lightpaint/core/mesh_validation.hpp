@@ -23,7 +23,9 @@ struct MeshReport {
   double surface_area = 0;
   double volume = 0;  ///< signed, by the divergence theorem; meaningful only when closed
   bool has_uv = false;
-  bool has_texture = false;
+  bool has_texture = false;  ///< some triangle takes its colour from a texture
+  bool has_vertex_colors = false;
+  bool has_colors = false;  ///< texture, vertex or material colours (Mesh::has_colors)
 
   /// Watertight: every edge has exactly two triangles.
   bool closed() const { return boundary_edges == 0 && non_manifold_edges == 0; }

@@ -15,12 +15,24 @@ struct LoadOptions {
   /// Models with more triangles than this are refused (memory: ~150 bytes per triangle when
   /// sliced).
   std::size_t max_triangles = 100'000'000;
-  /// Load the diffuse / base-colour texture when the model has one.
+  /// Load each material's diffuse / base-colour texture.
   bool load_texture = true;
+};
+
+/// What a material's colour texture was and what became of it.
+struct TextureUse {
+  std::string material;   ///< the material's name
+  std::string reference;  ///< as the file names it
+  std::string file;       ///< the file found for it (empty when embedded or not found)
+  /// "loaded", "embedded", "not found", "unreadable", "no texture coordinates" (the material's
+  /// mesh has none), "external" (a model read from memory names a file), "not loaded"
+  /// (LoadOptions::load_texture off).
+  std::string status;
 };
 
 struct LoadedModel {
   Mesh mesh;
+  std::vector<TextureUse> textures;   ///< one per material with a colour texture
   std::string format;                 ///< the importer that read it, e.g. "Wavefront Object"
   std::size_t source_meshes = 0;      ///< meshes merged (each node instance counts)
   std::vector<std::string> warnings;  ///< things a user should know (texture not found, ...)

@@ -117,10 +117,13 @@ struct Plan {
   std::vector<Station> stations;
 
   // Checks.
-  double coverage = 0;           ///< fraction of model vertices swept inside the display rectangle
-  double multiply_swept = 0;     ///< fraction of vertices the display plane passes more than once
-  bool sweep_valid = false;      ///< consecutive planes never cross inside the lit part
-  double min_radius_m = 0;       ///< smallest radius of curvature along the lit part
+  /// Fraction of the model's surface (by area: kCoverageSamples points spread over it) swept
+  /// inside the display rectangle.
+  double coverage = 0;
+  double vertex_coverage = 0;  ///< the same counted on the model's vertices
+  double multiply_swept = 0;   ///< fraction of the surface the display plane passes more than once
+  bool sweep_valid = false;    ///< consecutive planes never cross inside the lit part
+  double min_radius_m = 0;     ///< smallest radius of curvature along the lit part
   double lit_half_extent_m = 0;  ///< largest reach of the lit content from the path, same place
   double fold_margin_m = 0;  ///< smallest distance by which the planes' crossings clear the light
   double station_spacing_m = 0;        ///< between consecutive stations (speed / fps)

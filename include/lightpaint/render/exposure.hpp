@@ -98,6 +98,13 @@ struct ExposureFigures {
   double view_clipped = 0, largest_view_angle_deg = 0, view_dimmest = 0;
   /// The simulated photo's lit region against the reference render's silhouette.
   double silhouette_iou = 0;
+  /// Painted in the model's colours (ColorMode::texture): the photo's mean colour over the
+  /// model's silhouette (linear RGB, the light and the haze) against the area-weighted mean
+  /// colour of the model's surface (mean_surface_color), compared as HSV of their sRGB
+  /// encodings: the hue apart (degrees) and the photo's saturation over the surface's.
+  bool colour = false;
+  std::array<double, 3> photo_rgb{}, surface_rgb{};
+  double hue_error_deg = 0, saturation_ratio = 0;
   double mean_lit_pixels = 0;  ///< per frame
   /// The largest local sweep spacing (uniform brightness's reference), mm.
   double reference_spacing_mm = 0;

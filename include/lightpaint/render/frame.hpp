@@ -80,9 +80,6 @@ struct FrameOptions {
   ViewCompensation view;
 };
 
-/// 8-bit sRGB of linear light in [0, 1] (what a picture file, a canvas or a window takes).
-std::uint8_t srgb_byte(float linear);
-
 /// A display frame, sparse: only its lit pixels. Intensities are linear in [0, 1] of the
 /// display's white, per channel; every other pixel shows black.
 struct Frame {
