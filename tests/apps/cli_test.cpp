@@ -28,7 +28,8 @@ TEST(CliInfo, json_has_the_documented_keys_and_counts) {
   EXPECT_EQ(j["closed"], false);  // the dragon has two tiny holes
   EXPECT_EQ(j["boundary_edges"], 6);
   for (const char* key : {"bbox_min", "bbox_max", "non_manifold_edges", "degenerate_triangles",
-                          "has_uv", "has_texture"}) {
+                          "has_uv", "has_texture", "has_vertex_colors", "has_colors",
+                          "texture_sizes", "materials", "textures", "mean_surface_color"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
 }
@@ -125,6 +126,44 @@ TEST(CliSlice, colors_of_a_textured_model_come_from_its_texture) {
     EXPECT_NEAR(c[2].get<double>(), 0.0, 1e-3);
   }
   for (const auto& uv : p["segment_uvs"]) EXPECT_NEAR(uv[0][0].get<double>(), 0.25, 1e-6);
+}
+
+TEST(CliSlice, colors_of_vertex_and_material_colours_are_printed_as_srgb) {
+  // A PLY quad painted sRGB (200, 100, 50) at every vertex, and an OBJ quad of Kd (linear)
+  // 0.5 0.5 0.5 beside a texture-less material: each segment's colour is the file's colour.
+  const fs::path dir = temp_dir("colours");
+  std::ofstream(dir / "v.ply") << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                                  "property float y\nproperty float z\nproperty uchar red\n"
+                                  "property uchar green\nproperty uchar blue\nelement face 1\n"
+                                  "property list uchar int vertex_indices\nend_header\n"
+                                  "0 0 0 200 100 50\n1 0 0 200 100 50\n1 1 0 200 100 50\n"
+                                  "0 1 0 200 100 50\n4 0 1 2 3\n";
+  std::ofstream(dir / "m.mtl") << "newmtl grey\nKd 0.5 0.5 0.5\n";
+  std::ofstream(dir / "m.obj") << "mtllib m.mtl\nusemtl grey\nv 0 0 0\nv 1 0 0\nv 1 1 0\n"
+                                  "v 0 1 0\nf 1 2 3 4\n";
+  struct Case {
+    std::string file;
+    double r, g, b;
+  };
+  const double grey = 0.7353569;  // linear 0.5 as sRGB
+  for (const Case& c :
+       {Case{"v.ply", 200 / 255.0, 100 / 255.0, 50 / 255.0}, Case{"m.obj", grey, grey, grey}}) {
+    const Result r =
+        run("slice " + (dir / c.file).string() + " --normal 1,0,0 --offset 0.5 --json --colors");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["polylines"].size(), 1u) << c.file;
+    for (const auto& col : j["polylines"][0]["segment_colors"]) {
+      EXPECT_NEAR(col[0].get<double>(), c.r, 2e-3) << c.file;
+      EXPECT_NEAR(col[1].get<double>(), c.g, 2e-3) << c.file;
+      EXPECT_NEAR(col[2].get<double>(), c.b, 2e-3) << c.file;
+    }
+  }
+  // info names the material, its colour and the mean surface colour.
+  const Result info = run("info " + (dir / "m.obj").string());
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_NE(info.out.find("grey: colour 188,188,188, 2 triangles"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("mean surface colour 188,188,188"), std::string::npos) << info.out;
 }
 
 TEST(CliSlice, colors_without_a_texture_exits_2) {

@@ -1,8 +1,8 @@
 // Every model's colours (issue 19): texture images in the formats models carry, several
 // materials per model, material base colours and vertex colours, each from a file the test
 // writes, and the colour at a known contour point compared with the known texel or colour.
-#include <gtest/gtest.h>
 #include <assimp/scene.h>
+#include <gtest/gtest.h>
 #include <assimp/Exporter.hpp>
 
 #include <fstream>
@@ -59,8 +59,7 @@ TEST(ModelColours, tga_and_bmp_textures_are_read_and_sampled_at_the_contour) {
     const auto dir = test::temp_dir("colours-" + ext);
     write_image(dir / ("skin." + ext), red_blue());
     const LoadedModel m = load_model(textured_obj(dir, "skin." + ext));
-    ASSERT_TRUE(m.mesh.has_texture()) << ext << ": "
-                                      << (m.warnings.empty() ? "" : m.warnings[0]);
+    ASSERT_TRUE(m.mesh.has_texture()) << ext << ": " << (m.warnings.empty() ? "" : m.warnings[0]);
     EXPECT_TRUE(m.warnings.empty()) << m.warnings[0];
     // u = 0.25 is the red texel's centre, u = 0.75 the blue one's; the MTL's Kd 0.8 beside the
     // map_Kd does not darken them. JPEG is lossy: its texels are only near.
@@ -94,14 +93,14 @@ TEST(ModelColours, each_material_of_an_obj_colours_its_own_triangles) {
                    "newmtl first\nKd 1 1 1\nmap_Kd rb.png\n"
                    "newmtl plain\nKd 0 0 1\n"
                    "newmtl third\nKd 1 1 1\nmap_Kd gw.bmp\n");
-  const LoadedModel m = load_model(test::write_file(
-      dir / "three.obj",
-      "mtllib three.mtl\n"
-      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 3 0 0\nv 3 1 0\n"
-      "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-      "usemtl first\nf 1/1 2/2 3/3 4/4\n"
-      "usemtl plain\nf 2/1 5/2 6/3 3/4\n"
-      "usemtl third\nf 5/1 7/2 8/3 6/4\n"));
+  const LoadedModel m = load_model(
+      test::write_file(dir / "three.obj",
+                       "mtllib three.mtl\n"
+                       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 3 0 0\nv 3 1 0\n"
+                       "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                       "usemtl first\nf 1/1 2/2 3/3 4/4\n"
+                       "usemtl plain\nf 2/1 5/2 6/3 3/4\n"
+                       "usemtl third\nf 5/1 7/2 8/3 6/4\n"));
   EXPECT_TRUE(m.warnings.empty()) << m.warnings[0];
   ASSERT_EQ(m.mesh.textures.size(), 2u);
   ASSERT_EQ(m.mesh.materials.size(), 3u);
@@ -124,10 +123,10 @@ TEST(ModelColours, the_mean_surface_colour_is_weighted_by_area) {
   // blue, in linear light.
   const auto dir = test::temp_dir("colours-mean");
   test::write_file(dir / "two.mtl", "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n");
-  const LoadedModel m = load_model(test::write_file(
-      dir / "two.obj",
-      "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 4 0 0\nv 4 1 0\n"
-      "usemtl red\nf 1 2 3 4\nusemtl blue\nf 2 5 6 3\n"));
+  const LoadedModel m = load_model(
+      test::write_file(dir / "two.obj",
+                       "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 4 0 0\nv 4 1 0\n"
+                       "usemtl red\nf 1 2 3 4\nusemtl blue\nf 2 5 6 3\n"));
   const auto mean = mean_surface_color(m.mesh);
   EXPECT_NEAR(mean[0], 0.25, 1e-6);
   EXPECT_NEAR(mean[1], 0.0, 1e-6);
@@ -194,8 +193,8 @@ void append(std::string& buf, std::initializer_list<T> values) {
 // own material; the second's vertices carry COLOR_0 (linear), the first's UVs map the texture.
 std::string three_mesh_gltf(const std::string& materials, const std::string& png) {
   std::string buf;
-  append<float>(buf, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});  // 0: positions, 48 bytes
-  append<float>(buf, {0, 0, 1, 0, 1, 1, 0, 1});              // 48: uvs, 32 bytes
+  append<float>(buf, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});              // 0: positions, 48 bytes
+  append<float>(buf, {0, 0, 1, 0, 1, 1, 0, 1});                          // 48: uvs, 32 bytes
   append<float>(buf, {0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 1, 0, 1});  // 80: colours, 64
   append<std::uint16_t>(buf, {0, 1, 2, 0, 2, 3});                        // 144: indices, 12
   return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1,2]}],
@@ -209,7 +208,8 @@ std::string three_mesh_gltf(const std::string& materials, const std::string& png
     "textures":[{"source":0}],
     "images":[{"uri":"data:image/png;base64,)" +
          base64(png) + R"("}],
-    "buffers":[{"byteLength":156,"uri":"data:application/octet-stream;base64,)" + base64(buf) +
+    "buffers":[{"byteLength":156,"uri":"data:application/octet-stream;base64,)" +
+         base64(buf) +
          R"("}],
     "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},
                    {"buffer":0,"byteOffset":48,"byteLength":32},
@@ -333,11 +333,11 @@ TEST(ModelColours, a_collada_model_keeps_its_tga_texture) {
   scene.mRootNode = new aiNode("root");
   scene.mRootNode->mNumMeshes = 1;
   scene.mRootNode->mMeshes = new unsigned[1]{0};
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial};
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial };
   scene.mNumMaterials = 1;
   aiString tex("DUCK.TGA");
   scene.mMaterials[0]->AddProperty(&tex, AI_MATKEY_TEXTURE_DIFFUSE(0));
-  scene.mMeshes = new aiMesh*[1]{new aiMesh};
+  scene.mMeshes = new aiMesh* [1] { new aiMesh };
   scene.mNumMeshes = 1;
   aiMesh& m = *scene.mMeshes[0];
   m.mPrimitiveTypes = aiPrimitiveType_TRIANGLE;

@@ -340,6 +340,66 @@ TEST(Exposure, occlusion_hides_what_is_behind_the_model) {
   EXPECT_GT(seen, 100u);
 }
 
+// A sphere coloured three ways: two materials (the +x half orange, the other blue), vertex
+// colours (yellow at the bottom to green at the top), and a planar-mapped texture of magenta and
+// orange squares.
+std::vector<Mesh> coloured_spheres(double r) {
+  const Mesh sphere = shapes::uv_sphere(r, 32, 64);
+  std::vector<Mesh> out(3, sphere);
+  Mesh& halves = out[0];
+  halves.materials.resize(2);
+  halves.materials[0].color = {0.9f, 0.25f, 0.02f, 1};
+  halves.materials[1].color = {0.02f, 0.1f, 0.8f, 1};
+  for (Material& m : halves.materials) m.has_color = true;
+  for (const Triangle& t : sphere.triangles) {
+    const double x =
+        sphere.positions[t[0]].x() + sphere.positions[t[1]].x() + sphere.positions[t[2]].x();
+    halves.triangle_materials.push_back(x > 0 ? 0 : 1);
+  }
+  Mesh& graded = out[1];
+  for (const Triangle& t : sphere.triangles)
+    for (std::uint32_t v : t) {
+      const float f = static_cast<float>(0.5 + 0.5 * sphere.positions[v].y() / r);
+      graded.corner_colors.push_back({0.8f * (1 - f), 0.7f, 0.05f, 1});
+    }
+  Mesh& textured = out[2];
+  Image checker;
+  checker.width = checker.height = 2;
+  checker.rgba = {230, 30, 200, 255, 250, 150, 20, 255, 250, 150, 20, 255, 230, 30, 200, 255};
+  textured.set_texture(checker);
+  for (const Triangle& t : sphere.triangles)
+    for (std::uint32_t v : t)
+      textured.corner_uvs.emplace_back(static_cast<float>(sphere.positions[v].x() / r),
+                                       static_cast<float>(sphere.positions[v].y() / r));
+  return out;
+}
+
+TEST(Exposure, the_photo_keeps_the_models_colours) {
+  // Painted in the model's colours on an OLED-like display (no black glow to wash them out):
+  // the photo's mean hue within 10 degrees of the surface's area-weighted mean colour, its
+  // saturation at least 0.8 of the surface's.
+  const double r = 0.015;
+  const auto s = straight_sweep(-r - 0.001, r + 0.001, 0.0004);
+  DisplayModel oled = small_display();
+  oled.contrast = 1e6;
+  ExposureOptions o = quick(FrameMode::slab);
+  o.frame.color = ColorMode::texture;
+  for (const Mesh& m : coloured_spheres(r)) {
+    const Exposure e = simulate_exposure(m, oled, s, kFps, front_camera(m, s), o);
+    const ExposureFigures& f = e.figures;
+    ASSERT_TRUE(f.colour);
+    const Hsv surface = hsv_of_linear(f.surface_rgb);
+    EXPECT_GT(surface.saturation, 0.3);  // a colour with a hue to keep
+    EXPECT_LE(f.hue_error_deg, 10) << surface.hue_deg;
+    EXPECT_GE(f.saturation_ratio, 0.8);
+    EXPECT_LE(f.saturation_ratio, 1.1);
+  }
+  // In one colour the figures are not asked for.
+  o.frame.color = ColorMode::solid;
+  const Mesh plain = shapes::uv_sphere(r, 32, 64);
+  EXPECT_FALSE(simulate_exposure(plain, oled, s, kFps, front_camera(plain, s), o).figures.colour);
+}
+
 TEST(Exposure, refuses_a_sweep_without_lit_stations) {
   const Mesh sphere = shapes::uv_sphere(0.01, 16, 32);
   auto s = straight_sweep(-0.011, 0.011, 0.001);
