@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <assimp/Exporter.hpp>
 
+#include <cstring>
 #include <fstream>
 
 #include "lightpaint/core/error.hpp"
@@ -324,18 +325,16 @@ TEST(ModelColours, a_coff_keeps_its_vertex_colours) {
   EXPECT_THROW(load_model(dir / "bad.off"), InputError);
 }
 
-TEST(ModelColours, a_collada_model_keeps_its_tga_texture) {
-  // The duck: a Collada file whose texture is a .tga, here named in upper case.
-  const auto dir = test::temp_dir("colours-dae");
-  write_image(dir / "duck.tga", red_blue());
+// A scene of one unit quad in z = 0 whose UVs equal (x, y), its material's diffuse texture
+// named `texture`.
+void quad_scene(aiScene& scene, const char* texture) {
   const Mesh quad = shapes::textured_quad();
-  aiScene scene;
   scene.mRootNode = new aiNode("root");
   scene.mRootNode->mNumMeshes = 1;
   scene.mRootNode->mMeshes = new unsigned[1]{0};
   scene.mMaterials = new aiMaterial* [1] { new aiMaterial };
   scene.mNumMaterials = 1;
-  aiString tex("DUCK.TGA");
+  aiString tex(texture);
   scene.mMaterials[0]->AddProperty(&tex, AI_MATKEY_TEXTURE_DIFFUSE(0));
   scene.mMeshes = new aiMesh* [1] { new aiMesh };
   scene.mNumMeshes = 1;
@@ -356,10 +355,44 @@ TEST(ModelColours, a_collada_model_keeps_its_tga_texture) {
     m.mFaces[f].mIndices = new unsigned[3];
     for (unsigned k = 0; k < 3; ++k) m.mFaces[f].mIndices[k] = quad.triangles[f][k];
   }
+}
+
+TEST(ModelColours, a_collada_model_keeps_its_tga_texture) {
+  // The duck: a Collada file whose texture is a .tga, here named in upper case.
+  const auto dir = test::temp_dir("colours-dae");
+  write_image(dir / "duck.tga", red_blue());
+  aiScene scene;
+  quad_scene(scene, "DUCK.TGA");
   Assimp::Exporter exporter;
   ASSERT_EQ(exporter.Export(&scene, "collada", (dir / "duck.dae").string()), AI_SUCCESS);
   const LoadedModel loaded = load_model(dir / "duck.dae");
   ASSERT_TRUE(loaded.mesh.has_texture()) << (loaded.warnings.empty() ? "" : loaded.warnings[0]);
+  expect_rgb(colour_at_x(loaded.mesh, 0.25), 1, 0, 0, "red texel");
+  expect_rgb(colour_at_x(loaded.mesh, 0.75), 0, 0, 1, "blue texel");
+}
+
+TEST(ModelColours, an_embedded_tga_texture_is_decoded) {
+  // As an FBX or a GLB carries a TGA inside it: the texture's bytes in the file, named "*0".
+  const auto dir = test::temp_dir("colours-embedded");
+  write_image(dir / "t.tga", red_blue());
+  std::ifstream in(dir / "t.tga", std::ios::binary);
+  const std::string tga((std::istreambuf_iterator<char>(in)), {});
+  aiScene scene;
+  quad_scene(scene, "*0");
+  scene.mTextures = new aiTexture* [1] { new aiTexture };
+  scene.mNumTextures = 1;
+  aiTexture& t = *scene.mTextures[0];
+  t.mWidth = static_cast<unsigned>(tga.size());  // compressed: mHeight 0, mWidth bytes
+  t.mHeight = 0;
+  std::strcpy(t.achFormatHint, "tga");
+  t.pcData = reinterpret_cast<aiTexel*>(new char[tga.size()]);
+  std::memcpy(t.pcData, tga.data(), tga.size());
+  Assimp::Exporter exporter;
+  ASSERT_EQ(exporter.Export(&scene, "glb2", (dir / "quad.glb").string()), AI_SUCCESS);
+  std::filesystem::remove(dir / "t.tga");
+  const LoadedModel loaded = load_model(dir / "quad.glb");
+  ASSERT_TRUE(loaded.mesh.has_texture()) << (loaded.warnings.empty() ? "" : loaded.warnings[0]);
+  EXPECT_EQ(loaded.textures.at(0).status, "embedded");
   expect_rgb(colour_at_x(loaded.mesh, 0.25), 1, 0, 0, "red texel");
   expect_rgb(colour_at_x(loaded.mesh, 0.75), 0, 0, 1, "blue texel");
 }
