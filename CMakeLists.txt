@@ -22,7 +22,7 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
 find_package(PNG REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -166,6 +166,7 @@ add_library(lightpaint_robot
   src/robot/arm_geometry.cpp
   src/robot/collision.cpp
   src/robot/kinematics.cpp
+  src/robot/joint_move.cpp
   src/robot/obstacles.cpp
   src/robot/placement.cpp
   src/robot/recording.cpp
@@ -217,6 +218,7 @@ add_library(lightpaint_live
   src/live/live_session.cpp
   src/live/rig.cpp
   src/live/camera_plan.cpp
+  src/live/capture.cpp
   src/live/kinetic.cpp
   src/live/photo.cpp
   src/live/plan_frames.cpp
@@ -234,7 +236,7 @@ target_include_directories(lightpaint_live PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/g
 target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render lightpaint_planning
   lightpaint_calibration nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Boost::headers SDL2::SDL2
-  qrencode)
+  qrencode opencv_core opencv_imgcodecs opencv_videoio gphoto2 gphoto2_port)
 
 # --- the command-line program -------------------------------------------------------------------
 if(LIGHTPAINT_APP)

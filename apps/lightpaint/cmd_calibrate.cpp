@@ -1,4 +1,5 @@
-// lightpaint calibrate pattern|camera|hand-eye|studio|poses: the paper's §3.1 and §3.4.
+// lightpaint calibrate pattern|camera|hand-eye|studio|poses|capture|bench: the paper's §3.1 and
+// §3.4.
 #include <cmath>
 #include <filesystem>
 
@@ -9,8 +10,10 @@
 #include "lightpaint/calibration/hand_eye_benchmark.hpp"
 #include "lightpaint/calibration/studio.hpp"
 #include "lightpaint/core/error.hpp"
+#include "lightpaint/core/text.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
+#include "lightpaint/live/capture.hpp"
 
 namespace lightpaint::cli {
 namespace {
@@ -153,7 +156,8 @@ int run_studio(StudioArgs a) {
 
 struct PosesArgs {
   std::string camera, fixed, mount, setup = "display-on-robot", display = "ipad-pro-12.9";
-  std::string out = "poses.json";
+  std::string out = "poses.json", arm;
+  double floor_mm = 0;
   int cols = 9, rows = 6, count = 20;
   double near_mm = 600, far_mm = 1200;
   double near_m = 0, far_m = 0;  // the old spellings, in metres
@@ -184,16 +188,84 @@ int run_poses(const PosesArgs& a) {
     throw InputError(
         "--near-mm and --far-mm: the board's distances from the camera, nearest "
         "first, 50 mm to 20 m");
-  const auto poses =
-      suggest_calibration_poses(setup, camera, board, fixed, mount, a.count, near_m, far_m);
-  const std::string text = poses_to_json(setup, poses);
+  PosesFile f;
+  f.setup = setup;
+  f.T_base_fixed_guess = fixed;
+  f.T_ee_mounted_guess = mount;
+  f.display = a.display;
+  f.cols = a.cols;
+  f.rows = a.rows;
+  std::size_t left_out = 0;
+  if (a.arm.empty()) {
+    f.poses = suggest_calibration_poses(setup, camera, board, fixed, mount, a.count, near_m, far_m);
+  } else {
+    // Three times as many, the first `count` the arm can hold kept.
+    f.poses =
+        suggest_calibration_poses(setup, camera, board, fixed, mount, 3 * a.count, near_m, far_m);
+    const auto problems =
+        pose_problems(ur_arm(a.arm), f, display_preset(a.display), a.floor_mm / 1000);
+    std::vector<Pose> kept;
+    std::string first_problem;
+    for (std::size_t i = 0; i < f.poses.size() && kept.size() < std::size_t(a.count); ++i) {
+      if (problems[i].empty()) {
+        kept.push_back(f.poses[i]);
+      } else {
+        ++left_out;
+        if (first_problem.empty()) first_problem = problems[i];
+      }
+    }
+    if (kept.size() < std::size_t(a.count))
+      throw InputError(format_text("the %s can hold only %zu of %d suggested poses: %s",
+                                   a.arm.c_str(), kept.size(), 3 * a.count,
+                                   first_problem.c_str()));
+    f.poses = std::move(kept);
+  }
+  const auto& poses = f.poses;
+  const std::string text = poses_to_json(f);
   write_text_file(a.out, text);
   if (a.json)
     return print_json({{"poses_file", a.out},
                        {"count", poses.size()},
+                       {"left_out", left_out},
                        {"robot_poses_m", json::parse(text)["robot_poses_m"]}});
-  std::printf("wrote %zu robot poses to %s (UR [x, y, z, rx, ry, rz], metres and radians)\n",
-              poses.size(), a.out.c_str());
+  std::printf("wrote %zu robot poses to %s (UR [x, y, z, rx, ry, rz], metres and radians)%s\n",
+              poses.size(), a.out.c_str(),
+              a.arm.empty() ? ""
+                            : format_text("; %zu left out that the %s cannot hold", left_out,
+                                          a.arm.c_str())
+                                  .c_str());
+  return 0;
+}
+
+// --- capture ------------------------------------------------------------------------------------
+
+struct CaptureArgs {
+  CaptureOptions o;
+  std::string poses, out = "capture", source;
+  double floor_mm = 0;
+  bool json = false;
+};
+
+int run_capture_cmd(CaptureArgs a) {
+  a.o.poses_file = a.poses;
+  a.o.out = a.out;
+  a.o.stop = &catch_interrupt();
+  a.o.floor_m = a.floor_mm / 1000;
+  const auto camera = open_camera_source(a.source);
+  std::optional<Progress> bar;
+  a.o.progress = [&](std::size_t done, std::size_t total, const std::string& what) {
+    if (!bar) bar.emplace("capturing", total);
+    bar->update(done);
+    if (what.rfind("skipped", 0) == 0)
+      std::fprintf(stderr, "lightpaint: pose %zu %s\n", done, what.c_str());
+  };
+  const CaptureResult r = run_capture(a.o, *camera);
+  bar.reset();
+  if (a.json) return print_json(capture_json(r));
+  std::printf("%zu of %zu poses captured (%zu taken by an earlier run), %zu skipped, in %.0f s: "
+              "wrote %s\nnext: lightpaint calibrate hand-eye --samples %s --camera CAMERA.json\n",
+              r.captured, r.poses, r.resumed, r.skipped.size(), r.seconds, r.samples.c_str(),
+              r.samples.c_str());
   return 0;
 }
 
@@ -318,9 +390,38 @@ void add_calibrate(CLI::App& app, Action& run) {
   po->add_option("--far", q->far_m, "(old) farthest board distance, m")
       ->excludes("--far-mm")
       ->group("");
+  po->add_option("--arm", q->arm,
+                 "keep only poses this arm can hold (ur3 ... ur16e): reach, limits, "
+                 "singularities, collisions with the cell");
+  po->add_option("--floor-mm", q->floor_mm, "with --arm: the table's height in the base frame, mm")
+      ->check(in_range(-2000, 2000));
   po->add_option("--out", q->out, "poses file to write");
   po->add_flag("--json", q->json, "print the poses as JSON");
   po->callback([q, &run] { run = [q] { return run_poses(*q); }; });
+
+  auto k = std::make_shared<CaptureArgs>();
+  CLI::App* ca = cal->add_subcommand(
+      "capture", "Move the robot through poses.json, photograph the board at each: samples.json");
+  ca->add_option("--robot", k->o.host, "the controller's address")->required();
+  ca->add_option("--arm", k->o.arm, "ur3, ur5, ur10, ur3e, ur5e, ur10e or ur16e");
+  ca->add_option("--poses", k->poses, "poses.json (lightpaint calibrate poses)")->required();
+  ca->add_option("--camera-source", k->source,
+                 "virtual:TRUTH.json, v4l2:/dev/videoN, gphoto2[:PORT] or command:CMD ({out})")
+      ->required();
+  ca->add_option("--out", k->out, "the run's folder (images, samples.json; resumed if there)");
+  ca->add_option("--display", k->o.display, "the display showing the board (default: poses.json's)");
+  ca->add_option("--rtde-port", k->o.rtde_port, "RTDE port")->check(port_number());
+  ca->add_option("--script-port", k->o.script_port, "secondary interface port")->check(port_number());
+  ca->add_option("--dashboard-port", k->o.dashboard_port, "dashboard port")->check(port_number());
+  ca->add_option("--floor-mm", k->floor_mm, "the table's height in the base frame, mm")
+      ->check(in_range(-2000, 2000));
+  ca->add_option("--speed", k->o.move.speed_rad_s, "joint speed of the moves, rad/s")
+      ->check(in_range(0.01, 1.5));
+  ca->add_option("--settle-s", k->o.settle_s, "the arm at rest this long before each photo")
+      ->check(in_range(0, 30));
+  ca->add_flag("--restart", k->o.restart, "start over instead of resuming the run in --out");
+  ca->add_flag("--json", k->json, "print the run's figures as JSON");
+  ca->callback([k, &run] { run = [k] { return run_capture_cmd(*k); }; });
 
   auto b = std::make_shared<HandEyeBenchArgs>();
   CLI::App* be = cal->add_subcommand(

@@ -74,6 +74,28 @@ json board_json(const Board& b) {
   return j;
 }
 
+// A board object (cols, rows, square_mm, origin_display_mm) of file `w`.
+Board board_from_json(const json& b, const std::string& w) {
+  Board board;
+  board.cols = integer(field(b, "cols", w + ": board"), w + ": board.cols");
+  board.rows = integer(field(b, "rows", w + ": board"), w + ": board.rows");
+  if (board.cols < 2 || board.rows < 2 || board.cols > 100 || board.rows > 100)
+    throw InputError(w + ": board.cols and board.rows must be 2 to 100 inner corners");
+  const double square_mm = number(field(b, "square_mm", w + ": board"), w + ": board.square_mm");
+  if (!(square_mm > 0)) throw InputError(w + ": board.square_mm must be positive");
+  if (square_mm < 1)
+    throw InputError(w + ": board.square_mm is " + std::to_string(square_mm) +
+                     ": that looks like metres; give the square's size in millimetres");
+  if (square_mm > 1000)
+    throw InputError(w + ": board.square_mm over a metre is not a chessboard square");
+  board.square_m = square_mm / 1000;
+  if (b.contains("origin_display_mm")) {
+    const auto o = numbers(b["origin_display_mm"], 2, w + ": board.origin_display_mm");
+    board.origin_display_m = Vec2d(o[0] / 1000, o[1] / 1000);
+  }
+  return board;
+}
+
 json optional_number(const std::optional<double>& v) {
   return v ? json(*v) : json(nullptr);
 }
@@ -169,23 +191,7 @@ SamplesFile read_samples(const fs::path& path) {
       throw InputError(w + ": " + e.what());
     }
   }
-  const json& b = field(j, "board", w);
-  f.board.cols = integer(field(b, "cols", w + ": board"), w + ": board.cols");
-  f.board.rows = integer(field(b, "rows", w + ": board"), w + ": board.rows");
-  if (f.board.cols < 2 || f.board.rows < 2 || f.board.cols > 100 || f.board.rows > 100)
-    throw InputError(w + ": board.cols and board.rows must be 2 to 100 inner corners");
-  const double square_mm = number(field(b, "square_mm", w + ": board"), w + ": board.square_mm");
-  if (!(square_mm > 0)) throw InputError(w + ": board.square_mm must be positive");
-  if (square_mm < 1)
-    throw InputError(w + ": board.square_mm is " + std::to_string(square_mm) +
-                     ": that looks like metres; give the square's size in millimetres");
-  if (square_mm > 1000)
-    throw InputError(w + ": board.square_mm over a metre is not a chessboard square");
-  f.board.square_m = square_mm / 1000;
-  if (b.contains("origin_display_mm")) {
-    const auto o = numbers(b["origin_display_mm"], 2, w + ": board.origin_display_mm");
-    f.board.origin_display_m = Vec2d(o[0] / 1000, o[1] / 1000);
-  }
+  f.board = board_from_json(field(j, "board", w), w);
   const json& ss = field(j, "samples", w);
   if (!ss.is_array() || ss.empty()) throw InputError(w + ": samples must be a non-empty array");
   const fs::path folder = path.parent_path();
@@ -324,6 +330,33 @@ HandEyeFile read_hand_eye_file(const fs::path& path) {
   return f;
 }
 
+StudioScene read_studio_truth(const fs::path& path) {
+  const json j = read_json(path, "studio truth file");
+  const std::string w = path.string();
+  const HandEyeFile cell = read_hand_eye_file(path);  // the same setup and transforms
+  StudioScene s;
+  s.setup = cell.setup;
+  s.camera = camera_from_json(field(j, "camera", w), w + ": camera");
+  s.board = board_from_json(field(j, "board", w), w);
+  if (j.contains("display")) {
+    const json& d = j["display"];
+    DisplaySpec spec;
+    spec.name = d.value("name", "");
+    spec.width_px = integer(field(d, "width_px", w + ": display"), w + ": display.width_px");
+    spec.height_px = integer(field(d, "height_px", w + ": display"), w + ": display.height_px");
+    spec.width_m = number(field(d, "width_mm", w + ": display"), w + ": display.width_mm") / 1000;
+    spec.height_m = number(field(d, "height_mm", w + ": display"), w + ": display.height_mm") / 1000;
+    s.display = spec;
+  }
+  const bool in_display = cell.in_display_frame && s.board.origin_display_m.has_value();
+  const Pose D = in_display ? s.board.T_display_board() : Pose::Identity();
+  s.T_ee_board_or_camera =
+      s.setup == Setup::display_on_robot ? Pose(cell.T_ee_mounted * D) : cell.T_ee_mounted;
+  s.T_base_fixed =
+      s.setup == Setup::camera_on_robot ? Pose(cell.T_base_fixed * D) : cell.T_base_fixed;
+  return s;
+}
+
 std::string studio_truth_to_json(const StudioScene& s) {
   const auto [mounted, fixed] = transform_names(s.setup);
   json j;
@@ -333,6 +366,12 @@ std::string studio_truth_to_json(const StudioScene& s) {
   j["frame"] = s.board.origin_display_m ? "display" : "board";
   j["camera"] = camera_json(s.camera);
   j["board"] = board_json(s.board);
+  if (s.display)
+    j["display"] = {{"name", s.display->name},
+                    {"width_px", s.display->width_px},
+                    {"height_px", s.display->height_px},
+                    {"width_mm", s.display->width_m * 1000},
+                    {"height_mm", s.display->height_m * 1000}};
   json poses = json::array();
   for (const Pose& T : s.T_base_ee_true) {
     const auto p = ur_from_pose(T);
@@ -395,13 +434,60 @@ std::string pattern_to_json(const Pattern& p, const DisplaySpec& d) {
   return j.dump(2);
 }
 
-std::string poses_to_json(Setup setup, const std::vector<Pose>& poses) {
+namespace {
+json ur_json(const Pose& T) {
+  const URPose p = ur_from_pose(T);
+  return std::vector<double>(p.begin(), p.end());
+}
+
+Pose ur_pose_field(const json& j, const std::string& where) {
+  const auto v = numbers(j, 6, where + " (UR x, y, z in metres, rx, ry, rz in radians)");
+  URPose p{};
+  for (std::size_t k = 0; k < 6; ++k) p[k] = v[k];
+  if (std::abs(p[0]) > 10 || std::abs(p[1]) > 10 || std::abs(p[2]) > 10)
+    throw InputError(where + ": a position over 10 m: the file's robot poses are in metres");
+  return pose_from_ur(p);
+}
+}  // namespace
+
+std::string poses_to_json(const PosesFile& f) {
   json list = json::array();
-  for (const Pose& T : poses) {
-    const URPose p = ur_from_pose(T);
-    list.push_back(std::vector<double>(p.begin(), p.end()));
+  for (const Pose& T : f.poses) list.push_back(ur_json(T));
+  json j = {{"setup", std::string(to_string(f.setup))}, {"robot_poses_m", list}};
+  if (f.T_base_fixed_guess) j["fixed_guess_m"] = ur_json(*f.T_base_fixed_guess);
+  if (f.T_ee_mounted_guess) j["mount_guess_m"] = ur_json(*f.T_ee_mounted_guess);
+  if (!f.display.empty()) j["display"] = f.display;
+  j["board"] = {{"cols", f.cols}, {"rows", f.rows}};
+  return j.dump(1) + "\n";
+}
+
+PosesFile read_poses_file(const fs::path& path) {
+  const json j = read_json(path, "poses file");
+  const std::string w = path.string();
+  PosesFile f;
+  const json& setup = field(j, "setup", w);
+  if (!setup.is_string()) throw InputError(w + ": setup must be a string");
+  try {
+    f.setup = parse_setup(setup.get<std::string>());
+  } catch (const InputError& e) {
+    throw InputError(w + ": " + e.what());
   }
-  return json{{"setup", std::string(to_string(setup))}, {"robot_poses_m", list}}.dump(1) + "\n";
+  const json& list = field(j, "robot_poses_m", w);
+  if (!list.is_array() || list.empty())
+    throw InputError(w + ": robot_poses_m must be a non-empty array of UR poses");
+  for (std::size_t i = 0; i < list.size(); ++i)
+    f.poses.push_back(ur_pose_field(list[i], w + ": robot_poses_m[" + std::to_string(i) + "]"));
+  if (j.contains("fixed_guess_m")) f.T_base_fixed_guess = ur_pose_field(j["fixed_guess_m"], w + ": fixed_guess_m");
+  if (j.contains("mount_guess_m")) f.T_ee_mounted_guess = ur_pose_field(j["mount_guess_m"], w + ": mount_guess_m");
+  if (j.contains("display")) {
+    if (!j["display"].is_string()) throw InputError(w + ": display must be a string");
+    f.display = j["display"].get<std::string>();
+  }
+  if (j.contains("board")) {
+    f.cols = integer(field(j["board"], "cols", w + ": board"), w + ": board.cols");
+    f.rows = integer(field(j["board"], "rows", w + ": board"), w + ": board.rows");
+  }
+  return f;
 }
 
 void write_studio_folder(const StudioScene& s, const std::filesystem::path& dir, bool corner_sets,

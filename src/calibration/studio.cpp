@@ -77,6 +77,11 @@ Pose robot_pose(Setup setup, const Pose& X, const Pose& Y, const Pose& B) {
   return setup == Setup::display_on_robot ? Pose(Y * B * X.inverse())
                                           : Pose(Y * B.inverse() * X.inverse());
 }
+// The board in the camera at robot pose A: B = Y^-1 A X (display on the robot) or
+// B = (A X)^-1 Y (camera on the robot), the inverse of robot_pose.
+Pose camera_board(Setup setup, const Pose& X, const Pose& Y, const Pose& A) {
+  return setup == Setup::display_on_robot ? Pose(Y.inverse() * A * X) : Pose((A * X).inverse() * Y);
+}
 }  // namespace
 
 std::vector<HandEyeSample> StudioScene::samples() const {
@@ -312,6 +317,19 @@ std::vector<Pose> suggest_calibration_poses(Setup setup, const CameraModel& came
                        " m; suggest poses farther away (--far) or use a wider lens");
   }
   return out;
+}
+
+Image studio_view_at(const StudioScene& cell, const Pose& T_base_ee, const RenderOptions& options,
+                     std::uint64_t noise_seed, Pose* T_camera_board) {
+  StudioScene one;
+  one.setup = cell.setup;
+  one.camera = cell.camera;
+  one.board = cell.board;
+  one.display = cell.display;
+  one.T_camera_board = {
+      camera_board(cell.setup, cell.T_ee_board_or_camera, cell.T_base_fixed, T_base_ee)};
+  if (T_camera_board) *T_camera_board = one.T_camera_board[0];
+  return render_studio_view(one, 0, options, noise_seed);
 }
 
 }  // namespace lightpaint

@@ -48,9 +48,19 @@ std::string pattern_text(const Pattern& pattern, const std::string& board_json);
 /// origin_display_mm, and the `board` object samples.json takes.
 std::string pattern_to_json(const Pattern& pattern, const DisplaySpec& display);
 
-/// poses.json text: the setup and the robot poses (UR [x, y, z, rx, ry, rz], metres, radians)
-/// under robot_poses_m.
-std::string poses_to_json(Setup setup, const std::vector<Pose>& poses);
+/// poses.json: the setup, the robot's flange poses (UR [x, y, z, rx, ry, rz], metres, radians,
+/// under robot_poses_m) and what `calibrate poses` was told, so `calibrate capture` can check
+/// each move against the cell: the rough fixed and mounted poses, the display and its board.
+struct PosesFile {
+  Setup setup = Setup::display_on_robot;
+  std::vector<Pose> poses;
+  std::optional<Pose> T_base_fixed_guess, T_ee_mounted_guess;  ///< as calibrate poses' flags
+  std::string display;  ///< the display showing the board (a preset name or WxH mm); may be empty
+  int cols = 9, rows = 6;
+};
+std::string poses_to_json(const PosesFile& poses);
+/// Reads poses.json; throws InputError naming the file and the field.
+PosesFile read_poses_file(const std::filesystem::path& path);
 
 /// One entry of samples.json: the robot pose and the image or the corners.
 struct SampleEntry {
@@ -99,6 +109,10 @@ std::string hand_eye_to_json(const HandEyeResult& result, const Board& board);
 
 /// The ground truth of a studio scene (truth.json).
 std::string studio_truth_to_json(const StudioScene& scene);
+/// The cell of a truth.json (setup, camera, board, display, the mounted and fixed transforms),
+/// as a scene without poses: what a virtual camera needs to photograph the board for any robot
+/// pose (studio_view_at). Throws InputError naming the file and the field.
+StudioScene read_studio_truth(const std::filesystem::path& path);
 
 /// Writes a studio scene to `folder` (made if missing) as a calibration run would leave it:
 /// samples.json with the robot poses and a photograph per pose (view01.png, ...; with

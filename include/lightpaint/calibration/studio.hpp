@@ -74,6 +74,13 @@ struct RenderOptions {
 Image render_studio_view(const StudioScene& scene, std::size_t i, const RenderOptions& options = {},
                          std::uint64_t noise_seed = 1);
 
+/// The photograph the cell's camera takes with the robot's flange at T_base_ee (the cell's
+/// setup, camera, board, display and transforms; its poses unused): what a virtual camera sees
+/// (calibrate capture's `virtual:` source). The board's pose in the camera goes to
+/// `T_camera_board` when given.
+Image studio_view_at(const StudioScene& cell, const Pose& T_base_ee, const RenderOptions& options = {},
+                     std::uint64_t noise_seed = 1, Pose* T_camera_board = nullptr);
+
 /// Robot poses for a calibration run from rough guesses of where the camera (or display) stands
 /// and how the display (or camera) is mounted: the board in view, well inside the image, turned
 /// about well-spread axes by 15-35 degrees, at distances spread over [near, far].
