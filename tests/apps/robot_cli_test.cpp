@@ -593,3 +593,154 @@ TEST(CliKinetic, each_kind_of_bad_input_is_a_clear_error_and_nothing_is_written)
   EXPECT_NE(r.err.find("plan --kinetic"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out + "2"));
 }
+
+namespace capture {
+
+// The cell of the rehearsal: a camera 1.5 m in front of a UR10e, 0.7 m up, looking at the arm
+// and 15 degrees down; the iPad on the flange 30 mm out, its screen facing away from the flange.
+const std::string kCamera = "1500,0,700,-1.0142,-1.0142,1.3217";
+const std::string kDisplay = "0,0,30,3.14159,0,0";
+// What the user measures roughly for calibrate poses.
+const std::string kRough = " --fixed 1480,20,690,-1.0,-1.0,1.3 --mount 0,0,40,3.14,0,0";
+
+// Rotation (degrees) and translation (mm) between two row-major 4x4 transforms.
+std::pair<double, double> pose_error(const nlohmann::json& a, const nlohmann::json& b) {
+  Eigen::Matrix4d A, B;
+  for (int i = 0; i < 16; ++i) A(i / 4, i % 4) = a[i].get<double>(), B(i / 4, i % 4) = b[i];
+  const Eigen::Matrix3d R = A.topLeftCorner<3, 3>().transpose() * B.topLeftCorner<3, 3>();
+  return {Eigen::AngleAxisd(R).angle() * 180 / 3.14159265358979323846,
+          (A.topRightCorner<3, 1>() - B.topRightCorner<3, 1>()).norm() * 1000};
+}
+
+// Runs lightpaint with `args` (no shell) and sends it SIGINT once `file` exists.
+int run_interrupted(const std::vector<std::string>& args, const fs::path& file) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<std::string> a = {LIGHTPAINT_BINARY};
+    a.insert(a.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& s : a) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stderr);
+    execv(LIGHTPAINT_BINARY, argv.data());
+    _exit(127);
+  }
+  for (int i = 0; i < 1200 && !fs::exists(file); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace capture
+
+TEST(CliCapture, from_nothing_to_handeye_in_three_commands_on_loopback_interrupted_and_resumed) {
+  using namespace capture;
+  const fs::path dir = temp_dir("capture");
+  const std::string st = (dir / "studio").string(), out = (dir / "run").string();
+  // The studio: where its camera stands and the display sits (truth.json), the camera's
+  // intrinsics (camera.json); its own poses are not used.
+  Result r = run("calibrate studio --setup display-on-robot --fixed " + kCamera + " --mount " +
+                 kDisplay + " --no-images --poses 3 --out " + st);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // 1. Poses the arm can hold, from rough guesses.
+  const std::string poses = (dir / "poses.json").string();
+  r = run("calibrate poses --camera " + st + "/camera.json" + kRough +
+          " --count 12 --near-mm 500 --far-mm 900 --arm ur10e --out " + poses + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["count"], 12);
+  // 2. The capture, interrupted after the fourth photograph (Ctrl-C), then resumed.
+  Simulator sim;
+  const std::vector<std::string> args = {"calibrate",       "capture",
+                                         "--robot",         "127.0.0.1",
+                                         "--rtde-port",     sim.port("rtde_port"),
+                                         "--script-port",   sim.port("script_port"),
+                                         "--dashboard-port", sim.port("dashboard_port"),
+                                         "--arm",           "ur10e",
+                                         "--speed",         "1.5",
+                                         "--settle-s",      "0.2",
+                                         "--poses",         poses,
+                                         "--camera-source", "virtual:" + st + "/truth.json",
+                                         "--out",           out};
+  EXPECT_NE(run_interrupted(args, dir / "run" / "view04.png"), 0);
+  const auto part = nlohmann::json::parse(slurp(dir / "run" / "samples.json"));
+  EXPECT_GE(part["samples"].size(), 4u);
+  EXPECT_LT(part["samples"].size(), 12u);
+  std::string cmd;
+  for (std::size_t i = 0; i < args.size(); ++i) cmd += (i ? " " : "") + args[i];
+  r = run(cmd + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto c = nlohmann::json::parse(r.out);
+  EXPECT_EQ(c["captured"], 12) << r.out;
+  EXPECT_GE(c["resumed"].get<int>(), 4);
+  EXPECT_TRUE(c["skipped"].empty()) << r.out;
+  // 3. The calibration: the studio's truth within the calibration bench's errors at 0.3 px
+  // (medians at n = 20: 0.034 deg / 0.15 mm for the mount; a few times that at n = 12).
+  r = run("calibrate hand-eye --samples " + out + "/samples.json --camera " + st +
+          "/camera.json --out " + out + "/handeye.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto he = nlohmann::json::parse(slurp(dir / "run" / "handeye.json"));
+  const auto truth = nlohmann::json::parse(slurp(dir / "studio" / "truth.json"));
+  for (const char* key : {"T_ee_display", "T_base_camera"}) {
+    const auto [deg, mm] = pose_error(he[key], truth[key]);
+    EXPECT_LT(deg, 0.1) << key;
+    EXPECT_LT(mm, 0.6) << key;
+  }
+  // A run in the same folder of other poses is refused, and so is a poses file in millimetres.
+  const std::string other = (dir / "other.json").string();
+  r = run("calibrate poses --camera " + st + "/camera.json" + kRough + " --count 5 --out " + other);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("calibrate capture" + sim.where() + " --poses " + other + " --camera-source virtual:" +
+          st + "/truth.json --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("holds a run of other poses"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+TEST(CliCapture, each_kind_of_bad_input_is_a_clear_error) {
+  using namespace capture;
+  const fs::path dir = temp_dir("capture-bad");
+  const std::string st = (dir / "studio").string();
+  Result r = run("calibrate studio --fixed " + kCamera + " --mount " + kDisplay +
+                 " --no-images --poses 3 --out " + st);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string poses = (dir / "poses.json").string();
+  r = run("calibrate poses --camera " + st + "/camera.json" + kRough + " --count 4 --out " + poses);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ofstream(dir / "mm.json") << R"({"setup":"display-on-robot","robot_poses_m":[[600,0,500,0,0,0]]})";
+  std::ofstream(dir / "broken.json") << "{";
+  const std::string base = "calibrate capture --robot 127.0.0.1 --rtde-port 1 --out " +
+                           (dir / "run").string();
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {base + " --poses " + poses + " --camera-source webcam", "unknown camera source"},
+      {base + " --poses " + poses + " --camera-source virtual:/no/truth.json", "truth.json"},
+      {base + " --poses " + poses + " --camera-source v4l2:/dev/video99", "cannot open the camera"},
+      {base + " --poses " + poses + " --camera-source gphoto2:usb:999,999", "gphoto2"},
+      {base + " --poses " + poses + " --camera-source command:true", "{out}"},
+      {base + " --poses /no/poses.json --camera-source virtual:" + st + "/truth.json",
+       "no/poses.json"},
+      {base + " --poses " + (dir / "mm.json").string() + " --camera-source virtual:" + st +
+           "/truth.json",
+       "metres"},
+      {base + " --poses " + (dir / "broken.json").string() + " --camera-source virtual:" + st +
+           "/truth.json",
+       "not valid JSON"},
+      {"calibrate capture --robot 127.0.0.1 --rtde-port 70000 --poses " + poses +
+           " --camera-source virtual:" + st + "/truth.json",
+       "--rtde-port"},
+  };
+  for (const Case& c : cases) {
+    r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+  }
+  // No robot there: a clear error, not a hang.
+  r = run(base + " --poses " + poses + " --camera-source virtual:" + st + "/truth.json");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("127.0.0.1"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
