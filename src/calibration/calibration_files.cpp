@@ -278,6 +278,60 @@ std::vector<HandEyeSample> load_hand_eye_samples(
   return out;
 }
 
+RosTransform ros_transform(const Pose& T) {
+  RosTransform out;
+  out.translation_m = T.translation();
+  Eigen::Quaterniond q(T.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;
+  out.quaternion_xyzw = q.coeffs();  // Eigen stores x, y, z, w
+  const Vec3d ypr = T.linear().eulerAngles(2, 1, 0);
+  out.rpy = Vec3d(ypr[2], ypr[1], ypr[0]);
+  return out;
+}
+
+std::pair<std::pair<std::string, std::string>, std::pair<std::string, std::string>> ros_frames(
+    Setup setup) {
+  if (setup == Setup::display_on_robot)
+    return {{"tool0", "display"}, {"base", "camera_optical_frame"}};
+  return {{"tool0", "camera_optical_frame"}, {"base", "display"}};
+}
+
+std::string static_transform_publisher(const Pose& T, const std::string& parent,
+                                       const std::string& child) {
+  const RosTransform r = ros_transform(T);
+  const Vec3d& t = r.translation_m;
+  const Eigen::Vector4d& q = r.quaternion_xyzw;
+  return format_text(
+      "ros2 run tf2_ros static_transform_publisher --x %.6f --y %.6f --z %.6f --qx %.9f "
+      "--qy %.9f --qz %.9f --qw %.9f --frame-id %s --child-frame-id %s",
+      t.x(), t.y(), t.z(), q[0], q[1], q[2], q[3], parent.c_str(), child.c_str());
+}
+
+std::string urdf_joint(const Pose& T, const std::string& parent, const std::string& child) {
+  const RosTransform r = ros_transform(T);
+  const Vec3d& t = r.translation_m;
+  return format_text(
+      "<joint name=\"%s_to_%s\" type=\"fixed\">\n  <parent link=\"%s\"/>\n  <child "
+      "link=\"%s\"/>\n  <origin xyz=\"%.6f %.6f %.6f\" rpy=\"%.9f %.9f %.9f\"/>\n</joint>",
+      parent.c_str(), child.c_str(), parent.c_str(), child.c_str(), t.x(), t.y(), t.z(), r.rpy.x(),
+      r.rpy.y(), r.rpy.z());
+}
+
+namespace {
+json ros_json(const Pose& T, const std::pair<std::string, std::string>& frames) {
+  const RosTransform r = ros_transform(T);
+  return {{"parent", frames.first},
+          {"child", frames.second},
+          {"translation_m", {r.translation_m.x(), r.translation_m.y(), r.translation_m.z()}},
+          {"quaternion_xyzw",
+           {r.quaternion_xyzw[0], r.quaternion_xyzw[1], r.quaternion_xyzw[2], r.quaternion_xyzw[3]}},
+          {"rpy", {r.rpy.x(), r.rpy.y(), r.rpy.z()}},
+          {"static_transform_publisher", static_transform_publisher(T, frames.first, frames.second)},
+          {"urdf_joint", urdf_joint(T, frames.first, frames.second)}};
+}
+}  // namespace
+
 std::string hand_eye_to_json(const HandEyeResult& r, const Board& board) {
   const auto [mounted, fixed] = transform_names(r.setup);
   json j;
@@ -306,6 +360,9 @@ std::string hand_eye_to_json(const HandEyeResult& r, const Board& board) {
   j["samples"] = samples;
   j["rejected"] = rejected;
   j["warnings"] = r.warnings;
+  const auto [mounted_frames, fixed_frames] = ros_frames(r.setup);
+  j["ros"] = {{mounted, ros_json(r.T_ee_mounted, mounted_frames)},
+              {fixed, ros_json(r.T_base_fixed, fixed_frames)}};
   return j.dump(2) + "\n";
 }
 
@@ -549,6 +606,15 @@ std::string hand_eye_text(const HandEyeResult& r, Setup setup, const std::string
   };
   show(mounted, r.T_ee_mounted, 0);
   show(fixed, r.T_base_fixed, 1);
+  const auto [mf, ff] = ros_frames(setup);
+  for (const auto& [T, frames] : {std::pair{r.T_ee_mounted, mf}, std::pair{r.T_base_fixed, ff}}) {
+    const RosTransform ros = ros_transform(T);
+    s += format_text("%s -> %s: xyz %.6f %.6f %.6f m, quaternion xyzw %.9f %.9f %.9f %.9f\n  %s\n",
+                     frames.first.c_str(), frames.second.c_str(), ros.translation_m.x(),
+                     ros.translation_m.y(), ros.translation_m.z(), ros.quaternion_xyzw[0],
+                     ros.quaternion_xyzw[1], ros.quaternion_xyzw[2], ros.quaternion_xyzw[3],
+                     static_transform_publisher(T, frames.first, frames.second).c_str());
+  }
   for (const auto& e : r.samples)
     if (!e.used) s += format_text("  rejected %s: %s\n", e.name.c_str(), e.reason.c_str());
   for (const auto& w : r.warnings) s += format_text("warning: %s\n", w.c_str());

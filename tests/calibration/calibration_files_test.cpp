@@ -230,3 +230,44 @@ TEST(HandEyeFile, has_the_documented_keys) {
 
 }  // namespace
 }  // namespace lightpaint
+
+namespace lightpaint {
+namespace {
+
+TEST(RosTransform, quaternion_and_urdf_rpy_give_back_the_transform) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.1, 3.1);
+  for (int i = 0; i < 200; ++i) {
+    Pose T = Pose::Identity();
+    T.linear() = rotation_from_vector(Vec3d(u(rng), u(rng), u(rng)) * 0.55);
+    T.translation() = Vec3d(u(rng), u(rng), u(rng));
+    const RosTransform r = ros_transform(T);
+    EXPECT_GE(r.quaternion_xyzw[3], 0);
+    const Eigen::Quaterniond q(r.quaternion_xyzw[3], r.quaternion_xyzw[0], r.quaternion_xyzw[1],
+                               r.quaternion_xyzw[2]);
+    EXPECT_NEAR(q.norm(), 1, 1e-12);
+    EXPECT_LT((q.toRotationMatrix() - T.linear()).norm(), 1e-9);
+    // URDF: fixed axes x, then y, then z.
+    const Mat3d R = (Eigen::AngleAxisd(r.rpy.z(), Vec3d::UnitZ()) *
+                     Eigen::AngleAxisd(r.rpy.y(), Vec3d::UnitY()) *
+                     Eigen::AngleAxisd(r.rpy.x(), Vec3d::UnitX()))
+                        .toRotationMatrix();
+    EXPECT_LT((R - T.linear()).norm(), 1e-9);
+    EXPECT_LT((r.translation_m - T.translation()).norm(), 1e-15);
+  }
+  // A turn of 90 degrees about z, 1 m along x: the numbers a ROS user would type.
+  Pose T = Pose::Identity();
+  T.linear() = rotation_from_vector(Vec3d(0, 0, 1.5707963267948966));
+  T.translation() = Vec3d(1, 0, 0);
+  EXPECT_EQ(static_transform_publisher(T, "base", "camera_optical_frame"),
+            "ros2 run tf2_ros static_transform_publisher --x 1.000000 --y 0.000000 --z 0.000000 "
+            "--qx 0.000000000 --qy 0.000000000 --qz 0.707106781 --qw 0.707106781 --frame-id base "
+            "--child-frame-id camera_optical_frame");
+  const std::string joint = urdf_joint(T, "tool0", "display");
+  EXPECT_NE(joint.find("<parent link=\"tool0\"/>"), std::string::npos) << joint;
+  EXPECT_NE(joint.find("xyz=\"1.000000 0.000000 0.000000\""), std::string::npos) << joint;
+  EXPECT_NE(joint.find(" 1.570796327\"/>"), std::string::npos) << joint;  // the yaw
+}
+
+}  // namespace
+}  // namespace lightpaint

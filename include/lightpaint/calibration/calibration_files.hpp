@@ -104,7 +104,29 @@ HandEyeFile read_hand_eye_file(const std::filesystem::path& path);
 /// transforms (mm, rotation vector) with their uncertainty, rejected samples, warnings.
 std::string hand_eye_text(const HandEyeResult& result, Setup setup, const std::string& method);
 
-/// handeye.json text (docs/calibration-files.md).
+/// A transform as ROS and MoveIt take it: translation (metres) and unit quaternion (x, y, z, w;
+/// w >= 0), and URDF's fixed-axis roll, pitch, yaw (R = Rz(yaw) Ry(pitch) Rx(roll)).
+struct RosTransform {
+  Vec3d translation_m = Vec3d::Zero();
+  Eigen::Vector4d quaternion_xyzw{0, 0, 0, 1};
+  Vec3d rpy = Vec3d::Zero();
+};
+RosTransform ros_transform(const Pose& T);
+/// The ROS frame names of a setup's transforms: (parent, child) of the mounted one (tool0 to
+/// display, or tool0 to camera_optical_frame) and of the fixed one (base to camera_optical_frame,
+/// or base to display). UR's ROS driver names the flange tool0 and the controller's base base.
+std::pair<std::pair<std::string, std::string>, std::pair<std::string, std::string>> ros_frames(
+    Setup setup);
+/// `ros2 run tf2_ros static_transform_publisher ...` (ROS 2's named arguments) for T from
+/// `parent` to `child`.
+std::string static_transform_publisher(const Pose& T, const std::string& parent,
+                                       const std::string& child);
+/// A URDF fixed <joint> from `parent` to `child` at T.
+std::string urdf_joint(const Pose& T, const std::string& parent, const std::string& child);
+
+/// handeye.json text (docs/calibration-files.md), with each transform also as ROS takes it
+/// ("ros": translation_m, quaternion_xyzw, rpy, parent, child, static_transform_publisher,
+/// urdf_joint).
 std::string hand_eye_to_json(const HandEyeResult& result, const Board& board);
 
 /// The ground truth of a studio scene (truth.json).
