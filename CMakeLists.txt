@@ -135,6 +135,7 @@ endif()
 # Ceres' templates are kept to one translation unit (hand_eye_ceres.cpp).
 add_library(lightpaint_calibration
   src/calibration/calibration_files.cpp
+  src/calibration/camera_formats.cpp
   src/calibration/camera_calibration.cpp
   src/calibration/camera_model.cpp
   src/calibration/chessboard.cpp

@@ -62,8 +62,8 @@ endif()
 lightpaint_test(calibration_tests
   SOURCES calibration/hand_eye_test.cpp calibration/camera_calibration_test.cpp
           calibration/chessboard_test.cpp calibration/calibration_files_test.cpp
-          calibration/hand_eye_benchmark_test.cpp
-  LIBS lightpaint_calibration lightpaint_io nlohmann_json::nlohmann_json)
+          calibration/hand_eye_benchmark_test.cpp calibration/camera_formats_test.cpp
+  LIBS lightpaint_calibration lightpaint_io nlohmann_json::nlohmann_json opencv_core)
 
 lightpaint_test(render_tests
   SOURCES render/frame_test.cpp render/exposure_test.cpp render/triangle_tree_test.cpp

@@ -6,6 +6,7 @@
 #include "cli.hpp"
 #include "lightpaint/calibration/calibration_files.hpp"
 #include "lightpaint/calibration/camera_calibration.hpp"
+#include "lightpaint/calibration/camera_formats.hpp"
 #include "lightpaint/calibration/hand_eye.hpp"
 #include "lightpaint/calibration/hand_eye_benchmark.hpp"
 #include "lightpaint/calibration/studio.hpp"
@@ -53,6 +54,7 @@ struct CameraArgs {
 };
 
 int run_camera(const CameraArgs& a) {
+  const CameraFileFormat format = camera_format_for(a.out);  // before the work, not after
   Board board;
   board.cols = a.cols;
   board.rows = a.rows;
@@ -64,14 +66,38 @@ int run_camera(const CameraArgs& a) {
       calibrate_camera_from_images({a.images.begin(), a.images.end()}, board, o,
                                    [&](std::size_t done, std::size_t) { bar.update(done); });
   const std::string text = camera_to_json(cal, board);
-  write_text_file(a.out, text);
+  write_text_file(a.out, format == CameraFileFormat::lightpaint_json
+                             ? text
+                             : camera_file_text(cal.camera, format, a.out, "camera"));
   if (a.json) {
     json j = json::parse(text);
     j["camera_file"] = a.out;
+    j["format"] = std::string(to_string(format));
     return print_json(j);
   }
   std::fputs(camera_calibration_text(cal).c_str(), stdout);
   std::printf("wrote %s\n", a.out.c_str());
+  return 0;
+}
+
+// --- camera-file ---------------------------------------------------------------------------------
+
+struct CameraFileArgs {
+  std::string in, out, name = "camera";
+  bool json = false;
+};
+
+int run_camera_file(const CameraFileArgs& a) {
+  const CameraFileFormat format = camera_format_for(a.out);
+  const CameraModel camera = read_camera_any(a.in);
+  write_text_file(a.out, camera_file_text(camera, format, a.out, a.name));
+  if (a.json)
+    return print_json({{"in", a.in},
+                       {"out", a.out},
+                       {"format", std::string(to_string(format))},
+                       {"camera", camera_model_json(camera)}});
+  std::printf("wrote %s (%s) from %s\n", a.out.c_str(), std::string(to_string(format)).c_str(),
+              a.in.c_str());
   return 0;
 }
 
@@ -85,7 +111,7 @@ struct HandEyeArgs {
 
 int run_hand_eye(const HandEyeArgs& a) {
   const SamplesFile file = read_samples(a.samples);
-  const CameraModel camera = read_camera_file(a.camera);
+  const CameraModel camera = read_camera_any(a.camera);
   Setup setup = file.setup;
   if (!a.setup.empty()) {
     setup = parse_setup(a.setup);
@@ -177,7 +203,7 @@ Pose parse_pose_mm_checked(const std::string& text, const std::string& flag) {
 }
 
 int run_poses(const PosesArgs& a) {
-  const CameraModel camera = read_camera_file(a.camera);
+  const CameraModel camera = read_camera_any(a.camera);
   const Setup setup = parse_setup(a.setup);
   const Board board = make_pattern(display_preset(a.display), a.cols, a.rows).board;
   const Pose fixed = parse_pose_mm_checked(a.fixed, "--fixed");
@@ -314,10 +340,22 @@ void add_calibrate(CLI::App& app, Action& run) {
   cam->add_option("--cols", c->cols, "inner corners along a row")->check(in_range(2, 100));
   cam->add_option("--rows", c->rows, "inner corners across rows")->check(in_range(2, 100));
   cam->add_option("--square-mm", c->square_mm, "the square's size, mm")->check(in_range(1, 1000));
-  cam->add_option("--out", c->out, "camera file to write");
+  cam->add_option("--out", c->out,
+                  "camera file to write: .json, .yml/.yaml/.xml (OpenCV), camera_info.yaml (ROS)");
   cam->add_flag("--estimate-k3", c->estimate_k3, "also estimate the sixth-order radial term");
   cam->add_flag("--json", c->json, "print the result as JSON");
   cam->callback([c, &run] { run = [c] { return run_camera(*c); }; });
+
+  auto f = std::make_shared<CameraFileArgs>();
+  CLI::App* cf = cal->add_subcommand(
+      "camera-file", "Convert a camera file: lightpaint JSON, OpenCV YAML/XML, ROS camera_info");
+  cf->add_option("IN", f->in, "camera file to read (any of the three)")->required();
+  cf->add_option("--out", f->out,
+                 "file to write: .json, .yml/.yaml/.xml (OpenCV), camera_info.yaml (ROS)")
+      ->required();
+  cf->add_option("--name", f->name, "the camera's name in a ROS file");
+  cf->add_flag("--json", f->json, "print what was written as JSON");
+  cf->callback([f, &run] { run = [f] { return run_camera_file(*f); }; });
 
   auto h = std::make_shared<HandEyeArgs>();
   CLI::App* he = cal->add_subcommand("hand-eye", "Where the display (or camera) sits on the robot");

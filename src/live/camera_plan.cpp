@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "lightpaint/calibration/calibration_files.hpp"
+#include "lightpaint/calibration/camera_formats.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/parse.hpp"
 
@@ -25,7 +26,7 @@ CameraRequest read_camera_flags(const CameraFlags& a) {
   if (!a.lens.empty() && !a.image_size.empty())
     throw InputError("--image-size: the image size comes from " + a.lens +
                      " (its intrinsics are for that size); leave --image-size out");
-  if (!a.lens.empty()) r.camera = read_camera_file(a.lens);
+  if (!a.lens.empty()) r.camera = read_camera_any(a.lens);
   if (!a.image_size.empty()) std::tie(r.width, r.height) = parse_image_size(a.image_size);
   return r;
 }

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "lightpaint/calibration/calibration_files.hpp"
+#include "lightpaint/calibration/camera_formats.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/parse.hpp"
 #include "lightpaint/core/text.hpp"
@@ -51,7 +52,7 @@ Pose default_camera_mount() {
 
 CameraModel kinetic_lens(const std::string& camera_file, const std::string& image_size,
                          double focal_mm) {
-  if (!camera_file.empty()) return read_camera_file(camera_file);
+  if (!camera_file.empty()) return read_camera_any(camera_file);
   const auto [w, h] = parse_image_size(image_size);
   const PinholeCamera p = full_frame_camera(w, h, focal_mm);  // checks the size and the lens
   return ideal_camera(p.width, p.height, p.fx);
