@@ -95,6 +95,7 @@ add_library(lightpaint_io
   src/io/atomic_file.cpp
   src/io/image_io.cpp
   src/io/model.cpp
+  src/io/scene_export.cpp
   src/io/simple_readers.cpp
 )
 target_link_libraries(lightpaint_io PUBLIC lightpaint_core nlohmann_json::nlohmann_json
@@ -114,11 +115,12 @@ add_library(lightpaint_planning
   src/planning/backbone.cpp
   src/planning/cgal_skeleton.cpp
   src/planning/deterministic_heap.cpp
+  src/planning/plan_export.cpp
   src/planning/plan_image.cpp
   src/planning/plan_file.cpp
   src/planning/planner.cpp
 )
-target_link_libraries(lightpaint_planning PUBLIC lightpaint_core lightpaint_slicing
+target_link_libraries(lightpaint_planning PUBLIC lightpaint_core lightpaint_slicing lightpaint_io
   nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:lightpaint_flags> CGAL::CGAL CGAL::Eigen3_support
   opencv_core opencv_imgproc)  # OpenCV: the plan's picture (plan_image.hpp)

@@ -36,7 +36,7 @@ lightpaint_test(slicing_tests
   LIBS lightpaint_slicing lightpaint_io)
 
 lightpaint_test(io_tests
-  SOURCES io/model_test.cpp io/colours_test.cpp io/bad_input_test.cpp io/atomic_file_test.cpp
+  SOURCES io/model_test.cpp io/colours_test.cpp io/scene_export_test.cpp io/bad_input_test.cpp io/atomic_file_test.cpp
   LIBS lightpaint_io lightpaint_slicing assimp::assimp)
 lightpaint_test(video_tests SOURCES io/video_test.cpp LIBS lightpaint_video avformat avcodec swscale avutil)
 
@@ -48,8 +48,8 @@ lightpaint_test(cgal_oracle_tests
 
 lightpaint_test(planning_tests
   SOURCES planning/geometry_test.cpp planning/planner_test.cpp planning/plan_stages_test.cpp
-          planning/plan_image_test.cpp
-  LIBS lightpaint_planning lightpaint_io nlohmann_json::nlohmann_json)
+          planning/plan_image_test.cpp planning/plan_export_test.cpp
+  LIBS lightpaint_planning lightpaint_io nlohmann_json::nlohmann_json assimp::assimp)
 # The planner's stages are tested one by one through their private header.
 target_include_directories(planning_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 

@@ -242,8 +242,7 @@ int run_poses(const PosesArgs& a) {
     }
     if (kept.size() < std::size_t(a.count))
       throw InputError(format_text("the %s can hold only %zu of %d suggested poses: %s",
-                                   a.arm.c_str(), kept.size(), 3 * a.count,
-                                   first_problem.c_str()));
+                                   a.arm.c_str(), kept.size(), 3 * a.count, first_problem.c_str()));
     f.poses = std::move(kept);
   }
   const auto& poses = f.poses;
@@ -254,12 +253,12 @@ int run_poses(const PosesArgs& a) {
                        {"count", poses.size()},
                        {"left_out", left_out},
                        {"robot_poses_m", json::parse(text)["robot_poses_m"]}});
-  std::printf("wrote %zu robot poses to %s (UR [x, y, z, rx, ry, rz], metres and radians)%s\n",
-              poses.size(), a.out.c_str(),
-              a.arm.empty() ? ""
-                            : format_text("; %zu left out that the %s cannot hold", left_out,
-                                          a.arm.c_str())
-                                  .c_str());
+  std::printf(
+      "wrote %zu robot poses to %s (UR [x, y, z, rx, ry, rz], metres and radians)%s\n",
+      poses.size(), a.out.c_str(),
+      a.arm.empty()
+          ? ""
+          : format_text("; %zu left out that the %s cannot hold", left_out, a.arm.c_str()).c_str());
   return 0;
 }
 
@@ -288,10 +287,11 @@ int run_capture_cmd(CaptureArgs a) {
   const CaptureResult r = run_capture(a.o, *camera);
   bar.reset();
   if (a.json) return print_json(capture_json(r));
-  std::printf("%zu of %zu poses captured (%zu taken by an earlier run), %zu skipped, in %.0f s: "
-              "wrote %s\nnext: lightpaint calibrate hand-eye --samples %s --camera CAMERA.json\n",
-              r.captured, r.poses, r.resumed, r.skipped.size(), r.seconds, r.samples.c_str(),
-              r.samples.c_str());
+  std::printf(
+      "%zu of %zu poses captured (%zu taken by an earlier run), %zu skipped, in %.0f s: "
+      "wrote %s\nnext: lightpaint calibrate hand-eye --samples %s --camera CAMERA.json\n",
+      r.captured, r.poses, r.resumed, r.skipped.size(), r.seconds, r.samples.c_str(),
+      r.samples.c_str());
   return 0;
 }
 
@@ -447,9 +447,11 @@ void add_calibrate(CLI::App& app, Action& run) {
                  "virtual:TRUTH.json, v4l2:/dev/videoN, gphoto2[:PORT] or command:CMD ({out})")
       ->required();
   ca->add_option("--out", k->out, "the run's folder (images, samples.json; resumed if there)");
-  ca->add_option("--display", k->o.display, "the display showing the board (default: poses.json's)");
+  ca->add_option("--display", k->o.display,
+                 "the display showing the board (default: poses.json's)");
   ca->add_option("--rtde-port", k->o.rtde_port, "RTDE port")->check(port_number());
-  ca->add_option("--script-port", k->o.script_port, "secondary interface port")->check(port_number());
+  ca->add_option("--script-port", k->o.script_port, "secondary interface port")
+      ->check(port_number());
   ca->add_option("--dashboard-port", k->o.dashboard_port, "dashboard port")->check(port_number());
   ca->add_option("--floor-mm", k->floor_mm, "the table's height in the base frame, mm")
       ->check(in_range(-2000, 2000));

@@ -14,6 +14,7 @@
 #include "lightpaint/live/camera_plan.hpp"
 #include "lightpaint/live/photo.hpp"
 #include "lightpaint/live/rig.hpp"
+#include "lightpaint/planning/plan_export.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/planning/plan_image.hpp"
 #include "lightpaint/planning/planner.hpp"
@@ -25,6 +26,7 @@ namespace {
 struct PlanArgs {
   PlanOptions o;  ///< the flags that are the options as they are (fps, exposure, degree, angles)
   std::string model, display = "ipad-pro-12.9", covariance = "surface", out = "plan.json", image;
+  std::string export_file;
   std::string position = "600,0,300", up = "z", heading = "auto";
   std::string robot, mount;  // place the model for this arm and mount (optional)
   CameraFlags camera;        // the camera the plan is for (optional)
@@ -67,6 +69,7 @@ int run_plan(const PlanArgs& a) {
     throw InputError("--robot chooses the heading for the arm: leave --heading out");
   const URArm* arm = a.robot.empty() ? nullptr : &ur_arm(a.robot);
   const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
+  if (!a.export_file.empty()) check_export_path(a.export_file);  // before the work, not after
   const LoadedModel loaded = load_model(a.model);
   const std::optional<CameraRequest> camera = camera_request(a.camera, arm != nullptr);
   StageProgress bars;
@@ -90,15 +93,19 @@ int run_plan(const PlanArgs& a) {
   write_text_file(a.out, plan_to_json(plan, std::filesystem::absolute(a.model).string()));
   if (!a.image.empty())
     write_image(a.image, render_plan(plan, scaled_model(loaded.mesh, plan.scale), 1200, 900));
+  if (!a.export_file.empty()) write_scene(a.export_file, plan_export_scene(plan, loaded.mesh));
   if (a.json) {
     nlohmann::json j = plan_summary_json(plan);
     j["model"] = a.model;
     j["plan"] = a.out;
+    j["export"] = a.export_file.empty() ? nlohmann::json() : nlohmann::json(a.export_file);
     j["placement"] = placement;
     return print_json(j);
   }
   std::cout << plan_summary_text(plan) << "wrote " << a.out
-            << (a.image.empty() ? "" : " and " + a.image) << " in " << plan.seconds << " s\n";
+            << (a.image.empty() ? "" : " and " + a.image)
+            << (a.export_file.empty() ? "" : " and " + a.export_file) << " in " << plan.seconds
+            << " s\n";
   return 0;
 }
 
@@ -167,6 +174,9 @@ void add_plan(CLI::App& app, Action& run) {
       ->check(in_range(1, 89));
   cmd->add_option("--out", a->out, "plan file to write");
   cmd->add_option("--image", a->image, "also draw the plan to this PNG");
+  cmd->add_option("--export", a->export_file,
+                  "also the plan as geometry in the base frame: .glb, .ply or .obj (model, path, "
+                  "displays, skeleton, backbone)");
   cmd->add_flag("--json", a->json, "print the plan's figures as JSON");
   cmd->callback([a, position, &run] {
     a->position_given = position->count() > 0;

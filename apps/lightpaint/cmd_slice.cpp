@@ -6,6 +6,8 @@
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/io/scene_export.hpp"
+#include "lightpaint/planning/plan_export.hpp"
 #include "lightpaint/slicing/slicer.hpp"
 #include "lightpaint/slicing/texture.hpp"
 
@@ -20,7 +22,7 @@ struct SliceArgs {
   int octree_level = -1;
   bool json = false;
   bool colors = false;
-  std::string svg;
+  std::string svg, export_file;
 };
 
 int run_slice(const SliceArgs& args) {
@@ -30,6 +32,7 @@ int run_slice(const SliceArgs& args) {
   options.octree_level = args.octree_level;
   if (args.octree_level >= 0 && options.method != SliceMethod::octree)
     throw InputError("--octree-level goes with --method octree");
+  if (!args.export_file.empty()) check_export_path(args.export_file);
   const LoadedModel loaded = load_model(args.model);
   if (args.colors && !loaded.mesh.has_colors())
     throw InputError("--colors needs a model with colours: '" + args.model +
@@ -43,6 +46,11 @@ int run_slice(const SliceArgs& args) {
   const double slice_ms = ms_since(t0);
 
   if (!args.svg.empty()) write_text_file(args.svg, contour_svg(contour, plane));
+  if (!args.export_file.empty()) {
+    if (contour.size() == 0)
+      throw InputError("--export: the plane misses the model; there is no contour to write");
+    write_scene(args.export_file, contour_export_scene(contour));
+  }
 
   if (args.json) {
     nlohmann::json j = slice_json(slicer, loaded.mesh, plane, contour, args.colors);
@@ -56,6 +64,7 @@ int run_slice(const SliceArgs& args) {
   if (slicer.octree_level() >= 0) std::cout << " (level " << slicer.octree_level() << ")";
   std::cout << ": build " << build_ms << " ms, slice " << slice_ms << " ms\n";
   if (!args.svg.empty()) std::cout << "wrote " << args.svg << "\n";
+  if (!args.export_file.empty()) std::cout << "wrote " << args.export_file << "\n";
   return 0;
 }
 
@@ -75,6 +84,8 @@ void add_slice(CLI::App& app, Action& run) {
   cmd->add_flag("--colors", args->colors,
                 "with --json on a model with colours: the sRGB colour at each segment's middle");
   cmd->add_option("--svg", args->svg, "write the contour, drawn in the plane, to this SVG file");
+  cmd->add_option("--export", args->export_file,
+                  "write the contour's polylines as lines (edges) to .ply, .obj or .glb");
   cmd->callback([args, &run] { run = [args] { return run_slice(*args); }; });
 }
 

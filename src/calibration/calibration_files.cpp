@@ -321,14 +321,15 @@ std::string urdf_joint(const Pose& T, const std::string& parent, const std::stri
 namespace {
 json ros_json(const Pose& T, const std::pair<std::string, std::string>& frames) {
   const RosTransform r = ros_transform(T);
-  return {{"parent", frames.first},
-          {"child", frames.second},
-          {"translation_m", {r.translation_m.x(), r.translation_m.y(), r.translation_m.z()}},
-          {"quaternion_xyzw",
-           {r.quaternion_xyzw[0], r.quaternion_xyzw[1], r.quaternion_xyzw[2], r.quaternion_xyzw[3]}},
-          {"rpy", {r.rpy.x(), r.rpy.y(), r.rpy.z()}},
-          {"static_transform_publisher", static_transform_publisher(T, frames.first, frames.second)},
-          {"urdf_joint", urdf_joint(T, frames.first, frames.second)}};
+  return {
+      {"parent", frames.first},
+      {"child", frames.second},
+      {"translation_m", {r.translation_m.x(), r.translation_m.y(), r.translation_m.z()}},
+      {"quaternion_xyzw",
+       {r.quaternion_xyzw[0], r.quaternion_xyzw[1], r.quaternion_xyzw[2], r.quaternion_xyzw[3]}},
+      {"rpy", {r.rpy.x(), r.rpy.y(), r.rpy.z()}},
+      {"static_transform_publisher", static_transform_publisher(T, frames.first, frames.second)},
+      {"urdf_joint", urdf_joint(T, frames.first, frames.second)}};
 }
 }  // namespace
 
@@ -402,7 +403,8 @@ StudioScene read_studio_truth(const fs::path& path) {
     spec.width_px = integer(field(d, "width_px", w + ": display"), w + ": display.width_px");
     spec.height_px = integer(field(d, "height_px", w + ": display"), w + ": display.height_px");
     spec.width_m = number(field(d, "width_mm", w + ": display"), w + ": display.width_mm") / 1000;
-    spec.height_m = number(field(d, "height_mm", w + ": display"), w + ": display.height_mm") / 1000;
+    spec.height_m =
+        number(field(d, "height_mm", w + ": display"), w + ": display.height_mm") / 1000;
     s.display = spec;
   }
   const bool in_display = cell.in_display_frame && s.board.origin_display_m.has_value();
@@ -534,8 +536,10 @@ PosesFile read_poses_file(const fs::path& path) {
     throw InputError(w + ": robot_poses_m must be a non-empty array of UR poses");
   for (std::size_t i = 0; i < list.size(); ++i)
     f.poses.push_back(ur_pose_field(list[i], w + ": robot_poses_m[" + std::to_string(i) + "]"));
-  if (j.contains("fixed_guess_m")) f.T_base_fixed_guess = ur_pose_field(j["fixed_guess_m"], w + ": fixed_guess_m");
-  if (j.contains("mount_guess_m")) f.T_ee_mounted_guess = ur_pose_field(j["mount_guess_m"], w + ": mount_guess_m");
+  if (j.contains("fixed_guess_m"))
+    f.T_base_fixed_guess = ur_pose_field(j["fixed_guess_m"], w + ": fixed_guess_m");
+  if (j.contains("mount_guess_m"))
+    f.T_ee_mounted_guess = ur_pose_field(j["mount_guess_m"], w + ": mount_guess_m");
   if (j.contains("display")) {
     if (!j["display"].is_string()) throw InputError(w + ": display must be a string");
     f.display = j["display"].get<std::string>();

@@ -115,7 +115,8 @@ CameraModel from_file_storage(const std::string& text, const std::string& w, boo
                        " is not supported: lightpaint's lens model is plumb_bob (k1, k2, p1, p2, "
                        "k3); calibrate the camera with it");
   }
-  const std::vector<double> D = matrix(fs["distortion_coefficients"], w + ": distortion_coefficients");
+  const std::vector<double> D =
+      matrix(fs["distortion_coefficients"], w + ": distortion_coefficients");
   if (D.size() < 4)
     throw InputError(w + ": distortion_coefficients must hold k1, k2, p1, p2 (and k3)");
   for (std::size_t i = 5; i < D.size(); ++i)
@@ -141,14 +142,16 @@ CameraFileFormat parse_camera_file_format(std::string_view name) {
   if (name == "json") return CameraFileFormat::lightpaint_json;
   if (name == "opencv") return CameraFileFormat::opencv;
   if (name == "ros") return CameraFileFormat::ros;
-  throw InputError("unknown camera file format '" + std::string(name) + "': use json, opencv or ros");
+  throw InputError("unknown camera file format '" + std::string(name) +
+                   "': use json, opencv or ros");
 }
 
 CameraFileFormat camera_format_for(const fs::path& path) {
   const std::string name = lower(path.filename().string()), ext = lower(path.extension().string());
   if (ext == ".json") return CameraFileFormat::lightpaint_json;
   const auto ends = [&](const std::string& tail) {
-    return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+    return name.size() >= tail.size() &&
+           name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
   };
   if (ends("camera_info.yaml") || ends("camera_info.yml")) return CameraFileFormat::ros;
   if (ext == ".xml" || ext == ".yml" || ext == ".yaml") return CameraFileFormat::opencv;
@@ -178,8 +181,8 @@ CameraModel read_camera_any(const fs::path& path) {
   const std::string w = path.string();
   if (text[first] == '<') return from_file_storage(text, w, false);
   // YAML: OpenCV's begins with %YAML:1.0 and tags its matrices; ROS's has neither.
-  const bool opencv = text.find("!!opencv-matrix") != std::string::npos ||
-                      text.rfind("%YAML", first) == first;
+  const bool opencv =
+      text.find("!!opencv-matrix") != std::string::npos || text.rfind("%YAML", first) == first;
   return from_file_storage(opencv ? text : "%YAML:1.0\n" + text, w, !opencv);
 }
 

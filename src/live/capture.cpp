@@ -53,9 +53,10 @@ class VirtualCamera : public CameraSource {
 class V4l2Camera : public CameraSource {
  public:
   explicit V4l2Camera(const std::string& device) : device_(device) {
-    const bool number = !device.empty() && device.find_first_not_of("0123456789") == std::string::npos;
-    const bool opened = number ? cap_.open(std::stoi(device), cv::CAP_V4L2)
-                               : cap_.open(device, cv::CAP_V4L2);
+    const bool number =
+        !device.empty() && device.find_first_not_of("0123456789") == std::string::npos;
+    const bool opened =
+        number ? cap_.open(std::stoi(device), cv::CAP_V4L2) : cap_.open(device, cv::CAP_V4L2);
     if (!opened || !cap_.isOpened())
       throw InputError("camera source v4l2:" + device +
                        ": cannot open the camera (is it plugged in? `v4l2-ctl --list-devices` "
@@ -91,7 +92,8 @@ class Gphoto2Camera : public CameraSource {
       GPPortInfo info;
       if (i < 0 || gp_port_info_list_get_info(list, i, &info) < GP_OK) {
         gp_port_info_list_free(list);
-        throw InputError("camera source gphoto2:" + port + ": no such port (`gphoto2 --auto-detect` "
+        throw InputError("camera source gphoto2:" + port +
+                         ": no such port (`gphoto2 --auto-detect` "
                          "lists the cameras and their ports)");
       }
       gp_camera_set_port_info(camera_, info);
@@ -109,7 +111,8 @@ class Gphoto2Camera : public CameraSource {
   void shoot(const fs::path& out, const ShotContext&) override {
     CameraFilePath where;
     int r = gp_camera_capture(camera_, GP_CAPTURE_IMAGE, &where, context_);
-    if (r < GP_OK) throw Error(std::string("gphoto2: the capture failed: ") + gp_result_as_string(r));
+    if (r < GP_OK)
+      throw Error(std::string("gphoto2: the capture failed: ") + gp_result_as_string(r));
     CameraFile* file = nullptr;
     gp_file_new(&file);
     r = gp_camera_file_get(camera_, where.folder, where.name, GP_FILE_TYPE_NORMAL, file, context_);
@@ -117,11 +120,14 @@ class Gphoto2Camera : public CameraSource {
     if (r >= GP_OK) r = gp_file_save(file, tmp.c_str());
     gp_file_unref(file);
     gp_camera_file_delete(camera_, where.folder, where.name, context_);
-    if (r < GP_OK) throw Error(std::string("gphoto2: the download failed: ") + gp_result_as_string(r));
+    if (r < GP_OK)
+      throw Error(std::string("gphoto2: the download failed: ") + gp_result_as_string(r));
     fs::rename(tmp, out);
   }
   std::string extension() const override { return ".jpg"; }
-  std::string describe() const override { return "gphoto2 camera" + (port_.empty() ? "" : " on " + port_); }
+  std::string describe() const override {
+    return "gphoto2 camera" + (port_.empty() ? "" : " on " + port_);
+  }
 
  private:
   void release() {
@@ -190,11 +196,11 @@ RunRecord read_record(const fs::path& path) {
 }
 
 void write_record(const fs::path& path, const RunRecord& r, const std::string& camera) {
-  write_text_file(path, nlohmann::json{{"robot_poses_m", r.poses},
-                                       {"camera_source", camera},
-                                       {"entries", r.entries}}
-                            .dump(1) +
-                            "\n");
+  write_text_file(
+      path,
+      nlohmann::json{{"robot_poses_m", r.poses}, {"camera_source", camera}, {"entries", r.entries}}
+              .dump(1) +
+          "\n");
 }
 
 bool same_poses(const nlohmann::json& a, const nlohmann::json& b) {
@@ -263,16 +269,17 @@ rtde::RobotState move_and_settle(RtdeClient& rtde, const CaptureOptions& o,
         d.command("stop");
       } catch (const Error&) {
       }
-      throw Error(o.stop && *o.stop ? "interrupted: the move was stopped (dashboard stop)"
-                                    : "the arm did not reach the pose within " +
-                                          format_text("%.0f", o.move_timeout.count()) +
-                                          " s: stopped it");
+      throw Error(o.stop && *o.stop
+                      ? "interrupted: the move was stopped (dashboard stop)"
+                      : "the arm did not reach the pose within " +
+                            format_text("%.0f", o.move_timeout.count()) + " s: stopped it");
     }
     seq = rtde.wait_newer(seq, std::chrono::milliseconds(200));
     if (seq == 0 || !rtde.newest(s, &seq)) continue;
     if (s.safety_mode != 1 && s.safety_mode != 2)
       throw Error("the robot went into a protective stop on the way (safety mode " +
-                  std::to_string(s.safety_mode) + "): clear it on the pendant and run the "
+                  std::to_string(s.safety_mode) +
+                  "): clear it on the pendant and run the "
                   "capture again; it resumes");
     if (s.runtime_state == 2) started = true;
     double qd = 0;
@@ -285,8 +292,9 @@ rtde::RobotState move_and_settle(RtdeClient& rtde, const CaptureOptions& o,
 }
 
 DisplaySpec capture_display(const CaptureOptions& o, const PosesFile& f) {
-  const std::string name = !o.display.empty() ? o.display : !f.display.empty() ? f.display
-                                                                              : "ipad-pro-12.9";
+  const std::string name = !o.display.empty()   ? o.display
+                           : !f.display.empty() ? f.display
+                                                : "ipad-pro-12.9";
   return display_preset(name);
 }
 
@@ -294,7 +302,8 @@ DisplaySpec capture_display(const CaptureOptions& o, const PosesFile& f) {
 
 std::unique_ptr<CameraSource> open_camera_source(const std::string& d) {
   const std::size_t colon = d.find(':');
-  const std::string kind = d.substr(0, colon), rest = colon == std::string::npos ? "" : d.substr(colon + 1);
+  const std::string kind = d.substr(0, colon),
+                    rest = colon == std::string::npos ? "" : d.substr(colon + 1);
   if (kind == "virtual") {
     if (rest.empty() || !fs::is_regular_file(rest))
       throw InputError("camera source virtual:" + rest +
@@ -337,7 +346,8 @@ CaptureResult run_capture(const CaptureOptions& o, CameraSource& camera) {
   if (!o.restart && fs::exists(record_file)) {
     RunRecord before = read_record(record_file);
     if (!same_poses(before.poses, pose_list))
-      throw InputError(o.out.string() + " holds a run of other poses: give another --out, or "
+      throw InputError(o.out.string() +
+                       " holds a run of other poses: give another --out, or "
                        "--restart to start it over");
     record.entries = std::move(before.entries);
   }
@@ -350,7 +360,7 @@ CaptureResult run_capture(const CaptureOptions& o, CameraSource& camera) {
   ro.host = o.host;
   ro.port = o.rtde_port;
   ro.frequency = 125;
-  ro.outputs = {"timestamp", "actual_TCP_pose", "tcp_offset",   "actual_q",
+  ro.outputs = {"timestamp", "actual_TCP_pose", "tcp_offset",  "actual_q",
                 "actual_qd", "runtime_state",   "safety_mode", "robot_mode"};
   ro.reconnect = false;
   RtdeClient rtde(ro);
@@ -379,7 +389,8 @@ CaptureResult run_capture(const CaptureOptions& o, CameraSource& camera) {
       if (!rtde.newest(now) && rtde.wait_newer(0, std::chrono::seconds(2)) == 0)
         throw Error("the robot at " + o.host + " sends no state (RTDE)");
       rtde.newest(now);
-      const std::vector<JointMove> moves = capture_moves(arm, now.actual_q, poses.poses[i], checker, o.move);
+      const std::vector<JointMove> moves =
+          capture_moves(arm, now.actual_q, poses.poses[i], checker, o.move);
       const JointMove& move = moves.back();
       nlohmann::json entry = {{"index", i}};
       if (!move.ok()) {
@@ -426,9 +437,9 @@ CaptureResult run_capture(const CaptureOptions& o, CameraSource& camera) {
     throw InputError(format_text("only %zu of %zu poses could be captured (a calibration needs 3, "
                                  "20 for its best accuracy): ",
                                  result.captured, result.poses) +
-                     (result.skipped.empty() ? std::string("")
-                                             : "the first was skipped because " +
-                                                   result.skipped.front().reason));
+                     (result.skipped.empty()
+                          ? std::string("")
+                          : "the first was skipped because " + result.skipped.front().reason));
   result.seconds = Seconds(Clock::now() - t0).count();
   return result;
 }
@@ -436,9 +447,8 @@ CaptureResult run_capture(const CaptureOptions& o, CameraSource& camera) {
 nlohmann::json capture_json(const CaptureResult& r) {
   nlohmann::json skipped = nlohmann::json::array();
   for (const auto& s : r.skipped) skipped.push_back({{"index", s.index}, {"reason", s.reason}});
-  return {{"poses", r.poses},           {"captured", r.captured}, {"resumed", r.resumed},
-          {"skipped", skipped},         {"samples", r.samples.string()},
-          {"seconds", r.seconds}};
+  return {{"poses", r.poses},   {"captured", r.captured},        {"resumed", r.resumed},
+          {"skipped", skipped}, {"samples", r.samples.string()}, {"seconds", r.seconds}};
 }
 
 }  // namespace lightpaint

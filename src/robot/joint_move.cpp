@@ -50,9 +50,9 @@ JointMove check_move(const URArm& arm, const Joints& from, const Joints& to,
   if (c.distance_m < o.clearance_m)
     m.problems.push_back(
         "on the way to " + where + ", the " + c.a +
-        (c.distance_m <= 0 ? " would hit the " + c.b
-                           : format_text(" would come within %.0f mm of the ", c.distance_m * 1000) +
-                                 c.b) +
+        (c.distance_m <= 0
+             ? " would hit the " + c.b
+             : format_text(" would come within %.0f mm of the ", c.distance_m * 1000) + c.b) +
         ": leave this pose out, or move the arm by hand to a pose from which the way is clear");
   return m;
 }
@@ -99,8 +99,8 @@ std::string joint_move_script(const std::vector<JointMove>& moves, const JointMo
   for (const JointMove& m : moves) {
     std::string q;
     for (int j = 0; j < 6; ++j) q += format_text(j ? ", %.6f" : "%.6f", m.to[j]);
-    script += format_text("  movej([%s], a=%.3f, v=%.3f)\n", q.c_str(), o.accel_rad_s2,
-                          o.speed_rad_s);
+    script +=
+        format_text("  movej([%s], a=%.3f, v=%.3f)\n", q.c_str(), o.accel_rad_s2, o.speed_rad_s);
   }
   return script + "end\n";
 }

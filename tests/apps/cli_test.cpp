@@ -833,3 +833,54 @@ TEST(CliPreview, bad_pose_logs_exit_with_status_2_and_say_where) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliInterop, camera_files_for_opencv_and_ros_and_exports_for_blender_and_meshlab) {
+  const fs::path dir = temp_dir("interop");
+  Result r = run("calibrate studio --no-images --poses 3 --distortion -0.1,0.02,0.001,0,0 --out " +
+                 (dir / "st").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // ROS camera_info, read by Python's YAML (an independent reader), and back.
+  const std::string info = (dir / "camera_info.yaml").string();
+  r = run("calibrate camera-file " + (dir / "st" / "camera.json").string() + " --out " + info);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string py = "/usr/bin/python3 -c \"import yaml,sys; d=yaml.safe_load(open('" + info +
+                         "')); print(d['camera_matrix']['data'][0], d['distortion_coefficients']"
+                         "['data'][0], d['distortion_model'], d['image_width'])\"";
+  FILE* p = popen(py.c_str(), "r");
+  char buf[256] = {};
+  const std::size_t n = fread(buf, 1, sizeof buf - 1, p);
+  EXPECT_EQ(pclose(p), 0);
+  EXPECT_EQ(std::string(buf, n), "1400 -0.1 plumb_bob 1920\n");
+  r = run("calibrate camera-file " + info + " --out " + (dir / "back.xml").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["format"], "opencv");
+  // The hand-eye, poses and preview take any of them: here calibrate poses, from the XML.
+  r = run("calibrate poses --camera " + (dir / "back.xml").string() +
+          " --fixed 1200,0,500,1.2092,-1.2092,1.2092 --mount 0,0,50,0,0,0 --count 4 --out " +
+          (dir / "poses.json").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  // Exports: a bad name is refused before any work and nothing is written.
+  r = run("plan " + kTriceratops + " --exposure 0.5 --out " + (dir / "plan.json").string() +
+          " --export " + (dir / "plan.stl").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(".glb"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "plan.json"));
+  r = run("plan " + kTriceratops + " --exposure 0.5 --out " + (dir / "plan.json").string() +
+          " --export " + (dir / "plan.ply").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "plan.ply").find("comment part backbone"), std::string::npos);
+  r = run("slice " + kTriceratops + " --normal 1,0,0 --offset 0 --export " +
+          (dir / "c.obj").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "c.obj").find("o polyline_001\n"), std::string::npos);
+  r = run("slice " + kTriceratops + " --normal 1,0,0 --offset 1000 --export " +
+          (dir / "none.ply").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("misses the model"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "none.ply"));
+  fs::remove_all(dir);
+}
+
+}  // namespace

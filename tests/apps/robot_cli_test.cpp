@@ -652,17 +652,28 @@ TEST(CliCapture, from_nothing_to_handeye_in_three_commands_on_loopback_interrupt
   EXPECT_EQ(nlohmann::json::parse(r.out)["count"], 12);
   // 2. The capture, interrupted after the fourth photograph (Ctrl-C), then resumed.
   Simulator sim;
-  const std::vector<std::string> args = {"calibrate",       "capture",
-                                         "--robot",         "127.0.0.1",
-                                         "--rtde-port",     sim.port("rtde_port"),
-                                         "--script-port",   sim.port("script_port"),
-                                         "--dashboard-port", sim.port("dashboard_port"),
-                                         "--arm",           "ur10e",
-                                         "--speed",         "1.5",
-                                         "--settle-s",      "0.2",
-                                         "--poses",         poses,
-                                         "--camera-source", "virtual:" + st + "/truth.json",
-                                         "--out",           out};
+  const std::vector<std::string> args = {"calibrate",
+                                         "capture",
+                                         "--robot",
+                                         "127.0.0.1",
+                                         "--rtde-port",
+                                         sim.port("rtde_port"),
+                                         "--script-port",
+                                         sim.port("script_port"),
+                                         "--dashboard-port",
+                                         sim.port("dashboard_port"),
+                                         "--arm",
+                                         "ur10e",
+                                         "--speed",
+                                         "1.5",
+                                         "--settle-s",
+                                         "0.2",
+                                         "--poses",
+                                         poses,
+                                         "--camera-source",
+                                         "virtual:" + st + "/truth.json",
+                                         "--out",
+                                         out};
   EXPECT_NE(run_interrupted(args, dir / "run" / "view04.png"), 0);
   const auto part = nlohmann::json::parse(slurp(dir / "run" / "samples.json"));
   EXPECT_GE(part["samples"].size(), 4u);
@@ -691,8 +702,8 @@ TEST(CliCapture, from_nothing_to_handeye_in_three_commands_on_loopback_interrupt
   const std::string other = (dir / "other.json").string();
   r = run("calibrate poses --camera " + st + "/camera.json" + kRough + " --count 5 --out " + other);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run("calibrate capture" + sim.where() + " --poses " + other + " --camera-source virtual:" +
-          st + "/truth.json --out " + out);
+  r = run("calibrate capture" + sim.where() + " --poses " + other +
+          " --camera-source virtual:" + st + "/truth.json --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("holds a run of other poses"), std::string::npos) << r.err;
   fs::remove_all(dir);
@@ -708,10 +719,11 @@ TEST(CliCapture, each_kind_of_bad_input_is_a_clear_error) {
   const std::string poses = (dir / "poses.json").string();
   r = run("calibrate poses --camera " + st + "/camera.json" + kRough + " --count 4 --out " + poses);
   ASSERT_EQ(r.code, 0) << r.err;
-  std::ofstream(dir / "mm.json") << R"({"setup":"display-on-robot","robot_poses_m":[[600,0,500,0,0,0]]})";
+  std::ofstream(dir / "mm.json")
+      << R"({"setup":"display-on-robot","robot_poses_m":[[600,0,500,0,0,0]]})";
   std::ofstream(dir / "broken.json") << "{";
-  const std::string base = "calibrate capture --robot 127.0.0.1 --rtde-port 1 --out " +
-                           (dir / "run").string();
+  const std::string base =
+      "calibrate capture --robot 127.0.0.1 --rtde-port 1 --out " + (dir / "run").string();
   struct Case {
     std::string args, says;
   };

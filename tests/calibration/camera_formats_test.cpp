@@ -39,13 +39,15 @@ void expect_same(const CameraModel& a, const CameraModel& b, const std::string& 
   for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(a.dist[i], b.dist[i], 1e-12) << what << " " << i;
 }
 
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
 
 TEST(CameraFormats, each_format_round_trips) {
   const fs::path dir = temp_dir();
   const CameraModel c = distorted_camera();
-  for (const char* name : {"camera.json", "camera.yml", "camera.yaml", "camera.xml",
-                           "left_camera_info.yaml"}) {
+  for (const char* name :
+       {"camera.json", "camera.yml", "camera.yaml", "camera.xml", "left_camera_info.yaml"}) {
     const fs::path p = dir / name;
     write(p, camera_file_text(c, camera_format_for(p), p, "left"));
     expect_same(read_camera_any(p), c, name);
@@ -77,13 +79,15 @@ TEST(CameraFormats, opencvs_own_reader_reads_ours_and_we_read_opencvs) {
   for (const int n : {4, 5, 8}) {
     const fs::path p = dir / ("sample" + std::to_string(n) + ".xml");
     cv::FileStorage fs(p.string(), cv::FileStorage::WRITE);
-    cv::Mat K = (cv::Mat_<double>(3, 3) << c.K(0, 0), 0, c.K(0, 2), 0, c.K(1, 1), c.K(1, 2), 0, 0, 1);
+    cv::Mat K =
+        (cv::Mat_<double>(3, 3) << c.K(0, 0), 0, c.K(0, 2), 0, c.K(1, 1), c.K(1, 2), 0, 0, 1);
     cv::Mat D = cv::Mat::zeros(n, 1, CV_64F);
     for (int i = 0; i < std::min(n, 5); ++i) D.at<double>(i) = c.dist[i];
-    fs << "calibration_time" << "Wed Dec 23 2026" << "nr_of_frames" << 20 << "image_width" << 1920
-       << "image_height" << 1080 << "board_width" << 9 << "board_height" << 6 << "square_size"
-       << 25.0 << "flags" << 0 << "camera_matrix" << K << "distortion_coefficients" << D
-       << "avg_reprojection_error" << 0.21;
+    fs << "calibration_time"
+       << "Wed Dec 23 2026"
+       << "nr_of_frames" << 20 << "image_width" << 1920 << "image_height" << 1080 << "board_width"
+       << 9 << "board_height" << 6 << "square_size" << 25.0 << "flags" << 0 << "camera_matrix" << K
+       << "distortion_coefficients" << D << "avg_reprojection_error" << 0.21;
     fs.release();
     CameraModel want = c;
     if (n == 4) want.dist[4] = 0;
@@ -110,8 +114,9 @@ TEST(CameraFormats, a_ros_camera_info_as_ros_writes_it) {
 
 TEST(CameraFormatsInput, each_malformed_file_is_a_clear_error) {
   const fs::path dir = temp_dir();
-  const std::string ros_head = "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n"
-                               "  cols: 3\n  data: [430, 0, 320, 0, 430, 240, 0, 0, 1]\n";
+  const std::string ros_head =
+      "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n"
+      "  cols: 3\n  data: [430, 0, 320, 0, 430, 240, 0, 0, 1]\n";
   struct Case {
     std::string name, text, says;
   };
@@ -125,11 +130,13 @@ TEST(CameraFormatsInput, each_malformed_file_is_a_clear_error) {
                   "  data: [0.1, 0]\n",
        "rows x cols"},
       {"nodist_camera_info.yaml", ros_head, "distortion_coefficients"},
-      {"nosize.yml", "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
-                     "   data: [ 1., 0., 1., 0., 1., 1., 0., 0., 1. ]\n",
+      {"nosize.yml",
+       "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+       "   data: [ 1., 0., 1., 0., 1., 1., 0., 0., 1. ]\n",
        "image_width"},
-      {"notk.xml", "<?xml version=\"1.0\"?>\n<opencv_storage>\n<image_width>640</image_width>\n"
-                   "<image_height>480</image_height>\n</opencv_storage>\n",
+      {"notk.xml",
+       "<?xml version=\"1.0\"?>\n<opencv_storage>\n<image_width>640</image_width>\n"
+       "<image_height>480</image_height>\n</opencv_storage>\n",
        "camera_matrix"},
       {"broken.yml", "%YAML:1.0\nimage_width: [1, 2\n", "YAML or XML"},
       {"empty.yml", "  \n", "empty"},
@@ -140,7 +147,8 @@ TEST(CameraFormatsInput, each_malformed_file_is_a_clear_error) {
       read_camera_any(dir / c.name);
       ADD_FAILURE() << c.name << " was read";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << c.name << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos)
+          << c.name << ": " << e.what();
       EXPECT_NE(std::string(e.what()).find(c.name), std::string::npos) << e.what();
     }
   }

@@ -78,8 +78,9 @@ Image render_studio_view(const StudioScene& scene, std::size_t i, const RenderOp
 /// setup, camera, board, display and transforms; its poses unused): what a virtual camera sees
 /// (calibrate capture's `virtual:` source). The board's pose in the camera goes to
 /// `T_camera_board` when given.
-Image studio_view_at(const StudioScene& cell, const Pose& T_base_ee, const RenderOptions& options = {},
-                     std::uint64_t noise_seed = 1, Pose* T_camera_board = nullptr);
+Image studio_view_at(const StudioScene& cell, const Pose& T_base_ee,
+                     const RenderOptions& options = {}, std::uint64_t noise_seed = 1,
+                     Pose* T_camera_board = nullptr);
 
 /// Robot poses for a calibration run from rough guesses of where the camera (or display) stands
 /// and how the display (or camera) is mounted: the board in view, well inside the image, turned
