@@ -65,6 +65,7 @@ figures: demo
 	scripts/camera_figures.py $(BUILD)/lightpaint --out out/camera_figures.json --images docs/images
 	scripts/kinetic_figures.py $(BUILD)/lightpaint --out out/kinetic_figures.json --images docs/images
 	scripts/colour_figures.py $(BUILD)/lightpaint --out out/colour_figures.json --images docs/images
+	scripts/capture_figures.py $(BUILD)/lightpaint --out out/capture_figures.json
 
 # The library's test suite under AddressSanitizer and UndefinedBehaviorSanitizer. Built with clang
 # at -O1 -g1 (line tables): the build takes half the time of GCC's -O2 -g and the reports still

@@ -156,22 +156,22 @@ std::string glb_bytes(const ExportScene& scene) {
   json scene_nodes = json::array();
   for (std::size_t i = 0; i < nodes.size(); ++i) scene_nodes.push_back(i);
   // lightpaint's base frame is z up; glTF's is y up: the root turns z up into y up.
-  const json doc = {
-      {"asset", {{"version", "2.0"}, {"generator", "lightpaint"}}},
-      {"scene", 0},
-      {"scenes", {{{"nodes", {nodes.size()}}}}},
-      {"nodes", [&] {
-         json all = nodes;
-         all.push_back({{"name", "lightpaint base (z up)"},
-                        {"rotation", {-0.7071067811865476, 0, 0, 0.7071067811865476}},
-                        {"children", scene_nodes}});
-         return all;
-       }()},
-      {"meshes", meshes},
-      {"materials", materials},
-      {"accessors", accessors},
-      {"bufferViews", views},
-      {"buffers", {{{"byteLength", bin.size()}}}}};
+  const json doc = {{"asset", {{"version", "2.0"}, {"generator", "lightpaint"}}},
+                    {"scene", 0},
+                    {"scenes", {{{"nodes", {nodes.size()}}}}},
+                    {"nodes",
+                     [&] {
+                       json all = nodes;
+                       all.push_back({{"name", "lightpaint base (z up)"},
+                                      {"rotation", {-0.7071067811865476, 0, 0, 0.7071067811865476}},
+                                      {"children", scene_nodes}});
+                       return all;
+                     }()},
+                    {"meshes", meshes},
+                    {"materials", materials},
+                    {"accessors", accessors},
+                    {"bufferViews", views},
+                    {"buffers", {{{"byteLength", bin.size()}}}}};
   std::string text = doc.dump();
   while (text.size() % 4) text.push_back(' ');
   std::string out;
@@ -209,8 +209,9 @@ void write_scene(const fs::path& path, const ExportScene& scene) {
   check_export_path(path);
   check(scene);
   const std::string ext = lower_extension(path);
-  const std::string bytes = ext == ".obj" ? obj_text(scene) : ext == ".ply" ? ply_bytes(scene)
-                                                                            : glb_bytes(scene);
+  const std::string bytes = ext == ".obj"   ? obj_text(scene)
+                            : ext == ".ply" ? ply_bytes(scene)
+                                            : glb_bytes(scene);
   write_atomically(path, [&](const fs::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

@@ -31,10 +31,11 @@ ExportScene plan_export_scene(const Plan& plan, const Mesh& model, int displays)
   const int n = std::min<int>(displays, static_cast<int>(lit_stations.size()));
   for (int i = 0; i < n; ++i) {
     const std::size_t k =
-        lit_stations[n == 1 ? 0 : static_cast<std::size_t>(i) * (lit_stations.size() - 1) / (n - 1)];
+        lit_stations[n == 1 ? 0
+                            : static_cast<std::size_t>(i) * (lit_stations.size() - 1) / (n - 1)];
     const Pose T = B * plan.stations[k].T_model_display;
-    ExportPart d{format_text("display_%02d", i + 1), {}, {{0, 1, 2}, {0, 2, 3}}, {},
-                 {0.1f, 0.4f, 1.f, 1.f}};
+    ExportPart d{
+        format_text("display_%02d", i + 1), {}, {{0, 1, 2}, {0, 2, 3}}, {}, {0.1f, 0.4f, 1.f, 1.f}};
     for (const Vec3d& corner : {Vec3d(-w, -h, 0), Vec3d(w, -h, 0), Vec3d(w, h, 0), Vec3d(-w, h, 0)})
       d.points.push_back(T * corner);
     scene.parts.push_back(std::move(d));

@@ -38,14 +38,30 @@ JointMove check_move(const URArm& arm, const Joints& from, const Joints& to,
   const double ramp = o.speed_rad_s / o.accel_rad_s2;
   m.duration_s = travel >= o.speed_rad_s * ramp ? travel / o.speed_rad_s + ramp
                                                 : 2 * std::sqrt(travel / o.accel_rad_s2);
+  for (int j = 0; j < 6; ++j)
+    if (o.speed_rad_s > arm.max_speed[j])
+      m.problems.push_back(format_text("--speed %.2f rad/s is over joint %d's rated %.2f rad/s",
+                                       o.speed_rad_s, j + 1, arm.max_speed[j]));
   const int n = std::max(2, o.samples);
+  Vec3d last = forward_kinematics(arm, from).translation();
+  double longest_step = 0;  // of the flange between samples, m
   for (int k = 0; k <= n; ++k) {
     const double u = static_cast<double>(k) / n;
     Joints q;
     for (int j = 0; j < 6; ++j) q[j] = from[j] + u * (m.to[j] - from[j]);
     const Clearance c = checker.clearance(q);
     if (c.distance_m < m.min_clearance.distance_m) m.min_clearance = c;
+    const Vec3d at = forward_kinematics(arm, q).translation();
+    longest_step = std::max(longest_step, (at - last).norm());
+    last = at;
   }
+  // At the top speed the path parameter runs at speed / travel per second.
+  m.max_tcp_speed_m_s = travel > 0 ? longest_step * n * o.speed_rad_s / travel : 0;
+  if (m.max_tcp_speed_m_s > o.max_tcp_speed_m_s)
+    m.problems.push_back(format_text(
+        "the flange would move at %.0f mm/s on the way to %s, over the %.0f mm/s limit: lower "
+        "--speed",
+        m.max_tcp_speed_m_s * 1000, where.c_str(), o.max_tcp_speed_m_s * 1000));
   const Clearance& c = m.min_clearance;
   if (c.distance_m < o.clearance_m)
     m.problems.push_back(

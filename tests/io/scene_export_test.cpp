@@ -17,7 +17,8 @@ namespace {
 
 ExportScene two_parts() {
   ExportScene s;
-  s.parts.push_back({"box_face", {{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {0, 2, 3}}, {{0, 1, 2}, {0, 2, 3}}, {}});
+  s.parts.push_back(
+      {"box_face", {{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {0, 2, 3}}, {{0, 1, 2}, {0, 2, 3}}, {}});
   ExportPart line{"path", {{0, 0, 1}, {0.5, 0.25, 1.5}, {1, 1, 2}}, {}, {}};
   line.lines = polyline_segments(3, false);
   s.parts.push_back(line);
@@ -25,8 +26,8 @@ ExportScene two_parts() {
 }
 
 // Every mesh of the imported scene by name, its vertices in the world (node transforms applied).
-std::map<std::string, std::vector<Vec3d>> read_back(const std::filesystem::path& p,
-                                                    unsigned& lines, unsigned& triangles) {
+std::map<std::string, std::vector<Vec3d>> read_back(const std::filesystem::path& p, unsigned& lines,
+                                                    unsigned& triangles) {
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(p.string(), aiProcess_PreTransformVertices);
   EXPECT_NE(scene, nullptr) << p << ": " << importer.GetErrorString();

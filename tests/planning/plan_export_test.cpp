@@ -15,7 +15,8 @@
 namespace lightpaint {
 namespace {
 
-TEST(PlanExport, the_glb_holds_the_model_path_displays_skeleton_and_backbone_where_the_plan_has_them) {
+TEST(PlanExport,
+     the_glb_holds_the_model_path_displays_skeleton_and_backbone_where_the_plan_has_them) {
   PlanOptions o;
   o.proxy.max_triangles = 2500;
   o.optimize_evaluations = 40;
@@ -32,15 +33,16 @@ TEST(PlanExport, the_glb_holds_the_model_path_displays_skeleton_and_backbone_whe
   ASSERT_NE(s, nullptr) << importer.GetErrorString();
   std::map<std::string, const aiMesh*> parts;
   for (unsigned i = 0; i < s->mNumMeshes; ++i) parts[s->mMeshes[i]->mName.C_Str()] = s->mMeshes[i];
-  for (const char* name : {"model", "path", "lit_path", "display_01", "display_05", "skeleton",
-                           "backbone"})
+  for (const char* name :
+       {"model", "path", "lit_path", "display_01", "display_05", "skeleton", "backbone"})
     ASSERT_EQ(parts.count(name), 1u) << name;
   // Back from glTF's y up to the base frame's z up.
   const auto base = [](const aiVector3D& v) { return Vec3d(v.x, -v.z, v.y); };
   EXPECT_EQ(parts["model"]->mNumVertices, model.positions.size());
-  EXPECT_LT((base(parts["model"]->mVertices[7]) - plan.T_base_model * (model.positions[7] * plan.scale))
-                .norm(),
-            1e-6);
+  EXPECT_LT(
+      (base(parts["model"]->mVertices[7]) - plan.T_base_model * (model.positions[7] * plan.scale))
+          .norm(),
+      1e-6);
   ASSERT_EQ(parts["path"]->mNumVertices, plan.stations.size());
   for (std::size_t k = 0; k < plan.stations.size(); k += 17)
     EXPECT_LT((base(parts["path"]->mVertices[k]) -

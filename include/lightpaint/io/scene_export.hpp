@@ -15,7 +15,7 @@ namespace lightpaint {
 struct ExportPart {
   std::string name;
   std::vector<Vec3d> points;
-  std::vector<Triangle> triangles;                              ///< a mesh part
+  std::vector<Triangle> triangles;                             ///< a mesh part
   std::vector<std::pair<std::uint32_t, std::uint32_t>> lines;  ///< a line part
   std::array<float, 4> rgba{0.8f, 0.8f, 0.8f, 1.f};            ///< linear, for glb and ply
 };

@@ -1,8 +1,9 @@
 #pragma once
 // A checked point-to-point move (calibrate capture): from the arm's joint state to a flange pose
 // by a joint-space movej, refused with the reason when the pose is out of reach, past a joint
-// limit, near a singularity, or when the arm, what it carries or the floor would meet anywhere
-// along the move (sampled as the controller interpolates a movej: every joint linearly).
+// limit, near a singularity, faster than a joint's rated speed or the flange's limit, or when the
+// arm, what it carries or the floor would meet anywhere along the move (sampled as the
+// controller interpolates a movej: every joint linearly).
 #include <string>
 #include <vector>
 
@@ -18,16 +19,18 @@ struct JointMoveOptions {
   double min_wrist_deg = 5;   ///< at the target: |q5| from 0 and 180 degrees
   double min_elbow_deg = 5;   ///< |q3| from 0 and 180 degrees
   double min_shoulder_m = 0.05;
-  double clearance_m = 0.02;  ///< no two parts closer anywhere along the move
-  int samples = 100;          ///< states checked along the move
+  double clearance_m = 0.02;       ///< no two parts closer anywhere along the move
+  double max_tcp_speed_m_s = 1.0;  ///< the flange's top speed (UR's default limit is 1.5 m/s)
+  int samples = 100;               ///< states checked along the move
 };
 
 struct JointMove {
   Joints from{}, to{};
   /// Why the move is refused, each with what to change; empty: the arm can make it.
   std::vector<std::string> problems;
-  Clearance min_clearance;  ///< the smallest along the move
-  double duration_s = 0;    ///< at the speed and acceleration asked (a trapezoid)
+  Clearance min_clearance;       ///< the smallest along the move
+  double duration_s = 0;         ///< at the speed and acceleration asked (a trapezoid)
+  double max_tcp_speed_m_s = 0;  ///< the flange's top speed on the way
   bool ok() const { return problems.empty(); }
 };
 
