@@ -14,7 +14,8 @@ CollisionChecker floor_only(const URArm& arm) {
   Pose mount = Pose::Identity();
   mount.linear() = rotation_from_vector(Vec3d(3.14159265, 0, 0));
   mount.translation() = Vec3d(0, 0, 0.03);
-  scene.tool.push_back({"display", transformed(mount, display_body(display_preset("ipad-pro-12.9")))});
+  scene.tool.push_back(
+      {"display", transformed(mount, display_body(display_preset("ipad-pro-12.9")))});
   return CollisionChecker(arm, scene);
 }
 
@@ -55,8 +56,8 @@ TEST(JointMove, each_unsafe_move_is_refused_with_what_to_change) {
   EXPECT_TRUE(mentions(plan_joint_move(arm, kHome, out_front(0.7, 0.2, 0.005), checker), "floor"));
   JointMoveOptions fast;
   fast.speed_rad_s = 3.2;
-  EXPECT_TRUE(mentions(plan_joint_move(arm, kHome, out_front(0.7, 0.2, 0.5), checker, fast),
-                       "rated"));
+  EXPECT_TRUE(
+      mentions(plan_joint_move(arm, kHome, out_front(0.7, 0.2, 0.5), checker, fast), "rated"));
   fast.speed_rad_s = 2.0;
   EXPECT_TRUE(mentions(plan_joint_move(arm, kHome, out_front(0.9, -0.6, 0.3), checker, fast),
                        "lower --speed"));
