@@ -317,6 +317,83 @@ int run_hand_eye_bench(HandEyeBenchArgs b) {
   return 0;
 }
 
+void add_poses(CLI::App* cal, Action& run) {
+  auto q = std::make_shared<PosesArgs>();
+  CLI::App* po = cal->add_subcommand("poses", "Suggest robot poses for a calibration run");
+  po->add_option("--camera", q->camera, "camera.json")->required();
+  po->add_option("--fixed", q->fixed,
+                 "rough pose of the fixed camera (or display) in the base: x,y,z (mm),rx,ry,rz "
+                 "(rad)")
+      ->required();
+  po->add_option("--mount", q->mount,
+                 "rough pose of the mounted display (or camera) on the flange: x,y,z (mm),rx,ry,rz "
+                 "(rad)")
+      ->required();
+  po->add_option("--setup", q->setup, "display-on-robot or camera-on-robot");
+  po->add_option("--display", q->display, "the display showing the board");
+  po->add_option("--cols", q->cols, "inner corners along a row")->check(in_range(2, 100));
+  po->add_option("--rows", q->rows, "inner corners across rows")->check(in_range(2, 100));
+  po->add_option("--count", q->count, "how many poses")->check(in_range(1, 500));
+  po->add_option("--near-mm", q->near_mm, "nearest board distance from the camera, mm");
+  po->add_option("--far-mm", q->far_mm, "farthest board distance, mm");
+  // The old spellings, in metres, kept for scripts written before.
+  po->add_option("--near", q->near_m, "(old) nearest board distance, m")
+      ->excludes("--near-mm")
+      ->group("");
+  po->add_option("--far", q->far_m, "(old) farthest board distance, m")
+      ->excludes("--far-mm")
+      ->group("");
+  po->add_option("--arm", q->arm,
+                 "keep only poses this arm can hold (ur3 ... ur16e): reach, limits, "
+                 "singularities, collisions with the cell");
+  po->add_option("--floor-mm", q->floor_mm, "with --arm: the table's height in the base frame, mm")
+      ->check(in_range(-2000, 2000));
+  po->add_option("--out", q->out, "poses file to write");
+  po->add_flag("--json", q->json, "print the poses as JSON");
+  po->callback([q, &run] { run = [q] { return run_poses(*q); }; });
+}
+
+void add_capture(CLI::App* cal, Action& run) {
+  auto k = std::make_shared<CaptureArgs>();
+  CLI::App* ca = cal->add_subcommand(
+      "capture", "Move the robot through poses.json, photograph the board at each: samples.json");
+  ca->add_option("--robot", k->o.host, "the controller's address")->required();
+  ca->add_option("--arm", k->o.arm, "ur3, ur5, ur10, ur3e, ur5e, ur10e or ur16e");
+  ca->add_option("--poses", k->poses, "poses.json (lightpaint calibrate poses)")->required();
+  ca->add_option("--camera-source", k->source,
+                 "virtual:TRUTH.json, v4l2:/dev/videoN, gphoto2[:PORT] or command:CMD ({out})")
+      ->required();
+  ca->add_option("--out", k->out, "the run's folder (images, samples.json; resumed if there)");
+  ca->add_option("--display", k->o.display,
+                 "the display showing the board (default: poses.json's)");
+  ca->add_option("--rtde-port", k->o.rtde_port, "RTDE port")->check(port_number());
+  ca->add_option("--script-port", k->o.script_port, "secondary interface port")
+      ->check(port_number());
+  ca->add_option("--dashboard-port", k->o.dashboard_port, "dashboard port")->check(port_number());
+  ca->add_option("--floor-mm", k->floor_mm, "the table's height in the base frame, mm")
+      ->check(in_range(-2000, 2000));
+  ca->add_option("--speed", k->o.move.speed_rad_s, "joint speed of the moves, rad/s")
+      ->check(in_range(0.01, 1.5));
+  ca->add_option("--settle-s", k->o.settle_s, "the arm at rest this long before each photo")
+      ->check(in_range(0, 30));
+  ca->add_flag("--restart", k->o.restart, "start over instead of resuming the run in --out");
+  ca->add_flag("--json", k->json, "print the run's figures as JSON");
+  ca->callback([k, &run] { run = [k] { return run_capture_cmd(*k); }; });
+}
+
+void add_camera_file(CLI::App* cal, Action& run) {
+  auto f = std::make_shared<CameraFileArgs>();
+  CLI::App* cf = cal->add_subcommand(
+      "camera-file", "Convert a camera file: lightpaint JSON, OpenCV YAML/XML, ROS camera_info");
+  cf->add_option("IN", f->in, "camera file to read (any of the three)")->required();
+  cf->add_option("--out", f->out,
+                 "file to write: .json, .yml/.yaml/.xml (OpenCV), camera_info.yaml (ROS)")
+      ->required();
+  cf->add_option("--name", f->name, "the camera's name in a ROS file");
+  cf->add_flag("--json", f->json, "print what was written as JSON");
+  cf->callback([f, &run] { run = [f] { return run_camera_file(*f); }; });
+}
+
 }  // namespace
 
 void add_calibrate(CLI::App& app, Action& run) {
@@ -346,16 +423,7 @@ void add_calibrate(CLI::App& app, Action& run) {
   cam->add_flag("--json", c->json, "print the result as JSON");
   cam->callback([c, &run] { run = [c] { return run_camera(*c); }; });
 
-  auto f = std::make_shared<CameraFileArgs>();
-  CLI::App* cf = cal->add_subcommand(
-      "camera-file", "Convert a camera file: lightpaint JSON, OpenCV YAML/XML, ROS camera_info");
-  cf->add_option("IN", f->in, "camera file to read (any of the three)")->required();
-  cf->add_option("--out", f->out,
-                 "file to write: .json, .yml/.yaml/.xml (OpenCV), camera_info.yaml (ROS)")
-      ->required();
-  cf->add_option("--name", f->name, "the camera's name in a ROS file");
-  cf->add_flag("--json", f->json, "print what was written as JSON");
-  cf->callback([f, &run] { run = [f] { return run_camera_file(*f); }; });
+  add_camera_file(cal, run);
 
   auto h = std::make_shared<HandEyeArgs>();
   CLI::App* he = cal->add_subcommand("hand-eye", "Where the display (or camera) sits on the robot");
@@ -403,65 +471,8 @@ void add_calibrate(CLI::App& app, Action& run) {
   st->add_flag("--json", s->json, "print what was written as JSON");
   st->callback([s, &run] { run = [s] { return run_studio(*s); }; });
 
-  auto q = std::make_shared<PosesArgs>();
-  CLI::App* po = cal->add_subcommand("poses", "Suggest robot poses for a calibration run");
-  po->add_option("--camera", q->camera, "camera.json")->required();
-  po->add_option("--fixed", q->fixed,
-                 "rough pose of the fixed camera (or display) in the base: x,y,z (mm),rx,ry,rz "
-                 "(rad)")
-      ->required();
-  po->add_option("--mount", q->mount,
-                 "rough pose of the mounted display (or camera) on the flange: x,y,z (mm),rx,ry,rz "
-                 "(rad)")
-      ->required();
-  po->add_option("--setup", q->setup, "display-on-robot or camera-on-robot");
-  po->add_option("--display", q->display, "the display showing the board");
-  po->add_option("--cols", q->cols, "inner corners along a row")->check(in_range(2, 100));
-  po->add_option("--rows", q->rows, "inner corners across rows")->check(in_range(2, 100));
-  po->add_option("--count", q->count, "how many poses")->check(in_range(1, 500));
-  po->add_option("--near-mm", q->near_mm, "nearest board distance from the camera, mm");
-  po->add_option("--far-mm", q->far_mm, "farthest board distance, mm");
-  // The old spellings, in metres, kept for scripts written before.
-  po->add_option("--near", q->near_m, "(old) nearest board distance, m")
-      ->excludes("--near-mm")
-      ->group("");
-  po->add_option("--far", q->far_m, "(old) farthest board distance, m")
-      ->excludes("--far-mm")
-      ->group("");
-  po->add_option("--arm", q->arm,
-                 "keep only poses this arm can hold (ur3 ... ur16e): reach, limits, "
-                 "singularities, collisions with the cell");
-  po->add_option("--floor-mm", q->floor_mm, "with --arm: the table's height in the base frame, mm")
-      ->check(in_range(-2000, 2000));
-  po->add_option("--out", q->out, "poses file to write");
-  po->add_flag("--json", q->json, "print the poses as JSON");
-  po->callback([q, &run] { run = [q] { return run_poses(*q); }; });
-
-  auto k = std::make_shared<CaptureArgs>();
-  CLI::App* ca = cal->add_subcommand(
-      "capture", "Move the robot through poses.json, photograph the board at each: samples.json");
-  ca->add_option("--robot", k->o.host, "the controller's address")->required();
-  ca->add_option("--arm", k->o.arm, "ur3, ur5, ur10, ur3e, ur5e, ur10e or ur16e");
-  ca->add_option("--poses", k->poses, "poses.json (lightpaint calibrate poses)")->required();
-  ca->add_option("--camera-source", k->source,
-                 "virtual:TRUTH.json, v4l2:/dev/videoN, gphoto2[:PORT] or command:CMD ({out})")
-      ->required();
-  ca->add_option("--out", k->out, "the run's folder (images, samples.json; resumed if there)");
-  ca->add_option("--display", k->o.display,
-                 "the display showing the board (default: poses.json's)");
-  ca->add_option("--rtde-port", k->o.rtde_port, "RTDE port")->check(port_number());
-  ca->add_option("--script-port", k->o.script_port, "secondary interface port")
-      ->check(port_number());
-  ca->add_option("--dashboard-port", k->o.dashboard_port, "dashboard port")->check(port_number());
-  ca->add_option("--floor-mm", k->floor_mm, "the table's height in the base frame, mm")
-      ->check(in_range(-2000, 2000));
-  ca->add_option("--speed", k->o.move.speed_rad_s, "joint speed of the moves, rad/s")
-      ->check(in_range(0.01, 1.5));
-  ca->add_option("--settle-s", k->o.settle_s, "the arm at rest this long before each photo")
-      ->check(in_range(0, 30));
-  ca->add_flag("--restart", k->o.restart, "start over instead of resuming the run in --out");
-  ca->add_flag("--json", k->json, "print the run's figures as JSON");
-  ca->callback([k, &run] { run = [k] { return run_capture_cmd(*k); }; });
+  add_poses(cal, run);
+  add_capture(cal, run);
 
   auto b = std::make_shared<HandEyeBenchArgs>();
   CLI::App* be = cal->add_subcommand(
