@@ -871,6 +871,24 @@ TEST(CliInterop, camera_files_for_opencv_and_ros_and_exports_for_blender_and_mes
           " --export " + (dir / "plan.ply").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(slurp(dir / "plan.ply").find("comment part backbone"), std::string::npos);
+  // The sweep as a video an iPad plays: H.264 (avc1) at the display's size, every lit frame,
+  // as OpenCV decodes it.
+  const std::string mp4 = (dir / "sweep.mp4").string();
+  r = run("frames " + (dir / "plan.json").string() + " --out " + mp4 + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto frames = nlohmann::json::parse(r.out);
+  const std::string cv =
+      "/usr/bin/python3 -c \"import cv2; c=cv2.VideoCapture('" + mp4 +
+      "'); f=int(c.get(cv2.CAP_PROP_FOURCC)); n=0\nwhile c.read()[0]: n+=1\n"
+      "print(''.join(chr(f>>8*i&255) for i in range(4)), "
+      "int(c.get(cv2.CAP_PROP_FRAME_WIDTH)), int(c.get(cv2.CAP_PROP_FRAME_HEIGHT)),"
+      " n)\"";
+  FILE* v = popen(cv.c_str(), "r");
+  char vbuf[256] = {};
+  const std::size_t vn = fread(vbuf, 1, sizeof vbuf - 1, v);
+  EXPECT_EQ(pclose(v), 0);
+  EXPECT_EQ(std::string(vbuf, vn),
+            "avc1 2732 2048 " + std::to_string(frames["frames"].get<int>()) + "\n");
   r = run("slice " + kTriceratops + " --normal 1,0,0 --offset 0 --export " +
           (dir / "c.obj").string());
   ASSERT_EQ(r.code, 0) << r.err;
