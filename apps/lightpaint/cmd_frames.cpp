@@ -58,8 +58,9 @@ int run_frames(const FramesArgs& a) {
     vo.width = frames.display().width_px;
     vo.height = frames.display().height_px;
     vo.fps = plan.fps;
-    write_video(
+    const std::string note = write_video(
         out, vo, frames.size(), [&](std::size_t i) { return frames.draw(i).to_image(); }, step);
+    if (!note.empty()) std::fprintf(stderr, "lightpaint: note: %s\n", note.c_str());
   } else {
     write_frame_pngs(frames, out, step);
   }

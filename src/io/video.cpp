@@ -58,12 +58,21 @@ class Encoder {
     AVFormatContext* f = nullptr;
     check(avformat_alloc_output_context2(&f, nullptr, nullptr, tmp.c_str()), "choose a container");
     format_.reset(f);
-    const AVCodec* codec =
-        mjpeg ? avcodec_find_encoder(AV_CODEC_ID_MJPEG) : avcodec_find_encoder_by_name("libx264");
+    const AVCodec* codec = mjpeg ? avcodec_find_encoder(AV_CODEC_ID_MJPEG)
+                                 : avcodec_find_encoder_by_name(o.h264_encoder.c_str());
+    if (codec == nullptr && !mjpeg) {
+      codec = avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+      if (codec != nullptr)
+        note_ = "this machine's FFmpeg has no H.264 encoder '" + o.h264_encoder +
+                "' (libavcodec built without libx264?): wrote MPEG-4 Part 2 instead, which "
+                "desktops play but an iPad may not at the display's size; install FFmpeg with "
+                "libx264 (Debian's libavcodec has it) for H.264, or write PNG frames (--out DIR)";
+    }
     if (codec == nullptr)
       throw Error(std::string("this machine's FFmpeg has no ") + (mjpeg ? "Motion JPEG" : "H.264") +
                   " encoder (libavcodec built without libx264?): write PNG frames into a folder "
                   "instead (--out DIR)");
+    const bool h264 = !mjpeg && note_.empty();
     codec_.reset(avcodec_alloc_context3(codec));
     AVCodecContext* c = codec_.get();
     c->width = (o.width + 1) / 2 * 2;  // 4:2:0 needs an even size
@@ -81,10 +90,13 @@ class Encoder {
     if (mjpeg) {
       c->flags |= AV_CODEC_FLAG_QSCALE;
       c->global_quality = FF_QP2LAMBDA * 2;
-    } else {
+    } else if (h264) {
       c->profile = FF_PROFILE_H264_HIGH;
       av_dict_set(&opts, "preset", "veryfast", 0);
       av_dict_set(&opts, "crf", std::to_string(std::clamp(o.crf, 0, 51)).c_str(), 0);
+    } else {  // MPEG-4 Part 2: a fixed quantiser near H.264's crf 18 in look
+      c->flags |= AV_CODEC_FLAG_QSCALE;
+      c->global_quality = FF_QP2LAMBDA * 3;
     }
     const int opened = avcodec_open2(c, codec, &opts);
     av_dict_free(&opts);
@@ -130,6 +142,8 @@ class Encoder {
     frame_->pts = next_pts_++;
     send(frame_.get());
   }
+
+  const std::string& note() const { return note_; }
 
   void finish() {
     send(nullptr);
@@ -182,6 +196,7 @@ class Encoder {
   int width_, height_;
   std::int64_t next_pts_ = 0;
   std::unique_ptr<AVFormatContext, FormatCloser> format_;
+  std::string note_;
   std::unique_ptr<AVCodecContext, CodecCloser> codec_;
   AVStream* stream_ = nullptr;
   std::unique_ptr<SwsContext, ScaleCloser> scale_;
@@ -196,9 +211,9 @@ bool is_video_file(const fs::path& path) {
   return e == ".mp4" || e == ".mov" || e == ".mkv" || e == ".avi";
 }
 
-void write_video(const fs::path& path, const VideoOptions& options, std::size_t count,
-                 const std::function<Image(std::size_t)>& frame,
-                 const std::function<void(std::size_t)>& progress) {
+std::string write_video(const fs::path& path, const VideoOptions& options, std::size_t count,
+                        const std::function<Image(std::size_t)>& frame,
+                        const std::function<void(std::size_t)>& progress) {
   if (!is_video_file(path))
     throw InputError("cannot write the video '" + path.string() +
                      "': name it .mp4, .mov or .mkv (H.264), or .avi (Motion JPEG)");
@@ -211,6 +226,7 @@ void write_video(const fs::path& path, const VideoOptions& options, std::size_t 
   // libx264 reports its settings at FFmpeg's default level (info) on stderr; quieter, unless the
   // program chose a level of its own.
   if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_WARNING);
+  std::string note;
   write_atomically(path, [&](const fs::path& tmp) {
     Encoder encoder(tmp, path, options);
     for (std::size_t i = 0; i < count; ++i) {
@@ -218,7 +234,9 @@ void write_video(const fs::path& path, const VideoOptions& options, std::size_t 
       if (progress) progress(i + 1);
     }
     encoder.finish();
+    note = encoder.note();
   });
+  return note;
 }
 
 }  // namespace lightpaint

@@ -111,10 +111,11 @@ TEST(Video, mp4_is_h264_that_plays_every_frame_in_place) {
   o.height = 64;
   o.fps = 60;
   std::size_t reported = 0;
-  write_video(
+  const std::string note = write_video(
       dir / "sweep.mp4", o, 12, [&](std::size_t i) { return square_frame(160, 64, i); },
       [&](std::size_t done) { reported = done; });
   EXPECT_EQ(reported, 12u);
+  EXPECT_EQ(note, "");
   const Decoded d = decode(dir / "sweep.mp4");
   EXPECT_EQ(d.codec, "h264");
   EXPECT_EQ(d.width, 160);
@@ -122,6 +123,22 @@ TEST(Video, mp4_is_h264_that_plays_every_frame_in_place) {
   EXPECT_NEAR(d.fps, 60, 1e-6);
   expect_squares(d, 160, 12);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), {}), 1);  // no temporary left
+}
+
+TEST(Video, without_an_h264_encoder_it_falls_back_to_mpeg4_and_says_why) {
+  const auto dir = test::temp_dir("video-fallback");
+  VideoOptions o;
+  o.width = 160;
+  o.height = 64;
+  o.h264_encoder = "no-such-h264-encoder";  // as on an FFmpeg built without libx264
+  const std::string note = write_video(dir / "sweep.mp4", o, 12,
+                                       [&](std::size_t i) { return square_frame(160, 64, i); });
+  EXPECT_NE(note.find("no-such-h264-encoder"), std::string::npos) << note;
+  EXPECT_NE(note.find("MPEG-4 Part 2"), std::string::npos) << note;
+  const Decoded d = decode(dir / "sweep.mp4");
+  EXPECT_EQ(d.codec, "mpeg4");
+  EXPECT_EQ(d.width, 160);
+  expect_squares(d, 160, 12);
 }
 
 TEST(Video, avi_is_motion_jpeg_and_an_odd_size_is_padded) {

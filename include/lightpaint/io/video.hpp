@@ -2,6 +2,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <string>
 
 #include "lightpaint/core/image.hpp"
 
@@ -13,6 +14,10 @@ struct VideoOptions {
   int width = 0, height = 0;  ///< pixels; an odd size is padded with one black column or row
   double fps = 60;
   int crf = 18;  ///< H.264's constant rate factor: 0 lossless ... 51; 18 looks lossless
+  /// FFmpeg's H.264 encoder to use. Where the installed FFmpeg has none by that name, the video
+  /// is MPEG-4 Part 2 instead (FFmpeg's own encoder, always there; desktops play it, tablets may
+  /// not at a display's size) and write_video says so.
+  std::string h264_encoder = "libx264";
 };
 
 /// True if `path` names a video lightpaint writes (.mp4, .mov, .mkv, .avi, any case).
@@ -21,9 +26,11 @@ bool is_video_file(const std::filesystem::path& path);
 /// Encodes `count` frames, the i-th drawn by `frame(i)` (RGBA, `width x height`), into `path`,
 /// atomically: a temporary file beside it, renamed into place once the video is complete.
 /// `progress(done)` is called after each frame. Throws InputError for a name that is not a video
-/// or a frame of the wrong size, Error if the encoder fails (leaving no partial file).
-void write_video(const std::filesystem::path& path, const VideoOptions& options, std::size_t count,
-                 const std::function<Image(std::size_t)>& frame,
-                 const std::function<void(std::size_t done)>& progress = {});
+/// or a frame of the wrong size, Error if the encoder fails (leaving no partial file). Returns a
+/// note for the user when the video is not what was asked for (the MPEG-4 fallback and why),
+/// else an empty string.
+std::string write_video(const std::filesystem::path& path, const VideoOptions& options,
+                        std::size_t count, const std::function<Image(std::size_t)>& frame,
+                        const std::function<void(std::size_t done)>& progress = {});
 
 }  // namespace lightpaint
