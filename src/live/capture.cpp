@@ -8,6 +8,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -203,11 +204,33 @@ void write_record(const fs::path& path, const RunRecord& r, const std::string& c
           "\n");
 }
 
+// The shot an earlier run took of pose i, when its record says so and its image is there.
+std::optional<SampleEntry> earlier_shot(const RunRecord& r, std::size_t i, const fs::path& out) {
+  if (i >= r.entries.size() || !r.entries[i].is_object()) return std::nullopt;
+  const nlohmann::json& e = r.entries[i];
+  try {
+    if (e.value("status", "") != "captured") return std::nullopt;
+    const auto p = e.at("robot_pose").get<std::vector<double>>();
+    const fs::path image = out / e.at("image").get<std::string>();
+    if (p.size() != 6 || !fs::is_regular_file(image)) return std::nullopt;
+    SampleEntry s;
+    for (std::size_t k = 0; k < 6; ++k) s.robot_pose[k] = p[k];
+    s.image = image;
+    return s;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;  // a record edited by hand: the pose is taken again
+  }
+}
+
 bool same_poses(const nlohmann::json& a, const nlohmann::json& b) {
   if (!a.is_array() || !b.is_array() || a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_array() || !b[i].is_array() || a[i].size() != 6 || b[i].size() != 6) return false;
     for (std::size_t k = 0; k < 6; ++k)
-      if (std::abs(a[i][k].get<double>() - b[i][k].get<double>()) > 1e-9) return false;
+      if (!a[i][k].is_number() || !b[i][k].is_number() ||
+          std::abs(a[i][k].get<double>() - b[i][k].get<double>()) > 1e-9)
+        return false;
+  }
   return true;
 }
 
@@ -375,13 +398,8 @@ CaptureResult run_capture(const CaptureOptions& o, CameraSource& camera) {
   };
   for (std::size_t i = 0; i < poses.poses.size(); ++i) {
     std::string what;
-    if (i < record.entries.size() && record.entries[i].value("status", "") == "captured" &&
-        fs::is_regular_file(o.out / record.entries[i]["image"].get<std::string>())) {
-      const auto p = record.entries[i]["robot_pose"].get<std::vector<double>>();
-      SampleEntry e;
-      for (std::size_t k = 0; k < 6; ++k) e.robot_pose[k] = p[k];
-      e.image = o.out / record.entries[i]["image"].get<std::string>();
-      samples.samples.push_back(e);
+    if (const auto before = earlier_shot(record, i, o.out)) {
+      samples.samples.push_back(*before);
       ++result.captured, ++result.resumed;
       what = "taken before";
     } else {

@@ -752,6 +752,13 @@ TEST(CliCapture, each_kind_of_bad_input_is_a_clear_error) {
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
   }
+  // A run folder whose record is not JSON (cut off by hand): refused with the way out.
+  fs::create_directories(dir / "broken-run");
+  std::ofstream(dir / "broken-run" / "capture.json") << "{";
+  r = run("calibrate capture --robot 127.0.0.1 --rtde-port 1 --poses " + poses +
+          " --camera-source virtual:" + st + "/truth.json --out " + (dir / "broken-run").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--restart"), std::string::npos) << r.err;
   // No robot there: a clear error, not a hang.
   r = run(base + " --poses " + poses + " --camera-source virtual:" + st + "/truth.json");
   EXPECT_NE(r.code, 0);
