@@ -49,6 +49,11 @@ def base_commands(f):
         "calibrate poses": ["calibrate", "poses", "--camera", f["camera"], "--fixed",
                             "0,-800,400,1.57,0,0", "--mount", "0,0,40,0,0,0", "--count", "6",
                             "--out", f["w"] + "/poses.json"],
+        "calibrate camera-file": ["calibrate", "camera-file", f["camera"], "--out",
+                                  f["w"] + "/cam.yml"],
+        "calibrate capture": ["calibrate", "capture", "--robot", "127.0.0.1", *ports.split(),
+                              "--poses", f["poses"], "--camera-source", "virtual:" + f["truth"],
+                              "--out", f["w"] + "/capture"],
         "calibrate studio": ["calibrate", "studio", "--out", f["w"] + "/studio2", "--poses", "6",
                              "--no-images"],
         "calibrate bench": ["calibrate", "bench", "--scenes", "2", "--poses", "6"],
@@ -170,6 +175,10 @@ def make_fixtures(binary, data, work):
     f["images"] = sorted(os.path.join(studio, n) for n in os.listdir(studio) if n.endswith(".png"))
     if not os.path.exists(f["camera"]):
         run("calibrate", "camera", *f["images"], "--out", f["camera"])
+    f["truth"] = os.path.join(studio, "truth.json")
+    f["poses"] = os.path.join(work, "fixture-poses.json")
+    run("calibrate", "poses", "--camera", f["camera"], "--fixed", "0,-800,400,1.57,0,0", "--mount",
+        "0,0,40,0,0,0", "--count", "4", "--out", f["poses"])
     return f
 
 
