@@ -228,22 +228,8 @@ int run_poses(const PosesArgs& a) {
     // Three times as many, the first `count` the arm can hold kept.
     f.poses =
         suggest_calibration_poses(setup, camera, board, fixed, mount, 3 * a.count, near_m, far_m);
-    const auto problems =
-        pose_problems(ur_arm(a.arm), f, display_preset(a.display), a.floor_mm / 1000);
-    std::vector<Pose> kept;
-    std::string first_problem;
-    for (std::size_t i = 0; i < f.poses.size() && kept.size() < std::size_t(a.count); ++i) {
-      if (problems[i].empty()) {
-        kept.push_back(f.poses[i]);
-      } else {
-        ++left_out;
-        if (first_problem.empty()) first_problem = problems[i];
-      }
-    }
-    if (kept.size() < std::size_t(a.count))
-      throw InputError(format_text("the %s can hold only %zu of %d suggested poses: %s",
-                                   a.arm.c_str(), kept.size(), 3 * a.count, first_problem.c_str()));
-    f.poses = std::move(kept);
+    left_out = keep_holdable_poses(ur_arm(a.arm), f, display_preset(a.display), a.floor_mm / 1000,
+                                   static_cast<std::size_t>(a.count));
   }
   const auto& poses = f.poses;
   const std::string text = poses_to_json(f);

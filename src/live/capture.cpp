@@ -355,6 +355,29 @@ std::vector<std::string> pose_problems(const URArm& arm, const PosesFile& poses,
   return out;
 }
 
+std::size_t keep_holdable_poses(const URArm& arm, PosesFile& poses, const DisplaySpec& display,
+                                double floor_m, std::size_t count,
+                                const JointMoveOptions& options) {
+  const std::vector<std::string> problems = pose_problems(arm, poses, display, floor_m, options);
+  std::vector<Pose> kept;
+  std::string first_problem;
+  std::size_t left_out = 0;
+  for (std::size_t i = 0; i < poses.poses.size() && kept.size() < count; ++i) {
+    if (problems[i].empty()) {
+      kept.push_back(poses.poses[i]);
+    } else {
+      ++left_out;
+      if (first_problem.empty()) first_problem = problems[i];
+    }
+  }
+  if (kept.size() < count)
+    throw InputError(format_text("the %s can hold only %zu of %zu suggested poses: %s",
+                                 arm.name.c_str(), kept.size(), poses.poses.size(),
+                                 first_problem.c_str()));
+  poses.poses = std::move(kept);
+  return left_out;
+}
+
 CaptureResult run_capture(const CaptureOptions& o, CameraSource& camera) {
   const auto t0 = Clock::now();
   const PosesFile poses = read_poses_file(o.poses_file);

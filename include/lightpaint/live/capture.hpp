@@ -91,6 +91,13 @@ std::vector<std::string> pose_problems(const URArm& arm, const PosesFile& poses,
                                        const DisplaySpec& display, double floor_m,
                                        const JointMoveOptions& options = {});
 
+/// Keeps in `poses` the first `count` poses the arm can hold (pose_problems), in order, and
+/// returns how many before them it left out. Throws InputError, naming the first problem, when
+/// fewer than `count` can be held.
+std::size_t keep_holdable_poses(const URArm& arm, PosesFile& poses, const DisplaySpec& display,
+                                double floor_m, std::size_t count,
+                                const JointMoveOptions& options = {});
+
 /// The run. Throws InputError for bad input (poses file, a run in `out` of other poses, too few
 /// poses left to calibrate), Error when the robot cannot be reached, stops protectively, does not
 /// settle, or the camera fails; samples.json holds every shot taken before.
