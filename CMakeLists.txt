@@ -239,7 +239,7 @@ target_include_directories(lightpaint_live PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/g
 target_link_libraries(lightpaint_live PUBLIC lightpaint_robot lightpaint_render lightpaint_planning
   lightpaint_calibration nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io Boost::headers SDL2::SDL2
-  qrencode opencv_core opencv_imgcodecs opencv_videoio gphoto2 gphoto2_port)
+  qrencode gphoto2 gphoto2_port)
 
 # --- the command-line program -------------------------------------------------------------------
 if(LIGHTPAINT_APP)
@@ -301,7 +301,12 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lightpaintConfig.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lightpaint)
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lightpaint/data)
 if(LIGHTPAINT_APP)
-  install(TARGETS lightpaint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # calibrate capture's V4L2 source, a program of its own (apps/lightpaint-grab/main.cpp says why).
+  add_executable(lightpaint-grab apps/lightpaint-grab/main.cpp)
+  target_link_libraries(lightpaint-grab PRIVATE $<BUILD_INTERFACE:lightpaint_flags> opencv_core
+    opencv_videoio opencv_imgcodecs)
+  add_dependencies(lightpaint lightpaint-grab)
+  install(TARGETS lightpaint lightpaint-grab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 if(LIGHTPAINT_TESTS)

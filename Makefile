@@ -59,7 +59,8 @@ bench: build
 	/usr/bin/python3 tests/live/browser_test.py $(BUILD)/lightpaint data out/live-photo photo
 
 # The README's simulated photos: every preview mode and imperfection on the demo's plan; and the
-# table of plans made for the camera (11 models x 4 views and the camera-free plan: 10 minutes).
+# table of plans made for the camera (11 models x 4 views and the camera-free plan: 10 minutes), the
+# kinetic, colour and captured-calibration tables.
 figures: demo
 	scripts/preview_figures.py $(BUILD)/lightpaint out/demo/plan.json docs/images
 	scripts/camera_figures.py $(BUILD)/lightpaint --out out/camera_figures.json --images docs/images

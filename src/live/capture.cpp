@@ -1,13 +1,13 @@
 #include "lightpaint/live/capture.hpp"
 
 #include <gphoto2/gphoto2.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 #include <optional>
 #include <random>
 #include <thread>
@@ -51,32 +51,62 @@ class VirtualCamera : public CameraSource {
   StudioScene cell_;
 };
 
+// Runs `argv` (no shell) and returns its exit status, its stderr in `err`.
+int run_program(const std::vector<std::string>& argv, std::string& err) {
+  int fds[2];
+  if (pipe(fds) != 0) throw Error("cannot start " + argv.front());
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fds[1], 2);
+    close(fds[0]);
+    std::vector<char*> a;
+    for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    std::fprintf(stderr, "cannot run %s\n", a[0]);
+    _exit(127);
+  }
+  close(fds[1]);
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;)
+    err.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+// lightpaint-grab beside the running program (the build tree's, or the installed bin/).
+fs::path grab_program() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path grab = (ec ? fs::path(".") : self.parent_path()) / "lightpaint-grab";
+  if (!fs::is_regular_file(grab, ec))
+    throw InputError("camera source v4l2: " + grab.string() +
+                     " is missing (it is built and installed beside lightpaint)");
+  return grab;
+}
+
+// A V4L2/UVC camera through OpenCV's VideoCapture, in lightpaint-grab (apps/lightpaint-grab
+// says why a program of its own).
 class V4l2Camera : public CameraSource {
  public:
-  explicit V4l2Camera(const std::string& device) : device_(device) {
-    const bool number =
-        !device.empty() && device.find_first_not_of("0123456789") == std::string::npos;
-    const bool opened =
-        number ? cap_.open(std::stoi(device), cv::CAP_V4L2) : cap_.open(device, cv::CAP_V4L2);
-    if (!opened || !cap_.isOpened())
-      throw InputError("camera source v4l2:" + device +
-                       ": cannot open the camera (is it plugged in? `v4l2-ctl --list-devices` "
-                       "lists them; give its /dev/videoN or number)");
+  explicit V4l2Camera(const std::string& device) : device_(device), grab_(grab_program()) {
+    std::string err;
+    if (run_program({grab_.string(), "--check", device}, err) != 0)
+      throw InputError("camera source v4l2:" + device + ": " + err);
   }
   void shoot(const fs::path& out, const ShotContext&) override {
-    cv::Mat frame;
-    for (int i = 0; i < 5; ++i) cap_.grab();  // frames buffered while the arm moved
-    if (!cap_.read(frame) || frame.empty())
-      throw Error("camera source v4l2:" + device_ + ": the camera gave no frame");
-    const fs::path tmp = out.string() + ".part.png";
-    if (!cv::imwrite(tmp.string(), frame)) throw Error("cannot write " + out.string());
-    fs::rename(tmp, out);
+    std::string err;
+    if (run_program({grab_.string(), device_, out.string()}, err) != 0)
+      throw Error("camera source v4l2:" + device_ + ": " + err);
   }
   std::string describe() const override { return "V4L2 camera " + device_; }
 
  private:
   std::string device_;
-  cv::VideoCapture cap_;
+  fs::path grab_;
 };
 
 // A DSLR through libgphoto2: capture to the camera's card, download, delete from the card.
