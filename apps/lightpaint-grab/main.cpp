@@ -16,10 +16,11 @@ int main(int argc, char** argv) {
   }
   const std::string device = check ? argv[2] : argv[1];
   cv::VideoCapture cap;
-  const bool number =
-      !device.empty() && device.find_first_not_of("0123456789") == std::string::npos &&
-      device.size() < 6;
-  const bool opened = number ? cap.open(std::stoi(device), cv::CAP_V4L2) : cap.open(device, cv::CAP_V4L2);
+  const bool number = !device.empty() &&
+                      device.find_first_not_of("0123456789") == std::string::npos &&
+                      device.size() < 6;
+  const bool opened =
+      number ? cap.open(std::stoi(device), cv::CAP_V4L2) : cap.open(device, cv::CAP_V4L2);
   if (!opened || !cap.isOpened()) {
     std::fprintf(stderr,
                  "cannot open the camera %s (is it plugged in? `v4l2-ctl --list-devices` lists "
