@@ -70,7 +70,11 @@ int run_plan(const PlanArgs& a) {
   const URArm* arm = a.robot.empty() ? nullptr : &ur_arm(a.robot);
   const Pose mount = arm ? parse_pose_mm(a.mount, "--mount") : Pose::Identity();
   check_output_folder(a.out);  // the files it will write, before the work, not after
-  if (!a.image.empty()) check_output_folder(a.image);
+  if (!a.image.empty()) {
+    check_output_folder(a.image);
+    if (std::filesystem::path(a.image).extension() != ".png")
+      throw InputError("--image " + a.image + ": the picture is a .png");
+  }
   if (!a.export_file.empty()) check_export_path(a.export_file);
   const LoadedModel loaded = load_model(a.model);
   const std::optional<CameraRequest> camera = camera_request(a.camera, arm != nullptr);

@@ -350,6 +350,10 @@ TEST(CliPlan, bad_input_exits_with_status_2_and_writes_nothing) {
       {"plan " + kTriceratops + " --up w --out " + out.string(), "--up must be x, y, z"},
       {"plan " + kTriceratops + " --up 0,0,0 --out " + out.string(), "non-zero direction"},
       {"plan " + kTriceratops + " --up 1,2 --out " + out.string(), "three finite numbers"},
+      // Output files checked before the work: a picture that is not a PNG, a missing folder.
+      {"plan " + kTriceratops + " --image " + (dir / "p.gif").string() + " --out " + out.string(),
+       "the picture is a .png"},
+      {"plan " + kTriceratops + " --out " + (dir / "no" / "plan.json").string(), "does not exist"},
   };
   for (const Case& c : cases) {
     const Result r = run(c.args);
