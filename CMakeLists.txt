@@ -95,7 +95,9 @@ add_library(lightpaint_io
   src/io/atomic_file.cpp
   src/io/image_io.cpp
   src/io/model.cpp
+  src/io/process.cpp
   src/io/scene_export.cpp
+  src/io/video_pipe.cpp
   src/io/simple_readers.cpp
 )
 target_link_libraries(lightpaint_io PUBLIC lightpaint_core nlohmann_json::nlohmann_json
@@ -104,8 +106,8 @@ target_link_libraries(lightpaint_io PUBLIC lightpaint_core nlohmann_json::nlohma
 # hundred shared libraries cost every program that links them 0.08 s at start-up (measured), and
 # only the programs that write videos need them.
 add_library(lightpaint_video src/io/video.cpp)
-target_link_libraries(lightpaint_video PUBLIC lightpaint_core
-  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_io avformat avcodec swscale avutil)
+target_link_libraries(lightpaint_video PUBLIC lightpaint_core lightpaint_io
+  PRIVATE $<BUILD_INTERFACE:lightpaint_flags> avformat avcodec swscale avutil)
 
 # CGAL's skeletonization and alpha wrapping: heavy templates, kept to one translation unit
 # (cgal_skeleton.cpp).
@@ -260,7 +262,7 @@ add_executable(lightpaint
   apps/lightpaint/cmd_slice_bench.cpp
 )
 target_link_libraries(lightpaint PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_slicing lightpaint_io
-  lightpaint_planning lightpaint_calibration lightpaint_render lightpaint_robot lightpaint_live lightpaint_video opencv_core opencv_imgproc
+  lightpaint_planning lightpaint_calibration lightpaint_render lightpaint_robot lightpaint_live opencv_core opencv_imgproc
   nlohmann_json::nlohmann_json CLI11::CLI11)
 # Two unity files instead of fifteen: every subcommand instantiates CLI11's and nlohmann-json's
 # templates, which were most of each file's compile time (measured: 86 s -> 25 s on two cores).
@@ -305,8 +307,11 @@ if(LIGHTPAINT_APP)
   add_executable(lightpaint-grab apps/lightpaint-grab/main.cpp)
   target_link_libraries(lightpaint-grab PRIVATE $<BUILD_INTERFACE:lightpaint_flags> opencv_core
     opencv_videoio opencv_imgcodecs)
-  add_dependencies(lightpaint lightpaint-grab)
-  install(TARGETS lightpaint lightpaint-grab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # frames' videos, in a program of its own too: FFmpeg loads only when a video is written.
+  add_executable(lightpaint-video apps/lightpaint-video/main.cpp)
+  target_link_libraries(lightpaint-video PRIVATE $<BUILD_INTERFACE:lightpaint_flags> lightpaint_video)
+  add_dependencies(lightpaint lightpaint-grab lightpaint-video)
+  install(TARGETS lightpaint lightpaint-grab lightpaint-video RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 if(LIGHTPAINT_TESTS)

@@ -58,7 +58,7 @@ int run_frames(const FramesArgs& a) {
     vo.width = frames.display().width_px;
     vo.height = frames.display().height_px;
     vo.fps = plan.fps;
-    const std::string note = write_video(
+    const std::string note = write_video_in_helper(
         out, vo, frames.size(), [&](std::size_t i) { return frames.draw(i).to_image(); }, step);
     if (!note.empty()) std::fprintf(stderr, "lightpaint: note: %s\n", note.c_str());
   } else {

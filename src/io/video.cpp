@@ -206,11 +206,6 @@ class Encoder {
 
 }  // namespace
 
-bool is_video_file(const fs::path& path) {
-  const std::string e = lower_extension(path);
-  return e == ".mp4" || e == ".mov" || e == ".mkv" || e == ".avi";
-}
-
 std::string write_video(const fs::path& path, const VideoOptions& options, std::size_t count,
                         const std::function<Image(std::size_t)>& frame,
                         const std::function<void(std::size_t)>& progress) {

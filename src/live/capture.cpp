@@ -1,8 +1,6 @@
 #include "lightpaint/live/capture.hpp"
 
 #include <gphoto2/gphoto2.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -16,6 +14,7 @@
 #include "lightpaint/core/text.hpp"
 #include "lightpaint/io/atomic_file.hpp"
 #include "lightpaint/io/image_io.hpp"
+#include "lightpaint/io/process.hpp"
 #include "lightpaint/robot/rtde_client.hpp"
 
 namespace lightpaint {
@@ -51,48 +50,12 @@ class VirtualCamera : public CameraSource {
   StudioScene cell_;
 };
 
-// Runs `argv` (no shell) and returns its exit status, its stderr in `err`.
-int run_program(const std::vector<std::string>& argv, std::string& err) {
-  int fds[2];
-  if (pipe(fds) != 0) throw Error("cannot start " + argv.front());
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(fds[1], 2);
-    close(fds[0]);
-    std::vector<char*> a;
-    for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    execv(a[0], a.data());
-    std::fprintf(stderr, "cannot run %s\n", a[0]);
-    _exit(127);
-  }
-  close(fds[1]);
-  char buf[512];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;)
-    err.append(buf, static_cast<std::size_t>(n));
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
-// lightpaint-grab beside the running program (the build tree's, or the installed bin/).
-fs::path grab_program() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  const fs::path grab = (ec ? fs::path(".") : self.parent_path()) / "lightpaint-grab";
-  if (!fs::is_regular_file(grab, ec))
-    throw InputError("camera source v4l2: " + grab.string() +
-                     " is missing (it is built and installed beside lightpaint)");
-  return grab;
-}
-
 // A V4L2/UVC camera through OpenCV's VideoCapture, in lightpaint-grab (apps/lightpaint-grab
 // says why a program of its own).
 class V4l2Camera : public CameraSource {
  public:
-  explicit V4l2Camera(const std::string& device) : device_(device), grab_(grab_program()) {
+  explicit V4l2Camera(const std::string& device)
+      : device_(device), grab_(sibling_program("lightpaint-grab")) {
     std::string err;
     if (run_program({grab_.string(), "--check", device}, err) != 0)
       throw InputError("camera source v4l2:" + device + ": " + err);

@@ -33,4 +33,12 @@ std::string write_video(const std::filesystem::path& path, const VideoOptions& o
                         std::size_t count, const std::function<Image(std::size_t)>& frame,
                         const std::function<void(std::size_t done)>& progress = {});
 
+/// write_video() in lightpaint-video, a program of its own beside the running one
+/// (io/process.hpp): the caller does not link or load FFmpeg (lightpaint_io, not
+/// lightpaint_video). The same contract: InputError for a bad request, Error for a failure, with
+/// the reason, no partial file; the same note.
+std::string write_video_in_helper(const std::filesystem::path& path, const VideoOptions& options,
+                                  std::size_t count, const std::function<Image(std::size_t)>& frame,
+                                  const std::function<void(std::size_t done)>& progress = {});
+
 }  // namespace lightpaint
