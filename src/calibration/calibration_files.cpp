@@ -74,6 +74,16 @@ json board_json(const Board& b) {
   return j;
 }
 
+// A file's "setup" value (display-on-robot or camera-on-robot); `w` names the file.
+Setup setup_of(const json& v, const std::string& w) {
+  if (!v.is_string()) throw InputError(w + ": \"setup\" must be a string");
+  try {
+    return parse_setup(v.get<std::string>());
+  } catch (const InputError& e) {
+    throw InputError(w + ": " + e.what());
+  }
+}
+
 // A board object (cols, rows, square_mm, origin_display_mm) of file `w`.
 Board board_from_json(const json& b, const std::string& w) {
   Board board;
@@ -183,14 +193,7 @@ SamplesFile read_samples(const fs::path& path) {
   const json j = read_json(path, "samples file");
   const std::string w = path.string();
   SamplesFile f;
-  if (j.contains("setup")) {
-    if (!j["setup"].is_string()) throw InputError(w + ": setup must be a string");
-    try {
-      f.setup = parse_setup(j["setup"].get<std::string>());
-    } catch (const InputError& e) {
-      throw InputError(w + ": " + e.what());
-    }
-  }
+  if (j.contains("setup")) f.setup = setup_of(j["setup"], w);
   f.board = board_from_json(field(j, "board", w), w);
   const json& ss = field(j, "samples", w);
   if (!ss.is_array() || ss.empty()) throw InputError(w + ": samples must be a non-empty array");
@@ -367,17 +370,11 @@ std::string hand_eye_to_json(const HandEyeResult& r, const Board& board) {
   return j.dump(2) + "\n";
 }
 
-HandEyeFile read_hand_eye_file(const fs::path& path) {
-  const json j = read_json(path, "hand-eye file");
-  const std::string where = path.string();
+namespace {
+// The setup and transforms of a handeye.json (or truth.json) object of file `where`.
+HandEyeFile hand_eye_from_json(const json& j, const std::string& where) {
   HandEyeFile f;
-  const json& setup = field(j, "setup", where);
-  if (!setup.is_string()) throw InputError(where + ": \"setup\" must be a string");
-  try {
-    f.setup = parse_setup(setup.get<std::string>());
-  } catch (const InputError& e) {
-    throw InputError(where + ": " + e.what());
-  }
+  f.setup = setup_of(field(j, "setup", where), where);
   const auto [mounted, fixed] = transform_names(f.setup);
   f.T_ee_mounted =
       pose_from_row_major(numbers(field(j, mounted.c_str(), where), 16, where + ": " + mounted),
@@ -387,11 +384,16 @@ HandEyeFile read_hand_eye_file(const fs::path& path) {
   if (j.contains("frame")) f.in_display_frame = j.at("frame") == "display";
   return f;
 }
+}  // namespace
+
+HandEyeFile read_hand_eye_file(const fs::path& path) {
+  return hand_eye_from_json(read_json(path, "hand-eye file"), path.string());
+}
 
 StudioScene read_studio_truth(const fs::path& path) {
   const json j = read_json(path, "studio truth file");
   const std::string w = path.string();
-  const HandEyeFile cell = read_hand_eye_file(path);  // the same setup and transforms
+  const HandEyeFile cell = hand_eye_from_json(j, w);  // the same setup and transforms
   StudioScene s;
   s.setup = cell.setup;
   s.camera = camera_from_json(field(j, "camera", w), w + ": camera");
@@ -524,13 +526,7 @@ PosesFile read_poses_file(const fs::path& path) {
   const json j = read_json(path, "poses file");
   const std::string w = path.string();
   PosesFile f;
-  const json& setup = field(j, "setup", w);
-  if (!setup.is_string()) throw InputError(w + ": setup must be a string");
-  try {
-    f.setup = parse_setup(setup.get<std::string>());
-  } catch (const InputError& e) {
-    throw InputError(w + ": " + e.what());
-  }
+  f.setup = setup_of(field(j, "setup", w), w);
   const json& list = field(j, "robot_poses_m", w);
   if (!list.is_array() || list.empty())
     throw InputError(w + ": robot_poses_m must be a non-empty array of UR poses");

@@ -8,6 +8,11 @@
 
 namespace lightpaint {
 
+Rgba srgb_to_linear(const Rgba& c) {
+  return {srgb_to_linear(std::clamp(c[0], 0.f, 1.f)), srgb_to_linear(std::clamp(c[1], 0.f, 1.f)),
+          srgb_to_linear(std::clamp(c[2], 0.f, 1.f)), c[3]};
+}
+
 bool Mesh::has_texture() const {
   if (!has_uv()) return false;
   for (const Material& m : materials)

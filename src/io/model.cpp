@@ -264,8 +264,7 @@ struct Merger {
 
   Rgba vertex_color(const aiColor4D& c) const {
     if (linear_vertex_colors) return {c.r, c.g, c.b, c.a};
-    return {srgb_to_linear(std::clamp(c.r, 0.f, 1.f)), srgb_to_linear(std::clamp(c.g, 0.f, 1.f)),
-            srgb_to_linear(std::clamp(c.b, 0.f, 1.f)), c.a};
+    return srgb_to_linear(Rgba{c.r, c.g, c.b, c.a});
   }
 
   const aiMaterial* scene_material(unsigned index) const {

@@ -110,8 +110,7 @@ Rgba off_color(const std::vector<double>& v, std::size_t at, std::size_t n) {
   const auto channel = [&](std::size_t k) {
     return static_cast<float>(std::clamp(bytes ? v[at + k] / 255 : v[at + k], 0.0, 1.0));
   };
-  return {srgb_to_linear(channel(0)), srgb_to_linear(channel(1)), srgb_to_linear(channel(2)),
-          n == 4 ? channel(3) : 1.f};
+  return srgb_to_linear(Rgba{channel(0), channel(1), channel(2), n == 4 ? channel(3) : 1.f});
 }
 
 }  // namespace
@@ -517,11 +516,6 @@ void read_ply_element(PlyBody& in, const PlyElement& e, const std::string& what,
   }
 }
 
-// sRGB-encoded RGB (alpha kept) as linear light.
-Rgba linear(const Rgba& c) {
-  return {srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3]};
-}
-
 // A MeshLab-style "comment TextureFile NAME" line of the header.
 std::string ply_texture_file(std::string_view data) {
   const std::size_t header_end = data.find("end_header");
@@ -566,8 +560,8 @@ Mesh parse_ply(std::string_view data, const std::string& what, std::size_t max_t
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       for (std::uint32_t v : mesh.triangles[t]) {
         // Vertex colours, interpolated, where the file has them; else each face's own.
-        mesh.corner_colors.push_back(
-            linear(extras.vertex_rgba.empty() ? extras.triangle_rgba[t] : extras.vertex_rgba[v]));
+        mesh.corner_colors.push_back(srgb_to_linear(
+            extras.vertex_rgba.empty() ? extras.triangle_rgba[t] : extras.vertex_rgba[v]));
       }
     }
   }

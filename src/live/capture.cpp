@@ -8,7 +8,6 @@
 #include <fstream>
 #include <optional>
 #include <random>
-#include <thread>
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/text.hpp"

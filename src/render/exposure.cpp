@@ -238,8 +238,6 @@ class BitGrid {
   std::vector<std::uint64_t> bits_;
 };
 
-// Points uniformly distributed over the surface (area-weighted triangles, uniform barycentric).
-
 double weighted_quantile(std::vector<std::pair<double, double>>& v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());

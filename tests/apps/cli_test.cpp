@@ -849,14 +849,12 @@ TEST(CliInterop, camera_files_for_opencv_and_ros_and_exports_for_blender_and_mes
   const std::string info = (dir / "camera_info.yaml").string();
   r = run("calibrate camera-file " + (dir / "st" / "camera.json").string() + " --out " + info);
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::string py = "/usr/bin/python3 -c \"import yaml,sys; d=yaml.safe_load(open('" + info +
-                         "')); print(d['camera_matrix']['data'][0], d['distortion_coefficients']"
-                         "['data'][0], d['distortion_model'], d['image_width'])\"";
-  FILE* p = popen(py.c_str(), "r");
-  char buf[256] = {};
-  const std::size_t n = fread(buf, 1, sizeof buf - 1, p);
-  EXPECT_EQ(pclose(p), 0);
-  EXPECT_EQ(std::string(buf, n), "1400 -0.1 plumb_bob 1920\n");
+  const Result yaml = python("import yaml; d = yaml.safe_load(open('" + info +
+                             "')); print(d['camera_matrix']['data'][0], "
+                             "d['distortion_coefficients']['data'][0], d['distortion_model'], "
+                             "d['image_width'])");
+  EXPECT_EQ(yaml.code, 0);
+  EXPECT_EQ(yaml.out, "1400 -0.1 plumb_bob 1920\n");
   r = run("calibrate camera-file " + info + " --out " + (dir / "back.xml").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["format"], "opencv");
@@ -881,18 +879,14 @@ TEST(CliInterop, camera_files_for_opencv_and_ros_and_exports_for_blender_and_mes
   r = run("frames " + (dir / "plan.json").string() + " --out " + mp4 + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto frames = nlohmann::json::parse(r.out);
-  const std::string cv =
-      "/usr/bin/python3 -c \"import cv2; c=cv2.VideoCapture('" + mp4 +
-      "'); f=int(c.get(cv2.CAP_PROP_FOURCC)); n=0\nwhile c.read()[0]: n+=1\n"
-      "print(''.join(chr(f>>8*i&255) for i in range(4)), "
-      "int(c.get(cv2.CAP_PROP_FRAME_WIDTH)), int(c.get(cv2.CAP_PROP_FRAME_HEIGHT)),"
-      " n)\"";
-  FILE* v = popen(cv.c_str(), "r");
-  char vbuf[256] = {};
-  const std::size_t vn = fread(vbuf, 1, sizeof vbuf - 1, v);
-  EXPECT_EQ(pclose(v), 0);
-  EXPECT_EQ(std::string(vbuf, vn),
-            "avc1 2732 2048 " + std::to_string(frames["frames"].get<int>()) + "\n");
+  const Result cv = python("import cv2\nc = cv2.VideoCapture('" + mp4 +
+                           "')\nf = int(c.get(cv2.CAP_PROP_FOURCC))\nn = 0\n"
+                           "while c.read()[0]: n += 1\n"
+                           "print(''.join(chr(f >> 8 * i & 255) for i in range(4)), "
+                           "int(c.get(cv2.CAP_PROP_FRAME_WIDTH)), "
+                           "int(c.get(cv2.CAP_PROP_FRAME_HEIGHT)), n)");
+  EXPECT_EQ(cv.code, 0);
+  EXPECT_EQ(cv.out, "avc1 2732 2048 " + std::to_string(frames["frames"].get<int>()) + "\n");
   r = run("slice " + kTriceratops + " --normal 1,0,0 --offset 0 --export " +
           (dir / "c.obj").string());
   ASSERT_EQ(r.code, 0) << r.err;

@@ -42,4 +42,17 @@ inline Result run(const std::string& args) {
   return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
 }
 
+// What `/usr/bin/python3 -c CODE` prints (an independent reader: Python's yaml, OpenCV's cv2), and
+// its exit status.
+inline Result python(const std::string& code) {
+  std::string quoted = "'";
+  for (char c : code) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  FILE* pipe = popen(("/usr/bin/python3 -c " + quoted + "'").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  const int status = pclose(pipe);
+  return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, ""};
+}
+
 }  // namespace

@@ -170,21 +170,6 @@ TEST(ModelColours, a_missing_or_malformed_texture_is_a_warning_and_the_base_colo
   }
 }
 
-std::string base64(const std::string& bytes) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::uint32_t n = (std::uint8_t(bytes[i]) << 16) |
-                            (i + 1 < bytes.size() ? std::uint8_t(bytes[i + 1]) << 8 : 0) |
-                            (i + 2 < bytes.size() ? std::uint8_t(bytes[i + 2]) : 0);
-    out += k[n >> 18 & 63];
-    out += k[n >> 12 & 63];
-    out += i + 1 < bytes.size() ? k[n >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? k[n & 63] : '=';
-  }
-  return out;
-}
-
 template <typename T>
 void append(std::string& buf, std::initializer_list<T> values) {
   for (T v : values) buf.append(reinterpret_cast<const char*>(&v), sizeof v);
@@ -208,9 +193,9 @@ std::string three_mesh_gltf(const std::string& materials, const std::string& png
          materials + R"(,
     "textures":[{"source":0}],
     "images":[{"uri":"data:image/png;base64,)" +
-         base64(png) + R"("}],
+         test::base64(png) + R"("}],
     "buffers":[{"byteLength":156,"uri":"data:application/octet-stream;base64,)" +
-         base64(buf) +
+         test::base64(buf) +
          R"("}],
     "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},
                    {"buffer":0,"byteOffset":48,"byteLength":32},

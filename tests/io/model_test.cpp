@@ -191,21 +191,6 @@ TEST(LoadModel, texture_names_as_real_files_carry_them_are_found) {
   EXPECT_NE(none.warnings.back().find("not found"), std::string::npos);
 }
 
-std::string base64(const std::string& bytes) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::uint32_t n = (std::uint8_t(bytes[i]) << 16) |
-                            (i + 1 < bytes.size() ? std::uint8_t(bytes[i + 1]) << 8 : 0) |
-                            (i + 2 < bytes.size() ? std::uint8_t(bytes[i + 2]) : 0);
-    out += k[n >> 18 & 63];
-    out += k[n >> 12 & 63];
-    out += i + 1 < bytes.size() ? k[n >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? k[n & 63] : '=';
-  }
-  return out;
-}
-
 TEST(LoadModel, gltf_with_embedded_buffer_and_texture) {
   // One triangle; its buffer and its 2x1 PNG texture (left red, right blue) both data URIs.
   const auto dir = test::temp_dir("gltf-embedded");
@@ -229,9 +214,9 @@ TEST(LoadModel, gltf_with_embedded_buffer_and_texture) {
     "materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],
     "textures":[{"source":0}],
     "images":[{"uri":"data:image/png;base64,)" +
-                           base64(png) + R"("}],
+                           test::base64(png) + R"("}],
     "buffers":[{"byteLength":66,"uri":"data:application/octet-stream;base64,)" +
-                           base64(buf) + R"("}],
+                           test::base64(buf) + R"("}],
     "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":24},
                    {"buffer":0,"byteOffset":60,"byteLength":6}],
     "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},

@@ -11,6 +11,10 @@ namespace lightpaint {
 /// Linear RGBA in [0, 1].
 using Rgba = std::array<float, 4>;
 
+/// An sRGB-encoded colour (as files store vertex colours) as linear light, each channel clamped
+/// to [0, 1] first; alpha kept.
+Rgba srgb_to_linear(const Rgba& srgb);
+
 /// What colours a triangle: its material's texture where it has one and the triangle has
 /// texture coordinates, else the triangle's vertex colours where the mesh has them, else the
 /// material's own colour. The colour priority, written once (surface_color):
