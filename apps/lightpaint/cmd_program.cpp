@@ -15,7 +15,8 @@ struct ProgramArgs {
   std::string plan, robot, handeye, mount, camera_pose, obstacles;
   std::size_t viewpoint = 1;
   SweepFlags sweep;  // --slow and --servo-hz bound to sweep.o as well
-  std::string strategy = "servoj";
+  std::string strategy = "spline";
+  double mount_mass_kg = 0.3;
   std::string out = "sweep.script";
   bool dry_run = false, json = false;
 };
@@ -27,6 +28,11 @@ nlohmann::json figures_json(const Sweep& sw, const Script* script, const Program
   j["dry_run"] = a.dry_run;
   j["clearance_required_mm"] = a.sweep.clearance_mm;
   j.update(script_json(script));
+  if (script && script->payload_kg > 0) {
+    j["payload_kg"] = script->payload_kg;
+    j["payload_cog_mm"] = {script->payload_cog_m.x() * 1000, script->payload_cog_m.y() * 1000,
+                           script->payload_cog_m.z() * 1000};
+  }
   if (script) j["script"] = a.out;
   return j;
 }
@@ -53,13 +59,21 @@ int run_program(const ProgramArgs& a) {
   ScriptOptions sco;
   sco.strategy = strategy;
   sco.dry_run = a.dry_run;
+  sco.payload = tool_payload(in, a.mount_mass_kg);
   const Script script = write_urscript(sw, sco);
   write_text_file(a.out, script.text);
   if (a.json) return print_json(figures_json(sw, &script, a));
-  std::cout << "wrote " << a.out << ": " << script.motion_commands << " "
-            << (strategy == ScriptStrategy::servoj ? "servoj steps" : "movep waypoints")
-            << " for a " << arm.name << (a.dry_run ? " (dry run, display dark)" : "") << "\n"
-            << sweep_summary_text(sw, so.clearance_m);
+  std::cout << "wrote " << a.out << ": " << script_summary_text(script) << " for a " << arm.name
+            << (a.dry_run ? " (dry run, display dark)" : "") << "\n";
+  std::printf(
+      "payload: %.2f kg (%s %.2f kg + mount %.2f kg, --mount-mass-kg), centre of gravity "
+      "%.0f, %.0f, %.0f mm from the flange\n",
+      sco.payload->mass_kg, in.mode == SweepMode::kinetic ? "camera" : in.display.name.c_str(),
+      sco.payload->mass_kg - a.mount_mass_kg, a.mount_mass_kg, sco.payload->cog_m.x() * 1000,
+      sco.payload->cog_m.y() * 1000, sco.payload->cog_m.z() * 1000);
+  if (script.motion_commands > kManyMotionCommands)
+    std::cerr << many_motion_commands_warning(a.out, script.motion_commands) << "\n";
+  std::cout << sweep_summary_text(sw, so.clearance_m);
   return 0;
 }
 }  // namespace
@@ -86,7 +100,12 @@ void add_program(CLI::App& app, Action& run) {
                   "lit duration in seconds (default: the plan's speed, or the kinetic file's)");
   cmd->add_option(
       "--strategy", a->strategy,
-      "servoj (default: exact timing) or movep (constant tool speed, blended waypoints)");
+      "spline (default: the joints as quintic segments the controller plays with speedj), "
+      "servoj (one line per controller period: too long for real controllers above ~1,000 "
+      "lines) or movep (constant tool speed, blended waypoints)");
+  cmd->add_option("--mount-mass-kg", a->mount_mass_kg,
+                  "the mount's mass, added to the display's (camera's) for set_payload")
+      ->check(in_range(0, 100));
   cmd->add_flag("--dry-run", a->dry_run, "sweep with the display dark (register 24 = 3)");
   cmd->add_option("--slow", a->sweep.o.slow_factor,
                   "sweep slower: every speed times this, in (0, 1]")

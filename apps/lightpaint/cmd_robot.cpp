@@ -11,6 +11,8 @@
 #include "lightpaint/robot/recording.hpp"
 #include "lightpaint/robot/sim_robot.hpp"
 #include "lightpaint/robot/sweep_json.hpp"
+#include "lightpaint/robot/urscript.hpp"
+#include "lightpaint/robot/urscript_program.hpp"
 
 namespace lightpaint::cli {
 namespace {
@@ -58,6 +60,8 @@ struct RunArgs {
 
 int run_run(RunArgs a) {
   const std::string text = read_urscript_file(a.script);
+  if (const std::size_t n = urscript::count_motion_commands(text); n > kManyMotionCommands)
+    std::cerr << many_motion_commands_warning(a.script, n) << "\n";
   const auto client = start_client(a.run.host, a.rtde_port, a.frequency);
   a.run.stop = &catch_interrupt();
   a.run.timeout = Seconds(a.timeout_s);
@@ -80,7 +84,7 @@ int run_run(RunArgs a) {
 
 struct SendArgs {
   std::string script, host;
-  std::uint16_t port = 30002;
+  std::uint16_t port = 30002, dashboard_port = 29999;
 };
 
 struct DashArgs {
@@ -156,9 +160,15 @@ void add_robot(CLI::App& app, Action& run) {
   snd->add_option("SCRIPT", s->script, "URScript file")->required();
   snd->add_option("--robot", s->host, "the controller's address")->required();
   snd->add_option("--port", s->port)->check(port_number());
+  snd->add_option("--dashboard-port", s->dashboard_port, "to check for remote control first")
+      ->check(port_number());
   snd->callback([s, &run] {
     run = [s] {
-      send_script(s->host, s->port, read_urscript_file(s->script));
+      const std::string text = read_urscript_file(s->script);
+      if (const std::size_t n = urscript::count_motion_commands(text); n > kManyMotionCommands)
+        std::cerr << many_motion_commands_warning(s->script, n) << "\n";
+      require_remote_control(s->host, s->dashboard_port);
+      send_script(s->host, s->port, text);
       std::printf("sent %s to %s:%d\n", s->script.c_str(), s->host.c_str(), s->port);
       return 0;
     };
@@ -207,6 +217,17 @@ void add_sim_robot(CLI::App& app, Action& run) {
   cmd->add_option("--stall-for", f.stall_for_s, "...for this long");
   cmd->add_flag("--faults-after-lit", f.after_lit,
                 "count the fault times from the moment the program first says lit");
+  cmd->add_option("--max-motion-commands", o.max_motion_commands,
+                  "refuse programs with more motion commands, as real controllers fail on them "
+                  "(0: no limit)");
+  cmd->add_option("--max-joint-accel", o.max_joint_accel_rad_s2,
+                  "a protective stop when a joint accelerates more, rad/s²")
+      ->check(in_range(0, 1000, true));
+  cmd->add_option("--compile-per-line", o.compile_s_per_line,
+                  "seconds of compiling per program line before it starts")
+      ->check(in_range(0, 1));
+  cmd->add_flag("--local-control", o.local_control,
+                "e-Series: the pendant in Local control (script-port programs ignored)");
   cmd->add_flag("--quiet", a->quiet, "no event log on stderr");
   cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
 }

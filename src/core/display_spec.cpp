@@ -8,17 +8,19 @@
 namespace lightpaint {
 
 DisplaySpec display_preset(std::string_view name) {
-  // Outer sizes: Apple's specification of the 12.9-inch iPad Pro (3rd to 6th generation); a
-  // typical 50-inch television's panel and back (its stand not included).
+  // Outer sizes: Apple's specification of the 12.9-inch iPad Pro (3rd to 6th generation; the
+  // 6th's Wi-Fi mass, 682 g); a typical 50-inch television's panel and back (its stand not
+  // included; about 11 kg).
   if (name == "ipad-pro-12.9")
-    return {"ipad-pro-12.9", 2732, 2048, 0.2629, 0.1971, 120, 0.2806, 0.2149, 0.0064};
-  if (name == "tv-50") return {"tv-50", 1920, 1080, 1.107, 0.623, 60, 1.117, 0.648, 0.08};
+    return {"ipad-pro-12.9", 2732, 2048, 0.2629, 0.1971, 120, 0.2806, 0.2149, 0.0064, 0.682};
+  if (name == "tv-50") return {"tv-50", 1920, 1080, 1.107, 0.623, 60, 1.117, 0.648, 0.08, 11.0};
   // Apple's specification of the 13- and 11-inch iPad Pro (M4, 2024): tandem OLED, 264 pixels
-  // per inch (the active area from the pixel count), ProMotion up to 120 Hz.
+  // per inch (the active area from the pixel count), ProMotion up to 120 Hz; Wi-Fi masses 579 g
+  // and 444 g.
   if (name == "ipad-pro-13")
-    return {"ipad-pro-13", 2752, 2064, 0.264776, 0.198582, 120, 0.2816, 0.2155, 0.0051};
+    return {"ipad-pro-13", 2752, 2064, 0.264776, 0.198582, 120, 0.2816, 0.2155, 0.0051, 0.579};
   if (name == "ipad-pro-11")
-    return {"ipad-pro-11", 2420, 1668, 0.232833, 0.160482, 120, 0.2497, 0.1775, 0.0053};
+    return {"ipad-pro-11", 2420, 1668, 0.232833, 0.160482, 120, 0.2497, 0.1775, 0.0053, 0.444};
   const std::string text(name);
   const std::size_t x = text.find('x');
   if (x != std::string::npos) {

@@ -393,6 +393,7 @@ CaptureResult run_capture(const CaptureOptions& o, CameraSource& camera) {
   result.poses = poses.poses.size();
   result.samples = samples_file;
   const CollisionChecker checker(arm, cell_scene(poses, display, o.floor_m));
+  require_remote_control(o.host, o.dashboard_port);  // before any move
 
   RtdeClientOptions ro;
   ro.host = o.host;

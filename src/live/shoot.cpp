@@ -445,6 +445,9 @@ ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
     throw InputError("the shoot's timeouts must be positive");
   if (!(o.shutter_lead.count() >= 0 && o.shutter_lead.count() < 3600))
     throw InputError("the shutter's lead must be 0-3600 s");
+  // Before anything moves or the shutter opens: an e-Series in Local control would ignore the
+  // program.
+  require_remote_control(o.host, o.dashboard_port);
   ShootRun shoot(loop, sink, o);
   shoot.connect_and_check();
   shoot.start_loop();

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "lightpaint/core/display_spec.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/parse.hpp"
 
@@ -76,6 +77,7 @@ std::string plan_to_json(const Plan& p, const std::string& model_file) {
                   {"outer_width_mm", p.display.outer_width_m() * kMm},
                   {"outer_height_mm", p.display.outer_height_m() * kMm},
                   {"thickness_mm", p.display.thickness_m * kMm}};
+  if (p.display.mass_kg > 0) j["display"]["mass_kg"] = p.display.mass_kg;
   const double spacing = p.speed_m_s / p.fps;
   j["timing"] = {{"fps", p.fps},
                  {"speed_mm_s", p.speed_m_s * kMm},
@@ -262,6 +264,18 @@ PlanFile read_plan(const std::filesystem::path& path) {
       bad(path,
           "the display's outer size must hold its active area and its thickness be positive "
           "(display.outer_width_mm, outer_height_mm, thickness_mm; at most 10 m and 1 m)");
+    }
+  }
+  // The device's mass, for the robot's payload (older plan files: the preset's, by name).
+  if (d.contains("mass_kg")) {
+    p.display.mass_kg = number(d, "mass_kg", path, "display.");
+    if (!(p.display.mass_kg > 0 && p.display.mass_kg <= 100))
+      bad(path, "display.mass_kg must be more than 0 and at most 100");
+  } else {
+    try {
+      p.display.mass_kg = display_preset(p.display.name).mass_kg;
+    } catch (const InputError&) {
+      p.display.mass_kg = 0;  // a custom size: unknown
     }
   }
   const json& timing = field(j, "timing", path, "");

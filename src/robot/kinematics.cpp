@@ -16,9 +16,11 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180;
 constexpr double kZero = 1e-10;
 
-URArm make(std::string name, bool e, std::array<double, 6> dh, Joints speed_deg) {
+URArm make(std::string name, bool e, std::array<double, 6> dh, Joints speed_deg,
+           double payload_kg) {
   URArm a;
   a.name = std::move(name);
+  a.payload_kg = payload_kg;
   a.e_series = e;
   a.d1 = dh[0], a.a2 = dh[1], a.a3 = dh[2], a.d4 = dh[3], a.d5 = dh[4], a.d6 = dh[5];
   for (int i = 0; i < 6; ++i) {
@@ -65,22 +67,23 @@ double URArm::reach() const {
 }
 
 const std::vector<URArm>& ur_arms() {
-  // DH lengths (m) from the reference's table; speeds (deg/s) from joint_limits.yaml.
+  // DH lengths (m) from the reference's table; speeds (deg/s) from joint_limits.yaml; rated
+  // payloads (kg) from UR's datasheets (the UR10e's 12.5 kg is its current rating; earlier 10).
   static const std::vector<URArm> arms{
       make("ur3", false, {0.1519, -0.24365, -0.21325, 0.11235, 0.08535, 0.0819},
-           {180, 180, 180, 360, 360, 360}),
+           {180, 180, 180, 360, 360, 360}, 3),
       make("ur5", false, {0.089159, -0.425, -0.39225, 0.10915, 0.09465, 0.0823},
-           {180, 180, 180, 180, 180, 180}),
+           {180, 180, 180, 180, 180, 180}, 5),
       make("ur10", false, {0.1273, -0.612, -0.5723, 0.163941, 0.1157, 0.0922},
-           {120, 120, 180, 180, 180, 180}),
+           {120, 120, 180, 180, 180, 180}, 10),
       make("ur3e", true, {0.15185, -0.24355, -0.2132, 0.13105, 0.08535, 0.0921},
-           {180, 180, 180, 360, 360, 360}),
+           {180, 180, 180, 360, 360, 360}, 3),
       make("ur5e", true, {0.1625, -0.425, -0.3922, 0.1333, 0.0997, 0.0996},
-           {180, 180, 180, 180, 180, 180}),
+           {180, 180, 180, 180, 180, 180}, 5),
       make("ur10e", true, {0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655},
-           {120, 120, 180, 180, 180, 180}),
+           {120, 120, 180, 180, 180, 180}, 12.5),
       make("ur16e", true, {0.1807, -0.4784, -0.36, 0.17415, 0.11985, 0.11655},
-           {120, 120, 180, 180, 180, 180}),
+           {120, 120, 180, 180, 180, 180}, 16),
   };
   return arms;
 }

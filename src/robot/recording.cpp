@@ -45,6 +45,7 @@ std::vector<rtde::RobotState> record_poses(RtdeClient& client, Seconds duration,
 
 std::vector<rtde::RobotState> run_program_recorded(RtdeClient& client, const std::string& script,
                                                    const ProgramRunOptions& o) {
+  require_remote_control(o.host, o.dashboard_port);
   send_script(o.host, o.script_port, script);
   std::vector<rtde::RobotState> samples;
   samples.reserve(1 << 16);
@@ -59,6 +60,13 @@ std::vector<rtde::RobotState> run_program_recorded(RtdeClient& client, const std
     if (o.stop && *o.stop) {
       stop_program();
       throw Error("interrupted: the program was stopped (dashboard stop); nothing was written");
+    }
+    if (!started && Seconds(Clock::now() - t0) > o.start_timeout) {
+      stop_program();
+      throw Error("the controller did not start the program within " +
+                  std::to_string(static_cast<int>(o.start_timeout.count())) +
+                  " s: check the pendant for a message (a program too long to compile, Local "
+                  "control, a safety pop-up)");
     }
     if (Seconds(Clock::now() - t0) > o.timeout) {
       stop_program();

@@ -362,6 +362,17 @@ void require_urscript_program(const std::string& script) {
         "\"end\", both in the first column");
 }
 
+void require_remote_control(const std::string& host, std::uint16_t dashboard_port) {
+  DashboardClient d(host, dashboard_port);
+  const std::string reply = d.command("is in remote control");
+  if (reply == "false")
+    throw InputError(
+        "the robot at " + host +
+        " is in Local control, so it would ignore the program: on the teach pendant tap the "
+        "Local/Remote switch at the top right and choose Remote Control (first enable it under "
+        "Settings > System > Remote Control), then run this again");
+}
+
 void send_script(const std::string& host, std::uint16_t port, const std::string& script,
                  std::chrono::milliseconds wait) {
   require_urscript_program(script);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <numbers>
+#include <semaphore>
 #include <sstream>
 
 #include "lightpaint/core/error.hpp"
@@ -17,6 +18,9 @@ namespace {
 using clock = std::chrono::steady_clock;
 constexpr double kPi = std::numbers::pi;
 constexpr std::size_t kHistory = 4096;
+/// How the arm brakes when its program is stopped mid-move, rad/s² (a controlled stop; under
+/// the simulator's acceleration limit).
+constexpr double kStopDecel = 10;
 constexpr double kBootTime =
     100.0;  ///< the controller "booted" this long ago (URCL waits for 40 s)
 enum Kind { kRtde = 0, kScript = 1, kDashboard = 2 };
@@ -89,7 +93,11 @@ struct PosePath {
 };
 // A movej's joint targets per period: a trapezoid in the largest joint's travel, stretched to
 // the given time when there is one.
-std::vector<Joints> movej_targets(const Joints& from, const urscript::MoveJ& mj, double dt) {
+struct MoveJ {
+  Joints q{};
+  double a = 1.4, v = 1.05, t = 0;
+};
+std::vector<Joints> movej_targets(const Joints& from, const MoveJ& mj, double dt) {
   double L = 0;
   for (int i = 0; i < 6; ++i) L = std::max(L, std::abs(mj.q[i] - from[i]));
   double T = 0;
@@ -107,43 +115,32 @@ std::vector<Joints> movej_targets(const Joints& from, const urscript::MoveJ& mj,
   return out;
 }
 
-// A chain of movel/movep from statement `pc` (with the register writes between them), blended
-// where r > 0: the TCP's targets per period, when each write and each move's line is reached,
-// and the statement after the chain.
+// A chain of movel/movep blended where r > 0 (the controller plans a blended move together with
+// the next): the TCP's targets per period, and the period at which each register write between
+// the moves comes due.
+struct ChainMove {
+  Pose target;
+  double a = 1.2, v = 0.25, r = 0;
+};
+struct ChainWrite {
+  std::size_t after = 0;  ///< moves before it
+  int index = 0, value = 0;
+};
 struct MoveChain {
   std::vector<Pose> poses;
-  std::vector<std::pair<std::size_t, urscript::WriteRegister>> writes;
-  std::vector<std::pair<std::size_t, int>> lines;
-  std::size_t end_pc = 0;
+  std::vector<std::pair<std::size_t, ChainWrite>> writes;  ///< (period, write)
 };
 
-MoveChain movel_chain(const urscript::Program& program, std::size_t pc, const Pose& start,
-                      double dt) {
-  std::vector<const urscript::MoveL*> moves;
+MoveChain plan_chain(const std::vector<ChainMove>& moves, const std::vector<ChainWrite>& writes,
+                     const Pose& start, double dt) {
   MoveChain out;
-  std::vector<std::pair<std::size_t, urscript::WriteRegister>> writes;  // (after move k)
-  std::size_t j = pc;
-  for (; j < program.statements.size(); ++j) {
-    const auto& c = program.statements[j].command;
-    if (auto* mv = std::get_if<urscript::MoveL>(&c)) {
-      moves.push_back(mv);
-      if (mv->r <= 0) {
-        ++j;
-        break;  // a stop point ends the chain
-      }
-    } else if (auto* wr = std::get_if<urscript::WriteRegister>(&c)) {
-      writes.emplace_back(moves.size(), *wr);
-    } else {
-      break;
-    }
-  }
   std::vector<Pose> W{start};
-  for (const auto* mv : moves) W.push_back(pose_from_ur(mv->pose));
+  for (const ChainMove& mv : moves) W.push_back(mv.target);
   PosePath path;
   path.add(W[0]);
   std::vector<double> at_waypoint(W.size(), 0);
   for (std::size_t k = 1; k < W.size(); ++k) {
-    const double r = moves[k - 1]->r;
+    const double r = moves[k - 1].r;
     const bool blend = k + 1 < W.size() && r > 0;
     if (!blend) {
       path.add(W[k]);
@@ -170,7 +167,7 @@ MoveChain movel_chain(const urscript::Program& program, std::size_t pc, const Po
       path.add(P);
     }
   }
-  const Trapezoid tr(path.length(), moves.front()->v, moves.front()->a);
+  const Trapezoid tr(path.length(), moves.front().v, moves.front().a);
   const auto n = static_cast<std::size_t>(std::ceil(tr.T / dt - 1e-9));
   for (std::size_t k = 1; k <= n; ++k)
     out.poses.push_back(path.at(tr.s(static_cast<double>(k) * dt)));
@@ -179,25 +176,238 @@ MoveChain movel_chain(const urscript::Program& program, std::size_t pc, const Po
     while (tick < n && tr.s(static_cast<double>(tick) * dt) < s_at) ++tick;
     return tick;
   };
-  for (const auto& [after, wr] : writes)
-    out.writes.emplace_back(tick_at(after == 0 ? 0 : at_waypoint[after]), wr);
-  for (std::size_t k = 0; k < moves.size(); ++k) out.lines.emplace_back(tick_at(at_waypoint[k]), 0);
-  out.end_pc = j;
+  for (const ChainWrite& w : writes)
+    out.writes.emplace_back(tick_at(w.after == 0 ? 0 : at_waypoint[w.after]), w);
   return out;
 }
 
+/// The program's thread stops here when the program is interrupted (stop, a new program).
+struct Aborted {};
+
 }  // namespace
 
-/// What the arm does for a while: a precomputed target for every controller period (joints, or
-/// tool poses solved by IK as they come), and register writes at given periods.
-struct SimRobot::Motion {
-  std::vector<Joints> joints;  ///< joint targets per period (movej, servoj, sleep)
-  std::vector<Pose> poses;     ///< TCP targets per period (movel/movep chains)
-  std::vector<std::pair<std::size_t, urscript::WriteRegister>> writes;  ///< (period, write)
-  std::vector<std::pair<std::size_t, int>> lines;                       ///< (period, script line)
-  std::size_t next = 0;
-  std::size_t end_pc = 0;
-  std::size_t size() const { return std::max(joints.size(), poses.size()); }
+/// A running program: the interpreter on a thread of its own, in lockstep with the controller's
+/// clock. Each period the clock's thread lets it run until it asks something of the arm for that
+/// period (a move's next target, a sleep's period); the clock's thread waits meanwhile and holds
+/// the controller's lock, so the program's thread reads and writes the controller's state alone.
+struct SimRobot::Run {
+  urscript::Program program;
+  std::binary_semaphore resume{0}, yielded{0};
+  std::thread thread;
+  bool done = false, abort = false;
+  std::optional<urscript::CompileError> error;  ///< a runtime error: line and message
+  std::uint64_t start_tick = 0;                 ///< after compiling
+  std::size_t statements = 0;                   ///< run since the last period
+  std::vector<ChainMove> chain;                 ///< movel/movep blended into the next
+  std::vector<ChainWrite> chain_writes;
+};
+
+/// The robot functions of URScript, on the simulated arm (called on the program's thread).
+class SimRobot::ProgramHost : public urscript::Host {
+ public:
+  ProgramHost(SimRobot& sim, Run& run) : s_(sim), r_(run) {}
+
+  void at_line(int line) override {
+    s_.state_.script_control_line = static_cast<std::uint32_t>(line);
+    // A program that computes without ever giving the arm a period holds up the controller:
+    // the real one stops it ("Runtime is too much behind").
+    if (++r_.statements > 1'000'000)
+      throw urscript::RuntimeError(line,
+                                   "the program ran a million statements within one period "
+                                   "without a move, sleep or sync(): the controller's runtime is "
+                                   "too much behind");
+  }
+
+  urscript::Value call(std::string_view f, std::vector<urscript::Value>& a, int line) override {
+    using V = urscript::Value;
+    if (f == "write_output_integer_register") {
+      const double n = number(a[0], f, "address", line), v = number(a[1], f, "value", line);
+      if (n < 0 || n > 47 || n != std::floor(n) || v != std::floor(v))
+        throw urscript::RuntimeError(
+            line, "write_output_integer_register takes a register 0..47 and a whole number");
+      if (!r_.chain.empty())
+        r_.chain_writes.push_back({r_.chain.size(), static_cast<int>(n), static_cast<int>(v)});
+      else
+        s_.state_.output_int_register[static_cast<std::size_t>(n)] = static_cast<int>(v);
+      return {};
+    }
+    if (f == "set_tcp") {
+      s_.tcp_ = pose_from_ur(pose(a[0], f, line));
+      return {};
+    }
+    if (f == "set_payload") {
+      const double m = number(a[0], f, "m", line);
+      if (!(m >= 0 && m <= s_.arm_.payload_kg))
+        throw urscript::RuntimeError(line, "set_payload: " + std::to_string(m) +
+                                               " kg is outside the " + s_.arm_.name + "'s 0.." +
+                                               std::to_string(s_.arm_.payload_kg) + " kg");
+      if (a[1].kind != V::Kind::none && (a[1].kind != V::Kind::list || a[1].items.size() != 3))
+        throw urscript::RuntimeError(line, "set_payload: cog is a list [x, y, z] in metres");
+      s_.payload_kg_ = m;
+      s_.note_locked("payload " + std::to_string(m) + " kg");
+      return {};
+    }
+    if (f == "textmsg") {
+      s_.note_locked("textmsg: " + text(a[0]) + text(a[1]));
+      return {};
+    }
+    if (f == "get_actual_joint_positions" || f == "get_target_joint_positions")
+      return V::list({s_.q_.begin(), s_.q_.end()});
+    if (f == "get_actual_joint_speeds") return V::list({s_.qd_.begin(), s_.qd_.end()});
+    if (f == "get_actual_tcp_pose") {
+      const URPose p = ur_from_pose(forward_kinematics(s_.arm_, s_.q_) * s_.tcp_);
+      return V::pose({p.begin(), p.end()});
+    }
+    if (f == "get_steptime") return V::number(s_.dt_);
+    if (f == "movel" || f == "movep") {
+      ChainMove mv;
+      mv.target = pose_from_ur(pose(a[0], f, line));
+      mv.a = number(a[1], f, "a", line), mv.v = number(a[2], f, "v", line);
+      mv.r = number(a[f == "movel" ? 4 : 3], f, "r", line);
+      if (!(mv.a > 0 && mv.v > 0 && mv.r >= 0))
+        throw urscript::RuntimeError(
+            line, std::string(f) + ": a and v must be positive and r not negative");
+      r_.chain.push_back(mv);
+      if (mv.r <= 0) flush();
+      return {};
+    }
+    flush();  // every other function waits for the blended moves before it
+    if (f == "sleep") {
+      const double t = number(a[0], f, "t", line);
+      if (t < 0) throw urscript::RuntimeError(line, "sleep: t must not be negative");
+      for (auto n = std::llround(t / s_.dt_); n > 0; --n) period({});
+      return {};
+    }
+    if (f == "sync") {
+      period({});
+      return {};
+    }
+    if (f == "movej") {
+      MoveJ mj;
+      mj.q = joints(a[0], f, line);
+      mj.a = number(a[1], f, "a", line), mj.v = number(a[2], f, "v", line);
+      mj.t = number(a[3], f, "t", line);
+      if (!(mj.a > 0 && mj.v > 0 && mj.t >= 0))
+        throw urscript::RuntimeError(line, "movej: a and v must be positive and t not negative");
+      for (const Joints& q : movej_targets(s_.q_, mj, s_.dt_)) position(q);
+      return {};
+    }
+    if (f == "servoj") {
+      ArmCommand c;
+      c.kind = ArmCommand::servo;
+      c.q = joints(a[0], f, line);
+      const double t = a[3].kind == V::Kind::none ? s_.dt_ : number(a[3], f, "t", line);
+      c.lookahead_s = number(a[4], f, "lookahead_time", line);
+      c.gain = number(a[5], f, "gain", line);
+      if (!(t > 0) || c.lookahead_s < 0.03 || c.lookahead_s > 0.2 || c.gain < 100 || c.gain > 2000)
+        throw urscript::RuntimeError(
+            line, "servoj: t must be positive, lookahead_time in 0.03..0.2 and gain in 100..2000");
+      for (auto n = std::max(1LL, std::llround(t / s_.dt_)); n > 0; --n) period(c);
+      return {};
+    }
+    if (f == "speedj" || f == "stopj") {
+      ArmCommand c;
+      c.kind = ArmCommand::speed;
+      if (f == "speedj") c.q = joints(a[0], f, line);
+      c.accel = number(a[f == "speedj" ? 1 : 0], f, "a", line);
+      if (!(c.accel > 0))
+        throw urscript::RuntimeError(line, std::string(f) + ": a must be positive");
+      if (f == "speedj" && a[2].kind != V::Kind::none) {
+        const double t = number(a[2], f, "t", line);
+        if (t < 0) throw urscript::RuntimeError(line, "speedj: t must not be negative");
+        for (auto n = std::max(1LL, std::llround(t / s_.dt_)); n > 0; --n) period(c);
+        return {};
+      }
+      // Without t (and stopj): returns when the joints have reached the speed.
+      for (int k = 0; k < 60 * 500; ++k) {
+        period(c);
+        bool reached = true;
+        for (int i = 0; i < 6; ++i) reached = reached && std::abs(s_.qd_[i] - c.q[i]) < 1e-9;
+        if (reached) break;
+      }
+      return {};
+    }
+    throw urscript::RuntimeError(line, "the simulator has no " + std::string(f));
+  }
+
+  /// Plays the blended moves that are waiting for their successor (at the program's end too).
+  void flush() {
+    if (r_.chain.empty()) return;
+    const std::vector<ChainMove> moves = std::move(r_.chain);
+    const std::vector<ChainWrite> writes = std::move(r_.chain_writes);
+    r_.chain.clear(), r_.chain_writes.clear();
+    const MoveChain c =
+        plan_chain(moves, writes, forward_kinematics(s_.arm_, s_.q_) * s_.tcp_, s_.dt_);
+    for (std::size_t k = 0; k <= c.poses.size(); ++k) {
+      for (const auto& [tick, w] : c.writes)
+        if (tick == k) s_.state_.output_int_register[static_cast<std::size_t>(w.index)] = w.value;
+      if (k == c.poses.size()) break;
+      Joints q;
+      const Pose T_ee = c.poses[k] * s_.tcp_.inverse();
+      if (!nearest_inverse(s_.arm_, T_ee, s_.q_, q)) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "the pose p[%.4f,%.4f,%.4f,...] is out of reach",
+                      T_ee.translation().x(), T_ee.translation().y(), T_ee.translation().z());
+        s_.fault_pending_ = buf;
+        throw Aborted{};
+      }
+      position(q);
+    }
+  }
+
+ private:
+  void position(const Joints& q) {
+    ArmCommand c;
+    c.kind = ArmCommand::position;
+    c.q = q;
+    period(c);
+  }
+  /// Gives the arm one period with this command, then waits for the next period.
+  void period(const ArmCommand& c) {
+    s_.cmd_ = c;
+    r_.yielded.release();
+    r_.resume.acquire();
+    r_.statements = 0;
+    if (r_.abort) throw Aborted{};
+  }
+  static double number(const urscript::Value& v, std::string_view f, const char* what, int line) {
+    if (v.kind != urscript::Value::Kind::number)
+      throw urscript::RuntimeError(line, std::string(f) + ": " + what + " must be a number");
+    return v.x;
+  }
+  static std::string text(const urscript::Value& v) {
+    if (v.kind == urscript::Value::Kind::string) return v.s;
+    if (v.kind == urscript::Value::Kind::number) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%g", v.x);
+      return buf;
+    }
+    return v.kind == urscript::Value::Kind::boolean ? (v.x ? "True" : "False") : "[...]";
+  }
+  static std::array<double, 6> six(const urscript::Value& v, urscript::Value::Kind kind,
+                                   std::string_view f, int line) {
+    std::array<double, 6> out{};
+    bool ok = v.kind == kind && v.items.size() == 6;
+    for (std::size_t i = 0; ok && i < 6; ++i) {
+      ok = v.items[i].kind == urscript::Value::Kind::number && std::isfinite(v.items[i].x);
+      if (ok) out[i] = v.items[i].x;
+    }
+    if (!ok)
+      throw urscript::RuntimeError(
+          line, std::string(f) + ": the first argument must be " +
+                    (kind == urscript::Value::Kind::pose ? "a pose p[x,y,z,rx,ry,rz]"
+                                                         : "a list of 6 joint numbers"));
+    return out;
+  }
+  static Joints joints(const urscript::Value& v, std::string_view f, int line) {
+    return six(v, urscript::Value::Kind::list, f, line);
+  }
+  static URPose pose(const urscript::Value& v, std::string_view f, int line) {
+    return six(v, urscript::Value::Kind::pose, f, line);
+  }
+
+  SimRobot& s_;
+  Run& r_;
 };
 
 SimRobot::SimRobot(SimRobotOptions options)
@@ -205,6 +415,12 @@ SimRobot::SimRobot(SimRobotOptions options)
   if (!(o_.jitter_ms >= 0 && o_.jitter_ms <= 1000))
     throw InputError("--jitter-ms must be between 0 and 1000");
   if (!(o_.drop_rate >= 0 && o_.drop_rate < 1)) throw InputError("--drop-rate must be in [0, 1)");
+  if (o_.local_control && !arm_.e_series)
+    throw InputError("--local-control is an e-Series mode: a " + arm_.name +
+                     " (CB3) has no local and remote control");
+  if (!(o_.max_joint_accel_rad_s2 > 0)) throw InputError("--max-joint-accel must be positive");
+  if (!(o_.compile_s >= 0 && o_.compile_s_per_line >= 0))
+    throw InputError("the compile delays must not be negative");
   jitter_ms_ = o_.jitter_ms;
   drop_rate_ = o_.drop_rate;
   history_.resize(kHistory);
@@ -250,6 +466,8 @@ void SimRobot::stop() {
   for (std::thread& t : threads_)
     if (t.joinable()) t.join();
   threads_.clear();
+  std::lock_guard lock(mutex_);
+  abort_run_locked();
 }
 
 void SimRobot::tick_loop() {
@@ -287,137 +505,207 @@ void SimRobot::update_state_locked() {
   s.speed_scaling = 1;
 }
 
-bool SimRobot::begin_statement_locked() {
-  // Runs non-motion statements; when a motion starts, sets motion_ and returns true.
-  for (int guard = 0; guard < 100000 && pc_ < program_.statements.size(); ++guard) {
-    const urscript::Statement& st = program_.statements[pc_];
-    state_.script_control_line = static_cast<std::uint32_t>(st.line);
-    auto m = std::make_shared<Motion>();
-    if (auto* x = std::get_if<urscript::SetTcp>(&st.command)) {
-      tcp_ = pose_from_ur(x->pose);
-    } else if (auto* w = std::get_if<urscript::WriteRegister>(&st.command)) {
-      state_.output_int_register[static_cast<std::size_t>(w->index)] = w->value;
-    } else if (auto* t = std::get_if<urscript::TextMsg>(&st.command)) {
-      events_.push_back("textmsg: " + t->text);
-    } else if (std::get_if<urscript::StopJ>(&st.command)) {
-      // At rest at the end of every precomputed motion: nothing to decelerate.
-    } else if (auto* sl = std::get_if<urscript::Sleep>(&st.command)) {
-      const auto n = static_cast<std::size_t>(std::llround(sl->t / dt_));
-      m->joints.assign(n, q_);
-    } else if (auto* sj = std::get_if<urscript::ServoJ>(&st.command)) {
-      const auto n = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(sj->t / dt_)));
-      for (std::size_t k = 1; k <= n; ++k) {
-        Joints q;
-        for (int i = 0; i < 6; ++i)
-          q[i] = q_[i] + (sj->q[i] - q_[i]) * static_cast<double>(k) / static_cast<double>(n);
-        m->joints.push_back(q);
-      }
-    } else if (auto* mj = std::get_if<urscript::MoveJ>(&st.command)) {
-      m->joints = movej_targets(q_, *mj, dt_);
-    } else if (std::get_if<urscript::MoveL>(&st.command)) {
-      MoveChain chain = movel_chain(program_, pc_, forward_kinematics(arm_, q_) * tcp_, dt_);
-      m->poses = std::move(chain.poses);
-      m->writes = std::move(chain.writes);
-      m->lines = std::move(chain.lines);
-      m->end_pc = chain.end_pc;
-      motion_ = m;
-      return true;
+void SimRobot::note_locked(const std::string& line) {
+  events_.push_back(line);
+  if (o_.log) o_.log(line);
+}
+
+void SimRobot::program_thread(Run& run) {
+  run.resume.acquire();  // the first period after compiling
+  ProgramHost host(*this, run);
+  try {
+    if (!run.abort) {
+      urscript::run(run.program, host);
+      host.flush();
     }
-    ++pc_;
-    if (m->size() > 0) {
-      m->end_pc = pc_;
-      motion_ = m;
-      return true;
-    }
+  } catch (const Aborted&) {
+  } catch (const urscript::RuntimeError& e) {
+    run.error = urscript::CompileError{e.line, 0, e.what()};
+  } catch (const std::exception& e) {
+    run.error = urscript::CompileError{static_cast<int>(state_.script_control_line), 0, e.what()};
   }
-  return false;
+  run.done = true;
+  run.yielded.release();
+}
+
+void SimRobot::abort_run_locked() {
+  if (!run_) return;
+  run_->abort = true;
+  run_->resume.release();  // it waits for a period, and unwinds
+  run_->thread.join();
+  run_.reset();
+  // A program stopped mid-move: the arm brakes to rest (a controlled stop, in joint space).
+  mode_ = ArmCommand::speed;
+  stop_accel_ = kStopDecel;
+}
+
+void SimRobot::finish_run_locked() {
+  run_->thread.join();
+  if (run_->error) {
+    const urscript::CompileError& e = *run_->error;
+    note_locked("runtime error, line " + std::to_string(e.line) + ": " + e.message);
+    if (script_session_) reports_.emplace_back(script_session_, e);
+  } else if (fault_pending_.empty()) {
+    note_locked("program " + program_name_ + " finished");
+  }
+  run_.reset();
+  running_ = paused_ = false;
 }
 
 void SimRobot::fault_locked(const std::string& why) {
+  abort_run_locked();
   running_ = false;
   paused_ = false;
-  motion_.reset();
+  mode_ = ArmCommand::none;
+  qd_ = {};
   state_.safety_mode = state_.safety_status = 3;  // PROTECTIVE_STOP
-  events_.push_back("protective stop: " + why);
-  if (o_.log) o_.log("protective stop: " + why);
+  note_locked("protective stop: " + why);
+}
+
+// The arm over one period, from the program's command (docs/robot.md, "The simulated
+// controller"):
+// - position (movej, movel, movep): the joints are where the controller's own trajectory puts
+//   them;
+// - servoj: the target through a first-order filter of time constant lookahead_time, which the
+//   joints follow at the rate `gain` (1/s): behind a ramp by lookahead + 1/gain - one period,
+//   31 ms at lookahead 0.03 s and gain 300 on an e-Series (a user measured about 34 ms);
+// - speedj and stopj: the joint speeds move toward the command by at most a·period on the
+//   leading joint (the others in proportion), and the joints integrate them;
+// - nothing (a sleep, a program's end): servoj's filter goes on toward its last target; a speed
+//   command that is not renewed decelerates to rest at its acceleration.
+void SimRobot::advance_arm_locked() {
+  ArmCommand c = cmd_;
+  if (c.kind == ArmCommand::none) {
+    if (mode_ == ArmCommand::servo) {
+      c = servo_;
+    } else if (mode_ == ArmCommand::speed) {
+      c.kind = ArmCommand::speed;
+      c.q = {};
+      c.accel = stop_accel_;
+    } else {
+      qd_ = {};
+      return;
+    }
+  }
+  Joints q = q_;
+  if (c.kind == ArmCommand::position) {
+    q = c.q;
+    for (int i = 0; i < 6; ++i) qd_[i] = (q[i] - q_[i]) / dt_;
+  } else if (c.kind == ArmCommand::servo) {
+    if (mode_ != ArmCommand::servo) servo_smoothed_ = q_;
+    servo_ = c;
+    const double alpha = dt_ / (c.lookahead_s + dt_);
+    const double beta = std::min(1.0, c.gain * dt_);
+    for (int i = 0; i < 6; ++i) {
+      servo_smoothed_[i] += alpha * (c.q[i] - servo_smoothed_[i]);
+      q[i] += beta * (servo_smoothed_[i] - q[i]);
+      qd_[i] = (q[i] - q_[i]) / dt_;
+    }
+  } else {
+    stop_accel_ = c.accel;
+    double lead = 0;
+    for (int i = 0; i < 6; ++i) lead = std::max(lead, std::abs(c.q[i] - qd_[i]));
+    const double scale = lead > c.accel * dt_ ? c.accel * dt_ / lead : 1;
+    for (int i = 0; i < 6; ++i) {
+      qd_[i] += (c.q[i] - qd_[i]) * scale;
+      q[i] += qd_[i] * dt_;
+    }
+  }
+  mode_ = c.kind;
+  q_ = q;
 }
 
 void SimRobot::step() {
   q_prev_ = q_;
-  if (!running_ || paused_ || state_.safety_mode != 1) return;
-  if (!motion_ && !begin_statement_locked()) {
-    running_ = false;
-    events_.push_back("program " + program_name_ + " finished");
-    return;
+  const Joints qd_before = qd_;
+  cmd_ = {};
+  if (state_.safety_mode != 1 || paused_) {
+    qd_ = {};
+    return;  // the arm holds where it is
   }
-  Motion& m = *motion_;
-  for (const auto& [tick, wr] : m.writes)
-    if (tick == m.next) state_.output_int_register[static_cast<std::size_t>(wr.index)] = wr.value;
-  Joints q;
-  if (!m.joints.empty()) {
-    q = m.joints[m.next];
-  } else {
-    const Pose T_ee = m.poses[m.next] * tcp_.inverse();
-    if (!nearest_inverse(arm_, T_ee, q_, q)) {
-      fault_locked("the pose " + std::string("p[") + std::to_string(T_ee.translation().x()) + "," +
-                   std::to_string(T_ee.translation().y()) + "," +
-                   std::to_string(T_ee.translation().z()) + ",...] is out of reach");
+  if (run_ && running_ && tick_ >= run_->start_tick) {
+    run_->resume.release();
+    run_->yielded.acquire();
+    if (!fault_pending_.empty()) {
+      const std::string why = fault_pending_;
+      fault_pending_.clear();
+      fault_locked(why);
       return;
     }
+    if (run_->done) finish_run_locked();
   }
+  advance_arm_locked();
+  const bool check_accel = !resumed_;
+  resumed_ = false;
   for (int i = 0; i < 6; ++i) {
-    const double speed = std::abs(q[i] - q_[i]) / dt_;
-    if (speed > arm_.max_speed[i] * 1.001 || std::abs(q[i]) > arm_.position_limit[i]) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "joint %d %s (%.1f deg/s, %.1f deg) at script line %u", i + 1,
-                    std::abs(q[i]) > arm_.position_limit[i] ? "position limit" : "speed limit",
-                    speed * 180 / kPi, q[i] * 180 / kPi, state_.script_control_line);
-      fault_locked(buf);
-      return;
-    }
-  }
-  q_ = q;
-  if (++m.next >= m.size()) {
-    for (const auto& [tick, wr] : m.writes)
-      if (tick >= m.size())
-        state_.output_int_register[static_cast<std::size_t>(wr.index)] = wr.value;
-    pc_ = m.end_pc;
-    motion_.reset();
+    const double speed = std::abs(qd_[i]),
+                 accel = check_accel ? std::abs(qd_[i] - qd_before[i]) / dt_ : 0.0;
+    const char* what = std::abs(q_[i]) > arm_.position_limit[i]    ? "position limit"
+                       : speed > arm_.max_speed[i] * 1.001         ? "speed limit"
+                       : accel > o_.max_joint_accel_rad_s2 * 1.001 ? "acceleration limit"
+                                                                   : nullptr;
+    if (!what) continue;
+    char buf[200];
+    std::snprintf(
+        buf, sizeof buf, "joint %d %s (%.1f deg/s, %.0f deg/s², %.1f deg) at script line %u", i + 1,
+        what, speed * 180 / kPi, accel * 180 / kPi, q_[i] * 180 / kPi, state_.script_control_line);
+    q_ = q_prev_;  // the safety system stops it where it was
+    fault_locked(buf);
+    return;
   }
 }
 
-bool SimRobot::start_program_locked(const std::string& text, urscript::CompileError* error) {
+bool SimRobot::start_program_locked(const std::string& text, urscript::CompileError* error,
+                                    std::uint64_t session) {
   urscript::Program p;
   urscript::CompileError e;
-  if (!urscript::parse_program(text, p, e)) {
-    if (error) *error = e;
-    events_.push_back("compile error, line " + std::to_string(e.line) + ": " + e.message);
+  auto refuse = [&](const urscript::CompileError& why, const std::string& kind) {
+    if (error) *error = why;
+    note_locked(kind + ", line " + std::to_string(why.line) + ": " + why.message);
     return false;
-  }
-  if (state_.robot_mode != 7 || state_.safety_mode != 1) {
-    e = {1, 1,
+  };
+  if (!urscript::parse_program(text, p, e)) return refuse(e, "compile error");
+  if (o_.max_motion_commands > 0 && p.motion_commands > o_.max_motion_commands)
+    return refuse(
+        {1, 1,
+         "the program is too large for the controller: " + std::to_string(p.motion_commands) +
+             " motion commands in " + std::to_string(p.lines) +
+             " lines (this controller runs at most " + std::to_string(o_.max_motion_commands) +
+             "); play the motion from a small program (lightpaint program's default "
+             "spline strategy, or --strategy stream)"},
+        "program refused");
+  if (state_.robot_mode != 7 || state_.safety_mode != 1)
+    return refuse(
+        {1, 1,
          state_.safety_mode != 1
-             ? "the robot is in a protective stop: unlock it (dashboard: unlock protective stop)"
+             ? "the robot is in a protective stop: unlock it (dashboard: unlock "
+               "protective stop)"
              : std::string("the robot is not ready (") + robot_mode_name(state_.robot_mode) +
-                   "): power on and release the brakes (dashboard: power on, brake release)"};
-    if (error) *error = e;
-    events_.push_back("program refused: " + e.message);
-    return false;
-  }
-  program_ = std::move(p);
-  program_name_ = program_.name;
-  pc_ = 0;
+                   "): power on and release the brakes (dashboard: power on, brake "
+                   "release)"},
+        "program refused");
+  abort_run_locked();  // a new def program interrupts the running one
+  const double compile_s = o_.compile_s + o_.compile_s_per_line * static_cast<double>(p.lines);
+  run_ = std::make_unique<Run>();
+  run_->program = std::move(p);
+  run_->start_tick = tick_ + static_cast<std::uint64_t>(std::ceil(compile_s / dt_));
+  run_->thread = std::thread([this, r = run_.get()] { program_thread(*r); });
+  program_name_ = run_->program.name;
+  script_session_ = session;
   running_ = true;
   paused_ = false;
-  motion_.reset();
-  events_.push_back("program " + program_name_ + " started (" +
-                    std::to_string(program_.statements.size()) + " statements)");
+  char buf[200];
+  std::snprintf(
+      buf, sizeof buf, "program %s started (%zu lines, %zu motion commands, compiled in %.2f s)",
+      program_name_.c_str(), run_->program.lines, run_->program.motion_commands, compile_s);
+  note_locked(buf);
   return true;
 }
 
-bool SimRobot::run_program(const std::string& text, urscript::CompileError* error) {
+bool SimRobot::run_program(const std::string& text, urscript::CompileError* error,
+                           std::uint64_t script_session) {
   std::lock_guard lock(mutex_);
-  return start_program_locked(text, error);
+  return start_program_locked(text, error, script_session);
 }
 
 bool SimRobot::program_running() const {
@@ -649,6 +937,7 @@ void SimRobot::rtde_session(net::Socket socket_in) {
 // --- secondary interface (script) ----------------------------------------------------------
 
 void SimRobot::script_session(net::Socket socket) {
+  const std::uint64_t id = ++script_sessions_;
   std::string text;
   std::uint8_t buf[8192];
   auto last_state = clock::now() - std::chrono::seconds(1);
@@ -677,6 +966,19 @@ void SimRobot::script_session(net::Socket socket) {
       if (!socket.send_all(m)) break;
       last_state = clock::now();
     }
+    std::vector<urscript::CompileError> mine;
+    {
+      std::lock_guard lock(mutex_);
+      for (auto it = reports_.begin(); it != reports_.end();) {
+        if (it->first == id) {
+          mine.push_back(it->second);
+          it = reports_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+    }
+    for (const urscript::CompileError& e : mine) message(e.line, e.column, e.message);
     const long n = socket.receive(buf, sizeof buf, 20);
     if (n == 0 || n == -2) break;
     if (n < 0) continue;
@@ -698,11 +1000,16 @@ void SimRobot::script_session(net::Socket socket) {
       if (found == std::string::npos) break;
       const std::string program = text.substr(0, found);
       text.erase(0, found);
+      if (o_.local_control) {
+        // An e-Series in Local control ignores programs on the script port, without a word.
+        event("a program came on the script port and was ignored: the robot is in local control");
+        continue;
+      }
       urscript::CompileError e;
       bool ok;
       {
         std::lock_guard lock(mutex_);
-        ok = start_program_locked(program, &e);
+        ok = start_program_locked(program, &e, id);
       }
       if (o_.log) o_.log(ok ? "script received and started" : "script refused: " + e.message);
       if (!ok) message(e.line, e.column, e.message);
@@ -717,6 +1024,20 @@ std::string SimRobot::dashboard_reply(const std::string& cmd_in, bool& quit) {
   while (!cmd.empty() && (cmd.back() == ' ' || cmd.back() == '\t')) cmd.pop_back();
   std::lock_guard lock(mutex_);
   const bool stopped_by_safety = state_.safety_mode != 1;
+  if (o_.local_control) {
+    // In Local control an e-Series answers only what reads its state (reference §2.2).
+    static const char* reads[] = {"robotmode",         "programState",
+                                  "running",           "safetystatus",
+                                  "safetymode",        "is in remote control",
+                                  "get robot model",   "get serial number",
+                                  "version",           "quit",
+                                  "close safety popup"};
+    bool allowed = false;
+    for (const char* r : reads) allowed = allowed || cmd == r;
+    if (!allowed)
+      return "Command is not allowed due to safety reasons, please switch robot to Remote "
+             "Control mode and reconnect to port 29999";
+  }
   if (cmd.rfind("load ", 0) == 0) {
     const std::string file = cmd.substr(5);
     std::ifstream in(o_.programs_dir / file);
@@ -731,6 +1052,9 @@ std::string SimRobot::dashboard_reply(const std::string& cmd_in, bool& quit) {
     if (stopped_by_safety || state_.robot_mode != 7) return "Failed to execute: play";
     if (running_ && paused_) {
       paused_ = false;
+      // The controller takes the arm back onto its trajectory from rest; the simulator jumps
+      // to the trajectory's speed in one period, which is not checked as an acceleration.
+      resumed_ = true;
       return "Starting program";
     }
     if (running_) return "Starting program";
@@ -742,8 +1066,8 @@ std::string SimRobot::dashboard_reply(const std::string& cmd_in, bool& quit) {
   }
   if (cmd == "stop") {
     if (!running_) return "Failed to execute: stop";
+    abort_run_locked();
     running_ = paused_ = false;
-    motion_.reset();
     events_.push_back("program stopped from the dashboard");
     return "Stopped";
   }
@@ -763,8 +1087,8 @@ std::string SimRobot::dashboard_reply(const std::string& cmd_in, bool& quit) {
   }
   if (cmd == "power off") {
     state_.robot_mode = 3;
+    abort_run_locked();
     running_ = paused_ = false;
-    motion_.reset();
     return "Powering off";
   }
   if (cmd == "brake release") {
@@ -782,7 +1106,7 @@ std::string SimRobot::dashboard_reply(const std::string& cmd_in, bool& quit) {
   if (cmd == "safetystatus" || cmd == "safetymode")
     return std::string(cmd == "safetystatus" ? "Safetystatus: " : "Safetymode: ") +
            (stopped_by_safety ? "PROTECTIVE_STOP" : "NORMAL");
-  if (cmd == "is in remote control") return "true";
+  if (cmd == "is in remote control") return o_.local_control ? "false" : "true";
   if (cmd == "get robot model") {
     std::string m = arm_.name;
     for (char& c : m) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));

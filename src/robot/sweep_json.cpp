@@ -132,7 +132,18 @@ std::string sweep_summary_text(const Sweep& sw, double clearance_m) {
 nlohmann::json script_json(const Script* script) {
   if (!script) return {{"waypoints", 0}};
   nlohmann::json j = {{"waypoints", script->motion_commands},
-                      {"script_bytes", script->text.size()}};
+                      {"motion_commands", script->motion_commands},
+                      {"script_lines", script->lines},
+                      {"script_bytes", script->bytes},
+                      {"expected_lag_ms", script->expected_lag_s * 1000},
+                      {"register_lead_periods", script->register_lead_periods}};
+  if (script->strategy == ScriptStrategy::spline) {
+    j["segments"] = script->segments;
+    j["spline_error_mm"] = script->fit_error_mm;
+    j["spline_error_deg"] = script->fit_error_deg;
+    j["spline_max_joint_speed_fraction"] = script->spline_max_joint_speed_fraction;
+    j["spline_max_joint_accel_rad_s2"] = script->spline_max_joint_accel_rad_s2;
+  }
   if (script->strategy == ScriptStrategy::movep) {
     j["movep_accel_m_s2"] = script->movep_accel_m_s2;
     j["movep_tool_speed_mm_s"] = script->movep_speed_m_s * 1000;

@@ -7,6 +7,8 @@
 
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/core/types.hpp"
+#include "lightpaint/robot/joint_spline.hpp"
+#include "lightpaint/robot/urscript_program.hpp"
 
 namespace lightpaint {
 
@@ -17,6 +19,12 @@ void append(std::string& out, const char* f, auto... args) {
   char buf[512];
   const int n = std::snprintf(buf, sizeof buf, f, args...);
   out.append(buf, static_cast<std::size_t>(std::max(0, n)));
+}
+
+std::string fmt_kg(double kg) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f kg", kg);
+  return buf;
 }
 
 std::string joints_text(const Joints& q) {
@@ -81,13 +89,59 @@ std::vector<Waypoint> pick_waypoints(const ToolPath& path, double tol_m, double 
 }  // namespace
 
 std::string_view to_string(ScriptStrategy s) {
-  return s == ScriptStrategy::servoj ? "servoj" : "movep";
+  return s == ScriptStrategy::spline ? "spline" : s == ScriptStrategy::servoj ? "servoj" : "movep";
 }
 
 ScriptStrategy parse_strategy(std::string_view name) {
+  if (name == "spline") return ScriptStrategy::spline;
   if (name == "servoj") return ScriptStrategy::servoj;
   if (name == "movep") return ScriptStrategy::movep;
-  throw InputError("unknown strategy \"" + std::string(name) + "\": use servoj or movep");
+  throw InputError("unknown strategy \"" + std::string(name) + "\": use spline, servoj or movep");
+}
+
+Payload tool_payload(const SweepInput& in, double mount_kg, double camera_kg) {
+  if (!(mount_kg >= 0 && mount_kg < 100)) throw InputError("--mount-mass-kg must be 0..100 kg");
+  double tool_kg = in.mode == SweepMode::kinetic ? camera_kg : in.display.mass_kg;
+  if (!(tool_kg > 0)) tool_kg = 1.0;  // a custom display of unknown mass (printed as assumed)
+  const Vec3d tool = in.T_ee_tool.translation();
+  Payload p;
+  p.mass_kg = tool_kg + mount_kg;
+  p.cog_m = (tool_kg * tool + mount_kg * 0.5 * tool) / p.mass_kg;
+  return p;
+}
+
+std::string many_motion_commands_warning(const std::string& name, std::size_t n) {
+  return "warning: " + name + " has " + std::to_string(n) +
+         " motion commands: real UR controllers have been reported to fail on programs of more "
+         "than about 1,000 (UR10) to 2,500 (UR5) motion commands, and read and compile the whole "
+         "program before the first move; write the sweep with lightpaint program's default "
+         "strategy (spline), whose size does not grow with the sweep";
+}
+
+std::string script_summary_text(const Script& s) {
+  char buf[400];
+  const int n =
+      std::snprintf(buf, sizeof buf, "%zu lines, %.1f KB, %zu motion command%s (%s", s.lines,
+                    static_cast<double>(s.bytes) / 1000, s.motion_commands,
+                    s.motion_commands == 1 ? "" : "s", std::string(to_string(s.strategy)).c_str());
+  std::string out(buf, static_cast<std::size_t>(std::max(0, n)));
+  if (s.strategy == ScriptStrategy::spline)
+    append(out,
+           ": %zu quintic segments within %.4f mm and %.4f deg of the plan, played with "
+           "speedj: no servo lag)",
+           s.segments, s.fit_error_mm, s.fit_error_deg);
+  else if (s.strategy == ScriptStrategy::servoj)
+    append(out, ": the arm %.0f ms behind its targets, the lit register led by %d periods)",
+           s.expected_lag_s * 1000, s.register_lead_periods);
+  else
+    append(out, ": constant tool speed %.3f mm/s)", s.movep_speed_m_s * 1000);
+  return out;
+}
+
+double servoj_lag_s(double lookahead_s, double gain, double period_s) {
+  // The simulator's servo (docs/robot.md): a first-order filter of time constant lookahead_s,
+  // which the joints follow at the rate gain; behind a ramp by the sum less one period.
+  return lookahead_s + 1 / gain - period_s;
 }
 
 std::string urscript_pose(const Pose& T) {
@@ -97,15 +151,70 @@ std::string urscript_pose(const Pose& T) {
   return s;
 }
 
+namespace {
+
+std::string numbers_text(const Joints& q, const char* f) {
+  std::string s = "[";
+  for (int i = 0; i < 6; ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, f, std::abs(q[i]) < 5e-13 ? 0.0 : q[i]);
+    s += (i ? "," : "") + std::string(buf);
+  }
+  return s + "]";
+}
+
+// The spline program's segment player: from the state s = [t carried over, q0, v0, a0] to the
+// knot (q1, v1, a1) over T seconds, each period the position one period ahead on the quintic
+// (the same formula as joint_spline.cpp) turned into a joint speed from where the controller's
+// target is now, so the arm is on the polynomial at every period and no error accumulates.
+// Returns the state at the knot. Only lists, indexing and loops: URScript on CB3 and e-Series.
+void append_segment_player(std::string& t, double dt, double accel) {
+  append(t, "  def lp_seg(s, T, q1, v1, a1):\n");
+  t += "    local c3 = [0, 0, 0, 0, 0, 0]\n    local c4 = [0, 0, 0, 0, 0, 0]\n"
+       "    local c5 = [0, 0, 0, 0, 0, 0]\n    local T2 = T * T\n    local T3 = T2 * T\n"
+       "    local j = 0\n    while j < 6:\n"
+       "      local d = q1[j] - s[1 + j]\n      local v0 = s[7 + j]\n      local a0 = s[13 + j]\n"
+       "      c3[j] = (20 * d - (8 * v1[j] + 12 * v0) * T - (3 * a0 - a1[j]) * T2) / (2 * T3)\n"
+       "      c4[j] = (-30 * d + (14 * v1[j] + 16 * v0) * T + (3 * a0 - 2 * a1[j]) * T2) / "
+       "(2 * T3 * T)\n"
+       "      c5[j] = (12 * d - 6 * (v1[j] + v0) * T + (a1[j] - a0) * T2) / (2 * T3 * T2)\n"
+       "      j = j + 1\n    end\n    local x = s[0]\n";
+  append(t, "    while x + %.6f <= T + 0.000001:\n", dt);
+  append(t, "      x = x + %.6f\n", dt);
+  t += "      local now = get_target_joint_positions()\n      local qd = [0, 0, 0, 0, 0, 0]\n"
+       "      j = 0\n      while j < 6:\n"
+       "        local p = s[1 + j] + x * (s[7 + j] + x * (s[13 + j] / 2 + x * (c3[j] + x * "
+       "(c4[j] + x * c5[j]))))\n";
+  append(t, "        qd[j] = (p - now[j]) / %.6f\n", dt);
+  t += "        j = j + 1\n      end\n";
+  append(t, "      speedj(qd, %.3f, %.6f)\n", accel, dt);
+  t += "    end\n    local r = s\n    r[0] = x - T\n    j = 0\n    while j < 6:\n"
+       "      r[1 + j] = q1[j]\n      r[7 + j] = v1[j]\n      r[13 + j] = a1[j]\n"
+       "      j = j + 1\n    end\n    return r\n  end\n";
+}
+
+std::size_t count_lines(const std::string& t) {
+  return static_cast<std::size_t>(std::count(t.begin(), t.end(), '\n'));
+}
+
+}  // namespace
+
 Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
   require_feasible(sw);
   if (sw.samples.empty()) throw InputError("the sweep has no motion");
   Script out;
   out.strategy = o.strategy;
+  out.controller_period_s = 1 / sw.arm.controller_hz;
   std::string& t = out.text;
   const SweepFigures& f = sw.figures;
   const int moving = o.dry_run ? kDryRun : kRunUp;
   const int lit = o.dry_run ? kDryRun : kLit;
+  const double period = out.controller_period_s;
+
+  if (o.payload && !(o.payload->mass_kg >= 0 && o.payload->mass_kg <= sw.arm.payload_kg))
+    throw InputError("the payload (" + fmt_kg(o.payload->mass_kg) + ") is over the " + sw.arm.name +
+                     "'s rated " + fmt_kg(sw.arm.payload_kg) +
+                     ": use a lighter mount (--mount-mass-kg) or a larger arm (--robot)");
 
   append(t, "def %s():\n", o.name.c_str());
   append(t, "  # lightpaint sweep for a %s, %s: lit part %.3f s at %.3f mm/s%s\n",
@@ -113,28 +222,78 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
          f.lit_speed_m_s * 1000, o.dry_run ? " (dry run: display dark)" : "");
   append(t, "  # output_int_register_%d: 0 idle, 1 run-up/out, 2 lit, 3 dry run\n", kSweepRegister);
   append(t, "  set_tcp(%s)\n", urscript_pose(sw.T_ee_tool).c_str());
+  if (o.payload) out.payload_kg = o.payload->mass_kg, out.payload_cog_m = o.payload->cog_m;
+  if (o.payload)
+    append(t, "  set_payload(%.4f, [%.5f, %.5f, %.5f])\n", o.payload->mass_kg, o.payload->cog_m.x(),
+           o.payload->cog_m.y(), o.payload->cog_m.z());
   append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, kIdle);
   append(t, "  movej(%s, a=%.4f, v=%.4f)\n", joints_text(sw.samples.front().q).c_str(),
          o.approach_accel_rad_s2, o.approach_speed_rad_s);
   append(t, "  sleep(0.5)\n");
-  append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
 
-  if (o.strategy == ScriptStrategy::servoj) {
-    out.servo_dt = sw.sample_dt;
+  if (o.strategy == ScriptStrategy::spline) {
+    JointSplineOptions jo;
+    jo.tolerance_m = o.spline_tolerance_m;
+    jo.tolerance_deg = o.spline_tolerance_deg;
+    const JointSpline spline = fit_joint_spline(sw, jo);
+    out.segments = spline.segments();
+    out.fit_error_mm = spline.max_error_mm;
+    out.fit_error_deg = spline.max_error_deg;
+    out.spline_max_joint_speed_fraction = spline.max_joint_speed_fraction;
+    out.spline_max_joint_accel_rad_s2 = spline.max_joint_accel_rad_s2;
+    append(t,
+           "  # the planned joints as %zu quintic segments, within %.4f mm and %.4f deg of the "
+           "plan,\n",
+           out.segments, spline.max_error_mm, spline.max_error_deg);
+    t += "  # played every period with speedj (lp_seg)\n";
+    append_segment_player(t, period, o.spline_speedj_accel_rad_s2);
+    // The state: no time carried over, the start joints, at rest.
+    std::string q0 = numbers_text(sw.samples.front().q, "%.9g");
+    q0 = q0.substr(1, q0.size() - 2);
+    append(t, "  global lp_s = [0, %s, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n", q0.c_str());
+    append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
     bool was_lit = false;
-    for (std::size_t k = 1; k < sw.samples.size(); ++k) {
-      const SweepSample& x = sw.samples[k];
-      if (x.lit != was_lit) {
+    for (std::size_t k = 1; k < spline.knots.size(); ++k) {
+      const SplineKnot& a = spline.knots[k - 1];
+      const SplineKnot& b = spline.knots[k];
+      const bool seg_lit = sw.samples[a.sample].lit;
+      if (seg_lit != was_lit) {
         append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister,
-               x.lit ? lit : moving);
-        was_lit = x.lit;
+               seg_lit ? lit : moving);
+        was_lit = seg_lit;
       }
-      append(t, "  servoj(%s, t=%.4f, lookahead_time=%.3f, gain=%.0f)\n", joints_text(x.q).c_str(),
-             sw.sample_dt, o.servo_lookahead_s, o.servo_gain);
+      append(t, "  lp_s = lp_seg(lp_s, %.6f, %s, %s, %s)\n", b.t - a.t,
+             numbers_text(b.q, "%.9g").c_str(), numbers_text(b.qd, "%.7g").c_str(),
+             numbers_text(b.qdd, "%.6g").c_str());
+    }
+    if (was_lit) append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
+    append(t, "  stopj(2.0)\n");
+  } else if (o.strategy == ScriptStrategy::servoj) {
+    append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
+    out.servo_dt = sw.sample_dt;
+    // The arm runs behind servoj's targets (its lookahead filter): the lit register changes
+    // that much earlier, so that it says lit when the arm, not its target, is in the lit part.
+    out.expected_lag_s = servoj_lag_s(o.servo_lookahead_s, o.servo_gain, period);
+    out.register_lead_periods = static_cast<int>(std::lround(out.expected_lag_s / sw.sample_dt));
+    const auto lead = static_cast<std::size_t>(out.register_lead_periods);
+    const std::size_t n = sw.samples.size();
+    bool was_lit = false;
+    for (std::size_t k = 1; k < n; ++k) {
+      const bool x_lit = sw.samples[std::min(n - 1, k + lead)].lit;
+      if (x_lit != was_lit) {
+        append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister,
+               x_lit ? lit : moving);
+        was_lit = x_lit;
+      }
+      append(t, "  servoj(%s, t=%.4f, lookahead_time=%.3f, gain=%.0f)\n",
+             joints_text(sw.samples[k].q).c_str(), sw.sample_dt, o.servo_lookahead_s, o.servo_gain);
       ++out.motion_commands;
     }
+    // Let the arm settle onto the last target before the program ends.
+    append(t, "  sleep(%.3f)\n", std::ceil(5 * out.expected_lag_s * 100) / 100);
     append(t, "  stopj(2.0)\n");
   } else {
+    append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
     out.waypoints = pick_waypoints(sw.path, o.movep_tolerance_m, o.movep_tolerance_deg * kDeg);
     // movep keeps the TCP's (the display centre's) speed constant. Where the path bends with
     // the content off the path, the centre travels a longer or shorter way than the path itself:
@@ -164,6 +323,9 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
   }
   append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, kIdle);
   t += "end\n";
+  out.lines = count_lines(t);
+  out.bytes = t.size();
+  out.motion_commands = urscript::count_motion_commands(t);
   return out;
 }
 

@@ -42,12 +42,19 @@ TEST(CliProgram, writes_a_checked_program_and_reports_its_figures) {
   EXPECT_EQ(j["reachable"], true);
   EXPECT_NEAR(j["lit_duration_s"].get<double>(), 12, 0.05);
   EXPECT_GT(j["duration_s"].get<double>(), 12);
-  EXPECT_EQ(j["strategy"], "servoj");
+  EXPECT_EQ(j["strategy"], "spline");
   const std::string text = slurp(out);
   EXPECT_EQ(text.rfind("def lightpaint_sweep():", 0), 0u);
-  EXPECT_EQ(
-      j["waypoints"].get<std::size_t>() + 13,  // def, comments, set-up, register writes, stopj, end
-      static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
+  EXPECT_EQ(j["script_lines"].get<std::size_t>(),
+            static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
+  EXPECT_EQ(j["script_bytes"].get<std::size_t>(), text.size());
+  // One line per segment and a fixed player: small whatever the controller's rate.
+  EXPECT_LT(j["script_lines"].get<std::size_t>(), j["segments"].get<std::size_t>() + 60);
+  EXPECT_EQ(j["motion_commands"], 3);  // movej, the player's speedj, stopj
+  EXPECT_LE(j["spline_error_mm"].get<double>(), 0.05);
+  EXPECT_LE(j["spline_error_deg"].get<double>(), 0.02);
+  EXPECT_NEAR(j["payload_kg"].get<double>(), 0.682 + 0.3, 1e-9);  // the iPad and the mount
+  EXPECT_NE(text.find("set_payload(0.9820"), std::string::npos);
 
   r = run("program " + plan_file().string() + " --robot ur10e " + kMount +
           " --exposure 12 --strategy movep --dry-run --out " + (dir / "p.script").string() +
@@ -272,7 +279,7 @@ TEST(CliRobot, a_shoot_on_loopback_records_a_pose_log_the_preview_reads) {
   // A program the controller rejects: the robot's reason, exit status 1.
   std::ofstream(dir / "bad.script") << "def bad():\n  fly()\nend\n";
   r = run("robot send " + (dir / "bad.script").string() + where + " --port " +
-          sim.port("script_port"));
+          sim.port("script_port") + " --dashboard-port " + sim.port("dashboard_port"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("fly"), std::string::npos) << r.err;
   // The recorded log drives the preview (docs/preview.md's pose-log format).

@@ -2,11 +2,14 @@
 // Shared set-ups of the robot tests: a small plan along an arc, the display's mount, the
 // simulated controller on free ports.
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/planning/planner.hpp"
 #include "lightpaint/robot/sim_robot.hpp"
 #include "lightpaint/robot/sweep.hpp"
+#include "lightpaint/robot/urscript_program.hpp"
 
 namespace lightpaint::test {
 
@@ -63,6 +66,80 @@ inline SimRobotOptions sim_options(const std::string& arm) {
   o.arm = arm;
   o.rtde_port = o.script_port = o.dashboard_port = 0;
   return o;
+}
+
+/// A URScript host that is an ideal arm: what a program commands, period by period, with no
+/// servo filter and no limits (the simulator's tests check those). movej jumps to its target,
+/// servoj sets the joints to its target for each of its periods, speedj integrates its speeds;
+/// every period's joints and register 24 are kept, with every call's name.
+class IdealArm : public urscript::Host {
+ public:
+  explicit IdealArm(double period_s) : dt(period_s) {}
+  struct Period {
+    Joints q{};
+    int reg24 = 0;
+  };
+  double dt;
+  Joints q{};
+  int reg24 = 0;
+  std::vector<Period> periods;
+  std::vector<std::string> calls;
+  std::vector<int> register_writes;
+  std::vector<Joints> servo_targets;
+  std::vector<double> servo_t;
+  URPose tcp{};
+
+  void at_line(int) override {}
+  urscript::Value call(std::string_view f, std::vector<urscript::Value>& a, int) override {
+    calls.emplace_back(f);
+    auto six = [](const urscript::Value& v) {
+      Joints j{};
+      const auto n = v.numbers();
+      for (std::size_t i = 0; i < 6 && i < n.size(); ++i) j[i] = n[i];
+      return j;
+    };
+    auto periods_of = [&](const urscript::Value& t) {
+      return t.kind == urscript::Value::Kind::none ? 1L : std::max(1L, std::lround(t.x / dt));
+    };
+    if (f == "write_output_integer_register") {
+      register_writes.push_back(static_cast<int>(a[1].x));
+      if (a[0].x == 24) reg24 = static_cast<int>(a[1].x);
+    } else if (f == "set_tcp") {
+      tcp = six(a[0]);
+    } else if (f == "movej") {
+      q = six(a[0]);
+      tick();
+    } else if (f == "servoj") {
+      servo_targets.push_back(six(a[0]));
+      servo_t.push_back(a[3].x);
+      for (long n = periods_of(a[3]); n > 0; --n) q = six(a[0]), tick();
+    } else if (f == "speedj") {
+      const Joints v = six(a[0]);
+      for (long n = periods_of(a[2]); n > 0; --n) {
+        for (int i = 0; i < 6; ++i) q[i] += v[i] * dt;
+        tick();
+      }
+    } else if (f == "sleep") {
+      for (long n = std::lround(a[0].x / dt); n > 0; --n) tick();
+    } else if (f == "get_target_joint_positions" || f == "get_actual_joint_positions") {
+      return urscript::Value::list({q.begin(), q.end()});
+    } else if (f == "get_steptime") {
+      return urscript::Value::number(dt);
+    }
+    return {};
+  }
+  void tick() { periods.push_back({q, reg24}); }
+};
+
+/// Compiles and runs a program on an IdealArm; fails the test on an error.
+inline IdealArm run_ideal(const std::string& text, double period_s) {
+  IdealArm arm(period_s);
+  urscript::Program p;
+  urscript::CompileError e;
+  if (!urscript::parse_program(text, p, e))
+    throw std::runtime_error("line " + std::to_string(e.line) + ": " + e.message);
+  urscript::run(p, arm);
+  return arm;
 }
 
 }  // namespace lightpaint::test

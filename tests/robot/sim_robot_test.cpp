@@ -93,7 +93,8 @@ TEST(SimRobot, programs_it_cannot_run_are_refused_with_line_and_reason) {
                               p, e))
       << e.message;
   EXPECT_EQ(p.name, "a");
-  EXPECT_EQ(p.statements.size(), 5u);
+  EXPECT_EQ(p.statements, 5u);
+  EXPECT_EQ(p.motion_commands, 2u);
 }
 
 TEST(SimRobot, movej_takes_the_trapezoid_time_of_the_leading_joint) {
@@ -133,10 +134,11 @@ TEST(SimRobot, a_protective_stop_halts_the_arm_until_unlocked) {
 TEST(SimRobot, commanding_a_joint_beyond_its_speed_is_a_protective_stop) {
   SimRobot sim(test::sim_options("ur10"));
   sim.start();
-  // 0.1 rad in one 8 ms servoj step: 12.5 rad/s, far beyond the base's 120 deg/s.
+  // 1 rad in one 8 ms servoj step: through the smallest lookahead's filter the base moves 0.21
+  // rad in the first period, 26 rad/s, far beyond its 120 deg/s.
   ASSERT_TRUE(
-      sim.run_program("def m():\n  servoj([0.1,-1.5708,1.5708,-1.5708,-1.5708,0], t=0.008, "
-                      "lookahead_time=0.1, gain=300)\nend\n"));
+      sim.run_program("def m():\n  servoj([1.0,-1.5708,1.5708,-1.5708,-1.5708,0], t=0.008, "
+                      "lookahead_time=0.03, gain=2000)\nend\n"));
   ASSERT_TRUE(sim.wait_idle(2));
   EXPECT_EQ(sim.state().safety_status, 3);
   EXPECT_NEAR(sim.state().actual_q[0], 0, 1e-12);  // it did not move

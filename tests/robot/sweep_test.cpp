@@ -79,40 +79,113 @@ TEST(Sweep, an_exposure_sets_the_speed_and_a_slow_dry_run_divides_it) {
 TEST(Sweep, servoj_program_stays_within_the_limits_and_marks_the_lit_part) {
   const Sweep sw = test::sweep_for(arc(), "ur10");
   ASSERT_TRUE(sw.problems.empty()) << all_problems(sw);
-  const Script s = write_urscript(sw, ScriptOptions{});
-  EXPECT_EQ(s.motion_commands, sw.samples.size() - 1);
-  urscript::Program p;
-  urscript::CompileError e;
-  ASSERT_TRUE(urscript::parse_program(s.text, p, e)) << e.line << ": " << e.message;
+  ScriptOptions o;
+  o.strategy = ScriptStrategy::servoj;
+  const Script s = write_urscript(sw, o);
+  EXPECT_EQ(s.motion_commands, sw.samples.size() - 1 + 1);  // and the movej
+  const test::IdealArm run = test::run_ideal(s.text, sw.sample_dt);
+  ASSERT_EQ(run.servo_targets.size(), sw.samples.size() - 1);
   Joints prev = sw.samples.front().q;
-  std::vector<int> registers;
-  std::size_t servo = 0;
-  for (const auto& st : p.statements) {
-    if (auto* j = std::get_if<urscript::ServoJ>(&st.command)) {
-      ++servo;
-      for (int i = 0; i < 6; ++i) {
-        ASSERT_LE(std::abs(j->q[i] - prev[i]) / j->t, 0.9 * sw.arm.max_speed[i] + 1e-6);
-        ASSERT_LE(std::abs(j->q[i]), 2 * kPi);
-      }
-      prev = j->q;
+  for (std::size_t k = 0; k < run.servo_targets.size(); ++k) {
+    const Joints& q = run.servo_targets[k];
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_LE(std::abs(q[i] - prev[i]) / run.servo_t[k], 0.9 * sw.arm.max_speed[i] + 1e-6);
+      ASSERT_LE(std::abs(q[i]), 2 * kPi);
     }
-    if (auto* w = std::get_if<urscript::WriteRegister>(&st.command)) registers.push_back(w->value);
-    if (auto* t = std::get_if<urscript::SetTcp>(&st.command)) {
-      const Pose T = pose_from_ur(t->pose);
-      EXPECT_LT((T.translation() - test::display_mount().translation()).norm(), 1e-6);
-    }
+    prev = q;
   }
-  EXPECT_EQ(servo, s.motion_commands);
-  EXPECT_EQ(registers, (std::vector<int>{kIdle, kRunUp, kLit, kRunUp, kIdle}));
+  const Pose T = pose_from_ur(run.tcp);
+  EXPECT_LT((T.translation() - test::display_mount().translation()).norm(), 1e-6);
+  EXPECT_EQ(run.register_writes, (std::vector<int>{kIdle, kRunUp, kLit, kRunUp, kIdle}));
+  // The register leads the targets by servoj's lag: it says lit that many periods before the
+  // first lit target.
+  EXPECT_EQ(s.register_lead_periods,
+            std::lround(servoj_lag_s(0.1, 300, 1 / sw.arm.controller_hz) / sw.sample_dt));
+  std::size_t first_lit_target = 0, first_lit_register = 0;
+  while (!sw.samples[first_lit_target].lit) ++first_lit_target;
+  // The periods: movej's, the half second's settling, then one per servoj.
+  const std::size_t first_servo = 1 + static_cast<std::size_t>(std::lround(0.5 / sw.sample_dt));
+  while (run.periods[first_servo + first_lit_register].reg24 != kLit) ++first_lit_register;
+  EXPECT_EQ(static_cast<long>(first_lit_target) - 1 - static_cast<long>(first_lit_register),
+            s.register_lead_periods);
 
-  ScriptOptions dry;
+  ScriptOptions dry = o;
   dry.dry_run = true;
   const Script d = write_urscript(sw, dry);
-  ASSERT_TRUE(urscript::parse_program(d.text, p, e));
-  registers.clear();
-  for (const auto& st : p.statements)
-    if (auto* w = std::get_if<urscript::WriteRegister>(&st.command)) registers.push_back(w->value);
-  EXPECT_EQ(registers, (std::vector<int>{kIdle, kDryRun, kDryRun, kDryRun, kIdle}));
+  const test::IdealArm dry_run = test::run_ideal(d.text, sw.sample_dt);
+  EXPECT_EQ(dry_run.register_writes, (std::vector<int>{kIdle, kDryRun, kDryRun, kDryRun, kIdle}));
+}
+
+TEST(Sweep, spline_program_is_small_and_plays_the_plan_within_its_tolerance) {
+  for (const char* arm_name : {"ur10", "ur10e"}) {
+    const Sweep sw = test::sweep_for(arc(), arm_name);
+    ASSERT_TRUE(sw.problems.empty()) << all_problems(sw);
+    ScriptOptions o;
+    o.payload = Payload{0.982, Vec3d(0, 0, 0.03)};
+    const Script s = write_urscript(sw, o);
+    EXPECT_EQ(s.strategy, ScriptStrategy::spline);
+    EXPECT_EQ(s.motion_commands, 3u) << "movej, the player's speedj and stopj";
+    EXPECT_GT(s.segments, 2u);
+    EXPECT_LT(s.lines, 60 + s.segments);
+    EXPECT_LE(s.fit_error_mm, 0.025 + 1e-9);
+    EXPECT_LE(s.fit_error_deg, 0.01 + 1e-9);
+    EXPECT_LE(s.spline_max_joint_speed_fraction, 0.9 * 1.01);
+    EXPECT_NE(s.text.find("set_payload(0.9820, [0.00000, 0.00000, 0.03000])"), std::string::npos);
+    // Run on an ideal arm, the program puts the display on the plan's pose at every period.
+    const test::IdealArm run = test::run_ideal(s.text, 1 / sw.arm.controller_hz);
+    const std::size_t settle = 1 + static_cast<std::size_t>(std::lround(0.5 / sw.sample_dt));
+    ASSERT_GE(run.periods.size(), settle + sw.samples.size() - 1);
+    double worst_mm = 0, worst_deg = 0;
+    std::size_t first_lit = 0, last_lit = 0;
+    for (std::size_t k = 1; k < sw.samples.size(); ++k) {
+      const test::IdealArm::Period& p = run.periods[settle + k - 1];
+      const Pose T = forward_kinematics(sw.arm, p.q) * sw.T_ee_tool;
+      worst_mm = std::max(
+          worst_mm, 1000 * (T.translation() - sw.samples[k].T_base_tool.translation()).norm());
+      worst_deg = std::max(
+          worst_deg,
+          rotation_angle_between(T.linear(), sw.samples[k].T_base_tool.linear()) * 180 / kPi);
+      if (p.reg24 == kLit && !first_lit) first_lit = k;
+      if (p.reg24 == kLit) last_lit = k;
+    }
+    EXPECT_LE(worst_mm, 0.025 + 1e-6) << arm_name;
+    EXPECT_LE(worst_deg, 0.01 + 1e-6) << arm_name;
+    // The register turns lit on the period after the arm reaches the first lit sample.
+    std::size_t lit0 = 0, lit1 = 0;
+    for (std::size_t k = 0; k < sw.samples.size(); ++k) {
+      if (sw.samples[k].lit && lit0 == 0) lit0 = k;
+      if (sw.samples[k].lit) lit1 = k;
+    }
+    EXPECT_NEAR(static_cast<double>(first_lit), static_cast<double>(lit0 + 1), 1.0);
+    EXPECT_NEAR(static_cast<double>(last_lit), static_cast<double>(lit1 + 1), 1.0);
+    EXPECT_EQ(run.register_writes, (std::vector<int>{kIdle, kRunUp, kLit, kRunUp, kIdle}));
+  }
+}
+
+TEST(Sweep, spline_program_size_does_not_grow_with_the_controllers_rate) {
+  const Sweep at125 = test::sweep_for(arc(), "ur10");
+  SweepOptions o = test::e2e_options();
+  o.sample_hz = 500;
+  const Sweep at500 = plan_robot_sweep(ur_arm("ur10e"), test::sweep_input(arc()), o);
+  const Script a = write_urscript(at125, {}), b = write_urscript(at500, {});
+  ScriptOptions servo;
+  servo.strategy = ScriptStrategy::servoj;
+  const Script c = write_urscript(at500, servo);
+  EXPECT_LT(std::abs(static_cast<double>(a.segments) - static_cast<double>(b.segments)),
+            0.5 * static_cast<double>(a.segments) + 2);
+  EXPECT_GT(c.lines, 4 * b.lines);
+}
+
+TEST(Sweep, a_payload_over_the_arms_rating_is_refused) {
+  const Sweep sw = test::sweep_for(arc(), "ur5e");
+  ScriptOptions o;
+  o.payload = Payload{5.5, Vec3d(0, 0, 0.03)};
+  try {
+    write_urscript(sw, o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rated 5.00 kg"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Sweep, movep_program_blends_short_of_overlap_and_within_the_path) {

@@ -16,6 +16,8 @@ struct DisplaySpec {
   /// for the robot's collision check; 0: the active area with a 10 mm bezel, 10 mm thick.
   double outer_w_m = 0, outer_h_m = 0;
   double thickness_m = 0.01;
+  /// The device's mass, for the robot's payload; 0: unknown (a custom size).
+  double mass_kg = 0;
 
   double outer_width_m() const { return outer_w_m > 0 ? outer_w_m : width_m + 0.02; }
   double outer_height_m() const { return outer_h_m > 0 ? outer_h_m : height_m + 0.02; }

@@ -24,6 +24,7 @@ struct URArm {
   Joints max_speed{};        ///< rad/s, per joint (UR user manuals via joint_limits.yaml)
   Joints position_limit{};   ///< |q| <= this, rad (±360° on every joint)
   double controller_hz = 0;  ///< 125 (CB3) or 500 (e-Series)
+  double payload_kg = 0;     ///< rated payload (UR's datasheets)
   /// Reach of the wrist centre from the shoulder, |a2| + |a3| (m).
   double reach() const;
 };

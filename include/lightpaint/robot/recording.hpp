@@ -25,11 +25,13 @@ struct ProgramRunOptions {
   std::uint16_t script_port = 30002;        ///< its secondary interface
   std::uint16_t dashboard_port = 29999;     ///< to stop the program
   Seconds timeout{600};                     ///< the program is stopped if it runs longer
+  Seconds start_timeout{20};                ///< ... or has not started (compiled) by then
   const std::atomic<bool>* stop = nullptr;  ///< set (Ctrl-C): the program is stopped
   std::function<void()> progress;           ///< every 20 ms
 };
 
-/// Sends `script` (URScript) to the controller and records `client`'s stream (started) until the
+/// Checks that the controller is in remote control (require_remote_control), sends `script`
+/// (URScript) to the controller and records `client`'s stream (started) until the
 /// program has run and stopped. The sweep's samples (register 24 not idle) in time order. Throws
 /// Error, having stopped the program through the dashboard where it still runs, when it is
 /// interrupted, runs past the timeout, or the arm goes into a protective stop; and when the

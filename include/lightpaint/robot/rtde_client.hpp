@@ -140,6 +140,12 @@ class DashboardClient {
 void dashboard_expect(DashboardClient& d, const std::string& command,
                       const std::string& reply_prefix);
 
+/// Asks the dashboard whether the controller takes programs from outside: an e-Series in Local
+/// control ignores whatever comes on the script port. Throws InputError, saying how to switch to
+/// Remote Control, when it answers false; a CB3 (or a 5.x before 5.6) does not know the command
+/// and passes. Throws Error when the dashboard cannot be reached.
+void require_remote_control(const std::string& host, std::uint16_t dashboard_port);
+
 /// Throws InputError when `script` is not a URScript program (def/sec name(): ... end).
 void require_urscript_program(const std::string& script);
 /// A URScript program from a file: InputError when it cannot be read or is not a program.

@@ -1,9 +1,13 @@
 #pragma once
 // A simulated UR controller on loopback (docs/robot.md): RTDE (port 30004) byte-exactly as the
 // reference describes, the secondary interface (30002) taking URScript programs, and the
-// dashboard server (29999). Programs run with the arm's real kinematics and the controller's
-// clock (125 Hz CB3, 500 Hz e-Series); the resulting poses stream over RTDE. Faults on demand:
-// jitter, dropped packages, closed or silent connections, a protective stop.
+// dashboard server (29999). Programs are compiled whole (a delay growing with their length, and
+// a limit on their motion commands) and interpreted on the controller's clock (125 Hz CB3,
+// 500 Hz e-Series) with the arm's real kinematics: servoj filtered by its lookahead and gain,
+// speedj with its acceleration, a protective stop when a joint goes past its speed, acceleration
+// or position limit. An e-Series can be in local control (programs on the script port ignored,
+// the dashboard refusing). Faults on demand: jitter, dropped packages, closed or silent
+// connections, a protective stop.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -41,6 +45,19 @@ struct SimRobotOptions {
   std::vector<std::string> missing_outputs;
   std::filesystem::path programs_dir = ".";     ///< where dashboard `load` finds programs
   std::function<void(const std::string&)> log;  ///< every event, as a line
+  /// A program with more motion commands (movej ... speedj calls in its text) is refused, as
+  /// real controllers fail on long programs (docs/robot.md: about 1,000 on a UR10, 2,500 on a
+  /// UR5 in users' reports). 0: no limit.
+  std::size_t max_motion_commands = 2500;
+  /// Compiling before the first move: this plus compile_s_per_line for each line (an assumption
+  /// shaped after users' reports that long programs start late; docs/robot.md).
+  double compile_s = 0.02, compile_s_per_line = 5e-5;
+  /// The joints' acceleration over which the arm stops (UR publishes none; an assumption, about
+  /// 4 times what lightpaint plans with).
+  double max_joint_accel_rad_s2 = 15;
+  /// e-Series only: the pendant in Local control (programs on the script port are ignored, the
+  /// dashboard refuses commands and answers `is in remote control` with false).
+  bool local_control = false;
 };
 
 class SimRobot {
@@ -61,7 +78,8 @@ class SimRobot {
 
   /// Runs a program as if it came on the secondary interface. False (and the error) when it
   /// does not compile or the robot is not ready.
-  bool run_program(const std::string& text, urscript::CompileError* error = nullptr);
+  bool run_program(const std::string& text, urscript::CompileError* error = nullptr,
+                   std::uint64_t script_session = 0);
   bool program_running() const;
   /// Waits until no program runs; false on timeout.
   bool wait_idle(double timeout_s) const;
@@ -77,7 +95,14 @@ class SimRobot {
   std::vector<std::string> events() const;
 
  private:
-  struct Session;
+  struct Run;  // a running program: its interpreter's thread, in lockstep with the clock
+  class ProgramHost;
+  /// What the program asked of the arm in this period.
+  struct ArmCommand {
+    enum Kind { none, position, servo, speed } kind = none;
+    Joints q{};  ///< position or servo target; speed: the joint speeds
+    double lookahead_s = 0.1, gain = 300, accel = 0;
+  };
   void tick_loop();
   void step();  // one controller period, mutex held
   void accept_loop(net::Listener& listener, int kind);
@@ -90,11 +115,16 @@ class SimRobot {
   void script_session(net::Socket socket);
   void dashboard_session(net::Socket socket);
   std::string dashboard_reply(const std::string& command, bool& quit);
-  bool start_program_locked(const std::string& text, urscript::CompileError* error);
+  bool start_program_locked(const std::string& text, urscript::CompileError* error,
+                            std::uint64_t session = 0);
+  void note_locked(const std::string& line);  ///< an event, the lock held
   void fault_locked(const std::string& why);
   void event(const std::string& line);
   void update_state_locked();
-  bool begin_statement_locked();
+  void abort_run_locked();
+  void finish_run_locked();
+  void advance_arm_locked();
+  void program_thread(Run& run);
 
   SimRobotOptions o_;
   URArm arm_;
@@ -117,16 +147,28 @@ class SimRobot {
   std::mt19937_64 rng_;
   std::vector<std::string> events_;
   std::vector<std::shared_ptr<net::Socket>> rtde_sockets_;
+  std::atomic<std::uint64_t> script_sessions_{0};
 
   // The program.
-  urscript::Program program_;
+  std::unique_ptr<Run> run_;
   std::string program_name_ = "<unnamed>";
   std::string loaded_text_;
-  std::size_t pc_ = 0;
   bool running_ = false, paused_ = false;
-  struct Motion;
-  std::shared_ptr<Motion> motion_;
+  std::uint64_t script_session_ = 0;  ///< the script connection that sent the running program
+  /// Runtime errors to report to the script connection that sent the program (its id, the error).
+  std::vector<std::pair<std::uint64_t, urscript::CompileError>> reports_;
   int recipes_ = 0;
+  double payload_kg_ = 0;
+
+  // The arm's motion: the command of this period and the servo and speed state it acts on.
+  ArmCommand cmd_;
+  ArmCommand::Kind mode_ = ArmCommand::none;
+  Joints qd_{};                ///< joint speeds, rad/s
+  Joints servo_smoothed_{};    ///< servoj's target after its lookahead filter
+  ArmCommand servo_{};         ///< the last servoj
+  double stop_accel_ = 4;      ///< how a speedj that is not renewed decelerates, rad/s²
+  bool resumed_ = false;       ///< the first period after a paused program plays again
+  std::string fault_pending_;  ///< a fault the program's thread found, for the clock's thread
 };
 
 /// Faults injected on schedule (lightpaint sim-robot --protective-stop-at ...), in seconds from

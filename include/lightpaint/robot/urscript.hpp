@@ -1,9 +1,15 @@
 #pragma once
 // The URScript program of a shoot (docs/robot.md): a `def ... end` program that sets the TCP to
-// the display (camera) mount, moves to the start with movej, and sweeps the path either by
-// servoj streaming of the precomputed joint trajectory (the default: exact timing) or by movep
-// through waypoints with blends (constant tool speed, timing left to the controller).
+// the display (camera) mount and the payload, moves to the start with movej, and sweeps the
+// path:
+// - spline (the default): the planned joint trajectory as quintic segments, one line each,
+//   evaluated by the controller every period and played with speedj: a small program whose size
+//   does not grow with the controller's rate, and no servo lag;
+// - servoj: one servoj line per period with the precomputed joints (large: real controllers
+//   refuse programs of a few thousand motion commands), the register led by servoj's lag;
+// - movep: waypoints with blends (constant tool speed, timing left to the controller).
 // output_int_register_24 tells the live display what the program is doing (kSweepRegister).
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,7 +18,7 @@
 
 namespace lightpaint {
 
-enum class ScriptStrategy { servoj, movep };
+enum class ScriptStrategy { spline, servoj, movep };
 std::string_view to_string(ScriptStrategy s);
 /// Throws InputError listing the names.
 ScriptStrategy parse_strategy(std::string_view name);
@@ -26,8 +32,22 @@ enum SweepState : int {
   kDryRun = 3,  ///< moving in a dry run: the display stays dark
 };
 
+/// What the arm carries: set_payload's mass and centre of gravity (in the flange frame).
+struct Payload {
+  double mass_kg = 0;
+  Vec3d cog_m = Vec3d::Zero();
+};
+
+/// The payload of a sweep's tool: the display preset's mass at its centre (kinetic: a camera of
+/// camera_kg at its optical centre) plus a mount of mount_kg halfway between flange and tool.
+Payload tool_payload(const SweepInput& input, double mount_kg, double camera_kg = 1.5);
+
+/// servoj's lag behind a ramp of targets, as the simulator models it (docs/robot.md): the
+/// program leads its lit register by this.
+double servoj_lag_s(double lookahead_s, double gain, double period_s);
+
 struct ScriptOptions {
-  ScriptStrategy strategy = ScriptStrategy::servoj;
+  ScriptStrategy strategy = ScriptStrategy::spline;
   bool dry_run = false;  ///< register kDryRun instead of kRunUp/kLit: display dark
   std::string name = "lightpaint_sweep";
   double approach_speed_rad_s = 0.5;  ///< movej to the start (leading joint)
@@ -38,6 +58,12 @@ struct ScriptOptions {
   double movep_tolerance_deg = 0.02;  ///< and the orientation between them at most this
   double movep_max_accel_m_s2 =
       1.2;  ///< movep's a (UR's default); refused if the run-up needs more
+  /// spline: the tool's largest distance and turn from the plan at any sample of the sweep.
+  double spline_tolerance_m = 2.5e-5, spline_tolerance_deg = 0.01;
+  /// spline: speedj's acceleration cap (the leading joint), rad/s²; the commanded speeds change
+  /// by what the plan's accelerations need, far below it.
+  double spline_speedj_accel_rad_s2 = 8;
+  std::optional<Payload> payload;  ///< set_payload when given
 };
 
 struct Waypoint {
@@ -48,8 +74,20 @@ struct Waypoint {
 
 struct Script {
   std::string text;
-  ScriptStrategy strategy = ScriptStrategy::servoj;
-  std::size_t motion_commands = 0;  ///< servoj lines or movep waypoints
+  ScriptStrategy strategy = ScriptStrategy::spline;
+  std::size_t lines = 0, bytes = 0;
+  std::size_t motion_commands = 0;  ///< motion calls in the text: servoj lines, movep waypoints
+  std::size_t segments = 0;         ///< spline only
+  /// spline only: the tool against the plan at every sample, and the spline's worst joint.
+  double fit_error_mm = 0, fit_error_deg = 0;
+  double spline_max_joint_speed_fraction = 0, spline_max_joint_accel_rad_s2 = 0;
+  /// How far behind its targets the arm is expected to run (servoj's lag; 0 for spline and
+  /// movep), and how many periods the lit register was led by for it.
+  double expected_lag_s = 0;
+  int register_lead_periods = 0;
+  double controller_period_s = 0;
+  double payload_kg = 0;  ///< set_payload's, when set
+  Vec3d payload_cog_m = Vec3d::Zero();
   std::vector<Waypoint> waypoints;  ///< movep only
   double movep_accel_m_s2 = 0;      ///< movep only
   double movep_speed_m_s = 0;       ///< movep only: the display centre's constant speed
@@ -59,6 +97,15 @@ struct Script {
 /// Writes the program for a feasible sweep (call require_feasible first; throws InputError when
 /// the sweep has problems or movep would need more acceleration than allowed).
 Script write_urscript(const Sweep& sweep, const ScriptOptions& options);
+
+/// Above this many motion commands a program is likely too long for a real controller (users
+/// report failures from about 1,000 on a UR10 and 2,500 on a UR5: docs/robot.md).
+constexpr std::size_t kManyMotionCommands = 1000;
+/// The warning for such a program, naming it, saying why and what to use instead.
+std::string many_motion_commands_warning(const std::string& name, std::size_t motion_commands);
+/// One line: the program's size and what it expects ("128 lines, 41 KB, 1 motion command
+/// (spline: 97 segments within 0.021 mm and 0.004 deg of the plan, no servo lag)").
+std::string script_summary_text(const Script& script);
 
 /// "p[x,y,z,rx,ry,rz]" of a pose (metres and rotation vector, as URScript takes it).
 std::string urscript_pose(const Pose& T);

@@ -1,56 +1,40 @@
 #pragma once
-// The subset of URScript the simulated controller runs: what lightpaint's programs use (and a
-// little more, for users' dry runs). Anything else is refused with its line and column, the way
-// the controller reports a compile error.
+// A URScript interpreter: the language the simulated controller runs (docs/robot.md, "The
+// simulated controller"). Programs are compiled whole before they run, as the controller does:
+// `def name(): ... end` with statements, `local`/`global` variables, lists and poses, `while`,
+// `if`/`elif`/`else`, functions of the program's own (`def f(a, b): ... return x end`),
+// arithmetic and comparisons, the math functions and the robot functions lightpaint's programs
+// use. A name the controller would not know, a malformed line or a wrong argument is a compile
+// error naming its line and column; an error while running (an index out of range, a variable
+// never set, a robot function refusing its arguments) stops the program with its line.
+//
+// The robot functions (motion, registers, sockets, the arm's state) are the host's: the
+// simulator implements them, and those that take controller time (a move, `sleep`, `sync`)
+// return when that time has passed. Numbers are doubles (URScript's int/float distinction is not
+// modelled: lightpaint's programs use floats throughout).
+#include <cstddef>
+#include <memory>
+#include <stdexcept>
 #include <string>
-#include <variant>
+#include <string_view>
 #include <vector>
-
-#include "lightpaint/core/pose.hpp"
-#include "lightpaint/robot/kinematics.hpp"
 
 namespace lightpaint::urscript {
 
-struct SetTcp {
-  URPose pose{};
-};
-struct MoveJ {
-  Joints q{};
-  double a = 1.4, v = 1.05, t = 0;
-};
-struct MoveL {
-  URPose pose{};
-  double a = 1.2, v = 0.25, r = 0;
-  bool process = false;
-};  ///< movel / movep
-struct ServoJ {
-  Joints q{};
-  double t = 0.002, lookahead = 0.1, gain = 300;
-};
-struct Sleep {
-  double t = 0;
-};
-struct WriteRegister {
-  int index = 0;
-  int value = 0;
-};
-struct StopJ {
-  double a = 2;
-};
-struct TextMsg {
-  std::string text;
-};
-
-using Command = std::variant<SetTcp, MoveJ, MoveL, ServoJ, Sleep, WriteRegister, StopJ, TextMsg>;
-
-struct Statement {
-  Command command;
-  int line = 0;  ///< in the program text, from 1
-};
-
-struct Program {
-  std::string name;
-  std::vector<Statement> statements;
+struct Value {
+  enum class Kind { none, number, boolean, string, list, pose };
+  Kind kind = Kind::none;
+  double x = 0;              ///< number, boolean (0 or 1)
+  std::string s;             ///< string
+  std::vector<Value> items;  ///< list; a pose's six numbers
+  static Value number(double v);
+  static Value boolean(bool b);
+  static Value string(std::string text);
+  static Value list(const std::vector<double>& v);
+  static Value pose(const std::vector<double>& v);
+  /// The numbers of a list or pose (throws std::invalid_argument when an item is not a number).
+  std::vector<double> numbers() const;
+  bool is_number() const { return kind == Kind::number; }
 };
 
 /// A compile error: where and what.
@@ -59,8 +43,46 @@ struct CompileError {
   std::string message;
 };
 
-/// Parses a `def name(): ... end` program. False with the error filled in when it is not one the
-/// simulator can run.
+/// An error while the program runs; the program stops.
+class RuntimeError : public std::runtime_error {
+ public:
+  RuntimeError(int at_line, const std::string& what) : std::runtime_error(what), line(at_line) {}
+  int line;
+};
+
+namespace detail {
+struct Compiled;
+}
+
+struct Program {
+  std::string name;
+  std::size_t lines = 0;            ///< of the program's text
+  std::size_t statements = 0;       ///< directly in the program's body
+  std::size_t motion_commands = 0;  ///< calls of a motion function in the text (movej ... speedj)
+  std::shared_ptr<const detail::Compiled> code;
+};
+
+/// Parses and checks a `def name(): ... end` program (or `sec`). False with the error filled in
+/// when the controller would refuse it.
 bool parse_program(const std::string& text, Program& out, CompileError& error);
+
+/// The robot functions, as the host implements them.
+class Host {
+ public:
+  virtual ~Host() = default;
+  /// One call of a robot function (robot_functions()), its arguments in the function's
+  /// parameter order with the defaults filled in (Kind::none where the default is the host's).
+  /// Throws RuntimeError (or anything derived from std::exception) to stop the program.
+  virtual Value call(std::string_view name, std::vector<Value>& args, int line) = 0;
+  /// The statement about to run (RTDE's script_control_line).
+  virtual void at_line(int line) = 0;
+};
+
+/// Runs a compiled program to its end (or `halt`). Throws RuntimeError, or what the host throws.
+void run(const Program& program, Host& host);
+
+/// Counts the motion commands (movej, movel, movep, movec, servoj, speedj, speedl, servol) in a
+/// script's text without compiling it: what `robot run` warns about before sending.
+std::size_t count_motion_commands(std::string_view text);
 
 }  // namespace lightpaint::urscript
