@@ -96,10 +96,11 @@ Joints JointSpline::velocity(double t) const {
 JointSpline fit_joint_spline(const Sweep& sw, const JointSplineOptions& o) {
   const auto& S = sw.samples;
   if (S.size() < 2) throw InputError("the sweep has no motion to fit");
-  // Knots wherever the lit state changes: the register writes go between segments.
+  // Knots one sample before the lit state changes: the register write between the segments
+  // then comes with the period that brings the arm onto the first sample of the new state.
   std::vector<std::size_t> forced;
-  for (std::size_t k = 1; k < S.size(); ++k)
-    if (S[k].lit != S[k - 1].lit) forced.push_back(k);
+  for (std::size_t k = 2; k < S.size(); ++k)
+    if (S[k].lit != S[k - 1].lit) forced.push_back(k - 1);
   forced.push_back(S.size() - 1);
   const double tol_rad = o.tolerance_deg * kDeg;
   auto fits = [&](const SplineKnot& a, std::size_t j) {

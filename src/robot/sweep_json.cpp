@@ -136,7 +136,7 @@ nlohmann::json script_json(const Script* script) {
                       {"script_lines", script->lines},
                       {"script_bytes", script->bytes},
                       {"expected_lag_ms", script->expected_lag_s * 1000},
-                      {"register_lead_periods", script->register_lead_periods}};
+                      {"register_lag_periods", script->register_lag_periods}};
   if (script->strategy == ScriptStrategy::spline) {
     j["segments"] = script->segments;
     j["spline_error_mm"] = script->fit_error_mm;

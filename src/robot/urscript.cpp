@@ -131,8 +131,8 @@ std::string script_summary_text(const Script& s) {
            "speedj: no servo lag)",
            s.segments, s.fit_error_mm, s.fit_error_deg);
   else if (s.strategy == ScriptStrategy::servoj)
-    append(out, ": the arm %.0f ms behind its targets, the lit register led by %d periods)",
-           s.expected_lag_s * 1000, s.register_lead_periods);
+    append(out, ": the arm %.0f ms behind its targets, the lit register %d periods after them)",
+           s.expected_lag_s * 1000, s.register_lag_periods);
   else
     append(out, ": constant tool speed %.3f mm/s)", s.movep_speed_m_s * 1000);
   return out;
@@ -256,7 +256,7 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
     for (std::size_t k = 1; k < spline.knots.size(); ++k) {
       const SplineKnot& a = spline.knots[k - 1];
       const SplineKnot& b = spline.knots[k];
-      const bool seg_lit = sw.samples[a.sample].lit;
+      const bool seg_lit = sw.samples[a.sample + 1].lit;
       if (seg_lit != was_lit) {
         append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister,
                seg_lit ? lit : moving);
@@ -272,14 +272,14 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
     append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
     out.servo_dt = sw.sample_dt;
     // The arm runs behind servoj's targets (its lookahead filter): the lit register changes
-    // that much earlier, so that it says lit when the arm, not its target, is in the lit part.
+    // that many periods after the targets enter (leave) the lit part, when the arm does.
     out.expected_lag_s = servoj_lag_s(o.servo_lookahead_s, o.servo_gain, period);
-    out.register_lead_periods = static_cast<int>(std::lround(out.expected_lag_s / sw.sample_dt));
-    const auto lead = static_cast<std::size_t>(out.register_lead_periods);
+    out.register_lag_periods = static_cast<int>(std::lround(out.expected_lag_s / sw.sample_dt));
+    const auto lag = static_cast<std::size_t>(out.register_lag_periods);
     const std::size_t n = sw.samples.size();
     bool was_lit = false;
     for (std::size_t k = 1; k < n; ++k) {
-      const bool x_lit = sw.samples[std::min(n - 1, k + lead)].lit;
+      const bool x_lit = k >= lag && sw.samples[k - lag].lit;
       if (x_lit != was_lit) {
         append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister,
                x_lit ? lit : moving);

@@ -1,6 +1,8 @@
-// End to end on loopback: plan -> program -> the simulated controller runs it -> the RTDE client
-// receives the poses -> they follow the plan within 0.1 mm / 0.05 degrees at the controller's
-// rate, and the lit part runs at the requested constant speed within 1%.
+// End to end on loopback: plan -> program -> the simulated controller interprets it (servoj
+// through its filter, speedj with its acceleration) -> the RTDE client receives the poses ->
+// they follow the plan within 0.1 mm / 0.05 degrees at the controller's rate, the lit part runs
+// at the requested constant speed within 1%, and the lit register changes within two periods of
+// the arm's arrival at the lit part's ends.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,9 +25,10 @@ struct SweepRun {
   double rate_hz = 0;
 };
 
-SweepRun execute(const std::string& arm, const Script& script, double frequency,
-                 const Joints& home) {
+SweepRun execute(const std::string& arm, const Script& script, double frequency, const Joints& home,
+                 std::size_t max_motion_commands = 2500) {
   SimRobotOptions so = test::sim_options(arm);
+  so.max_motion_commands = max_motion_commands;
   so.home = home;  // near the start: the approach takes no time
   SimRobot sim(so);
   sim.start();
@@ -55,7 +58,7 @@ SweepRun execute(const std::string& arm, const Script& script, double frequency,
 }
 
 void check_follows_plan(const Sweep& sw, const SweepRun& run, bool use_register,
-                        const std::string& what) {
+                        const std::string& what, double max_deg = 0.05) {
   ASSERT_GT(run.samples.size(), 100u) << what;
   std::vector<double> t;
   std::vector<Pose> T;
@@ -73,7 +76,7 @@ void check_follows_plan(const Sweep& sw, const SweepRun& run, bool use_register,
   const FollowFigures f = compare_to_path(sw.path, t, T, sw.figures.lit_start_s_m,
                                           sw.figures.lit_end_s_m, v, use_register ? &lit : nullptr);
   EXPECT_LT(f.max_mm, 0.1) << what << ", worst " << f.worst_s_m * 1000 << " mm along the path";
-  EXPECT_LT(f.max_deg, 0.05) << what;
+  EXPECT_LT(f.max_deg, max_deg) << what;
   // At the controller's rate: consecutive samples one period apart (a few may be lost to the
   // machine's scheduling; they are counted, not hidden).
   EXPECT_GT(static_cast<double>(on_rate) / static_cast<double>(run.samples.size()), 0.98) << what;
@@ -94,14 +97,82 @@ void check_follows_plan(const Sweep& sw, const SweepRun& run, bool use_register,
             << ", reconnects " << run.stats.reconnects << "\n";
 }
 
-TEST(SimEndToEnd, servoj_sweep_follows_the_plan_at_constant_speed_on_an_e_series) {
+/// When the arm (its measured pose) reaches arc length s_at, from the recorded samples
+/// (interpolated between the two around it), and when register 24 first says `state` after
+/// `from`; both in controller time.
+struct Arrival {
+  double arm_s = -1, register_s = -1;
+};
+Arrival arrival(const Sweep& sw, const SweepRun& run, double s_at, int state, double from) {
+  Arrival a;
+  double hint = sw.path.start(), s_prev = -1, t_prev = 0;
+  for (const rtde::RobotState& x : run.samples) {
+    const double s = sw.path.nearest_s(pose_from_ur(x.actual_TCP_pose).translation(), hint);
+    hint = s;
+    if (a.arm_s < 0 && s_prev >= 0 && s_prev < s_at && s >= s_at)
+      a.arm_s = t_prev + (x.timestamp - t_prev) * (s_at - s_prev) / (s - s_prev);
+    if (a.register_s < 0 && x.timestamp > from && x.output_int_register[kSweepRegister] == state)
+      a.register_s = x.timestamp;
+    s_prev = s, t_prev = x.timestamp;
+  }
+  return a;
+}
+
+/// The lit register against the arm: it turns lit within two periods of the arm reaching the
+/// first lit station, and back within two of the arm passing the lit part's end (one station
+/// interval past the last lit station: its frame's time).
+void check_lit_window(const Sweep& sw, const SweepRun& run, const std::string& what) {
+  const double period = 1 / run.rate_hz;
+  const Arrival on = arrival(sw, run, sw.figures.lit_start_s_m, kLit, 0);
+  const Arrival off = arrival(sw, run, sw.figures.lit_end_s_m, kRunUp, on.register_s);
+  ASSERT_GT(on.arm_s, 0) << what;
+  ASSERT_GT(off.arm_s, 0) << what;
+  EXPECT_NEAR(on.register_s, on.arm_s, 2 * period) << what;
+  EXPECT_NEAR(off.register_s, off.arm_s, 2 * period) << what;
+  std::cout << what << ": register lit " << (on.register_s - on.arm_s) * 1000
+            << " ms after the arm's arrival, off " << (off.register_s - off.arm_s) * 1000
+            << " ms after its leaving\n";
+}
+
+TEST(SimEndToEnd, spline_sweep_follows_the_plan_and_lights_when_the_arm_arrives_on_an_e_series) {
   const Plan plan = test::arc_plan();
   const Sweep sw = test::sweep_for(plan, "ur10e");
   ASSERT_TRUE(sw.problems.empty()) << sw.problems.front();
   const Script script = write_urscript(sw, ScriptOptions{});
+  ASSERT_EQ(script.strategy, ScriptStrategy::spline);
   const SweepRun run = execute("ur10e", script, 500, sw.samples.front().q);
   EXPECT_EQ(run.rate_hz, 500);
-  check_follows_plan(sw, run, true, "servoj ur10e 500 Hz");
+  check_follows_plan(sw, run, true, "spline ur10e 500 Hz");
+  check_lit_window(sw, run, "spline ur10e 500 Hz");
+}
+
+TEST(SimEndToEnd, spline_sweep_follows_the_plan_on_a_cb3) {
+  const Plan plan = test::arc_plan();
+  const Sweep sw = test::sweep_for(plan, "ur10");
+  ASSERT_TRUE(sw.problems.empty()) << sw.problems.front();
+  const SweepRun run =
+      execute("ur10", write_urscript(sw, ScriptOptions{}), 125, sw.samples.front().q);
+  check_follows_plan(sw, run, true, "spline ur10 125 Hz");
+  check_lit_window(sw, run, "spline ur10 125 Hz");
+}
+
+TEST(SimEndToEnd, servoj_sweep_runs_behind_its_targets_and_its_register_waits_for_the_arm) {
+  const Plan plan = test::arc_plan();
+  const Sweep sw = test::sweep_for(plan, "ur10e");
+  ASSERT_TRUE(sw.problems.empty()) << sw.problems.front();
+  ScriptOptions o;
+  o.strategy = ScriptStrategy::servoj;
+  const Script script = write_urscript(sw, o);
+  EXPECT_NEAR(script.expected_lag_s, 0.1 + 1.0 / 300 - 0.002, 1e-12);
+  ASSERT_GT(script.motion_commands,
+            2500u);  // a controller would refuse it: this one is told not to
+  const SweepRun run = execute("ur10e", script, 500, sw.samples.front().q, 0);
+  // Filtered, the display keeps to the path's positions and its speed, but its turn runs behind:
+  // servoj's 0.1 s lookahead smooths the joints, and the display's orientation along the path
+  // strays by a few tenths of a degree (the spline program keeps it within 0.012 degrees). The
+  // register follows the arm, not the targets.
+  check_follows_plan(sw, run, true, "servoj ur10e 500 Hz", 0.5);
+  check_lit_window(sw, run, "servoj ur10e 500 Hz");
 }
 
 TEST(SimEndToEnd, movep_sweep_follows_the_plan_at_constant_speed_on_a_cb3) {

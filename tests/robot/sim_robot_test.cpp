@@ -160,6 +160,150 @@ TEST(SimRobot, bad_options_are_refused) {
   EXPECT_THROW(sim.start(), InputError);
 }
 
+/// Runs a program on the simulator and returns register `reg` when it has finished.
+int run_for_register(SimRobot& sim, const std::string& text, int reg, double timeout_s = 10) {
+  urscript::CompileError e;
+  EXPECT_TRUE(sim.run_program(text, &e)) << e.message;
+  EXPECT_TRUE(sim.wait_idle(timeout_s));
+  return sim.state().output_int_register[static_cast<std::size_t>(reg)];
+}
+
+std::string ramp_program(double lookahead, double gain) {
+  // The base ramps at 0.2 rad/s for 1 s through servoj; right after the last target the
+  // program writes where the base is, in microradians.
+  char buf[700];
+  std::snprintf(buf, sizeof buf,
+                "def ramp():\n  movej([0, -1.5708, 1.5708, -1.5708, -1.5708, 0], a=1, v=1)\n"
+                "  local t = 0\n  while t < 0.999:\n    t = t + 0.002\n"
+                "    servoj([0.2 * t, -1.5708, 1.5708, -1.5708, -1.5708, 0], t=0.002, "
+                "lookahead_time=%g, gain=%g)\n  end\n  local q = get_actual_joint_positions()\n"
+                "  write_output_integer_register(25, floor(q[0] * 1000000))\n  sleep(0.5)\nend\n",
+                lookahead, gain);
+  return buf;
+}
+
+TEST(SimRobot, servoj_runs_behind_its_targets_by_lookahead_and_gain) {
+  SimRobot sim(test::sim_options("ur10e"));
+  sim.start();
+  // A user measured about 34 ms (17 periods) at lookahead 0.03 s on an e-Series
+  // (Universal_Robots_Client_Library#86); the model: lookahead + 1/gain - one period.
+  const double lag_small = (0.2 - run_for_register(sim, ramp_program(0.03, 300), 25) * 1e-6) / 0.2;
+  EXPECT_NEAR(lag_small, 0.03 + 1.0 / 300 - 0.002, 0.001);
+  EXPECT_NEAR(lag_small, 0.034, 0.004);
+  const double lag_default = (0.2 - run_for_register(sim, ramp_program(0.1, 300), 25) * 1e-6) / 0.2;
+  EXPECT_NEAR(lag_default, 0.1 + 1.0 / 300 - 0.002, 0.002);
+  const double lag_stiff = (0.2 - run_for_register(sim, ramp_program(0.03, 2000), 25) * 1e-6) / 0.2;
+  EXPECT_LT(lag_stiff, lag_small);
+  EXPECT_EQ(sim.state().safety_status, 1);
+}
+
+TEST(SimRobot, speedj_accelerates_at_its_a_and_past_the_arms_limit_is_a_protective_stop) {
+  SimRobot sim(test::sim_options("ur10e"));
+  sim.start();
+  // a = 1 rad/s² for 0.25 s toward 0.5 rad/s: 0.25 rad/s.
+  const int speed = run_for_register(
+      sim,
+      "def s():\n  speedj([0.5, 0, 0, 0, 0, 0], 1.0, 0.25)\n"
+      "  local v = get_actual_joint_speeds()\n"
+      "  write_output_integer_register(26, floor(v[0] * 1000000 + 0.5))\n  stopj(1.0)\nend\n",
+      26);
+  EXPECT_NEAR(speed * 1e-6, 0.25, 0.002);
+  EXPECT_NEAR(sim.state().actual_qd[0], 0, 1e-9);  // stopj brought it to rest
+  EXPECT_EQ(sim.state().safety_status, 1);
+  // 1 rad/s in one period is 500 rad/s²: the arm stops.
+  ASSERT_TRUE(sim.run_program("def s():\n  speedj([1, 0, 0, 0, 0, 0], 1000, 0.1)\nend\n"));
+  ASSERT_TRUE(sim.wait_idle(2));
+  EXPECT_EQ(sim.state().safety_status, 3);
+  bool reported = false;
+  for (const std::string& e : sim.events())
+    reported = reported || e.find("joint 1 acceleration limit") != std::string::npos;
+  EXPECT_TRUE(reported);
+}
+
+TEST(SimRobot, a_program_with_too_many_motion_commands_is_refused_like_a_controller_refuses_it) {
+  SimRobot sim(test::sim_options("ur10e"));
+  sim.start();
+  std::string text = "def long_one():\n";
+  for (int k = 0; k < 2600; ++k)
+    text +=
+        "  servoj([0,-1.5708,1.5708,-1.5708,-1.5708,0], t=0.002, lookahead_time=0.1, "
+        "gain=300)\n";
+  text += "end\n";
+  try {
+    send_script("127.0.0.1", sim.script_port(), text);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("too large for the controller: 2600 motion commands"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(sim.program_running());
+  // With the limit lifted it runs (and compiling 2,602 lines takes its time first).
+  SimRobotOptions o = test::sim_options("ur10e");
+  o.max_motion_commands = 0;
+  SimRobot free(o);
+  free.start();
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(free.run_program(text));
+  ASSERT_TRUE(free.wait_idle(20));
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GT(took, o.compile_s + 2602 * o.compile_s_per_line + 2600 * 0.002 - 0.05);
+}
+
+TEST(SimRobot, in_local_control_the_script_port_ignores_programs_and_the_dashboard_refuses) {
+  SimRobotOptions o = test::sim_options("ur5e");
+  o.local_control = true;
+  SimRobot sim(o);
+  sim.start();
+  send_script("127.0.0.1", sim.script_port(),
+              "def a():\n  movej([0.2,-1.5708,1.5708,-1.5708,-1.5708,0], a=1, v=1)\nend\n");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(sim.program_running());
+  EXPECT_NEAR(sim.state().actual_q[0], 0, 1e-12);
+  DashboardClient d("127.0.0.1", sim.dashboard_port());
+  EXPECT_EQ(d.command("is in remote control"), "false");
+  EXPECT_EQ(d.command("robotmode"), "Robotmode: RUNNING");
+  EXPECT_EQ(d.command("play").rfind("Command is not allowed due to safety reasons", 0), 0u);
+  try {
+    require_remote_control("127.0.0.1", sim.dashboard_port());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Remote Control"), std::string::npos) << e.what();
+  }
+  // Remote control passes; a CB3 has no such mode.
+  SimRobot remote(test::sim_options("ur5e"));
+  remote.start();
+  EXPECT_NO_THROW(require_remote_control("127.0.0.1", remote.dashboard_port()));
+  SimRobotOptions cb3 = test::sim_options("ur5");
+  cb3.local_control = true;
+  EXPECT_THROW(SimRobot{cb3}, InputError);
+}
+
+TEST(SimRobot, a_runtime_error_stops_the_program_and_the_sender_hears_its_line) {
+  SimRobot sim(test::sim_options("ur10e"));
+  sim.start();
+  try {
+    send_script("127.0.0.1", sim.script_port(),
+                "def a():\n  local l = [1, 2]\n  sleep(0.01)\n  x = l[5]\nend\n");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(sim.program_running());
+  // A program that computes forever without giving the arm a period is stopped, and the
+  // controller's clock goes on.
+  const double before = sim.state().timestamp;
+  ASSERT_TRUE(sim.run_program("def spin():\n  x = 0\n  while True:\n    x = x + 1\n  end\nend\n"));
+  ASSERT_TRUE(sim.wait_idle(20));
+  bool reported = false;
+  for (const std::string& e : sim.events())
+    reported = reported || e.find("too much behind") != std::string::npos;
+  EXPECT_TRUE(reported);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_GT(sim.state().timestamp, before);
+}
+
 }  // namespace
 }  // namespace lightpaint
 

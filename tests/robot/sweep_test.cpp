@@ -97,17 +97,17 @@ TEST(Sweep, servoj_program_stays_within_the_limits_and_marks_the_lit_part) {
   const Pose T = pose_from_ur(run.tcp);
   EXPECT_LT((T.translation() - test::display_mount().translation()).norm(), 1e-6);
   EXPECT_EQ(run.register_writes, (std::vector<int>{kIdle, kRunUp, kLit, kRunUp, kIdle}));
-  // The register leads the targets by servoj's lag: it says lit that many periods before the
-  // first lit target.
-  EXPECT_EQ(s.register_lead_periods,
+  // The register follows the targets by servoj's lag: it says lit that many periods after the
+  // first lit target, when the arm gets there.
+  EXPECT_EQ(s.register_lag_periods,
             std::lround(servoj_lag_s(0.1, 300, 1 / sw.arm.controller_hz) / sw.sample_dt));
   std::size_t first_lit_target = 0, first_lit_register = 0;
   while (!sw.samples[first_lit_target].lit) ++first_lit_target;
   // The periods: movej's, the half second's settling, then one per servoj.
   const std::size_t first_servo = 1 + static_cast<std::size_t>(std::lround(0.5 / sw.sample_dt));
   while (run.periods[first_servo + first_lit_register].reg24 != kLit) ++first_lit_register;
-  EXPECT_EQ(static_cast<long>(first_lit_target) - 1 - static_cast<long>(first_lit_register),
-            s.register_lead_periods);
+  EXPECT_EQ(static_cast<long>(first_lit_register) + 1 - static_cast<long>(first_lit_target),
+            s.register_lag_periods);
 
   ScriptOptions dry = o;
   dry.dry_run = true;
@@ -150,14 +150,15 @@ TEST(Sweep, spline_program_is_small_and_plays_the_plan_within_its_tolerance) {
     }
     EXPECT_LE(worst_mm, 0.025 + 1e-6) << arm_name;
     EXPECT_LE(worst_deg, 0.01 + 1e-6) << arm_name;
-    // The register turns lit on the period after the arm reaches the first lit sample.
+    // The register turns lit with the period that puts the arm on the first lit sample, and
+    // back with the one that puts it past the last.
     std::size_t lit0 = 0, lit1 = 0;
     for (std::size_t k = 0; k < sw.samples.size(); ++k) {
       if (sw.samples[k].lit && lit0 == 0) lit0 = k;
       if (sw.samples[k].lit) lit1 = k;
     }
-    EXPECT_NEAR(static_cast<double>(first_lit), static_cast<double>(lit0 + 1), 1.0);
-    EXPECT_NEAR(static_cast<double>(last_lit), static_cast<double>(lit1 + 1), 1.0);
+    EXPECT_EQ(first_lit, lit0);
+    EXPECT_EQ(last_lit, lit1);
     EXPECT_EQ(run.register_writes, (std::vector<int>{kIdle, kRunUp, kLit, kRunUp, kIdle}));
   }
 }

@@ -3,8 +3,9 @@
 // controller evaluates every period instead of reading one servoj line per period. Knots are
 // samples of the sweep with their joint velocities and accelerations; each segment is the
 // quintic Hermite polynomial between two knots, as long as the tool (display or camera) it puts
-// at every sample stays within the tolerance of the planned pose. Knots are forced where the
-// lit part starts and ends, so the program's register writes fall between segments.
+// at every sample stays within the tolerance of the planned pose. Knots are forced one sample
+// before the lit part starts and ends, so the program's register writes fall between segments
+// and change with the period that puts the arm on the first sample of the new state.
 #include <cstddef>
 #include <vector>
 

@@ -43,7 +43,7 @@ struct Payload {
 Payload tool_payload(const SweepInput& input, double mount_kg, double camera_kg = 1.5);
 
 /// servoj's lag behind a ramp of targets, as the simulator models it (docs/robot.md): the
-/// program leads its lit register by this.
+/// program's lit register follows the targets by this.
 double servoj_lag_s(double lookahead_s, double gain, double period_s);
 
 struct ScriptOptions {
@@ -82,9 +82,9 @@ struct Script {
   double fit_error_mm = 0, fit_error_deg = 0;
   double spline_max_joint_speed_fraction = 0, spline_max_joint_accel_rad_s2 = 0;
   /// How far behind its targets the arm is expected to run (servoj's lag; 0 for spline and
-  /// movep), and how many periods the lit register was led by for it.
+  /// movep), and how many periods after the targets the lit register changes for it.
   double expected_lag_s = 0;
-  int register_lead_periods = 0;
+  int register_lag_periods = 0;
   double controller_period_s = 0;
   double payload_kg = 0;  ///< set_payload's, when set
   Vec3d payload_cog_m = Vec3d::Zero();
