@@ -603,9 +603,22 @@ FollowFigures compare_to_path(const ToolPath& path, const std::vector<double>& t
   if (t.size() < 2 || T.size() != t.size()) return f;
   double hint = path.start(), sum_mm = 0, sum_deg = 0;
   std::vector<double> lt, ls;
+  // The lit window against the arm: when it crosses lit_start and lit_end (interpolated between
+  // the samples around), and when the flags turn on and, after that, off.
+  double arm_on = -1, arm_off = -1, flag_on = -1, flag_off = -1, s_prev = 0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double s = path.nearest_s(T[i].translation(), hint);
     hint = s;
+    if (i > 0 && s > s_prev) {
+      const auto cross = [&](double at) {
+        return t[i - 1] + (t[i] - t[i - 1]) * (at - s_prev) / (s - s_prev);
+      };
+      if (arm_on < 0 && s_prev < lit_start && s >= lit_start) arm_on = cross(lit_start);
+      if (arm_off < 0 && s_prev < lit_end && s >= lit_end) arm_off = cross(lit_end);
+    }
+    s_prev = s;
+    if (lit && (*lit)[i] && flag_on < 0) flag_on = t[i];
+    if (lit && !(*lit)[i] && flag_on >= 0 && flag_off < 0) flag_off = t[i];
     const Pose Q = path.at(s);
     const double mm = (T[i].translation() - Q.translation()).norm() * 1000;
     const double deg = rotation_angle_between(T[i].linear(), Q.linear()) * 180 / kPi;
@@ -614,6 +627,11 @@ FollowFigures compare_to_path(const ToolPath& path, const std::vector<double>& t
     f.max_deg = std::max(f.max_deg, deg);
     const bool is_lit = lit ? (*lit)[i] : (s >= lit_start && s <= lit_end);
     if (is_lit) lt.push_back(t[i]), ls.push_back(s);
+  }
+  if (lit && arm_on >= 0 && arm_off >= 0 && flag_on >= 0 && flag_off >= 0) {
+    f.lit_window_measured = true;
+    f.lit_on_delay_s = flag_on - arm_on;
+    f.lit_off_delay_s = flag_off - arm_off;
   }
   f.mean_mm = sum_mm / static_cast<double>(t.size());
   f.mean_deg = sum_deg / static_cast<double>(t.size());

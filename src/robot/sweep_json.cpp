@@ -61,13 +61,18 @@ nlohmann::json sweep_json(const Sweep& sw) {
 }
 
 nlohmann::json follow_json(const FollowFigures& f) {
-  return {{"max_mm", f.max_mm},
-          {"mean_mm", f.mean_mm},
-          {"max_deg", f.max_deg},
-          {"mean_deg", f.mean_deg},
-          {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
-          {"worst_window_speed_mm_s", f.worst_window_speed_m_s * 1000},
-          {"lit_duration_s", f.lit_duration_s}};
+  nlohmann::json j = {{"max_mm", f.max_mm},
+                      {"mean_mm", f.mean_mm},
+                      {"max_deg", f.max_deg},
+                      {"mean_deg", f.mean_deg},
+                      {"lit_speed_mm_s", f.lit_speed_m_s * 1000},
+                      {"worst_window_speed_mm_s", f.worst_window_speed_m_s * 1000},
+                      {"lit_duration_s", f.lit_duration_s}};
+  if (f.lit_window_measured) {
+    j["lit_on_after_arrival_ms"] = f.lit_on_delay_s * 1000;
+    j["lit_off_after_leaving_ms"] = f.lit_off_delay_s * 1000;
+  }
+  return j;
 }
 
 nlohmann::json placement_json(const PlacementChoice& c, const std::string& arm_name,

@@ -129,6 +129,20 @@ void check_lit_window(const Sweep& sw, const SweepRun& run, const std::string& w
   ASSERT_GT(off.arm_s, 0) << what;
   EXPECT_NEAR(on.register_s, on.arm_s, 2 * period) << what;
   EXPECT_NEAR(off.register_s, off.arm_s, 2 * period) << what;
+  // compare_to_path measures the same (what robot run --plan reports).
+  std::vector<double> t;
+  std::vector<Pose> T;
+  std::vector<bool> lit;
+  for (const rtde::RobotState& x : run.samples) {
+    t.push_back(x.timestamp);
+    T.push_back(pose_from_ur(x.actual_TCP_pose));
+    lit.push_back(x.output_int_register[kSweepRegister] == kLit);
+  }
+  const FollowFigures f = compare_to_path(sw.path, t, T, sw.figures.lit_start_s_m,
+                                          sw.figures.lit_end_s_m, sw.figures.lit_speed_m_s, &lit);
+  ASSERT_TRUE(f.lit_window_measured) << what;
+  EXPECT_NEAR(f.lit_on_delay_s, on.register_s - on.arm_s, 1e-9) << what;
+  EXPECT_NEAR(f.lit_off_delay_s, off.register_s - off.arm_s, 1e-9) << what;
   std::cout << what << ": register lit " << (on.register_s - on.arm_s) * 1000
             << " ms after the arm's arrival, off " << (off.register_s - off.arm_s) * 1000
             << " ms after its leaving\n";

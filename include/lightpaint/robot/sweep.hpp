@@ -158,6 +158,11 @@ struct FollowFigures {
   double worst_window_speed_m_s = 0;  ///< the window whose speed is furthest from the request
   double lit_duration_s = 0;
   double rate_hz = 0;  ///< samples per second of controller time
+  /// With the lit flags: when the flags turned lit against when the arm reached the lit part's
+  /// start (the arc length lit_start), and when they turned off against when it passed its end
+  /// (lit_end, one station interval past the last lit station); positive: the flag came later.
+  bool lit_window_measured = false;
+  double lit_on_delay_s = 0, lit_off_delay_s = 0;
 };
 /// `t` are controller timestamps (s), `T` the recorded tool poses; lit samples are those with
 /// arc length in [lit_start, lit_end], or the `lit` flags when given (same size as t).
