@@ -183,6 +183,7 @@ add_library(lightpaint_robot
   src/robot/sweep.cpp
   src/robot/sweep_json.cpp
   src/robot/joint_spline.cpp
+  src/robot/segment_stream.cpp
   src/robot/urscript.cpp
   src/robot/urscript_program.cpp
 )

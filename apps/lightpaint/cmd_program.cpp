@@ -11,12 +11,15 @@
 
 namespace lightpaint::cli {
 namespace {
+namespace fs = std::filesystem;
 struct ProgramArgs {
   std::string plan, robot, handeye, mount, camera_pose, obstacles;
   std::size_t viewpoint = 1;
   SweepFlags sweep;  // --slow and --servo-hz bound to sweep.o as well
   std::string strategy = "spline";
   double mount_mass_kg = 0.3;
+  std::string stream_host = "127.0.0.1";
+  std::uint16_t stream_port = 50002;
   std::string out = "sweep.script";
   bool dry_run = false, json = false;
 };
@@ -60,7 +63,15 @@ int run_program(const ProgramArgs& a) {
   sco.strategy = strategy;
   sco.dry_run = a.dry_run;
   sco.payload = tool_payload(in, a.mount_mass_kg);
+  const fs::path segments = fs::path(a.out).string() + ".segments.csv";
+  sco.stream_host = a.stream_host;
+  sco.stream_port = a.stream_port;
+  sco.stream_segments_name = segments.filename().string();
   const Script script = write_urscript(sw, sco);
+  if (strategy == ScriptStrategy::stream) {
+    check_output_folder(a.out);
+    write_text_file(segments, stream_segments_csv(script.stream_segments));
+  }
   write_text_file(a.out, script.text);
   if (a.json) return print_json(figures_json(sw, &script, a));
   std::cout << "wrote " << a.out << ": " << script_summary_text(script) << " for a " << arm.name
@@ -101,8 +112,15 @@ void add_program(CLI::App& app, Action& run) {
   cmd->add_option(
       "--strategy", a->strategy,
       "spline (default: the joints as quintic segments the controller plays with speedj), "
+      "stream (a fixed control script fed the segments over a socket by robot run; writes "
+      "OUT.segments.csv beside it), "
       "servoj (one line per controller period: too long for real controllers above ~1,000 "
       "lines) or movep (constant tool speed, blended waypoints)");
+  cmd->add_option("--stream-host", a->stream_host,
+                  "stream: this computer's address as the robot sees it (the control script "
+                  "connects back to it)");
+  cmd->add_option("--stream-port", a->stream_port, "stream: the port it connects back to")
+      ->check(port_number());
   cmd->add_option("--mount-mass-kg", a->mount_mass_kg,
                   "the mount's mass, added to the display's (camera's) for set_payload")
       ->check(in_range(0, 100));

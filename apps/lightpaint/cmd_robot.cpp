@@ -9,6 +9,7 @@
 #include "lightpaint/live/rig.hpp"
 #include "lightpaint/robot/pose_log.hpp"
 #include "lightpaint/robot/recording.hpp"
+#include "lightpaint/robot/segment_stream.hpp"
 #include "lightpaint/robot/sim_robot.hpp"
 #include "lightpaint/robot/sweep_json.hpp"
 #include "lightpaint/robot/urscript.hpp"
@@ -16,6 +17,7 @@
 
 namespace lightpaint::cli {
 namespace {
+namespace fs = std::filesystem;
 
 /// Connects, handshakes and starts reading (throws what RtdeClient::start throws).
 std::unique_ptr<RtdeClient> start_client(const std::string& host, std::uint16_t port,
@@ -54,7 +56,8 @@ struct RunArgs {
   std::string script, out, plan;
   std::uint16_t rtde_port = 30004;
   ProgramRunOptions run;
-  double frequency = 125, timeout_s = 600;
+  double frequency = 125, timeout_s = 600, stream_buffer_s = 1.0;
+  std::string stream_listen;
   bool json = false;
 };
 
@@ -62,11 +65,31 @@ int run_run(RunArgs a) {
   const std::string text = read_urscript_file(a.script);
   if (const std::size_t n = urscript::count_motion_commands(text); n > kManyMotionCommands)
     std::cerr << many_motion_commands_warning(a.script, n) << "\n";
+  // A stream program: its sender listens before anything is sent.
+  std::unique_ptr<SegmentStreamer> streamer;
+  fs::path segments;
+  std::uint16_t stream_port = 0;
+  std::string stream_host;
+  if (stream_header(text, a.script, segments, stream_port, stream_host)) {
+    SegmentStreamerOptions so;
+    so.host = a.stream_listen.empty() ? stream_host : a.stream_listen;
+    so.port = stream_port;
+    so.buffer_s = a.stream_buffer_s;
+    streamer = std::make_unique<SegmentStreamer>(read_stream_segments(segments), so);
+    a.run.stream = streamer.get();
+  }
   const auto client = start_client(a.run.host, a.rtde_port, a.frequency);
   a.run.stop = &catch_interrupt();
   a.run.timeout = Seconds(a.timeout_s);
   Progress bar("sweep", 0);
-  const auto samples = run_program_recorded(*client, text, a.run);
+  std::vector<rtde::RobotState> samples;
+  try {
+    samples = run_program_recorded(*client, text, a.run);
+  } catch (const Error& e) {
+    if (!streamer) throw;
+    const StreamReport r = streamer->finish();
+    throw Error(std::string(e.what()) + (r.message.empty() ? "" : " (stream: " + r.message + ")"));
+  }
   if (!a.out.empty()) write_text_file(a.out, pose_log_csv(samples));
   const std::size_t lit = lit_samples(samples);
   nlohmann::json j = rtde_stream_json(*client, samples);
@@ -76,10 +99,30 @@ int run_run(RunArgs a) {
   j["lit_samples"] = lit;
   j["lit_duration_s"] = static_cast<double>(lit) / std::max(1.0, client->actual_frequency());
   j["out"] = a.out;
-  if (a.json) return print_json(j);
-  std::printf("sweep done: %zu poses (%zu lit) at %g Hz%s\n", samples.size(), lit,
-              j["measured_hz"].get<double>(), a.out.empty() ? "" : (" to " + a.out).c_str());
-  return 0;
+  int status = 0;
+  if (streamer) {
+    const StreamReport r = streamer->finish();
+    nlohmann::json log = nlohmann::json::array();
+    for (const auto& [t, b] : r.buffer_log) log.push_back({t, b * 1000});
+    j["stream"] = {{"segments", r.segments},
+                   {"sent", r.sent},
+                   {"ended", r.ended},
+                   {"message", r.message},
+                   {"min_buffer_ms", r.min_buffer_s * 1000},
+                   {"buffer_ms_log", log}};
+    if (r.ended != "done") status = 1;
+    if (!a.json)
+      std::fprintf(stderr, "stream: %s (the buffer held at least %.0f ms)\n", r.message.c_str(),
+                   r.min_buffer_s * 1000);
+  }
+  if (a.json) {
+    print_json(j);
+    return status;
+  }
+  std::printf("sweep %s: %zu poses (%zu lit) at %g Hz%s\n", status ? "stopped" : "done",
+              samples.size(), lit, j["measured_hz"].get<double>(),
+              a.out.empty() ? "" : (" to " + a.out).c_str());
+  return status;
 }
 
 struct SendArgs {
@@ -152,6 +195,11 @@ void add_robot(CLI::App& app, Action& run) {
   rn->add_option("--frequency", u->frequency, "RTDE rate, Hz");
   rn->add_option("--timeout", u->timeout_s, "stop the program after this many seconds")
       ->check(in_range(0, 1e9, true));
+  rn->add_option("--stream-buffer", u->stream_buffer_s,
+                 "stream programs: how far ahead of the arm the sender keeps the controller, s");
+  rn->add_option("--stream-listen", u->stream_listen,
+                 "stream programs: the address the sender listens on (default: the program's "
+                 "--stream-host, how the robot reaches it)");
   rn->add_flag("--json", u->json, "print the figures as JSON");
   rn->callback([u, &run] { run = [u] { return run_run(*u); }; });
 

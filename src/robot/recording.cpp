@@ -46,6 +46,7 @@ std::vector<rtde::RobotState> record_poses(RtdeClient& client, Seconds duration,
 std::vector<rtde::RobotState> run_program_recorded(RtdeClient& client, const std::string& script,
                                                    const ProgramRunOptions& o) {
   require_remote_control(o.host, o.dashboard_port);
+  if (o.stream) o.stream->start();
   send_script(o.host, o.script_port, script);
   std::vector<rtde::RobotState> samples;
   samples.reserve(1 << 16);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <semaphore>
 #include <sstream>
@@ -190,22 +191,36 @@ struct Aborted {};
 /// clock. Each period the clock's thread lets it run until it asks something of the arm for that
 /// period (a move's next target, a sleep's period); the clock's thread waits meanwhile and holds
 /// the controller's lock, so the program's thread reads and writes the controller's state alone.
-struct SimRobot::Run {
-  urscript::Program program;
+/// One thread of control of the program (the main one, or one started with `run`).
+struct SimRobot::Fiber {
+  std::string thread_name;  ///< empty: the program's body
   std::binary_semaphore resume{0}, yielded{0};
   std::thread thread;
   bool done = false, abort = false;
   std::optional<urscript::CompileError> error;  ///< a runtime error: line and message
-  std::uint64_t start_tick = 0;                 ///< after compiling
   std::size_t statements = 0;                   ///< run since the last period
   std::vector<ChainMove> chain;                 ///< movel/movep blended into the next
   std::vector<ChainWrite> chain_writes;
 };
 
+struct SimRobot::Run {
+  urscript::Program program;
+  std::unique_ptr<urscript::Session> session;
+  std::vector<std::unique_ptr<Fiber>> fibers;  ///< [0] the program's body
+  std::uint64_t start_tick = 0;                ///< after compiling
+  /// The program's sockets (socket_open) by name, with what came and was not read yet.
+  struct ProgramSocket {
+    net::Socket socket;
+    std::string pending;
+    bool closed = false;
+  };
+  std::map<std::string, ProgramSocket> sockets;
+};
+
 /// The robot functions of URScript, on the simulated arm (called on the program's thread).
 class SimRobot::ProgramHost : public urscript::Host {
  public:
-  ProgramHost(SimRobot& sim, Run& run) : s_(sim), r_(run) {}
+  ProgramHost(SimRobot& sim, Run& run, Fiber& fiber) : s_(sim), run_(run), r_(fiber) {}
 
   void at_line(int line) override {
     s_.state_.script_control_line = static_cast<std::uint32_t>(line);
@@ -271,6 +286,7 @@ class SimRobot::ProgramHost : public urscript::Host {
       if (mv.r <= 0) flush();
       return {};
     }
+    if (f.rfind("socket_", 0) == 0) return socket_call(f, a, line);
     flush();  // every other function waits for the blended moves before it
     if (f == "sleep") {
       const double t = number(a[0], f, "t", line);
@@ -330,6 +346,23 @@ class SimRobot::ProgramHost : public urscript::Host {
     throw urscript::RuntimeError(line, "the simulator has no " + std::string(f));
   }
 
+  double start_thread(std::string_view name, int) override {
+    return static_cast<double>(s_.start_fiber_locked(run_, std::string(name)));
+  }
+  void join_thread(double h, int line) override {
+    Fiber& f = fiber(h, line);
+    while (!f.done) period({});
+  }
+  void kill_thread(double h, int line) override {
+    Fiber& f = fiber(h, line);
+    if (&f == &r_) throw urscript::RuntimeError(line, "a thread cannot kill itself");
+    if (!f.done) {
+      f.abort = true;
+      f.resume.release();
+      f.thread.join();
+    }
+  }
+
   /// Plays the blended moves that are waiting for their successor (at the program's end too).
   void flush() {
     if (r_.chain.empty()) return;
@@ -356,6 +389,86 @@ class SimRobot::ProgramHost : public urscript::Host {
   }
 
  private:
+  Fiber& fiber(double h, int line) {
+    if (h != std::floor(h) || h < 0 || h >= static_cast<double>(run_.fibers.size()))
+      throw urscript::RuntimeError(line, "no thread with that handle");
+    return *run_.fibers[static_cast<std::size_t>(h)];
+  }
+
+  // The socket functions: a TCP client of the program's (UR's socket_open ...), read without
+  // holding up the controller: a read that finds nothing waits a period at a time.
+  urscript::Value socket_call(std::string_view f, std::vector<urscript::Value>& a, int line) {
+    using V = urscript::Value;
+    const std::string name = f == "socket_open" ? text(a[2]) : text(a[f == "socket_close" ? 0 : 1]);
+    if (f == "socket_open") {
+      const double port = number(a[1], f, "port", line);
+      if (a[0].kind != V::Kind::string || port < 1 || port > 65535 || port != std::floor(port))
+        throw urscript::RuntimeError(line, "socket_open takes an address, a port and a name");
+      run_.sockets.erase(name);
+      try {
+        Run::ProgramSocket ps;
+        ps.socket = net::connect_tcp(a[0].s, static_cast<std::uint16_t>(port), 200);
+        run_.sockets[name] = std::move(ps);
+        s_.note_locked("socket_open " + a[0].s + ":" + std::to_string(static_cast<int>(port)) +
+                       " (" + name + ")");
+        return V::boolean(true);
+      } catch (const std::exception& e) {
+        s_.note_locked(std::string("socket_open failed: ") + e.what());
+        return V::boolean(false);
+      }
+    }
+    const auto it = run_.sockets.find(name);
+    if (f == "socket_close") {
+      if (it != run_.sockets.end()) run_.sockets.erase(it);
+      return {};
+    }
+    if (it == run_.sockets.end())
+      throw urscript::RuntimeError(line, std::string(f) + ": no socket named " + name + " is open");
+    Run::ProgramSocket& ps = it->second;
+    if (f == "socket_send_line" || f == "socket_send_string") {
+      const std::string out = text(a[0]) + (f == "socket_send_line" ? "\n" : "");
+      if (!ps.closed && !ps.socket.send_all(out)) ps.closed = true;
+      return {};
+    }
+    // socket_read_ascii_float(n, name, timeout): "(f1, ..., fn)"; [n, f1..fn], or [0] when
+    // nothing complete came within the timeout (or the connection is closed).
+    const double n = number(a[0], f, "number", line), timeout = number(a[2], f, "timeout", line);
+    if (n < 1 || n > 30 || n != std::floor(n))
+      throw urscript::RuntimeError(line, "socket_read_ascii_float reads 1..30 numbers");
+    const auto periods = timeout <= 0 ? -1L : std::max(1L, std::lround(timeout / s_.dt_));
+    for (long waited = 0;; ++waited) {
+      std::uint8_t buf[4096];
+      for (long got; !ps.closed && (got = ps.socket.receive(buf, sizeof buf, 0)) != -1;) {
+        if (got <= 0) {
+          ps.closed = true;
+          break;
+        }
+        ps.pending.append(reinterpret_cast<const char*>(buf), static_cast<std::size_t>(got));
+      }
+      const std::size_t open = ps.pending.find('('), close = ps.pending.find(')', open);
+      if (open != std::string::npos && close != std::string::npos) {
+        std::string body = ps.pending.substr(open + 1, close - open - 1);
+        ps.pending.erase(0, close + 1);
+        std::vector<double> values;
+        for (std::size_t at = 0; at <= body.size();) {
+          const std::size_t comma = std::min(body.find(',', at), body.size());
+          try {
+            values.push_back(std::stod(body.substr(at, comma - at)));
+          } catch (...) {
+            values.clear();
+            break;
+          }
+          at = comma + 1;
+        }
+        if (values.size() != static_cast<std::size_t>(n)) return V::list({0});
+        values.insert(values.begin(), n);
+        return V::list(values);
+      }
+      if (ps.closed || (periods >= 0 && waited >= periods)) return V::list({0});
+      period({});
+    }
+  }
+
   void position(const Joints& q) {
     ArmCommand c;
     c.kind = ArmCommand::position;
@@ -364,7 +477,12 @@ class SimRobot::ProgramHost : public urscript::Host {
   }
   /// Gives the arm one period with this command, then waits for the next period.
   void period(const ArmCommand& c) {
-    s_.cmd_ = c;
+    if (c.kind != ArmCommand::none) {
+      if (s_.cmd_.kind != ArmCommand::none)
+        throw urscript::RuntimeError(static_cast<int>(s_.state_.script_control_line),
+                                     "two threads move the arm in the same period");
+      s_.cmd_ = c;
+    }
     r_.yielded.release();
     r_.resume.acquire();
     r_.statements = 0;
@@ -407,7 +525,8 @@ class SimRobot::ProgramHost : public urscript::Host {
   }
 
   SimRobot& s_;
-  Run& r_;
+  Run& run_;
+  Fiber& r_;
 };
 
 SimRobot::SimRobot(SimRobotOptions options)
@@ -510,29 +629,45 @@ void SimRobot::note_locked(const std::string& line) {
   if (o_.log) o_.log(line);
 }
 
-void SimRobot::program_thread(Run& run) {
-  run.resume.acquire();  // the first period after compiling
-  ProgramHost host(*this, run);
+void SimRobot::program_thread(Run& run, Fiber& fiber) {
+  fiber.resume.acquire();  // its first period
+  ProgramHost host(*this, run, fiber);
   try {
-    if (!run.abort) {
-      urscript::run(run.program, host);
+    if (!fiber.abort) {
+      if (fiber.thread_name.empty())
+        run.session->run_main(host);
+      else
+        run.session->run_thread(fiber.thread_name, host);
       host.flush();
     }
   } catch (const Aborted&) {
   } catch (const urscript::RuntimeError& e) {
-    run.error = urscript::CompileError{e.line, 0, e.what()};
+    fiber.error = urscript::CompileError{e.line, 0, e.what()};
   } catch (const std::exception& e) {
-    run.error = urscript::CompileError{static_cast<int>(state_.script_control_line), 0, e.what()};
+    fiber.error = urscript::CompileError{static_cast<int>(state_.script_control_line), 0, e.what()};
   }
-  run.done = true;
-  run.yielded.release();
+  fiber.done = true;
+  fiber.yielded.release();
+}
+
+std::size_t SimRobot::start_fiber_locked(Run& run, const std::string& thread_name) {
+  auto f = std::make_unique<Fiber>();
+  f->thread_name = thread_name;
+  Fiber* raw = f.get();
+  run.fibers.push_back(std::move(f));
+  raw->thread = std::thread([this, &run, raw] { program_thread(run, *raw); });
+  return run.fibers.size() - 1;
 }
 
 void SimRobot::abort_run_locked() {
   if (!run_) return;
-  run_->abort = true;
-  run_->resume.release();  // it waits for a period, and unwinds
-  run_->thread.join();
+  for (auto& f : run_->fibers) {
+    if (!f->done) {
+      f->abort = true;
+      f->resume.release();  // it waits for a period, and unwinds
+    }
+    if (f->thread.joinable()) f->thread.join();
+  }
   run_.reset();
   // A program stopped mid-move: the arm brakes to rest (a controlled stop, in joint space).
   mode_ = ArmCommand::speed;
@@ -540,11 +675,20 @@ void SimRobot::abort_run_locked() {
 }
 
 void SimRobot::finish_run_locked() {
-  run_->thread.join();
-  if (run_->error) {
-    const urscript::CompileError& e = *run_->error;
-    note_locked("runtime error, line " + std::to_string(e.line) + ": " + e.message);
-    if (script_session_) reports_.emplace_back(script_session_, e);
+  std::optional<urscript::CompileError> error;
+  for (auto& f : run_->fibers)
+    if (f->done && f->error && !error) error = f->error;
+  // The program's end ends its threads (as on the controller).
+  for (auto& f : run_->fibers) {
+    if (!f->done) {
+      f->abort = true;
+      f->resume.release();
+    }
+    if (f->thread.joinable()) f->thread.join();
+  }
+  if (error) {
+    note_locked("runtime error, line " + std::to_string(error->line) + ": " + error->message);
+    if (script_session_) reports_.emplace_back(script_session_, *error);
   } else if (fault_pending_.empty()) {
     note_locked("program " + program_name_ + " finished");
   }
@@ -624,15 +768,23 @@ void SimRobot::step() {
     return;  // the arm holds where it is
   }
   if (run_ && running_ && tick_ >= run_->start_tick) {
-    run_->resume.release();
-    run_->yielded.acquire();
-    if (!fault_pending_.empty()) {
-      const std::string why = fault_pending_;
-      fault_pending_.clear();
-      fault_locked(why);
-      return;
+    // Each thread of the program in turn (one started in this period runs in it too), until it
+    // has given the arm this period.
+    bool failed = false;
+    for (std::size_t i = 0; i < run_->fibers.size() && !failed; ++i) {
+      Fiber& f = *run_->fibers[i];
+      if (f.done) continue;
+      f.resume.release();
+      f.yielded.acquire();
+      if (!fault_pending_.empty()) {
+        const std::string why = fault_pending_;
+        fault_pending_.clear();
+        fault_locked(why);
+        return;
+      }
+      failed = f.done && f.error;
     }
-    if (run_->done) finish_run_locked();
+    if (failed || run_->fibers.front()->done) finish_run_locked();
   }
   advance_arm_locked();
   const bool check_accel = !resumed_;
@@ -688,8 +840,9 @@ bool SimRobot::start_program_locked(const std::string& text, urscript::CompileEr
   const double compile_s = o_.compile_s + o_.compile_s_per_line * static_cast<double>(p.lines);
   run_ = std::make_unique<Run>();
   run_->program = std::move(p);
+  run_->session = std::make_unique<urscript::Session>(run_->program);
   run_->start_tick = tick_ + static_cast<std::uint64_t>(std::ceil(compile_s / dt_));
-  run_->thread = std::thread([this, r = run_.get()] { program_thread(*r); });
+  start_fiber_locked(*run_, "");
   program_name_ = run_->program.name;
   script_session_ = session;
   running_ = true;

@@ -89,14 +89,25 @@ std::vector<Waypoint> pick_waypoints(const ToolPath& path, double tol_m, double 
 }  // namespace
 
 std::string_view to_string(ScriptStrategy s) {
-  return s == ScriptStrategy::spline ? "spline" : s == ScriptStrategy::servoj ? "servoj" : "movep";
+  switch (s) {
+    case ScriptStrategy::spline:
+      return "spline";
+    case ScriptStrategy::stream:
+      return "stream";
+    case ScriptStrategy::servoj:
+      return "servoj";
+    default:
+      return "movep";
+  }
 }
 
 ScriptStrategy parse_strategy(std::string_view name) {
   if (name == "spline") return ScriptStrategy::spline;
+  if (name == "stream") return ScriptStrategy::stream;
   if (name == "servoj") return ScriptStrategy::servoj;
   if (name == "movep") return ScriptStrategy::movep;
-  throw InputError("unknown strategy \"" + std::string(name) + "\": use spline, servoj or movep");
+  throw InputError("unknown strategy \"" + std::string(name) +
+                   "\": use spline, stream, servoj or movep");
 }
 
 Payload tool_payload(const SweepInput& in, double mount_kg, double camera_kg) {
@@ -129,6 +140,11 @@ std::string script_summary_text(const Script& s) {
     append(out,
            ": %zu quintic segments within %.4f mm and %.4f deg of the plan, played with "
            "speedj: no servo lag)",
+           s.segments, s.fit_error_mm, s.fit_error_deg);
+  else if (s.strategy == ScriptStrategy::stream)
+    append(out,
+           ": a control script fed %zu segments within %.4f mm and %.4f deg of the plan over a "
+           "socket by robot run)",
            s.segments, s.fit_error_mm, s.fit_error_deg);
   else if (s.strategy == ScriptStrategy::servoj)
     append(out, ": the arm %.0f ms behind its targets, the lit register %d periods after them)",
@@ -193,6 +209,92 @@ void append_segment_player(std::string& t, double dt, double accel) {
        "      j = j + 1\n    end\n    return r\n  end\n";
 }
 
+// The stream's control script after the approach (segment_stream.hpp): a thread fills the ring
+// from the socket; the body plays its segments as lp_seg plays the spline's, each period
+// checking how much path is left in the ring: under half the braking time (and two periods) it
+// turns the display dark and slows the path's clock to a stop over kStreamBrakeS, so the arm
+// stops on the path within its limits (the joints' speeds scale with the clock, and the extra
+// acceleration is speed / kStreamBrakeS).
+void append_stream_player(std::string& t, const Joints& q0, const ScriptOptions& o, double dt,
+                          double accel, int dark) {
+  const int K = kStreamRing;
+  t += "  global lp_ring = [";
+  for (int k = 0; k < K * 20; ++k) t += k ? ",0" : "0";
+  t += "]\n  global lp_head = 0\n  global lp_count = 0\n  global lp_ahead = 0\n"
+       "  global lp_end = False\n";
+  append(t, "  thread lp_receive():\n    while not lp_end:\n      if lp_count < %d:\n", K);
+  t += "        local m = socket_read_ascii_float(20, \"lp\", 0.02)\n"
+       "        if m[0] == 20:\n          if m[1] <= 0:\n            lp_end = True\n"
+       "          else:\n";
+  append(t, "            local at = ((lp_head + lp_count) %% %d) * 20\n", K);
+  t += "            local k = 0\n            while k < 20:\n"
+       "              lp_ring[at + k] = m[k + 1]\n              k = k + 1\n            end\n"
+       "            lp_count = lp_count + 1\n            lp_ahead = lp_ahead + m[1]\n"
+       "          end\n        end\n      else:\n        sync()\n      end\n    end\n  end\n";
+  append(t, "  if not socket_open(\"%s\", %u, \"lp\"):\n", o.stream_host.c_str(), o.stream_port);
+  append(t, "    textmsg(\"lightpaint: cannot reach the stream at %s:%u\")\n",
+         o.stream_host.c_str(), o.stream_port);
+  append(t, "    write_output_integer_register(%d, %d)\n    halt\n  end\n", kSweepRegister, kIdle);
+  t += "  global lp_thread = run lp_receive()\n  socket_send_line(\"ready\", \"lp\")\n"
+       "  local waited = 0\n";
+  append(t, "  while lp_ahead < %.3f and not lp_end and waited < 10:\n    sync()\n", kStreamBrakeS);
+  append(t, "    waited = waited + %.6f\n  end\n", dt);
+  t += "  if lp_count == 0:\n    textmsg(\"lightpaint: no segment came from the stream\")\n"
+       "    socket_send_line(\"dry\", \"lp\")\n";
+  append(t, "    write_output_integer_register(%d, %d)\n    halt\n  end\n", kSweepRegister, kIdle);
+  t += "  socket_send_line(\"go\", \"lp\")\n";
+  std::string q = numbers_text(q0, "%.9g");
+  append(t, "  local q0 = %s\n", q.c_str());
+  t += "  local v0 = [0, 0, 0, 0, 0, 0]\n  local a0 = [0, 0, 0, 0, 0, 0]\n"
+       "  local c3 = [0, 0, 0, 0, 0, 0]\n  local c4 = [0, 0, 0, 0, 0, 0]\n"
+       "  local c5 = [0, 0, 0, 0, 0, 0]\n  local rate = 1\n  local braking = False\n"
+       "  local x = 0\n  local j = 0\n"
+       "  while lp_count > 0 and not (braking and rate <= 0):\n"
+       "    local at = lp_head * 20\n    local T = lp_ring[at]\n"
+       "    local q1 = [0, 0, 0, 0, 0, 0]\n    local v1 = [0, 0, 0, 0, 0, 0]\n"
+       "    local a1 = [0, 0, 0, 0, 0, 0]\n    j = 0\n    while j < 6:\n"
+       "      q1[j] = lp_ring[at + 1 + j]\n      v1[j] = lp_ring[at + 7 + j]\n"
+       "      a1[j] = lp_ring[at + 13 + j]\n"
+       "      local d = q1[j] - q0[j]\n"
+       "      c3[j] = (20 * d - (8 * v1[j] + 12 * v0[j]) * T - (3 * a0[j] - a1[j]) * T * T) / "
+       "(2 * T * T * T)\n"
+       "      c4[j] = (-30 * d + (14 * v1[j] + 16 * v0[j]) * T + (3 * a0[j] - 2 * a1[j]) * T * T) "
+       "/ (2 * T * T * T * T)\n"
+       "      c5[j] = (12 * d - 6 * (v1[j] + v0[j]) * T + (a1[j] - a0[j]) * T * T) / "
+       "(2 * T * T * T * T * T)\n"
+       "      j = j + 1\n    end\n    if not braking:\n";
+  append(t, "      write_output_integer_register(%d, floor(lp_ring[at + 19] + 0.5))\n    end\n",
+         kSweepRegister);
+  append(t, "    while x + %.6f * rate <= T + 0.000001:\n", dt);
+  append(t, "      if not braking and not lp_end and lp_ahead - x < %.6f:\n",
+         kStreamBrakeS / 2 + 2 * dt);
+  append(t, "        braking = True\n        write_output_integer_register(%d, %d)\n",
+         kSweepRegister, dark);
+  t += "        textmsg(\"lightpaint: the stream ran low: braking along the path\")\n      end\n"
+       "      if braking:\n";
+  append(t, "        rate = rate - %.6f\n", dt / kStreamBrakeS);
+  t += "        if rate <= 0:\n          break\n        end\n      end\n";
+  append(t, "      x = x + %.6f * rate\n", dt);
+  t += "      local now = get_target_joint_positions()\n      local qd = [0, 0, 0, 0, 0, 0]\n"
+       "      j = 0\n      while j < 6:\n"
+       "        local p = q0[j] + x * (v0[j] + x * (a0[j] / 2 + x * (c3[j] + x * (c4[j] + x * "
+       "c5[j]))))\n";
+  append(t, "        qd[j] = (p - now[j]) / %.6f\n        j = j + 1\n      end\n", dt);
+  append(t, "      speedj(qd, %.3f, %.6f)\n    end\n", accel, dt);
+  append(
+      t,
+      "    if not (braking and rate <= 0):\n      x = x - T\n      lp_head = (lp_head + 1) %% %d\n",
+      K);
+  t += "      lp_count = lp_count - 1\n      lp_ahead = lp_ahead - T\n"
+       "      q0 = q1\n      v0 = v1\n      a0 = a1\n    end\n  end\n  stopj(2.0)\n";
+  append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, kIdle);
+  t += "  if braking or not lp_end:\n"
+       "    textmsg(\"lightpaint: the stream ran dry: the arm stopped along the path\")\n"
+       "    socket_send_line(\"dry\", \"lp\")\n  else:\n"
+       "    socket_send_line(\"done\", \"lp\")\n  end\n  kill lp_thread\n"
+       "  socket_close(\"lp\")\n";
+}
+
 std::size_t count_lines(const std::string& t) {
   return static_cast<std::size_t>(std::count(t.begin(), t.end(), '\n'));
 }
@@ -217,6 +319,9 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
                      ": use a lighter mount (--mount-mass-kg) or a larger arm (--robot)");
 
   append(t, "def %s():\n", o.name.c_str());
+  if (o.strategy == ScriptStrategy::stream)
+    append(t, "  # lightpaint stream: segments=%s port=%u host=%s\n",
+           o.stream_segments_name.c_str(), o.stream_port, o.stream_host.c_str());
   append(t, "  # lightpaint sweep for a %s, %s: lit part %.3f s at %.3f mm/s%s\n",
          sw.arm.name.c_str(), std::string(to_string(o.strategy)).c_str(), f.lit_duration_s,
          f.lit_speed_m_s * 1000, o.dry_run ? " (dry run: display dark)" : "");
@@ -245,7 +350,7 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
            "  # the planned joints as %zu quintic segments, within %.4f mm and %.4f deg of the "
            "plan,\n",
            out.segments, spline.max_error_mm, spline.max_error_deg);
-    t += "  # played every period with speedj (lp_seg)\n";
+    t += "  # played every period by lp_seg with a joint speed command\n";
     append_segment_player(t, period, o.spline_speedj_accel_rad_s2);
     // The state: no time carried over, the start joints, at rest.
     std::string q0 = numbers_text(sw.samples.front().q, "%.9g");
@@ -268,6 +373,31 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
     }
     if (was_lit) append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
     append(t, "  stopj(2.0)\n");
+  } else if (o.strategy == ScriptStrategy::stream) {
+    JointSplineOptions jo;
+    jo.tolerance_m = o.spline_tolerance_m;
+    jo.tolerance_deg = o.spline_tolerance_deg;
+    jo.max_segment_s = kStreamSegmentS;
+    const JointSpline spline = fit_joint_spline(sw, jo);
+    out.segments = spline.segments();
+    out.fit_error_mm = spline.max_error_mm;
+    out.fit_error_deg = spline.max_error_deg;
+    out.spline_max_joint_speed_fraction = spline.max_joint_speed_fraction;
+    out.spline_max_joint_accel_rad_s2 = spline.max_joint_accel_rad_s2;
+    for (std::size_t k = 1; k < spline.knots.size(); ++k) {
+      const SplineKnot& a = spline.knots[k - 1];
+      const SplineKnot& b = spline.knots[k];
+      StreamSegment g;
+      g.T = b.t - a.t;
+      g.q = b.q, g.qd = b.qd, g.qdd = b.qdd;
+      g.reg = sw.samples[a.sample + 1].lit ? lit : moving;
+      out.stream_segments.push_back(g);
+    }
+    append(t,
+           "  # the sweep's %zu segments come over a socket from lightpaint (%s:%u): the "
+           "control script's size does not depend on them\n",
+           out.segments, o.stream_host.c_str(), o.stream_port);
+    append_stream_player(t, sw.samples.front().q, o, period, o.spline_speedj_accel_rad_s2, moving);
   } else if (o.strategy == ScriptStrategy::servoj) {
     append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
     out.servo_dt = sw.sample_dt;

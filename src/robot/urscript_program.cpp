@@ -134,6 +134,7 @@ enum class Op {
   pose,
   index,
   call,
+  run_thread,
   neg,
   not_,
   add,
@@ -164,7 +165,21 @@ struct Stmt;
 using Block = std::vector<Stmt>;
 
 struct Stmt {
-  enum Kind { expr, assign, index_assign, while_, if_, def, return_, break_, continue_, halt };
+  enum Kind {
+    expr,
+    assign,
+    index_assign,
+    while_,
+    if_,
+    def,
+    thread,
+    join,
+    kill,
+    return_,
+    break_,
+    continue_,
+    halt
+  };
   Kind kind = expr;
   int line = 0;
   int scope = 0;  ///< assign: 0 plain, 1 local, 2 global
@@ -180,7 +195,10 @@ struct Stmt {
 namespace detail {
 struct Compiled {
   Block body;
-  std::unordered_map<std::string, const Stmt*> defs;
+  std::unordered_map<std::string, const Stmt*> defs, threads;
+};
+struct Globals {
+  std::unordered_map<std::string, Value> values;
 };
 }  // namespace detail
 
@@ -394,6 +412,13 @@ class LineParser {
       e.num = name.text == "True";
       return e;
     }
+    if (name.text == "run" && peek().kind == Token::ident && is_sym("(", 1)) {
+      Expr e = node(Op::run_thread, name.column);
+      e.text = take().text;
+      take();
+      expect(")");
+      return e;
+    }
     if (name.text == "p" && is_sym("[")) {
       take();
       Expr e = node(Op::pose, name.column);
@@ -520,8 +545,24 @@ void parse_body(const std::vector<std::string>& lines, std::size_t first, std::s
         p.expect(":");
         p.expect_end();
         st.blocks.emplace_back();
-      } else if (word == "thread" || word == "run" || word == "join" || word == "sec") {
-        throw SyntaxError{head.column, "the simulator does not run \"" + word + "\" (threads)"};
+      } else if (word == "thread") {
+        p.take();
+        if (stack.size() > 1)
+          throw SyntaxError{head.column, "threads are defined at the program's top level"};
+        st.kind = Stmt::thread;
+        st.name = p.ident("a thread name");
+        p.expect("(");
+        p.expect(")");
+        p.expect(":");
+        p.expect_end();
+        st.blocks.emplace_back();
+      } else if (word == "join" || word == "kill") {
+        p.take();
+        st.kind = word == "join" ? Stmt::join : Stmt::kill;
+        st.value = p.expression();
+        p.expect_end();
+      } else if (word == "sec") {
+        throw SyntaxError{head.column, "a secondary program cannot be nested"};
       } else if (word == "return") {
         p.take();
         st.kind = Stmt::return_;
@@ -569,7 +610,8 @@ void parse_body(const std::vector<std::string>& lines, std::size_t first, std::s
       }
       into.push_back(std::move(st));
       Stmt& placed = into.back();
-      if (placed.kind == Stmt::while_ || placed.kind == Stmt::if_ || placed.kind == Stmt::def)
+      if (placed.kind == Stmt::while_ || placed.kind == Stmt::if_ || placed.kind == Stmt::def ||
+          placed.kind == Stmt::thread)
         stack.push_back({&placed, &placed.blocks.back(), ln});
     } catch (const SyntaxError& e) {
       throw CompileError{ln, e.column, e.message};
@@ -582,6 +624,8 @@ void parse_body(const std::vector<std::string>& lines, std::size_t first, std::s
 // it takes; every function is defined once.
 void check_calls(const Expr& e, const detail::Compiled& c, std::size_t& motion) {
   for (const Expr& k : e.kids) check_calls(k, c, motion);
+  if (e.op == Op::run_thread && !c.threads.count(e.text))
+    throw CompileError{e.line, e.column, "no thread named " + e.text + " in the program"};
   if (e.op != Op::call) return;
   if (auto it = c.defs.find(e.text); it != c.defs.end()) {
     if (e.kids.size() != it->second->params.size())
@@ -647,7 +691,8 @@ struct Halt {};
 
 class Interpreter {
  public:
-  Interpreter(const detail::Compiled& code, Host& host) : c_(code), host_(host) {}
+  Interpreter(const detail::Compiled& code, Host& host, detail::Globals& globals)
+      : c_(code), host_(host), globals_(globals.values) {}
 
   void run_body() {
     try {
@@ -655,6 +700,17 @@ class Interpreter {
       exec(c_.body, ignored);
     } catch (const Halt&) {
     }
+  }
+  /// A thread's body runs like a function's (its own locals), to its end.
+  void run_thread(const Stmt& thread) {
+    frames_.emplace_back();
+    try {
+      Value ignored;
+      exec(thread.blocks[0], ignored);
+    } catch (const Halt&) {
+    } catch (const Return&) {
+    }
+    frames_.pop_back();
   }
 
  private:
@@ -737,7 +793,18 @@ class Interpreter {
           break;
         }
         case Stmt::def:
+        case Stmt::thread:
           break;  // defined at compile time
+        case Stmt::join:
+        case Stmt::kill: {
+          const Value h = eval(s.value);
+          if (h.kind != Value::Kind::number) fail(s.line, "join and kill take a thread's handle");
+          if (s.kind == Stmt::join)
+            host_.join_thread(h.x, s.line);
+          else
+            host_.kill_thread(h.x, s.line);
+          break;
+        }
         case Stmt::return_:
           if (frames_.empty()) throw Halt{};
           throw Return{s.value.text == "<none>" ? Value{} : eval(s.value)};
@@ -875,6 +942,8 @@ class Interpreter {
       }
       case Op::call:
         return call(e);
+      case Op::run_thread:
+        return Value::number(host_.start_thread(e.text, e.line));
     }
     return {};
   }
@@ -985,7 +1054,7 @@ class Interpreter {
 
   const detail::Compiled& c_;
   Host& host_;
-  std::unordered_map<std::string, Value> globals_;
+  std::unordered_map<std::string, Value>& globals_;
   std::vector<std::unordered_map<std::string, Value>> frames_;
 };
 
@@ -1047,6 +1116,11 @@ bool parse_program(const std::string& text, Program& out, CompileError& e) {
   try {
     parse_body(lines, head + 1, tail, code->body);
     for (const Stmt& s : code->body) {
+      if (s.kind == Stmt::thread) {
+        if (code->threads.count(s.name))
+          throw CompileError{s.line, 1, "the thread " + s.name + " is defined twice"};
+        code->threads[s.name] = &s;
+      }
       if (s.kind != Stmt::def) continue;
       if (functions().count(s.name) || code->defs.count(s.name))
         throw CompileError{s.line, 1,
@@ -1064,21 +1138,60 @@ bool parse_program(const std::string& text, Program& out, CompileError& e) {
   return true;
 }
 
+double Host::start_thread(std::string_view, int line) {
+  throw RuntimeError(line, "this host runs no threads");
+}
+void Host::join_thread(double, int line) {
+  throw RuntimeError(line, "this host runs no threads");
+}
+void Host::kill_thread(double, int line) {
+  throw RuntimeError(line, "this host runs no threads");
+}
+
+Session::Session(const Program& program)
+    : code_(program.code), globals_(std::make_unique<detail::Globals>()) {
+  if (!code_) throw RuntimeError(0, "no program");
+}
+Session::~Session() = default;
+
+void Session::run_main(Host& host) {
+  Interpreter(*code_, host, *globals_).run_body();
+}
+
+void Session::run_thread(std::string_view name, Host& host) {
+  const auto it = code_->threads.find(std::string(name));
+  if (it == code_->threads.end()) throw RuntimeError(0, "no thread named " + std::string(name));
+  Interpreter(*code_, host, *globals_).run_thread(*it->second);
+}
+
 void run(const Program& program, Host& host) {
-  if (!program.code) throw RuntimeError(0, "no program");
-  Interpreter(*program.code, host).run_body();
+  Session(program).run_main(host);
 }
 
 std::size_t count_motion_commands(std::string_view text) {
   std::size_t n = 0;
-  for (const char* name : kMotion) {
-    const std::string_view w(name);
-    for (std::size_t at = text.find(w); at != std::string_view::npos; at = text.find(w, at + 1)) {
-      const bool start = at == 0 || !(std::isalnum(static_cast<unsigned char>(text[at - 1])) ||
-                                      text[at - 1] == '_');
-      std::size_t after = at + w.size();
-      while (after < text.size() && text[after] == ' ') ++after;
-      if (start && after < text.size() && text[after] == '(') ++n;
+  for (std::size_t a = 0; a < text.size();) {
+    const std::size_t b = std::min(text.find('\n', a), text.size());
+    std::string_view line = text.substr(a, b - a);
+    a = b + 1;
+    // The code before a comment (a '#' outside a string).
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (line[i] == '"') quoted = !quoted;
+      if (line[i] == '#' && !quoted) {
+        line = line.substr(0, i);
+        break;
+      }
+    }
+    for (const char* name : kMotion) {
+      const std::string_view w(name);
+      for (std::size_t at = line.find(w); at != std::string_view::npos; at = line.find(w, at + 1)) {
+        const bool start = at == 0 || !(std::isalnum(static_cast<unsigned char>(line[at - 1])) ||
+                                        line[at - 1] == '_');
+        std::size_t after = at + w.size();
+        while (after < line.size() && line[after] == ' ') ++after;
+        if (start && after < line.size() && line[after] == '(') ++n;
+      }
     }
   }
   return n;

@@ -50,7 +50,7 @@ TEST(CliProgram, writes_a_checked_program_and_reports_its_figures) {
   EXPECT_EQ(j["script_bytes"].get<std::size_t>(), text.size());
   // One line per segment and a fixed player: small whatever the controller's rate.
   EXPECT_LT(j["script_lines"].get<std::size_t>(), j["segments"].get<std::size_t>() + 60);
-  EXPECT_EQ(j["motion_commands"], 3);  // movej, the player's speedj, stopj
+  EXPECT_EQ(j["motion_commands"], 2);  // movej and the player's speedj
   EXPECT_LE(j["spline_error_mm"].get<double>(), 0.05);
   EXPECT_LE(j["spline_error_deg"].get<double>(), 0.02);
   EXPECT_NEAR(j["payload_kg"].get<double>(), 0.682 + 0.3, 1e-9);  // the iPad and the mount

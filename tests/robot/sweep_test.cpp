@@ -124,7 +124,7 @@ TEST(Sweep, spline_program_is_small_and_plays_the_plan_within_its_tolerance) {
     o.payload = Payload{0.982, Vec3d(0, 0, 0.03)};
     const Script s = write_urscript(sw, o);
     EXPECT_EQ(s.strategy, ScriptStrategy::spline);
-    EXPECT_EQ(s.motion_commands, 3u) << "movej, the player's speedj and stopj";
+    EXPECT_EQ(s.motion_commands, 2u) << "movej and the player's speedj";
     EXPECT_GT(s.segments, 2u);
     EXPECT_LT(s.lines, 60 + s.segments);
     EXPECT_LE(s.fit_error_mm, 0.025 + 1e-9);

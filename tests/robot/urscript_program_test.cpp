@@ -162,7 +162,7 @@ TEST(URScript, runtime_errors_stop_the_program_at_their_line) {
 
 TEST(URScript, motion_commands_are_counted_in_the_text_and_the_compiled_program) {
   const std::string text =
-      "def a():\n  movej([0,0,0,0,0,0])\n  # servoj(not this) is a comment, still counted by text\n"
+      "def a():\n  movej([0,0,0,0,0,0])\n  # servoj(not this) is a comment\n"
       "  while False:\n    servoj([0,0,0,0,0,0])\n    speedj([0,0,0,0,0,0], 1, 0.002)\n  end\n"
       "  my_movej = 1\nend\n";
   Program p;
@@ -170,7 +170,7 @@ TEST(URScript, motion_commands_are_counted_in_the_text_and_the_compiled_program)
   ASSERT_TRUE(parse_program(text, p, e)) << e.message;
   EXPECT_EQ(p.motion_commands, 3u);
   EXPECT_EQ(p.lines, 9u);
-  EXPECT_EQ(count_motion_commands(text), 4u);
+  EXPECT_EQ(count_motion_commands(text), 3u);  // not the one in the comment
 }
 
 }  // namespace

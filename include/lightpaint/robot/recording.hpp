@@ -9,6 +9,7 @@
 
 #include "lightpaint/core/seconds.hpp"
 #include "lightpaint/robot/rtde_client.hpp"
+#include "lightpaint/robot/segment_stream.hpp"
 
 namespace lightpaint {
 
@@ -28,6 +29,8 @@ struct ProgramRunOptions {
   Seconds start_timeout{20};                ///< ... or has not started (compiled) by then
   const std::atomic<bool>* stop = nullptr;  ///< set (Ctrl-C): the program is stopped
   std::function<void()> progress;           ///< every 20 ms
+  /// A stream program's sender (segment_stream.hpp): started before the program is sent.
+  SegmentStreamer* stream = nullptr;
 };
 
 /// Checks that the controller is in remote control (require_remote_control), sends `script`

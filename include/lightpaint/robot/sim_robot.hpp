@@ -95,7 +95,8 @@ class SimRobot {
   std::vector<std::string> events() const;
 
  private:
-  struct Run;  // a running program: its interpreter's thread, in lockstep with the clock
+  struct Run;  // a running program: its interpreter's threads, in lockstep with the clock
+  struct Fiber;
   class ProgramHost;
   /// What the program asked of the arm in this period.
   struct ArmCommand {
@@ -124,7 +125,9 @@ class SimRobot {
   void abort_run_locked();
   void finish_run_locked();
   void advance_arm_locked();
-  void program_thread(Run& run);
+  void program_thread(Run& run, Fiber& fiber);
+  /// Starts one of the program's threads (its body when the name is empty); its handle.
+  std::size_t start_fiber_locked(Run& run, const std::string& thread_name);
 
   SimRobotOptions o_;
   URArm arm_;

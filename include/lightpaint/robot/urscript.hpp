@@ -5,6 +5,8 @@
 // - spline (the default): the planned joint trajectory as quintic segments, one line each,
 //   evaluated by the controller every period and played with speedj: a small program whose size
 //   does not grow with the controller's rate, and no servo lag;
+// - stream: a fixed control script that connects back to lightpaint, which sends the same
+//   segments (short ones) a little ahead of the arm (segment_stream.hpp);
 // - servoj: one servoj line per period with the precomputed joints (large: real controllers
 //   refuse programs of a few thousand motion commands), the register led by servoj's lag;
 // - movep: waypoints with blends (constant tool speed, timing left to the controller).
@@ -14,11 +16,12 @@
 #include <string_view>
 #include <vector>
 
+#include "lightpaint/robot/segment_stream.hpp"
 #include "lightpaint/robot/sweep.hpp"
 
 namespace lightpaint {
 
-enum class ScriptStrategy { spline, servoj, movep };
+enum class ScriptStrategy { spline, stream, servoj, movep };
 std::string_view to_string(ScriptStrategy s);
 /// Throws InputError listing the names.
 ScriptStrategy parse_strategy(std::string_view name);
@@ -64,6 +67,11 @@ struct ScriptOptions {
   /// by what the plan's accelerations need, far below it.
   double spline_speedj_accel_rad_s2 = 8;
   std::optional<Payload> payload;  ///< set_payload when given
+  /// stream: where the control script connects back to (lightpaint's address as the robot sees
+  /// it), and the segments file's name (beside the script) for its header.
+  std::string stream_host = "127.0.0.1";
+  std::uint16_t stream_port = 50002;
+  std::string stream_segments_name = "sweep.segments.csv";
 };
 
 struct Waypoint {
@@ -86,7 +94,8 @@ struct Script {
   double expected_lag_s = 0;
   int register_lag_periods = 0;
   double controller_period_s = 0;
-  double payload_kg = 0;  ///< set_payload's, when set
+  std::vector<StreamSegment> stream_segments;  ///< stream only: what the sender sends
+  double payload_kg = 0;                       ///< set_payload's, when set
   Vec3d payload_cog_m = Vec3d::Zero();
   std::vector<Waypoint> waypoints;  ///< movep only
   double movep_accel_m_s2 = 0;      ///< movep only

@@ -2,7 +2,8 @@
 // A URScript interpreter: the language the simulated controller runs (docs/robot.md, "The
 // simulated controller"). Programs are compiled whole before they run, as the controller does:
 // `def name(): ... end` with statements, `local`/`global` variables, lists and poses, `while`,
-// `if`/`elif`/`else`, functions of the program's own (`def f(a, b): ... return x end`),
+// `if`/`elif`/`else`, functions of the program's own (`def f(a, b): ... return x end`), threads
+// (`thread t(): ... end`, `h = run t()`, `join h`, `kill h`, sharing the program's globals),
 // arithmetic and comparisons, the math functions and the robot functions lightpaint's programs
 // use. A name the controller would not know, a malformed line or a wrong argument is a compile
 // error naming its line and column; an error while running (an index out of range, a variable
@@ -76,9 +77,36 @@ class Host {
   virtual Value call(std::string_view name, std::vector<Value>& args, int line) = 0;
   /// The statement about to run (RTDE's script_control_line).
   virtual void at_line(int line) = 0;
+  /// `run name()`: starts the program's thread `name` beside the caller (the host runs it with
+  /// Session::run_thread) and returns its handle. Default: threads are refused.
+  virtual double start_thread(std::string_view name, int line);
+  /// `join h`: returns when the thread has ended. `kill h`: ends it.
+  virtual void join_thread(double handle, int line);
+  virtual void kill_thread(double handle, int line);
 };
 
-/// Runs a compiled program to its end (or `halt`). Throws RuntimeError, or what the host throws.
+namespace detail {
+struct Globals;
+}
+
+/// A running program's shared state: its globals, which its threads share.
+class Session {
+ public:
+  explicit Session(const Program& program);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  /// The program's body, to its end (or `halt`). Throws RuntimeError, or what the host throws.
+  void run_main(Host& host);
+  /// The body of the program's thread `name` (on the host's own thread of control).
+  void run_thread(std::string_view name, Host& host);
+
+ private:
+  std::shared_ptr<const detail::Compiled> code_;
+  std::unique_ptr<detail::Globals> globals_;
+};
+
+/// Runs a compiled program to its end: Session(program).run_main(host).
 void run(const Program& program, Host& host);
 
 /// Counts the motion commands (movej, movel, movep, movec, servoj, speedj, speedl, servol) in a
