@@ -175,7 +175,13 @@ void SegmentStreamer::run() {
   Clock::time_point t0{};
   r.min_buffer_s = o_.buffer_s;
   auto last_log = Clock::now();
+  bool paused = false;
   while (!stop_) {
+    if (go && !paused && o_.pause_at_s >= 0 &&
+        std::chrono::duration<double>(Clock::now() - t0).count() >= o_.pause_at_s) {
+      paused = true;
+      std::this_thread::sleep_for(std::chrono::duration<double>(o_.pause_for_s));
+    }
     const double now_s = go ? std::chrono::duration<double>(Clock::now() - t0).count() : 0;
     // What the controller holds now (before topping up: after a stall of the sender's, this is
     // what it was left with), then keep it buffer_s ahead of where it plays (what its ring

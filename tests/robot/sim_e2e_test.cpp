@@ -207,3 +207,144 @@ TEST(SimEndToEnd, movep_sweep_follows_the_plan_at_constant_speed_on_a_cb3) {
 
 }  // namespace
 }  // namespace lightpaint
+
+namespace lightpaint {
+namespace {
+
+struct StreamRun {
+  SweepRun run;
+  StreamReport report;
+  bool protective_stop = false;
+};
+
+StreamRun execute_stream(const Sweep& sw, const Script& script, double buffer_s,
+                         double pause_at_s = -1) {
+  SimRobotOptions so = test::sim_options("ur10e");
+  so.home = sw.samples.front().q;
+  SimRobot sim(so);
+  sim.start();
+  SegmentStreamerOptions o;
+  o.port = 0;
+  o.buffer_s = buffer_s;
+  o.pause_at_s = pause_at_s;
+  o.pause_for_s = 0.3;
+  o.connect_timeout = Seconds(10);
+  SegmentStreamer streamer(script.stream_segments, o);
+  // The control script connects back to the port the streamer took.
+  ScriptOptions with_port;
+  with_port.strategy = ScriptStrategy::stream;
+  with_port.stream_port = streamer.port();
+  const Script text = write_urscript(sw, with_port);
+  RtdeClientOptions co;
+  co.port = sim.rtde_port();
+  co.frequency = 500;
+  RtdeClient client(co);
+  client.start();
+  streamer.start();
+  send_script("127.0.0.1", sim.script_port(), text.text);
+  StreamRun r;
+  std::vector<rtde::RobotState> all;
+  bool started = false;
+  for (int i = 0; i < 3000; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    client.drain(all);
+    if (!started) started = sim.program_running();
+    if (started && !sim.program_running()) break;
+  }
+  client.drain(all);
+  client.stop();
+  r.report = streamer.finish();
+  for (const auto& s : all) {
+    if (s.safety_status != 1) r.protective_stop = true;
+    if (s.output_int_register[kSweepRegister] != kIdle) r.run.samples.push_back(s);
+  }
+  r.run.rate_hz = 500;
+  return r;
+}
+
+TEST(SimEndToEnd, a_streamed_sweep_follows_the_plan_and_a_stalled_sender_stops_it_on_the_path) {
+  const Plan plan = test::arc_plan();
+  const Sweep sw = test::sweep_for(plan, "ur10e");
+  ASSERT_TRUE(sw.problems.empty()) << sw.problems.front();
+  ScriptOptions o;
+  o.strategy = ScriptStrategy::stream;
+  const Script script = write_urscript(sw, o);
+  EXPECT_LT(script.lines, 200u);
+  EXPECT_EQ(script.motion_commands, 2u);
+  ASSERT_GT(script.stream_segments.size(), 50u);
+  for (const StreamSegment& g : script.stream_segments) EXPECT_LE(g.T, kStreamSegmentS + 1e-9);
+
+  // Played through: as the spline program, within the plan and its lit window.
+  const StreamRun whole = execute_stream(sw, script, 0.5);
+  EXPECT_EQ(whole.report.ended, "done") << whole.report.message;
+  EXPECT_FALSE(whole.protective_stop);
+  check_follows_plan(sw, whole.run, true, "stream ur10e 500 Hz");
+  check_lit_window(sw, whole.run, "stream ur10e 500 Hz");
+
+  // The sender stands still 300 ms, 1 s into the lit part (run-up 1.5 s here), with a 0.2 s
+  // buffer: the arm brakes on the path and stops, no protective stop, dark from the braking on.
+  const double run_up = sw.figures.run_up_s;
+  const StreamRun dry = execute_stream(sw, script, 0.2, run_up + 1.0);
+  EXPECT_EQ(dry.report.ended, "dry") << dry.report.message;
+  EXPECT_FALSE(dry.protective_stop);
+  EXPECT_LT(dry.report.sent, script.stream_segments.size());
+  ASSERT_GT(dry.run.samples.size(), 100u);
+  std::vector<double> t;
+  std::vector<Pose> T;
+  for (const auto& s : dry.run.samples) {
+    t.push_back(s.timestamp);
+    T.push_back(pose_from_ur(s.actual_TCP_pose));
+  }
+  const FollowFigures f = compare_to_path(sw.path, t, T, sw.figures.lit_start_s_m,
+                                          sw.figures.lit_end_s_m, sw.figures.lit_speed_m_s);
+  EXPECT_LT(f.max_mm, 0.1);  // on the path, braking included
+  EXPECT_LT(f.max_deg, 0.05);
+  // Once dark it stays dark; at the end the arm is at rest short of the path's end.
+  bool dark = false;
+  for (const auto& s : dry.run.samples) {
+    if (dark) {
+      EXPECT_NE(s.output_int_register[kSweepRegister], kLit);
+    }
+    if (s.output_int_register[kSweepRegister] == kLit) dark = false;
+    if (s.timestamp > dry.run.samples.front().timestamp + run_up + 0.5 &&
+        s.output_int_register[kSweepRegister] == kRunUp)
+      dark = true;
+  }
+  const rtde::RobotState& last = dry.run.samples.back();
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(last.actual_qd[i], 0, 1e-6);
+  EXPECT_LT(sw.path.nearest_s(pose_from_ur(last.actual_TCP_pose).translation(), sw.path.start()),
+            sw.figures.lit_end_s_m);
+
+  // The same stall with a 1 s buffer changes nothing.
+  const StreamRun kept = execute_stream(sw, script, 1.0, run_up + 1.0);
+  EXPECT_EQ(kept.report.ended, "done") << kept.report.message;
+  EXPECT_GT(kept.report.min_buffer_s, 0.5);
+  check_follows_plan(sw, kept.run, true, "stream ur10e 500 Hz, 300 ms stall, 1 s buffer");
+}
+
+TEST(SimEndToEnd, a_stream_port_in_use_and_a_controller_that_never_connects_are_clear_errors) {
+  net::Listener taken("127.0.0.1", 0);
+  SegmentStreamerOptions o;
+  o.port = taken.port();
+  try {
+    SegmentStreamer s({StreamSegment{0.05, {}, {}, {}, 1}}, o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--stream-port"), std::string::npos) << e.what();
+  }
+  o.port = 0;
+  o.buffer_s = 5;
+  EXPECT_THROW(SegmentStreamer({StreamSegment{0.05, {}, {}, {}, 1}}, o), InputError);
+  o.buffer_s = 0.5;
+  o.connect_timeout = Seconds(0.3);
+  SegmentStreamer s({StreamSegment{0.05, {}, {}, {}, 1}}, o);
+  s.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const StreamReport r = s.finish();
+  EXPECT_EQ(r.ended, "never connected");
+  EXPECT_NE(r.message.find("--stream-host"), std::string::npos) << r.message;
+  EXPECT_EQ(r.sent, 0u);
+}
+
+}  // namespace
+}  // namespace lightpaint

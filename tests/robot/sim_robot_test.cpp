@@ -279,6 +279,52 @@ TEST(SimRobot, in_local_control_the_script_port_ignores_programs_and_the_dashboa
   EXPECT_THROW(SimRobot{cb3}, InputError);
 }
 
+TEST(SimRobot, a_program_talks_over_a_socket_from_a_thread_of_its_own) {
+  SimRobot sim(test::sim_options("ur10e"));
+  sim.start();
+  net::Listener peer("127.0.0.1", 0);
+  const std::string text =
+      "def talk():\n"
+      "  global got = 0\n"
+      "  thread rx():\n"
+      "    local m = socket_read_ascii_float(3, \"s\", 2)\n"
+      "    got = m[0] * 100 + m[1] + m[2] + m[3]\n"
+      "  end\n"
+      "  if not socket_open(\"127.0.0.1\", " +
+      std::to_string(peer.port()) +
+      ", \"s\"):\n"
+      "    halt\n"
+      "  end\n"
+      "  socket_send_line(\"hello\", \"s\")\n"
+      "  h = run rx()\n"
+      "  join h\n"
+      "  write_output_integer_register(27, got)\n"
+      "  socket_close(\"s\")\n"
+      "end\n";
+  ASSERT_TRUE(sim.run_program(text));
+  net::Socket s = peer.accept(2000);
+  ASSERT_TRUE(s.valid());
+  net::LineReader lines(s);
+  std::string line;
+  ASSERT_TRUE(lines.read_line(line, 2000));
+  EXPECT_EQ(line, "hello");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the thread waits, periods pass
+  ASSERT_TRUE(s.send_all("(1.5, 2, 3.5)\n"));
+  ASSERT_TRUE(sim.wait_idle(5));
+  EXPECT_EQ(sim.state().output_int_register[27], 307);
+  // A port nobody listens on: socket_open says False.
+  std::uint16_t closed_port = 0;
+  {
+    net::Listener gone("127.0.0.1", 0);
+    closed_port = gone.port();
+  }
+  ASSERT_TRUE(sim.run_program("def c():\n  if not socket_open(\"127.0.0.1\", " +
+                              std::to_string(closed_port) +
+                              ", \"s\"):\n    write_output_integer_register(28, 1)\n  end\nend\n"));
+  ASSERT_TRUE(sim.wait_idle(5));
+  EXPECT_EQ(sim.state().output_int_register[28], 1);
+}
+
 TEST(SimRobot, a_runtime_error_stops_the_program_and_the_sender_hears_its_line) {
   SimRobot sim(test::sim_options("ur10e"));
   sim.start();

@@ -54,6 +54,8 @@ struct SegmentStreamerOptions {
   std::uint16_t port = 50002;
   double buffer_s = 1.0;        ///< how far ahead of the arm the sender keeps the controller's ring
   Seconds connect_timeout{30};  ///< the control script must connect back within this
+  /// Fault (tests): the sender stands still for pause_for_s, pause_at_s after the go; < 0: never.
+  double pause_at_s = -1, pause_for_s = 0;
 };
 
 struct StreamReport {
