@@ -226,6 +226,7 @@ add_library(lightpaint_live
   src/live/rig.cpp
   src/live/camera_plan.cpp
   src/live/capture.cpp
+  src/live/cell_export.cpp
   src/live/kinetic.cpp
   src/live/photo.cpp
   src/live/plan_frames.cpp

@@ -74,7 +74,8 @@ lightpaint_test(render_tests
 lightpaint_test(live_tests SOURCES live/predictor_test.cpp live/pose_source_test.cpp
   live/live_loop_test.cpp live/qr_test.cpp live/photo_test.cpp live/plan_frames_test.cpp
   live/live_json_test.cpp live/camera_plan_test.cpp live/kinetic_test.cpp
-  LIBS lightpaint_live lightpaint_planning opencv_core zbar)
+  live/cell_export_test.cpp
+  LIBS lightpaint_live lightpaint_planning opencv_core zbar assimp::assimp)
 
 lightpaint_test(robot_tests
   SOURCES robot/kinematics_test.cpp robot/sim_e2e_test.cpp robot/rtde_protocol_test.cpp

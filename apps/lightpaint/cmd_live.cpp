@@ -163,7 +163,7 @@ struct ShootArgs {
   LiveArgs live;
   ShootOptions shoot;
   std::string script, out = "shoot", view, camera, image_size;
-  double timeout_s = 600, hook_timeout_s = 120, shutter_lead_s = 1.0;
+  double timeout_s = 600, hook_timeout_s = 120, shutter_lead_s = 1.0, stream_buffer_s = 1.0;
   bool no_preview = false;
 };
 
@@ -199,6 +199,19 @@ int run_shoot_command(const ShootArgs& s) {
   const LiveSessionOptions session = session_options(a);
   ShootOptions so = s.shoot;
   so.script = read_urscript_file(s.script);
+  // A stream program: its sender listens before anything moves.
+  std::unique_ptr<SegmentStreamer> streamer;
+  fs::path segments;
+  std::uint16_t stream_port = 0;
+  std::string stream_host;
+  if (stream_header(so.script, s.script, segments, stream_port, stream_host)) {
+    SegmentStreamerOptions sso;
+    sso.host = stream_host;
+    sso.port = stream_port;
+    sso.buffer_s = s.stream_buffer_s;
+    streamer = std::make_unique<SegmentStreamer>(read_stream_segments(segments), sso);
+    so.stream = streamer.get();
+  }
   const fs::path dir = s.out;
   make_shoot_folder(dir);
 
@@ -315,6 +328,8 @@ void add_live(CLI::App& app, Action& run) {
   sh->add_option("--out", s->out, "folder for frames.csv, poses.csv, shoot.json, shown.png");
   sh->add_option("--on-lit-start", s->shoot.on_lit_start,
                  "shell command --shutter-lead before the light begins (open the shutter)");
+  sh->add_option("--stream-buffer", s->stream_buffer_s,
+                 "stream programs: how far ahead of the arm the sender keeps the controller, s");
   sh->add_option("--shutter-lead", s->shutter_lead_s,
                  "seconds before the light to run --on-lit-start (the shutter's lag; the "
                  "display is dark then, its black glow in the photo)")

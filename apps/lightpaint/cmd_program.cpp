@@ -4,6 +4,8 @@
 #include "cli.hpp"
 #include "lightpaint/core/error.hpp"
 #include "lightpaint/io/atomic_file.hpp"
+#include "lightpaint/io/scene_export.hpp"
+#include "lightpaint/live/cell_export.hpp"
 #include "lightpaint/live/rig.hpp"
 #include "lightpaint/planning/plan_file.hpp"
 #include "lightpaint/robot/sweep_json.hpp"
@@ -18,11 +20,17 @@ struct ProgramArgs {
   SweepFlags sweep;  // --slow and --servo-hz bound to sweep.o as well
   std::string strategy = "spline";
   double mount_mass_kg = 0.3;
-  std::string stream_host = "127.0.0.1";
+  std::string stream_host = "127.0.0.1", export_file;
   std::uint16_t stream_port = 50002;
   std::string out = "sweep.script";
   bool dry_run = false, json = false;
 };
+
+std::string lower_extension_of(const std::string& name) {
+  std::string e = fs::path(name).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
 
 nlohmann::json figures_json(const Sweep& sw, const Script* script, const ProgramArgs& a) {
   nlohmann::json j = sweep_json(sw);
@@ -42,6 +50,12 @@ nlohmann::json figures_json(const Sweep& sw, const Script* script, const Program
 
 int run_program(const ProgramArgs& a) {
   const ScriptStrategy strategy = parse_strategy(a.strategy);
+  if (!a.export_file.empty()) {
+    check_export_path(a.export_file);
+    if (lower_extension_of(a.export_file) != ".glb")
+      throw InputError("--export " + a.export_file +
+                       ": the rehearsal moves, so it is written as glTF: name it .glb");
+  }
   RigSetup rig;
   rig.handeye = a.handeye;
   if (!a.mount.empty()) rig.T_ee_display = parse_pose_mm(a.mount, "--mount");
@@ -73,7 +87,18 @@ int run_program(const ProgramArgs& a) {
     write_text_file(segments, stream_segments_csv(script.stream_segments));
   }
   write_text_file(a.out, script.text);
-  if (a.json) return print_json(figures_json(sw, &script, a));
+  if (a.json && a.export_file.empty()) return print_json(figures_json(sw, &script, a));
+  if (a.json) {
+    std::string warning;
+    const CellExport ce = export_cell(a.plan, sw, in, so, data_dir() + "/ur", warning);
+    write_scene(a.export_file, ce.scene);
+    nlohmann::json j = figures_json(sw, &script, a);
+    j["export"] = {{"file", a.export_file},
+                   {"keyframes", ce.keyframes},
+                   {"duration_s", ce.duration_s},
+                   {"warning", warning}};
+    return print_json(j);
+  }
   std::cout << "wrote " << a.out << ": " << script_summary_text(script) << " for a " << arm.name
             << (a.dry_run ? " (dry run, display dark)" : "") << "\n";
   std::printf(
@@ -84,6 +109,16 @@ int run_program(const ProgramArgs& a) {
       sco.payload->cog_m.y() * 1000, sco.payload->cog_m.z() * 1000);
   if (script.motion_commands > kManyMotionCommands)
     std::cerr << many_motion_commands_warning(a.out, script.motion_commands) << "\n";
+  if (!a.export_file.empty()) {
+    std::string warning;
+    const CellExport ce = export_cell(a.plan, sw, in, so, data_dir() + "/ur", warning);
+    write_scene(a.export_file, ce.scene);
+    if (!warning.empty()) std::cerr << "warning: " << warning << "\n";
+    std::printf(
+        "exported the cell to %s: %zu keyframes over %.2f s (the approach from where the "
+        "arm stands not included)\n",
+        a.export_file.c_str(), ce.keyframes, ce.duration_s);
+  }
   std::cout << sweep_summary_text(sw, so.clearance_m);
   return 0;
 }
@@ -116,6 +151,9 @@ void add_program(CLI::App& app, Action& run) {
       "OUT.segments.csv beside it), "
       "servoj (one line per controller period: too long for real controllers above ~1,000 "
       "lines) or movep (constant tool speed, blended waypoints)");
+  cmd->add_option("--export", a->export_file,
+                  "also write the rehearsal as an animated glTF (.glb): the arm, the display and "
+                  "its light, the camera, the obstacles, the model, at the program's speed");
   cmd->add_option("--stream-host", a->stream_host,
                   "stream: this computer's address as the robot sees it (the control script "
                   "connects back to it)");

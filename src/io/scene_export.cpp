@@ -108,70 +108,121 @@ std::string glb_bytes(const ExportScene& scene) {
        nodes = json::array(), materials = json::array();
   const auto view = [&](const std::string& bytes, int target) {
     while (bin.size() % 4) bin.push_back('\0');
-    views.push_back({{"buffer", 0},
-                     {"byteOffset", bin.size()},
-                     {"byteLength", bytes.size()},
-                     {"target", target}});
+    json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes.size()}};
+    if (target) v["target"] = target;
+    views.push_back(v);
     bin += bytes;
     return views.size() - 1;
   };
-  for (const ExportPart& p : scene.parts) {
-    if (p.points.empty() || (p.triangles.empty() && p.lines.empty())) continue;
-    std::string pos;
-    Vec3d lo = Vec3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const Vec3d& q : p.points) {
-      for (int k = 0; k < 3; ++k) put(pos, static_cast<float>(q[k]));
-      lo = lo.cwiseMin(q.cast<float>().cast<double>());
-      hi = hi.cwiseMax(q.cast<float>().cast<double>());
+  // A node per part (the parts' indices are the nodes'), a mesh where it has geometry.
+  std::vector<json> children(scene.parts.size(), json::array());
+  json roots = json::array();
+  for (std::size_t i = 0; i < scene.parts.size(); ++i) {
+    const ExportPart& p = scene.parts[i];
+    if (p.parent >= static_cast<int>(i) || p.parent < -1)
+      throw InputError("export: part " + p.name + " hangs from a part after it");
+    if (p.parent < 0)
+      roots.push_back(i);
+    else
+      children[static_cast<std::size_t>(p.parent)].push_back(i);
+  }
+  for (std::size_t i = 0; i < scene.parts.size(); ++i) {
+    const ExportPart& p = scene.parts[i];
+    json node = {{"name", p.name}};
+    const Eigen::Quaterniond q(p.local.linear());
+    const Vec3d t = p.local.translation();
+    if (t.norm() > 0) node["translation"] = {t.x(), t.y(), t.z()};
+    if (std::abs(q.w()) < 1 - 1e-15) node["rotation"] = {q.x(), q.y(), q.z(), q.w()};
+    if (!children[i].empty()) node["children"] = children[i];
+    if (!p.points.empty() && (!p.triangles.empty() || !p.lines.empty())) {
+      std::string pos;
+      Vec3d lo = Vec3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      for (const Vec3d& x : p.points) {
+        for (int k = 0; k < 3; ++k) put(pos, static_cast<float>(x[k]));
+        lo = lo.cwiseMin(x.cast<float>().cast<double>());
+        hi = hi.cwiseMax(x.cast<float>().cast<double>());
+      }
+      accessors.push_back({{"bufferView", view(pos, 34962)},
+                           {"componentType", 5126},
+                           {"count", p.points.size()},
+                           {"type", "VEC3"},
+                           {"min", {lo.x(), lo.y(), lo.z()}},
+                           {"max", {hi.x(), hi.y(), hi.z()}}});
+      const std::size_t position = accessors.size() - 1;
+      std::string idx;
+      for (const Triangle& tr : p.triangles)
+        for (std::uint32_t v : tr) put(idx, v);
+      for (const auto& [a, b] : p.lines) put(idx, a), put(idx, b);
+      accessors.push_back({{"bufferView", view(idx, 34963)},
+                           {"componentType", 5125},
+                           {"count", idx.size() / 4},
+                           {"type", "SCALAR"}});
+      json material = {{"name", p.name},
+                       {"pbrMetallicRoughness",
+                        {{"baseColorFactor", {p.rgba[0], p.rgba[1], p.rgba[2], p.rgba[3]}},
+                         {"metallicFactor", 0}}}};
+      if (p.emissive[0] > 0 || p.emissive[1] > 0 || p.emissive[2] > 0)
+        material["emissiveFactor"] = {p.emissive[0], p.emissive[1], p.emissive[2]};
+      if (p.rgba[3] < 1) material["alphaMode"] = "BLEND";
+      materials.push_back(material);
+      meshes.push_back({{"name", p.name},
+                        {"primitives",
+                         {{{"attributes", {{"POSITION", position}}},
+                           {"indices", accessors.size() - 1},
+                           {"material", materials.size() - 1},
+                           {"mode", p.triangles.empty() ? 1 : 4}}}}});
+      node["mesh"] = meshes.size() - 1;
     }
-    accessors.push_back({{"bufferView", view(pos, 34962)},
-                         {"componentType", 5126},
-                         {"count", p.points.size()},
-                         {"type", "VEC3"},
-                         {"min", {lo.x(), lo.y(), lo.z()}},
-                         {"max", {hi.x(), hi.y(), hi.z()}}});
-    const std::size_t position = accessors.size() - 1;
-    std::string idx;
-    for (const Triangle& t : p.triangles)
-      for (std::uint32_t v : t) put(idx, v);
-    for (const auto& [a, b] : p.lines) put(idx, a), put(idx, b);
-    accessors.push_back({{"bufferView", view(idx, 34963)},
-                         {"componentType", 5125},
-                         {"count", idx.size() / 4},
-                         {"type", "SCALAR"}});
-    materials.push_back({{"name", p.name},
-                         {"pbrMetallicRoughness",
-                          {{"baseColorFactor", {p.rgba[0], p.rgba[1], p.rgba[2], p.rgba[3]}},
-                           {"metallicFactor", 0}}}});
-    meshes.push_back({{"name", p.name},
-                      {"primitives",
-                       {{{"attributes", {{"POSITION", position}}},
-                         {"indices", accessors.size() - 1},
-                         {"material", materials.size() - 1},
-                         {"mode", p.triangles.empty() ? 1 : 4}}}}});
-    nodes.push_back({{"name", p.name}, {"mesh", meshes.size() - 1}});
+    nodes.push_back(node);
   }
   if (meshes.empty()) throw InputError("export: nothing to write");
+  json animations = json::array();
+  for (const ExportAnimation& an : scene.animations) {
+    json samplers = json::array(), channels = json::array();
+    for (const ExportChannel& c : an.channels) {
+      if (c.part < 0 || c.part >= static_cast<int>(scene.parts.size()) || c.times.empty() ||
+          c.times.size() != c.values.size())
+        throw InputError("export: animation " + an.name + " has a bad channel");
+      std::string in, out;
+      for (float t : c.times) put(in, t);
+      const int n = c.path == ExportChannel::rotation ? 4 : 3;
+      for (const auto& v : c.values)
+        for (int k = 0; k < n; ++k) put(out, v[static_cast<std::size_t>(k)]);
+      accessors.push_back({{"bufferView", view(in, 0)},
+                           {"componentType", 5126},
+                           {"count", c.times.size()},
+                           {"type", "SCALAR"},
+                           {"min", {c.times.front()}},
+                           {"max", {c.times.back()}}});
+      const std::size_t input = accessors.size() - 1;
+      accessors.push_back({{"bufferView", view(out, 0)},
+                           {"componentType", 5126},
+                           {"count", c.values.size()},
+                           {"type", n == 4 ? "VEC4" : "VEC3"}});
+      samplers.push_back({{"input", input},
+                          {"output", accessors.size() - 1},
+                          {"interpolation", c.step ? "STEP" : "LINEAR"}});
+      static const char* paths[] = {"rotation", "translation", "scale"};
+      channels.push_back({{"sampler", samplers.size() - 1},
+                          {"target", {{"node", c.part}, {"path", paths[c.path]}}}});
+    }
+    animations.push_back({{"name", an.name}, {"samplers", samplers}, {"channels", channels}});
+  }
   while (bin.size() % 4) bin.push_back('\0');
-  json scene_nodes = json::array();
-  for (std::size_t i = 0; i < nodes.size(); ++i) scene_nodes.push_back(i);
   // lightpaint's base frame is z up; glTF's is y up: the root turns z up into y up.
-  const json doc = {{"asset", {{"version", "2.0"}, {"generator", "lightpaint"}}},
-                    {"scene", 0},
-                    {"scenes", {{{"nodes", {nodes.size()}}}}},
-                    {"nodes",
-                     [&] {
-                       json all = nodes;
-                       all.push_back({{"name", "lightpaint base (z up)"},
-                                      {"rotation", {-0.7071067811865476, 0, 0, 0.7071067811865476}},
-                                      {"children", scene_nodes}});
-                       return all;
-                     }()},
-                    {"meshes", meshes},
-                    {"materials", materials},
-                    {"accessors", accessors},
-                    {"bufferViews", views},
-                    {"buffers", {{{"byteLength", bin.size()}}}}};
+  nodes.push_back({{"name", "lightpaint base (z up)"},
+                   {"rotation", {-0.7071067811865476, 0, 0, 0.7071067811865476}},
+                   {"children", roots}});
+  json doc = {{"asset", {{"version", "2.0"}, {"generator", "lightpaint"}}},
+              {"scene", 0},
+              {"scenes", {{{"nodes", {nodes.size() - 1}}}}},
+              {"nodes", nodes},
+              {"meshes", meshes},
+              {"materials", materials},
+              {"accessors", accessors},
+              {"bufferViews", views},
+              {"buffers", {{{"byteLength", bin.size()}}}}};
+  if (!animations.empty()) doc["animations"] = animations;
   std::string text = doc.dump();
   while (text.size() % 4) text.push_back(' ');
   std::string out;
@@ -205,10 +256,19 @@ void check_export_path(const fs::path& path) {
   check_output_folder(path);
 }
 
+bool ExportScene::has_hierarchy() const {
+  for (const ExportPart& p : parts)
+    if (p.parent >= 0 || !p.local.isApprox(Pose::Identity(), 0)) return true;
+  return false;
+}
+
 void write_scene(const fs::path& path, const ExportScene& scene) {
   check_export_path(path);
   check(scene);
   const std::string ext = lower_extension(path);
+  if (ext != ".glb" && (scene.has_hierarchy() || !scene.animations.empty()))
+    throw InputError("--export " + path.string() +
+                     ": a scene with moving parts is written as glTF: name it .glb");
   const std::string bytes = ext == ".obj"   ? obj_text(scene)
                             : ext == ".ply" ? ply_bytes(scene)
                                             : glb_bytes(scene);

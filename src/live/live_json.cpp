@@ -83,6 +83,12 @@ nlohmann::json shoot_result_json(const ShootResult& r) {
   j["reason"] = r.reason;
   j["controller"] = r.controller;
   j["live"] = live_summary_json(r.live);
+  if (r.stream)
+    j["stream"] = {{"segments", r.stream->segments},
+                   {"sent", r.stream->sent},
+                   {"ended", r.stream->ended},
+                   {"message", r.stream->message},
+                   {"min_buffer_ms", r.stream->min_buffer_s * 1000}};
   auto since = [&](double t) {
     return t > 0 && r.program_started_host_s > 0 ? nlohmann::json(t - r.program_started_host_s)
                                                  : nlohmann::json();

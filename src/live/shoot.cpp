@@ -37,6 +37,8 @@ const char* shoot_end_name(ShootEnd end) {
       return "timeout";
     case ShootEnd::hook_failed:
       return "hook_failed";
+    case ShootEnd::stream_dry:
+      return "stream_dry";
   }
   return "?";
 }
@@ -143,6 +145,15 @@ std::string safety_text(std::int32_t mode) {
 }  // namespace
 
 std::optional<double> run_up_seconds(const std::string& script) {
+  // The program's own header (lightpaint program writes it for every strategy but movep).
+  const std::string key = "# lightpaint timing: run_up_s=";
+  if (const std::size_t at = script.find(key); at != std::string::npos) {
+    try {
+      return std::stod(script.substr(at + key.size(), 20));
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
   const std::string run_up = "write_output_integer_register(" + std::to_string(kSweepRegister) +
                              ", " + std::to_string(kRunUp) + ")";
   const std::string lit = "write_output_integer_register(" + std::to_string(kSweepRegister) + ", " +
@@ -229,6 +240,7 @@ class ShootRun {
   }
 
   void send_program() {
+    if (o_.stream) o_.stream->start();
     send_script(o_.host, o_.script_port, o_.script);
     sent_at_ = last_sample_host_ = host_now_s();
     event("program sent");
@@ -453,7 +465,15 @@ ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& o) {
   shoot.start_loop();
   shoot.send_program();
   shoot.follow();
-  return shoot.finish();
+  ShootResult r = shoot.finish();
+  if (o.stream) {
+    r.stream = o.stream->finish();
+    if (r.stream->ended != "done" && r.end == ShootEnd::finished) {
+      r.end = ShootEnd::stream_dry;
+      r.reason = r.stream->message;
+    }
+  }
+  return r;
 }
 
 void make_shoot_folder(const std::filesystem::path& dir) {

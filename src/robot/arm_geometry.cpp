@@ -42,21 +42,31 @@ std::string_view link_name(int link) {
   return link >= 0 && link < kArmLinks ? names[link] : std::string_view("?");
 }
 
-std::array<Pose, kArmLinks> link_frames(const URArm& arm, const Joints& q) {
+std::array<Pose, kArmLinks> link_joint_origins(const URArm& arm) {
   // The joint origins of UR's URDF (default_kinematics.yaml) in terms of the DH lengths:
   // shoulder (0, 0, d1); upper arm rpy (pi/2, 0, 0); forearm (a2, 0, 0); wrist 1 (a3, 0, d4);
   // wrist 2 (0, -d5, 0) rpy (pi/2, 0, 0); wrist 3 (0, d6, 0) rpy (pi/2, pi, pi). The URDF's
   // base_link_inertia is the controller's Base frame (base_link turned by pi about z).
   static const Mat3d kI = Mat3d::Identity(), kX90 = rpy(kPi / 2, 0, 0),
                      kW3 = rpy(kPi / 2, kPi, kPi);
+  return {Pose::Identity(),
+          joint(Vec3d(0, 0, arm.d1), kI, 0),
+          joint(Vec3d::Zero(), kX90, 0),
+          joint(Vec3d(arm.a2, 0, 0), kI, 0),
+          joint(Vec3d(arm.a3, 0, arm.d4), kI, 0),
+          joint(Vec3d(0, -arm.d5, 0), kX90, 0),
+          joint(Vec3d(0, arm.d6, 0), kW3, 0)};
+}
+
+std::array<Pose, kArmLinks> link_frames(const URArm& arm, const Joints& q) {
+  const std::array<Pose, kArmLinks> o = link_joint_origins(arm);
   std::array<Pose, kArmLinks> L;
   L[kBase] = Pose::Identity();
-  L[kShoulder] = joint(Vec3d(0, 0, arm.d1), kI, q[0]);
-  L[kUpperArm] = L[kShoulder] * joint(Vec3d::Zero(), kX90, q[1]);
-  L[kForearm] = L[kUpperArm] * joint(Vec3d(arm.a2, 0, 0), kI, q[2]);
-  L[kWrist1] = L[kForearm] * joint(Vec3d(arm.a3, 0, arm.d4), kI, q[3]);
-  L[kWrist2] = L[kWrist1] * joint(Vec3d(0, -arm.d5, 0), kX90, q[4]);
-  L[kWrist3] = L[kWrist2] * joint(Vec3d(0, arm.d6, 0), kW3, q[5]);
+  for (int i = 1; i < kArmLinks; ++i)
+    L[static_cast<std::size_t>(i)] =
+        L[static_cast<std::size_t>(i - 1)] * joint(o[static_cast<std::size_t>(i)].translation(),
+                                                   o[static_cast<std::size_t>(i)].linear(),
+                                                   q[static_cast<std::size_t>(i - 1)]);
   return L;
 }
 

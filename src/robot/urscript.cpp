@@ -326,6 +326,18 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
          sw.arm.name.c_str(), std::string(to_string(o.strategy)).c_str(), f.lit_duration_s,
          f.lit_speed_m_s * 1000, o.dry_run ? " (dry run: display dark)" : "");
   append(t, "  # output_int_register_%d: 0 idle, 1 run-up/out, 2 lit, 3 dry run\n", kSweepRegister);
+  if (!o.dry_run && o.strategy != ScriptStrategy::movep) {
+    // How long the run-up lasts, from register 1 to register 2 (lightpaint shoot opens the
+    // shutter ahead of the light by it): the lit knot's time, and servoj's lag on top.
+    std::size_t first_lit = 1;
+    while (first_lit < sw.samples.size() && !sw.samples[first_lit].lit) ++first_lit;
+    double run_up = sw.samples[first_lit - 1].t;
+    if (o.strategy == ScriptStrategy::servoj)
+      run_up +=
+          std::lround(servoj_lag_s(o.servo_lookahead_s, o.servo_gain, period) / sw.sample_dt) *
+          sw.sample_dt;
+    append(t, "  # lightpaint timing: run_up_s=%.6f lit_s=%.6f\n", run_up, f.lit_duration_s);
+  }
   append(t, "  set_tcp(%s)\n", urscript_pose(sw.T_ee_tool).c_str());
   if (o.payload) out.payload_kg = o.payload->mass_kg, out.payload_cog_m = o.payload->cog_m;
   if (o.payload)

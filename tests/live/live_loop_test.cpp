@@ -326,6 +326,11 @@ TEST(Shoot, the_run_up_lasts_as_long_as_the_programs_servo_steps_before_the_ligh
   EXPECT_FALSE(run_up_seconds("def s():\n  movep(p[0,0,0,0,0,0])\nend\n"));
   EXPECT_FALSE(
       run_up_seconds("def s():\n  write_output_integer_register(24, 3)\n" + step + "end\n"));
+  // The header that every program of lightpaint's has (spline, stream: no servoj lines).
+  EXPECT_NEAR(*run_up_seconds("def s():\n  # lightpaint timing: run_up_s=1.250000 lit_s=20\n"
+                              "  lp_s = lp_seg(lp_s, 1.25, [0,0,0,0,0,0], [0,0,0,0,0,0], "
+                              "[0,0,0,0,0,0])\nend\n"),
+              1.25, 1e-12);
 }
 
 }  // namespace

@@ -160,6 +160,11 @@ TEST(Sweep, spline_program_is_small_and_plays_the_plan_within_its_tolerance) {
     EXPECT_EQ(first_lit, lit0);
     EXPECT_EQ(last_lit, lit1);
     EXPECT_EQ(run.register_writes, (std::vector<int>{kIdle, kRunUp, kLit, kRunUp, kIdle}));
+    // The timing header says when the light comes: the ideal arm's periods from register 1 on.
+    const std::size_t at = s.text.find("run_up_s=");
+    ASSERT_NE(at, std::string::npos);
+    EXPECT_NEAR(std::stod(s.text.substr(at + 9, 12)),
+                static_cast<double>(first_lit - 1) * sw.sample_dt, 1e-9);
   }
 }
 

@@ -12,6 +12,7 @@
 
 #include "lightpaint/live/live_loop.hpp"
 #include "lightpaint/robot/rtde_protocol.hpp"
+#include "lightpaint/robot/segment_stream.hpp"
 
 namespace lightpaint {
 
@@ -35,6 +36,9 @@ struct ShootOptions {
   const std::atomic<bool>* stop = nullptr;              ///< the operator's interrupt (Ctrl-C)
   std::function<void(const std::string&)> say;          ///< progress messages, one line each
   std::function<void(const LiveSummary&)> on_progress;  ///< about once a second
+  /// A stream program's sender (lightpaint program --strategy stream): started before the
+  /// program is sent; a stream that ran dry ends the shoot with its reason.
+  SegmentStreamer* stream = nullptr;
 };
 
 struct HookRun {
@@ -44,7 +48,15 @@ struct HookRun {
   int exit_status = -1;  ///< -1 while running, or killed at the end
 };
 
-enum class ShootEnd { finished, interrupted, protective_stop, robot_lost, timeout, hook_failed };
+enum class ShootEnd {
+  finished,
+  interrupted,
+  protective_stop,
+  robot_lost,
+  timeout,
+  hook_failed,
+  stream_dry
+};
 const char* shoot_end_name(ShootEnd end);
 
 struct ShootResult {
@@ -56,7 +68,8 @@ struct ShootResult {
   std::vector<HookRun> hooks;
   std::vector<std::string> events;  ///< the program's and the gate's changes, timed
   double program_started_host_s = 0, lit_start_host_s = 0, lit_end_host_s = 0;
-  std::string controller;  ///< its version
+  std::string controller;              ///< its version
+  std::optional<StreamReport> stream;  ///< a stream program's sender's report
 };
 
 /// Runs the shoot: connects (RTDE; throws Error when the robot cannot be reached, InputError for
@@ -71,8 +84,9 @@ ShootResult run_shoot(LiveLoop& loop, FrameSink& sink, const ShootOptions& optio
 /// folder cannot be made.
 void make_shoot_folder(const std::filesystem::path& folder);
 
-/// The time from a lightpaint program's run-up marker (register 24 = 1) to its lit marker (= 2),
-/// from the servoj steps between them; nothing for a program without them (movep, a dry run).
+/// The time from a lightpaint program's run-up marker (register 24 = 1) to its lit marker (= 2):
+/// its timing header, or (older servoj programs) the servoj steps between them; nothing for a
+/// program without them (movep, a dry run).
 std::optional<double> run_up_seconds(const std::string& script);
 
 }  // namespace lightpaint

@@ -22,6 +22,10 @@ std::string_view link_name(int link);
 /// forward_kinematics): link i turns with joint i about its z axis, the base does not move.
 std::array<Pose, kArmLinks> link_frames(const URArm& arm, const Joints& q);
 
+/// Each link's frame in the one before it with its joint at zero (the base's: the identity):
+/// link_frames(q)[i] = link_frames(q)[i - 1] * link_joint_origins()[i] * Rz(q[i - 1]).
+std::array<Pose, kArmLinks> link_joint_origins(const URArm& arm);
+
 /// The flange (tool0, what forward_kinematics returns) in the wrist 3 link's frame.
 Pose T_wrist3_flange();
 
