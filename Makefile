@@ -60,13 +60,15 @@ bench: build
 
 # The README's simulated photos: every preview mode and imperfection on the demo's plan; and the
 # table of plans made for the camera (11 models x 4 views and the camera-free plan: 10 minutes), the
-# kinetic, colour and captured-calibration tables.
+# kinetic, colour and captured-calibration tables, and the programs a real controller runs (sizes
+# for 11 models x 3 arms x 3 exposures, rehearsals on the faithful simulator: about 15 minutes).
 figures: demo
 	scripts/preview_figures.py $(BUILD)/lightpaint out/demo/plan.json docs/images
 	scripts/camera_figures.py $(BUILD)/lightpaint --out out/camera_figures.json --images docs/images
 	scripts/kinetic_figures.py $(BUILD)/lightpaint --out out/kinetic_figures.json --images docs/images
 	scripts/colour_figures.py $(BUILD)/lightpaint --out out/colour_figures.json --images docs/images
 	scripts/capture_figures.py $(BUILD)/lightpaint --out out/capture_figures.json
+	scripts/program_figures.py $(BUILD)/lightpaint --out out/program_figures.json
 
 # The library's test suite under AddressSanitizer and UndefinedBehaviorSanitizer. Built with clang
 # at -O1 -g1 (line tables): the build takes half the time of GCC's -O2 -g and the reports still

@@ -142,7 +142,7 @@ nlohmann::json script_json(const Script* script) {
                       {"script_bytes", script->bytes},
                       {"expected_lag_ms", script->expected_lag_s * 1000},
                       {"register_lag_periods", script->register_lag_periods}};
-  if (script->strategy == ScriptStrategy::spline) {
+  if (script->strategy == ScriptStrategy::spline || script->strategy == ScriptStrategy::stream) {
     j["segments"] = script->segments;
     j["spline_error_mm"] = script->fit_error_mm;
     j["spline_error_deg"] = script->fit_error_deg;
