@@ -55,7 +55,8 @@ target_include_directories(planning_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # Links the planning layer to read plans and write pose logs in the users' units.
 if(LIGHTPAINT_APP)
-lightpaint_test(cli_tests SOURCES apps/cli_test.cpp apps/robot_cli_test.cpp apps/live_cli_test.cpp LIBS lightpaint_planning nlohmann_json::nlohmann_json)
+lightpaint_test(cli_tests SOURCES apps/cli_test.cpp apps/robot_cli_test.cpp apps/live_cli_test.cpp
+  LIBS lightpaint_planning lightpaint_robot nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests lightpaint)
 endif()
 

@@ -313,6 +313,10 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
   const int lit = o.dry_run ? kDryRun : kLit;
   const double period = out.controller_period_s;
 
+  if (o.strategy == ScriptStrategy::stream && (o.stream_port == 0 || o.stream_host.empty()))
+    throw InputError(
+        "a stream program connects back to lightpaint: give the --stream-host and "
+        "--stream-port (1-65535) the robot reaches this computer at");
   if (o.payload && !(o.payload->mass_kg >= 0 && o.payload->mass_kg <= sw.arm.payload_kg))
     throw InputError("the payload (" + fmt_kg(o.payload->mass_kg) + ") is over the " + sw.arm.name +
                      "'s rated " + fmt_kg(sw.arm.payload_kg) +

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli_util.hpp"
+#include "lightpaint/robot/socket.hpp"
 
 namespace {
 
@@ -305,6 +306,71 @@ nlohmann::json last_json(const std::string& out) {
   while (!t.empty() && t.back() == '\n') t.pop_back();
   return nlohmann::json::parse(
       t.substr(t.rfind('\n') == std::string::npos ? 0 : t.rfind('\n') + 1));
+}
+
+TEST(CliRobot, the_real_controllers_refusals_are_met_before_anything_moves) {
+  const fs::path dir = temp_dir("controller");
+  // The old servoj program of a 3 s sweep at 500 Hz: over a controller's limit. robot run warns
+  // before sending, and the simulator refuses it as a controller would.
+  const fs::path servo = dir / "servo.script";
+  Result r = run("program " + plan_file().string() + " --robot ur10e " + kMount +
+                 " --exposure 3 --strategy servoj --out " + servo.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("motion commands"), std::string::npos) << r.err;
+  {
+    Simulator sim;
+    r = run("robot run " + servo.string() + sim.where() + " --frequency 500");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("too large for the controller"), std::string::npos) << r.err;
+  }
+  // An e-Series in local control: refused before anything is sent, saying how to switch.
+  const fs::path spline = dir / "spline.script";
+  r = run("program " + plan_file().string() + " --robot ur10e " + kMount + " --exposure 3 --out " +
+          spline.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  {
+    Simulator local({"--local-control"});
+    r = run("robot run " + spline.string() + local.where());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("Local control"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("Remote Control"), std::string::npos) << r.err;
+    r = run("shoot " + plan_file().string() + " " + spline.string() + local.where() +
+            " --display none --out " + (dir / "shot").string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "shot" / "poses.csv"));
+  }
+  // A stream program: its control script and segments; its port taken is refused before
+  // anything is sent.
+  const fs::path stream = dir / "stream.script";
+  r = run("program " + plan_file().string() + " --robot ur10e " + kMount +
+          " --exposure 3 --strategy stream --stream-port 0 --out " + stream.string());
+  EXPECT_EQ(r.code, 2) << r.err;  // port 0: not a port the script can connect back to
+  lightpaint::net::Listener taken("127.0.0.1", 0);
+  r = run("program " + plan_file().string() + " --robot ur10e " + kMount +
+          " --exposure 3 --strategy stream --stream-port " + std::to_string(taken.port()) +
+          " --out " + stream.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(nlohmann::json::parse(r.out)["script_lines"].get<int>(), 200);
+  EXPECT_TRUE(fs::exists(dir / "stream.script.segments.csv"));
+  {
+    Simulator sim;
+    r = run("robot run " + stream.string() + sim.where());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--stream-port"), std::string::npos) << r.err;
+    r = run("robot dashboard programState --robot 127.0.0.1 --port " + sim.port("dashboard_port"));
+    EXPECT_EQ(r.out.rfind("STOPPED <unnamed>", 0), 0u) << r.out;  // nothing was sent
+  }
+  // The export: a moving scene is glTF.
+  r = run("program " + plan_file().string() + " --robot ur10e " + kMount + " --exposure 3 --out " +
+          spline.string() + " --export " + (dir / "cell.obj").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(".glb"), std::string::npos) << r.err;
+  r = run("program " + plan_file().string() + " --robot ur10e " + kMount + " --exposure 3 --out " +
+          spline.string() + " --export " + (dir / "cell.glb").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(nlohmann::json::parse(r.out)["export"]["keyframes"].get<int>(), 100);
+  EXPECT_GT(fs::file_size(dir / "cell.glb"), 100000u);
 }
 
 TEST(CliShoot, runs_the_program_with_the_display_and_the_shutter_and_keeps_the_record) {

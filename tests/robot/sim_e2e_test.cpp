@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <thread>
 
+#include "lightpaint/core/error.hpp"
 #include "lightpaint/core/shapes.hpp"
 #include "lightpaint/planning/planner.hpp"
 #include "lightpaint/robot/rtde_client.hpp"
@@ -344,6 +347,60 @@ TEST(SimEndToEnd, a_stream_port_in_use_and_a_controller_that_never_connects_are_
   EXPECT_EQ(r.ended, "never connected");
   EXPECT_NE(r.message.find("--stream-host"), std::string::npos) << r.message;
   EXPECT_EQ(r.sent, 0u);
+}
+
+}  // namespace
+}  // namespace lightpaint
+
+namespace lightpaint {
+namespace {
+
+TEST(StreamFiles, the_segments_file_reads_back_and_a_table_the_controller_cannot_hold_is_refused) {
+  const auto dir = std::filesystem::temp_directory_path() / "lightpaint_stream_files";
+  std::filesystem::create_directories(dir);
+  std::vector<StreamSegment> segs(3);
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    segs[k].T = 0.05;
+    segs[k].q = {0.1 * static_cast<double>(k), -1.5, 1.5, -1.5, -1.5, 0.25};
+    segs[k].qd[0] = 0.01;
+    segs[k].qdd[5] = -0.002;
+    segs[k].reg = k == 1 ? kLit : kRunUp;
+  }
+  { std::ofstream(dir / "ok.csv") << stream_segments_csv(segs); }
+  const auto back = read_stream_segments(dir / "ok.csv");
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[1].reg, kLit);
+  EXPECT_DOUBLE_EQ(back[2].q[0], 0.2);
+  EXPECT_DOUBLE_EQ(back[0].qdd[5], -0.002);
+  auto refused = [&](const std::string& text, const std::string& expect) {
+    std::ofstream(dir / "bad.csv") << "header\n" << text;
+    try {
+      read_stream_segments(dir / "bad.csv");
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  };
+  std::string row = "0.05";
+  for (int i = 0; i < 18; ++i) row += ",0";
+  refused(row + ",x\n", "line 2");                        // not a number
+  refused(row + "\n", "20 numbers");                      // 19 numbers
+  refused("0.2" + row.substr(4) + ",1\n", "ring holds");  // longer than a segment
+  EXPECT_THROW(read_stream_segments(dir / "missing.csv"), InputError);
+  // The script's header: where the segments are, the port and host; a malformed one refused.
+  std::filesystem::path seg;
+  std::uint16_t port = 0;
+  std::string host;
+  EXPECT_TRUE(
+      stream_header("def a():\n  # lightpaint stream: segments=s.csv port=50010 host=10.0.0.2\n",
+                    dir / "a.script", seg, port, host));
+  EXPECT_EQ(seg, dir / "s.csv");
+  EXPECT_EQ(port, 50010);
+  EXPECT_EQ(host, "10.0.0.2");
+  EXPECT_FALSE(stream_header("def a():\n  sleep(1)\nend\n", dir / "a.script", seg, port, host));
+  EXPECT_THROW(stream_header("def a():\n  # lightpaint stream: segments=s.csv port=0 host=x\n",
+                             dir / "a.script", seg, port, host),
+               InputError);
 }
 
 }  // namespace
