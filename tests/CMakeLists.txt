@@ -82,7 +82,7 @@ lightpaint_test(robot_tests
   SOURCES robot/kinematics_test.cpp robot/sim_e2e_test.cpp robot/rtde_protocol_test.cpp
           robot/rtde_client_test.cpp robot/sim_robot_test.cpp robot/sweep_test.cpp
           robot/collision_test.cpp robot/joint_move_test.cpp robot/urscript_program_test.cpp
-  LIBS lightpaint_robot lightpaint_planning lightpaint_io)
+  LIBS lightpaint_robot lightpaint_planning lightpaint_io lightpaint_live)
 
 # The display page in a real headless Chromium (Debian's python3-selenium and chromium-driver,
 # run by the system's Python, which has them): tests/live/browser_test.py.

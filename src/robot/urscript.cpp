@@ -295,6 +295,22 @@ void append_stream_player(std::string& t, const Joints& q0, const ScriptOptions&
        "  socket_close(\"lp\")\n";
 }
 
+// The sweep's joints as quintic segments (spline and stream), the fit's figures in the script's.
+JointSpline fit_for_program(const Sweep& sw, const ScriptOptions& o, double max_segment_s,
+                            Script& out) {
+  JointSplineOptions jo;
+  jo.tolerance_m = o.spline_tolerance_m;
+  jo.tolerance_deg = o.spline_tolerance_deg;
+  jo.max_segment_s = max_segment_s;
+  JointSpline spline = fit_joint_spline(sw, jo);
+  out.segments = spline.segments();
+  out.fit_error_mm = spline.max_error_mm;
+  out.fit_error_deg = spline.max_error_deg;
+  out.spline_max_joint_speed_fraction = spline.max_joint_speed_fraction;
+  out.spline_max_joint_accel_rad_s2 = spline.max_joint_accel_rad_s2;
+  return spline;
+}
+
 std::size_t count_lines(const std::string& t) {
   return static_cast<std::size_t>(std::count(t.begin(), t.end(), '\n'));
 }
@@ -353,15 +369,7 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
   append(t, "  sleep(0.5)\n");
 
   if (o.strategy == ScriptStrategy::spline) {
-    JointSplineOptions jo;
-    jo.tolerance_m = o.spline_tolerance_m;
-    jo.tolerance_deg = o.spline_tolerance_deg;
-    const JointSpline spline = fit_joint_spline(sw, jo);
-    out.segments = spline.segments();
-    out.fit_error_mm = spline.max_error_mm;
-    out.fit_error_deg = spline.max_error_deg;
-    out.spline_max_joint_speed_fraction = spline.max_joint_speed_fraction;
-    out.spline_max_joint_accel_rad_s2 = spline.max_joint_accel_rad_s2;
+    const JointSpline spline = fit_for_program(sw, o, JointSplineOptions{}.max_segment_s, out);
     append(t,
            "  # the planned joints as %zu quintic segments, within %.4f mm and %.4f deg of the "
            "plan,\n",
@@ -390,16 +398,7 @@ Script write_urscript(const Sweep& sw, const ScriptOptions& o) {
     if (was_lit) append(t, "  write_output_integer_register(%d, %d)\n", kSweepRegister, moving);
     append(t, "  stopj(2.0)\n");
   } else if (o.strategy == ScriptStrategy::stream) {
-    JointSplineOptions jo;
-    jo.tolerance_m = o.spline_tolerance_m;
-    jo.tolerance_deg = o.spline_tolerance_deg;
-    jo.max_segment_s = kStreamSegmentS;
-    const JointSpline spline = fit_joint_spline(sw, jo);
-    out.segments = spline.segments();
-    out.fit_error_mm = spline.max_error_mm;
-    out.fit_error_deg = spline.max_error_deg;
-    out.spline_max_joint_speed_fraction = spline.max_joint_speed_fraction;
-    out.spline_max_joint_accel_rad_s2 = spline.max_joint_accel_rad_s2;
+    const JointSpline spline = fit_for_program(sw, o, kStreamSegmentS, out);
     for (std::size_t k = 1; k < spline.knots.size(); ++k) {
       const SplineKnot& a = spline.knots[k - 1];
       const SplineKnot& b = spline.knots[k];

@@ -26,7 +26,7 @@ TEST(CellExport, assimp_reads_the_programs_joints_at_every_keyframe_and_its_dura
   const test::IdealArm played = test::run_ideal(script.text, sw.sample_dt);
   const std::size_t settle = 1 + static_cast<std::size_t>(std::lround(0.5 / sw.sample_dt));
 
-  const auto links = ur_link_meshes(sw.arm, std::string(LIGHTPAINT_TEST_DATA) + "/ur");
+  const auto links = ur_link_meshes(sw.arm, fs::path(LIGHTPAINT_TEST_DATA) / "ur");
   for (const Mesh& m : links) ASSERT_GT(m.triangles.size(), 50u);
   const CellExport ce = cell_export(sw, in, test::e2e_options(), links, ExportScene{});
   const fs::path file = fs::temp_directory_path() / "lightpaint_cell_export.glb";

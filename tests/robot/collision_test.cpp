@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -13,6 +14,7 @@
 #include "lightpaint/core/distance.hpp"
 #include "lightpaint/core/random.hpp"
 #include "lightpaint/io/model.hpp"
+#include "lightpaint/live/cell_export.hpp"
 #include "lightpaint/robot/arm_geometry.hpp"
 #include "lightpaint/robot/collision.hpp"
 
@@ -121,66 +123,10 @@ TEST(ArmGeometry, the_urdf_link_frames_end_where_the_dh_flange_is) {
   }
 }
 
-// The <collision> origins of UR's ur_macro.xacro and the arm's offsets (data/ur/<arm>/*.yaml).
-double yaml_number(const std::string& text, const std::string& section, const std::string& key) {
-  const std::string part = text.substr(text.find(section + ":"));
-  std::istringstream in(part.substr(part.find(key + ":") + key.size() + 1));
-  double v = 0;
-  in >> v;
-  return v;
-}
-std::string read_text(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-Pose urdf_origin(const Vec3d& xyz, double r, double p, double y) {
-  Pose T = Pose::Identity();
-  T.translation() = xyz;
-  T.linear() = (Eigen::AngleAxisd(y, Vec3d::UnitZ()) * Eigen::AngleAxisd(p, Vec3d::UnitY()) *
-                Eigen::AngleAxisd(r, Vec3d::UnitX()))
-                   .toRotationMatrix();
-  return T;
-}
-std::string mesh_file(const std::string& root, const std::string& vis, const std::string& link) {
-  // visual_parameters.yaml names each link's collision mesh (the UR16e shares some of the
-  // UR10e's): meshes/<arm>/collision/<file>.
-  std::string part = vis.substr(vis.find("\n  " + link + ":"));
-  part = part.substr(part.find("collision:"));
-  std::istringstream in(part.substr(part.find("path:") + 5));
-  std::string rel;
-  in >> rel;
-  const std::size_t c = rel.rfind("/collision/");
-  const std::size_t a = rel.rfind('/', c - 1);
-  return root + "/" + rel.substr(a + 1, c - a - 1) + "/collision/" + rel.substr(c + 11);
-}
-
 /// UR's collision mesh of every link of the arm, placed in the link's frame by ur_macro.xacro's
-/// <collision> origins.
+/// <collision> origins (what program --export draws, too).
 std::array<Mesh, kArmLinks> placed_meshes(const URArm& arm) {
-  const std::string root = std::string(LIGHTPAINT_TEST_DATA) + "/ur";
-  const char* links[kArmLinks] = {"base",    "shoulder", "upper_arm", "forearm",
-                                  "wrist_1", "wrist_2",  "wrist_3"};
-  const std::string phys = read_text(root + "/" + arm.name + "/physical_parameters.yaml");
-  const std::string vis = read_text(root + "/" + arm.name + "/visual_parameters.yaml");
-  EXPECT_FALSE(phys.empty() || vis.empty()) << arm.name;
-  const double so = yaml_number(phys, "offsets", "shoulder_offset");
-  const double eo = yaml_number(phys, "offsets", "elbow_offset");
-  const Pose origin[kArmLinks] = {
-      urdf_origin({0, 0, 0}, 0, 0, kPi),
-      urdf_origin({0, 0, 0}, 0, 0, kPi),
-      urdf_origin({0, 0, so}, kPi / 2, 0, -kPi / 2),
-      urdf_origin({0, 0, eo}, kPi / 2, 0, -kPi / 2),
-      urdf_origin({0, 0, yaml_number(vis, "wrist_1", "visual_offset")}, kPi / 2, 0, 0),
-      urdf_origin({0, 0, yaml_number(vis, "wrist_2", "visual_offset")}, 0, 0, 0),
-      urdf_origin({0, 0, yaml_number(vis, "wrist_3", "visual_offset")}, kPi / 2, 0, 0)};
-  std::array<Mesh, kArmLinks> out;
-  for (int l = 0; l < kArmLinks; ++l) {
-    out[static_cast<std::size_t>(l)] = load_model(mesh_file(root, vis, links[l])).mesh;
-    for (Vec3d& p : out[static_cast<std::size_t>(l)].positions) p = origin[l] * p;
-  }
-  return out;
+  return ur_link_meshes(arm, std::filesystem::path(LIGHTPAINT_TEST_DATA) / "ur");
 }
 
 TEST(ArmGeometry, the_capsules_hold_every_vertex_of_urs_collision_meshes) {
