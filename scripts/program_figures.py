@@ -118,6 +118,7 @@ def rehearse(lp, work, arm, hz, strategy, plan, extra=()):
             out.update(max_mm=f["max_mm"], max_deg=f["max_deg"],
                        lit_on_periods=f["lit_on_after_arrival_ms"] / period_ms,
                        lit_off_periods=f["lit_off_after_leaving_ms"] / period_ms,
+                       gap_periods=f["lit_window_sample_gap_ms"] / period_ms,
                        samples=j["samples"], hz=j["controller_rate_hz"])
             if "stream" in j:
                 out["stream"] = {k: j["stream"][k] for k in ("ended", "sent", "segments",
@@ -262,9 +263,11 @@ def print_tables(r):
                     " (robot run warned first)" if x["warned"] else ""))
                 continue
             print("| %s | %s | %d | played, %d samples at %.0f Hz | %.4f mm, %.4f° | %.2f / %.2f "
-                  "periods |" % (x["arm"], x["strategy"], x["lines"], x["samples"], x["hz"],
-                                 x["max_mm"], x["max_deg"], x["lit_on_periods"],
-                                 x["lit_off_periods"]))
+                  "periods%s |" % (x["arm"], x["strategy"], x["lines"], x["samples"], x["hz"],
+                                   x["max_mm"], x["max_deg"], x["lit_on_periods"],
+                                   x["lit_off_periods"],
+                                   " (samples %.0f periods apart there)" % x["gap_periods"]
+                                   if x["gap_periods"] > 1.5 else ""))
     for s in r.get("stall", []):
         print("\nstream, sender stopped 300 ms, %.2f s buffer: %s (the buffer held at least %.0f ms); "
               "display vs path %.4f mm, %.4f°; braked %s; protective stop %s" % (

@@ -605,7 +605,7 @@ FollowFigures compare_to_path(const ToolPath& path, const std::vector<double>& t
   std::vector<double> lt, ls;
   // The lit window against the arm: when it crosses lit_start and lit_end (interpolated between
   // the samples around), and when the flags turn on and, after that, off.
-  double arm_on = -1, arm_off = -1, flag_on = -1, flag_off = -1, s_prev = 0;
+  double arm_on = -1, arm_off = -1, flag_on = -1, flag_off = -1, s_prev = 0, gap = 0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double s = path.nearest_s(T[i].translation(), hint);
     hint = s;
@@ -617,8 +617,14 @@ FollowFigures compare_to_path(const ToolPath& path, const std::vector<double>& t
       if (arm_off < 0 && s_prev < lit_end && s >= lit_end) arm_off = cross(lit_end);
     }
     s_prev = s;
-    if (lit && (*lit)[i] && flag_on < 0) flag_on = t[i];
-    if (lit && !(*lit)[i] && flag_on >= 0 && flag_off < 0) flag_off = t[i];
+    if (lit && (*lit)[i] && flag_on < 0) {
+      flag_on = t[i];
+      if (i > 0) gap = std::max(gap, t[i] - t[i - 1]);
+    }
+    if (lit && !(*lit)[i] && flag_on >= 0 && flag_off < 0) {
+      flag_off = t[i];
+      gap = std::max(gap, t[i] - t[i - 1]);
+    }
     const Pose Q = path.at(s);
     const double mm = (T[i].translation() - Q.translation()).norm() * 1000;
     const double deg = rotation_angle_between(T[i].linear(), Q.linear()) * 180 / kPi;
@@ -632,6 +638,7 @@ FollowFigures compare_to_path(const ToolPath& path, const std::vector<double>& t
     f.lit_window_measured = true;
     f.lit_on_delay_s = flag_on - arm_on;
     f.lit_off_delay_s = flag_off - arm_off;
+    f.lit_window_gap_s = gap;
   }
   f.mean_mm = sum_mm / static_cast<double>(t.size());
   f.mean_deg = sum_deg / static_cast<double>(t.size());

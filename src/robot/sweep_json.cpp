@@ -71,6 +71,7 @@ nlohmann::json follow_json(const FollowFigures& f) {
   if (f.lit_window_measured) {
     j["lit_on_after_arrival_ms"] = f.lit_on_delay_s * 1000;
     j["lit_off_after_leaving_ms"] = f.lit_off_delay_s * 1000;
+    j["lit_window_sample_gap_ms"] = f.lit_window_gap_s * 1000;
   }
   return j;
 }

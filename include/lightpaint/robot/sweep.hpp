@@ -163,6 +163,9 @@ struct FollowFigures {
   /// (lit_end, one station interval past the last lit station); positive: the flag came later.
   bool lit_window_measured = false;
   double lit_on_delay_s = 0, lit_off_delay_s = 0;
+  /// The larger gap between the samples on either side of the two flag changes: a change is
+  /// known to this (one period when no sample was lost).
+  double lit_window_gap_s = 0;
 };
 /// `t` are controller timestamps (s), `T` the recorded tool poses; lit samples are those with
 /// arc length in [lit_start, lit_end], or the `lit` flags when given (same size as t).
