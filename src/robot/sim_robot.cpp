@@ -1092,6 +1092,7 @@ void SimRobot::rtde_session(net::Socket socket_in) {
 void SimRobot::script_session(net::Socket socket) {
   const std::uint64_t id = ++script_sessions_;
   std::string text;
+  std::size_t scanned = 0;
   std::uint8_t buf[8192];
   auto last_state = clock::now() - std::chrono::seconds(1);
   auto message = [&](int line, int column, const std::string& what) {
@@ -1136,9 +1137,10 @@ void SimRobot::script_session(net::Socket socket) {
     if (n == 0 || n == -2) break;
     if (n < 0) continue;
     text.append(reinterpret_cast<const char*>(buf), static_cast<std::size_t>(n));
-    // A program is complete at an "end" line in the first column.
+    // A program is complete at an "end" line in the first column (the lines already looked at
+    // are not looked at again: a long program comes in many pieces).
     for (;;) {
-      std::size_t pos = 0, found = std::string::npos;
+      std::size_t pos = scanned, found = std::string::npos;
       while (pos < text.size()) {
         const std::size_t nl = text.find('\n', pos);
         if (nl == std::string::npos) break;
@@ -1150,9 +1152,13 @@ void SimRobot::script_session(net::Socket socket) {
         }
         pos = nl + 1;
       }
-      if (found == std::string::npos) break;
+      if (found == std::string::npos) {
+        scanned = pos;  // the start of the line not yet complete
+        break;
+      }
       const std::string program = text.substr(0, found);
       text.erase(0, found);
+      scanned = 0;
       if (o_.local_control) {
         // An e-Series in Local control ignores programs on the script port, without a word.
         event("a program came on the script port and was ignored: the robot is in local control");
