@@ -14,7 +14,7 @@
    a 1 s buffer; an e-Series in local control; lightpaint shoot on the simulator (shown.png).
 
 usage: scripts/program_figures.py BUILD/lightpaint [--out out/program_figures.json]
-       [--models a,b] [--work out/program_figures]
+       [--models a,b] [--work out/program_figures] [--no-sizes | --no-sim]
 """
 import argparse
 import concurrent.futures
@@ -193,6 +193,8 @@ def main():
     ap.add_argument("--out", default="out/program_figures.json")
     ap.add_argument("--work", default="out/program_figures")
     ap.add_argument("--models", default="")
+    ap.add_argument("--no-sizes", action="store_true", help="only the rehearsals on the simulator")
+    ap.add_argument("--no-sim", action="store_true", help="only the programs' sizes")
     a = ap.parse_args()
     lp = os.path.abspath(a.lightpaint)
     os.makedirs(a.work, exist_ok=True)
@@ -200,13 +202,14 @@ def main():
     t0 = time.time()
     result = {"sizes": []}
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
-        jobs = [pool.submit(sizes, lp, a.work, m, arm) for m in todo for arm, _ in ARMS]
+        jobs = [] if a.no_sizes else [pool.submit(sizes, lp, a.work, m, arm) for m in todo
+                                      for arm, _ in ARMS]
         for k, job in enumerate(jobs):
             result["sizes"] += job.result()
             print("sizes: %d of %d (%.0f s)" % (k + 1, len(jobs), time.time() - t0),
                   file=sys.stderr)
     dragon = [m for m in todo if m[0].startswith("ChineseDragon")]
-    if dragon:
+    if dragon and not a.no_sim:
         result["sim"] = []
         for arm, hz in ARMS:
             plan, why = plan_for(lp, a.work, dragon[0], arm)

@@ -1,5 +1,6 @@
 #include "lightpaint/robot/sim_robot.hpp"
 
+#include <ucontext.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,7 +8,10 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <semaphore>
+
+#if defined(__SANITIZE_ADDRESS__) || (defined(__has_feature) && __has_feature(address_sanitizer))
+#include <sanitizer/common_interface_defs.h>
+#endif
 #include <sstream>
 
 #include "lightpaint/core/error.hpp"
@@ -191,16 +195,22 @@ struct Aborted {};
 /// clock. Each period the clock's thread lets it run until it asks something of the arm for that
 /// period (a move's next target, a sleep's period); the clock's thread waits meanwhile and holds
 /// the controller's lock, so the program's thread reads and writes the controller's state alone.
-/// One thread of control of the program (the main one, or one started with `run`).
+/// One thread of control of the program (the main one, or one started with `run`): a coroutine
+/// with a stack of its own, run on the thread that holds the controller's lock (the clock's, or
+/// a dashboard's that stops the program), so no scheduler stands between the clock and the
+/// program: the simulated time does not stretch on a loaded machine.
 struct SimRobot::Fiber {
   std::string thread_name;  ///< empty: the program's body
-  std::binary_semaphore resume{0}, yielded{0};
-  std::thread thread;
-  bool done = false, abort = false;
+  ucontext_t context{};
+  std::unique_ptr<char[]> stack;
+  bool started = false, done = false, abort = false;
   std::optional<urscript::CompileError> error;  ///< a runtime error: line and message
   std::size_t statements = 0;                   ///< run since the last period
   std::vector<ChainMove> chain;                 ///< movel/movep blended into the next
   std::vector<ChainWrite> chain_writes;
+  SimRobot* sim = nullptr;
+  SimRobot::Run* run = nullptr;
+  void* asan_fake_stack = nullptr;
 };
 
 struct SimRobot::Run {
@@ -215,7 +225,45 @@ struct SimRobot::Run {
     bool closed = false;
   };
   std::map<std::string, ProgramSocket> sockets;
+  ucontext_t caller{};                 ///< where a fiber returns to when it gives up its period
+  const void* caller_stack = nullptr;  ///< (for AddressSanitizer's fiber annotations)
+  std::size_t caller_stack_size = 0;
 };
+
+namespace {
+constexpr std::size_t kFiberStack = 4u << 20;  // the interpreter recurses: deep expressions, calls
+
+#if defined(__SANITIZE_ADDRESS__)
+#define LIGHTPAINT_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define LIGHTPAINT_ASAN 1
+#endif
+#endif
+}  // namespace
+
+// Into a fiber from the caller's stack, and back (AddressSanitizer told of each switch).
+void SimRobot::enter_fiber(Run& run, Fiber& f) {
+#ifdef LIGHTPAINT_ASAN
+  void* fake = nullptr;
+  __sanitizer_start_switch_fiber(&fake, f.stack.get(), kFiberStack);
+#endif
+  swapcontext(&run.caller, &f.context);
+#ifdef LIGHTPAINT_ASAN
+  __sanitizer_finish_switch_fiber(fake, nullptr, nullptr);
+#endif
+}
+
+void SimRobot::leave_fiber(Run& run, Fiber& f) {
+#ifdef LIGHTPAINT_ASAN
+  __sanitizer_start_switch_fiber(f.done ? nullptr : &f.asan_fake_stack, run.caller_stack,
+                                 run.caller_stack_size);
+#endif
+  swapcontext(&f.context, &run.caller);
+#ifdef LIGHTPAINT_ASAN
+  __sanitizer_finish_switch_fiber(f.asan_fake_stack, &run.caller_stack, &run.caller_stack_size);
+#endif
+}
 
 /// The robot functions of URScript, on the simulated arm (called on the program's thread).
 class SimRobot::ProgramHost : public urscript::Host {
@@ -356,11 +404,8 @@ class SimRobot::ProgramHost : public urscript::Host {
   void kill_thread(double h, int line) override {
     Fiber& f = fiber(h, line);
     if (&f == &r_) throw urscript::RuntimeError(line, "a thread cannot kill itself");
-    if (!f.done) {
-      f.abort = true;
-      f.resume.release();
-      f.thread.join();
-    }
+    // It unwinds the next time the clock gives it its period (it waits for one now).
+    f.abort = true;
   }
 
   /// Plays the blended moves that are waiting for their successor (at the program's end too).
@@ -483,8 +528,7 @@ class SimRobot::ProgramHost : public urscript::Host {
                                      "two threads move the arm in the same period");
       s_.cmd_ = c;
     }
-    r_.yielded.release();
-    r_.resume.acquire();
+    s_.leave_fiber(run_, r_);
     r_.statements = 0;
     if (r_.abort) throw Aborted{};
   }
@@ -630,7 +674,9 @@ void SimRobot::note_locked(const std::string& line) {
 }
 
 void SimRobot::program_thread(Run& run, Fiber& fiber) {
-  fiber.resume.acquire();  // its first period
+#ifdef LIGHTPAINT_ASAN
+  __sanitizer_finish_switch_fiber(nullptr, &run.caller_stack, &run.caller_stack_size);
+#endif
   ProgramHost host(*this, run, fiber);
   try {
     if (!fiber.abort) {
@@ -647,26 +693,45 @@ void SimRobot::program_thread(Run& run, Fiber& fiber) {
     fiber.error = urscript::CompileError{static_cast<int>(state_.script_control_line), 0, e.what()};
   }
   fiber.done = true;
-  fiber.yielded.release();
+  leave_fiber(run, fiber);  // for good: a finished fiber is never entered again
+}
+
+void SimRobot::fiber_entry(unsigned lo, unsigned hi) {
+  auto* f = reinterpret_cast<Fiber*>((static_cast<std::uintptr_t>(hi) << 32) | lo);
+  f->sim->program_thread(*f->run, *f);
 }
 
 std::size_t SimRobot::start_fiber_locked(Run& run, const std::string& thread_name) {
   auto f = std::make_unique<Fiber>();
   f->thread_name = thread_name;
-  Fiber* raw = f.get();
+  f->sim = this;
+  f->run = &run;
+  f->stack.reset(new char[kFiberStack]);
+  getcontext(&f->context);
+  f->context.uc_stack.ss_sp = f->stack.get();
+  f->context.uc_stack.ss_size = kFiberStack;
+  f->context.uc_link = nullptr;
+  const auto ptr = reinterpret_cast<std::uintptr_t>(f.get());
+  makecontext(&f->context, reinterpret_cast<void (*)()>(fiber_entry), 2,
+              static_cast<unsigned>(ptr & 0xffffffffu), static_cast<unsigned>(ptr >> 32));
   run.fibers.push_back(std::move(f));
-  raw->thread = std::thread([this, &run, raw] { program_thread(run, *raw); });
   return run.fibers.size() - 1;
+}
+
+// Gives a fiber its period: it runs until it asks something of the arm, or ends.
+void SimRobot::resume_fiber_locked(Run& run, Fiber& f) {
+  if (f.done) return;
+  f.started = true;
+  enter_fiber(run, f);
 }
 
 void SimRobot::abort_run_locked() {
   if (!run_) return;
-  for (auto& f : run_->fibers) {
-    if (!f->done) {
-      f->abort = true;
-      f->resume.release();  // it waits for a period, and unwinds
-    }
-    if (f->thread.joinable()) f->thread.join();
+  // Each fiber that is still going waits for a period: given one with abort set, it unwinds.
+  for (std::size_t i = 0; i < run_->fibers.size(); ++i) {
+    Fiber& f = *run_->fibers[i];
+    f.abort = true;
+    resume_fiber_locked(*run_, f);
   }
   run_.reset();
   // A program stopped mid-move: the arm brakes to rest (a controlled stop, in joint space).
@@ -679,12 +744,10 @@ void SimRobot::finish_run_locked() {
   for (auto& f : run_->fibers)
     if (f->done && f->error && !error) error = f->error;
   // The program's end ends its threads (as on the controller).
-  for (auto& f : run_->fibers) {
-    if (!f->done) {
-      f->abort = true;
-      f->resume.release();
-    }
-    if (f->thread.joinable()) f->thread.join();
+  for (std::size_t i = 0; i < run_->fibers.size(); ++i) {
+    Fiber& f = *run_->fibers[i];
+    f.abort = true;
+    resume_fiber_locked(*run_, f);
   }
   if (error) {
     note_locked("runtime error, line " + std::to_string(error->line) + ": " + error->message);
@@ -774,8 +837,7 @@ void SimRobot::step() {
     for (std::size_t i = 0; i < run_->fibers.size() && !failed; ++i) {
       Fiber& f = *run_->fibers[i];
       if (f.done) continue;
-      f.resume.release();
-      f.yielded.acquire();
+      resume_fiber_locked(*run_, f);
       if (!fault_pending_.empty()) {
         const std::string why = fault_pending_;
         fault_pending_.clear();

@@ -91,6 +91,37 @@ TEST(CellExport, assimp_reads_the_programs_joints_at_every_keyframe_and_its_dura
     EXPECT_TRUE(s->mRootNode->FindNode(n)) << n;
 }
 
+TEST(CellExport, in_kinetic_mode_the_camera_rides_the_flange_and_the_fixed_display_lights) {
+  const Plan plan = test::arc_plan();
+  SweepInput in = test::sweep_input(plan);
+  in.mode = SweepMode::kinetic;
+  in.T_base_display_fixed.translation() = Vec3d(0.5, -0.3, 0.4);
+  in.T_base_camera_virtual.linear() =
+      Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitY()).toRotationMatrix();
+  in.T_base_camera_virtual.translation() = Vec3d(0.1, 0.15, 0.35);
+  SweepOptions o = test::e2e_options();
+  o.floor_m = -10;
+  const Sweep sw = plan_robot_sweep(ur_arm("ur10e"), in, o);
+  const auto links = ur_link_meshes(sw.arm, fs::path(LIGHTPAINT_TEST_DATA) / "ur");
+  const CellExport ce = cell_export(sw, in, o, links, ExportScene{});
+  bool camera = false, fixed_light = false;
+  int fixed = -1;
+  for (std::size_t i = 0; i < ce.scene.parts.size(); ++i) {
+    const ExportPart& p = ce.scene.parts[i];
+    camera = camera || (p.name == "camera body" && p.parent >= 0);
+    if (p.name == "fixed display") fixed = static_cast<int>(i);
+    fixed_light = fixed_light || (p.name == "fixed display light (lit)" && p.parent == fixed);
+  }
+  EXPECT_TRUE(camera);
+  ASSERT_GE(fixed, 0);
+  EXPECT_TRUE(fixed_light);
+  EXPECT_TRUE(
+      ce.scene.parts[static_cast<std::size_t>(fixed)].local.isApprox(in.T_base_display_fixed));
+  // The light's channel drives that part.
+  const ExportChannel& light = ce.scene.animations[0].channels.back();
+  EXPECT_EQ(ce.scene.parts[static_cast<std::size_t>(light.part)].name, "fixed display light (lit)");
+}
+
 TEST(CellExport, a_missing_arm_description_is_an_input_error) {
   EXPECT_THROW(ur_link_meshes(ur_arm("ur10e"), fs::temp_directory_path() / "no-such-ur-data"),
                InputError);

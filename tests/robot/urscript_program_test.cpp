@@ -141,8 +141,12 @@ TEST(URScript, compile_errors_name_the_line_and_column) {
   EXPECT_EQ(e.line, 5);
   e = compile_error("def a():\n  x = 1 $ 2\nend\n");
   EXPECT_EQ(e.column, 9);
-  e = compile_error("def a():\n  thread t():\n  end\nend\n");
-  EXPECT_NE(e.message.find("threads"), std::string::npos) << e.message;
+  e = compile_error("def a():\n  thread t(x):\n  end\nend\n");  // threads take no arguments
+  EXPECT_EQ(e.line, 2);
+  e = compile_error("def a():\n  def f():\n    def g():\n    end\n  end\nend\n");
+  EXPECT_NE(e.message.find("top level"), std::string::npos) << e.message;
+  e = compile_error("def a():\n  h = run nothing()\nend\n");
+  EXPECT_NE(e.message.find("no thread named nothing"), std::string::npos) << e.message;
   e = compile_error("movej([0,0,0,0,0,0])\n");
   EXPECT_EQ(e.line, 1);
 }

@@ -96,8 +96,12 @@ class SimRobot {
 
  private:
   struct Run;  // a running program: its interpreter's threads, in lockstep with the clock
-  struct Fiber;
   class ProgramHost;
+
+ public:
+  struct Fiber;  ///< one of a program's threads of control (sim_robot.cpp)
+
+ private:
   /// What the program asked of the arm in this period.
   struct ArmCommand {
     enum Kind { none, position, servo, speed } kind = none;
@@ -126,6 +130,10 @@ class SimRobot {
   void finish_run_locked();
   void advance_arm_locked();
   void program_thread(Run& run, Fiber& fiber);
+  void resume_fiber_locked(Run& run, Fiber& fiber);
+  static void fiber_entry(unsigned lo, unsigned hi);  ///< makecontext's entry: the fiber's address
+  void enter_fiber(Run& run, Fiber& fiber);
+  void leave_fiber(Run& run, Fiber& fiber);
   /// Starts one of the program's threads (its body when the name is empty); its handle.
   std::size_t start_fiber_locked(Run& run, const std::string& thread_name);
 
