@@ -20,6 +20,7 @@ import argparse
 import concurrent.futures
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -230,21 +231,33 @@ def main():
 
 
 def print_tables(r):
-    print("| model | arm | exposure | sweep | spline program | segments | from the plan | "
-          "stream control script |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    # One row per model and arm: each exposure's spline program (lines, KB, segments) or why it
+    # was refused, the worst fit, and the stream control script.
+    rows = {}
     for x in r["sizes"]:
-        if "refused" in x:
-            print("| %s | %s | %d s | refused: %s | | | | |" % (
-                x["model"], x["arm"], x["exposure_s"], x["refused"][:90].replace("|", "/")))
-            continue
-        s, t = x["spline"], x["stream"]
-        print("| %s | %s | %d s | %.1f s | %d lines, %.1f KB | %d | %.4f mm, %.4f° | %d lines, "
-              "%.1f KB (%d segments) |" % (
-                  x["model"], x["arm"], x["exposure_s"], x["sweep_s"], s["script_lines"],
-                  s["script_bytes"] / 1000, s["segments"], s["spline_error_mm"],
-                  s["spline_error_deg"], t["script_lines"], t["script_bytes"] / 1000,
-                  t["segments"]))
+        rows.setdefault((x["model"], x["arm"]), []).append(x)
+    if rows:
+        print("| model | arm | " + " | ".join("%d s: lines, KB (segments)" % e for e in EXPOSURES) +
+              " | worst fit | stream control script |")
+        print("|---|---|" + "---:|" * len(EXPOSURES) + "---:|---:|")
+    for (model, arm), xs in rows.items():
+        cells, fit, stream = [], (0, 0), "-"
+        for x in sorted(xs, key=lambda y: y["exposure_s"]):
+            if "refused" in x:
+                why = x["refused"]
+                m = re.search(r"joint (\d) would accelerate at ([\d.]+) rad/s", why)
+                cells.append("refused: %s" % (
+                    "joint %s at %s rad/s²" % m.groups() if m else
+                    "plan" if why.startswith("plan:") else why.split(":")[0][:40]))
+                continue
+            sp = x["spline"]
+            cells.append("%d, %.1f (%d)" % (sp["script_lines"], sp["script_bytes"] / 1000,
+                                            sp["segments"]))
+            fit = (max(fit[0], sp["spline_error_mm"]), max(fit[1], sp["spline_error_deg"]))
+            stream = "%d lines, %.1f KB" % (x["stream"]["script_lines"],
+                                            x["stream"]["script_bytes"] / 1000)
+        print("| %s | %s | %s | %.4f mm, %.4f° | %s |" % (model, arm, " | ".join(cells), fit[0],
+                                                       fit[1], stream))
     ok = [x for x in r["sizes"] if "spline" in x]
     if ok:
         print("\nworst: spline %d lines, %.1f KB; stream %d lines; %d of %d programs written "
@@ -270,7 +283,7 @@ def print_tables(r):
                                    x["max_mm"], x["max_deg"], x["lit_on_periods"],
                                    x["lit_off_periods"],
                                    " (samples %.0f periods apart there)" % x["gap_periods"]
-                                   if x["gap_periods"] > 1.5 else ""))
+                                   if x.get("gap_periods", 0) > 1.5 else ""))
     for s in r.get("stall", []):
         print("\nstream, sender stopped 300 ms, %.2f s buffer: %s (the buffer held at least %.0f ms); "
               "display vs path %.4f mm, %.4f°; braked %s; protective stop %s" % (
