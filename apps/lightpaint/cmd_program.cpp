@@ -1,5 +1,6 @@
 // lightpaint program PLAN: the robot's URScript for a shoot, timed and checked against the arm.
 #include <iostream>
+#include <optional>
 
 #include "cli.hpp"
 #include "lightpaint/core/error.hpp"
@@ -87,16 +88,22 @@ int run_program(const ProgramArgs& a) {
     write_text_file(segments, stream_segments_csv(script.stream_segments));
   }
   write_text_file(a.out, script.text);
-  if (a.json && a.export_file.empty()) return print_json(figures_json(sw, &script, a));
+  std::optional<CellExport> exported;
+  std::string export_warning;
+  if (!a.export_file.empty()) {
+    exported = export_cell(a.plan, sw, in, so, data_dir() + "/ur", export_warning);
+    write_scene(a.export_file, exported->scene);
+    if (!export_warning.empty()) std::cerr << "warning: " << export_warning << "\n";
+  }
+  if (script.motion_commands > kManyMotionCommands)
+    std::cerr << many_motion_commands_warning(a.out, script.motion_commands) << "\n";
   if (a.json) {
-    std::string warning;
-    const CellExport ce = export_cell(a.plan, sw, in, so, data_dir() + "/ur", warning);
-    write_scene(a.export_file, ce.scene);
     nlohmann::json j = figures_json(sw, &script, a);
-    j["export"] = {{"file", a.export_file},
-                   {"keyframes", ce.keyframes},
-                   {"duration_s", ce.duration_s},
-                   {"warning", warning}};
+    if (exported)
+      j["export"] = {{"file", a.export_file},
+                     {"keyframes", exported->keyframes},
+                     {"duration_s", exported->duration_s},
+                     {"warning", export_warning}};
     return print_json(j);
   }
   std::cout << "wrote " << a.out << ": " << script_summary_text(script) << " for a " << arm.name
@@ -107,18 +114,11 @@ int run_program(const ProgramArgs& a) {
       sco.payload->mass_kg, in.mode == SweepMode::kinetic ? "camera" : in.display.name.c_str(),
       sco.payload->mass_kg - a.mount_mass_kg, a.mount_mass_kg, sco.payload->cog_m.x() * 1000,
       sco.payload->cog_m.y() * 1000, sco.payload->cog_m.z() * 1000);
-  if (script.motion_commands > kManyMotionCommands)
-    std::cerr << many_motion_commands_warning(a.out, script.motion_commands) << "\n";
-  if (!a.export_file.empty()) {
-    std::string warning;
-    const CellExport ce = export_cell(a.plan, sw, in, so, data_dir() + "/ur", warning);
-    write_scene(a.export_file, ce.scene);
-    if (!warning.empty()) std::cerr << "warning: " << warning << "\n";
+  if (exported)
     std::printf(
         "exported the cell to %s: %zu keyframes over %.2f s (the approach from where the "
         "arm stands not included)\n",
-        a.export_file.c_str(), ce.keyframes, ce.duration_s);
-  }
+        a.export_file.c_str(), exported->keyframes, exported->duration_s);
   std::cout << sweep_summary_text(sw, so.clearance_m);
   return 0;
 }
