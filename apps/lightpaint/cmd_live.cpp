@@ -200,18 +200,8 @@ int run_shoot_command(const ShootArgs& s) {
   ShootOptions so = s.shoot;
   so.script = read_urscript_file(s.script);
   // A stream program: its sender listens before anything moves.
-  std::unique_ptr<SegmentStreamer> streamer;
-  fs::path segments;
-  std::uint16_t stream_port = 0;
-  std::string stream_host;
-  if (stream_header(so.script, s.script, segments, stream_port, stream_host)) {
-    SegmentStreamerOptions sso;
-    sso.host = stream_host;
-    sso.port = stream_port;
-    sso.buffer_s = s.stream_buffer_s;
-    streamer = std::make_unique<SegmentStreamer>(read_stream_segments(segments), sso);
-    so.stream = streamer.get();
-  }
+  const auto streamer = streamer_for_script(so.script, s.script, s.stream_buffer_s);
+  so.stream = streamer.get();
   const fs::path dir = s.out;
   make_shoot_folder(dir);
 

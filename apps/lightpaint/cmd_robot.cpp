@@ -66,18 +66,8 @@ int run_run(RunArgs a) {
   if (const std::size_t n = urscript::count_motion_commands(text); n > kManyMotionCommands)
     std::cerr << many_motion_commands_warning(a.script, n) << "\n";
   // A stream program: its sender listens before anything is sent.
-  std::unique_ptr<SegmentStreamer> streamer;
-  fs::path segments;
-  std::uint16_t stream_port = 0;
-  std::string stream_host;
-  if (stream_header(text, a.script, segments, stream_port, stream_host)) {
-    SegmentStreamerOptions so;
-    so.host = a.stream_listen.empty() ? stream_host : a.stream_listen;
-    so.port = stream_port;
-    so.buffer_s = a.stream_buffer_s;
-    streamer = std::make_unique<SegmentStreamer>(read_stream_segments(segments), so);
-    a.run.stream = streamer.get();
-  }
+  const auto streamer = streamer_for_script(text, a.script, a.stream_buffer_s, a.stream_listen);
+  a.run.stream = streamer.get();
   const auto client = start_client(a.run.host, a.rtde_port, a.frequency);
   a.run.stop = &catch_interrupt();
   a.run.timeout = Seconds(a.timeout_s);

@@ -222,4 +222,15 @@ void SegmentStreamer::run() {
   }
 }
 
+std::unique_ptr<SegmentStreamer> streamer_for_script(const std::string& script,
+                                                     const std::filesystem::path& script_path,
+                                                     double buffer_s, const std::string& listen) {
+  std::filesystem::path segments;
+  SegmentStreamerOptions o;
+  if (!stream_header(script, script_path, segments, o.port, o.host)) return nullptr;
+  if (!listen.empty()) o.host = listen;
+  o.buffer_s = buffer_s;
+  return std::make_unique<SegmentStreamer>(read_stream_segments(segments), o);
+}
+
 }  // namespace lightpaint

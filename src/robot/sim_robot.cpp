@@ -203,7 +203,7 @@ struct SimRobot::Fiber {
   std::string thread_name;  ///< empty: the program's body
   ucontext_t context{};
   std::unique_ptr<char[]> stack;
-  bool started = false, done = false, abort = false;
+  bool done = false, abort = false;
   std::optional<urscript::CompileError> error;  ///< a runtime error: line and message
   std::size_t statements = 0;                   ///< run since the last period
   std::vector<ChainMove> chain;                 ///< movel/movep blended into the next
@@ -721,7 +721,6 @@ std::size_t SimRobot::start_fiber_locked(Run& run, const std::string& thread_nam
 // Gives a fiber its period: it runs until it asks something of the arm, or ends.
 void SimRobot::resume_fiber_locked(Run& run, Fiber& f) {
   if (f.done) return;
-  f.started = true;
   enter_fiber(run, f);
 }
 

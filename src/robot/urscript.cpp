@@ -179,6 +179,35 @@ std::string numbers_text(const Joints& q, const char* f) {
   return s + "]";
 }
 
+// The quintic's coefficients c3..c5 of each joint (joint_spline.cpp's formula) from the segment's
+// start (p0, v0, a0: URScript expressions in j) to the knot (q1, v1, a1) over T, at `in`.
+void append_quintic_coefficients(std::string& t, const std::string& in, const char* p0,
+                                 const char* v0, const char* a0) {
+  const std::string i2 = in + "  ";
+  t += in + "local T2 = T * T\n" + in + "local T3 = T2 * T\n" + in + "j = 0\n" + in +
+       "while j < 6:\n";
+  append(t, "%slocal d = q1[j] - %s\n%slocal sv = %s\n%slocal sa = %s\n", i2.c_str(), p0,
+         i2.c_str(), v0, i2.c_str(), a0);
+  t += i2 + "c3[j] = (20 * d - (8 * v1[j] + 12 * sv) * T - (3 * sa - a1[j]) * T2) / (2 * T3)\n" +
+       i2 + "c4[j] = (-30 * d + (14 * v1[j] + 16 * sv) * T + (3 * sa - 2 * a1[j]) * T2) / " +
+       "(2 * T3 * T)\n" + i2 +
+       "c5[j] = (12 * d - 6 * (v1[j] + sv) * T + (a1[j] - sa) * T2) / (2 * T3 * T2)\n";
+}
+
+// One period of a player, at `in`: the position one period ahead on the quintic (p0, v0, a0 as
+// expressions in j) as the joint speed from where the controller's target is now, by speedj.
+void append_speedj_step(std::string& t, const std::string& in, const char* p0, const char* v0,
+                        const char* a0, double dt, double accel) {
+  const std::string i2 = in + "  ";
+  t += in + "local now = get_target_joint_positions()\n" + in + "local qd = [0, 0, 0, 0, 0, 0]\n" +
+       in + "j = 0\n" + in + "while j < 6:\n";
+  append(t, "%slocal p = %s + x * (%s + x * (%s / 2 + x * (c3[j] + x * (c4[j] + x * c5[j]))))\n",
+         i2.c_str(), p0, v0, a0);
+  append(t, "%sqd[j] = (p - now[j]) / %.6f\n%sj = j + 1\n%send\n", i2.c_str(), dt, i2.c_str(),
+         in.c_str());
+  append(t, "%sspeedj(qd, %.3f, %.6f)\n", in.c_str(), accel, dt);
+}
+
 // The spline program's segment player: from the state s = [t carried over, q0, v0, a0] to the
 // knot (q1, v1, a1) over T seconds, each period the position one period ahead on the quintic
 // (the same formula as joint_spline.cpp) turned into a joint speed from where the controller's
@@ -187,23 +216,12 @@ std::string numbers_text(const Joints& q, const char* f) {
 void append_segment_player(std::string& t, double dt, double accel) {
   append(t, "  def lp_seg(s, T, q1, v1, a1):\n");
   t += "    local c3 = [0, 0, 0, 0, 0, 0]\n    local c4 = [0, 0, 0, 0, 0, 0]\n"
-       "    local c5 = [0, 0, 0, 0, 0, 0]\n    local T2 = T * T\n    local T3 = T2 * T\n"
-       "    local j = 0\n    while j < 6:\n"
-       "      local d = q1[j] - s[1 + j]\n      local v0 = s[7 + j]\n      local a0 = s[13 + j]\n"
-       "      c3[j] = (20 * d - (8 * v1[j] + 12 * v0) * T - (3 * a0 - a1[j]) * T2) / (2 * T3)\n"
-       "      c4[j] = (-30 * d + (14 * v1[j] + 16 * v0) * T + (3 * a0 - 2 * a1[j]) * T2) / "
-       "(2 * T3 * T)\n"
-       "      c5[j] = (12 * d - 6 * (v1[j] + v0) * T + (a1[j] - a0) * T2) / (2 * T3 * T2)\n"
-       "      j = j + 1\n    end\n    local x = s[0]\n";
+       "    local c5 = [0, 0, 0, 0, 0, 0]\n    local j = 0\n";
+  append_quintic_coefficients(t, "    ", "s[1 + j]", "s[7 + j]", "s[13 + j]");
+  t += "      j = j + 1\n    end\n    local x = s[0]\n";
   append(t, "    while x + %.6f <= T + 0.000001:\n", dt);
   append(t, "      x = x + %.6f\n", dt);
-  t += "      local now = get_target_joint_positions()\n      local qd = [0, 0, 0, 0, 0, 0]\n"
-       "      j = 0\n      while j < 6:\n"
-       "        local p = s[1 + j] + x * (s[7 + j] + x * (s[13 + j] / 2 + x * (c3[j] + x * "
-       "(c4[j] + x * c5[j]))))\n";
-  append(t, "        qd[j] = (p - now[j]) / %.6f\n", dt);
-  t += "        j = j + 1\n      end\n";
-  append(t, "      speedj(qd, %.3f, %.6f)\n", accel, dt);
+  append_speedj_step(t, "      ", "s[1 + j]", "s[7 + j]", "s[13 + j]", dt, accel);
   t += "    end\n    local r = s\n    r[0] = x - T\n    j = 0\n    while j < 6:\n"
        "      r[1 + j] = q1[j]\n      r[7 + j] = v1[j]\n      r[13 + j] = a1[j]\n"
        "      j = j + 1\n    end\n    return r\n  end\n";
@@ -254,15 +272,9 @@ void append_stream_player(std::string& t, const Joints& q0, const ScriptOptions&
        "    local q1 = [0, 0, 0, 0, 0, 0]\n    local v1 = [0, 0, 0, 0, 0, 0]\n"
        "    local a1 = [0, 0, 0, 0, 0, 0]\n    j = 0\n    while j < 6:\n"
        "      q1[j] = lp_ring[at + 1 + j]\n      v1[j] = lp_ring[at + 7 + j]\n"
-       "      a1[j] = lp_ring[at + 13 + j]\n"
-       "      local d = q1[j] - q0[j]\n"
-       "      c3[j] = (20 * d - (8 * v1[j] + 12 * v0[j]) * T - (3 * a0[j] - a1[j]) * T * T) / "
-       "(2 * T * T * T)\n"
-       "      c4[j] = (-30 * d + (14 * v1[j] + 16 * v0[j]) * T + (3 * a0[j] - 2 * a1[j]) * T * T) "
-       "/ (2 * T * T * T * T)\n"
-       "      c5[j] = (12 * d - 6 * (v1[j] + v0[j]) * T + (a1[j] - a0[j]) * T * T) / "
-       "(2 * T * T * T * T * T)\n"
-       "      j = j + 1\n    end\n    if not braking:\n";
+       "      a1[j] = lp_ring[at + 13 + j]\n      j = j + 1\n    end\n";
+  append_quintic_coefficients(t, "    ", "q0[j]", "v0[j]", "a0[j]");
+  t += "      j = j + 1\n    end\n    if not braking:\n";
   append(t, "      write_output_integer_register(%d, floor(lp_ring[at + 19] + 0.5))\n    end\n",
          kSweepRegister);
   append(t, "    while x + %.6f * rate <= T + 0.000001:\n", dt);
@@ -275,12 +287,8 @@ void append_stream_player(std::string& t, const Joints& q0, const ScriptOptions&
   append(t, "        rate = rate - %.6f\n", dt / kStreamBrakeS);
   t += "        if rate <= 0:\n          break\n        end\n      end\n";
   append(t, "      x = x + %.6f * rate\n", dt);
-  t += "      local now = get_target_joint_positions()\n      local qd = [0, 0, 0, 0, 0, 0]\n"
-       "      j = 0\n      while j < 6:\n"
-       "        local p = q0[j] + x * (v0[j] + x * (a0[j] / 2 + x * (c3[j] + x * (c4[j] + x * "
-       "c5[j]))))\n";
-  append(t, "        qd[j] = (p - now[j]) / %.6f\n        j = j + 1\n      end\n", dt);
-  append(t, "      speedj(qd, %.3f, %.6f)\n    end\n", accel, dt);
+  append_speedj_step(t, "      ", "q0[j]", "v0[j]", "a0[j]", dt, accel);
+  t += "    end\n";
   append(
       t,
       "    if not (braking and rate <= 0):\n      x = x - T\n      lp_head = (lp_head + 1) %% %d\n",

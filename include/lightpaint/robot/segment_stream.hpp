@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -92,5 +93,14 @@ class SegmentStreamer {
   std::atomic<bool> stop_{false};
   StreamReport report_;
 };
+
+/// The sender a stream program needs (its header names the segments file, the port and the
+/// address to listen on; `listen` overrides the address when not empty), or nothing for another
+/// program. Throws InputError for a malformed header, an unreadable segments file, a buffer the
+/// ring cannot hold or a port that is taken.
+std::unique_ptr<SegmentStreamer> streamer_for_script(const std::string& script,
+                                                     const std::filesystem::path& script_path,
+                                                     double buffer_s,
+                                                     const std::string& listen = "");
 
 }  // namespace lightpaint
