@@ -185,6 +185,7 @@ add_library(lightpaint_robot
   src/robot/joint_spline.cpp
   src/robot/segment_stream.cpp
   src/robot/urscript.cpp
+  src/robot/urscript_parse.cpp
   src/robot/urscript_program.cpp
 )
 target_link_libraries(lightpaint_robot PUBLIC lightpaint_core Threads::Threads
