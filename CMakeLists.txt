@@ -178,6 +178,7 @@ add_library(lightpaint_robot
   src/robot/pose_log.cpp
   src/robot/rtde_client.cpp
   src/robot/rtde_protocol.cpp
+  src/robot/sim_program.cpp
   src/robot/sim_robot.cpp
   src/robot/socket.cpp
   src/robot/sweep.cpp
